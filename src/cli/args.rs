@@ -1,0 +1,83 @@
+//! clap definitions of the subcommands and the shared scenario options.
+
+use crate::error::Result;
+use crate::io::{Overrides, load_scenario};
+use crate::scenario::Scenario;
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "uavsec",
+    version,
+    about = "Physical-layer security of AN-aided UAV links: JTDORA solver, link-level Monte Carlo, HDF5 export",
+    after_help = "Exit status: 0 success, 1 internal error, 2 bad input or usage, 3 validation failed."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// ASR of the ANERA point (baseline trajectory, average powers, alpha_bar).
+    Asr(AsrArgs),
+}
+
+/// The scenario file and the overrides every command takes.
+#[derive(Debug, Args, Clone)]
+pub struct ScenarioArgs {
+    /// Scenario file (TOML); the built-in Table-1 scenario when omitted.
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: Option<PathBuf>,
+    /// Mission time T (s); overrides mobility.duration_s.
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub duration: Option<f64>,
+    /// Number of slots N; overrides mobility.slots.
+    #[arg(long, value_name = "N")]
+    pub slots: Option<u64>,
+    /// Network average power P_ave (dBm); overrides power.p_ave_dbm.
+    #[arg(long = "p-ave-dbm", value_name = "DBM", allow_negative_numbers = true)]
+    pub p_ave_dbm: Option<f64>,
+    /// Alice's share lambda of P_ave, in [0, 1]; overrides power.lambda.
+    #[arg(long, value_name = "0..1", allow_negative_numbers = true)]
+    pub lambda: Option<f64>,
+    /// G2G path-loss exponent eta (> 2); overrides channel.eta.
+    #[arg(long, value_name = ">2", allow_negative_numbers = true)]
+    pub eta: Option<f64>,
+    /// Master random seed; overrides simulation.seed.
+    #[arg(long, value_name = "U64")]
+    pub seed: Option<u64>,
+}
+
+impl ScenarioArgs {
+    /// The overrides given on the command line.
+    pub fn overrides(&self) -> Overrides {
+        Overrides {
+            duration_s: self.duration,
+            slots: self.slots,
+            p_ave_dbm: self.p_ave_dbm,
+            lambda: self.lambda,
+            eta: self.eta,
+            seed: self.seed,
+        }
+    }
+
+    /// Load the scenario, apply the overrides and validate.
+    pub fn scenario(&self) -> Result<Scenario> {
+        self.overrides()
+            .apply(load_scenario(self.scenario.as_deref())?)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct AsrArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Also print R_sec per slot.
+    #[arg(long)]
+    pub per_slot: bool,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,46 @@
+//! Command-line interface: argument parsing and the subcommands.
+
+mod args;
+mod asr;
+
+use crate::error::Error;
+use args::{Cli, Command};
+use clap::Parser;
+use std::ffi::OsString;
+
+/// Exit status of a run whose verdict is "fail" (e.g. `validate`).
+pub const EXIT_FAIL: i32 = 3;
+
+/// Run the tool with `argv`; return the process exit status
+/// (0 success, 1 internal error, 2 bad input or usage, 3 validation failed).
+pub fn run<I, T>(argv: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(argv) {
+        Ok(c) => c,
+        Err(e) => {
+            let code = e.exit_code();
+            let _ = e.print();
+            return code;
+        }
+    };
+    let result = match &cli.command {
+        Command::Asr(a) => asr::run(a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("uavsec: {e}");
+            e.exit_code()
+        }
+    }
+}
+
+/// Print a JSON value on stdout.
+fn print_json(v: &serde_json::Value) -> Result<(), Error> {
+    let text = serde_json::to_string_pretty(v).map_err(|e| Error::internal(e.to_string()))?;
+    println!("{text}");
+    Ok(())
+}

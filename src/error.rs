@@ -1,0 +1,50 @@
+//! One error type for the whole tool, mapped to the exit codes of the README.
+
+use std::fmt;
+
+/// Everything that can go wrong, by whose fault it is.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Error {
+    /// Bad input: a field out of range, a file that cannot be read or parsed.
+    /// `field` names the offending field (dotted TOML path or CLI flag).
+    Input { field: String, message: String },
+    /// A numerical or internal failure that is not the user's fault.
+    Internal(String),
+}
+
+impl Error {
+    /// A bad-input error for `field`.
+    pub fn input(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Input {
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    /// An internal error.
+    pub fn internal(message: impl Into<String>) -> Self {
+        Error::Internal(message.into())
+    }
+
+    /// Process exit status: 2 for bad input or usage, 1 for internal errors.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Error::Input { .. } => 2,
+            Error::Internal(_) => 1,
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Input { field, message } => write!(f, "invalid `{field}`: {message}"),
+            Error::Internal(m) => write!(f, "internal error: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// Result alias used across the crate.
+pub type Result<T> = std::result::Result<T, Error>;

@@ -1,0 +1,93 @@
+//! Reading scenario files (TOML) and applying command-line overrides.
+
+use crate::error::{Error, Result};
+use crate::scenario::Scenario;
+use std::path::Path;
+
+/// Text of `scenarios/paper.toml`, built into the binary.
+pub const PAPER_TOML: &str = include_str!("../../scenarios/paper.toml");
+
+/// Parse a scenario from TOML text; errors name the key (dotted path).
+/// `origin` names the source in messages (a path, or "built-in").
+pub fn parse_scenario(text: &str, origin: &str) -> Result<Scenario> {
+    let value: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| Error::input(origin, format!("TOML syntax error: {e}")))?;
+    let scenario: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
+        let path = e.path().to_string();
+        let field = if path.is_empty() || path == "." {
+            origin.to_string()
+        } else {
+            path
+        };
+        Error::input(field, format!("{} (in {origin})", e.inner()))
+    })?;
+    Ok(scenario)
+}
+
+/// Load a scenario file, or the built-in Table-1 scenario when `path` is None.
+/// The result is not yet validated (overrides may follow).
+pub fn load_scenario(path: Option<&Path>) -> Result<Scenario> {
+    match path {
+        None => parse_scenario(PAPER_TOML, "built-in scenario"),
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|e| {
+                Error::input("SCENARIO", format!("cannot read {}: {e}", p.display()))
+            })?;
+            parse_scenario(&text, &p.display().to_string())
+        }
+    }
+}
+
+/// Command-line overrides of the fields users sweep most.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Overrides {
+    pub duration_s: Option<f64>,
+    pub slots: Option<u64>,
+    pub p_ave_dbm: Option<f64>,
+    pub lambda: Option<f64>,
+    pub eta: Option<f64>,
+    pub seed: Option<u64>,
+}
+
+impl Overrides {
+    /// Apply the overrides, validate, and name the CLI flag in any error about
+    /// a field it set.
+    pub fn apply(&self, mut s: Scenario) -> Result<Scenario> {
+        let mut set: Vec<(&str, &str)> = Vec::new();
+        if let Some(v) = self.duration_s {
+            s.mobility.duration_s = v;
+            set.push(("mobility.duration_s", "--duration"));
+        }
+        if let Some(v) = self.slots {
+            s.mobility.slots = v;
+            set.push(("mobility.slots", "--slots"));
+        }
+        if let Some(v) = self.p_ave_dbm {
+            s.power.p_ave_dbm = v;
+            set.push(("power.p_ave_dbm", "--p-ave-dbm"));
+        }
+        if let Some(v) = self.lambda {
+            s.power.lambda = v;
+            set.push(("power.lambda", "--lambda"));
+        }
+        if let Some(v) = self.eta {
+            s.channel.eta = v;
+            set.push(("channel.eta", "--eta"));
+        }
+        if let Some(v) = self.seed {
+            s.simulation.seed = v;
+        }
+        match s.validate() {
+            Ok(()) => Ok(s),
+            Err(Error::Input { field, message }) => {
+                let field = match set.iter().find(|(f, _)| *f == field) {
+                    Some((f, flag)) => format!("{flag} ({f})"),
+                    None => field,
+                };
+                Err(Error::Input { field, message })
+            }
+            Err(e) => Err(e),
+        }
+    }
+}

@@ -1,0 +1,16 @@
+//! uavsec: physical-layer security research on AN-aided UAV links.
+//!
+//! Layers, each depending only on those above it in this list:
+//! [`model`] (pure closed forms) <- [`scenario`] (parameters) <- [`solver`]
+//! (BCD / SCA, schemes) <- [`sim`] (link-level Monte Carlo) <- [`io`]
+//! (scenario files, HDF5) <- [`cli`].
+
+pub mod cli;
+pub mod error;
+pub mod io;
+pub mod model;
+pub mod scenario;
+pub mod sim;
+pub mod solver;
+
+pub use error::{Error, Result};

@@ -1,0 +1,13 @@
+//! Pure functions of the physical model: units, geometry, gains, closed-form
+//! SINRs and rates, schedules and their constraints, the baseline trajectory.
+
+pub mod baseline;
+pub mod link;
+pub mod schedule;
+pub mod system;
+pub mod units;
+
+pub use baseline::{BaselineShape, baseline_shape, baseline_trajectory};
+pub use link::SlotLink;
+pub use schedule::{Constraint, Schedule, Tolerance, Violation, check_constraints};
+pub use system::{Budget, Point, System, distance, minimum_duration};

@@ -1,0 +1,207 @@
+//! A per-slot schedule (trajectory, powers, AN split), its true ASR, and the
+//! checker of constraints C1-C8 (paper eqs. (1)-(3), (6)-(7)).
+
+use super::link::SlotLink;
+use super::system::{Point, System, distance};
+use serde::Serialize;
+use std::fmt;
+
+/// Per slot n = 0..N-1: UAV position (m), Alice's and Bob's powers (W), alpha.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Schedule {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub pa: Vec<f64>,
+    pub pb: Vec<f64>,
+    pub alpha: Vec<f64>,
+}
+
+impl Schedule {
+    /// A schedule on `traj` with constant powers and split.
+    pub fn constant(traj: &[Point], pa: f64, pb: f64, alpha: f64) -> Self {
+        let n = traj.len();
+        Schedule {
+            x: traj.iter().map(|w| w[0]).collect(),
+            y: traj.iter().map(|w| w[1]).collect(),
+            pa: vec![pa; n],
+            pb: vec![pb; n],
+            alpha: vec![alpha; n],
+        }
+    }
+
+    /// Number of slots.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// True when the schedule has no slot.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// UAV position in slot n.
+    pub fn position(&self, n: usize) -> Point {
+        [self.x[n], self.y[n]]
+    }
+
+    /// The trajectory as points.
+    pub fn trajectory(&self) -> Vec<Point> {
+        (0..self.len()).map(|n| self.position(n)).collect()
+    }
+
+    /// Replace the trajectory.
+    pub fn set_trajectory(&mut self, traj: &[Point]) {
+        self.x = traj.iter().map(|w| w[0]).collect();
+        self.y = traj.iter().map(|w| w[1]).collect();
+    }
+
+    /// The link of slot n.
+    pub fn link(&self, sys: &System, n: usize) -> SlotLink {
+        SlotLink::at(sys, self.position(n), self.pa[n], self.pb[n], self.alpha[n])
+    }
+
+    /// Per-slot secrecy rates R_sec[n] (bit/s/Hz), eq. (11).
+    pub fn secrecy_rates(&self, sys: &System) -> Vec<f64> {
+        (0..self.len())
+            .map(|n| self.link(sys, n).secrecy_rate())
+            .collect()
+    }
+
+    /// The true average secrecy rate (1/N) sum_n R_sec[n] (problem (P)).
+    pub fn asr(&self, sys: &System) -> f64 {
+        if self.is_empty() {
+            return 0.0;
+        }
+        self.secrecy_rates(sys).iter().sum::<f64>() / self.len() as f64
+    }
+
+    /// True when every number in the schedule is finite.
+    pub fn is_finite(&self) -> bool {
+        [&self.x, &self.y, &self.pa, &self.pb, &self.alpha]
+            .iter()
+            .all(|v| v.iter().all(|z| z.is_finite()))
+    }
+}
+
+/// One of the paper's constraints C1-C8.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Constraint {
+    /// ||w[1] - w_i|| <= d_max
+    C1,
+    /// ||w[n+1] - w[n]|| <= d_max
+    C2,
+    /// ||w_f - w[N]|| <= d_max
+    C3,
+    /// 0 <= alpha[n] <= 1
+    C4,
+    /// mean Pa <= Pa_bar
+    C5,
+    /// 0 <= Pa[n] <= Pa_hat
+    C6,
+    /// mean Pb <= Pb_bar
+    C7,
+    /// 0 <= Pb[n] <= Pb_hat
+    C8,
+}
+
+/// The first violated constraint: which, in which slot (None for C5/C7), by how much.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Violation {
+    pub constraint: Constraint,
+    /// 0-based slot index (for C2, the hop from slot `slot` to `slot + 1`).
+    pub slot: Option<usize>,
+    /// Amount by which the bound is exceeded (m or W or 1), > 0; NaN is reported as infinite.
+    pub amount: f64,
+}
+
+impl fmt::Display for Violation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.slot {
+            Some(n) => write!(
+                f,
+                "{:?} violated at slot {} by {:.3e}",
+                self.constraint, n, self.amount
+            ),
+            None => write!(f, "{:?} violated by {:.3e}", self.constraint, self.amount),
+        }
+    }
+}
+
+/// Tolerances of the checker: distances may exceed d_max by `rel * d_max`,
+/// powers their bounds by `rel * bound` (plus a tiny absolute floor).
+#[derive(Debug, Clone, Copy)]
+pub struct Tolerance {
+    pub rel: f64,
+}
+
+impl Default for Tolerance {
+    fn default() -> Self {
+        Tolerance { rel: 1e-7 }
+    }
+}
+
+/// Check C1-C8 in order and return the first violation (paper eqs. (1)-(3), (6)-(7)).
+pub fn check_constraints(sys: &System, s: &Schedule, tol: Tolerance) -> Result<(), Violation> {
+    let n = sys.slots;
+    let lens = [s.x.len(), s.y.len(), s.pa.len(), s.pb.len(), s.alpha.len()];
+    if lens.iter().any(|&l| l != n) {
+        return Err(Violation {
+            constraint: Constraint::C2,
+            slot: None,
+            amount: f64::INFINITY,
+        });
+    }
+    let excess = |value: f64, bound: f64, scale: f64| -> Option<f64> {
+        let over = value - bound;
+        if over.is_nan() {
+            Some(f64::INFINITY)
+        } else if over > tol.rel * scale.abs() + 1e-300 {
+            Some(over)
+        } else {
+            None
+        }
+    };
+    let dmax = sys.max_step();
+    let v = |constraint, slot, amount| {
+        Err(Violation {
+            constraint,
+            slot,
+            amount,
+        })
+    };
+    if let Some(a) = excess(distance(s.position(0), sys.start), dmax, dmax) {
+        return v(Constraint::C1, Some(0), a);
+    }
+    for k in 0..n.saturating_sub(1) {
+        if let Some(a) = excess(distance(s.position(k + 1), s.position(k)), dmax, dmax) {
+            return v(Constraint::C2, Some(k), a);
+        }
+    }
+    if let Some(a) = excess(distance(sys.end, s.position(n - 1)), dmax, dmax) {
+        return v(Constraint::C3, Some(n - 1), a);
+    }
+    for k in 0..n {
+        if let Some(a) = excess(-s.alpha[k], 0.0, 1.0).or(excess(s.alpha[k], 1.0, 1.0)) {
+            return v(Constraint::C4, Some(k), a);
+        }
+    }
+    let b = sys.budget;
+    let mean = |p: &[f64]| p.iter().sum::<f64>() / n as f64;
+    if let Some(a) = excess(mean(&s.pa), b.pa_bar, b.pa_hat) {
+        return v(Constraint::C5, None, a);
+    }
+    for k in 0..n {
+        if let Some(a) = excess(-s.pa[k], 0.0, b.pa_hat).or(excess(s.pa[k], b.pa_hat, b.pa_hat)) {
+            return v(Constraint::C6, Some(k), a);
+        }
+    }
+    if let Some(a) = excess(mean(&s.pb), b.pb_bar, b.pb_hat.max(b.pb_bar)) {
+        return v(Constraint::C7, None, a);
+    }
+    for k in 0..n {
+        if let Some(a) = excess(-s.pb[k], 0.0, b.pb_hat).or(excess(s.pb[k], b.pb_hat, b.pb_hat)) {
+            return v(Constraint::C8, Some(k), a);
+        }
+    }
+    Ok(())
+}

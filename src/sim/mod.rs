@@ -1,0 +1,1 @@
+//! Link-level Monte-Carlo simulator.

@@ -1,0 +1,1 @@
+//! The BCD / SCA solver and the schemes.
