@@ -22,6 +22,8 @@ pub struct Cli {
 pub enum Command {
     /// ASR of the ANERA point (baseline trajectory, average powers, alpha_bar).
     Asr(AsrArgs),
+    /// Solve JTDORA and/or the benchmark schemes (BCD / SCA).
+    Solve(SolveArgs),
 }
 
 /// The scenario file and the overrides every command takes.
@@ -75,6 +77,21 @@ pub struct AsrArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// Also print R_sec per slot.
+    #[arg(long)]
+    pub per_slot: bool,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SolveArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, a comma list, or all.
+    #[arg(long, default_value = "all", value_name = "NAME|all")]
+    pub scheme: String,
+    /// Also print the per-slot schedules (JSON: the `schedule` objects).
     #[arg(long)]
     pub per_slot: bool,
     /// Print JSON instead of a table.

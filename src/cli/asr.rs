@@ -1,10 +1,11 @@
 //! `uavsec asr`: the ASR of the ANERA point.
 
 use super::args::AsrArgs;
-use super::print_json;
+use super::{emit, print_json};
 use crate::error::Result;
 use crate::model::{Schedule, baseline_trajectory};
 use serde_json::json;
+use std::fmt::Write;
 
 /// Run `asr`.
 pub fn run(a: &AsrArgs) -> Result<i32> {
@@ -21,17 +22,21 @@ pub fn run(a: &AsrArgs) -> Result<i32> {
         }
         print_json(&v)?;
     } else {
-        println!(
+        let mut out = String::new();
+        writeln!(
+            out,
             "scheme  ASR (bit/s/Hz)   T = {} s, N = {}",
             sys.duration, sys.slots
-        );
-        println!("ANERA   {asr:.6}");
+        )
+        .ok();
+        writeln!(out, "ANERA   {asr:.6}").ok();
         if a.per_slot {
-            println!("\nslot      x (m)      y (m)   R_sec (bit/s/Hz)");
+            writeln!(out, "\nslot      x (m)      y (m)   R_sec (bit/s/Hz)").ok();
             for (n, r) in rates.iter().enumerate() {
-                println!("{n:>4} {:>10.3} {:>10.3} {r:>18.6}", s.x[n], s.y[n]);
+                writeln!(out, "{n:>4} {:>10.3} {:>10.3} {r:>18.6}", s.x[n], s.y[n]).ok();
             }
         }
+        emit(&out)?;
     }
     Ok(0)
 }

@@ -2,6 +2,7 @@
 
 mod args;
 mod asr;
+mod solve;
 
 use crate::error::Error;
 use args::{Cli, Command};
@@ -28,6 +29,7 @@ where
     };
     let result = match &cli.command {
         Command::Asr(a) => asr::run(a),
+        Command::Solve(a) => solve::run(a),
     };
     match result {
         Ok(code) => code,
@@ -38,9 +40,19 @@ where
     }
 }
 
+/// Write `text` to stdout; a closed pipe (e.g. `| head`) is not an error.
+fn emit(text: &str) -> Result<(), Error> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(Error::internal(format!("cannot write to stdout: {e}"))),
+    }
+}
+
 /// Print a JSON value on stdout.
 fn print_json(v: &serde_json::Value) -> Result<(), Error> {
     let text = serde_json::to_string_pretty(v).map_err(|e| Error::internal(e.to_string()))?;
-    println!("{text}");
-    Ok(())
+    emit(&(text + "\n"))
 }

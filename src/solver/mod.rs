@@ -1,1 +1,16 @@
-//! The BCD / SCA solver and the schemes.
+//! The BCD / SCA solver (paper Algorithm 1) and the schemes.
+//!
+//! One file per sub-problem: [`power_alice`] (P2), [`power_bob`] (P3),
+//! [`alpha`] (P4), `trajectory` (P5/P6 as a conic program); the driver is
+//! `bcd`, the schemes are in `schemes`.
+
+pub mod alpha;
+pub mod bcd;
+pub mod multiplier;
+pub mod power_alice;
+pub mod power_bob;
+pub mod schemes;
+pub mod trajectory;
+
+pub use bcd::{Bcd, BcdSettings, Solution, StopReason, solve_scheme};
+pub use schemes::{Block, Scheme, parse_schemes};

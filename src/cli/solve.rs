@@ -1,0 +1,122 @@
+//! `uavsec solve`: run the BCD for one or all schemes.
+
+use super::args::SolveArgs;
+use super::{emit, print_json};
+use crate::error::Result;
+use crate::model::System;
+use crate::solver::{Solution, parse_schemes, solve_scheme};
+use rayon::prelude::*;
+use serde_json::{Value, json};
+use std::fmt::Write;
+
+/// Solve the requested schemes (in parallel; each solve is deterministic).
+pub fn solve_all(
+    sys: &System,
+    schemes: &str,
+    settings: crate::solver::BcdSettings,
+) -> Result<Vec<Solution>> {
+    let schemes = parse_schemes(schemes)?;
+    Ok(schemes
+        .par_iter()
+        .map(|&s| solve_scheme(sys, s, settings))
+        .collect())
+}
+
+/// JSON of one solution (SI units: m, W, s).
+pub fn solution_json(s: &Solution, per_slot: bool) -> Value {
+    let mut v = json!({
+        "name": s.scheme.name(),
+        "asr": s.asr,
+        "iterations": s.iterations,
+        "history": s.history,
+        "stop": s.stop.label(),
+        "seconds": s.seconds,
+        "rejected_steps": s.stats.rejected_steps,
+        "trajectory_almost_solved": s.stats.almost_solved,
+        "trajectory_failures": s.stats.trajectory_failures,
+    });
+    if per_slot {
+        v["schedule"] = json!({
+            "x": s.schedule.x, "y": s.schedule.y, "pa": s.schedule.pa,
+            "pb": s.schedule.pb, "alpha": s.schedule.alpha,
+        });
+    }
+    v
+}
+
+/// Run `solve`.
+pub fn run(a: &SolveArgs) -> Result<i32> {
+    let scenario = a.scenario.scenario()?;
+    let sys = scenario.system()?;
+    let sols = solve_all(&sys, &a.scheme, (&scenario.solver).into())?;
+    if a.json {
+        let v = json!({
+            "duration_s": sys.duration,
+            "slots": sys.slots,
+            "schemes": sols.iter().map(|s| solution_json(s, a.per_slot)).collect::<Vec<_>>(),
+        });
+        print_json(&v)?;
+        return Ok(0);
+    }
+    let mut out = String::new();
+    writeln!(
+        out,
+        "T = {} s, N = {}, P_ave = {:.3} mW, lambda = {}",
+        sys.duration,
+        sys.slots,
+        sys.p_ave * 1e3,
+        scenario.power.lambda
+    )
+    .ok();
+    writeln!(
+        out,
+        "{:<8} {:>14} {:>10} {:<16} {:>9}",
+        "scheme", "ASR (b/s/Hz)", "iterations", "stop", "seconds"
+    )
+    .ok();
+    for s in &sols {
+        writeln!(
+            out,
+            "{:<8} {:>14.6} {:>10} {:<16} {:>9.3}",
+            s.scheme.name(),
+            s.asr,
+            s.iterations,
+            s.stop.label(),
+            s.seconds
+        )
+        .ok();
+        if let Some(why) = &s.stats.last_failure {
+            eprintln!(
+                "uavsec: {}: {} trajectory step(s) failed and were skipped (last: {why})",
+                s.scheme, s.stats.trajectory_failures
+            );
+        }
+    }
+    if a.per_slot {
+        for s in &sols {
+            writeln!(
+                out,
+                "\n{}: slot x (m) y (m) Pa (mW) Pb (mW) alpha R_sec",
+                s.scheme
+            )
+            .ok();
+            let sys_s = s.scheme.system(&sys);
+            let r = s.schedule.secrecy_rates(&sys_s);
+            for n in 0..s.schedule.len() {
+                writeln!(
+                    out,
+                    "{n:>4} {:>9.3} {:>9.3} {:>8.4} {:>8.4} {:>6.4} {:>8.5}",
+                    s.schedule.x[n],
+                    s.schedule.y[n],
+                    s.schedule.pa[n] * 1e3,
+                    s.schedule.pb[n] * 1e3,
+                    s.schedule.alpha[n],
+                    r[n]
+                )
+                .ok();
+            }
+        }
+    }
+    emit(&out)?;
+    Ok(0)
+}

@@ -1,0 +1,216 @@
+//! The BCD driver of Algorithm 1, as `init / next_iter / terminate` with a
+//! typed termination reason. Every block update is evaluated with the TRUE ASR
+//! (eq. (12)); a step that would lower it is rejected, so the recorded history
+//! is non-decreasing by construction and the tests check that the surrogates
+//! make rejections rare.
+
+use super::alpha::optimize_alpha;
+use super::power_alice::optimize_alice_power;
+use super::power_bob::optimize_bob_power;
+use super::schemes::{Block, Scheme};
+use super::trajectory::{TrajectoryStatus, optimize_trajectory};
+use crate::model::{Schedule, System};
+use serde::Serialize;
+use std::time::Instant;
+
+/// Stopping rule (scenario `[solver]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BcdSettings {
+    /// Stop when (ASR_k - ASR_{k-1}) / ASR_{k-1} < epsilon.
+    pub epsilon: f64,
+    /// Iteration cap.
+    pub max_iterations: usize,
+}
+
+impl From<&crate::scenario::SolverSettings> for BcdSettings {
+    fn from(s: &crate::scenario::SolverSettings) -> Self {
+        BcdSettings {
+            epsilon: s.epsilon,
+            max_iterations: s.max_iterations as usize,
+        }
+    }
+}
+
+/// Why the BCD loop stopped.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum StopReason {
+    /// The fractional increase of the true ASR fell below epsilon.
+    Converged,
+    /// The iteration cap was reached.
+    MaxIterations,
+    /// The scheme optimises nothing (ANERA).
+    NothingToOptimise,
+    /// No block can raise the ASR from zero (e.g. Alice has no power).
+    Degenerate(String),
+}
+
+impl StopReason {
+    /// Short text for tables and JSON.
+    pub fn label(&self) -> String {
+        match self {
+            StopReason::Converged => "converged".into(),
+            StopReason::MaxIterations => "max-iterations".into(),
+            StopReason::NothingToOptimise => "fixed".into(),
+            StopReason::Degenerate(why) => format!("degenerate: {why}"),
+        }
+    }
+}
+
+/// Counters of what happened inside the loop.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct BcdStats {
+    /// Block updates rejected because they would have lowered the true ASR.
+    pub rejected_steps: usize,
+    /// Trajectory steps that clarabel solved only to reduced accuracy.
+    pub almost_solved: usize,
+    /// Trajectory steps that failed (trajectory kept); the last reason.
+    pub trajectory_failures: usize,
+    pub last_failure: Option<String>,
+    /// Time spent inside clarabel (s).
+    pub clarabel_seconds: f64,
+}
+
+/// State of a running BCD.
+#[derive(Debug, Clone)]
+pub struct Bcd {
+    pub scheme: Scheme,
+    /// The system as the scheme sees it (TDPC's budget).
+    pub system: System,
+    pub settings: BcdSettings,
+    pub schedule: Schedule,
+    pub asr: f64,
+    /// True ASR at the start (index 0) and after every iteration.
+    pub history: Vec<f64>,
+    pub stats: BcdStats,
+}
+
+/// The result of a solve.
+#[derive(Debug, Clone, Serialize)]
+pub struct Solution {
+    pub scheme: Scheme,
+    pub schedule: Schedule,
+    pub asr: f64,
+    pub history: Vec<f64>,
+    pub iterations: usize,
+    pub stop: StopReason,
+    pub seconds: f64,
+    pub stats: BcdStats,
+}
+
+impl Bcd {
+    /// Algorithm 1, step 1: the scheme's feasible starting point.
+    pub fn init(sys: &System, scheme: Scheme, settings: BcdSettings) -> Self {
+        let system = scheme.system(sys);
+        let schedule = scheme.initial_schedule(sys);
+        let asr = schedule.asr(&system);
+        Bcd {
+            scheme,
+            system,
+            settings,
+            schedule,
+            asr,
+            history: vec![asr],
+            stats: BcdStats::default(),
+        }
+    }
+
+    /// Accept `candidate` if it does not lower the true ASR.
+    fn offer(&mut self, candidate: Schedule) {
+        if !candidate.is_finite() {
+            self.stats.rejected_steps += 1;
+            return;
+        }
+        let asr = candidate.asr(&self.system);
+        if asr >= self.asr {
+            self.schedule = candidate;
+            self.asr = asr;
+        } else {
+            self.stats.rejected_steps += 1;
+        }
+    }
+
+    fn update(&mut self, block: Block) {
+        let mut c = self.schedule.clone();
+        match block {
+            Block::AlicePower => c.pa = optimize_alice_power(&self.system, &self.schedule).power,
+            Block::BobPower => c.pb = optimize_bob_power(&self.system, &self.schedule).power,
+            Block::Alpha => c.alpha = optimize_alpha(&self.system, &self.schedule),
+            Block::Trajectory => {
+                let step = optimize_trajectory(&self.system, &self.schedule);
+                self.stats.clarabel_seconds += step.clarabel_seconds;
+                match step.status {
+                    TrajectoryStatus::Solved => {}
+                    TrajectoryStatus::AlmostSolved => self.stats.almost_solved += 1,
+                    TrajectoryStatus::Failed(why) => {
+                        self.stats.trajectory_failures += 1;
+                        self.stats.last_failure = Some(why);
+                        return;
+                    }
+                }
+                c.set_trajectory(&step.trajectory);
+            }
+        }
+        self.offer(c);
+    }
+
+    /// One BCD iteration (Algorithm 1, steps 3-6); returns the new true ASR.
+    pub fn next_iter(&mut self) -> f64 {
+        for &b in self.scheme.blocks() {
+            self.update(b);
+        }
+        self.history.push(self.asr);
+        self.asr
+    }
+
+    /// Whether to stop, and why (Algorithm 1, step 7).
+    pub fn terminate(&self) -> Option<StopReason> {
+        if self.scheme.blocks().is_empty() {
+            return Some(StopReason::NothingToOptimise);
+        }
+        let k = self.history.len() - 1;
+        if k == 0 {
+            if self.system.budget.pa_bar <= 0.0 {
+                return Some(StopReason::Degenerate(
+                    "Alice's average power is 0 (power.lambda = 0 or P_ave = 0): the ASR is 0"
+                        .into(),
+                ));
+            }
+            return None;
+        }
+        let (prev, now) = (self.history[k - 1], self.history[k]);
+        if now <= 0.0 && prev <= 0.0 {
+            return Some(StopReason::Degenerate(
+                "the ASR is 0 and no block raises it".into(),
+            ));
+        }
+        if (now - prev) / prev.max(f64::MIN_POSITIVE) < self.settings.epsilon {
+            return Some(StopReason::Converged);
+        }
+        if k >= self.settings.max_iterations {
+            return Some(StopReason::MaxIterations);
+        }
+        None
+    }
+}
+
+/// Run a scheme to termination.
+pub fn solve_scheme(sys: &System, scheme: Scheme, settings: BcdSettings) -> Solution {
+    let t0 = Instant::now();
+    let mut bcd = Bcd::init(sys, scheme, settings);
+    let stop = loop {
+        if let Some(r) = bcd.terminate() {
+            break r;
+        }
+        bcd.next_iter();
+    };
+    Solution {
+        scheme,
+        iterations: bcd.history.len() - 1,
+        asr: bcd.asr,
+        history: bcd.history,
+        schedule: bcd.schedule,
+        stop,
+        seconds: t0.elapsed().as_secs_f64(),
+        stats: bcd.stats,
+    }
+}

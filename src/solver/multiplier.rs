@@ -1,0 +1,96 @@
+//! Shared pieces of the two power sub-problems (P2, P3): the positive root of
+//! the per-slot KKT quadratic, and the bisection on the multiplier of the
+//! average-power constraint.
+
+/// The larger root of `a2 x^2 + b x + c0 = 0` (a2 >= 0, b > 0), in the
+/// cancellation-free form -2 c0 / (b + sqrt(b^2 - 4 a2 c0)); valid at a2 = 0.
+pub fn kkt_root(a2: f64, b: f64, c0: f64) -> f64 {
+    let disc = (b * b - 4.0 * a2 * c0).max(0.0);
+    let den = b + disc.sqrt();
+    if den > 0.0 { -2.0 * c0 / den } else { 0.0 }
+}
+
+/// Result of the multiplier search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Allocation {
+    /// Per-slot powers (W), each in [0, peak], mean <= average.
+    pub power: Vec<f64>,
+    /// Multiplier of the average-power constraint (0 when it is slack).
+    pub multiplier: f64,
+}
+
+/// Find mu >= 0 such that x(mu) = (response(n, mu))_n, each clipped to
+/// [0, peak], has mean <= `average`, with equality when mu > 0 (KKT of a
+/// separable concave maximisation under one average-power constraint).
+/// `response` must be non-increasing in mu; `mu_max` is a multiplier at which
+/// every response is 0 (e.g. the largest marginal utility at 0).
+pub fn allocate_average_power(
+    slots: usize,
+    average: f64,
+    peak: f64,
+    mu_max: f64,
+    response: impl Fn(usize, f64) -> f64,
+) -> Allocation {
+    let at = |mu: f64| -> Vec<f64> {
+        (0..slots)
+            .map(|n| {
+                let x = response(n, mu);
+                if x.is_nan() { 0.0 } else { x.clamp(0.0, peak) }
+            })
+            .collect()
+    };
+    let budget = average * slots as f64;
+    let sum = |v: &[f64]| v.iter().sum::<f64>();
+    let free = at(0.0);
+    if sum(&free) <= budget {
+        return Allocation {
+            power: free,
+            multiplier: 0.0,
+        };
+    }
+    // Bracket [lo, hi]: sum(lo) > budget >= sum(hi). Bisect in log space first.
+    let mut hi = mu_max.max(f64::MIN_POSITIVE);
+    while sum(&at(hi)) > budget {
+        hi *= 2.0;
+    }
+    let mut lo = hi;
+    while sum(&at(lo)) <= budget && lo > 1e-300 {
+        lo *= 0.5;
+    }
+    for _ in 0..200 {
+        let mid = if hi / lo > 4.0 {
+            (lo * hi).sqrt()
+        } else {
+            0.5 * (lo + hi)
+        };
+        if sum(&at(mid)) > budget {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo <= 1e-15 * hi {
+            break;
+        }
+    }
+    let mut power = at(hi);
+    // Use the slack of the feasible side: scale up the interior slots to meet
+    // the budget to rounding (never above it).
+    let s = sum(&power);
+    if s > 0.0 && s < budget {
+        let f = budget / s;
+        for p in power.iter_mut() {
+            if *p < peak {
+                *p = (*p * f).min(peak);
+            }
+        }
+        let s2 = sum(&power);
+        if s2 > budget {
+            let g = budget / s2;
+            power.iter_mut().for_each(|p| *p *= g);
+        }
+    }
+    Allocation {
+        power,
+        multiplier: hi,
+    }
+}
