@@ -12,5 +12,6 @@ pub mod model;
 pub mod scenario;
 pub mod sim;
 pub mod solver;
+pub mod sweep;
 
 pub use error::{Error, Result};

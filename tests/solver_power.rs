@@ -44,12 +44,12 @@ fn p2_by_clarabel(sys: &System, s: &Schedule) -> (Vec<f64>, SolverStatus) {
     let mut obj = vec![0.0; 3 * n];
     let (mut ri, mut ci, mut vi, mut b) = (vec![], vec![], vec![], vec![]);
     let mut row = 0;
-    let mut put = |r: usize,
-                   c: usize,
-                   v: f64,
-                   ri: &mut Vec<usize>,
-                   ci: &mut Vec<usize>,
-                   vi: &mut Vec<f64>| {
+    let put = |r: usize,
+               c: usize,
+               v: f64,
+               ri: &mut Vec<usize>,
+               ci: &mut Vec<usize>,
+               vi: &mut Vec<f64>| {
         ri.push(r);
         ci.push(c);
         vi.push(v);
@@ -143,13 +143,8 @@ fn alice_power_matches_clarabel() {
                 "ours {fo} clarabel {fc}"
             );
             let hat = sys.budget.pa_hat;
-            for k in 0..s.len() {
-                assert!(
-                    (ours.power[k] - cl[k]).abs() < 1e-4 * hat,
-                    "slot {k}: {} vs {}",
-                    ours.power[k],
-                    cl[k]
-                );
+            for (k, (o, c)) in ours.power.iter().zip(&cl).enumerate() {
+                assert!((o - c).abs() < 1e-4 * hat, "slot {k}: {o} vs {c}");
             }
             let mean = ours.power.iter().sum::<f64>() / s.len() as f64;
             assert!(mean <= sys.budget.pa_bar * (1.0 + 1e-12));

@@ -24,6 +24,8 @@ pub enum Command {
     Asr(AsrArgs),
     /// Solve JTDORA and/or the benchmark schemes (BCD / SCA).
     Solve(SolveArgs),
+    /// Solve (and optionally simulate) over a grid of duration, P_ave and lambda.
+    Sweep(SweepArgs),
 }
 
 /// The scenario file and the overrides every command takes.
@@ -88,6 +90,8 @@ pub struct AsrArgs {
 pub struct SolveArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
     /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, a comma list, or all.
     #[arg(long, default_value = "all", value_name = "NAME|all")]
     pub scheme: String,
@@ -97,4 +101,51 @@ pub struct SolveArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+}
+
+/// HDF5 output.
+#[derive(Debug, Args, Clone)]
+pub struct OutputArgs {
+    /// Write the results to this HDF5 file (atomically; see docs/hdf5-layout.md).
+    #[arg(long, value_name = "FILE.h5")]
+    pub output: Option<PathBuf>,
+    /// Overwrite an existing --output file.
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Scenario file (TOML); the built-in Table-1 scenario when omitted.
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: Option<PathBuf>,
+    /// Mission times (s): start:stop:step or a comma list [default: the scenario's].
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    pub duration: Option<String>,
+    /// Average powers (dBm): start:stop:step or a comma list [default: the scenario's].
+    #[arg(long = "p-ave-dbm", value_name = "RANGE", allow_hyphen_values = true)]
+    pub p_ave_dbm: Option<String>,
+    /// Alice's shares lambda: start:stop:step or a comma list [default: the scenario's].
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    pub lambda: Option<String>,
+    /// Number of slots N; overrides mobility.slots.
+    #[arg(long, value_name = "N")]
+    pub slots: Option<u64>,
+    /// G2G path-loss exponent eta (> 2); overrides channel.eta.
+    #[arg(long, value_name = ">2", allow_negative_numbers = true)]
+    pub eta: Option<f64>,
+    /// Master random seed; overrides simulation.seed.
+    #[arg(long, value_name = "U64")]
+    pub seed: Option<u64>,
+    /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, a comma list, or all.
+    #[arg(long, default_value = "all", value_name = "NAME|all")]
+    pub scheme: String,
+    /// Also run the Monte Carlo with this many symbols per slot at every point.
+    #[arg(long, value_name = "K")]
+    pub trials: Option<String>,
+    /// Silence the progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }

@@ -3,6 +3,7 @@
 mod args;
 mod asr;
 mod solve;
+mod sweep;
 
 use crate::error::Error;
 use args::{Cli, Command};
@@ -30,6 +31,7 @@ where
     let result = match &cli.command {
         Command::Asr(a) => asr::run(a),
         Command::Solve(a) => solve::run(a),
+        Command::Sweep(a) => sweep::run(a),
     };
     match result {
         Ok(code) => code,
@@ -55,4 +57,19 @@ fn emit(text: &str) -> Result<(), Error> {
 fn print_json(v: &serde_json::Value) -> Result<(), Error> {
     let text = serde_json::to_string_pretty(v).map_err(|e| Error::internal(e.to_string()))?;
     emit(&(text + "\n"))
+}
+
+/// A progress bar on stderr, hidden with `quiet` or when stderr is not a terminal.
+fn progress_bar(len: u64, unit: &str, quiet: bool) -> indicatif::ProgressBar {
+    use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
+    let style = ProgressStyle::with_template(&format!(
+        "{{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} {unit} (eta {{eta}})"
+    ))
+    .unwrap_or_else(|_| ProgressStyle::default_bar());
+    bar.set_style(style);
+    bar
 }

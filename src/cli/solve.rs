@@ -3,6 +3,9 @@
 use super::args::SolveArgs;
 use super::{emit, print_json};
 use crate::error::Result;
+use crate::io::Provenance;
+use crate::io::hdf5_file::{check_output_path, write_atomic, write_provenance};
+use crate::io::results::write_solutions;
 use crate::model::System;
 use crate::solver::{Solution, parse_schemes, solve_scheme};
 use rayon::prelude::*;
@@ -48,7 +51,17 @@ pub fn solution_json(s: &Solution, per_slot: bool) -> Value {
 pub fn run(a: &SolveArgs) -> Result<i32> {
     let scenario = a.scenario.scenario()?;
     let sys = scenario.system()?;
+    if let Some(path) = &a.output.output {
+        check_output_path(path, a.output.force)?;
+    }
     let sols = solve_all(&sys, &a.scheme, (&scenario.solver).into())?;
+    if let Some(path) = &a.output.output {
+        let prov = Provenance::now(&scenario, 0, rayon::current_num_threads());
+        write_atomic(path, a.output.force, |f| {
+            write_provenance(f, &prov, "solve")?;
+            write_solutions(f, &sys, &sols).map(|_| ())
+        })?;
+    }
     if a.json {
         let v = json!({
             "duration_s": sys.duration,
@@ -102,7 +115,7 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
             .ok();
             let sys_s = s.scheme.system(&sys);
             let r = s.schedule.secrecy_rates(&sys_s);
-            for n in 0..s.schedule.len() {
+            for (n, rate) in r.iter().enumerate() {
                 writeln!(
                     out,
                     "{n:>4} {:>9.3} {:>9.3} {:>8.4} {:>8.4} {:>6.4} {:>8.5}",
@@ -111,7 +124,7 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
                     s.schedule.pa[n] * 1e3,
                     s.schedule.pb[n] * 1e3,
                     s.schedule.alpha[n],
-                    r[n]
+                    rate
                 )
                 .ok();
             }

@@ -1,5 +1,10 @@
-//! Input and output: scenario files, HDF5.
+//! Input and output: scenario files, provenance, HDF5.
 
+pub mod hdf5_file;
+pub mod provenance;
+pub mod results;
 pub mod scenario_file;
+pub mod sweep_file;
 
+pub use provenance::Provenance;
 pub use scenario_file::{Overrides, PAPER_TOML, load_scenario, parse_scenario};

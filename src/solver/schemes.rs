@@ -21,7 +21,7 @@ pub enum Block {
 }
 
 /// The five schemes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 pub enum Scheme {
     /// Joint trajectory design and optimal resource allocation: all four blocks.
     Jtdora,

@@ -1,0 +1,199 @@
+//! HDF5 output (layout in `docs/hdf5-layout.md`): atomic writes, units and
+//! provenance as attributes, strings as variable-length unicode.
+
+use super::provenance::Provenance;
+use crate::error::{Error, Result};
+use hdf5::types::VarLenUnicode;
+use hdf5::{File, Group, Location};
+use std::path::{Path, PathBuf};
+
+fn h5err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
+    move |e| Error::internal(format!("HDF5 {what}: {e}"))
+}
+
+/// A unicode string for HDF5 (NUL bytes, which HDF5 strings cannot hold, become U+FFFD).
+fn unicode(s: &str) -> VarLenUnicode {
+    s.replace('\0', "\u{FFFD}").parse().unwrap_or_default()
+}
+
+/// Write a variable-length unicode string attribute.
+pub fn put_str_attr(loc: &Location, name: &str, value: &str) -> Result<()> {
+    loc.new_attr::<VarLenUnicode>()
+        .create(name)
+        .and_then(|a| a.write_scalar(&unicode(value)))
+        .map_err(h5err(name))
+}
+
+/// Write a scalar f64 attribute.
+pub fn put_f64_attr(loc: &Location, name: &str, value: f64) -> Result<()> {
+    loc.new_attr::<f64>()
+        .create(name)
+        .and_then(|a| a.write_scalar(&value))
+        .map_err(h5err(name))
+}
+
+/// Write a scalar u64 attribute.
+pub fn put_u64_attr(loc: &Location, name: &str, value: u64) -> Result<()> {
+    loc.new_attr::<u64>()
+        .create(name)
+        .and_then(|a| a.write_scalar(&value))
+        .map_err(h5err(name))
+}
+
+/// Write a 1-D f64 dataset with a `units` attribute.
+pub fn put_f64_dataset(g: &Group, name: &str, data: &[f64], units: &str) -> Result<()> {
+    let ds = g
+        .new_dataset_builder()
+        .with_data(data)
+        .create(name)
+        .map_err(h5err(name))?;
+    put_str_attr(&ds, "units", units)
+}
+
+/// Write an n-D f64 dataset (row-major `shape`) with `units` and the names of its axes.
+pub fn put_f64_array(
+    g: &Group,
+    name: &str,
+    data: &[f64],
+    shape: &[usize],
+    units: &str,
+    axes: &[&str],
+) -> Result<()> {
+    let arr = ndarray::ArrayD::from_shape_vec(ndarray::IxDyn(shape), data.to_vec())
+        .map_err(|e| Error::internal(format!("shape of {name}: {e}")))?;
+    let ds = g
+        .new_dataset_builder()
+        .with_data(&arr)
+        .create(name)
+        .map_err(h5err(name))?;
+    put_str_attr(&ds, "units", units)?;
+    put_str_attr(&ds, "axes", &axes.join(","))
+}
+
+/// Write a 1-D dataset of unicode strings.
+pub fn put_str_dataset(g: &Group, name: &str, data: &[&str]) -> Result<()> {
+    let v: Vec<VarLenUnicode> = data.iter().map(|s| unicode(s)).collect();
+    g.new_dataset_builder()
+        .with_data(&v)
+        .create(name)
+        .map(|_| ())
+        .map_err(h5err(name))
+}
+
+/// Create a group.
+pub fn group(parent: &Group, name: &str) -> Result<Group> {
+    parent.create_group(name).map_err(h5err(name))
+}
+
+/// Provenance as root attributes, the scenario as attributes of `/scenario`
+/// (one per field, dotted names) and as its TOML text.
+pub fn write_provenance(f: &File, p: &Provenance, kind: &str) -> Result<()> {
+    put_str_attr(f, "kind", kind)?;
+    put_str_attr(f, "uavsec_version", &p.version)?;
+    put_str_attr(f, "git_commit", &p.git_commit)?;
+    put_str_attr(f, "command_line", &p.command_line)?;
+    put_u64_attr(f, "seed", p.seed)?;
+    put_u64_attr(f, "trials", p.trials)?;
+    put_u64_attr(f, "threads", p.threads as u64)?;
+    put_str_attr(f, "created_utc", &p.created_utc)?;
+    let toml_text = p.scenario.to_toml();
+    put_str_attr(f, "scenario_toml", &toml_text)?;
+    let g = group(f, "scenario")?;
+    put_str_attr(&g, "toml", &toml_text)?;
+    let table: toml::Table = toml_text
+        .parse()
+        .map_err(|e| Error::internal(format!("scenario TOML: {e}")))?;
+    for (section, v) in &table {
+        let Some(t) = v.as_table() else { continue };
+        for (key, v) in t {
+            let name = format!("{section}.{key}");
+            match v {
+                toml::Value::Float(x) => put_f64_attr(&g, &name, *x)?,
+                toml::Value::Integer(i) => put_f64_attr(&g, &name, *i as f64)?,
+                toml::Value::Array(a) => {
+                    let xs: Vec<f64> = a.iter().filter_map(|x| x.as_float()).collect();
+                    g.new_attr_builder()
+                        .with_data(&xs)
+                        .create(name.as_str())
+                        .map_err(h5err(&name))?;
+                }
+                other => put_str_attr(&g, &name, &other.to_string())?,
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Refuse to overwrite unless `force`; check the directory exists.
+pub fn check_output_path(path: &Path, force: bool) -> Result<()> {
+    if path.exists() && !force {
+        return Err(Error::input(
+            "--output",
+            format!("{} exists; pass --force to overwrite it", path.display()),
+        ));
+    }
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        return Err(Error::input(
+            "--output",
+            format!("directory {} does not exist", dir.display()),
+        ));
+    }
+    Ok(())
+}
+
+fn temp_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out.h5".into());
+    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+}
+
+/// Write `path` atomically: `fill` writes a temporary file in the target
+/// directory, which is flushed, closed and renamed over `path`. On any error no
+/// file is left behind (and an existing `path` is untouched).
+pub fn write_atomic(
+    path: &Path,
+    force: bool,
+    fill: impl FnOnce(&File) -> Result<()>,
+) -> Result<()> {
+    check_output_path(path, force)?;
+    let tmp = temp_path(path);
+    let result = (|| {
+        let f = File::create(&tmp).map_err(|e| {
+            Error::input("--output", format!("cannot create {}: {e}", tmp.display()))
+        })?;
+        fill(&f)?;
+        f.flush().map_err(h5err("flush"))?;
+        f.close().map_err(h5err("close"))?;
+        std::fs::rename(&tmp, path).map_err(|e| {
+            Error::internal(format!(
+                "cannot rename {} to {}: {e}",
+                tmp.display(),
+                path.display()
+            ))
+        })
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// Read a unicode string attribute.
+pub fn get_str_attr(loc: &Location, name: &str) -> Result<String> {
+    let a = loc.attr(name).map_err(h5err(name))?;
+    let s: VarLenUnicode = a.read_scalar().map_err(h5err(name))?;
+    Ok(s.as_str().to_string())
+}
+
+/// Read a 1-D f64 dataset.
+pub fn get_f64_dataset(g: &Group, name: &str) -> Result<Vec<f64>> {
+    g.dataset(name)
+        .and_then(|d| d.read_raw::<f64>())
+        .map_err(h5err(name))
+}
