@@ -38,7 +38,7 @@ pub struct ScenarioArgs {
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Number of slots N; overrides mobility.slots.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub slots: Option<u64>,
     /// Network average power P_ave (dBm); overrides power.p_ave_dbm.
     #[arg(long = "p-ave-dbm", value_name = "DBM", allow_negative_numbers = true)]
@@ -50,7 +50,7 @@ pub struct ScenarioArgs {
     #[arg(long, value_name = ">2", allow_negative_numbers = true)]
     pub eta: Option<f64>,
     /// Master random seed; overrides simulation.seed.
-    #[arg(long, value_name = "U64")]
+    #[arg(long, value_name = "U64", allow_negative_numbers = true)]
     pub seed: Option<u64>,
 }
 
@@ -129,13 +129,13 @@ pub struct SweepArgs {
     #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     pub lambda: Option<String>,
     /// Number of slots N; overrides mobility.slots.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub slots: Option<u64>,
     /// G2G path-loss exponent eta (> 2); overrides channel.eta.
     #[arg(long, value_name = ">2", allow_negative_numbers = true)]
     pub eta: Option<f64>,
     /// Master random seed; overrides simulation.seed.
-    #[arg(long, value_name = "U64")]
+    #[arg(long, value_name = "U64", allow_negative_numbers = true)]
     pub seed: Option<u64>,
     /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, a comma list, or all.
     #[arg(long, default_value = "all", value_name = "NAME|all")]
