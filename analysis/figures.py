@@ -1,0 +1,218 @@
+#!/usr/bin/env python3
+"""Redraw the paper's figures from uavsec HDF5 files.
+
+    python analysis/figures.py sweep.h5 run.h5 --out figures/
+
+sweep.h5: `uavsec sweep --duration 100:160:10 --p-ave-dbm -5,0,5,10 --lambda 0.5,0.9 --output sweep.h5`
+run.h5:   `uavsec simulate --trials 1e5 --scheme all --output run.h5`
+
+Figures (PNG): convergence (paper Fig. 2), trajectories (Fig. 3), ASR vs T
+(Fig. 4), ASR vs P_ave (Fig. 5), Monte Carlo vs analytic per slot, and the
+joint-Eve secrecy loss against eta.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+SCHEME_STYLE = {
+    "JTDORA": dict(color="C3", marker="o"),
+    "ANOPC": dict(color="C0", marker="s"),
+    "ANTD": dict(color="C2", marker="^"),
+    "ANERA": dict(color="C7", marker="v"),
+    "TDPC": dict(color="C1", marker="D"),
+}
+
+
+def _names(ds) -> list[str]:
+    return [s for s in ds.asstr()[()]]
+
+
+def _nearest(values: np.ndarray, want: float) -> int:
+    return int(np.argmin(np.abs(np.asarray(values) - want)))
+
+
+def _scenario_attr(f: h5py.File, name: str, default=None):
+    g = f.get("scenario")
+    if g is not None and name in g.attrs:
+        return g.attrs[name]
+    return default
+
+
+def _save(fig, out: str, name: str) -> str:
+    path = os.path.join(out, name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
+
+
+def fig_asr_vs_duration(sweep: h5py.File, out: str) -> str:
+    g = sweep["sweep"]
+    t = g["duration_s"][()]
+    names = _names(g["scheme"])
+    asr = g["asr"][()]
+    ip = _nearest(g["p_ave_dbm"][()], 0.0)
+    il = _nearest(g["lambda"][()], 0.5)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for k, name in enumerate(names):
+        ax.plot(t, asr[:, ip, il, k], label=name, **SCHEME_STYLE.get(name, {}))
+    ax.set_xlabel("mission time T (s)")
+    ax.set_ylabel("ASR (bit/s/Hz)")
+    ax.set_title(
+        f"ASR vs mission time (P_ave = {g['p_ave_dbm'][ip]:g} dBm, lambda = {g['lambda'][il]:g})"
+    )
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return _save(fig, out, "asr_vs_duration.png")
+
+
+def fig_asr_vs_power(sweep: h5py.File, out: str) -> str:
+    g = sweep["sweep"]
+    p = g["p_ave_dbm"][()]
+    lam = g["lambda"][()]
+    names = _names(g["scheme"])
+    asr = g["asr"][()]
+    it = _nearest(g["duration_s"][()], 120.0)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for il, l in enumerate(lam):
+        ls = "-" if il == 0 else "--"
+        for k, name in enumerate(names):
+            if name == "TDPC" and il > 0:
+                continue  # TDPC does not depend on lambda
+            label = name if name == "TDPC" else f"{name}, lambda={l:g}"
+            ax.plot(p, asr[it, :, il, k], ls, label=label, **SCHEME_STYLE.get(name, {}))
+    ax.set_xlabel("average network power P_ave (dBm)")
+    ax.set_ylabel("ASR (bit/s/Hz)")
+    ax.set_title(f"ASR vs P_ave (T = {g['duration_s'][it]:g} s)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    return _save(fig, out, "asr_vs_power.png")
+
+
+def fig_trajectories(sweep: h5py.File, out: str) -> str:
+    g = sweep["sweep"]
+    t = g["duration_s"][()]
+    names = _names(g["scheme"])
+    x, y = g["x"][()], g["y"][()]
+    ip = _nearest(g["p_ave_dbm"][()], 0.0)
+    il = _nearest(g["lambda"][()], 0.5)
+    kj = names.index("JTDORA") if "JTDORA" in names else 0
+    kb = names.index("ANERA") if "ANERA" in names else None
+    bob = _scenario_attr(sweep, "geometry.bob_xy_m", [0.0, 0.0])
+    eve = _scenario_attr(sweep, "geometry.eve_xy_m", [100.0, 0.0])
+    fig, ax = plt.subplots(figsize=(5.5, 6))
+    for j, want in enumerate([100.0, 110.0, 120.0, 140.0]):
+        it = _nearest(t, want)
+        c = f"C{j}"
+        ax.plot(x[it, ip, il, kj], y[it, ip, il, kj], "-", color=c, label=f"JTDORA, T={t[it]:g} s")
+        if kb is not None:
+            ax.plot(x[it, ip, il, kb], y[it, ip, il, kb], ":", color=c, label=f"baseline, T={t[it]:g} s")
+    ax.plot(*bob, "k^", ms=10, label="Bob")
+    ax.plot(*eve, "rx", ms=10, mew=2, label="Eve")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title("Alice's trajectory")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    return _save(fig, out, "trajectories.png")
+
+
+def fig_convergence(run: h5py.File, out: str) -> str:
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for name, g in run["schemes"].items():
+        h = g["convergence/asr"][()]
+        ax.plot(np.arange(len(h)), h, label=name, **SCHEME_STYLE.get(name, {}))
+    t = _scenario_attr(run, "mobility.duration_s", float("nan"))
+    ax.set_xlabel("BCD iteration")
+    ax.set_ylabel("true ASR (bit/s/Hz)")
+    ax.set_title(f"Convergence (T = {t:g} s)")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return _save(fig, out, "convergence.png")
+
+
+def fig_montecarlo(run: h5py.File, out: str) -> str | None:
+    groups = [(n, g["montecarlo"]) for n, g in run["schemes"].items() if "montecarlo" in g]
+    if not groups:
+        return None
+    fig, axes = plt.subplots(len(groups), 1, figsize=(7, 2.6 * len(groups)), squeeze=False)
+    for ax, (name, mc) in zip(axes[:, 0], groups):
+        t = run["schemes"][name]["t"][()]
+        ana = mc["rsec_analytic"][()]
+        emp = mc["rsec_empirical"][()]
+        se = mc["rsec_stderr"][()]
+        ax.fill_between(t, emp - 1.96 * se, emp + 1.96 * se, color="C0", alpha=0.3, label="Monte Carlo 95 % CI")
+        ax.plot(t, emp, ".", color="C0", ms=3, label="Monte Carlo")
+        ax.plot(t, ana, "-", color="k", lw=1, label="closed form")
+        ax.set_ylabel("R_sec (bit/s/Hz)")
+        ax.set_title(f"{name}: per-slot secrecy rate")
+        ax.grid(True, alpha=0.3)
+    axes[-1, 0].set_xlabel("time (s)")
+    axes[0, 0].legend(fontsize=7)
+    return _save(fig, out, "montecarlo_vs_analytic.png")
+
+
+def fig_joint_eve(run: h5py.File, out: str) -> str | None:
+    if "joint_eve_vs_eta" not in run:
+        return None
+    g = run["joint_eve_vs_eta"]
+    eta = g["eta"][()]
+    names = _names(g["scheme"])
+    loss = g["secrecy_loss"][()]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for k, name in enumerate(names):
+        ax.semilogy(eta, np.maximum(loss[:, k], 1e-12), label=name, **SCHEME_STYLE.get(name, {}))
+    if "eta_mc" in g:
+        for k, name in enumerate(names):
+            ax.errorbar(g["eta_mc"][()], np.maximum(g["secrecy_loss_mc"][:, k], 1e-12),
+                        yerr=1.96 * g["secrecy_loss_mc_stderr"][:, k], fmt="none",
+                        color=SCHEME_STYLE.get(name, {}).get("color", "k"))
+    ax.set_xlabel("G2G path-loss exponent eta")
+    ax.set_ylabel("ASR loss to the joint Eve (bit/s/Hz)")
+    ax.set_title("Secrecy loss when Eve also uses phase I")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    return _save(fig, out, "joint_eve_loss_vs_eta.png")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("sweep", help="HDF5 file from `uavsec sweep`")
+    ap.add_argument("run", help="HDF5 file from `uavsec simulate` (or `uavsec solve`)")
+    ap.add_argument("--out", default="figures", help="output directory for the PNGs")
+    a = ap.parse_args(argv)
+    os.makedirs(a.out, exist_ok=True)
+    made = []
+    with h5py.File(a.sweep, "r") as sweep:
+        if "sweep" not in sweep:
+            print(f"{a.sweep}: not a uavsec sweep file (no /sweep group)", file=sys.stderr)
+            return 2
+        made += [fig_asr_vs_duration(sweep, a.out), fig_asr_vs_power(sweep, a.out), fig_trajectories(sweep, a.out)]
+    with h5py.File(a.run, "r") as run:
+        if "schemes" not in run:
+            print(f"{a.run}: not a uavsec solve/simulate file (no /schemes group)", file=sys.stderr)
+            return 2
+        made.append(fig_convergence(run, a.out))
+        for f in (fig_montecarlo, fig_joint_eve):
+            p = f(run, a.out)
+            if p is None:
+                print(f"{a.run}: no Monte-Carlo data; skipping {f.__name__}", file=sys.stderr)
+            else:
+                made.append(p)
+    for p in made:
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

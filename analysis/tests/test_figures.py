@@ -1,0 +1,93 @@
+"""Read files produced by the uavsec binary in this CI run, check the layout,
+that strings come back as `str`, and that figures.py makes every PNG."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent.parent
+BIN = os.environ.get("UAVSEC_BIN", str(ROOT / "target" / "release" / "uavsec"))
+SCHEMES = ["JTDORA", "ANOPC", "ANTD", "ANERA", "TDPC"]
+
+
+def run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([BIN, *args], check=True, capture_output=True, text=True)
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    d = tmp_path_factory.mktemp("h5")
+    sweep = d / "sweep.h5"
+    runf = d / "run.h5"
+    run("sweep", "--duration", "100,110,120,140", "--p-ave-dbm", "-5,0,5", "--lambda", "0.5,0.9",
+        "--quiet", "--output", str(sweep))
+    run("simulate", "--trials", "2e4", "--scheme", "all", "--quiet", "--output", str(runf))
+    return sweep, runf
+
+
+def test_run_layout_and_strings(files):
+    _, runf = files
+    with h5py.File(runf, "r") as f:
+        for key in ["uavsec_version", "git_commit", "command_line", "created_utc", "scenario_toml", "kind"]:
+            assert isinstance(f.attrs[key], str), key
+        assert f.attrs["kind"] == "simulate"
+        assert int(f.attrs["trials"]) == 20000
+        assert int(f.attrs["seed"]) >= 0
+        assert "[geometry]" in f.attrs["scenario_toml"]
+        assert f["scenario"].attrs["mobility.duration_s"] == 120.0
+        assert sorted(f["schemes"].keys()) == sorted(SCHEMES)
+        for name in SCHEMES:
+            g = f["schemes"][name]
+            assert g.attrs["scheme"] == name
+            assert isinstance(g.attrs["stop_reason"], str)
+            n = g["x"].shape[0]
+            for ds, units in [("t", "s"), ("x", "m"), ("y", "m"), ("pa", "W"), ("pb", "W"), ("alpha", "1"),
+                              ("gamma_b", "1"), ("gamma_e", "1"), ("rsec", "bit/s/Hz")]:
+                assert g[ds].shape == (n,)
+                assert g[ds].attrs["units"] == units
+                assert np.all(np.isfinite(g[ds][()]))
+            h = g["convergence/asr"][()]
+            assert np.all(np.diff(h) >= 0)
+            assert abs(h[-1] - g.attrs["asr"]) < 1e-12
+            mc = g["montecarlo"]
+            for ds in ["gamma_b_empirical", "gamma_b_stderr", "gamma_b_z", "gamma_e_empirical", "gamma_e_z",
+                       "rsec_analytic", "rsec_empirical", "rsec_stderr", "gamma_joint_analytic",
+                       "rsec_joint_analytic", "rsec_joint_empirical"]:
+                assert mc[ds].shape == (n,), ds
+                assert np.all(np.isfinite(mc[ds][()])), ds
+            assert np.allclose(mc["rsec_analytic"][()], g["rsec"][()])
+            assert abs(mc.attrs["asr_empirical"] - mc.attrs["asr_analytic"]) < 5 * mc.attrs["asr_empirical_stderr"] + 1e-9
+
+
+def test_sweep_layout(files):
+    sweep, _ = files
+    with h5py.File(sweep, "r") as f:
+        g = f["sweep"]
+        assert list(g["scheme"].asstr()[()]) == SCHEMES
+        assert g["asr"].shape == (4, 3, 2, 5)
+        assert g["asr"].attrs["axes"] == "duration_s,p_ave_dbm,lambda,scheme"
+        assert np.all(g["asr"][()] >= 0)
+        # JTDORA is never below the AN benchmarks.
+        a = g["asr"][()]
+        for k in (1, 2, 3):
+            assert np.all(a[..., 0] >= a[..., k] - 1e-12)
+
+
+def test_figures_make_every_png(files, tmp_path):
+    sweep, runf = files
+    out = tmp_path / "figs"
+    subprocess.run([sys.executable, str(ROOT / "analysis" / "figures.py"), str(sweep), str(runf), "--out", str(out)],
+                   check=True)
+    want = ["asr_vs_duration.png", "asr_vs_power.png", "trajectories.png", "convergence.png",
+            "montecarlo_vs_analytic.png", "joint_eve_loss_vs_eta.png"]
+    for name in want:
+        p = out / name
+        assert p.exists() and p.stat().st_size > 10_000, name
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
