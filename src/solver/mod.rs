@@ -1,1 +1,4 @@
 //! The BCD / SCA solver and the schemes.
+
+pub mod trajectory;
+mod trajectory_surrogate;

@@ -1,0 +1,201 @@
+//! The per-slot trajectory surrogate: a global lower bound of the true per-slot
+//! rate `ln(1 + gamma_B) - ln(1 + gamma_E)` (nats, no `[.]^+`, no 1/2) as a
+//! function of the UAV position `w`, tight at the expansion point `w0`
+//! (model.md, "Structure of the subproblems", trajectory bullets).
+//!
+//! # Scaling
+//!
+//! Everything here is non-dimensional: lengths are in units of the flying
+//! height `H`, so squared distances `s = ||w - w_b||^2 + H^2` become
+//! `s / H^2 >= 1`, and every gain constant `P gamma0` (m^2) is divided by `H^2`.
+//! With Table 1 (`gamma0 = 1e8`, powers ~ 1e-3 W, `H = 100 m`) the scaled `s`,
+//! roots and Eve constants are all O(1)..O(100) instead of 1e4..1e5.
+//!
+//! # The surrogate
+//!
+//! Bob: `1 + gamma_B = (s^2 + p s + q) / (s (s + r))` with `p = (Pa + Pb) g`,
+//! `q = a Pa Pb g^2`, `r = (Pb + (1 - a) Pa) g`, `g = gamma0 / H^2`; the numerator
+//! is `(s + s1)(s + s2)`, `s1, s2 >= 0`. So `ln(1 + gamma_B) = sum_i ln(s + c_i)
+//! - sum_j ln(s + d_j)` with `c = {s1, s2}`, `d = {0, r}` after cancelling equal
+//! constants (exactly: `a = 1` gives `c = {Pa g, Pb g}`, `d = {0, Pb g}`; `Pb = 0`
+//! gives `c = {Pa g, 0}`, `d = {0, r}`). The concave part is kept, the convex part
+//! `-sum_j ln(s + d_j)` is replaced by its tangent at `s0` (a global minorant).
+//! The true Bob term decreases in `s`, so with `s >= s(w)` relaxed the surrogate
+//! is `max_{s >= s(w)} G(s) <= G_true(s(w))`, equal at `w0`.
+//!
+//! Eve: `-ln(1 + gamma_E) = ln(1 - c2 / (v + c2 + c3))`, `c2 = a Pa g`,
+//! `c3 = (1 - a) Pa g`, increasing and concave in `v = ||w - w_e||^2 / H^2 + 1`;
+//! `v` is replaced by its tangent at `w0` (below the convex function), so the
+//! Eve part is a minorant as well; it is `-inf` where `v + c3 <= 0`.
+
+use crate::model::{Point, System};
+
+/// The per-slot data of the surrogate in scaled units (see module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct SlotSurrogate {
+    /// False when `Pa = 0` or `alpha = 0`: the slot's rate is identically 0.
+    pub active: bool,
+    /// Constants `c_i` of the kept concave terms `ln(s + c_i)`.
+    pub concave: Vec<f64>,
+    /// Constants `d_j` of the linearised convex terms `-ln(s + d_j)`.
+    pub convex: Vec<f64>,
+    /// Expansion point `s0 = ||w0 - w_b||^2 / H^2 + 1`.
+    pub s0: f64,
+    /// Slope `K = sum_j 1 / (s0 + d_j)` of the linearised convex part.
+    pub slope: f64,
+    /// `sum_j ln(s0 + d_j)`: the convex part's value at `s0`.
+    pub convex_at_s0: f64,
+    /// Eve constants `c2 = a Pa g`, `c3 = (1 - a) Pa g`.
+    pub c2: f64,
+    pub c3: f64,
+    /// Scaled expansion point `w0 / H`.
+    pub w0: Point,
+    /// `v(w0) = ||w0 - w_e||^2 / H^2 + 1`.
+    pub v0: f64,
+    /// Gradient of `v` at `w0`, `2 (w0 - w_e) / H` (scaled).
+    pub grad_v: Point,
+}
+
+/// Scaled copy of a point: `w / H`.
+pub(crate) fn scaled(sys: &System, w: Point) -> Point {
+    [w[0] / sys.height, w[1] / sys.height]
+}
+
+/// Scaled `||w - g||^2 + 1` for scaled points.
+pub(crate) fn scaled_dist_sq(w: Point, g: Point) -> f64 {
+    let dx = w[0] - g[0];
+    let dy = w[1] - g[1];
+    dx * dx + dy * dy + 1.0
+}
+
+impl SlotSurrogate {
+    /// Build the surrogate of a slot with powers `pa`, `pb` (W), split `alpha`,
+    /// expanded at the (unscaled) position `w0`.
+    pub fn new(sys: &System, pa: f64, pb: f64, alpha: f64, w0: Point) -> Self {
+        let g = sys.gamma0 / (sys.height * sys.height);
+        let w0s = scaled(sys, w0);
+        let bob = scaled(sys, sys.bob);
+        let eve = scaled(sys, sys.eve);
+        let s0 = scaled_dist_sq(w0s, bob);
+        let v0 = scaled_dist_sq(w0s, eve);
+        let grad_v = [2.0 * (w0s[0] - eve[0]), 2.0 * (w0s[1] - eve[1])];
+        let a = alpha;
+        let active = pa > 0.0 && a > 0.0;
+        let (mut concave, mut convex) = if !active {
+            (vec![], vec![])
+        } else if a >= 1.0 {
+            (vec![pa * g, pb * g], vec![0.0, pb * g])
+        } else if pb <= 0.0 {
+            (vec![pa * g, 0.0], vec![0.0, (1.0 - a) * pa * g])
+        } else {
+            let p = (pa + pb) * g;
+            let q = a * pa * pb * g * g;
+            let r = (pb + (1.0 - a) * pa) * g;
+            // p^2 - 4q = g^2 ((Pa - Pb)^2 + 4 (1 - a) Pa Pb): no cancellation.
+            let disc = g * g * ((pa - pb) * (pa - pb) + 4.0 * (1.0 - a) * pa * pb);
+            let root = p + disc.sqrt();
+            (vec![0.5 * root, 2.0 * q / root], vec![0.0, r])
+        };
+        // Cancel exactly equal constants: ln(s + c) - ln(s + c) = 0.
+        let mut i = 0;
+        while i < concave.len() {
+            if let Some(j) = convex.iter().position(|&d| d == concave[i]) {
+                concave.swap_remove(i);
+                convex.swap_remove(j);
+            } else {
+                i += 1;
+            }
+        }
+        let slope = convex.iter().map(|d| 1.0 / (s0 + d)).sum();
+        let convex_at_s0 = convex.iter().map(|d| (s0 + d).ln()).sum();
+        let (c2, c3) = if active {
+            (a * pa * g, (1.0 - a) * pa * g)
+        } else {
+            (0.0, 0.0)
+        };
+        SlotSurrogate {
+            active,
+            concave,
+            convex,
+            s0,
+            slope,
+            convex_at_s0,
+            c2,
+            c3,
+            w0: w0s,
+            v0,
+            grad_v,
+        }
+    }
+
+    /// The Bob part `G(s) = sum ln(s + c_i) - [convex_at_s0 + K (s - s0)]`.
+    pub fn bob_at(&self, s: f64) -> f64 {
+        let kept: f64 = self.concave.iter().map(|c| (s + c).ln()).sum();
+        kept - self.convex_at_s0 - self.slope * (s - self.s0)
+    }
+
+    fn bob_slope(&self, s: f64) -> f64 {
+        self.concave.iter().map(|c| 1.0 / (s + c)).sum::<f64>() - self.slope
+    }
+
+    /// `max_{s >= s_min} G(s)` (G is concave; its maximiser is below `s0`).
+    pub fn bob_best(&self, s_min: f64) -> f64 {
+        if self.bob_slope(s_min) <= 0.0 {
+            return self.bob_at(s_min);
+        }
+        let (mut lo, mut hi) = (s_min, self.s0.max(s_min));
+        for _ in 0..200 {
+            if self.bob_slope(hi) <= 0.0 {
+                break;
+            }
+            hi = 2.0 * hi + 1.0;
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if self.bob_slope(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+            if hi - lo <= 1e-15 * hi {
+                break;
+            }
+        }
+        self.bob_at(lo).max(self.bob_at(hi))
+    }
+
+    /// Tangent of `v` at `w0`, evaluated at the scaled point `ws`.
+    pub fn v_tangent(&self, ws: Point) -> f64 {
+        self.v0 + self.grad_v[0] * (ws[0] - self.w0[0]) + self.grad_v[1] * (ws[1] - self.w0[1])
+    }
+
+    /// Eve part `ln(1 - c2 / (v + c2 + c3))`, `-inf` where `v + c3 <= 0`.
+    pub fn eve_at(&self, v: f64) -> f64 {
+        if self.c2 == 0.0 {
+            return 0.0;
+        }
+        if v + self.c3 <= 0.0 {
+            return f64::NEG_INFINITY;
+        }
+        (-self.c2 / (v + self.c2 + self.c3)).ln_1p()
+    }
+
+    /// The surrogate (nats) at the scaled position `ws`.
+    pub fn value_scaled(&self, ws: Point, bob: Point) -> f64 {
+        if !self.active {
+            return 0.0;
+        }
+        let s_min = scaled_dist_sq(ws, bob);
+        self.bob_best(s_min) + self.eve_at(self.v_tangent(ws))
+    }
+}
+
+/// Per-slot surrogate (nats) at candidate position `w`, expanded at `w0`, for
+/// powers `(pa, pb, alpha)`: `<=` the true `ln(1+gamma_B) - ln(1+gamma_E)` at
+/// `w`, equal at `w = w0`. May be `-inf` far from `w0`; never NaN for finite,
+/// valid inputs.
+pub fn trajectory_surrogate(sys: &System, link_params: (f64, f64, f64), w0: Point, w: Point) -> f64 {
+    let (pa, pb, alpha) = link_params;
+    let slot = SlotSurrogate::new(sys, pa, pb, alpha, w0);
+    slot.value_scaled(scaled(sys, w), scaled(sys, sys.bob))
+}

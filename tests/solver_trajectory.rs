@@ -1,0 +1,237 @@
+//! Tests of the trajectory subproblem: the surrogate is a global lower bound of
+//! the true per-slot rate (computed independently from `SlotLink`), tight at
+//! the expansion point; a solve is feasible and never lowers the true rate sum.
+
+use rand::{RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use uavsec::model::{
+    Point, Schedule, SlotLink, System, Tolerance, baseline_trajectory, check_constraints,
+    distance, minimum_duration,
+};
+use uavsec::scenario::Scenario;
+use uavsec::solver::trajectory::{
+    TrajectoryStatus, TrajectoryStep, optimize_trajectory, trajectory_surrogate,
+};
+
+fn system(duration: f64) -> System {
+    let mut sc = Scenario::paper();
+    sc.mobility.duration_s = duration;
+    sc.system().expect("valid scenario")
+}
+
+/// The true per-slot objective ln(1+gamma_B) - ln(1+gamma_E) (nats) and its scale
+/// |ln(1+gamma_B)| + |ln(1+gamma_E)|, from the model's closed forms.
+fn true_slot(sys: &System, w: Point, pa: f64, pb: f64, alpha: f64) -> (f64, f64) {
+    let link = SlotLink::at(sys, w, pa, pb, alpha);
+    let bob = link.one_plus_sinr_bob().ln();
+    let eve = link.one_plus_sinr_eve().ln();
+    (bob - eve, bob.abs() + eve.abs())
+}
+
+fn true_sum(sys: &System, sched: &Schedule, traj: &[Point]) -> f64 {
+    traj.iter()
+        .enumerate()
+        .map(|(k, &w)| true_slot(sys, w, sched.pa[k], sched.pb[k], sched.alpha[k]).0)
+        .sum()
+}
+
+#[test]
+fn surrogate_is_a_tight_global_lower_bound() {
+    let sys = system(120.0);
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(20240611);
+    let box_point = |rng: &mut Xoshiro256PlusPlus| -> Point {
+        [rng.random_range(-300.0..300.0), rng.random_range(-300.0..300.0)]
+    };
+    let (mut finite, mut strict) = (0, 0);
+    let samples = 3000;
+    for i in 0..samples {
+        let w0 = box_point(&mut rng);
+        let w = if i % 3 == 0 {
+            box_point(&mut rng)
+        } else {
+            let r = rng.random_range(0.0..40.0);
+            let phi: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+            [w0[0] + r * phi.cos(), w0[1] + r * phi.sin()]
+        };
+        let mut pa = rng.random_range(0.0..4e-3);
+        let mut pb = rng.random_range(0.0..4e-3);
+        let mut alpha = rng.random_range(0.0..=1.0);
+        match i % 10 {
+            0 => pb = 0.0,
+            1 => alpha = 1.0,
+            2 => {
+                pb = 0.0;
+                alpha = 1.0;
+            }
+            3 if i % 20 == 3 => pa = 0.0,
+            4 if i % 20 == 4 => alpha = 0.0,
+            5 => pb = pa,
+            _ => {}
+        }
+        let params = (pa, pb, alpha);
+        let (truth, scale) = true_slot(&sys, w, pa, pb, alpha);
+        let surr = trajectory_surrogate(&sys, params, w0, w);
+        assert!(!surr.is_nan(), "NaN surrogate at {params:?} {w0:?} {w:?}");
+        assert!(
+            surr <= truth + 1e-12 * scale + 1e-15,
+            "surrogate {surr} above truth {truth} at {params:?}, w0 {w0:?}, w {w:?}"
+        );
+        if surr.is_finite() {
+            finite += 1;
+            if surr < truth - 1e-6 * scale {
+                strict += 1;
+            }
+        }
+        let (truth0, scale0) = true_slot(&sys, w0, pa, pb, alpha);
+        let at0 = trajectory_surrogate(&sys, params, w0, w0);
+        assert!(
+            (at0 - truth0).abs() <= 1e-9 * scale0 + 1e-15,
+            "not tight at w0: {at0} vs {truth0} at {params:?}, w0 {w0:?}"
+        );
+    }
+    // The bound is informative: finite for most points, and not trivially equal.
+    assert!(finite > samples * 2 / 3, "only {finite} finite surrogates");
+    assert!(strict > samples / 3, "only {strict} strict gaps");
+}
+
+#[test]
+fn surrogate_matches_the_truth_to_first_order() {
+    // Tangency: the gap is O(|w - w0|^2).
+    let sys = system(120.0);
+    let w0 = [40.0, 60.0];
+    let params = (1e-3, 0.7e-3, 0.6);
+    let gap = |h: f64| {
+        let w = [w0[0] + 0.6 * h, w0[1] - 0.8 * h];
+        true_slot(&sys, w, params.0, params.1, params.2).0 - trajectory_surrogate(&sys, params, w0, w)
+    };
+    let (g1, g2) = (gap(1.0), gap(0.5));
+    assert!(g1 > 0.0 && g2 > 0.0);
+    let ratio = g1 / g2;
+    assert!((3.0..5.0).contains(&ratio), "gap ratio {ratio} (expected ~4)");
+}
+
+/// Solve once from `traj` with constant powers and check feasibility,
+/// monotonicity and finiteness; returns the step and the true sums (before, after).
+fn solve_and_check(sys: &System, traj: &[Point], pa: f64, pb: f64, alpha: f64) -> (TrajectoryStep, f64, f64) {
+    let sched = Schedule::constant(traj, pa, pb, alpha);
+    let step = optimize_trajectory(sys, &sched);
+    assert_eq!(step.trajectory.len(), sys.slots);
+    assert!(step.trajectory.iter().all(|w| w[0].is_finite() && w[1].is_finite()));
+    assert!(!step.surrogate_value.is_nan());
+    let mut new = sched.clone();
+    new.set_trajectory(&step.trajectory);
+    check_constraints(sys, &new, Tolerance::default()).expect("feasible trajectory");
+    let before = true_sum(sys, &sched, traj);
+    let after = true_sum(sys, &sched, &step.trajectory);
+    let tol = 1e-12 * before.abs().max(1.0);
+    assert!(
+        step.surrogate_value >= before - tol,
+        "surrogate {} below the true value at w0 {before}",
+        step.surrogate_value
+    );
+    assert!(
+        step.surrogate_value <= after + tol,
+        "surrogate {} above the true value {after} at the solution",
+        step.surrogate_value
+    );
+    assert!(after >= before - tol, "true sum fell: {before} -> {after}");
+    (step, before, after)
+}
+
+#[test]
+fn table1_anera_step_improves() {
+    let sys = system(120.0);
+    let w0 = baseline_trajectory(&sys);
+    let (step, before, after) = solve_and_check(&sys, &w0, 0.5e-3, 0.5e-3, 0.5);
+    assert_eq!(step.status, TrajectoryStatus::Solved);
+    assert!(step.clarabel_iterations > 0);
+    assert!(after > before + 1e-3, "no real improvement: {before} -> {after}");
+}
+
+#[test]
+fn repeated_steps_are_monotone() {
+    let sys = system(120.0);
+    let mut traj = baseline_trajectory(&sys);
+    let mut last = f64::NEG_INFINITY;
+    for _ in 0..6 {
+        let (step, before, after) = solve_and_check(&sys, &traj, 0.5e-3, 0.5e-3, 0.5);
+        eprintln!("{:?} {} {} {} {} {}", step.status, before, after, step.surrogate_value, step.clarabel_iterations, step.clarabel_seconds);
+        assert_eq!(step.status, TrajectoryStatus::Solved);
+        assert!(before >= last - 1e-12 * before.abs());
+        last = after;
+        traj = step.trajectory;
+    }
+}
+
+#[test]
+fn other_durations_and_tdpc_inputs() {
+    for t in [100.0, 103.0, 110.0, 140.0, 160.0] {
+        let mut sys = system(t);
+        // TDPC: Alice may spend the whole average power (model.md, "Benchmarks").
+        sys.budget.pa_bar = sys.p_ave;
+        let w0 = baseline_trajectory(&sys);
+        for (pa, pb, alpha) in [(0.5e-3, 0.5e-3, 0.5), (1e-3, 0.0, 1.0)] {
+            let (step, before, after) = solve_and_check(&sys, &w0, pa, pb, alpha);
+            assert_eq!(step.status, TrajectoryStatus::Solved, "T = {t}, {pa} {pb} {alpha}");
+            assert!(after > before, "T = {t}: no improvement {before} -> {after}");
+        }
+    }
+    let mut sys = system(120.0);
+    sys.budget.pa_bar = sys.p_ave;
+    let w0 = baseline_trajectory(&sys);
+    let (step, _, _) = solve_and_check(&sys, &w0, 1e-3, 0.0, 1.0);
+    assert_eq!(step.status, TrajectoryStatus::Solved);
+}
+
+fn off_line(sys: &System, w: Point) -> f64 {
+    let (a, b) = (sys.start, sys.end);
+    let l = distance(a, b);
+    ((b[0] - a[0]) * (w[1] - a[1]) - (b[1] - a[1]) * (w[0] - a[0])).abs() / l
+}
+
+#[test]
+fn minimum_time_stays_on_the_line() {
+    let base = system(120.0);
+    let t_min = minimum_duration(base.start, base.end, base.slots, base.speed);
+    assert!((t_min - 99.0099).abs() < 1e-4);
+    let sys = system(t_min);
+    let w0 = baseline_trajectory(&sys);
+    let (step, _, _) = solve_and_check(&sys, &w0, 0.5e-3, 0.5e-3, 0.5);
+    assert!(!matches!(step.status, TrajectoryStatus::Failed(_)), "{:?}", step.status);
+    let dev = step.trajectory.iter().map(|&w| off_line(&sys, w)).fold(0.0, f64::max);
+    assert!(dev < 1e-3, "left the straight line by {dev} m");
+
+    // Just above the minimum time the set has an interior: a real (tiny) solve.
+    let sys = system(t_min * (1.0 + 1e-6));
+    let w0 = baseline_trajectory(&sys);
+    let (step, _, _) = solve_and_check(&sys, &w0, 0.5e-3, 0.5e-3, 0.5);
+    assert!(!matches!(step.status, TrajectoryStatus::Failed(_)), "{:?}", step.status);
+    let dev = step.trajectory.iter().map(|&w| off_line(&sys, w)).fold(0.0, f64::max);
+    assert!(dev < 1.0, "left the straight line by {dev} m");
+}
+
+#[test]
+fn zero_alice_power_is_a_no_op() {
+    let sys = system(120.0);
+    let w0 = baseline_trajectory(&sys);
+    let sched = Schedule::constant(&w0, 0.0, 1e-3, 0.5);
+    let step = optimize_trajectory(&sys, &sched);
+    assert!(matches!(
+        step.status,
+        TrajectoryStatus::Solved | TrajectoryStatus::Failed(_)
+    ));
+    assert_eq!(step.trajectory, w0);
+    assert_eq!(step.surrogate_value, 0.0);
+}
+
+#[test]
+fn invalid_input_fails_with_w0() {
+    let sys = system(120.0);
+    let w0 = baseline_trajectory(&sys);
+    let mut sched = Schedule::constant(&w0, 1e-3, 1e-3, 0.5);
+    sched.alpha[3] = f64::NAN;
+    let step = optimize_trajectory(&sys, &sched);
+    assert!(matches!(step.status, TrajectoryStatus::Failed(_)));
+    assert_eq!(step.trajectory, w0);
+    assert!(!step.surrogate_value.is_nan());
+}
