@@ -5,8 +5,8 @@
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::{
-    Point, Schedule, SlotLink, System, Tolerance, baseline_trajectory, check_constraints,
-    distance, minimum_duration,
+    Point, Schedule, SlotLink, System, Tolerance, baseline_trajectory, check_constraints, distance,
+    minimum_duration,
 };
 use uavsec::scenario::Scenario;
 use uavsec::solver::trajectory::{
@@ -40,7 +40,10 @@ fn surrogate_is_a_tight_global_lower_bound() {
     let sys = system(120.0);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(20240611);
     let box_point = |rng: &mut Xoshiro256PlusPlus| -> Point {
-        [rng.random_range(-300.0..300.0), rng.random_range(-300.0..300.0)]
+        [
+            rng.random_range(-300.0..300.0),
+            rng.random_range(-300.0..300.0),
+        ]
     };
     let (mut finite, mut strict) = (0, 0);
     let samples = 3000;
@@ -102,21 +105,35 @@ fn surrogate_matches_the_truth_to_first_order() {
     let params = (1e-3, 0.7e-3, 0.6);
     let gap = |h: f64| {
         let w = [w0[0] + 0.6 * h, w0[1] - 0.8 * h];
-        true_slot(&sys, w, params.0, params.1, params.2).0 - trajectory_surrogate(&sys, params, w0, w)
+        true_slot(&sys, w, params.0, params.1, params.2).0
+            - trajectory_surrogate(&sys, params, w0, w)
     };
     let (g1, g2) = (gap(1.0), gap(0.5));
     assert!(g1 > 0.0 && g2 > 0.0);
     let ratio = g1 / g2;
-    assert!((3.0..5.0).contains(&ratio), "gap ratio {ratio} (expected ~4)");
+    assert!(
+        (3.0..5.0).contains(&ratio),
+        "gap ratio {ratio} (expected ~4)"
+    );
 }
 
 /// Solve once from `traj` with constant powers and check feasibility,
 /// monotonicity and finiteness; returns the step and the true sums (before, after).
-fn solve_and_check(sys: &System, traj: &[Point], pa: f64, pb: f64, alpha: f64) -> (TrajectoryStep, f64, f64) {
+fn solve_and_check(
+    sys: &System,
+    traj: &[Point],
+    pa: f64,
+    pb: f64,
+    alpha: f64,
+) -> (TrajectoryStep, f64, f64) {
     let sched = Schedule::constant(traj, pa, pb, alpha);
     let step = optimize_trajectory(sys, &sched);
     assert_eq!(step.trajectory.len(), sys.slots);
-    assert!(step.trajectory.iter().all(|w| w[0].is_finite() && w[1].is_finite()));
+    assert!(
+        step.trajectory
+            .iter()
+            .all(|w| w[0].is_finite() && w[1].is_finite())
+    );
     assert!(!step.surrogate_value.is_nan());
     let mut new = sched.clone();
     new.set_trajectory(&step.trajectory);
@@ -145,7 +162,10 @@ fn table1_anera_step_improves() {
     let (step, before, after) = solve_and_check(&sys, &w0, 0.5e-3, 0.5e-3, 0.5);
     assert_eq!(step.status, TrajectoryStatus::Solved);
     assert!(step.clarabel_iterations > 0);
-    assert!(after > before + 1e-3, "no real improvement: {before} -> {after}");
+    assert!(
+        after > before + 1e-3,
+        "no real improvement: {before} -> {after}"
+    );
 }
 
 #[test]
@@ -155,7 +175,6 @@ fn repeated_steps_are_monotone() {
     let mut last = f64::NEG_INFINITY;
     for _ in 0..6 {
         let (step, before, after) = solve_and_check(&sys, &traj, 0.5e-3, 0.5e-3, 0.5);
-        eprintln!("{:?} {} {} {} {} {}", step.status, before, after, step.surrogate_value, step.clarabel_iterations, step.clarabel_seconds);
         assert_eq!(step.status, TrajectoryStatus::Solved);
         assert!(before >= last - 1e-12 * before.abs());
         last = after;
@@ -172,8 +191,15 @@ fn other_durations_and_tdpc_inputs() {
         let w0 = baseline_trajectory(&sys);
         for (pa, pb, alpha) in [(0.5e-3, 0.5e-3, 0.5), (1e-3, 0.0, 1.0)] {
             let (step, before, after) = solve_and_check(&sys, &w0, pa, pb, alpha);
-            assert_eq!(step.status, TrajectoryStatus::Solved, "T = {t}, {pa} {pb} {alpha}");
-            assert!(after > before, "T = {t}: no improvement {before} -> {after}");
+            assert_eq!(
+                step.status,
+                TrajectoryStatus::Solved,
+                "T = {t}, {pa} {pb} {alpha}"
+            );
+            assert!(
+                after > before,
+                "T = {t}: no improvement {before} -> {after}"
+            );
         }
     }
     let mut sys = system(120.0);
@@ -197,16 +223,32 @@ fn minimum_time_stays_on_the_line() {
     let sys = system(t_min);
     let w0 = baseline_trajectory(&sys);
     let (step, _, _) = solve_and_check(&sys, &w0, 0.5e-3, 0.5e-3, 0.5);
-    assert!(!matches!(step.status, TrajectoryStatus::Failed(_)), "{:?}", step.status);
-    let dev = step.trajectory.iter().map(|&w| off_line(&sys, w)).fold(0.0, f64::max);
+    assert!(
+        !matches!(step.status, TrajectoryStatus::Failed(_)),
+        "{:?}",
+        step.status
+    );
+    let dev = step
+        .trajectory
+        .iter()
+        .map(|&w| off_line(&sys, w))
+        .fold(0.0, f64::max);
     assert!(dev < 1e-3, "left the straight line by {dev} m");
 
     // Just above the minimum time the set has an interior: a real (tiny) solve.
     let sys = system(t_min * (1.0 + 1e-6));
     let w0 = baseline_trajectory(&sys);
     let (step, _, _) = solve_and_check(&sys, &w0, 0.5e-3, 0.5e-3, 0.5);
-    assert!(!matches!(step.status, TrajectoryStatus::Failed(_)), "{:?}", step.status);
-    let dev = step.trajectory.iter().map(|&w| off_line(&sys, w)).fold(0.0, f64::max);
+    assert!(
+        !matches!(step.status, TrajectoryStatus::Failed(_)),
+        "{:?}",
+        step.status
+    );
+    let dev = step
+        .trajectory
+        .iter()
+        .map(|&w| off_line(&sys, w))
+        .fold(0.0, f64::max);
     assert!(dev < 1.0, "left the straight line by {dev} m");
 }
 

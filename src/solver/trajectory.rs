@@ -27,8 +27,8 @@
 //! Each slot couples only to its neighbours: the constraint matrix is banded
 //! and is assembled from triplets.
 
-use super::trajectory_surrogate::{SlotSurrogate, scaled};
 pub use super::trajectory_surrogate::trajectory_surrogate;
+use super::trajectory_surrogate::{SlotSurrogate, scaled};
 use crate::model::{Constraint, Point, Schedule, System, Tolerance, check_constraints, distance};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -102,7 +102,8 @@ impl ConeBuilder {
 
     fn soc(&mut self, exprs: &[Affine<'_>]) {
         self.rows(exprs);
-        self.cones.push(SupportedConeT::SecondOrderConeT(exprs.len()));
+        self.cones
+            .push(SupportedConeT::SecondOrderConeT(exprs.len()));
     }
 
     fn exp(&mut self, exprs: &[Affine<'_>; 3]) {
@@ -180,9 +181,9 @@ fn restore_mobility(sys: &System, traj: &mut [Point]) {
     let theta = ((h_max - d) / (h_max - h_line)).clamp(0.0, 1.0);
     for (k, w) in traj.iter_mut().enumerate() {
         let t = (k as f64 + 1.0) / (n as f64 + 1.0);
-        for c in 0..2 {
+        for (c, wc) in w.iter_mut().enumerate() {
             let line = sys.start[c] + t * (sys.end[c] - sys.start[c]);
-            w[c] = (1.0 - theta) * w[c] + theta * line;
+            *wc = (1.0 - theta) * *wc + theta * line;
         }
     }
 }
@@ -228,10 +229,13 @@ pub fn optimize_trajectory(sys: &System, sched: &Schedule) -> TrajectoryStep {
     }
 
     let (p, q, a, b, cones, xy) = build_problem(sys, &slots);
-    let settings = DefaultSettingsBuilder::default()
+    let mut settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .build()
         .expect("static clarabel settings are valid");
+    // The problem is already scaled (module docs); clarabel's own
+    // equilibration made it stall (AlmostSolved) near SCA convergence.
+    settings.equilibrate_enable = false;
     let started = Instant::now();
     let mut solver = match DefaultSolver::new(&p, &q, &a, &b, &cones, settings) {
         Ok(s) => s,
@@ -247,7 +251,13 @@ pub fn optimize_trajectory(sys: &System, sched: &Schedule) -> TrajectoryStep {
         other => return failed(&w0, value0, format!("clarabel: {other:?}"), secs, iters),
     };
     if sol.x.iter().any(|v| !v.is_finite()) {
-        return failed(&w0, value0, "clarabel: non-finite solution".into(), secs, iters);
+        return failed(
+            &w0,
+            value0,
+            "clarabel: non-finite solution".into(),
+            secs,
+            iters,
+        );
     }
     let h = sys.height;
     let mut traj: Vec<Point> = xy
@@ -259,12 +269,21 @@ pub fn optimize_trajectory(sys: &System, sched: &Schedule) -> TrajectoryStep {
     check.set_trajectory(&traj);
     // Only the mobility constraints are this step's business.
     if let Err(v) = check_constraints(sys, &check, Tolerance::default())
-        && matches!(v.constraint, Constraint::C1 | Constraint::C2 | Constraint::C3)
+        && matches!(
+            v.constraint,
+            Constraint::C1 | Constraint::C2 | Constraint::C3
+        )
     {
-        return failed(&w0, value0, format!("solution infeasible: {v}"), secs, iters);
+        return failed(
+            &w0,
+            value0,
+            format!("solution infeasible: {v}"),
+            secs,
+            iters,
+        );
     }
     let value = surrogate_sum(sys, &slots, &traj);
-    if !(value >= value0) {
+    if value < value0 || value.is_nan() {
         // Round-off at a stationary point: keep w0 (the step is a no-op).
         return TrajectoryStep {
             trajectory: w0,

@@ -194,7 +194,12 @@ impl SlotSurrogate {
 /// powers `(pa, pb, alpha)`: `<=` the true `ln(1+gamma_B) - ln(1+gamma_E)` at
 /// `w`, equal at `w = w0`. May be `-inf` far from `w0`; never NaN for finite,
 /// valid inputs.
-pub fn trajectory_surrogate(sys: &System, link_params: (f64, f64, f64), w0: Point, w: Point) -> f64 {
+pub fn trajectory_surrogate(
+    sys: &System,
+    link_params: (f64, f64, f64),
+    w0: Point,
+    w: Point,
+) -> f64 {
     let (pa, pb, alpha) = link_params;
     let slot = SlotSurrogate::new(sys, pa, pb, alpha, w0);
     slot.value_scaled(scaled(sys, w), scaled(sys, sys.bob))
