@@ -1,8 +1,8 @@
 //! The BCD / SCA solver (paper Algorithm 1) and the schemes.
 //!
 //! One file per sub-problem: [`power_alice`] (P2), [`power_bob`] (P3),
-//! [`alpha`] (P4), `trajectory` (P5/P6 as a conic program); the driver is
-//! `bcd`, the schemes are in `schemes`.
+//! [`alpha`] (P4), [`trajectory`] (P5/P6 as a conic program, its surrogate in
+//! `trajectory_surrogate`); the driver is [`bcd`], the schemes are in [`schemes`].
 
 pub mod alpha;
 pub mod bcd;
@@ -11,6 +11,7 @@ pub mod power_alice;
 pub mod power_bob;
 pub mod schemes;
 pub mod trajectory;
+mod trajectory_surrogate;
 
 pub use bcd::{Bcd, BcdSettings, Solution, StopReason, solve_scheme};
 pub use schemes::{Block, Scheme, parse_schemes};
