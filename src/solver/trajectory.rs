@@ -14,11 +14,13 @@
 //! # The conic program (scaled)
 //!
 //! Variables per slot: `x, y`; for an active slot (`Pa > 0`, `alpha > 0`) also
-//! `s` (Bob's squared distance), `t_i` (one per kept concave Bob term), `tau`
+//! `s` (Bob's squared distance), `t_i` / `gm, t` (the kept concave Bob terms), `tau`
 //! and `t_e` (Eve). Maximise `sum_n [sum_i t_i - K s + t_e]` (+ constants) s.t.
 //!
 //! - `||(2 (w - w_b), s - 2)|| <= s`, i.e. `s >= ||w - w_b||^2 + 1`;
-//! - `(t_i, 1, s + c_i)` in the exponential cone: `t_i <= ln(s + c_i)`;
+//! - `(t_i, 1, s + c_i)` in the exponential cone: `t_i <= ln(s + c_i)`; with
+//!   two kept terms instead `||(2 gm, c1 - c2)|| <= 2 s + c1 + c2` (i.e.
+//!   `gm^2 <= (s + c1)(s + c2)`) and `(t, 1, gm)` exponential, objective `2 t`;
 //! - `||(2 sqrt(c2), tau - u)|| <= tau + u` with `u = v_tan(w) + c2 + c3`
 //!   affine: `tau >= c2 / u` (the rotated cone);
 //! - `(t_e, 1, 1 - tau)` in the exponential cone: `t_e <= ln(1 - tau)`;
@@ -356,10 +358,26 @@ fn build_problem(sys: &System, slots: &[SlotSurrogate]) -> Problem {
             (-2.0 * bob[1], &[(iy, 2.0)]),
             (-2.0, &[(is, 1.0)]),
         ]);
-        for &c in &slot.concave {
-            let it = q.len();
-            q.push(-1.0);
-            builder.exp(&[(0.0, &[(it, 1.0)]), (1.0, &[]), (c, &[(is, 1.0)])]);
+        match slot.concave[..] {
+            [c1, c2] => {
+                // ln(s + c1) + ln(s + c2) = 2 ln(gm), gm <= sqrt((s + c1)(s + c2)):
+                // one rotated cone and one exponential cone instead of two.
+                let (igm, it) = (q.len(), q.len() + 1);
+                q.extend([0.0, -2.0]);
+                builder.soc(&[
+                    (c1 + c2, &[(is, 2.0)]),
+                    (0.0, &[(igm, 2.0)]),
+                    (c1 - c2, &[]),
+                ]);
+                builder.exp(&[(0.0, &[(it, 1.0)]), (1.0, &[]), (0.0, &[(igm, 1.0)])]);
+            }
+            _ => {
+                for &c in &slot.concave {
+                    let it = q.len();
+                    q.push(-1.0);
+                    builder.exp(&[(0.0, &[(it, 1.0)]), (1.0, &[]), (c, &[(is, 1.0)])]);
+                }
+            }
         }
         let (itau, ite) = (q.len(), q.len() + 1);
         q.extend([0.0, -1.0]);
