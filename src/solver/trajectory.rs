@@ -9,7 +9,7 @@
 //! Lengths are in units of the flying height `H` (positions `w / H`, squared
 //! distances `/ H^2`, gain constants `P gamma0 / H^2`, `d_max / H`), so with
 //! Table 1 every variable and constant is O(1)..O(100); see
-//! [`trajectory_surrogate`](super::trajectory_surrogate) for the constants.
+//! [`trajectory_surrogate`] (module `trajectory_surrogate.rs`) for the constants.
 //!
 //! # The conic program (scaled)
 //!
