@@ -46,6 +46,12 @@ pub fn write_sweep(
         &axes,
     )?;
     put_f64_array(&g, "seconds", &flat(&|s| s.seconds), &shape, "s", &axes)?;
+    let almost = flat(&|s| s.stats.almost_solved as f64);
+    put_f64_array(&g, "trajectory_almost_solved", &almost, &shape, "1", &axes)?;
+    let failed = flat(&|s| s.stats.trajectory_failures as f64);
+    put_f64_array(&g, "trajectory_failures", &failed, &shape, "1", &axes)?;
+    let rejected = flat(&|s| s.stats.rejected_steps as f64);
+    put_f64_array(&g, "rejected_steps", &rejected, &shape, "1", &axes)?;
     let stops: Vec<String> = results
         .iter()
         .flat_map(|r| r.iter().map(|s| s.stop.label()))
