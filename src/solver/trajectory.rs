@@ -241,7 +241,7 @@ pub fn optimize_trajectory(sys: &System, sched: &Schedule) -> TrajectoryStep {
     // Iterative refinement of the KKT solves cost ~30 % of the BCD's CPU time.
     // Without it, over a 168-point sweep (T 100:200:5, P_ave -5..10 dBm, lambda
     // 0.5/0.9) the ASRs moved by at most 1.3e-6, AlmostSolved went from 328 to
-    // 299 and Failed (trajectory kept, counted) from 0 to 2 of ~4700 steps.
+    // 299 and Failed (trajectory kept, counted) from 0 to 2 of 4973 steps.
     settings.iterative_refinement_enable = false;
     let started = Instant::now();
     let mut solver = match DefaultSolver::new(&p, &q, &a, &b, &cones, settings) {
