@@ -1,1 +1,27 @@
-//! Link-level Monte-Carlo simulator.
+//! Link-level Monte-Carlo simulator of the two-phase AN protocol.
+//!
+//! Structure (after AFF3CT's source -> channel -> receiver -> monitor chain,
+//! and fastiron's self-seeded work items):
+//! - [`rng`]: the per-(seed, stream, slot, batch) Xoshiro256++ generators;
+//! - [`modulation`]: the information source and hard decisions;
+//! - [`protocol`]: the two phases, Bob's AN removal, both Eves (inner loop);
+//! - [`estimators`]: streaming monitors with quantified bias, batch means;
+//! - [`joint_eve`]: the analytic joint (phase I + II) Eve;
+//! - [`runner`]: configuration, rayon over work items, index-ordered reduction;
+//! - [`validate`]: the closed-form verdict with injectable formulas.
+//!
+//! Stop criterion: a fixed number of symbols per slot (`SimConfig::trials`).
+//! Results are bit-identical for any thread count.
+
+pub mod estimators;
+pub mod joint_eve;
+pub mod modulation;
+pub mod protocol;
+pub mod rng;
+pub mod runner;
+pub mod validate;
+
+pub use joint_eve::JointEve;
+pub use modulation::Modulation;
+pub use runner::{EveMode, SimConfig, SimReport, SlotResult, simulate_schedule};
+pub use validate::{ClosedForms, Criteria, Validation, validate_closed_forms, validate_report};

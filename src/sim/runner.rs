@@ -1,0 +1,432 @@
+//! Configuration, the rayon runner over (slot, batch) work items, and the
+//! index-ordered reduction into the report.
+
+use super::estimators::{MeanSe, mean_se, z_score};
+use super::joint_eve::JointEve;
+use super::modulation::Modulation;
+use super::protocol::{ItemOut, ItemPlan, SlotChannel, run_item};
+use super::rng::item_rng;
+use crate::error::{Error, Result};
+use crate::model::link::g2g_mean_gain;
+use crate::model::{Schedule, System, distance};
+use crate::scenario::Scenario;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::time::Instant;
+
+/// Which eavesdroppers to simulate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+pub enum EveMode {
+    /// The paper's Eve: phase II only, AN treated as noise (gamma_E).
+    Baseline,
+    /// Eve also using her phase-I observation (LMMSE over both).
+    Joint,
+    /// Both receivers (they see the same symbols).
+    #[default]
+    Both,
+}
+
+impl EveMode {
+    pub fn baseline(self) -> bool {
+        matches!(self, EveMode::Baseline | EveMode::Both)
+    }
+    pub fn joint(self) -> bool {
+        matches!(self, EveMode::Joint | EveMode::Both)
+    }
+}
+
+/// Monte-Carlo settings. Stop criterion: a fixed number of symbols per slot.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SimConfig {
+    /// Symbols per slot (split evenly over the batches), >= 3 * batches.
+    pub trials: u64,
+    /// Batches per slot for the batch-means standard errors, >= 2.
+    pub batches: u32,
+    /// Master seed.
+    pub seed: u64,
+    /// Stream id (e.g. the scheme index), so that schemes get independent draws.
+    pub stream: u64,
+    pub modulation: Modulation,
+    /// Symbols per G2G coherence block (>= 1); fading also restarts at each batch.
+    pub coherence_symbols: u64,
+    /// Carrier (Hz) of the deterministic LoS phases.
+    pub carrier_hz: f64,
+    pub eve: EveMode,
+    /// Worker threads (None: rayon's default). Results do not depend on it.
+    pub threads: Option<usize>,
+    /// Multiplier of E|g_be|^2 (1 = the model; 0 forces g_be = 0).
+    pub g2g_scale: f64,
+    /// Finite-alphabet MI samples per work item (QPSK / 16-QAM only).
+    pub mi_symbols_per_batch: u64,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            trials: 100_000,
+            batches: 50,
+            seed: 20_210_601,
+            stream: 0,
+            modulation: Modulation::Gaussian,
+            coherence_symbols: 100,
+            carrier_hz: 2.4e9,
+            eve: EveMode::Both,
+            threads: None,
+            g2g_scale: 1.0,
+            mi_symbols_per_batch: 1000,
+        }
+    }
+}
+
+impl SimConfig {
+    /// Defaults with the scenario's seed, coherence block and carrier.
+    pub fn from_scenario(sc: &Scenario) -> Self {
+        SimConfig {
+            seed: sc.simulation.seed,
+            coherence_symbols: sc.simulation.coherence_symbols,
+            carrier_hz: sc.channel.carrier_hz,
+            ..Default::default()
+        }
+    }
+
+    fn check(&self) -> Result<()> {
+        if self.batches < 2 {
+            return Err(Error::input("batches", "must be >= 2"));
+        }
+        if self.trials < 3 * self.batches as u64 {
+            return Err(Error::input("trials", format!("must be >= 3 * batches = {}", 3 * self.batches)));
+        }
+        if self.coherence_symbols == 0 {
+            return Err(Error::input("coherence_symbols", "must be >= 1"));
+        }
+        if !(self.carrier_hz > 0.0 && self.carrier_hz.is_finite()) {
+            return Err(Error::input("carrier_hz", "must be finite and > 0"));
+        }
+        if !(self.g2g_scale >= 0.0 && self.g2g_scale.is_finite()) {
+            return Err(Error::input("g2g_scale", "must be finite and >= 0"));
+        }
+        if self.threads == Some(0) {
+            return Err(Error::input("threads", "must be >= 1"));
+        }
+        Ok(())
+    }
+}
+
+/// Per-slot results: analytic value, empirical estimate, its standard error and
+/// the z-score of their difference. `_e_` is the baseline Eve, `_j_` the joint
+/// Eve (ergodic over the G2G fading); None when that receiver is not simulated
+/// or the alphabet has no bits (BER) / is Gaussian (MI).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SlotResult {
+    pub slot: usize,
+    pub symbols: u64,
+    pub gamma_b_analytic: f64,
+    pub gamma_b_empirical: f64,
+    pub gamma_b_stderr: f64,
+    pub gamma_b_z: f64,
+    pub rate_b_analytic: f64,
+    pub rate_b_empirical: f64,
+    pub rate_b_stderr: f64,
+    pub gamma_e_analytic: f64,
+    pub gamma_e_empirical: Option<f64>,
+    pub gamma_e_stderr: Option<f64>,
+    pub gamma_e_z: Option<f64>,
+    pub rate_e_analytic: f64,
+    pub rate_e_empirical: Option<f64>,
+    pub rate_e_stderr: Option<f64>,
+    /// 0.5 [log2(1+gamma_B) - log2(1+gamma_E)]^+ (eq. (11)).
+    pub rsec_analytic: f64,
+    pub rsec_empirical: Option<f64>,
+    pub rsec_stderr: Option<f64>,
+    /// z of the signed (before [.]^+) difference.
+    pub rsec_z: Option<f64>,
+    /// Ergodic E gamma_J and E log2(1 + gamma_J).
+    pub gamma_j_analytic: Option<f64>,
+    pub gamma_j_empirical: Option<f64>,
+    pub gamma_j_stderr: Option<f64>,
+    pub gamma_j_z: Option<f64>,
+    pub rate_j_analytic: Option<f64>,
+    pub rate_j_empirical: Option<f64>,
+    pub rate_j_stderr: Option<f64>,
+    pub rate_j_z: Option<f64>,
+    /// Mean of log2(1 + gamma_J(u_k)) over the drawn blocks (fading realised, noise averaged).
+    pub rate_j_conditional: Option<f64>,
+    pub rsec_joint_analytic: Option<f64>,
+    pub rsec_joint_empirical: Option<f64>,
+    pub rsec_joint_stderr: Option<f64>,
+    pub rsec_joint_z: Option<f64>,
+    pub ber_b_theory: Option<f64>,
+    pub ber_b_empirical: Option<f64>,
+    pub ber_b_stderr: Option<f64>,
+    pub ber_b_z: Option<f64>,
+    pub ber_e_theory: Option<f64>,
+    pub ber_e_empirical: Option<f64>,
+    pub ber_e_stderr: Option<f64>,
+    pub ber_e_z: Option<f64>,
+    /// Theory averaged over the drawn blocks' gamma_J(u_k).
+    pub ber_j_theory: Option<f64>,
+    pub ber_j_empirical: Option<f64>,
+    pub ber_j_stderr: Option<f64>,
+    pub ber_j_z: Option<f64>,
+    /// Finite-alphabet mutual information (bit/symbol) at Bob and the Eves.
+    pub mi_b: Option<f64>,
+    pub mi_b_stderr: Option<f64>,
+    pub mi_e: Option<f64>,
+    pub mi_e_stderr: Option<f64>,
+    pub mi_j: Option<f64>,
+    pub mi_j_stderr: Option<f64>,
+    /// 0.5 [I_B - I_E]^+ and 0.5 [I_B - I_J]^+.
+    pub rsec_mi: Option<f64>,
+    pub rsec_mi_joint: Option<f64>,
+}
+
+/// The whole run. ASRs pool the slots: stderr = sqrt(sum of per-slot variances) / N.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SimReport {
+    pub per_slot: Vec<SlotResult>,
+    pub asr_analytic: f64,
+    pub asr_empirical: Option<f64>,
+    pub asr_empirical_stderr: Option<f64>,
+    pub asr_z: Option<f64>,
+    pub asr_joint_eve_analytic: Option<f64>,
+    pub asr_joint_eve_empirical: Option<f64>,
+    pub asr_joint_eve_stderr: Option<f64>,
+    pub asr_joint_eve_z: Option<f64>,
+    /// Finite-alphabet ASRs (mean of rsec_mi / rsec_mi_joint).
+    pub asr_mi: Option<f64>,
+    pub asr_mi_joint: Option<f64>,
+    /// Largest |z| over gamma_B, gamma_E, E gamma_J and E log2(1+gamma_J) of all slots.
+    pub max_abs_z: f64,
+    /// Symbols simulated in total.
+    pub symbols: u64,
+    pub seconds: f64,
+    pub ns_per_symbol: f64,
+    pub threads: usize,
+    /// E|g_be|^2 used (after g2g_scale).
+    pub g2g_mean_gain: f64,
+    pub config: SimConfig,
+}
+
+fn log2_1p(g: f64) -> f64 {
+    (1.0 + g).max(1e-300).log2()
+}
+
+fn check_schedule(sched: &Schedule) -> Result<()> {
+    let n = sched.len();
+    if n == 0 {
+        return Err(Error::input("schedule", "has no slot"));
+    }
+    if [sched.y.len(), sched.pa.len(), sched.pb.len(), sched.alpha.len()].iter().any(|&l| l != n) {
+        return Err(Error::input("schedule", "fields have different lengths"));
+    }
+    if !sched.is_finite() {
+        return Err(Error::input("schedule", "contains a non-finite number"));
+    }
+    for k in 0..n {
+        if sched.pa[k] < 0.0 || sched.pb[k] < 0.0 || !(0.0..=1.0).contains(&sched.alpha[k]) {
+            return Err(Error::input("schedule", format!("slot {k}: powers must be >= 0, alpha in [0, 1]")));
+        }
+    }
+    Ok(())
+}
+
+/// Simulate every slot of `sched`. `progress`, if given, is called from the
+/// workers with the number of symbols each finished work item added (an increment).
+pub fn simulate_schedule(
+    sys: &System,
+    sched: &Schedule,
+    cfg: &SimConfig,
+    progress: Option<&(dyn Fn(u64) + Sync)>,
+) -> Result<SimReport> {
+    cfg.check()?;
+    check_schedule(sched)?;
+    let start = Instant::now();
+    let n_slots = sched.len();
+    let nb = cfg.batches as usize;
+    let mean_g = cfg.g2g_scale * g2g_mean_gain(sys.gamma0, distance(sys.bob, sys.eve), sys.eta);
+    let channels: Vec<SlotChannel> = (0..n_slots)
+        .map(|n| SlotChannel::new(sys, sched, n, cfg.carrier_hz, cfg.g2g_scale))
+        .collect();
+    let links: Vec<_> = (0..n_slots).map(|n| sched.link(sys, n)).collect();
+    let per = cfg.trials / nb as u64;
+    let extra = cfg.trials % nb as u64;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(cfg.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| Error::internal(format!("thread pool: {e}")))?;
+    let threads = pool.current_num_threads();
+    let items: Vec<ItemOut> = pool.install(|| {
+        (0..n_slots * nb)
+            .into_par_iter()
+            .map(|i| {
+                let (slot, batch) = (i / nb, i % nb);
+                let plan = ItemPlan {
+                    symbols: per + u64::from((batch as u64) < extra),
+                    coherence: cfg.coherence_symbols,
+                    modulation: cfg.modulation,
+                    baseline: cfg.eve.baseline(),
+                    joint: cfg.eve.joint(),
+                    mi_symbols: cfg.mi_symbols_per_batch,
+                    gamma_b: links[slot].sinr_bob(),
+                    gamma_e: links[slot].sinr_eve(),
+                };
+                let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, batch as u64);
+                let out = run_item(&channels[slot], &plan, &mut rng);
+                if let Some(p) = progress {
+                    p(plan.symbols);
+                }
+                out
+            })
+            .collect()
+    });
+    let per_slot: Vec<SlotResult> = (0..n_slots)
+        .map(|n| reduce_slot(n, &links[n], mean_g, cfg, &items[n * nb..(n + 1) * nb]))
+        .collect();
+    let seconds = start.elapsed().as_secs_f64();
+    Ok(assemble(per_slot, cfg, threads, mean_g, seconds))
+}
+
+fn opt(flag: bool, v: f64) -> Option<f64> {
+    flag.then_some(v)
+}
+
+fn ratio(num: f64, den: f64) -> f64 {
+    if den > 0.0 { num / den } else { 0.0 }
+}
+
+fn reduce_slot(slot: usize, link: &crate::model::SlotLink, mean_g: f64, cfg: &SimConfig, it: &[ItemOut]) -> SlotResult {
+    let (bl, jt) = (cfg.eve.baseline(), cfg.eve.joint());
+    let stat = |f: &dyn Fn(&ItemOut) -> f64| -> MeanSe { mean_se(&it.iter().map(f).collect::<Vec<_>>()) };
+    let gb = stat(&|o| o.bob.sinr());
+    let ge = stat(&|o| o.eve.sinr());
+    let rb = stat(&|o| log2_1p(o.bob.sinr()));
+    let re = stat(&|o| log2_1p(o.eve.sinr()));
+    let dsec = stat(&|o| 0.5 * (log2_1p(o.bob.sinr()) - log2_1p(o.eve.sinr())));
+    let gj = stat(&|o| ratio(o.joint_sinr_sum, o.joint_weight));
+    let rj = stat(&|o| ratio(o.joint_rate_sum, o.joint_weight));
+    let dsec_j = stat(&|o| 0.5 * (log2_1p(o.bob.sinr()) - ratio(o.joint_rate_sum, o.joint_weight)));
+    let (w_sum, c_sum): (f64, f64) = it.iter().map(|o| (o.joint_weight, o.joint_cond_rate_sum)).fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+    let je = JointEve::new(link, mean_g);
+    let (gb_a, ge_a) = (link.sinr_bob(), link.sinr_eve());
+    let (rb_a, re_a) = (log2_1p(gb_a), log2_1p(ge_a));
+    let rj_a = je.ergodic_rate();
+    let (rb_e, re_e) = (log2_1p(gb.mean), log2_1p(ge.mean));
+    let sec_signed = 0.5 * (rb_e - re_e);
+    let sec_j_signed = 0.5 * (rb_e - rj.mean);
+    let has_bits = cfg.modulation.bits_per_symbol() > 0;
+    let ber = |k: usize| stat(&|o: &ItemOut| ratio(o.bit_errors[k] as f64, o.bits[k] as f64));
+    let (ber_b, ber_e, ber_j) = (ber(0), ber(1), ber(2));
+    let bits_j: u64 = it.iter().map(|o| o.bits[2]).sum();
+    let ber_j_th = ratio(it.iter().map(|o| o.joint_ber_theory_sum).sum(), bits_j as f64);
+    let ber_b_th = cfg.modulation.ber_theory(gb_a);
+    let ber_e_th = cfg.modulation.ber_theory(ge_a);
+    let mi = |k: usize| stat(&|o: &ItemOut| ratio(o.mi_sum[k], o.mi_count[k] as f64));
+    let (mi_b, mi_e, mi_j) = (mi(0), mi(1), mi(2));
+    let b_ok = has_bits;
+    SlotResult {
+        slot,
+        symbols: it.iter().map(|o| o.symbols).sum(),
+        gamma_b_analytic: gb_a,
+        gamma_b_empirical: gb.mean,
+        gamma_b_stderr: gb.stderr,
+        gamma_b_z: z_score(gb.mean, gb_a, gb.stderr),
+        rate_b_analytic: rb_a,
+        rate_b_empirical: rb_e,
+        rate_b_stderr: rb.stderr,
+        gamma_e_analytic: ge_a,
+        gamma_e_empirical: opt(bl, ge.mean),
+        gamma_e_stderr: opt(bl, ge.stderr),
+        gamma_e_z: opt(bl, z_score(ge.mean, ge_a, ge.stderr)),
+        rate_e_analytic: re_a,
+        rate_e_empirical: opt(bl, re_e),
+        rate_e_stderr: opt(bl, re.stderr),
+        rsec_analytic: link.secrecy_rate(),
+        rsec_empirical: opt(bl, sec_signed.max(0.0)),
+        rsec_stderr: opt(bl, dsec.stderr),
+        rsec_z: opt(bl, z_score(sec_signed, 0.5 * (rb_a - re_a), dsec.stderr)),
+        gamma_j_analytic: opt(jt, je.ergodic_sinr()),
+        gamma_j_empirical: opt(jt, gj.mean),
+        gamma_j_stderr: opt(jt, gj.stderr),
+        gamma_j_z: opt(jt, z_score(gj.mean, je.ergodic_sinr(), gj.stderr)),
+        rate_j_analytic: opt(jt, rj_a),
+        rate_j_empirical: opt(jt, rj.mean),
+        rate_j_stderr: opt(jt, rj.stderr),
+        rate_j_z: opt(jt, z_score(rj.mean, rj_a, rj.stderr)),
+        rate_j_conditional: opt(jt, ratio(c_sum, w_sum)),
+        rsec_joint_analytic: opt(jt, (0.5 * (rb_a - rj_a)).max(0.0)),
+        rsec_joint_empirical: opt(jt, sec_j_signed.max(0.0)),
+        rsec_joint_stderr: opt(jt, dsec_j.stderr),
+        rsec_joint_z: opt(jt, z_score(sec_j_signed, 0.5 * (rb_a - rj_a), dsec_j.stderr)),
+        ber_b_theory: ber_b_th,
+        ber_b_empirical: opt(b_ok, ber_b.mean),
+        ber_b_stderr: opt(b_ok, ber_b.stderr),
+        ber_b_z: ber_b_th.map(|t| z_score(ber_b.mean, t, ber_b.stderr)),
+        ber_e_theory: ber_e_th.filter(|_| bl),
+        ber_e_empirical: opt(b_ok && bl, ber_e.mean),
+        ber_e_stderr: opt(b_ok && bl, ber_e.stderr),
+        ber_e_z: ber_e_th.filter(|_| bl).map(|t| z_score(ber_e.mean, t, ber_e.stderr)),
+        ber_j_theory: opt(b_ok && jt, ber_j_th),
+        ber_j_empirical: opt(b_ok && jt, ber_j.mean),
+        ber_j_stderr: opt(b_ok && jt, ber_j.stderr),
+        ber_j_z: opt(b_ok && jt, z_score(ber_j.mean, ber_j_th, ber_j.stderr)),
+        mi_b: opt(b_ok, mi_b.mean),
+        mi_b_stderr: opt(b_ok, mi_b.stderr),
+        mi_e: opt(b_ok && bl, mi_e.mean),
+        mi_e_stderr: opt(b_ok && bl, mi_e.stderr),
+        mi_j: opt(b_ok && jt, mi_j.mean),
+        mi_j_stderr: opt(b_ok && jt, mi_j.stderr),
+        rsec_mi: opt(b_ok && bl, (0.5 * (mi_b.mean - mi_e.mean)).max(0.0)),
+        rsec_mi_joint: opt(b_ok && jt, (0.5 * (mi_b.mean - mi_j.mean)).max(0.0)),
+    }
+}
+
+fn pooled(rows: &[SlotResult], v: impl Fn(&SlotResult) -> Option<(f64, f64)>) -> Option<(f64, f64)> {
+    let n = rows.len() as f64;
+    let mut m = 0.0;
+    let mut var = 0.0;
+    for r in rows {
+        let (x, se) = v(r)?;
+        m += x;
+        var += se * se;
+    }
+    Some((m / n, var.sqrt() / n))
+}
+
+fn assemble(per_slot: Vec<SlotResult>, cfg: &SimConfig, threads: usize, mean_g: f64, seconds: f64) -> SimReport {
+    let n = per_slot.len() as f64;
+    let asr_analytic = per_slot.iter().map(|r| r.rsec_analytic).sum::<f64>() / n;
+    let base = pooled(&per_slot, |r| Some((r.rsec_empirical?, r.rsec_stderr?)));
+    let joint = pooled(&per_slot, |r| Some((r.rsec_joint_empirical?, r.rsec_joint_stderr?)));
+    let asr_joint_a = cfg
+        .eve
+        .joint()
+        .then(|| per_slot.iter().filter_map(|r| r.rsec_joint_analytic).sum::<f64>() / n);
+    let asr_mi = pooled(&per_slot, |r| Some((r.rsec_mi?, 0.0))).map(|p| p.0);
+    let asr_mi_joint = pooled(&per_slot, |r| Some((r.rsec_mi_joint?, 0.0))).map(|p| p.0);
+    let max_abs_z = per_slot
+        .iter()
+        .flat_map(|r| [Some(r.gamma_b_z), r.gamma_e_z, r.gamma_j_z, r.rate_j_z])
+        .flatten()
+        .fold(0.0f64, |a, z| a.max(z.abs()));
+    let symbols: u64 = per_slot.iter().map(|r| r.symbols).sum();
+    SimReport {
+        asr_analytic,
+        asr_empirical: base.map(|p| p.0),
+        asr_empirical_stderr: base.map(|p| p.1),
+        asr_z: base.map(|p| z_score(p.0, asr_analytic, p.1)),
+        asr_joint_eve_analytic: asr_joint_a,
+        asr_joint_eve_empirical: joint.map(|p| p.0),
+        asr_joint_eve_stderr: joint.map(|p| p.1),
+        asr_joint_eve_z: joint.zip(asr_joint_a).map(|(p, a)| z_score(p.0, a, p.1)),
+        asr_mi,
+        asr_mi_joint,
+        max_abs_z,
+        symbols,
+        seconds,
+        ns_per_symbol: if symbols > 0 { seconds * 1e9 / symbols as f64 } else { 0.0 },
+        threads,
+        g2g_mean_gain: mean_g,
+        config: cfg.clone(),
+        per_slot,
+    }
+}
