@@ -17,12 +17,20 @@ const TRIALS: u64 = 250_000;
 fn bench(c: &mut Criterion) {
     let sys = Scenario::paper().system().unwrap();
     let traj = baseline_trajectory(&sys);
-    let traj: Vec<_> = traj.iter().step_by(traj.len() / SLOTS).take(SLOTS).copied().collect();
+    let traj: Vec<_> = traj
+        .iter()
+        .step_by(traj.len() / SLOTS)
+        .take(SLOTS)
+        .copied()
+        .collect();
     let sched = Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, sys.alpha_bar);
     let mut g = c.benchmark_group("montecarlo");
     g.throughput(Throughput::Elements(SLOTS as u64 * TRIALS));
     g.sample_size(10);
-    for (name, threads) in [("both_eves_gaussian_1_thread", Some(1)), ("both_eves_gaussian_all_threads", None)] {
+    for (name, threads) in [
+        ("both_eves_gaussian_1_thread", Some(1)),
+        ("both_eves_gaussian_all_threads", None),
+    ] {
         let cfg = SimConfig {
             trials: TRIALS,
             batches: 20,
@@ -31,7 +39,13 @@ fn bench(c: &mut Criterion) {
             ..SimConfig::default()
         };
         g.bench_function(name, |b| {
-            b.iter(|| black_box(simulate_schedule(&sys, &sched, &cfg, None).unwrap().asr_empirical))
+            b.iter(|| {
+                black_box(
+                    simulate_schedule(&sys, &sched, &cfg, None)
+                        .unwrap()
+                        .asr_empirical,
+                )
+            })
         });
     }
     g.finish();

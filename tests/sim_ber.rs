@@ -20,7 +20,11 @@ fn check_ber(m: Modulation) {
         ];
         for (k, (e, t, s)) in rows.into_iter().enumerate() {
             let (e, t, s) = (e.unwrap(), t.unwrap(), s.unwrap());
-            assert!((e - t).abs() < 5.0 * s.max(1e-9), "{m:?} rx {k} slot {}: {e} +- {s} vs {t}", r.slot);
+            assert!(
+                (e - t).abs() < 5.0 * s.max(1e-9),
+                "{m:?} rx {k} slot {}: {e} +- {s} vs {t}",
+                r.slot
+            );
             pooled[k].0 += e - t;
             pooled[k].1 += s * s;
         }
@@ -32,7 +36,11 @@ fn check_ber(m: Modulation) {
         assert!(r.rsec_mi.unwrap() >= 0.0);
     }
     for (k, (d, v)) in pooled.into_iter().enumerate() {
-        assert!(d.abs() < 3.0 * v.sqrt(), "{m:?} rx {k}: pooled BER diff {d} vs se {}", v.sqrt());
+        assert!(
+            d.abs() < 3.0 * v.sqrt(),
+            "{m:?} rx {k}: pooled BER diff {d} vs se {}",
+            v.sqrt()
+        );
     }
     assert!(rep.asr_mi.is_some());
 }

@@ -6,7 +6,13 @@ use uavsec::sim::{SimReport, simulate_schedule};
 
 fn fingerprint(r: &SimReport) -> String {
     // Everything except timing.
-    serde_json::to_string(&(&r.per_slot, r.asr_empirical, r.asr_joint_eve_empirical, r.max_abs_z)).unwrap()
+    serde_json::to_string(&(
+        &r.per_slot,
+        r.asr_empirical,
+        r.asr_joint_eve_empirical,
+        r.max_abs_z,
+    ))
+    .unwrap()
 }
 
 #[test]
@@ -18,14 +24,25 @@ fn bit_identical_across_threads_and_runs() {
     let mut prints = Vec::new();
     for t in [1, 2, 4, 4] {
         cfg.threads = Some(t);
-        prints.push(fingerprint(&simulate_schedule(&sys, &sched, &cfg, None).unwrap()));
+        prints.push(fingerprint(
+            &simulate_schedule(&sys, &sched, &cfg, None).unwrap(),
+        ));
     }
-    assert!(prints.iter().all(|p| p == &prints[0]), "results depend on the thread count");
+    assert!(
+        prints.iter().all(|p| p == &prints[0]),
+        "results depend on the thread count"
+    );
     cfg.seed += 1;
-    assert_ne!(fingerprint(&simulate_schedule(&sys, &sched, &cfg, None).unwrap()), prints[0]);
+    assert_ne!(
+        fingerprint(&simulate_schedule(&sys, &sched, &cfg, None).unwrap()),
+        prints[0]
+    );
     cfg.seed -= 1;
     cfg.stream = 1;
-    assert_ne!(fingerprint(&simulate_schedule(&sys, &sched, &cfg, None).unwrap()), prints[0]);
+    assert_ne!(
+        fingerprint(&simulate_schedule(&sys, &sched, &cfg, None).unwrap()),
+        prints[0]
+    );
 }
 
 #[test]

@@ -12,14 +12,19 @@ use uavsec::sim::joint_eve::{JointEve, exp_e1, lmmse_combiner};
 use uavsec::sim::{EveMode, simulate_schedule};
 
 /// h^H R^{-1} h from the explicit mixing of (z, nu_a, nu_e1, nu_e2) into (y1, y2).
-fn brute_force(pa: f64, pb: f64, a: f64, h_ab: f64, h_ae: f64, g: Complex64, p1: f64, p2: f64) -> f64 {
+/// `p1`, `p2`: the LoS phases of Alice-Eve and Alice-Bob.
+fn brute_force(l: &SlotLink, g: Complex64, p1: f64, p2: f64) -> f64 {
+    let (pa, pb, a, h_ab, h_ae) = (l.pa, l.pb, l.alpha, l.h_ab, l.h_ae);
     let he = Complex64::from_polar((pa * h_ae).sqrt(), p1);
     let kz = Complex64::from_polar((pb * h_ab).sqrt(), p2);
     let fwd = (1.0 - a).sqrt() / (pb * h_ab + 1.0).sqrt();
     let zero = Complex64::new(0.0, 0.0);
     let one = Complex64::new(1.0, 0.0);
     // rows: y1, y2; columns: z, nu_a, nu_e1, nu_e2
-    let gm = [[g * pb.sqrt(), zero, one, zero], [he * fwd * kz, he * fwd, zero, one]];
+    let gm = [
+        [g * pb.sqrt(), zero, one, zero],
+        [he * fwd * kz, he * fwd, zero, one],
+    ];
     let mut r = Matrix2::<Complex64>::zeros();
     for i in 0..2 {
         for j in 0..2 {
@@ -42,16 +47,41 @@ fn closed_form_matches_brute_force_lmmse() {
         let h_ae = 10f64.powf(rng.random_range(2.0..5.0));
         let g = Complex64::new(rng.random_range(-3.0..3.0), rng.random_range(-3.0..3.0));
         let (p1, p2) = (rng.random_range(-3.0..3.0), rng.random_range(-3.0..3.0));
-        let bf = brute_force(pa, pb, a, h_ab, h_ae, g, p1, p2);
-        let link = SlotLink { pa, pb, alpha: a, h_ab, h_ae };
+        let bf = brute_force(
+            &SlotLink {
+                pa,
+                pb,
+                alpha: a,
+                h_ab,
+                h_ae,
+            },
+            g,
+            p1,
+            p2,
+        );
+        let link = SlotLink {
+            pa,
+            pb,
+            alpha: a,
+            h_ab,
+            h_ae,
+        };
         let je = JointEve::new(&link, 1.0);
         let cf = je.sinr(pb * g.norm_sqr());
-        assert!((cf - bf).abs() <= 1e-9 * bf.max(1e-12), "closed form {cf} vs brute force {bf}");
+        assert!(
+            (cf - bf).abs() <= 1e-9 * bf.max(1e-12),
+            "closed form {cf} vs brute force {bf}"
+        );
         // The combiner used by the simulator gives the same SINR.
         let he = Complex64::from_polar((pa * h_ae).sqrt(), p1);
         let kz = Complex64::from_polar((pb * h_ab).sqrt(), p2);
         let fwd = (1.0 - a).sqrt() / (pb * h_ab + 1.0).sqrt();
-        let (_, gw) = lmmse_combiner(he * a.sqrt(), he * fwd * kz, 1.0 + (he * fwd).norm_sqr(), g * pb.sqrt());
+        let (_, gw) = lmmse_combiner(
+            he * a.sqrt(),
+            he * fwd * kz,
+            1.0 + (he * fwd).norm_sqr(),
+            g * pb.sqrt(),
+        );
         assert!((gw - bf).abs() <= 1e-9 * bf.max(1e-12));
         // u = 0 is the paper's Eve.
         assert!((je.sinr(0.0) - link.sinr_eve()).abs() <= 1e-12 * link.sinr_eve().max(1e-300));
@@ -75,7 +105,11 @@ fn expect_exp(mu: f64, phi: impl Fn(f64) -> f64) -> f64 {
 fn ergodic_averages_match_quadrature() {
     for x in [0.01, 0.5, 0.999, 1.0, 3.0, 40.0, 1e4] {
         let q = expect_exp(1.0, |u| 1.0 / (x + u));
-        assert!((exp_e1(x) - q).abs() < 1e-8 * q, "f({x}) = {} vs {q}", exp_e1(x));
+        assert!(
+            (exp_e1(x) - q).abs() < 1e-8 * q,
+            "f({x}) = {} vs {q}",
+            exp_e1(x)
+        );
     }
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
     for _ in 0..50 {
@@ -89,8 +123,14 @@ fn ergodic_averages_match_quadrature() {
         let je = JointEve::new(&link, 10f64.powf(rng.random_range(-3.0..4.0)));
         let qr = expect_exp(je.mu, |u| je.sinr(u).ln_1p() / std::f64::consts::LN_2);
         let qs = expect_exp(je.mu, |u| je.sinr(u));
-        assert!((je.ergodic_rate() - qr).abs() < 1e-8 * qr.max(1e-12), "{je:?}");
-        assert!((je.ergodic_sinr() - qs).abs() < 1e-8 * qs.max(1e-12), "{je:?}");
+        assert!(
+            (je.ergodic_rate() - qr).abs() < 1e-8 * qr.max(1e-12),
+            "{je:?}"
+        );
+        assert!(
+            (je.ergodic_sinr() - qs).abs() < 1e-8 * qs.max(1e-12),
+            "{je:?}"
+        );
     }
 }
 
@@ -99,7 +139,13 @@ fn sampled_anera(sys: &uavsec::model::System) -> Schedule {
     let s = anera(sys);
     let idx: Vec<usize> = (0..s.len()).step_by(5).collect();
     let pick = |v: &Vec<f64>| idx.iter().map(|&k| v[k]).collect();
-    Schedule { x: pick(&s.x), y: pick(&s.y), pa: pick(&s.pa), pb: pick(&s.pb), alpha: pick(&s.alpha) }
+    Schedule {
+        x: pick(&s.x),
+        y: pick(&s.y),
+        pa: pick(&s.pa),
+        pb: pick(&s.pb),
+        alpha: pick(&s.alpha),
+    }
 }
 
 fn check_joint(eta: f64, g2g_scale: f64) {
@@ -113,12 +159,27 @@ fn check_joint(eta: f64, g2g_scale: f64) {
         rep.asr_joint_eve_stderr.unwrap(),
         rep.asr_joint_eve_analytic.unwrap(),
     );
-    assert!((emp - ana).abs() < 3.0 * se, "eta {eta} x{g2g_scale}: {emp} +- {se} vs {ana}");
+    assert!(
+        (emp - ana).abs() < 3.0 * se,
+        "eta {eta} x{g2g_scale}: {emp} +- {se} vs {ana}"
+    );
     assert!(rep.max_abs_z < 5.0, "eta {eta}: max |z| {}", rep.max_abs_z);
     // Pooled ergodic rate of the joint Eve.
-    let d: f64 = rep.per_slot.iter().map(|r| r.rate_j_empirical.unwrap() - r.rate_j_analytic.unwrap()).sum();
-    let v: f64 = rep.per_slot.iter().map(|r| r.rate_j_stderr.unwrap().powi(2)).sum();
-    assert!(d.abs() < 3.0 * v.sqrt(), "eta {eta}: pooled rate_j diff {d} vs se {}", v.sqrt());
+    let d: f64 = rep
+        .per_slot
+        .iter()
+        .map(|r| r.rate_j_empirical.unwrap() - r.rate_j_analytic.unwrap())
+        .sum();
+    let v: f64 = rep
+        .per_slot
+        .iter()
+        .map(|r| r.rate_j_stderr.unwrap().powi(2))
+        .sum();
+    assert!(
+        d.abs() < 3.0 * v.sqrt(),
+        "eta {eta}: pooled rate_j diff {d} vs se {}",
+        v.sqrt()
+    );
     // The joint Eve is never worse than the baseline Eve.
     for r in &rep.per_slot {
         assert!(r.rate_j_analytic.unwrap() >= r.rate_e_analytic - 1e-15);
@@ -155,11 +216,24 @@ fn zero_g2g_reduces_to_baseline_eve() {
     cfg.eve = EveMode::Both;
     let rep = simulate_schedule(&sys, &sched, &cfg, None).unwrap();
     let ana = rep.asr_joint_eve_analytic.unwrap();
-    assert!((ana - rep.asr_analytic).abs() <= 1e-12, "{ana} vs {}", rep.asr_analytic);
+    assert!(
+        (ana - rep.asr_analytic).abs() <= 1e-12,
+        "{ana} vs {}",
+        rep.asr_analytic
+    );
     for r in &rep.per_slot {
         assert!((r.rate_j_analytic.unwrap() - r.rate_e_analytic).abs() <= 1e-12);
-        assert!((r.gamma_j_analytic.unwrap() - r.gamma_e_analytic).abs() <= 1e-12 * r.gamma_e_analytic);
+        assert!(
+            (r.gamma_j_analytic.unwrap() - r.gamma_e_analytic).abs() <= 1e-12 * r.gamma_e_analytic
+        );
     }
-    let (emp, se) = (rep.asr_joint_eve_empirical.unwrap(), rep.asr_joint_eve_stderr.unwrap());
-    assert!((emp - rep.asr_analytic).abs() < 3.0 * se, "{emp} +- {se} vs {}", rep.asr_analytic);
+    let (emp, se) = (
+        rep.asr_joint_eve_empirical.unwrap(),
+        rep.asr_joint_eve_stderr.unwrap(),
+    );
+    assert!(
+        (emp - rep.asr_analytic).abs() < 3.0 * se,
+        "{emp} +- {se} vs {}",
+        rep.asr_analytic
+    );
 }

@@ -16,25 +16,39 @@ fn check_pass(schedule: &uavsec::model::Schedule, name: &str) {
     let sys = paper_system();
     let mut cfg = config(100_000);
     cfg.eve = EveMode::Baseline;
-    let (v, rep) = validate_closed_forms(&sys, schedule, &cfg, &ClosedForms::default(), None).unwrap();
+    let (v, rep) =
+        validate_closed_forms(&sys, schedule, &cfg, &ClosedForms::default(), None).unwrap();
     assert!(v.pass, "{name}: {v:?}");
-    let (emp, se) = (rep.asr_empirical.unwrap(), rep.asr_empirical_stderr.unwrap());
+    let (emp, se) = (
+        rep.asr_empirical.unwrap(),
+        rep.asr_empirical_stderr.unwrap(),
+    );
     assert!(se > 0.0);
     assert!(
         (emp - rep.asr_analytic).abs() < 3.0 * se,
         "{name}: ASR {emp} +- {se} vs {}",
         rep.asr_analytic
     );
-    assert!(serde_json::to_string(&rep).unwrap().find("null").is_none() || true);
     for r in &rep.per_slot {
-        for x in [r.gamma_b_empirical, r.gamma_b_stderr, r.gamma_b_z, r.rate_b_empirical] {
+        for x in [
+            r.gamma_b_empirical,
+            r.gamma_b_stderr,
+            r.gamma_b_z,
+            r.rate_b_empirical,
+        ] {
             assert!(x.is_finite(), "{name}: slot {} has {x}", r.slot);
         }
     }
     // Injected perturbations must fail on the same report.
     for forms in [
-        ClosedForms { gamma_e: gamma_e_perturbed, ..ClosedForms::default() },
-        ClosedForms { gamma_b: gamma_b_perturbed, ..ClosedForms::default() },
+        ClosedForms {
+            gamma_e: gamma_e_perturbed,
+            ..ClosedForms::default()
+        },
+        ClosedForms {
+            gamma_b: gamma_b_perturbed,
+            ..ClosedForms::default()
+        },
     ] {
         let bad = validate_report(&sys, schedule, &rep, &forms, Criteria::default()).unwrap();
         assert!(!bad.pass, "{name}: perturbed closed form passed: {bad:?}");
@@ -61,8 +75,15 @@ fn zero_power_slot_has_zero_sinr_and_no_nan() {
     s.pa[1] = 0.0;
     s.alpha[2] = 0.0;
     let rep = uavsec::sim::simulate_schedule(&sys, &s, &config(20_000), None).unwrap();
-    let json = serde_json::to_string(&rep).unwrap();
-    assert!(!json.contains("NaN") && !json.contains("null,\"gamma_e_stderr\"") , "{json}");
+    // serde_json writes NaN as null: the only nulls allowed are the BER / MI
+    // fields, which are None for Gaussian symbols.
+    let json = serde_json::to_value(&rep).unwrap();
+    for row in json["per_slot"].as_array().unwrap() {
+        for (k, v) in row.as_object().unwrap() {
+            let allowed = k.starts_with("ber_") || k.starts_with("mi_") || k.starts_with("rsec_mi");
+            assert!(!v.is_null() || allowed, "slot {}: {k} is null", row["slot"]);
+        }
+    }
     for k in [1, 2] {
         let r = &rep.per_slot[k];
         assert_eq!(r.gamma_b_analytic, 0.0);

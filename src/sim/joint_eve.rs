@@ -147,7 +147,12 @@ impl JointEve {
 /// Eve's coefficients `c_s`, `c_z`, `d2 = 1 + |c_n|^2` (module docs) and the
 /// phase-I coefficient `v1 = sqrt(Pb) g_be`.
 #[inline]
-pub fn lmmse_combiner(c_s: Complex64, c_z: Complex64, d2: f64, v1: Complex64) -> ([Complex64; 2], f64) {
+pub fn lmmse_combiner(
+    c_s: Complex64,
+    c_z: Complex64,
+    d2: f64,
+    v1: Complex64,
+) -> ([Complex64; 2], f64) {
     let t = c_z.conj() * c_s / d2;
     let den = 1.0 + v1.norm_sqr() + c_z.norm_sqr() / d2;
     let w1 = -v1 * t / den;

@@ -128,7 +128,7 @@ pub fn q_function(x: f64) -> f64 {
 /// `log2 M - log2 sum_x' exp(-(|r - x'|^2 - |r - s|^2) / sigma2)`.
 /// Its mean over symbols is I(X; Y) (with the true sigma2). `sigma2 = inf` gives 0.
 pub fn mi_sample(points: &[Complex64], s: Complex64, r: Complex64, sigma2: f64) -> f64 {
-    if points.is_empty() || !(sigma2 < f64::INFINITY) {
+    if points.is_empty() || sigma2.is_nan() || sigma2 == f64::INFINITY {
         return 0.0;
     }
     let d0 = (r - s).norm_sqr();

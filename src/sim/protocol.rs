@@ -216,7 +216,11 @@ pub fn run_item<R: Rng + ?Sized>(ch: &SlotChannel, plan: &ItemPlan, rng: &mut R)
         if plan.joint {
             let err = err.max(f64::MIN_POSITIVE);
             out.joint_rate_sum += mf * (digamma(mf) - err.ln()) / LN_2;
-            let g_hat = if len >= 2 { (mf - 1.0) / err - 1.0 } else { 1.0 / err - 1.0 };
+            let g_hat = if len >= 2 {
+                (mf - 1.0) / err - 1.0
+            } else {
+                1.0 / err - 1.0
+            };
             out.joint_sinr_sum += mf * g_hat;
             out.joint_cond_rate_sum += mf * gamma_j.ln_1p() / LN_2;
             out.joint_weight += mf;

@@ -94,7 +94,10 @@ impl SimConfig {
             return Err(Error::input("batches", "must be >= 2"));
         }
         if self.trials < 3 * self.batches as u64 {
-            return Err(Error::input("trials", format!("must be >= 3 * batches = {}", 3 * self.batches)));
+            return Err(Error::input(
+                "trials",
+                format!("must be >= 3 * batches = {}", 3 * self.batches),
+            ));
         }
         if self.coherence_symbols == 0 {
             return Err(Error::input("coherence_symbols", "must be >= 1"));
@@ -216,7 +219,15 @@ fn check_schedule(sched: &Schedule) -> Result<()> {
     if n == 0 {
         return Err(Error::input("schedule", "has no slot"));
     }
-    if [sched.y.len(), sched.pa.len(), sched.pb.len(), sched.alpha.len()].iter().any(|&l| l != n) {
+    if [
+        sched.y.len(),
+        sched.pa.len(),
+        sched.pb.len(),
+        sched.alpha.len(),
+    ]
+    .iter()
+    .any(|&l| l != n)
+    {
         return Err(Error::input("schedule", "fields have different lengths"));
     }
     if !sched.is_finite() {
@@ -224,7 +235,10 @@ fn check_schedule(sched: &Schedule) -> Result<()> {
     }
     for k in 0..n {
         if sched.pa[k] < 0.0 || sched.pb[k] < 0.0 || !(0.0..=1.0).contains(&sched.alpha[k]) {
-            return Err(Error::input("schedule", format!("slot {k}: powers must be >= 0, alpha in [0, 1]")));
+            return Err(Error::input(
+                "schedule",
+                format!("slot {k}: powers must be >= 0, alpha in [0, 1]"),
+            ));
         }
     }
     Ok(())
@@ -294,9 +308,16 @@ fn ratio(num: f64, den: f64) -> f64 {
     if den > 0.0 { num / den } else { 0.0 }
 }
 
-fn reduce_slot(slot: usize, link: &crate::model::SlotLink, mean_g: f64, cfg: &SimConfig, it: &[ItemOut]) -> SlotResult {
+fn reduce_slot(
+    slot: usize,
+    link: &crate::model::SlotLink,
+    mean_g: f64,
+    cfg: &SimConfig,
+    it: &[ItemOut],
+) -> SlotResult {
     let (bl, jt) = (cfg.eve.baseline(), cfg.eve.joint());
-    let stat = |f: &dyn Fn(&ItemOut) -> f64| -> MeanSe { mean_se(&it.iter().map(f).collect::<Vec<_>>()) };
+    let stat =
+        |f: &dyn Fn(&ItemOut) -> f64| -> MeanSe { mean_se(&it.iter().map(f).collect::<Vec<_>>()) };
     let gb = stat(&|o| o.bob.sinr());
     let ge = stat(&|o| o.eve.sinr());
     let rb = stat(&|o| log2_1p(o.bob.sinr()));
@@ -305,7 +326,10 @@ fn reduce_slot(slot: usize, link: &crate::model::SlotLink, mean_g: f64, cfg: &Si
     let gj = stat(&|o| ratio(o.joint_sinr_sum, o.joint_weight));
     let rj = stat(&|o| ratio(o.joint_rate_sum, o.joint_weight));
     let dsec_j = stat(&|o| 0.5 * (log2_1p(o.bob.sinr()) - ratio(o.joint_rate_sum, o.joint_weight)));
-    let (w_sum, c_sum): (f64, f64) = it.iter().map(|o| (o.joint_weight, o.joint_cond_rate_sum)).fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+    let (w_sum, c_sum): (f64, f64) = it
+        .iter()
+        .map(|o| (o.joint_weight, o.joint_cond_rate_sum))
+        .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
     let je = JointEve::new(link, mean_g);
     let (gb_a, ge_a) = (link.sinr_bob(), link.sinr_eve());
     let (rb_a, re_a) = (log2_1p(gb_a), log2_1p(ge_a));
@@ -317,7 +341,10 @@ fn reduce_slot(slot: usize, link: &crate::model::SlotLink, mean_g: f64, cfg: &Si
     let ber = |k: usize| stat(&|o: &ItemOut| ratio(o.bit_errors[k] as f64, o.bits[k] as f64));
     let (ber_b, ber_e, ber_j) = (ber(0), ber(1), ber(2));
     let bits_j: u64 = it.iter().map(|o| o.bits[2]).sum();
-    let ber_j_th = ratio(it.iter().map(|o| o.joint_ber_theory_sum).sum(), bits_j as f64);
+    let ber_j_th = ratio(
+        it.iter().map(|o| o.joint_ber_theory_sum).sum(),
+        bits_j as f64,
+    );
     let ber_b_th = cfg.modulation.ber_theory(gb_a);
     let ber_e_th = cfg.modulation.ber_theory(ge_a);
     let mi = |k: usize| stat(&|o: &ItemOut| ratio(o.mi_sum[k], o.mi_count[k] as f64));
@@ -356,7 +383,10 @@ fn reduce_slot(slot: usize, link: &crate::model::SlotLink, mean_g: f64, cfg: &Si
         rsec_joint_analytic: opt(jt, (0.5 * (rb_a - rj_a)).max(0.0)),
         rsec_joint_empirical: opt(jt, sec_j_signed.max(0.0)),
         rsec_joint_stderr: opt(jt, dsec_j.stderr),
-        rsec_joint_z: opt(jt, z_score(sec_j_signed, 0.5 * (rb_a - rj_a), dsec_j.stderr)),
+        rsec_joint_z: opt(
+            jt,
+            z_score(sec_j_signed, 0.5 * (rb_a - rj_a), dsec_j.stderr),
+        ),
         ber_b_theory: ber_b_th,
         ber_b_empirical: opt(b_ok, ber_b.mean),
         ber_b_stderr: opt(b_ok, ber_b.stderr),
@@ -364,7 +394,9 @@ fn reduce_slot(slot: usize, link: &crate::model::SlotLink, mean_g: f64, cfg: &Si
         ber_e_theory: ber_e_th.filter(|_| bl),
         ber_e_empirical: opt(b_ok && bl, ber_e.mean),
         ber_e_stderr: opt(b_ok && bl, ber_e.stderr),
-        ber_e_z: ber_e_th.filter(|_| bl).map(|t| z_score(ber_e.mean, t, ber_e.stderr)),
+        ber_e_z: ber_e_th
+            .filter(|_| bl)
+            .map(|t| z_score(ber_e.mean, t, ber_e.stderr)),
         ber_j_theory: opt(b_ok && jt, ber_j_th),
         ber_j_empirical: opt(b_ok && jt, ber_j.mean),
         ber_j_stderr: opt(b_ok && jt, ber_j.stderr),
@@ -380,7 +412,10 @@ fn reduce_slot(slot: usize, link: &crate::model::SlotLink, mean_g: f64, cfg: &Si
     }
 }
 
-fn pooled(rows: &[SlotResult], v: impl Fn(&SlotResult) -> Option<(f64, f64)>) -> Option<(f64, f64)> {
+fn pooled(
+    rows: &[SlotResult],
+    v: impl Fn(&SlotResult) -> Option<(f64, f64)>,
+) -> Option<(f64, f64)> {
     let n = rows.len() as f64;
     let mut m = 0.0;
     let mut var = 0.0;
@@ -392,15 +427,26 @@ fn pooled(rows: &[SlotResult], v: impl Fn(&SlotResult) -> Option<(f64, f64)>) ->
     Some((m / n, var.sqrt() / n))
 }
 
-fn assemble(per_slot: Vec<SlotResult>, cfg: &SimConfig, threads: usize, mean_g: f64, seconds: f64) -> SimReport {
+fn assemble(
+    per_slot: Vec<SlotResult>,
+    cfg: &SimConfig,
+    threads: usize,
+    mean_g: f64,
+    seconds: f64,
+) -> SimReport {
     let n = per_slot.len() as f64;
     let asr_analytic = per_slot.iter().map(|r| r.rsec_analytic).sum::<f64>() / n;
     let base = pooled(&per_slot, |r| Some((r.rsec_empirical?, r.rsec_stderr?)));
-    let joint = pooled(&per_slot, |r| Some((r.rsec_joint_empirical?, r.rsec_joint_stderr?)));
-    let asr_joint_a = cfg
-        .eve
-        .joint()
-        .then(|| per_slot.iter().filter_map(|r| r.rsec_joint_analytic).sum::<f64>() / n);
+    let joint = pooled(&per_slot, |r| {
+        Some((r.rsec_joint_empirical?, r.rsec_joint_stderr?))
+    });
+    let asr_joint_a = cfg.eve.joint().then(|| {
+        per_slot
+            .iter()
+            .filter_map(|r| r.rsec_joint_analytic)
+            .sum::<f64>()
+            / n
+    });
     let asr_mi = pooled(&per_slot, |r| Some((r.rsec_mi?, 0.0))).map(|p| p.0);
     let asr_mi_joint = pooled(&per_slot, |r| Some((r.rsec_mi_joint?, 0.0))).map(|p| p.0);
     let max_abs_z = per_slot
@@ -423,7 +469,11 @@ fn assemble(per_slot: Vec<SlotResult>, cfg: &SimConfig, threads: usize, mean_g: 
         max_abs_z,
         symbols,
         seconds,
-        ns_per_symbol: if symbols > 0 { seconds * 1e9 / symbols as f64 } else { 0.0 },
+        ns_per_symbol: if symbols > 0 {
+            seconds * 1e9 / symbols as f64
+        } else {
+            0.0
+        },
         threads,
         g2g_mean_gain: mean_g,
         config: cfg.clone(),

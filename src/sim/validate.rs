@@ -72,7 +72,13 @@ fn pooled_rel_err(pairs: impl Iterator<Item = (f64, f64)>) -> f64 {
 
 /// Judge `report` (from `simulate_schedule(sys, sched, ..)` with the baseline
 /// Eve) against the closed forms `forms`.
-pub fn validate_report(sys: &System, sched: &Schedule, report: &SimReport, forms: &ClosedForms, criteria: Criteria) -> Result<Validation> {
+pub fn validate_report(
+    sys: &System,
+    sched: &Schedule,
+    report: &SimReport,
+    forms: &ClosedForms,
+    criteria: Criteria,
+) -> Result<Validation> {
     if report.per_slot.len() != sched.len() {
         return Err(Error::input("report", "does not belong to this schedule"));
     }
@@ -84,12 +90,18 @@ pub fn validate_report(sys: &System, sched: &Schedule, report: &SimReport, forms
         let link = sched.link(sys, n);
         let (gb, ge) = ((forms.gamma_b)(&link), (forms.gamma_e)(&link));
         let (Some(ge_emp), Some(ge_se)) = (r.gamma_e_empirical, r.gamma_e_stderr) else {
-            return Err(Error::input("eve", "validate needs the baseline Eve (EveMode::Baseline or Both)"));
+            return Err(Error::input(
+                "eve",
+                "validate needs the baseline Eve (EveMode::Baseline or Both)",
+            ));
         };
         pairs_b.push((r.gamma_b_empirical, gb));
         pairs_e.push((ge_emp, ge));
         let zs = [
-            ("gamma_b", Some(z_score(r.gamma_b_empirical, gb, r.gamma_b_stderr))),
+            (
+                "gamma_b",
+                Some(z_score(r.gamma_b_empirical, gb, r.gamma_b_stderr)),
+            ),
             ("gamma_e", Some(z_score(ge_emp, ge, ge_se))),
             ("gamma_j", r.gamma_j_z),
             ("rate_j", r.rate_j_z),
@@ -105,11 +117,17 @@ pub fn validate_report(sys: &System, sched: &Schedule, report: &SimReport, forms
     let rel_b = pooled_rel_err(pairs_b.into_iter());
     let rel_e = pooled_rel_err(pairs_e.into_iter());
     if worst.0 >= criteria.max_abs_z {
-        failures.push(format!("|z| = {:.2} for {} at slot {} (limit {})", worst.0, worst.2, worst.1, criteria.max_abs_z));
+        failures.push(format!(
+            "|z| = {:.2} for {} at slot {} (limit {})",
+            worst.0, worst.2, worst.1, criteria.max_abs_z
+        ));
     }
     for (name, rel) in [("gamma_B", rel_b), ("gamma_E", rel_e)] {
-        if !(rel < criteria.max_rel_err) {
-            failures.push(format!("pooled relative error of {name} = {rel:.3e} (limit {:.1e})", criteria.max_rel_err));
+        if rel.is_nan() || rel >= criteria.max_rel_err {
+            failures.push(format!(
+                "pooled relative error of {name} = {rel:.3e} (limit {:.1e})",
+                criteria.max_rel_err
+            ));
         }
     }
     Ok(Validation {
