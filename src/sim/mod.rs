@@ -17,6 +17,7 @@ pub mod estimators;
 pub mod joint_eve;
 pub mod modulation;
 pub mod protocol;
+pub mod report;
 pub mod rng;
 pub mod runner;
 pub mod validate;

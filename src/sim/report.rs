@@ -1,0 +1,169 @@
+//! The report types and the pooling of slots into ASRs.
+
+use super::estimators::z_score;
+use super::runner::SimConfig;
+use serde::Serialize;
+
+/// Per-slot results: analytic value, empirical estimate, its standard error and
+/// the z-score of their difference. `_e_` is the baseline Eve, `_j_` the joint
+/// Eve (ergodic over the G2G fading); None when that receiver is not simulated
+/// or the alphabet has no bits (BER) / is Gaussian (MI).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SlotResult {
+    pub slot: usize,
+    pub symbols: u64,
+    pub gamma_b_analytic: f64,
+    pub gamma_b_empirical: f64,
+    pub gamma_b_stderr: f64,
+    pub gamma_b_z: f64,
+    pub rate_b_analytic: f64,
+    pub rate_b_empirical: f64,
+    pub rate_b_stderr: f64,
+    pub gamma_e_analytic: f64,
+    pub gamma_e_empirical: Option<f64>,
+    pub gamma_e_stderr: Option<f64>,
+    pub gamma_e_z: Option<f64>,
+    pub rate_e_analytic: f64,
+    pub rate_e_empirical: Option<f64>,
+    pub rate_e_stderr: Option<f64>,
+    /// 0.5 [log2(1+gamma_B) - log2(1+gamma_E)]^+ (eq. (11)).
+    pub rsec_analytic: f64,
+    pub rsec_empirical: Option<f64>,
+    pub rsec_stderr: Option<f64>,
+    /// z of the signed (before [.]^+) difference.
+    pub rsec_z: Option<f64>,
+    /// Ergodic E gamma_J and E log2(1 + gamma_J).
+    pub gamma_j_analytic: Option<f64>,
+    pub gamma_j_empirical: Option<f64>,
+    pub gamma_j_stderr: Option<f64>,
+    pub gamma_j_z: Option<f64>,
+    pub rate_j_analytic: Option<f64>,
+    pub rate_j_empirical: Option<f64>,
+    pub rate_j_stderr: Option<f64>,
+    pub rate_j_z: Option<f64>,
+    /// Mean of log2(1 + gamma_J(u_k)) over the drawn blocks (fading realised, noise averaged).
+    pub rate_j_conditional: Option<f64>,
+    pub rsec_joint_analytic: Option<f64>,
+    pub rsec_joint_empirical: Option<f64>,
+    pub rsec_joint_stderr: Option<f64>,
+    pub rsec_joint_z: Option<f64>,
+    pub ber_b_theory: Option<f64>,
+    pub ber_b_empirical: Option<f64>,
+    pub ber_b_stderr: Option<f64>,
+    pub ber_b_z: Option<f64>,
+    pub ber_e_theory: Option<f64>,
+    pub ber_e_empirical: Option<f64>,
+    pub ber_e_stderr: Option<f64>,
+    pub ber_e_z: Option<f64>,
+    /// Theory averaged over the drawn blocks' gamma_J(u_k).
+    pub ber_j_theory: Option<f64>,
+    pub ber_j_empirical: Option<f64>,
+    pub ber_j_stderr: Option<f64>,
+    pub ber_j_z: Option<f64>,
+    /// Finite-alphabet mutual information (bit/symbol) at Bob and the Eves.
+    pub mi_b: Option<f64>,
+    pub mi_b_stderr: Option<f64>,
+    pub mi_e: Option<f64>,
+    pub mi_e_stderr: Option<f64>,
+    pub mi_j: Option<f64>,
+    pub mi_j_stderr: Option<f64>,
+    /// 0.5 [I_B - I_E]^+ and 0.5 [I_B - I_J]^+.
+    pub rsec_mi: Option<f64>,
+    pub rsec_mi_joint: Option<f64>,
+}
+
+/// The whole run. ASRs pool the slots: stderr = sqrt(sum of per-slot variances) / N.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SimReport {
+    pub per_slot: Vec<SlotResult>,
+    pub asr_analytic: f64,
+    pub asr_empirical: Option<f64>,
+    pub asr_empirical_stderr: Option<f64>,
+    pub asr_z: Option<f64>,
+    pub asr_joint_eve_analytic: Option<f64>,
+    pub asr_joint_eve_empirical: Option<f64>,
+    pub asr_joint_eve_stderr: Option<f64>,
+    pub asr_joint_eve_z: Option<f64>,
+    /// Finite-alphabet ASRs (mean of rsec_mi / rsec_mi_joint).
+    pub asr_mi: Option<f64>,
+    pub asr_mi_joint: Option<f64>,
+    /// Largest |z| over gamma_B, gamma_E, E gamma_J and E log2(1+gamma_J) of all slots.
+    pub max_abs_z: f64,
+    /// Symbols simulated in total.
+    pub symbols: u64,
+    pub seconds: f64,
+    pub ns_per_symbol: f64,
+    pub threads: usize,
+    /// E|g_be|^2 used (after g2g_scale).
+    pub g2g_mean_gain: f64,
+    pub config: SimConfig,
+}
+
+fn pooled(
+    rows: &[SlotResult],
+    v: impl Fn(&SlotResult) -> Option<(f64, f64)>,
+) -> Option<(f64, f64)> {
+    let n = rows.len() as f64;
+    let mut m = 0.0;
+    let mut var = 0.0;
+    for r in rows {
+        let (x, se) = v(r)?;
+        m += x;
+        var += se * se;
+    }
+    Some((m / n, var.sqrt() / n))
+}
+
+pub(crate) fn assemble(
+    per_slot: Vec<SlotResult>,
+    cfg: &SimConfig,
+    threads: usize,
+    mean_g: f64,
+    seconds: f64,
+) -> SimReport {
+    let n = per_slot.len() as f64;
+    let asr_analytic = per_slot.iter().map(|r| r.rsec_analytic).sum::<f64>() / n;
+    let base = pooled(&per_slot, |r| Some((r.rsec_empirical?, r.rsec_stderr?)));
+    let joint = pooled(&per_slot, |r| {
+        Some((r.rsec_joint_empirical?, r.rsec_joint_stderr?))
+    });
+    let asr_joint_a = cfg.eve.joint().then(|| {
+        per_slot
+            .iter()
+            .filter_map(|r| r.rsec_joint_analytic)
+            .sum::<f64>()
+            / n
+    });
+    let asr_mi = pooled(&per_slot, |r| Some((r.rsec_mi?, 0.0))).map(|p| p.0);
+    let asr_mi_joint = pooled(&per_slot, |r| Some((r.rsec_mi_joint?, 0.0))).map(|p| p.0);
+    let max_abs_z = per_slot
+        .iter()
+        .flat_map(|r| [Some(r.gamma_b_z), r.gamma_e_z, r.gamma_j_z, r.rate_j_z])
+        .flatten()
+        .fold(0.0f64, |a, z| a.max(z.abs()));
+    let symbols: u64 = per_slot.iter().map(|r| r.symbols).sum();
+    SimReport {
+        asr_analytic,
+        asr_empirical: base.map(|p| p.0),
+        asr_empirical_stderr: base.map(|p| p.1),
+        asr_z: base.map(|p| z_score(p.0, asr_analytic, p.1)),
+        asr_joint_eve_analytic: asr_joint_a,
+        asr_joint_eve_empirical: joint.map(|p| p.0),
+        asr_joint_eve_stderr: joint.map(|p| p.1),
+        asr_joint_eve_z: joint.zip(asr_joint_a).map(|(p, a)| z_score(p.0, a, p.1)),
+        asr_mi,
+        asr_mi_joint,
+        max_abs_z,
+        symbols,
+        seconds,
+        ns_per_symbol: if symbols > 0 {
+            seconds * 1e9 / symbols as f64
+        } else {
+            0.0
+        },
+        threads,
+        g2g_mean_gain: mean_g,
+        config: cfg.clone(),
+        per_slot,
+    }
+}
