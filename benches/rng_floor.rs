@@ -16,8 +16,12 @@ fn bench(c: &mut Criterion) {
     g.throughput(Throughput::Elements(SYMBOLS));
     g.sample_size(10);
     g.bench_function("12_normals_per_symbol_1_thread", |b| {
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+        let mut seed = 0u64;
         b.iter(|| {
+            // A local generator (as in the simulator's work items), so that its
+            // state can live in registers.
+            seed += 1;
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
             let mut acc = 0.0f64;
             for _ in 0..SYMBOLS {
                 for _ in 0..12 {

@@ -73,6 +73,9 @@ pub struct SlotResult {
 }
 
 /// The whole run. ASRs pool the slots: stderr = sqrt(sum of per-slot variances) / N.
+/// Every field except `seconds`, `ns_per_symbol`, `threads` and `config.threads`
+/// depends only on (system, schedule, config without threads): bit-identical for any
+/// thread count.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SimReport {
     pub per_slot: Vec<SlotResult>,
