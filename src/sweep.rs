@@ -135,3 +135,58 @@ pub fn run_sweep(
         })
         .collect()
 }
+
+/// Monte-Carlo summary of one (grid point, scheme).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepMc {
+    pub asr_empirical: f64,
+    pub asr_empirical_stderr: f64,
+    pub asr_joint_eve_analytic: f64,
+    pub asr_joint_eve_empirical: f64,
+    pub asr_joint_eve_stderr: f64,
+    pub max_abs_z: f64,
+}
+
+/// Simulate every solved schedule of a sweep; work item (point k, scheme s)
+/// uses random stream `k * 8 + s`, so results do not depend on the threads.
+pub fn simulate_sweep(
+    base: &Scenario,
+    grid: &Grid,
+    results: &[Vec<Solution>],
+    cfg: &crate::sim::SimConfig,
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<Vec<SweepMc>>> {
+    results
+        .par_iter()
+        .enumerate()
+        .map(|(k, row)| {
+            let sys = grid.scenario(base, k).system()?;
+            let out = row
+                .iter()
+                .map(|sol| {
+                    let c = crate::sim::SimConfig {
+                        stream: k as u64 * 8 + sol.scheme.index(),
+                        eve: crate::sim::EveMode::Both,
+                        ..cfg.clone()
+                    };
+                    let r = crate::sim::simulate_schedule(
+                        &sol.scheme.system(&sys),
+                        &sol.schedule,
+                        &c,
+                        None,
+                    )?;
+                    Ok(SweepMc {
+                        asr_empirical: r.asr_empirical.unwrap_or(0.0),
+                        asr_empirical_stderr: r.asr_empirical_stderr.unwrap_or(0.0),
+                        asr_joint_eve_analytic: r.asr_joint_eve_analytic.unwrap_or(0.0),
+                        asr_joint_eve_empirical: r.asr_joint_eve_empirical.unwrap_or(0.0),
+                        asr_joint_eve_stderr: r.asr_joint_eve_stderr.unwrap_or(0.0),
+                        max_abs_z: r.max_abs_z,
+                    })
+                })
+                .collect::<Result<Vec<_>>>()?;
+            done();
+            Ok(out)
+        })
+        .collect()
+}

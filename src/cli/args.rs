@@ -3,7 +3,7 @@
 use crate::error::Result;
 use crate::io::{Overrides, load_scenario};
 use crate::scenario::Scenario;
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 #[derive(Debug, Parser)]
@@ -26,6 +26,10 @@ pub enum Command {
     Solve(SolveArgs),
     /// Solve (and optionally simulate) over a grid of duration, P_ave and lambda.
     Sweep(SweepArgs),
+    /// Solve, then simulate the two-phase protocol symbol by symbol (Monte Carlo).
+    Simulate(SimulateArgs),
+    /// Check the closed forms of gamma_B and gamma_E against the Monte Carlo, slot by slot.
+    Validate(ValidateArgs),
 }
 
 /// The scenario file and the overrides every command takes.
@@ -148,4 +152,82 @@ pub struct SweepArgs {
     pub quiet: bool,
     #[command(flatten)]
     pub output: OutputArgs,
+}
+
+/// Eavesdropper receivers to simulate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum EveArg {
+    Baseline,
+    Joint,
+    Both,
+}
+
+/// Information symbols.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModulationArg {
+    Gaussian,
+    Qpsk,
+    #[value(name = "16qam")]
+    Qam16,
+}
+
+/// Monte-Carlo options shared by `simulate` and `validate`.
+#[derive(Debug, Args, Clone)]
+pub struct MonteCarloArgs {
+    /// Symbols per slot: an integer >= 1 (1e5, 100000 and 1_000_000 are accepted).
+    #[arg(
+        long,
+        default_value = "1e5",
+        value_name = "K",
+        allow_hyphen_values = true
+    )]
+    pub trials: String,
+    /// Batches per slot for the batch-means standard errors (>= 2).
+    #[arg(long, default_value_t = 50, value_name = "B")]
+    pub batches: u32,
+    /// Worker threads (default: all cores); results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Read the schedules from an earlier `solve` output instead of solving.
+    #[arg(long, value_name = "FILE.h5")]
+    pub schedule: Option<PathBuf>,
+    /// Silence the progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub mc: MonteCarloArgs,
+    /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, a comma list, or all.
+    #[arg(long, default_value = "JTDORA", value_name = "NAME|all")]
+    pub scheme: String,
+    /// Eavesdropper receivers: the paper's (baseline), phase I + II (joint), or both.
+    #[arg(long, value_enum, default_value_t = EveArg::Both)]
+    pub eve: EveArg,
+    /// Information symbols.
+    #[arg(long, value_enum, default_value_t = ModulationArg::Gaussian)]
+    pub modulation: ModulationArg,
+    /// Also print the per-slot table.
+    #[arg(long)]
+    pub per_slot: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub mc: MonteCarloArgs,
+    /// Scheme(s) whose schedules are checked: a name, a comma list, or all.
+    #[arg(long, default_value = "JTDORA,ANERA", value_name = "NAME|all")]
+    pub scheme: String,
 }

@@ -2,8 +2,11 @@
 
 mod args;
 mod asr;
+mod montecarlo;
+mod simulate;
 mod solve;
 mod sweep;
+mod validate;
 
 use crate::error::Error;
 use args::{Cli, Command};
@@ -32,6 +35,8 @@ where
         Command::Asr(a) => asr::run(a),
         Command::Solve(a) => solve::run(a),
         Command::Sweep(a) => sweep::run(a),
+        Command::Simulate(a) => simulate::run(a),
+        Command::Validate(a) => validate::run(a),
     };
     match result {
         Ok(code) => code,

@@ -1,6 +1,7 @@
 //! Input and output: scenario files, provenance, HDF5.
 
 pub mod hdf5_file;
+pub mod montecarlo_file;
 pub mod provenance;
 pub mod results;
 pub mod scenario_file;

@@ -10,27 +10,12 @@ use crate::solver::{Scheme, Solution};
 use hdf5::{File, Group};
 use std::path::Path;
 
-/// Write one scheme's solution into `g`: schedule, analytic per-slot values, convergence.
-pub fn write_solution(g: &Group, sys: &System, sol: &Solution) -> Result<()> {
-    let ssys = sol.scheme.system(sys);
-    let s = &sol.schedule;
-    put_str_attr(g, "scheme", sol.scheme.name())?;
-    put_f64_attr(g, "asr", sol.asr)?;
+/// Write one scheme's schedule and its analytic per-slot values into `g`.
+pub fn write_schedule(g: &Group, sys: &System, scheme: Scheme, s: &Schedule) -> Result<()> {
+    let ssys = scheme.system(sys);
+    put_str_attr(g, "scheme", scheme.name())?;
+    put_f64_attr(g, "asr", s.asr(&ssys))?;
     put_str_attr(g, "asr_units", "bit/s/Hz")?;
-    put_u64_attr(g, "iterations", sol.iterations as u64)?;
-    put_str_attr(g, "stop_reason", &sol.stop.label())?;
-    put_f64_attr(g, "seconds", sol.seconds)?;
-    put_u64_attr(g, "rejected_steps", sol.stats.rejected_steps as u64)?;
-    put_u64_attr(
-        g,
-        "trajectory_almost_solved",
-        sol.stats.almost_solved as u64,
-    )?;
-    put_u64_attr(
-        g,
-        "trajectory_failures",
-        sol.stats.trajectory_failures as u64,
-    )?;
     put_f64_attr(g, "pa_bar_w", ssys.budget.pa_bar)?;
     put_f64_attr(g, "pb_bar_w", ssys.budget.pb_bar)?;
     let t: Vec<f64> = (0..s.len()).map(|n| ssys.slot_time(n)).collect();
@@ -53,7 +38,25 @@ pub fn write_solution(g: &Group, sys: &System, sol: &Solution) -> Result<()> {
         &links.iter().map(|l| l.sinr_eve()).collect::<Vec<_>>(),
         "1",
     )?;
-    put_f64_dataset(g, "rsec", &s.secrecy_rates(&ssys), "bit/s/Hz")?;
+    put_f64_dataset(g, "rsec", &s.secrecy_rates(&ssys), "bit/s/Hz")
+}
+
+/// Write the solve's convergence record into `g` (attributes and `convergence/`).
+pub fn write_convergence(g: &Group, sol: &Solution) -> Result<()> {
+    put_u64_attr(g, "iterations", sol.iterations as u64)?;
+    put_str_attr(g, "stop_reason", &sol.stop.label())?;
+    put_f64_attr(g, "seconds", sol.seconds)?;
+    put_u64_attr(g, "rejected_steps", sol.stats.rejected_steps as u64)?;
+    put_u64_attr(
+        g,
+        "trajectory_almost_solved",
+        sol.stats.almost_solved as u64,
+    )?;
+    put_u64_attr(
+        g,
+        "trajectory_failures",
+        sol.stats.trajectory_failures as u64,
+    )?;
     let conv = group(g, "convergence")?;
     put_f64_dataset(&conv, "asr", &sol.history, "bit/s/Hz")?;
     put_str_attr(&conv, "stop_reason", &sol.stop.label())?;
@@ -61,8 +64,13 @@ pub fn write_solution(g: &Group, sys: &System, sol: &Solution) -> Result<()> {
         &conv,
         "note",
         "true ASR at the start (index 0) and after each BCD iteration",
-    )?;
-    Ok(())
+    )
+}
+
+/// Write one scheme's solution into `g`: schedule, analytic per-slot values, convergence.
+pub fn write_solution(g: &Group, sys: &System, sol: &Solution) -> Result<()> {
+    write_schedule(g, sys, sol.scheme, &sol.schedule)?;
+    write_convergence(g, sol)
 }
 
 /// Write every solution under `/schemes/<NAME>`.

@@ -160,3 +160,22 @@ pub fn lmmse_combiner(
     let gamma = (c_s.conj() * w2).re.max(0.0);
     ([w1, w2], gamma)
 }
+
+/// The analytic ASR against the joint Eve: (1/N) sum_n 0.5 [log2(1 + gamma_B) -
+/// E log2(1 + gamma_J)]^+ with the G2G mean gain of `sys` (its eta).
+pub fn joint_eve_asr(sys: &crate::model::System, sched: &crate::model::Schedule) -> f64 {
+    let mean_g = crate::model::link::g2g_mean_gain(
+        sys.gamma0,
+        crate::model::distance(sys.bob, sys.eve),
+        sys.eta,
+    );
+    let n = sched.len().max(1) as f64;
+    (0..sched.len())
+        .map(|k| {
+            let l = sched.link(sys, k);
+            let rate_j = JointEve::new(&l, mean_g).ergodic_rate();
+            (0.5 * (l.one_plus_sinr_bob().log2() - rate_j)).max(0.0)
+        })
+        .sum::<f64>()
+        / n
+}

@@ -22,7 +22,7 @@ pub mod rng;
 pub mod runner;
 pub mod validate;
 
-pub use joint_eve::JointEve;
+pub use joint_eve::{JointEve, joint_eve_asr};
 pub use modulation::Modulation;
 pub use runner::{EveMode, SimConfig, SimReport, SlotResult, simulate_schedule};
 pub use validate::{ClosedForms, Criteria, Validation, validate_closed_forms, validate_report};

@@ -1,0 +1,233 @@
+//! `uavsec simulate`: solve (or read) the schedules, run the link-level Monte
+//! Carlo, print a link-level-simulator style report, optionally write HDF5.
+
+use super::args::{EveArg, ModulationArg, SimulateArgs};
+use super::montecarlo::{Job, jobs, sim_config};
+use super::{emit, print_json, progress_bar};
+use crate::error::Result;
+use crate::io::Provenance;
+use crate::io::hdf5_file::{check_output_path, group, write_atomic, write_provenance};
+use crate::io::montecarlo_file::{JointEveCurve, write_joint_eve_curve, write_report};
+use crate::io::results::{write_convergence, write_schedule};
+use crate::model::System;
+use crate::sim::{EveMode, Modulation, SimReport, joint_eve_asr, simulate_schedule};
+use serde_json::json;
+use std::fmt::Write;
+
+/// eta grid of the joint-Eve curve in the HDF5 output.
+fn eta_grid() -> Vec<f64> {
+    (0..=30).map(|k| 2.1 + 0.1 * k as f64).collect()
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map(|x| format!("{x:.5}")).unwrap_or_else(|| "-".into())
+}
+
+/// Run `simulate`.
+pub fn run(a: &SimulateArgs) -> Result<i32> {
+    let sc = a.scenario.scenario()?;
+    let sys = sc.system()?;
+    let mut cfg = sim_config(&sc, &a.mc)?;
+    cfg.eve = match a.eve {
+        EveArg::Baseline => EveMode::Baseline,
+        EveArg::Joint => EveMode::Joint,
+        EveArg::Both => EveMode::Both,
+    };
+    cfg.modulation = match a.modulation {
+        ModulationArg::Gaussian => Modulation::Gaussian,
+        ModulationArg::Qpsk => Modulation::Qpsk,
+        ModulationArg::Qam16 => Modulation::Qam16,
+    };
+    if let Some(path) = &a.output.output {
+        check_output_path(path, a.output.force)?;
+    }
+    let jobs = jobs(&sc, &a.mc, &a.scheme)?;
+    let total = cfg.trials * sys.slots as u64 * jobs.len() as u64;
+    let bar = progress_bar(total, "symbols", a.mc.quiet || total < 20_000_000);
+    let mut reports = Vec::new();
+    for job in &jobs {
+        let c = crate::sim::SimConfig {
+            stream: job.scheme.index(),
+            ..cfg.clone()
+        };
+        let inc = |n: u64| bar.inc(n);
+        reports.push(simulate_schedule(
+            &job.scheme.system(&sys),
+            &job.schedule,
+            &c,
+            Some(&inc),
+        )?);
+    }
+    bar.finish_and_clear();
+    if let Some(path) = &a.output.output {
+        let threads = reports.first().map(|r| r.threads).unwrap_or(1);
+        let prov = Provenance::now(&sc, cfg.trials, threads);
+        write_atomic(path, a.output.force, |f| {
+            write_provenance(f, &prov, "simulate")?;
+            let root = group(f, "schemes")?;
+            for (job, r) in jobs.iter().zip(&reports) {
+                let g = group(&root, job.scheme.name())?;
+                write_schedule(&g, &sys, job.scheme, &job.schedule)?;
+                if let Some(sol) = &job.solution {
+                    write_convergence(&g, sol)?;
+                }
+                write_report(&g, r)?;
+            }
+            write_joint_eve_curve(f, &joint_eve_curve(&sys, &jobs, &reports))
+        })?;
+    }
+    if a.mc.json {
+        let schemes: Vec<_> = jobs
+            .iter()
+            .zip(&reports)
+            .map(|(j, r)| {
+                let mut v = json!({
+                    "name": j.scheme.name(),
+                    "asr_analytic": r.asr_analytic,
+                    "asr_empirical": r.asr_empirical,
+                    "asr_empirical_stderr": r.asr_empirical_stderr,
+                    "asr_joint_eve_analytic": r.asr_joint_eve_analytic,
+                    "asr_joint_eve_empirical": r.asr_joint_eve_empirical,
+                    "asr_joint_eve_stderr": r.asr_joint_eve_stderr,
+                    "asr_mi": r.asr_mi,
+                    "asr_mi_joint": r.asr_mi_joint,
+                    "max_abs_z": r.max_abs_z,
+                    "symbols": r.symbols,
+                    "symbols_per_second": r.symbols as f64 / r.seconds.max(1e-12),
+                });
+                if a.per_slot {
+                    v["per_slot"] = json!(r.per_slot);
+                }
+                v
+            })
+            .collect();
+        print_json(&json!({
+            "trials": cfg.trials,
+            "seed": cfg.seed,
+            "batches": cfg.batches,
+            "modulation": format!("{:?}", cfg.modulation),
+            "eve": format!("{:?}", cfg.eve),
+            "duration_s": sys.duration,
+            "slots": sys.slots,
+            "schemes": schemes,
+        }))?;
+        return Ok(0);
+    }
+    emit(&report_table(&sys, &cfg, &jobs, &reports, a.per_slot))?;
+    Ok(0)
+}
+
+/// The joint Eve's secrecy loss against eta (analytic), and at the scenario's eta (Monte Carlo).
+fn joint_eve_curve<'a>(sys: &System, jobs: &'a [Job], reports: &[SimReport]) -> JointEveCurve<'a> {
+    let eta = eta_grid();
+    let mut loss = Vec::new();
+    for &e in &eta {
+        let s = System {
+            eta: e,
+            ..sys.clone()
+        };
+        for j in jobs {
+            let ss = j.scheme.system(&s);
+            loss.push((j.schedule.asr(&ss) - joint_eve_asr(&ss, &j.schedule)).max(0.0));
+        }
+    }
+    let loss_mc: Option<Vec<(f64, f64)>> = reports
+        .iter()
+        .map(|r| {
+            let (b, j) = (r.asr_empirical?, r.asr_joint_eve_empirical?);
+            let (sb, sj) = (r.asr_empirical_stderr?, r.asr_joint_eve_stderr?);
+            Some((b - j, sb.hypot(sj)))
+        })
+        .collect();
+    JointEveCurve {
+        eta,
+        schemes: jobs.iter().map(|j| j.scheme.name()).collect(),
+        loss,
+        eta_mc: sys.eta,
+        loss_mc,
+    }
+}
+
+fn report_table(
+    sys: &System,
+    cfg: &crate::sim::SimConfig,
+    jobs: &[Job],
+    reports: &[SimReport],
+    per_slot: bool,
+) -> String {
+    let mut o = String::new();
+    writeln!(o, "uavsec link-level Monte Carlo").ok();
+    writeln!(
+        o,
+        "  T = {} s, N = {}, trials = {} symbols/slot, {} batches, seed = {}, {:?} symbols, Eve: {:?}, eta = {}",
+        sys.duration, sys.slots, cfg.trials, cfg.batches, cfg.seed, cfg.modulation, cfg.eve, sys.eta
+    )
+    .ok();
+    writeln!(
+        o,
+        "{:<8} {:>10} {:>22} {:>10} {:>10} {:>8} {:>12}",
+        "scheme",
+        "ASR (cf)",
+        "ASR (MC) +- 95% CI",
+        "joint (cf)",
+        "joint (MC)",
+        "max|z|",
+        "symbols/s"
+    )
+    .ok();
+    for (j, r) in jobs.iter().zip(reports) {
+        let mc = match (r.asr_empirical, r.asr_empirical_stderr) {
+            (Some(m), Some(s)) => format!("{m:.5} +- {:.5}", 1.96 * s),
+            _ => "-".into(),
+        };
+        writeln!(
+            o,
+            "{:<8} {:>10.5} {:>22} {:>10} {:>10} {:>8.2} {:>12.3e}",
+            j.scheme.name(),
+            r.asr_analytic,
+            mc,
+            opt(r.asr_joint_eve_analytic),
+            opt(r.asr_joint_eve_empirical),
+            r.max_abs_z,
+            r.symbols as f64 / r.seconds.max(1e-12)
+        )
+        .ok();
+    }
+    writeln!(
+        o,
+        "  cf = closed form; MC = Monte Carlo; joint = ASR against the Eve that also uses phase I"
+    )
+    .ok();
+    if per_slot {
+        for (j, r) in jobs.iter().zip(reports) {
+            writeln!(
+                o,
+                "\n{}: slot  gamma_B cf / MC (z)   gamma_E cf / MC (z)   R_sec cf / MC (z)",
+                j.scheme.name()
+            )
+            .ok();
+            for s in &r.per_slot {
+                writeln!(
+                    o,
+                    "{:>4} {:>9.4} {:>9.4} ({:>5.2}) {:>9.4} {:>9} ({:>5}) {:>8.5} {:>8} ({:>5})",
+                    s.slot,
+                    s.gamma_b_analytic,
+                    s.gamma_b_empirical,
+                    s.gamma_b_z,
+                    s.gamma_e_analytic,
+                    opt(s.gamma_e_empirical),
+                    s.gamma_e_z
+                        .map(|z| format!("{z:.2}"))
+                        .unwrap_or_else(|| "-".into()),
+                    s.rsec_analytic,
+                    opt(s.rsec_empirical),
+                    s.rsec_z
+                        .map(|z| format!("{z:.2}"))
+                        .unwrap_or_else(|| "-".into()),
+                )
+                .ok();
+            }
+        }
+    }
+    o
+}
