@@ -170,18 +170,27 @@ def fig_joint_eve(run: h5py.File, out: str) -> str | None:
     names = _names(g["scheme"])
     loss = g["secrecy_loss"][()]
     fig, ax = plt.subplots(figsize=(6, 4))
+    skipped = []
     for k, name in enumerate(names):
-        ax.semilogy(eta, np.maximum(loss[:, k], 1e-12), label=name, **SCHEME_STYLE.get(name, {}))
-    if "eta_mc" in g:
-        for k, name in enumerate(names):
-            ax.errorbar(g["eta_mc"][()], np.maximum(g["secrecy_loss_mc"][:, k], 1e-12),
-                        yerr=1.96 * g["secrecy_loss_mc_stderr"][:, k], fmt="none",
-                        color=SCHEME_STYLE.get(name, {}).get("color", "k"))
+        if not np.any(loss[:, k] > 1e-12):
+            skipped.append(name)  # no AN (TDPC): nothing for phase I to reveal (loss is rounding only)
+            continue
+        style = SCHEME_STYLE.get(name, {})
+        ax.semilogy(eta, loss[:, k], label=f"{name} (closed form)", color=style.get("color"), lw=1.5)
+        if "eta_mc" in g:
+            l_mc = g["secrecy_loss_mc"][0, k]
+            se = g["secrecy_loss_mc_stderr"][0, k]
+            if l_mc > 0:
+                ax.errorbar(g["eta_mc"][()], [l_mc], yerr=[[min(1.96 * se, 0.99 * l_mc)], [1.96 * se]],
+                            fmt=style.get("marker", "o"), color=style.get("color"), capsize=3,
+                            label=f"{name} (Monte Carlo, 95 % CI)")
+    if skipped:
+        ax.text(0.02, 0.02, f"zero loss (no AN): {', '.join(skipped)}", transform=ax.transAxes, fontsize=8)
     ax.set_xlabel("G2G path-loss exponent eta")
     ax.set_ylabel("ASR loss to the joint Eve (bit/s/Hz)")
     ax.set_title("Secrecy loss when Eve also uses phase I")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
+    ax.legend(fontsize=7)
     return _save(fig, out, "joint_eve_loss_vs_eta.png")
 
 
