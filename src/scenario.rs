@@ -131,6 +131,10 @@ pub struct SolverSettings {
     pub epsilon: f64,
     /// Iteration cap of the BCD loop, 1..=10000. Default 100.
     pub max_iterations: u64,
+    /// Passes of the cheap exact blocks (Alice's power, Bob's power, alpha)
+    /// per BCD iteration before the trajectory step, while they still gain;
+    /// 1..=1000, 1 = the paper's Algorithm 1 exactly. Default 20.
+    pub inner_passes: u64,
 }
 
 impl Default for SolverSettings {
@@ -138,6 +142,7 @@ impl Default for SolverSettings {
         SolverSettings {
             epsilon: 1e-4,
             max_iterations: 100,
+            inner_passes: 20,
         }
     }
 }
@@ -286,6 +291,12 @@ impl Scenario {
             return Err(Error::input(
                 "solver.max_iterations",
                 format!("{} is out of range; allowed: 1..=10000", s.max_iterations),
+            ));
+        }
+        if s.inner_passes == 0 || s.inner_passes > 1000 {
+            return Err(Error::input(
+                "solver.inner_passes",
+                format!("{} is out of range; allowed: 1..=1000", s.inner_passes),
             ));
         }
         if self.simulation.coherence_symbols == 0 {

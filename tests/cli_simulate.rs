@@ -13,7 +13,12 @@ fn uavsec(args: &[&str]) -> Output {
 }
 
 fn json_of(out: &Output) -> Value {
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).expect("stdout is JSON and nothing else")
 }
 
@@ -27,7 +32,15 @@ fn without_timing(mut v: Value) -> Value {
 
 #[test]
 fn validate_passes_on_jtdora_and_anera_of_table_one() {
-    let out = uavsec(&["validate", "--trials", "1e5", "--scheme", "JTDORA,ANERA", "--json", "--quiet"]);
+    let out = uavsec(&[
+        "validate",
+        "--trials",
+        "1e5",
+        "--scheme",
+        "JTDORA,ANERA",
+        "--json",
+        "--quiet",
+    ]);
     let v = json_of(&out);
     assert_eq!(v["pass"], true, "{v}");
     for s in v["schemes"].as_array().unwrap() {
@@ -37,14 +50,27 @@ fn validate_passes_on_jtdora_and_anera_of_table_one() {
         assert!(val["rel_err_gamma_e"].as_f64().unwrap() < 0.005);
     }
     // The table form names the worst slot and the verdict.
-    let out = uavsec(&["validate", "--trials", "2e4", "--scheme", "ANERA", "--quiet"]);
+    let out = uavsec(&[
+        "validate", "--trials", "2e4", "--scheme", "ANERA", "--quiet",
+    ]);
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("worst |z|") && text.contains("verdict:"), "{text}");
+    assert!(
+        text.contains("worst |z|") && text.contains("verdict:"),
+        "{text}"
+    );
 }
 
 #[test]
 fn empirical_asr_within_three_standard_errors() {
-    let v = json_of(&uavsec(&["simulate", "--trials", "1e5", "--scheme", "JTDORA,ANERA", "--json", "--quiet"]));
+    let v = json_of(&uavsec(&[
+        "simulate",
+        "--trials",
+        "1e5",
+        "--scheme",
+        "JTDORA,ANERA",
+        "--json",
+        "--quiet",
+    ]));
     assert_eq!(v["trials"], 100_000);
     for s in v["schemes"].as_array().unwrap() {
         let (a, e, se) = (
@@ -53,7 +79,11 @@ fn empirical_asr_within_three_standard_errors() {
             s["asr_empirical_stderr"].as_f64().unwrap(),
         );
         assert!(se > 0.0 && se < 0.01 * a, "{s}");
-        assert!((e - a).abs() < 3.0 * se, "{}: {e} vs {a} +- {se}", s["name"]);
+        assert!(
+            (e - a).abs() < 3.0 * se,
+            "{}: {e} vs {a} +- {se}",
+            s["name"]
+        );
         let (ja, je) = (
             s["asr_joint_eve_analytic"].as_f64().unwrap(),
             s["asr_joint_eve_empirical"].as_f64().unwrap(),
@@ -67,7 +97,16 @@ fn empirical_asr_within_three_standard_errors() {
 fn results_do_not_depend_on_threads_and_follow_the_seed() {
     let run = |threads: &str, seed: &str| {
         without_timing(json_of(&uavsec(&[
-            "simulate", "--trials", "3e4", "--scheme", "ANERA,TDPC", "--threads", threads, "--seed", seed, "--json",
+            "simulate",
+            "--trials",
+            "3e4",
+            "--scheme",
+            "ANERA,TDPC",
+            "--threads",
+            threads,
+            "--seed",
+            seed,
+            "--json",
             "--quiet",
         ])))
     };
@@ -84,20 +123,32 @@ fn bad_trials_and_options_exit_2() {
         let out = uavsec(&["simulate", "--trials", bad, "--quiet"]);
         assert_eq!(out.status.code(), Some(2), "--trials {bad}");
         assert!(out.stdout.is_empty());
-        assert!(String::from_utf8_lossy(&out.stderr).contains("--trials"), "{bad}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("--trials"),
+            "{bad}"
+        );
     }
     for (args, field) in [
         (vec!["simulate", "--trials", "10", "--quiet"], "--trials"),
         (vec!["simulate", "--batches", "1", "--quiet"], "--batches"),
         (vec!["simulate", "--threads", "0", "--quiet"], "--threads"),
         (vec!["simulate", "--scheme", "FOO", "--quiet"], "--scheme"),
-        (vec!["simulate", "--modulation", "bpsk", "--quiet"], "--modulation"),
+        (
+            vec!["simulate", "--modulation", "bpsk", "--quiet"],
+            "--modulation",
+        ),
         (vec!["validate", "--trials", "0"], "--trials"),
-        (vec!["simulate", "--schedule", "/nonexistent.h5", "--quiet"], "--schedule"),
+        (
+            vec!["simulate", "--schedule", "/nonexistent.h5", "--quiet"],
+            "--schedule",
+        ),
     ] {
         let out = uavsec(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
-        assert!(String::from_utf8_lossy(&out.stderr).contains(field), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(field),
+            "{args:?}"
+        );
     }
 }
 
@@ -108,27 +159,66 @@ fn schedule_round_trip_through_hdf5() {
     let p = path.to_str().unwrap();
     let out = uavsec(&["solve", "--duration", "110", "--output", p]);
     assert_eq!(out.status.code(), Some(0));
-    let common = ["--duration", "110", "--trials", "2e4", "--scheme", "JTDORA,TDPC", "--json", "--quiet"];
+    let common = [
+        "--duration",
+        "110",
+        "--trials",
+        "2e4",
+        "--scheme",
+        "JTDORA,TDPC",
+        "--json",
+        "--quiet",
+    ];
     let direct = without_timing(json_of(&uavsec(&[&["simulate"][..], &common[..]].concat())));
-    let from_file = without_timing(json_of(&uavsec(&[&["simulate", "--schedule", p][..], &common[..]].concat())));
+    let from_file = without_timing(json_of(&uavsec(
+        &[&["simulate", "--schedule", p][..], &common[..]].concat(),
+    )));
     assert_eq!(direct, from_file);
     // The file's schedules belong to T = 110 s: at 100 s they violate mobility.
     let out = uavsec(&["simulate", "--schedule", p, "--duration", "100", "--quiet"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("not feasible"));
-    let out = uavsec(&["simulate", "--schedule", p, "--duration", "110", "--slots", "50", "--quiet"]);
+    let out = uavsec(&[
+        "simulate",
+        "--schedule",
+        p,
+        "--duration",
+        "110",
+        "--slots",
+        "50",
+        "--quiet",
+    ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("slots"));
     // simulate --output keeps the Monte Carlo beside the schedule.
     let run = dir.path().join("run.h5");
-    let out = uavsec(&["simulate", "--trials", "2e4", "--scheme", "ANERA", "--quiet", "--output", run.to_str().unwrap()]);
+    let out = uavsec(&[
+        "simulate",
+        "--trials",
+        "2e4",
+        "--scheme",
+        "ANERA",
+        "--quiet",
+        "--output",
+        run.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(0));
     let f = hdf5::File::open(&run).unwrap();
     let mc = f.group("schemes/ANERA/montecarlo").unwrap();
-    let n = mc.dataset("rsec_empirical").unwrap().read_raw::<f64>().unwrap();
+    let n = mc
+        .dataset("rsec_empirical")
+        .unwrap()
+        .read_raw::<f64>()
+        .unwrap();
     assert_eq!(n.len(), 100);
     assert!(n.iter().all(|x| x.is_finite()));
-    assert_eq!(mc.attr("trials").unwrap().read_scalar::<u64>().unwrap(), 20_000);
+    assert_eq!(
+        mc.attr("trials").unwrap().read_scalar::<u64>().unwrap(),
+        20_000
+    );
     assert!(f.group("joint_eve_vs_eta").is_ok());
-    assert!(mc.dataset("ber_b_empirical").is_err(), "no BER with Gaussian symbols");
+    assert!(
+        mc.dataset("ber_b_empirical").is_err(),
+        "no BER with Gaussian symbols"
+    );
 }

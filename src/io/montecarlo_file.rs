@@ -60,179 +60,69 @@ pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
         "stderr_method",
         "batch means over the per-slot batches",
     )?;
-    let rows = &r.per_slot;
-    let some = |x: f64| Some(x);
-    put_opt(
-        &mc,
-        "gamma_b_analytic",
-        rows,
-        |s| some(s.gamma_b_analytic),
-        "1",
-    )?;
-    put_opt(
-        &mc,
-        "gamma_b_empirical",
-        rows,
-        |s| some(s.gamma_b_empirical),
-        "1",
-    )?;
-    put_opt(&mc, "gamma_b_stderr", rows, |s| some(s.gamma_b_stderr), "1")?;
-    put_opt(&mc, "gamma_b_z", rows, |s| some(s.gamma_b_z), "1")?;
-    put_opt(
-        &mc,
-        "rate_b_analytic",
-        rows,
-        |s| some(s.rate_b_analytic),
-        "bit/s/Hz",
-    )?;
-    put_opt(
-        &mc,
-        "rate_b_empirical",
-        rows,
-        |s| some(s.rate_b_empirical),
-        "bit/s/Hz",
-    )?;
-    put_opt(
-        &mc,
-        "rate_b_stderr",
-        rows,
-        |s| some(s.rate_b_stderr),
-        "bit/s/Hz",
-    )?;
-    put_opt(
-        &mc,
-        "gamma_e_analytic",
-        rows,
-        |s| some(s.gamma_e_analytic),
-        "1",
-    )?;
-    put_opt(&mc, "gamma_e_empirical", rows, |s| s.gamma_e_empirical, "1")?;
-    put_opt(&mc, "gamma_e_stderr", rows, |s| s.gamma_e_stderr, "1")?;
-    put_opt(&mc, "gamma_e_z", rows, |s| s.gamma_e_z, "1")?;
-    put_opt(
-        &mc,
-        "rate_e_analytic",
-        rows,
-        |s| some(s.rate_e_analytic),
-        "bit/s/Hz",
-    )?;
-    put_opt(
-        &mc,
-        "rate_e_empirical",
-        rows,
-        |s| s.rate_e_empirical,
-        "bit/s/Hz",
-    )?;
-    put_opt(&mc, "rate_e_stderr", rows, |s| s.rate_e_stderr, "bit/s/Hz")?;
-    put_opt(
-        &mc,
-        "rsec_analytic",
-        rows,
-        |s| some(s.rsec_analytic),
-        "bit/s/Hz",
-    )?;
-    put_opt(
-        &mc,
-        "rsec_empirical",
-        rows,
-        |s| s.rsec_empirical,
-        "bit/s/Hz",
-    )?;
-    put_opt(&mc, "rsec_stderr", rows, |s| s.rsec_stderr, "bit/s/Hz")?;
-    put_opt(&mc, "rsec_z", rows, |s| s.rsec_z, "1")?;
-    put_opt(
-        &mc,
-        "gamma_joint_analytic",
-        rows,
-        |s| s.gamma_j_analytic,
-        "1",
-    )?;
-    put_opt(
-        &mc,
-        "gamma_joint_empirical",
-        rows,
-        |s| s.gamma_j_empirical,
-        "1",
-    )?;
-    put_opt(&mc, "gamma_joint_stderr", rows, |s| s.gamma_j_stderr, "1")?;
-    put_opt(&mc, "gamma_joint_z", rows, |s| s.gamma_j_z, "1")?;
-    put_opt(
-        &mc,
-        "rate_joint_analytic",
-        rows,
-        |s| s.rate_j_analytic,
-        "bit/s/Hz",
-    )?;
-    put_opt(
-        &mc,
-        "rate_joint_empirical",
-        rows,
-        |s| s.rate_j_empirical,
-        "bit/s/Hz",
-    )?;
-    put_opt(
-        &mc,
-        "rate_joint_stderr",
-        rows,
-        |s| s.rate_j_stderr,
-        "bit/s/Hz",
-    )?;
-    put_opt(&mc, "rate_joint_z", rows, |s| s.rate_j_z, "1")?;
-    put_opt(
-        &mc,
-        "rsec_joint_analytic",
-        rows,
-        |s| s.rsec_joint_analytic,
-        "bit/s/Hz",
-    )?;
-    put_opt(
-        &mc,
-        "rsec_joint_empirical",
-        rows,
-        |s| s.rsec_joint_empirical,
-        "bit/s/Hz",
-    )?;
-    put_opt(
-        &mc,
-        "rsec_joint_stderr",
-        rows,
-        |s| s.rsec_joint_stderr,
-        "bit/s/Hz",
-    )?;
-    put_opt(&mc, "rsec_joint_z", rows, |s| s.rsec_joint_z, "1")?;
-    for (who, th, em, se, z) in [
+    type Field = (&'static str, fn(&SlotResult) -> Option<f64>, &'static str);
+    let fields: [Field; 49] = [
+        ("gamma_b_analytic", |s| Some(s.gamma_b_analytic), "1"),
+        ("gamma_b_empirical", |s| Some(s.gamma_b_empirical), "1"),
+        ("gamma_b_stderr", |s| Some(s.gamma_b_stderr), "1"),
+        ("gamma_b_z", |s| Some(s.gamma_b_z), "1"),
+        ("rate_b_analytic", |s| Some(s.rate_b_analytic), "bit/s/Hz"),
+        ("rate_b_empirical", |s| Some(s.rate_b_empirical), "bit/s/Hz"),
+        ("rate_b_stderr", |s| Some(s.rate_b_stderr), "bit/s/Hz"),
+        ("gamma_e_analytic", |s| Some(s.gamma_e_analytic), "1"),
+        ("gamma_e_empirical", |s| s.gamma_e_empirical, "1"),
+        ("gamma_e_stderr", |s| s.gamma_e_stderr, "1"),
+        ("gamma_e_z", |s| s.gamma_e_z, "1"),
+        ("rate_e_analytic", |s| Some(s.rate_e_analytic), "bit/s/Hz"),
+        ("rate_e_empirical", |s| s.rate_e_empirical, "bit/s/Hz"),
+        ("rate_e_stderr", |s| s.rate_e_stderr, "bit/s/Hz"),
+        ("rsec_analytic", |s| Some(s.rsec_analytic), "bit/s/Hz"),
+        ("rsec_empirical", |s| s.rsec_empirical, "bit/s/Hz"),
+        ("rsec_stderr", |s| s.rsec_stderr, "bit/s/Hz"),
+        ("rsec_z", |s| s.rsec_z, "1"),
+        ("gamma_joint_analytic", |s| s.gamma_j_analytic, "1"),
+        ("gamma_joint_empirical", |s| s.gamma_j_empirical, "1"),
+        ("gamma_joint_stderr", |s| s.gamma_j_stderr, "1"),
+        ("gamma_joint_z", |s| s.gamma_j_z, "1"),
+        ("rate_joint_analytic", |s| s.rate_j_analytic, "bit/s/Hz"),
+        ("rate_joint_empirical", |s| s.rate_j_empirical, "bit/s/Hz"),
+        ("rate_joint_stderr", |s| s.rate_j_stderr, "bit/s/Hz"),
+        ("rate_joint_z", |s| s.rate_j_z, "1"),
+        ("rsec_joint_analytic", |s| s.rsec_joint_analytic, "bit/s/Hz"),
         (
-            "b",
-            (|s: &SlotResult| s.ber_b_theory) as fn(&SlotResult) -> Option<f64>,
-            (|s: &SlotResult| s.ber_b_empirical) as fn(&SlotResult) -> Option<f64>,
-            (|s: &SlotResult| s.ber_b_stderr) as fn(&SlotResult) -> Option<f64>,
-            (|s: &SlotResult| s.ber_b_z) as fn(&SlotResult) -> Option<f64>,
+            "rsec_joint_empirical",
+            |s| s.rsec_joint_empirical,
+            "bit/s/Hz",
         ),
+        ("rsec_joint_stderr", |s| s.rsec_joint_stderr, "bit/s/Hz"),
+        ("rsec_joint_z", |s| s.rsec_joint_z, "1"),
+        ("ber_b_theory", |s| s.ber_b_theory, "1"),
+        ("ber_b_empirical", |s| s.ber_b_empirical, "1"),
+        ("ber_b_stderr", |s| s.ber_b_stderr, "1"),
+        ("ber_b_z", |s| s.ber_b_z, "1"),
+        ("ber_e_theory", |s| s.ber_e_theory, "1"),
+        ("ber_e_empirical", |s| s.ber_e_empirical, "1"),
+        ("ber_e_stderr", |s| s.ber_e_stderr, "1"),
+        ("ber_e_z", |s| s.ber_e_z, "1"),
+        ("ber_joint_theory", |s| s.ber_j_theory, "1"),
+        ("ber_joint_empirical", |s| s.ber_j_empirical, "1"),
+        ("ber_joint_stderr", |s| s.ber_j_stderr, "1"),
+        ("ber_joint_z", |s| s.ber_j_z, "1"),
+        ("mi_b", |s| s.mi_b, "bit/symbol"),
+        ("mi_e", |s| s.mi_e, "bit/symbol"),
+        ("mi_joint", |s| s.mi_j, "bit/symbol"),
+        ("rsec_mi", |s| s.rsec_mi, "bit/s/Hz"),
+        ("rsec_mi_joint", |s| s.rsec_mi_joint, "bit/s/Hz"),
+        ("symbols", |s| Some(s.symbols as f64), "symbols"),
         (
-            "e",
-            |s: &SlotResult| s.ber_e_theory,
-            |s: &SlotResult| s.ber_e_empirical,
-            |s: &SlotResult| s.ber_e_stderr,
-            |s: &SlotResult| s.ber_e_z,
+            "rate_joint_conditional",
+            |s| s.rate_j_conditional,
+            "bit/s/Hz",
         ),
-        (
-            "joint",
-            |s: &SlotResult| s.ber_j_theory,
-            |s: &SlotResult| s.ber_j_empirical,
-            |s: &SlotResult| s.ber_j_stderr,
-            |s: &SlotResult| s.ber_j_z,
-        ),
-    ] {
-        put_opt(&mc, &format!("ber_{who}_theory"), rows, th, "1")?;
-        put_opt(&mc, &format!("ber_{who}_empirical"), rows, em, "1")?;
-        put_opt(&mc, &format!("ber_{who}_stderr"), rows, se, "1")?;
-        put_opt(&mc, &format!("ber_{who}_z"), rows, z, "1")?;
+    ];
+    for (name, get, units) in fields {
+        put_opt(&mc, name, &r.per_slot, get, units)?;
     }
-    put_opt(&mc, "mi_b", rows, |s| s.mi_b, "bit/symbol")?;
-    put_opt(&mc, "mi_e", rows, |s| s.mi_e, "bit/symbol")?;
-    put_opt(&mc, "mi_joint", rows, |s| s.mi_j, "bit/symbol")?;
-    put_opt(&mc, "rsec_mi", rows, |s| s.rsec_mi, "bit/s/Hz")?;
-    put_opt(&mc, "rsec_mi_joint", rows, |s| s.rsec_mi_joint, "bit/s/Hz")?;
     Ok(())
 }
 

@@ -20,6 +20,10 @@ pub struct BcdSettings {
     pub epsilon: f64,
     /// Iteration cap.
     pub max_iterations: usize,
+    /// Passes of the exact, cheap blocks (P2, P3, P4) per iteration before the
+    /// trajectory step, repeated while a pass raises the ASR by more than
+    /// epsilon / 10 (relative); 1 is the paper's Algorithm 1 exactly.
+    pub inner_passes: usize,
 }
 
 impl From<&crate::scenario::SolverSettings> for BcdSettings {
@@ -27,6 +31,7 @@ impl From<&crate::scenario::SolverSettings> for BcdSettings {
         BcdSettings {
             epsilon: s.epsilon,
             max_iterations: s.max_iterations as usize,
+            inner_passes: s.inner_passes as usize,
         }
     }
 }
@@ -153,10 +158,24 @@ impl Bcd {
         self.offer(c);
     }
 
-    /// One BCD iteration (Algorithm 1, steps 3-6); returns the new true ASR.
+    /// One BCD iteration (Algorithm 1, steps 3-6): the power and split blocks
+    /// (repeated up to `inner_passes` times while they gain), then the
+    /// trajectory; returns the new true ASR.
     pub fn next_iter(&mut self) -> f64 {
-        for &b in self.scheme.blocks() {
-            self.update(b);
+        let blocks = self.scheme.blocks();
+        let cheap = || blocks.iter().filter(|&&b| b != Block::Trajectory);
+        for _ in 0..self.settings.inner_passes.max(1) {
+            let before = self.asr;
+            for &b in cheap() {
+                self.update(b);
+            }
+            if cheap().next().is_none() || self.asr - before <= 0.1 * self.settings.epsilon * before
+            {
+                break;
+            }
+        }
+        if blocks.contains(&Block::Trajectory) {
+            self.update(Block::Trajectory);
         }
         self.history.push(self.asr);
         self.asr

@@ -243,6 +243,13 @@ pub fn optimize_trajectory(sys: &System, sched: &Schedule) -> TrajectoryStep {
     // 0.5/0.9) the ASRs moved by at most 1.3e-6, AlmostSolved went from 328 to
     // 299 and Failed (trajectory kept, counted) from 0 to 2 of 4973 steps.
     settings.iterative_refinement_enable = false;
+    // The BCD stops at a relative ASR gain of epsilon = 1e-4 and rejects any
+    // step that lowers the true ASR, so the sub-problem needs no 1e-8 gap: at
+    // 1e-6 the JTDORA ASR of Table 1 moves by 2.6e-6 (relative) and the solve
+    // is 30 % cheaper (BENCHMARKS.md).
+    settings.tol_gap_abs = 1e-6;
+    settings.tol_gap_rel = 1e-6;
+    settings.tol_feas = 1e-7;
     let started = Instant::now();
     let mut solver = match DefaultSolver::new(&p, &q, &a, &b, &cones, settings) {
         Ok(s) => s,
