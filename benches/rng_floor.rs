@@ -11,6 +11,20 @@ use std::hint::black_box;
 
 const SYMBOLS: u64 = 2_000_000;
 
+/// Draw 12 normals per symbol into a buffer that `black_box` keeps alive (no
+/// add chain serialises the draws). Not inlined, like a simulator work item.
+#[inline(never)]
+fn draw_normals(seed: u64, symbols: u64) {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut buf = [0.0f64; 12];
+    for _ in 0..symbols {
+        for x in buf.iter_mut() {
+            *x = rng.sample(StandardNormal);
+        }
+        black_box(&buf);
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("rng_floor");
     g.throughput(Throughput::Elements(SYMBOLS));
@@ -18,18 +32,8 @@ fn bench(c: &mut Criterion) {
     g.bench_function("12_normals_per_symbol_1_thread", |b| {
         let mut seed = 0u64;
         b.iter(|| {
-            // A local generator (as in the simulator's work items), so that its
-            // state can live in registers.
             seed += 1;
-            let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-            let mut acc = 0.0f64;
-            for _ in 0..SYMBOLS {
-                for _ in 0..12 {
-                    let x: f64 = rng.sample(StandardNormal);
-                    acc += x;
-                }
-            }
-            black_box(acc)
+            draw_normals(seed, SYMBOLS)
         })
     });
     g.finish();
