@@ -1,7 +1,9 @@
 //! The C1-C8 checker names the first violated constraint, its slot and the
 //! amount, for a violation of each constraint injected into a feasible schedule.
 
-use uavsec::model::{Constraint, Schedule, Tolerance, Violation, baseline_trajectory, check_constraints, distance};
+use uavsec::model::{
+    Constraint, Schedule, Tolerance, Violation, baseline_trajectory, check_constraints, distance,
+};
 use uavsec::scenario::Scenario;
 
 fn feasible() -> (uavsec::model::System, Schedule) {
@@ -111,5 +113,8 @@ fn each_constraint_is_named_with_slot_and_amount() {
         s
     })
     .to_string();
-    assert!(text.contains("C4") && text.contains("slot 7") && text.contains("2.500e-1"), "{text}");
+    assert!(
+        text.contains("C4") && text.contains("slot 7") && text.contains("2.500e-1"),
+        "{text}"
+    );
 }
