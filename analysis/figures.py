@@ -127,17 +127,32 @@ def fig_trajectories(sweep: h5py.File, out: str) -> str:
     return _save(fig, out, "trajectories.png")
 
 
-def fig_convergence(run: h5py.File, out: str) -> str:
-    fig, ax = plt.subplots(figsize=(6, 4))
+def fig_convergence(run: h5py.File, sweep: h5py.File, out: str) -> str:
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
     for name, g in run["schemes"].items():
+        if "convergence" not in g:
+            continue
         h = g["convergence/asr"][()]
-        ax.plot(np.arange(len(h)), h, label=name, **SCHEME_STYLE.get(name, {}))
+        ax1.plot(np.arange(len(h)), h, label=name, **SCHEME_STYLE.get(name, {}))
     t = _scenario_attr(run, "mobility.duration_s", float("nan"))
-    ax.set_xlabel("BCD iteration")
-    ax.set_ylabel("true ASR (bit/s/Hz)")
-    ax.set_title(f"Convergence (T = {t:g} s)")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
+    ax1.set_title(f"all schemes, T = {t:g} s")
+    sw = sweep["sweep"]
+    names = _names(sw["scheme"])
+    if "history" in sw and "JTDORA" in names:
+        k = names.index("JTDORA")
+        ip = _nearest(sw["p_ave_dbm"][()], 0.0)
+        il = _nearest(sw["lambda"][()], 0.5)
+        for it, tt in enumerate(sw["duration_s"][()]):
+            n = int(sw["iterations"][it, ip, il, k])
+            h = sw["history"][it, ip, il, k, : n + 1]
+            ax2.plot(np.arange(n + 1), h, marker="o", ms=3, label=f"T = {tt:g} s")
+    ax2.set_title("JTDORA for several mission times")
+    for ax in (ax1, ax2):
+        ax.set_xlabel("BCD iteration")
+        ax.set_ylabel("true ASR (bit/s/Hz)")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("Convergence of the true ASR")
     return _save(fig, out, "convergence.png")
 
 
@@ -202,16 +217,15 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     made = []
-    with h5py.File(a.sweep, "r") as sweep:
+    with h5py.File(a.sweep, "r") as sweep, h5py.File(a.run, "r") as run:
         if "sweep" not in sweep:
             print(f"{a.sweep}: not a uavsec sweep file (no /sweep group)", file=sys.stderr)
             return 2
-        made += [fig_asr_vs_duration(sweep, a.out), fig_asr_vs_power(sweep, a.out), fig_trajectories(sweep, a.out)]
-    with h5py.File(a.run, "r") as run:
         if "schemes" not in run:
             print(f"{a.run}: not a uavsec solve/simulate file (no /schemes group)", file=sys.stderr)
             return 2
-        made.append(fig_convergence(run, a.out))
+        made += [fig_asr_vs_duration(sweep, a.out), fig_asr_vs_power(sweep, a.out), fig_trajectories(sweep, a.out)]
+        made.append(fig_convergence(run, sweep, a.out))
         for f in (fig_montecarlo, fig_joint_eve):
             p = f(run, a.out)
             if p is None:

@@ -104,6 +104,23 @@ pub fn write_sweep(
         "1",
         &axes5,
     )?;
+    // Convergence: true ASR per iteration, padded with the final value to the
+    // longest run (the `iterations` array says where each run stopped).
+    let longest = results
+        .iter()
+        .flatten()
+        .map(|s| s.history.len())
+        .max()
+        .unwrap_or(1);
+    let history: Vec<f64> = results
+        .iter()
+        .flatten()
+        .flat_map(|s| (0..longest).map(move |k| s.history[k.min(s.history.len() - 1)]))
+        .collect();
+    let mut shape_h = shape.to_vec();
+    shape_h.push(longest);
+    let axes_h = ["duration_s", "p_ave_dbm", "lambda", "scheme", "iteration"];
+    put_f64_array(&g, "history", &history, &shape_h, "bit/s/Hz", &axes_h)?;
     if let Some(mc) = mc {
         for (name, data, units) in &mc.arrays {
             put_f64_array(&g, name, data, &shape, units, &axes)?;
