@@ -106,9 +106,22 @@ fn degenerate_inputs_end_with_a_reason_not_a_panic() {
         assert!(sol.schedule.is_finite());
         assert!(sol.stop.label().contains("power"));
     }
-    // lambda = 1: Bob has no AN budget; the AN schemes still run and stay feasible.
+    // lambda = 1: Bob has no AN budget; the AN schemes still run and stay feasible,
+    // with a note that says so.
     sc.power.lambda = 1.0;
     let sys = sc.system().unwrap();
+    assert!(
+        Scheme::Jtdora
+            .budget_note(&sys)
+            .unwrap()
+            .contains("lambda = 1")
+    );
+    assert!(Scheme::Tdpc.budget_note(&sys).is_none());
+    assert!(
+        Scheme::Jtdora
+            .budget_note(&Scenario::paper().system().unwrap())
+            .is_none()
+    );
     for scheme in Scheme::ALL {
         let sol = solve_scheme(&sys, scheme, (&sc.solver).into());
         let ssys = scheme.system(&sys);

@@ -65,6 +65,9 @@ pub struct Job {
 pub fn jobs(sc: &Scenario, mc: &MonteCarloArgs, schemes: &str) -> Result<Vec<Job>> {
     let sys = sc.system()?;
     let wanted = parse_schemes(schemes)?;
+    for note in wanted.iter().filter_map(|s| s.budget_note(&sys)) {
+        eprintln!("uavsec: note: {note}");
+    }
     match &mc.schedule {
         None => Ok(wanted
             .par_iter()

@@ -19,6 +19,9 @@ pub fn solve_all(
     settings: crate::solver::BcdSettings,
 ) -> Result<Vec<Solution>> {
     let schemes = parse_schemes(schemes)?;
+    for note in schemes.iter().filter_map(|s| s.budget_note(sys)) {
+        eprintln!("uavsec: note: {note}");
+    }
     Ok(schemes
         .par_iter()
         .map(|&s| solve_scheme(sys, s, settings))

@@ -88,6 +88,17 @@ impl Scheme {
         s
     }
 
+    /// A warning when the budget makes the scheme degenerate but still solvable:
+    /// an AN scheme whose Bob has no AN power (power.lambda = 1).
+    pub fn budget_note(self, sys: &System) -> Option<String> {
+        let b = self.system(sys).budget;
+        (self != Scheme::Tdpc && b.pb_bar <= 0.0 && b.pa_bar > 0.0).then(|| {
+            format!(
+                "{self}: Bob's average AN power is 0 (power.lambda = 1), so {self} runs without AN"
+            )
+        })
+    }
+
     /// The starting schedule: the baseline trajectory, average powers and the
     /// fixed split (alpha_bar, or 1 for TDPC).
     pub fn initial_schedule(self, sys: &System) -> Schedule {
