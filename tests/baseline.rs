@@ -19,7 +19,7 @@ fn can_hover(sys: &uavsec::model::System) -> bool {
     let d = sys.max_step();
     let d1 = distance(sys.start, sys.bob);
     let d2 = distance(sys.bob, sys.end);
-    (0..=sys.slots + 1).any(|j| j as f64 * d >= d1 && (sys.slots + 1 - j) as f64 * d >= d2)
+    (1..=sys.slots).any(|j| j as f64 * d >= d1 && (sys.slots + 1 - j) as f64 * d >= d2)
 }
 
 #[test]

@@ -29,7 +29,12 @@ fn random_schedule(sys: &System, rng: &mut impl Rng) -> Schedule {
     for n in 0..s.len() {
         s.pa[n] = rng.random::<f64>() * b.pa_hat;
         s.pb[n] = rng.random::<f64>() * b.pb_hat;
-        s.alpha[n] = rng.random_range(0.05..0.95);
+        // One slot in five without AN (alpha = 1: the linear KKT branch).
+        s.alpha[n] = if n % 5 == 0 {
+            1.0
+        } else {
+            rng.random_range(0.05..0.95)
+        };
     }
     s
 }
@@ -86,12 +91,18 @@ fn p2_by_clarabel(sys: &System, s: &Schedule) -> (Vec<f64>, SolverStatus) {
         b.push(-a);
         row += 3;
         cones.push(SecondOrderConeT(3));
-        // Exp cone: (t, 1, B/D - A (B - D)/D q).
+        // Exp cone: (t, 1, B/D - A (B - D)/D q); at alpha = 1 (D = 0) directly
+        // (t, 1, 1 + (B/A) xi), and q only satisfies its (then idle) cone.
         put(row, t(k), -1.0, &mut ri, &mut ci, &mut vi);
         b.push(0.0);
         b.push(1.0);
-        put(row + 2, q(k), a * (bb - d) / d, &mut ri, &mut ci, &mut vi);
-        b.push(bb / d);
+        if d > 0.0 {
+            put(row + 2, q(k), a * (bb - d) / d, &mut ri, &mut ci, &mut vi);
+            b.push(bb / d);
+        } else {
+            put(row + 2, xi(k), -bb / a, &mut ri, &mut ci, &mut vi);
+            b.push(1.0);
+        }
         row += 3;
         cones.push(ExponentialConeT());
     }
@@ -244,4 +255,33 @@ fn bob_power_satisfies_kkt() {
             }
         }
     }
+}
+
+#[test]
+fn degenerate_budgets_and_splits() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(24);
+    let mut sys = system(120.0);
+    let mut s = random_schedule(&sys, &mut rng);
+    // alpha = 0 in a slot: Alice's power buys nothing there, so P2 gives it none.
+    s.alpha[3] = 0.0;
+    s.alpha[50] = 0.0;
+    let pa = optimize_alice_power(&sys, &s).power;
+    assert_eq!((pa[3], pa[50]), (0.0, 0.0));
+    assert!(pa.iter().all(|p| p.is_finite() && *p >= 0.0));
+    // alpha in {0, 1} in a slot: Pb has no effect there (K = 0), so P3 gives it none.
+    s.alpha[7] = 1.0;
+    let pb = optimize_bob_power(&sys, &s);
+    assert_eq!((pb.power[3], pb.power[7], pb.power[50]), (0.0, 0.0, 0.0));
+    // No AN budget at all: every Pb is exactly 0.
+    sys.budget.pb_bar = 0.0;
+    let pb = optimize_bob_power(&sys, &s);
+    assert!(pb.power.iter().all(|&p| p == 0.0));
+    // No power for Alice: every Pa is exactly 0.
+    sys.budget.pa_bar = 0.0;
+    assert!(
+        optimize_alice_power(&sys, &s)
+            .power
+            .iter()
+            .all(|&p| p == 0.0)
+    );
 }

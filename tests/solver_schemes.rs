@@ -106,6 +106,26 @@ fn degenerate_inputs_end_with_a_reason_not_a_panic() {
         assert!(sol.schedule.is_finite());
         assert!(sol.stop.label().contains("power"));
     }
+    // alpha_bar = 0: the start sends no information; JTDORA must still find
+    // a positive ASR (P4 moves alpha off 0, then P2 can give Alice power).
+    let mut sc0 = Scenario::paper();
+    sc0.power.alpha_bar = 0.0;
+    let sys0 = sc0.system().unwrap();
+    let sol = solve_scheme(&sys0, Scheme::Jtdora, (&sc0.solver).into());
+    assert_eq!(sol.history[0], 0.0);
+    let anera = Scheme::Anera.initial_schedule(&Scenario::paper().system().unwrap());
+    let anera_asr = anera.asr(&Scenario::paper().system().unwrap());
+    assert!(
+        sol.asr > anera_asr,
+        "JTDORA from alpha = 0 reached only {} (ANERA {anera_asr})",
+        sol.asr
+    );
+    let sol = solve_scheme(&sys0, Scheme::Anopc, (&sc0.solver).into());
+    assert!(
+        matches!(sol.stop, StopReason::Degenerate(_)),
+        "ANOPC fixes alpha = 0: {:?}",
+        sol.stop
+    );
     // lambda = 1: Bob has no AN budget; the AN schemes still run and stay feasible,
     // with a note that says so.
     sc.power.lambda = 1.0;

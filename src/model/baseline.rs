@@ -96,8 +96,10 @@ pub fn baseline_shape(sys: &System) -> BaselineShape {
     if d1 + d2 > total {
         return BaselineShape::MidpointTurn;
     }
-    let k1 = (d1 / d).ceil();
-    let k2 = (d2 / d).ceil();
+    // The hover waypoint j must be a real one (1 <= j <= N), so at least one
+    // hop on each side even when the start or end is above Bob.
+    let k1 = (d1 / d).ceil().max(1.0);
+    let k2 = (d2 / d).ceil().max(1.0);
     if k1 + k2 <= sys.slots as f64 + 1.0 {
         BaselineShape::Hover
     } else {

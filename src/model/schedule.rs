@@ -102,6 +102,9 @@ pub enum Constraint {
     C7,
     /// 0 <= Pb[n] <= Pb_hat
     C8,
+    /// Not a constraint of the paper: the schedule does not have N slots in
+    /// every field.
+    Length,
 }
 
 /// The first violated constraint: which, in which slot (None for C5/C7), by how much.
@@ -144,9 +147,9 @@ impl Default for Tolerance {
 pub fn check_constraints(sys: &System, s: &Schedule, tol: Tolerance) -> Result<(), Violation> {
     let n = sys.slots;
     let lens = [s.x.len(), s.y.len(), s.pa.len(), s.pb.len(), s.alpha.len()];
-    if lens.iter().any(|&l| l != n) {
+    if n == 0 || lens.iter().any(|&l| l != n) {
         return Err(Violation {
-            constraint: Constraint::C2,
+            constraint: Constraint::Length,
             slot: None,
             amount: f64::INFINITY,
         });
@@ -187,7 +190,7 @@ pub fn check_constraints(sys: &System, s: &Schedule, tol: Tolerance) -> Result<(
     }
     let b = sys.budget;
     let mean = |p: &[f64]| p.iter().sum::<f64>() / n as f64;
-    if let Some(a) = excess(mean(&s.pa), b.pa_bar, b.pa_hat) {
+    if let Some(a) = excess(mean(&s.pa), b.pa_bar, b.pa_bar) {
         return v(Constraint::C5, None, a);
     }
     for k in 0..n {
@@ -195,7 +198,7 @@ pub fn check_constraints(sys: &System, s: &Schedule, tol: Tolerance) -> Result<(
             return v(Constraint::C6, Some(k), a);
         }
     }
-    if let Some(a) = excess(mean(&s.pb), b.pb_bar, b.pb_hat.max(b.pb_bar)) {
+    if let Some(a) = excess(mean(&s.pb), b.pb_bar, b.pb_bar) {
         return v(Constraint::C7, None, a);
     }
     for k in 0..n {

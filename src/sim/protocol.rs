@@ -96,6 +96,8 @@ pub struct ItemOut {
     pub joint_cond_rate_sum: f64,
     /// Joint Eve: number of symbols in blocks (sum of M_k).
     pub joint_weight: f64,
+    /// Symbols of the blocks (>= 3 symbols) that enter `joint_sinr_sum`.
+    pub joint_sinr_weight: f64,
     /// Bit errors and bits at [Bob, baseline Eve, joint Eve].
     pub bit_errors: [u64; 3],
     pub bits: [u64; 3],
@@ -216,12 +218,12 @@ pub fn run_item<R: Rng + ?Sized>(ch: &SlotChannel, plan: &ItemPlan, rng: &mut R)
         if plan.joint {
             let err = err.max(f64::MIN_POSITIVE);
             out.joint_rate_sum += mf * (digamma(mf) - err.ln()) / LN_2;
-            let g_hat = if len >= 2 {
-                (mf - 1.0) / err - 1.0
-            } else {
-                1.0 / err - 1.0
-            };
-            out.joint_sinr_sum += mf * g_hat;
+            // (M - 1)/S - 1 is unbiased for M >= 2 but has infinite variance
+            // below M = 3: short tail blocks enter the rate, not the SINR.
+            if len >= 3 {
+                out.joint_sinr_sum += mf * ((mf - 1.0) / err - 1.0);
+                out.joint_sinr_weight += mf;
+            }
             out.joint_cond_rate_sum += mf * gamma_j.ln_1p() / LN_2;
             out.joint_weight += mf;
             if let Some(p) = m.ber_theory(gamma_j) {

@@ -230,7 +230,7 @@ fn reduce_slot(
     let rb = stat(&|o| log2_1p(o.bob.sinr()));
     let re = stat(&|o| log2_1p(o.eve.sinr()));
     let dsec = stat(&|o| 0.5 * (log2_1p(o.bob.sinr()) - log2_1p(o.eve.sinr())));
-    let gj = stat(&|o| ratio(o.joint_sinr_sum, o.joint_weight));
+    let gj = stat(&|o| ratio(o.joint_sinr_sum, o.joint_sinr_weight));
     let rj = stat(&|o| ratio(o.joint_rate_sum, o.joint_weight));
     let dsec_j = stat(&|o| 0.5 * (log2_1p(o.bob.sinr()) - ratio(o.joint_rate_sum, o.joint_weight)));
     let (w_sum, c_sum): (f64, f64) = it

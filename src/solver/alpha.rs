@@ -47,12 +47,23 @@ pub fn rate_in_alpha(g1: f64, g2: f64, g3: f64, a: f64) -> f64 {
     l.one_plus_sinr_bob().ln() - l.one_plus_sinr_eve().ln()
 }
 
-/// Solve (P4): the optimal alpha of every slot; slots where alpha has no effect keep theirs.
+/// Solve (P4): the optimal alpha of every slot.
+///
+/// Two ties are broken so that no slot is shut for good (alpha = 0 makes
+/// Alice's power worthless to P2, and Pa = 0 makes alpha worthless to P4):
+/// where Pa = 0, alpha has no effect and is chosen optimal for the average
+/// power Pa_bar; where the optimum is alpha = 0 (no split gives a positive
+/// rate, so the true rate is 0 for every alpha), alpha = 1 is used instead.
 pub fn optimize_alpha(sys: &System, sched: &Schedule) -> Vec<f64> {
     (0..sched.len())
         .map(|n| {
             let l = sched.link(sys, n);
-            optimal_alpha(l.pa * l.h_ab, l.pb * l.h_ab, l.pa * l.h_ae).unwrap_or(sched.alpha[n])
+            let pa = if l.pa > 0.0 { l.pa } else { sys.budget.pa_bar };
+            match optimal_alpha(pa * l.h_ab, l.pb * l.h_ab, pa * l.h_ae) {
+                Some(a) if a > 0.0 => a,
+                Some(_) => 1.0,
+                None => sched.alpha[n],
+            }
         })
         .collect()
 }

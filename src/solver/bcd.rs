@@ -87,6 +87,8 @@ pub struct Bcd {
     /// True ASR at the start (index 0) and after every iteration.
     pub history: Vec<f64>,
     pub stats: BcdStats,
+    /// Whether the last iteration accepted any change to the schedule.
+    changed: bool,
 }
 
 /// The result of a solve.
@@ -116,6 +118,7 @@ impl Bcd {
             asr,
             history: vec![asr],
             stats: BcdStats::default(),
+            changed: false,
         }
     }
 
@@ -127,6 +130,7 @@ impl Bcd {
         }
         let asr = candidate.asr(&self.system);
         if asr >= self.asr {
+            self.changed |= candidate != self.schedule;
             self.schedule = candidate;
             self.asr = asr;
         } else {
@@ -162,6 +166,7 @@ impl Bcd {
     /// (repeated up to `inner_passes` times while they gain), then the
     /// trajectory; returns the new true ASR.
     pub fn next_iter(&mut self) -> f64 {
+        self.changed = false;
         let blocks = self.scheme.blocks();
         let cheap = || blocks.iter().filter(|&&b| b != Block::Trajectory);
         for _ in 0..self.settings.inner_passes.max(1) {
@@ -198,6 +203,11 @@ impl Bcd {
         }
         let (prev, now) = (self.history[k - 1], self.history[k]);
         if now <= 0.0 && prev <= 0.0 {
+            // A zero-rate iteration that still moved the schedule (e.g. alpha
+            // leaving 0) may open the way for the next one.
+            if self.changed && k < self.settings.max_iterations {
+                return None;
+            }
             return Some(StopReason::Degenerate(
                 "the ASR is 0 and no block raises it".into(),
             ));
