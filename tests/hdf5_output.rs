@@ -280,3 +280,58 @@ fn sweep_arrays_are_indexed_by_named_axes() {
         );
     }
 }
+
+#[test]
+fn sweep_is_deterministic_across_thread_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |threads: &str, name: &str| {
+        let path = dir.path().join(name);
+        let out = Command::new(env!("CARGO_BIN_EXE_uavsec"))
+            .env("RAYON_NUM_THREADS", threads)
+            .args([
+                "sweep",
+                "--duration",
+                "100,120",
+                "--lambda",
+                "0.5,0.9",
+                "--scheme",
+                "JTDORA,TDPC",
+            ])
+            .args([
+                "--slots",
+                "40",
+                "--trials",
+                "3000",
+                "--quiet",
+                "--output",
+                path.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let f = hdf5::File::open(&path).unwrap();
+        let g = f.group("sweep").unwrap();
+        [
+            "asr",
+            "x",
+            "y",
+            "pa",
+            "pb",
+            "alpha",
+            "history",
+            "asr_empirical",
+            "asr_joint_eve_empirical",
+        ]
+        .iter()
+        .map(|n| g.dataset(n).unwrap().read_raw::<f64>().unwrap())
+        .collect::<Vec<_>>()
+    };
+    let one = run("1", "a.h5");
+    assert_eq!(one, run("2", "b.h5"));
+    assert!(one[7].iter().all(|x| x.is_finite() && *x > 0.0));
+}

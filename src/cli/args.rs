@@ -41,15 +41,23 @@ pub struct ScenarioArgs {
     /// Mission time T (s); overrides mobility.duration_s.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration: Option<f64>,
-    /// Number of slots N; overrides mobility.slots.
-    #[arg(long, value_name = "N", allow_negative_numbers = true)]
-    pub slots: Option<u64>,
     /// Network average power P_ave (dBm); overrides power.p_ave_dbm.
     #[arg(long = "p-ave-dbm", value_name = "DBM", allow_negative_numbers = true)]
     pub p_ave_dbm: Option<f64>,
     /// Alice's share lambda of P_ave, in [0, 1]; overrides power.lambda.
     #[arg(long, value_name = "0..1", allow_negative_numbers = true)]
     pub lambda: Option<f64>,
+    #[command(flatten)]
+    pub fixed: FixedOverrides,
+}
+
+/// The overrides that `sweep` shares with every command (its duration, P_ave
+/// and lambda take ranges instead).
+#[derive(Debug, Args, Clone)]
+pub struct FixedOverrides {
+    /// Number of slots N; overrides mobility.slots.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub slots: Option<u64>,
     /// G2G path-loss exponent eta (> 2); overrides channel.eta.
     #[arg(long, value_name = ">2", allow_negative_numbers = true)]
     pub eta: Option<f64>,
@@ -58,16 +66,26 @@ pub struct ScenarioArgs {
     pub seed: Option<u64>,
 }
 
+impl FixedOverrides {
+    /// These overrides alone.
+    pub fn overrides(&self) -> Overrides {
+        Overrides {
+            slots: self.slots,
+            eta: self.eta,
+            seed: self.seed,
+            ..Overrides::default()
+        }
+    }
+}
+
 impl ScenarioArgs {
     /// The overrides given on the command line.
     pub fn overrides(&self) -> Overrides {
         Overrides {
             duration_s: self.duration,
-            slots: self.slots,
             p_ave_dbm: self.p_ave_dbm,
             lambda: self.lambda,
-            eta: self.eta,
-            seed: self.seed,
+            ..self.fixed.overrides()
         }
     }
 
@@ -132,15 +150,8 @@ pub struct SweepArgs {
     /// Alice's shares lambda: start:stop:step or a comma list [default: the scenario's].
     #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     pub lambda: Option<String>,
-    /// Number of slots N; overrides mobility.slots.
-    #[arg(long, value_name = "N", allow_negative_numbers = true)]
-    pub slots: Option<u64>,
-    /// G2G path-loss exponent eta (> 2); overrides channel.eta.
-    #[arg(long, value_name = ">2", allow_negative_numbers = true)]
-    pub eta: Option<f64>,
-    /// Master random seed; overrides simulation.seed.
-    #[arg(long, value_name = "U64", allow_negative_numbers = true)]
-    pub seed: Option<u64>,
+    #[command(flatten)]
+    pub fixed: FixedOverrides,
     /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, a comma list, or all.
     #[arg(long, default_value = "all", value_name = "NAME|all")]
     pub scheme: String,

@@ -6,20 +6,17 @@ use super::{emit, progress_bar};
 use crate::error::{Error, Result};
 use crate::io::hdf5_file::{check_output_path, write_atomic, write_provenance};
 use crate::io::sweep_file::{SweepMonteCarlo, write_sweep};
-use crate::io::{Overrides, Provenance, load_scenario};
+use crate::io::{Provenance, load_scenario};
 use crate::solver::parse_schemes;
 use crate::sweep::{Grid, SweepMc, parse_axis, run_sweep, simulate_sweep};
 use std::fmt::Write;
 
 /// Run `sweep`.
 pub fn run(a: &SweepArgs) -> Result<i32> {
-    let base = Overrides {
-        slots: a.slots,
-        eta: a.eta,
-        seed: a.seed,
-        ..Overrides::default()
-    }
-    .apply(load_scenario(a.scenario.as_deref())?)?;
+    let base = a
+        .fixed
+        .overrides()
+        .apply(load_scenario(a.scenario.as_deref())?)?;
     let axis = |flag: &str, v: &Option<String>, default: f64| -> Result<Vec<f64>> {
         match v {
             Some(t) => parse_axis(flag, t),
