@@ -72,38 +72,22 @@ pub fn write_sweep(
     let mut shape5 = shape.to_vec();
     shape5.push(n);
     let axes5 = ["duration_s", "p_ave_dbm", "lambda", "scheme", "slot"];
-    let per_slot = |f: &dyn Fn(&Solution) -> &Vec<f64>| -> Vec<f64> {
-        results
+    type Field = (&'static str, fn(&Solution) -> &Vec<f64>, &'static str);
+    let fields: [Field; 5] = [
+        ("x", |s| &s.schedule.x, "m"),
+        ("y", |s| &s.schedule.y, "m"),
+        ("pa", |s| &s.schedule.pa, "W"),
+        ("pb", |s| &s.schedule.pb, "W"),
+        ("alpha", |s| &s.schedule.alpha, "1"),
+    ];
+    for (name, get, units) in fields {
+        let data: Vec<f64> = results
             .iter()
-            .flat_map(|row| row.iter().flat_map(|s| f(s).iter().copied()))
-            .collect()
-    };
-    put_f64_array(&g, "x", &per_slot(&|s| &s.schedule.x), &shape5, "m", &axes5)?;
-    put_f64_array(&g, "y", &per_slot(&|s| &s.schedule.y), &shape5, "m", &axes5)?;
-    put_f64_array(
-        &g,
-        "pa",
-        &per_slot(&|s| &s.schedule.pa),
-        &shape5,
-        "W",
-        &axes5,
-    )?;
-    put_f64_array(
-        &g,
-        "pb",
-        &per_slot(&|s| &s.schedule.pb),
-        &shape5,
-        "W",
-        &axes5,
-    )?;
-    put_f64_array(
-        &g,
-        "alpha",
-        &per_slot(&|s| &s.schedule.alpha),
-        &shape5,
-        "1",
-        &axes5,
-    )?;
+            .flatten()
+            .flat_map(|s| get(s).iter().copied())
+            .collect();
+        put_f64_array(&g, name, &data, &shape5, units, &axes5)?;
+    }
     // Convergence: true ASR per iteration, padded with the final value to the
     // longest run (the `iterations` array says where each run stopped).
     let longest = results
