@@ -222,3 +222,61 @@ fn schedule_round_trip_through_hdf5() {
         "no BER with Gaussian symbols"
     );
 }
+
+#[test]
+fn finite_alphabets_report_ber_and_mi() {
+    for m in ["qpsk", "16qam"] {
+        let out = uavsec(&[
+            "simulate",
+            "--trials",
+            "2e4",
+            "--scheme",
+            "ANERA",
+            "--modulation",
+            m,
+            "--quiet",
+        ]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            text.contains("BER Bob") && text.contains("R_sec(MI)"),
+            "{text}"
+        );
+        let v = json_of(&uavsec(&[
+            "simulate",
+            "--trials",
+            "2e4",
+            "--scheme",
+            "ANERA",
+            "--modulation",
+            m,
+            "--per-slot",
+            "--json",
+            "--quiet",
+        ]));
+        let s = &v["schemes"][0];
+        // The finite-alphabet secrecy rate cannot exceed the Gaussian-input closed form by much.
+        let mi = s["asr_mi"].as_f64().unwrap();
+        assert!(
+            mi > 0.0 && mi < s["asr_analytic"].as_f64().unwrap() * 1.05,
+            "{mi}"
+        );
+        for slot in s["per_slot"].as_array().unwrap() {
+            let (e, t) = (
+                slot["ber_b_empirical"].as_f64().unwrap(),
+                slot["ber_b_theory"].as_f64().unwrap(),
+            );
+            assert!((0.0..=0.5).contains(&e) && (0.0..=0.5).contains(&t));
+        }
+    }
+    // Gaussian symbols have no BER table.
+    let out = uavsec(&[
+        "simulate", "--trials", "2e4", "--scheme", "ANERA", "--quiet",
+    ]);
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("BER Bob"));
+}

@@ -19,6 +19,15 @@ fn eta_grid() -> Vec<f64> {
     (0..=30).map(|k| 2.1 + 0.1 * k as f64).collect()
 }
 
+/// A z-score for a table: fixed-point when moderate, scientific otherwise.
+fn zfmt(z: f64) -> String {
+    if z.abs() < 1e4 {
+        format!("{z:.2}")
+    } else {
+        format!("{z:.1e}")
+    }
+}
+
 fn opt(v: Option<f64>) -> String {
     v.map(|x| format!("{x:.5}")).unwrap_or_else(|| "-".into())
 }
@@ -182,13 +191,13 @@ fn report_table(
         };
         writeln!(
             o,
-            "{:<8} {:>10.5} {:>22} {:>10} {:>10} {:>8.2} {:>12.3e}",
+            "{:<8} {:>10.5} {:>22} {:>10} {:>10} {:>8} {:>12.3e}",
             j.scheme.name(),
             r.asr_analytic,
             mc,
             opt(r.asr_joint_eve_analytic),
             opt(r.asr_joint_eve_empirical),
-            r.max_abs_z,
+            zfmt(r.max_abs_z),
             r.symbols as f64 / r.seconds.max(1e-12)
         )
         .ok();
@@ -198,6 +207,41 @@ fn report_table(
         "  cf = closed form; MC = Monte Carlo; joint = ASR against the Eve that also uses phase I"
     )
     .ok();
+    if cfg.modulation != Modulation::Gaussian {
+        writeln!(
+            o,
+            "\n{:?} symbols: BER averaged over slots (MC / theory), and the finite-alphabet secrecy rate",
+            cfg.modulation
+        )
+        .ok();
+        writeln!(
+            o,
+            "{:<8} {:>21} {:>21} {:>21} {:>10} {:>10}",
+            "scheme", "BER Bob", "BER Eve", "BER joint Eve", "R_sec(MI)", "joint(MI)"
+        )
+        .ok();
+        for (j, r) in jobs.iter().zip(reports) {
+            let mean = |f: fn(&crate::sim::SlotResult) -> Option<f64>| -> Option<f64> {
+                let v: Option<Vec<f64>> = r.per_slot.iter().map(f).collect();
+                v.map(|v| v.iter().sum::<f64>() / v.len().max(1) as f64)
+            };
+            let pair = |e: Option<f64>, t: Option<f64>| match (e, t) {
+                (Some(e), Some(t)) => format!("{e:.3e} / {t:.3e}"),
+                _ => "-".into(),
+            };
+            writeln!(
+                o,
+                "{:<8} {:>21} {:>21} {:>21} {:>10} {:>10}",
+                j.scheme.name(),
+                pair(mean(|s| s.ber_b_empirical), mean(|s| s.ber_b_theory)),
+                pair(mean(|s| s.ber_e_empirical), mean(|s| s.ber_e_theory)),
+                pair(mean(|s| s.ber_j_empirical), mean(|s| s.ber_j_theory)),
+                opt(r.asr_mi),
+                opt(r.asr_mi_joint)
+            )
+            .ok();
+        }
+    }
     if per_slot {
         for (j, r) in jobs.iter().zip(reports) {
             writeln!(

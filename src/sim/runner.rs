@@ -223,6 +223,10 @@ fn reduce_slot(
     it: &[ItemOut],
 ) -> SlotResult {
     let (bl, jt) = (cfg.eve.baseline(), cfg.eve.joint());
+    // The joint Eve's block estimators ((M-1)/S - 1, psi(M) - ln S) are unbiased
+    // for Gaussian symbols only (S is then Gamma-distributed); with QPSK or
+    // 16-QAM, e.g. in a slot without signal, S is not, so no z-score is formed.
+    let jz = jt && cfg.modulation == Modulation::Gaussian;
     let stat =
         |f: &dyn Fn(&ItemOut) -> f64| -> MeanSe { mean_se(&it.iter().map(f).collect::<Vec<_>>()) };
     let gb = stat(&|o| o.bob.sinr());
@@ -281,17 +285,17 @@ fn reduce_slot(
         gamma_j_analytic: opt(jt, je.ergodic_sinr()),
         gamma_j_empirical: opt(jt, gj.mean),
         gamma_j_stderr: opt(jt, gj.stderr),
-        gamma_j_z: opt(jt, z_score(gj.mean, je.ergodic_sinr(), gj.stderr)),
+        gamma_j_z: opt(jz, z_score(gj.mean, je.ergodic_sinr(), gj.stderr)),
         rate_j_analytic: opt(jt, rj_a),
         rate_j_empirical: opt(jt, rj.mean),
         rate_j_stderr: opt(jt, rj.stderr),
-        rate_j_z: opt(jt, z_score(rj.mean, rj_a, rj.stderr)),
+        rate_j_z: opt(jz, z_score(rj.mean, rj_a, rj.stderr)),
         rate_j_conditional: opt(jt, ratio(c_sum, w_sum)),
         rsec_joint_analytic: opt(jt, (0.5 * (rb_a - rj_a)).max(0.0)),
         rsec_joint_empirical: opt(jt, sec_j_signed.max(0.0)),
         rsec_joint_stderr: opt(jt, dsec_j.stderr),
         rsec_joint_z: opt(
-            jt,
+            jz,
             z_score(sec_j_signed, 0.5 * (rb_a - rj_a), dsec_j.stderr),
         ),
         ber_b_theory: ber_b_th,
