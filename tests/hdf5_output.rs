@@ -17,6 +17,12 @@ fn uavsec(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// The command exited 0; otherwise fail with its stderr.
+fn assert_success(out: &std::process::Output) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+}
+
 fn str_attr(loc: &hdf5::Location, name: &str) -> String {
     let v: VarLenUnicode = loc.attr(name).unwrap().read_scalar().unwrap();
     v.as_str().to_string()
@@ -35,12 +41,7 @@ fn solve_output_reads_back() {
     let path = dir.path().join("run.h5");
     let p = path.to_str().unwrap();
     let out = uavsec(&["solve", "--duration", "110", "--seed", "5", "--output", p]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
 
     let f = hdf5::File::open(&path).unwrap();
     assert_eq!(str_attr(&f, "kind"), "solve");
@@ -227,12 +228,7 @@ fn sweep_arrays_are_indexed_by_named_axes() {
         "--output",
         p,
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let f = hdf5::File::open(&path).unwrap();
     assert_eq!(str_attr(&f, "kind"), "sweep");
     let g = f.group("sweep").unwrap();
@@ -308,12 +304,7 @@ fn sweep_is_deterministic_across_thread_counts() {
             ])
             .output()
             .unwrap();
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert_success(&out);
         let f = hdf5::File::open(&path).unwrap();
         let g = f.group("sweep").unwrap();
         [

@@ -220,36 +220,24 @@ fn minimum_time_stays_on_the_line() {
     let base = system(120.0);
     let t_min = minimum_duration(base.start, base.end, base.slots, base.speed);
     assert!((t_min - 99.0099).abs() < 1e-4);
-    let sys = system(t_min);
-    let w0 = baseline_trajectory(&sys);
-    let (step, _, _) = solve_and_check(&sys, &w0, 0.5e-3, 0.5e-3, 0.5);
-    assert!(
-        !matches!(step.status, TrajectoryStatus::Failed(_)),
-        "{:?}",
-        step.status
-    );
-    let dev = step
-        .trajectory
-        .iter()
-        .map(|&w| off_line(&sys, w))
-        .fold(0.0, f64::max);
-    assert!(dev < 1e-3, "left the straight line by {dev} m");
-
-    // Just above the minimum time the set has an interior: a real (tiny) solve.
-    let sys = system(t_min * (1.0 + 1e-6));
-    let w0 = baseline_trajectory(&sys);
-    let (step, _, _) = solve_and_check(&sys, &w0, 0.5e-3, 0.5e-3, 0.5);
-    assert!(
-        !matches!(step.status, TrajectoryStatus::Failed(_)),
-        "{:?}",
-        step.status
-    );
-    let dev = step
-        .trajectory
-        .iter()
-        .map(|&w| off_line(&sys, w))
-        .fold(0.0, f64::max);
-    assert!(dev < 1.0, "left the straight line by {dev} m");
+    // At T_min the feasible set is the line (up to tolerance); just above it
+    // the set has an interior and a real (tiny) solve runs.
+    for (t, max_dev) in [(t_min, 1e-3), (t_min * (1.0 + 1e-6), 1.0)] {
+        let sys = system(t);
+        let w0 = baseline_trajectory(&sys);
+        let (step, _, _) = solve_and_check(&sys, &w0, 0.5e-3, 0.5e-3, 0.5);
+        assert!(
+            !matches!(step.status, TrajectoryStatus::Failed(_)),
+            "T = {t}: {:?}",
+            step.status
+        );
+        let dev = step
+            .trajectory
+            .iter()
+            .map(|&w| off_line(&sys, w))
+            .fold(0.0, f64::max);
+        assert!(dev < max_dev, "T = {t}: left the straight line by {dev} m");
+    }
 }
 
 #[test]
