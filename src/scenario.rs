@@ -7,8 +7,10 @@ use crate::model::units::{db_to_linear, dbm_to_watt};
 use crate::model::{Budget, System, distance, minimum_duration};
 use serde::{Deserialize, Serialize};
 
-/// Largest number of slots accepted (the solver's problems grow linearly in N).
-pub const MAX_SLOTS: u64 = 100_000;
+pub mod limits;
+
+pub use limits::MAX_SLOTS;
+use limits::{closed, count, finite, open_closed, position};
 
 /// A complete scenario (TOML layout of `scenarios/paper.toml`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
@@ -151,7 +153,9 @@ impl Default for SolverSettings {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Simulation {
-    /// Master seed of every random stream.
+    /// Master seed of every random stream: any u64. In TOML an integer when
+    /// below 2^63 (TOML integers are i64), a decimal string otherwise.
+    #[serde(with = "seed_repr")]
     pub seed: u64,
     /// Symbols per G2G coherence block (one draw of g_be per block), >= 1. Default 100.
     pub coherence_symbols: u64,
@@ -166,35 +170,44 @@ impl Default for Simulation {
     }
 }
 
-fn finite(field: &str, v: f64) -> Result<()> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(Error::input(field, format!("{v} is not a finite number")))
-    }
-}
+/// The exact TOML form of a u64 seed: an integer below 2^63, else a decimal string.
+mod seed_repr {
+    use serde::de::{self, Visitor};
+    use serde::{Deserializer, Serializer};
+    use std::fmt;
 
-fn positive(field: &str, v: f64) -> Result<()> {
-    finite(field, v)?;
-    if v > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::input(
-            field,
-            format!("{v} is out of range; allowed: > 0"),
-        ))
+    pub fn serialize<S: Serializer>(seed: &u64, s: S) -> Result<S::Ok, S::Error> {
+        match i64::try_from(*seed) {
+            Ok(v) => s.serialize_i64(v),
+            Err(_) => s.serialize_str(&seed.to_string()),
+        }
     }
-}
 
-fn unit_interval(field: &str, v: f64) -> Result<()> {
-    finite(field, v)?;
-    if (0.0..=1.0).contains(&v) {
-        Ok(())
-    } else {
-        Err(Error::input(
-            field,
-            format!("{v} is out of range; allowed: [0, 1]"),
-        ))
+    struct SeedVisitor;
+
+    impl Visitor<'_> for SeedVisitor {
+        type Value = u64;
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str("an integer in 0..=18446744073709551615 (a decimal string above 2^63 - 1)")
+        }
+        fn visit_i64<E: de::Error>(self, v: i64) -> Result<u64, E> {
+            u64::try_from(v)
+                .map_err(|_| E::custom(format!("{v} is negative; allowed: 0..=2^64 - 1")))
+        }
+        fn visit_u64<E: de::Error>(self, v: u64) -> Result<u64, E> {
+            Ok(v)
+        }
+        fn visit_str<E: de::Error>(self, v: &str) -> Result<u64, E> {
+            v.trim().parse().map_err(|_| {
+                E::custom(format!(
+                    "{v:?} is not an integer in 0..=18446744073709551615"
+                ))
+            })
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<u64, D::Error> {
+        d.deserialize_any(SeedVisitor)
     }
 }
 
@@ -204,108 +217,159 @@ impl Scenario {
         Scenario::default()
     }
 
-    /// Check every field; the error names the field and the allowed range.
+    /// Check every field against its range in [`limits`], then the derived
+    /// peak SNRs; the error names the field(s) and the allowed range.
     pub fn validate(&self) -> Result<()> {
-        let g = &self.geometry;
-        positive("geometry.height_m", g.height_m)?;
-        for (name, p) in [
-            ("geometry.bob_xy_m", g.bob_xy_m),
-            ("geometry.eve_xy_m", g.eve_xy_m),
-            ("geometry.start_xy_m", g.start_xy_m),
-            ("geometry.end_xy_m", g.end_xy_m),
-        ] {
-            finite(name, p[0])?;
-            finite(name, p[1])?;
-        }
-        if distance(g.bob_xy_m, g.eve_xy_m) <= 0.0 {
-            return Err(Error::input(
-                "geometry.eve_xy_m",
-                "Eve is at Bob's position; allowed: any point other than geometry.bob_xy_m",
-            ));
-        }
-        let m = &self.mobility;
-        positive("mobility.speed_mps", m.speed_mps)?;
-        if m.slots == 0 || m.slots > MAX_SLOTS {
-            return Err(Error::input(
-                "mobility.slots",
-                format!("{} is out of range; allowed: 1..={MAX_SLOTS}", m.slots),
-            ));
-        }
-        positive("mobility.duration_s", m.duration_s)?;
-        let t_min = minimum_duration(g.start_xy_m, g.end_xy_m, m.slots as usize, m.speed_mps);
-        if m.duration_s < t_min * (1.0 - 1e-12) {
-            return Err(Error::input(
-                "mobility.duration_s",
-                format!(
-                    "{} s is shorter than the minimum flight time {t_min:.6} s \
-                     (|end - start| N / ((N + 1) V)); allowed: >= {t_min:.6}",
-                    m.duration_s
-                ),
-            ));
-        }
+        self.validate_geometry()?;
+        self.validate_mobility()?;
         let p = &self.power;
-        finite("power.p_ave_dbm", p.p_ave_dbm)?;
-        if !(-200.0..=100.0).contains(&p.p_ave_dbm) {
-            return Err(Error::input(
-                "power.p_ave_dbm",
-                format!("{} dBm is out of range; allowed: [-200, 100]", p.p_ave_dbm),
-            ));
-        }
-        finite("power.peak_to_average", p.peak_to_average)?;
-        if p.peak_to_average <= 1.0 {
-            return Err(Error::input(
-                "power.peak_to_average",
-                format!(
-                    "{} makes the peak power no larger than the average power; allowed: > 1",
-                    p.peak_to_average
-                ),
-            ));
-        }
-        unit_interval("power.lambda", p.lambda)?;
-        unit_interval("power.alpha_bar", p.alpha_bar)?;
+        closed("power.p_ave_dbm", p.p_ave_dbm, limits::P_AVE_DBM, " dBm")?;
+        open_closed(
+            "power.peak_to_average",
+            p.peak_to_average,
+            (1.0, limits::MAX_PEAK_TO_AVERAGE),
+            "",
+        )?;
+        closed("power.lambda", p.lambda, (0.0, 1.0), "")?;
+        closed("power.alpha_bar", p.alpha_bar, (0.0, 1.0), "")?;
         let c = &self.channel;
-        finite("channel.gamma0_db", c.gamma0_db)?;
-        if !(-100.0..=200.0).contains(&c.gamma0_db) {
-            return Err(Error::input(
-                "channel.gamma0_db",
-                format!("{} dB is out of range; allowed: [-100, 200]", c.gamma0_db),
-            ));
-        }
-        finite("channel.eta", c.eta)?;
-        if c.eta <= 2.0 || c.eta > 10.0 {
-            return Err(Error::input(
-                "channel.eta",
-                format!("{} is out of range; allowed: (2, 10]", c.eta),
-            ));
-        }
-        positive("channel.carrier_hz", c.carrier_hz)?;
+        closed("channel.gamma0_db", c.gamma0_db, limits::GAMMA0_DB, " dB")?;
+        open_closed("channel.eta", c.eta, limits::ETA, "")?;
+        closed(
+            "channel.carrier_hz",
+            c.carrier_hz,
+            limits::CARRIER_HZ,
+            " Hz",
+        )?;
         let s = &self.solver;
-        positive("solver.epsilon", s.epsilon)?;
-        if s.epsilon >= 1.0 {
+        finite("solver.epsilon", s.epsilon)?;
+        if !(s.epsilon > 0.0 && s.epsilon < 1.0) {
             return Err(Error::input(
                 "solver.epsilon",
                 format!("{} is out of range; allowed: (0, 1)", s.epsilon),
             ));
         }
-        if s.max_iterations == 0 || s.max_iterations > 10_000 {
+        count(
+            "solver.max_iterations",
+            s.max_iterations,
+            1,
+            limits::MAX_ITERATIONS,
+        )?;
+        count(
+            "solver.inner_passes",
+            s.inner_passes,
+            1,
+            limits::MAX_INNER_PASSES,
+        )?;
+        count(
+            "simulation.coherence_symbols",
+            self.simulation.coherence_symbols,
+            1,
+            limits::MAX_COHERENCE_SYMBOLS,
+        )?;
+        self.validate_derived()
+    }
+
+    fn validate_geometry(&self) -> Result<()> {
+        let g = &self.geometry;
+        closed("geometry.height_m", g.height_m, limits::HEIGHT_M, " m")?;
+        position("geometry.bob_xy_m", g.bob_xy_m)?;
+        position("geometry.eve_xy_m", g.eve_xy_m)?;
+        position("geometry.start_xy_m", g.start_xy_m)?;
+        position("geometry.end_xy_m", g.end_xy_m)?;
+        let d = distance(g.bob_xy_m, g.eve_xy_m);
+        if d < limits::MIN_BOB_EVE_M {
             return Err(Error::input(
-                "solver.max_iterations",
-                format!("{} is out of range; allowed: 1..=10000", s.max_iterations),
-            ));
-        }
-        if s.inner_passes == 0 || s.inner_passes > 1000 {
-            return Err(Error::input(
-                "solver.inner_passes",
-                format!("{} is out of range; allowed: 1..=1000", s.inner_passes),
-            ));
-        }
-        if self.simulation.coherence_symbols == 0 {
-            return Err(Error::input(
-                "simulation.coherence_symbols",
-                "0 is out of range; allowed: >= 1",
+                "geometry.eve_xy_m",
+                format!(
+                    "Eve is {d} m from Bob (geometry.bob_xy_m); allowed: a horizontal \
+                     Bob-Eve distance >= {} m",
+                    limits::MIN_BOB_EVE_M
+                ),
             ));
         }
         Ok(())
+    }
+
+    fn validate_mobility(&self) -> Result<()> {
+        let (g, m) = (&self.geometry, &self.mobility);
+        closed("mobility.speed_mps", m.speed_mps, limits::SPEED_MPS, " m/s")?;
+        count("mobility.slots", m.slots, 1, limits::MAX_SLOTS)?;
+        finite("mobility.duration_s", m.duration_s)?;
+        let t_min = minimum_duration(g.start_xy_m, g.end_xy_m, m.slots as usize, m.speed_mps);
+        let t_max = limits::MAX_DURATION_S;
+        if m.duration_s < t_min * (1.0 - 1e-12) || m.duration_s > t_max {
+            return Err(Error::input(
+                "mobility.duration_s",
+                format!(
+                    "{} s is out of range; allowed: [T_min, {t_max}] s with the minimum flight \
+                     time T_min = |end - start| N / ((N + 1) V) = {t_min:.6} s",
+                    m.duration_s
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The peak SNRs of docs/input-ranges.md, from the already range-checked fields.
+    fn validate_derived(&self) -> Result<()> {
+        let p_ave = dbm_to_watt(self.power.p_ave_dbm);
+        let peak = self.power.peak_to_average * p_ave;
+        let gamma0 = db_to_linear(self.channel.gamma0_db);
+        let g = &self.geometry;
+        limits::peak_air_snr(peak, gamma0, g.height_m)?;
+        let d_be = distance(g.bob_xy_m, g.eve_xy_m);
+        limits::peak_g2g_snr(peak, gamma0, d_be, self.channel.eta)
+    }
+
+    /// The first field that fixes a schedule (geometry, speed, T, N) and
+    /// differs between `self` and `other`: (field, self's value, other's value).
+    pub fn mission_difference(&self, other: &Scenario) -> Option<(&'static str, String, String)> {
+        let (a, b) = (&self.geometry, &other.geometry);
+        let (m, n) = (&self.mobility, &other.mobility);
+        let pairs: [(&'static str, String, String); 8] = [
+            (
+                "geometry.height_m",
+                format!("{}", a.height_m),
+                format!("{}", b.height_m),
+            ),
+            (
+                "geometry.bob_xy_m",
+                format!("{:?}", a.bob_xy_m),
+                format!("{:?}", b.bob_xy_m),
+            ),
+            (
+                "geometry.eve_xy_m",
+                format!("{:?}", a.eve_xy_m),
+                format!("{:?}", b.eve_xy_m),
+            ),
+            (
+                "geometry.start_xy_m",
+                format!("{:?}", a.start_xy_m),
+                format!("{:?}", b.start_xy_m),
+            ),
+            (
+                "geometry.end_xy_m",
+                format!("{:?}", a.end_xy_m),
+                format!("{:?}", b.end_xy_m),
+            ),
+            (
+                "mobility.speed_mps",
+                format!("{}", m.speed_mps),
+                format!("{}", n.speed_mps),
+            ),
+            (
+                "mobility.duration_s",
+                format!("{}", m.duration_s),
+                format!("{}", n.duration_s),
+            ),
+            (
+                "mobility.slots",
+                format!("{}", m.slots),
+                format!("{}", n.slots),
+            ),
+        ];
+        pairs.into_iter().find(|(_, x, y)| x != y)
     }
 
     /// The validated system in linear SI units.

@@ -1,10 +1,11 @@
 //! clap definitions of the subcommands and the shared scenario options.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
+use crate::io::results::read_stored_scenario;
 use crate::io::{Overrides, load_scenario};
 use crate::scenario::Scenario;
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -93,6 +94,40 @@ impl ScenarioArgs {
     pub fn scenario(&self) -> Result<Scenario> {
         self.overrides()
             .apply(load_scenario(self.scenario.as_deref())?)
+    }
+
+    /// The scenario for a run on the schedules of `schedule` (when given): the
+    /// file's stored scenario is the default (a SCENARIO file replaces it), the
+    /// overrides apply, and the result must agree with the file on everything
+    /// that fixes a schedule (geometry, speed, T, N), or the error names the field.
+    pub fn scenario_with_schedule(&self, schedule: Option<&Path>) -> Result<Scenario> {
+        let Some(path) = schedule else {
+            return self.scenario();
+        };
+        let Some(stored) = read_stored_scenario(path)? else {
+            return self.scenario();
+        };
+        let base = match &self.scenario {
+            Some(p) => load_scenario(Some(p))?,
+            None => stored.clone(),
+        };
+        let sc = self.overrides().apply(base)?;
+        if let Some((field, ours, theirs)) = sc.mission_difference(&stored) {
+            let flag = match field {
+                "mobility.duration_s" if self.duration.is_some() => "--duration ",
+                "mobility.slots" if self.fixed.slots.is_some() => "--slots ",
+                _ => "",
+            };
+            return Err(Error::input(
+                format!("{flag}({field})"),
+                format!(
+                    "is {ours} but the schedules of {} were solved with {theirs}; allowed: {theirs} \
+                     (omit the override, or pass the scenario the file was solved with)",
+                    path.display()
+                ),
+            ));
+        }
+        Ok(sc)
     }
 }
 

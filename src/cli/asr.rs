@@ -3,6 +3,7 @@
 use super::args::AsrArgs;
 use super::{emit, print_json};
 use crate::error::Result;
+use crate::io::finite::ensure_finite_value;
 use crate::model::{Schedule, baseline_trajectory};
 use serde_json::json;
 use std::fmt::Write;
@@ -15,6 +16,7 @@ pub fn run(a: &AsrArgs) -> Result<i32> {
     let s = Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, sys.alpha_bar);
     let rates = s.secrecy_rates(&sys);
     let asr = s.asr(&sys);
+    ensure_finite_value("ANERA ASR", &(asr, &rates))?;
     if a.json {
         let mut v = json!({ "scheme": "ANERA", "asr": asr, "duration_s": sys.duration, "slots": sys.slots });
         if a.per_slot {

@@ -58,6 +58,21 @@ fn emit(text: &str) -> Result<(), Error> {
     }
 }
 
+/// The schemes of `--scheme`, each at most once (checked before any computation:
+/// a repeated scheme would collide in the output file).
+fn distinct_schemes(text: &str) -> Result<Vec<crate::solver::Scheme>, Error> {
+    let schemes = crate::solver::parse_schemes(text)?;
+    for (k, s) in schemes.iter().enumerate() {
+        if schemes[..k].contains(s) {
+            return Err(Error::input(
+                "--scheme",
+                format!("{s} is listed twice in {text:?}; allowed: each scheme at most once"),
+            ));
+        }
+    }
+    Ok(schemes)
+}
+
 /// Print a JSON value on stdout.
 fn print_json(v: &serde_json::Value) -> Result<(), Error> {
     let text = serde_json::to_string_pretty(v).map_err(|e| Error::internal(e.to_string()))?;

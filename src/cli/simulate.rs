@@ -3,9 +3,10 @@
 
 use super::args::{EveArg, ModulationArg, SimulateArgs};
 use super::montecarlo::{Job, jobs, sim_config};
-use super::{emit, print_json, progress_bar};
+use super::{distinct_schemes, emit, print_json, progress_bar};
 use crate::error::Result;
 use crate::io::Provenance;
+use crate::io::finite::ensure_finite_value;
 use crate::io::hdf5_file::{check_output_path, group, write_atomic, write_provenance};
 use crate::io::montecarlo_file::{JointEveCurve, write_joint_eve_curve, write_report};
 use crate::io::results::{write_convergence, write_schedule};
@@ -34,7 +35,9 @@ fn opt(v: Option<f64>) -> String {
 
 /// Run `simulate`.
 pub fn run(a: &SimulateArgs) -> Result<i32> {
-    let sc = a.scenario.scenario()?;
+    let sc = a
+        .scenario
+        .scenario_with_schedule(a.mc.schedule.as_deref())?;
     let sys = sc.system()?;
     let mut cfg = sim_config(&sc, &a.mc)?;
     cfg.eve = match a.eve {
@@ -47,6 +50,7 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         ModulationArg::Qpsk => Modulation::Qpsk,
         ModulationArg::Qam16 => Modulation::Qam16,
     };
+    distinct_schemes(&a.scheme)?;
     if let Some(path) = &a.output.output {
         check_output_path(path, a.output.force)?;
     }
@@ -68,7 +72,13 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         )?);
     }
     bar.finish_and_clear();
-    if let Some(path) = &a.output.output {
+    ensure_finite_value("simulate results", &reports)?;
+    // Written after the results are printed: a run that loses the race for
+    // --output (exit 2) has still reported them.
+    let write_output = || -> Result<()> {
+        let Some(path) = &a.output.output else {
+            return Ok(());
+        };
         let threads = reports.first().map(|r| r.threads).unwrap_or(1);
         let prov = Provenance::now(&sc, cfg.trials, threads);
         write_atomic(path, a.output.force, |f| {
@@ -83,8 +93,8 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
                 write_report(&g, r)?;
             }
             write_joint_eve_curve(f, &joint_eve_curve(&sys, &jobs, &reports))
-        })?;
-    }
+        })
+    };
     if a.mc.json {
         let schemes: Vec<_> = jobs
             .iter()
@@ -120,9 +130,11 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
             "slots": sys.slots,
             "schemes": schemes,
         }))?;
+        write_output()?;
         return Ok(0);
     }
     emit(&report_table(&sys, &cfg, &jobs, &reports, a.per_slot))?;
+    write_output()?;
     Ok(0)
 }
 

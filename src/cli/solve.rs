@@ -1,15 +1,18 @@
 //! `uavsec solve`: run the BCD for one or all schemes.
 
 use super::args::SolveArgs;
-use super::{emit, print_json};
+use super::{distinct_schemes, emit, print_json};
 use crate::error::Result;
 use crate::io::Provenance;
+use crate::io::finite::ensure_finite_value;
 use crate::io::hdf5_file::{check_output_path, write_atomic, write_provenance};
 use crate::io::results::write_solutions;
 use crate::model::System;
+use crate::scenario::Scenario;
 use crate::solver::{Solution, parse_schemes, solve_scheme};
 use rayon::prelude::*;
 use serde_json::{Value, json};
+use std::collections::BTreeMap;
 use std::fmt::Write;
 
 /// Solve the requested schemes (in parallel; each solve is deterministic).
@@ -54,10 +57,17 @@ pub fn solution_json(s: &Solution, per_slot: bool) -> Value {
 pub fn run(a: &SolveArgs) -> Result<i32> {
     let scenario = a.scenario.scenario()?;
     let sys = scenario.system()?;
+    distinct_schemes(&a.scheme)?;
     if let Some(path) = &a.output.output {
         check_output_path(path, a.output.force)?;
     }
     let sols = solve_all(&sys, &a.scheme, (&scenario.solver).into())?;
+    for s in &sols {
+        ensure_finite_solution(s)?;
+    }
+    // Results go to stdout first: a run that loses the race for --output
+    // (exit 2) has still reported them.
+    print_results(a, &scenario, &sys, &sols)?;
     if let Some(path) = &a.output.output {
         let prov = Provenance::now(&scenario, 0, rayon::current_num_threads());
         write_atomic(path, a.output.force, |f| {
@@ -65,14 +75,38 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
             write_solutions(f, &sys, &sols).map(|_| ())
         })?;
     }
+    Ok(0)
+}
+
+/// The last guard before output: every number of the solution is finite.
+fn ensure_finite_solution(s: &Solution) -> Result<()> {
+    let asr = [s.asr, s.seconds];
+    let fields: BTreeMap<&str, &[f64]> = BTreeMap::from([
+        ("asr_and_seconds", &asr[..]),
+        ("history", &s.history[..]),
+        ("x", &s.schedule.x[..]),
+        ("y", &s.schedule.y[..]),
+        ("pa", &s.schedule.pa[..]),
+        ("pb", &s.schedule.pb[..]),
+        ("alpha", &s.schedule.alpha[..]),
+    ]);
+    ensure_finite_value(&format!("{} solution", s.scheme.name()), &fields)
+}
+
+/// Print the solutions as JSON or as a table.
+fn print_results(
+    a: &SolveArgs,
+    scenario: &Scenario,
+    sys: &System,
+    sols: &[Solution],
+) -> Result<()> {
     if a.json {
         let v = json!({
             "duration_s": sys.duration,
             "slots": sys.slots,
             "schemes": sols.iter().map(|s| solution_json(s, a.per_slot)).collect::<Vec<_>>(),
         });
-        print_json(&v)?;
-        return Ok(0);
+        return print_json(&v);
     }
     let mut out = String::new();
     writeln!(
@@ -90,7 +124,7 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
         "scheme", "ASR (b/s/Hz)", "iterations", "stop", "seconds"
     )
     .ok();
-    for s in &sols {
+    for s in sols {
         writeln!(
             out,
             "{:<8} {:>14.6} {:>10} {:<16} {:>9.3}",
@@ -109,14 +143,14 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
         }
     }
     if a.per_slot {
-        for s in &sols {
+        for s in sols {
             writeln!(
                 out,
                 "\n{}: slot x (m) y (m) Pa (mW) Pb (mW) alpha R_sec",
                 s.scheme
             )
             .ok();
-            let sys_s = s.scheme.system(&sys);
+            let sys_s = s.scheme.system(sys);
             let r = s.schedule.secrecy_rates(&sys_s);
             for (n, rate) in r.iter().enumerate() {
                 writeln!(
@@ -133,6 +167,5 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
             }
         }
     }
-    emit(&out)?;
-    Ok(0)
+    emit(&out)
 }

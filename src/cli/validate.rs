@@ -10,7 +10,9 @@ use std::fmt::Write;
 
 /// Run `validate`: exit 0 when every checked schedule passes, 3 otherwise.
 pub fn run(a: &ValidateArgs) -> Result<i32> {
-    let sc = a.scenario.scenario()?;
+    let sc = a
+        .scenario
+        .scenario_with_schedule(a.mc.schedule.as_deref())?;
     let sys = sc.system()?;
     let cfg = SimConfig {
         eve: EveMode::Baseline,

@@ -1,11 +1,13 @@
 //! HDF5 output (layout in `docs/hdf5-layout.md`): atomic writes, units and
 //! provenance as attributes, strings as variable-length unicode.
 
+pub use super::output_path::check_output_path;
+use super::output_path::{publish, sync_file, temp_path};
 use super::provenance::Provenance;
 use crate::error::{Error, Result};
 use hdf5::types::VarLenUnicode;
 use hdf5::{File, Group, Location};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 fn h5err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
     move |e| Error::internal(format!("HDF5 {what}: {e}"))
@@ -24,8 +26,22 @@ pub fn put_str_attr(loc: &Location, name: &str, value: &str) -> Result<()> {
         .map_err(h5err(name))
 }
 
-/// Write a scalar f64 attribute.
+/// The last guard before a number reaches a file: a non-finite value is an
+/// internal error naming the quantity (never written).
+pub fn ensure_finite(loc: &Location, name: &str, data: &[f64]) -> Result<()> {
+    match data.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(Error::internal(format!(
+            "{}/{name}[{i}] = {} is not finite; nothing was written",
+            loc.name().trim_end_matches('/'),
+            data[i]
+        ))),
+    }
+}
+
+/// Write a scalar f64 attribute (finite).
 pub fn put_f64_attr(loc: &Location, name: &str, value: f64) -> Result<()> {
+    ensure_finite(loc, name, &[value])?;
     loc.new_attr::<f64>()
         .create(name)
         .and_then(|a| a.write_scalar(&value))
@@ -40,8 +56,9 @@ pub fn put_u64_attr(loc: &Location, name: &str, value: u64) -> Result<()> {
         .map_err(h5err(name))
 }
 
-/// Write a 1-D f64 dataset with a `units` attribute.
+/// Write a 1-D f64 dataset (finite) with a `units` attribute.
 pub fn put_f64_dataset(g: &Group, name: &str, data: &[f64], units: &str) -> Result<()> {
+    ensure_finite(g, name, data)?;
     let ds = g
         .new_dataset_builder()
         .with_data(data)
@@ -59,6 +76,7 @@ pub fn put_f64_array(
     units: &str,
     axes: &[&str],
 ) -> Result<()> {
+    ensure_finite(g, name, data)?;
     let arr = ndarray::ArrayD::from_shape_vec(ndarray::IxDyn(shape), data.to_vec())
         .map_err(|e| Error::internal(format!("shape of {name}: {e}")))?;
     let ds = g
@@ -109,9 +127,15 @@ pub fn write_provenance(f: &File, p: &Provenance, kind: &str) -> Result<()> {
             let name = format!("{section}.{key}");
             match v {
                 toml::Value::Float(x) => put_f64_attr(&g, &name, *x)?,
-                toml::Value::Integer(i) => put_f64_attr(&g, &name, *i as f64)?,
+                // Every integer field is a u64; the seed exactly, also above 2^63
+                // (where the TOML text holds it as a string).
+                _ if name == "simulation.seed" => {
+                    put_u64_attr(&g, &name, p.scenario.simulation.seed)?
+                }
+                toml::Value::Integer(i) => put_u64_attr(&g, &name, *i as u64)?,
                 toml::Value::Array(a) => {
                     let xs: Vec<f64> = a.iter().filter_map(|x| x.as_float()).collect();
+                    ensure_finite(&g, &name, &xs)?;
                     g.new_attr_builder()
                         .with_data(&xs)
                         .create(name.as_str())
@@ -124,38 +148,11 @@ pub fn write_provenance(f: &File, p: &Provenance, kind: &str) -> Result<()> {
     Ok(())
 }
 
-/// Refuse to overwrite unless `force`; check the directory exists.
-pub fn check_output_path(path: &Path, force: bool) -> Result<()> {
-    if path.exists() && !force {
-        return Err(Error::input(
-            "--output",
-            format!("{} exists; pass --force to overwrite it", path.display()),
-        ));
-    }
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    if !dir.is_dir() {
-        return Err(Error::input(
-            "--output",
-            format!("directory {} does not exist", dir.display()),
-        ));
-    }
-    Ok(())
-}
-
-fn temp_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out.h5".into());
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
-}
-
-/// Write `path` atomically: `fill` writes a temporary file in the target
-/// directory, which is flushed, closed and renamed over `path`. On any error no
-/// file is left behind (and an existing `path` is untouched).
+/// Write `path` exclusively: `fill` writes a temporary file in the target
+/// directory, which is flushed, closed, fsynced and then linked to `path`
+/// (failing, exit 2, if `path` appeared meanwhile), or with `force` renamed
+/// over the regular file `path` (docs/output-files.md). On any error this
+/// process's temporary file is removed and an existing `path` is untouched.
 pub fn write_atomic(
     path: &Path,
     force: bool,
@@ -164,19 +161,14 @@ pub fn write_atomic(
     check_output_path(path, force)?;
     let tmp = temp_path(path);
     let result = (|| {
-        let f = File::create(&tmp).map_err(|e| {
+        let f = File::create_excl(&tmp).map_err(|e| {
             Error::input("--output", format!("cannot create {}: {e}", tmp.display()))
         })?;
         fill(&f)?;
         f.flush().map_err(h5err("flush"))?;
         f.close().map_err(h5err("close"))?;
-        std::fs::rename(&tmp, path).map_err(|e| {
-            Error::internal(format!(
-                "cannot rename {} to {}: {e}",
-                tmp.display(),
-                path.display()
-            ))
-        })
+        sync_file(&tmp)?;
+        publish(&tmp, path, force)
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);

@@ -1,7 +1,9 @@
 //! Input and output: scenario files, provenance, HDF5.
 
+pub mod finite;
 pub mod hdf5_file;
 pub mod montecarlo_file;
+pub mod output_path;
 pub mod provenance;
 pub mod results;
 pub mod scenario_file;

@@ -2,10 +2,12 @@
 //! reading the schedules back (`simulate --schedule`).
 
 use super::hdf5_file::{
-    get_f64_dataset, get_str_attr, group, put_f64_attr, put_f64_dataset, put_str_attr, put_u64_attr,
+    get_str_attr, group, put_f64_attr, put_f64_dataset, put_str_attr, put_u64_attr,
 };
+use super::scenario_file::parse_scenario;
 use crate::error::{Error, Result};
 use crate::model::{Schedule, System};
+use crate::scenario::{MAX_SLOTS, Scenario};
 use crate::solver::{Scheme, Solution};
 use hdf5::{File, Group};
 use std::path::Path;
@@ -83,7 +85,55 @@ pub fn write_solutions(f: &File, sys: &System, sols: &[Solution]) -> Result<Grou
     Ok(root)
 }
 
-/// Read the schedules of an earlier `solve` (or `simulate`) output, in file order of the schemes.
+/// The five per-slot datasets of a schedule, in `Schedule` order.
+const SCHEDULE_DATASETS: [&str; 5] = ["x", "y", "pa", "pb", "alpha"];
+
+/// Read one per-slot dataset of `group` after checking its shape: 1-D with
+/// `1..=MAX_SLOTS` elements (checked before any data is read).
+fn read_slot_dataset(
+    g: &Group,
+    group: &str,
+    name: &str,
+    bad: &dyn Fn(String) -> Error,
+) -> Result<Vec<f64>> {
+    let ds = g
+        .dataset(name)
+        .map_err(|e| bad(format!("no dataset /schemes/{group}/{name}: {e}")))?;
+    let shape = ds.shape();
+    if shape.len() != 1 {
+        return Err(bad(format!(
+            "dataset /schemes/{group}/{name} has shape {shape:?}; allowed: 1-D (one value per slot)"
+        )));
+    }
+    if shape[0] == 0 || shape[0] as u64 > MAX_SLOTS {
+        return Err(bad(format!(
+            "dataset /schemes/{group}/{name} has {} elements; allowed: 1..={MAX_SLOTS} (mobility.slots)",
+            shape[0]
+        )));
+    }
+    ds.read_raw::<f64>().map_err(|e| {
+        bad(format!(
+            "dataset /schemes/{group}/{name} cannot be read as numbers: {e}"
+        ))
+    })
+}
+
+/// The scenario stored in an earlier output (`/scenario` attribute `toml`),
+/// None when the file has none.
+pub fn read_stored_scenario(path: &Path) -> Result<Option<Scenario>> {
+    let bad = |m: String| Error::input("--schedule", format!("{}: {m}", path.display()));
+    let f = File::open(path).map_err(|e| bad(format!("cannot open as HDF5: {e}")))?;
+    let Ok(g) = f.group("scenario") else {
+        return Ok(None);
+    };
+    let text = get_str_attr(&g, "toml")
+        .map_err(|_| bad("/scenario has no readable `toml` attribute".into()))?;
+    let origin = format!("{} (/scenario/toml)", path.display());
+    parse_scenario(&text, &origin).map(Some)
+}
+
+/// Read the schedules of an earlier `solve` (or `simulate`) output, in file
+/// order of the schemes; every dataset's shape is checked before it is read.
 pub fn read_schedules(path: &Path) -> Result<Vec<(Scheme, Schedule)>> {
     let bad = |m: String| Error::input("--schedule", format!("{}: {m}", path.display()));
     let f = File::open(path).map_err(|e| bad(format!("cannot open as HDF5: {e}")))?;
@@ -91,24 +141,49 @@ pub fn read_schedules(path: &Path) -> Result<Vec<(Scheme, Schedule)>> {
         .group("schemes")
         .map_err(|_| bad("no /schemes group (not a uavsec solve output)".into()))?;
     let mut names = root.member_names().map_err(|e| bad(e.to_string()))?;
+    if names.len() > Scheme::ALL.len() {
+        return Err(bad(format!(
+            "/schemes has {} members; allowed: at most {} (one per scheme)",
+            names.len(),
+            Scheme::ALL.len()
+        )));
+    }
     names.sort_by_key(|n| n.parse::<Scheme>().map(|s| s.index()).unwrap_or(u64::MAX));
-    let mut out = Vec::new();
+    let mut out: Vec<(Scheme, Schedule)> = Vec::new();
     for name in names {
-        let g = root.group(&name).map_err(|e| bad(e.to_string()))?;
+        let g = root
+            .group(&name)
+            .map_err(|e| bad(format!("/schemes/{name} is not a group: {e}")))?;
         let scheme: Scheme = get_str_attr(&g, "scheme")
             .unwrap_or(name.clone())
             .parse()
-            .map_err(|_| bad(format!("unknown scheme {name:?}")))?;
-        let read = |n: &str| get_f64_dataset(&g, n).map_err(|e| bad(format!("{name}/{n}: {e}")));
+            .map_err(|_| bad(format!("unknown scheme {name:?} in /schemes")))?;
+        if out.iter().any(|(k, _)| *k == scheme) {
+            return Err(bad(format!("scheme {scheme} appears twice in /schemes")));
+        }
+        let mut v = Vec::with_capacity(SCHEDULE_DATASETS.len());
+        for d in SCHEDULE_DATASETS {
+            v.push(read_slot_dataset(&g, &name, d, &bad)?);
+        }
+        if v.iter().any(|d| d.len() != v[0].len()) {
+            let lens: Vec<usize> = v.iter().map(|d| d.len()).collect();
+            return Err(bad(format!(
+                "/schemes/{name}: x, y, pa, pb, alpha have lengths {lens:?}; allowed: all equal"
+            )));
+        }
+        let [x, y, pa, pb, alpha] =
+            <[Vec<f64>; 5]>::try_from(v).map_err(|_| bad("datasets".into()))?;
         let s = Schedule {
-            x: read("x")?,
-            y: read("y")?,
-            pa: read("pa")?,
-            pb: read("pb")?,
-            alpha: read("alpha")?,
+            x,
+            y,
+            pa,
+            pb,
+            alpha,
         };
         if !s.is_finite() {
-            return Err(bad(format!("{name}: schedule has non-finite values")));
+            return Err(bad(format!(
+                "/schemes/{name}: schedule has non-finite values"
+            )));
         }
         out.push((scheme, s));
     }

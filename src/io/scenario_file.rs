@@ -13,6 +13,17 @@ pub fn parse_scenario(text: &str, origin: &str) -> Result<Scenario> {
     let value: toml::Table = text
         .parse()
         .map_err(|e: toml::de::Error| Error::input(origin, format!("TOML syntax error: {e}")))?;
+    for (key, v) in &value {
+        if !v.is_table() {
+            return Err(Error::input(
+                key.as_str(),
+                format!(
+                    "is of TOML type {} but must be a section; allowed: a table such as [{key}] with named keys (in {origin})",
+                    v.type_str()
+                ),
+            ));
+        }
+    }
     let scenario: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
         let path = e.path().to_string();
         let field = if path.is_empty() || path == "." {
