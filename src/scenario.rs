@@ -298,12 +298,12 @@ impl Scenario {
         finite("mobility.duration_s", m.duration_s)?;
         let t_min = minimum_duration(g.start_xy_m, g.end_xy_m, m.slots as usize, m.speed_mps);
         let t_max = limits::MAX_DURATION_S;
-        if m.duration_s < t_min * (1.0 - 1e-12) || m.duration_s > t_max {
+        if m.duration_s <= 0.0 || m.duration_s < t_min * (1.0 - 1e-12) || m.duration_s > t_max {
             return Err(Error::input(
                 "mobility.duration_s",
                 format!(
-                    "{} s is out of range; allowed: [T_min, {t_max}] s with the minimum flight \
-                     time T_min = |end - start| N / ((N + 1) V) = {t_min:.6} s",
+                    "{} s is out of range; allowed: > 0 and in [T_min, {t_max}] s with the minimum \
+                     flight time T_min = |end - start| N / ((N + 1) V) = {t_min:.6} s",
                     m.duration_s
                 ),
             ));
