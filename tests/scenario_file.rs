@@ -39,3 +39,42 @@ fn partial_files_take_table_one_defaults() {
     assert_eq!(s.mobility.duration_s, 140.0);
     assert_eq!(s.power, Scenario::paper().power);
 }
+
+#[test]
+fn seeds_round_trip_exactly_through_to_toml() {
+    for seed in [
+        0,
+        20_210_601,
+        i64::MAX as u64,
+        (1u64 << 63) + 12345,
+        u64::MAX,
+    ] {
+        let mut s = Scenario::paper();
+        s.simulation.seed = seed;
+        let text = s.to_toml();
+        assert!(!text.is_empty());
+        assert_eq!(parse_scenario(&text, "x").unwrap(), s, "{text}");
+    }
+    let s = parse_scenario("[simulation]\nseed = \"18446744073709551615\"\n", "x").unwrap();
+    assert_eq!(s.simulation.seed, u64::MAX);
+    for bad in [
+        "seed = -1",
+        "seed = \"-1\"",
+        "seed = \"18446744073709551616\"",
+        "seed = 1.5",
+    ] {
+        let e = parse_scenario(&format!("[simulation]\n{bad}\n"), "x").unwrap_err();
+        assert!(e.to_string().contains("simulation.seed"), "{bad}: {e}");
+    }
+}
+
+#[test]
+fn a_section_must_be_a_table() {
+    // `mobility = [8.0]` used to set the speed to 8.
+    for text in ["mobility = [8.0]", "geometry = 1.0", "solver = \"fast\""] {
+        let e = parse_scenario(text, "x").unwrap_err();
+        assert_eq!(e.exit_code(), 2);
+        let section = text.split(' ').next().unwrap();
+        assert!(e.to_string().contains(&format!("`{section}`")), "{e}");
+    }
+}
