@@ -8,6 +8,7 @@ use crate::model::{Budget, System, distance, minimum_duration};
 use serde::{Deserialize, Serialize};
 
 pub mod limits;
+mod seed_repr;
 
 pub use limits::MAX_SLOTS;
 use limits::{closed, count, finite, open_closed, position};
@@ -28,7 +29,7 @@ pub struct Scenario {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Geometry {
-    /// UAV flying height H (m), > 0. Table 1: 100.
+    /// UAV flying height H (m), in [1, 10000]. Table 1: 100.
     pub height_m: f64,
     /// Bob's position (x, y) (m). Table 1: (0, 0).
     pub bob_xy_m: [f64; 2],
@@ -56,9 +57,9 @@ impl Default for Geometry {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Mobility {
-    /// UAV speed V (m/s), > 0. Table 1: 4.
+    /// UAV speed V (m/s), in [0.1, 200]. Table 1: 4.
     pub speed_mps: f64,
-    /// Mission time T (s), >= the minimum flight time. Not in Table 1; 120 s is
+    /// Mission time T (s), in [T_min, 1e6] with T_min the minimum flight time. Not in Table 1; 120 s is
     /// the value of the paper's ASR-vs-P_ave figure.
     pub duration_s: f64,
     /// Number of slots N, 1..=100000. Table 1: 100.
@@ -79,9 +80,9 @@ impl Default for Mobility {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Power {
-    /// Network average power P_ave (dBm). Table 1: 0.
+    /// Network average power P_ave (dBm), in [-100, 60]. Table 1: 0.
     pub p_ave_dbm: f64,
-    /// Peak powers Pa_hat = Pb_hat = peak_to_average * P_ave (linear ratio), > 1
+    /// Peak powers Pa_hat = Pb_hat = peak_to_average * P_ave (linear ratio), in (1, 1000]
     /// so that every average-power constraint is non-trivial. Table 1: 4.
     pub peak_to_average: f64,
     /// Alice's share of P_ave: Pa_bar = lambda P_ave, Pb_bar = (1 - lambda) P_ave; in [0, 1]. Table 1: 0.5.
@@ -105,12 +106,12 @@ impl Default for Power {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Channel {
-    /// Reference SNR gamma0 = beta0 / N0 at 1 m (dB). Table 1: 80.
+    /// Reference SNR gamma0 = beta0 / N0 at 1 m (dB), in [0, 150]. Table 1: 80.
     pub gamma0_db: f64,
-    /// G2G (Bob-Eve) path-loss exponent eta, > 2. Not in Table 1; default 3
+    /// G2G (Bob-Eve) path-loss exponent eta, in (2, 10]. Not in Table 1; default 3
     /// (a typical ground-level exponent, between free space and urban 4).
     pub eta: f64,
-    /// Carrier frequency (Hz), > 0, used only for the deterministic LoS phase
+    /// Carrier frequency (Hz), in [1e6, 1e12], used only for the deterministic LoS phase
     /// of the link-level simulator. Default 2.4 GHz.
     pub carrier_hz: f64,
 }
@@ -157,7 +158,7 @@ pub struct Simulation {
     /// below 2^63 (TOML integers are i64), a decimal string otherwise.
     #[serde(with = "seed_repr")]
     pub seed: u64,
-    /// Symbols per G2G coherence block (one draw of g_be per block), >= 1. Default 100.
+    /// Symbols per G2G coherence block (one draw of g_be per block), 1..=1e7. Default 100.
     pub coherence_symbols: u64,
 }
 
@@ -167,47 +168,6 @@ impl Default for Simulation {
             seed: 20_210_601,
             coherence_symbols: 100,
         }
-    }
-}
-
-/// The exact TOML form of a u64 seed: an integer below 2^63, else a decimal string.
-mod seed_repr {
-    use serde::de::{self, Visitor};
-    use serde::{Deserializer, Serializer};
-    use std::fmt;
-
-    pub fn serialize<S: Serializer>(seed: &u64, s: S) -> Result<S::Ok, S::Error> {
-        match i64::try_from(*seed) {
-            Ok(v) => s.serialize_i64(v),
-            Err(_) => s.serialize_str(&seed.to_string()),
-        }
-    }
-
-    struct SeedVisitor;
-
-    impl Visitor<'_> for SeedVisitor {
-        type Value = u64;
-        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-            f.write_str("an integer in 0..=18446744073709551615 (a decimal string above 2^63 - 1)")
-        }
-        fn visit_i64<E: de::Error>(self, v: i64) -> Result<u64, E> {
-            u64::try_from(v)
-                .map_err(|_| E::custom(format!("{v} is negative; allowed: 0..=2^64 - 1")))
-        }
-        fn visit_u64<E: de::Error>(self, v: u64) -> Result<u64, E> {
-            Ok(v)
-        }
-        fn visit_str<E: de::Error>(self, v: &str) -> Result<u64, E> {
-            v.trim().parse().map_err(|_| {
-                E::custom(format!(
-                    "{v:?} is not an integer in 0..=18446744073709551615"
-                ))
-            })
-        }
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<u64, D::Error> {
-        d.deserialize_any(SeedVisitor)
     }
 }
 

@@ -120,7 +120,7 @@ pub fn publish(tmp: &Path, path: &Path, force: bool) -> Result<()> {
             std::fs::rename(tmp, path).map_err(|e| bad(path, format!("cannot replace it: {e}")))
         })
     } else {
-        let linked = std::fs::hard_link(tmp, path).map_err(|e| {
+        std::fs::hard_link(tmp, path).map_err(|e| {
             if e.kind() == std::io::ErrorKind::AlreadyExists {
                 bad(
                     path,
@@ -130,8 +130,7 @@ pub fn publish(tmp: &Path, path: &Path, force: bool) -> Result<()> {
             } else {
                 bad(path, format!("cannot create it: {e}"))
             }
-        });
-        linked
+        })
     };
     let _ = std::fs::remove_file(tmp);
     if result.is_ok() {
