@@ -220,6 +220,26 @@ fn derived_peak_snrs_are_checked_before_solving() {
 }
 
 #[test]
+fn a_derived_limit_names_the_flags_that_set_its_fields() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("s.toml");
+    let text = with_line("height_m", "height_m = 1.0");
+    std::fs::write(
+        &p,
+        text.replacen("gamma0_db = 80.0", "gamma0_db = 150.0", 1),
+    )
+    .unwrap();
+    assert_bad(
+        uavsec(&["solve", p.to_str().unwrap(), "--p-ave-dbm", "40"]),
+        &[
+            "--p-ave-dbm (power.p_ave_dbm)",
+            "channel.gamma0_db",
+            "150 dB",
+        ],
+    );
+}
+
+#[test]
 fn an_array_in_place_of_a_section_is_refused() {
     // `mobility = [8.0]` used to set the speed to 8 positionally.
     bad_file("mobility = [8.0]\n", &["mobility", "section"]);

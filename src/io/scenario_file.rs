@@ -92,10 +92,16 @@ impl Overrides {
         match s.validate() {
             Ok(()) => Ok(s),
             Err(Error::Input { field, message }) => {
-                let field = match set.iter().find(|(f, _)| *f == field) {
-                    Some((f, flag)) => format!("{flag} ({f})"),
-                    None => field,
-                };
+                // `field` may list several fields (a derived check): name the
+                // flag of each one that was overridden.
+                let field = field
+                    .split(", ")
+                    .map(|part| match set.iter().find(|(f, _)| *f == part) {
+                        Some((f, flag)) => format!("{flag} ({f})"),
+                        None => part.to_string(),
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ");
                 Err(Error::Input { field, message })
             }
             Err(e) => Err(e),
