@@ -242,8 +242,9 @@ impl Scenario {
             return Err(Error::input(
                 "geometry.eve_xy_m",
                 format!(
-                    "Eve is {d} m from Bob (geometry.bob_xy_m); allowed: a horizontal \
+                    "Eve is {} m from Bob (geometry.bob_xy_m); allowed: a horizontal \
                      Bob-Eve distance >= {} m",
+                    limits::num(d),
                     limits::MIN_BOB_EVE_M
                 ),
             ));
@@ -264,7 +265,7 @@ impl Scenario {
                 format!(
                     "{} s is out of range; allowed: > 0 and in [T_min, {t_max}] s with the minimum \
                      flight time T_min = |end - start| N / ((N + 1) V) = {t_min:.6} s",
-                    m.duration_s
+                    limits::num(m.duration_s)
                 ),
             ));
         }

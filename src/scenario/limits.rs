@@ -36,6 +36,17 @@ pub const MAX_ITERATIONS: u64 = 10_000;
 /// Largest number of inner passes.
 pub const MAX_INNER_PASSES: u64 = 1000;
 
+/// A number for a message: plain when moderate, scientific when tiny or huge
+/// (`1e-80`, not eighty zeros).
+pub fn num(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (1e-4..1e7).contains(&a) || !v.is_finite() {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// `v` is a finite number, or an error naming `field`.
 pub fn finite(field: &str, v: f64) -> Result<()> {
     if v.is_finite() {
@@ -53,7 +64,10 @@ pub fn closed(field: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(
     } else {
         Err(Error::input(
             field,
-            format!("{v}{unit} is out of range; allowed: [{lo}, {hi}]{unit}"),
+            format!(
+                "{}{unit} is out of range; allowed: [{lo}, {hi}]{unit}",
+                num(v)
+            ),
         ))
     }
 }
@@ -66,7 +80,10 @@ pub fn open_closed(field: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Res
     } else {
         Err(Error::input(
             field,
-            format!("{v}{unit} is out of range; allowed: ({lo}, {hi}]{unit}"),
+            format!(
+                "{}{unit} is out of range; allowed: ({lo}, {hi}]{unit}",
+                num(v)
+            ),
         ))
     }
 }
@@ -92,7 +109,8 @@ pub fn position(field: &str, p: [f64; 2]) -> Result<()> {
                 field,
                 format!(
                     "({}, {}) m is out of range; allowed: |x|, |y| <= {MAX_COORD_M} m",
-                    p[0], p[1]
+                    num(p[0]),
+                    num(p[1])
                 ),
             ));
         }
