@@ -174,10 +174,10 @@ fn schedule_round_trip_through_hdf5() {
         &[&["simulate", "--schedule", p][..], &common[..]].concat(),
     )));
     assert_eq!(direct, from_file);
-    // The file's schedules belong to T = 110 s: at 100 s they violate mobility.
+    // The file's schedules belong to T = 110 s: another T is named, not "C1 violated".
     let out = uavsec(&["simulate", "--schedule", p, "--duration", "100", "--quiet"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not feasible"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--duration (mobility.duration_s)"));
     let out = uavsec(&[
         "simulate",
         "--schedule",
