@@ -134,7 +134,7 @@ fn alice_power_matches_clarabel() {
         let sys = system(t);
         for _ in 0..reps {
             let s = random_schedule(&sys, &mut rng);
-            let ours = optimize_alice_power(&sys, &s);
+            let ours = optimize_alice_power(&sys, &s).expect("multiplier bracketed");
             let (cl, status) = p2_by_clarabel(&sys, &s);
             assert!(
                 matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved),
@@ -200,7 +200,7 @@ fn bob_power_satisfies_kkt() {
         let sys = system(t);
         for _ in 0..3 {
             let s = random_schedule(&sys, &mut rng);
-            let alloc = optimize_bob_power(&sys, &s);
+            let alloc = optimize_bob_power(&sys, &s).expect("multiplier bracketed");
             let (mu, hat) = (alloc.multiplier, sys.budget.pb_hat);
             let n = s.len();
             let mean = alloc.power.iter().sum::<f64>() / n as f64;
@@ -265,21 +265,24 @@ fn degenerate_budgets_and_splits() {
     // alpha = 0 in a slot: Alice's power buys nothing there, so P2 gives it none.
     s.alpha[3] = 0.0;
     s.alpha[50] = 0.0;
-    let pa = optimize_alice_power(&sys, &s).power;
+    let pa = optimize_alice_power(&sys, &s)
+        .expect("multiplier bracketed")
+        .power;
     assert_eq!((pa[3], pa[50]), (0.0, 0.0));
     assert!(pa.iter().all(|p| p.is_finite() && *p >= 0.0));
     // alpha in {0, 1} in a slot: Pb has no effect there (K = 0), so P3 gives it none.
     s.alpha[7] = 1.0;
-    let pb = optimize_bob_power(&sys, &s);
+    let pb = optimize_bob_power(&sys, &s).expect("multiplier bracketed");
     assert_eq!((pb.power[3], pb.power[7], pb.power[50]), (0.0, 0.0, 0.0));
     // No AN budget at all: every Pb is exactly 0.
     sys.budget.pb_bar = 0.0;
-    let pb = optimize_bob_power(&sys, &s);
+    let pb = optimize_bob_power(&sys, &s).expect("multiplier bracketed");
     assert!(pb.power.iter().all(|&p| p == 0.0));
     // No power for Alice: every Pa is exactly 0.
     sys.budget.pa_bar = 0.0;
     assert!(
         optimize_alice_power(&sys, &s)
+            .expect("multiplier bracketed")
             .power
             .iter()
             .all(|&p| p == 0.0)

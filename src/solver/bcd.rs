@@ -47,6 +47,12 @@ pub enum StopReason {
     NothingToOptimise,
     /// No block can raise the ASR from zero (e.g. Alice has no power).
     Degenerate(String),
+    /// The trajectory step of the last iteration failed even after every
+    /// fallback: the returned schedule is feasible but NOT a converged point.
+    TrajectoryFailed { iteration: usize, reason: String },
+    /// A power block's multiplier search failed (non-finite gains): the
+    /// returned schedule is feasible but NOT a converged point.
+    PowerFailed { iteration: usize, reason: String },
 }
 
 impl StopReason {
@@ -57,7 +63,19 @@ impl StopReason {
             StopReason::MaxIterations => "max-iterations".into(),
             StopReason::NothingToOptimise => "fixed".into(),
             StopReason::Degenerate(why) => format!("degenerate: {why}"),
+            StopReason::TrajectoryFailed { iteration, reason } => {
+                format!("trajectory-failed at iteration {iteration}: {reason}")
+            }
+            StopReason::PowerFailed { iteration, reason } => {
+                format!("power-failed at iteration {iteration}: {reason}")
+            }
         }
+    }
+
+    /// Whether the loop ended at a point it can vouch for (converged, or
+    /// nothing to optimise); false for a cap or a failed step.
+    pub fn is_converged(&self) -> bool {
+        matches!(self, StopReason::Converged | StopReason::NothingToOptimise)
     }
 }
 
@@ -68,8 +86,12 @@ pub struct BcdStats {
     pub rejected_steps: usize,
     /// Trajectory steps that clarabel solved only to reduced accuracy.
     pub almost_solved: usize,
-    /// Trajectory steps that failed (trajectory kept); the last reason.
+    /// Trajectory steps that failed after every fallback (trajectory kept); the last reason.
     pub trajectory_failures: usize,
+    /// Trajectory steps that needed a fallback solve (and then succeeded).
+    pub trajectory_fallbacks: usize,
+    /// Power-block updates whose multiplier search failed (powers kept).
+    pub power_failures: usize,
     pub last_failure: Option<String>,
     /// Time spent inside clarabel (s).
     pub clarabel_seconds: f64,
@@ -89,6 +111,8 @@ pub struct Bcd {
     pub stats: BcdStats,
     /// Whether the last iteration accepted any change to the schedule.
     changed: bool,
+    /// A block that failed in the last iteration, and why.
+    failure: Option<(Block, String)>,
 }
 
 /// The result of a solve.
@@ -119,6 +143,7 @@ impl Bcd {
             history: vec![asr],
             stats: BcdStats::default(),
             changed: false,
+            failure: None,
         }
     }
 
@@ -140,24 +165,42 @@ impl Bcd {
 
     fn update(&mut self, block: Block) {
         let mut c = self.schedule.clone();
-        match block {
-            Block::AlicePower => c.pa = optimize_alice_power(&self.system, &self.schedule).power,
-            Block::BobPower => c.pb = optimize_bob_power(&self.system, &self.schedule).power,
-            Block::Alpha => c.alpha = optimize_alpha(&self.system, &self.schedule),
+        let power = match block {
+            Block::AlicePower => {
+                optimize_alice_power(&self.system, &self.schedule).map(|a| c.pa = a.power)
+            }
+            Block::BobPower => {
+                optimize_bob_power(&self.system, &self.schedule).map(|a| c.pb = a.power)
+            }
+            Block::Alpha => {
+                c.alpha = optimize_alpha(&self.system, &self.schedule);
+                Ok(())
+            }
             Block::Trajectory => {
                 let step = optimize_trajectory(&self.system, &self.schedule);
                 self.stats.clarabel_seconds += step.clarabel_seconds;
+                if step.attempts > 1 {
+                    self.stats.trajectory_fallbacks += 1;
+                }
                 match step.status {
                     TrajectoryStatus::Solved => {}
                     TrajectoryStatus::AlmostSolved => self.stats.almost_solved += 1,
                     TrajectoryStatus::Failed(why) => {
                         self.stats.trajectory_failures += 1;
-                        self.stats.last_failure = Some(why);
+                        self.stats.last_failure = Some(why.clone());
+                        self.failure = Some((block, why));
                         return;
                     }
                 }
                 c.set_trajectory(&step.trajectory);
+                Ok(())
             }
+        };
+        if let Err(e) = power {
+            self.stats.power_failures += 1;
+            self.stats.last_failure = Some(e.to_string());
+            self.failure = Some((block, e.to_string()));
+            return;
         }
         self.offer(c);
     }
@@ -167,6 +210,7 @@ impl Bcd {
     /// trajectory; returns the new true ASR.
     pub fn next_iter(&mut self) -> f64 {
         self.changed = false;
+        self.failure = None;
         let blocks = self.scheme.blocks();
         let cheap = || blocks.iter().filter(|&&b| b != Block::Trajectory);
         for _ in 0..self.settings.inner_passes.max(1) {
@@ -200,6 +244,13 @@ impl Bcd {
                 ));
             }
             return None;
+        }
+        if let Some((block, reason)) = &self.failure {
+            let (iteration, reason) = (k, reason.clone());
+            return Some(match block {
+                Block::Trajectory => StopReason::TrajectoryFailed { iteration, reason },
+                _ => StopReason::PowerFailed { iteration, reason },
+            });
         }
         let (prev, now) = (self.history[k - 1], self.history[k]);
         if now <= 0.0 && prev <= 0.0 {

@@ -11,6 +11,7 @@ pub mod power_alice;
 pub mod power_bob;
 pub mod schemes;
 pub mod trajectory;
+mod trajectory_program;
 mod trajectory_surrogate;
 
 pub use bcd::{Bcd, BcdSettings, Solution, StopReason, solve_scheme};

@@ -22,6 +22,30 @@ pub struct Allocation {
     pub multiplier: f64,
 }
 
+/// The multiplier search could not bracket the budget: even at a huge price
+/// the responses stay above it (non-finite or overflowing gains).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BracketFailure {
+    /// The last multiplier tried.
+    pub multiplier: f64,
+    /// Sum of the clipped responses there and the budget (W, summed over slots).
+    pub spent: f64,
+    pub budget: f64,
+}
+
+impl std::fmt::Display for BracketFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "power multiplier not bracketed: at mu = {:e} the slots still spend {:e} W > budget {:e} W",
+            self.multiplier, self.spent, self.budget
+        )
+    }
+}
+
+/// Doublings of the multiplier before giving up (2^2100 overflows f64).
+const MAX_DOUBLINGS: usize = 2100;
+
 /// Find mu >= 0 such that x(mu) = (response(n, mu))_n, each clipped to
 /// [0, peak], has mean <= `average`, with equality when mu > 0 (KKT of a
 /// separable concave maximisation under one average-power constraint).
@@ -33,7 +57,7 @@ pub fn allocate_average_power(
     peak: f64,
     mu_max: f64,
     response: impl Fn(usize, f64) -> f64,
-) -> Allocation {
+) -> Result<Allocation, BracketFailure> {
     let at = |mu: f64| -> Vec<f64> {
         (0..slots)
             .map(|n| {
@@ -46,15 +70,30 @@ pub fn allocate_average_power(
     let sum = |v: &[f64]| v.iter().sum::<f64>();
     let free = at(0.0);
     if sum(&free) <= budget {
-        return Allocation {
+        return Ok(Allocation {
             power: free,
             multiplier: 0.0,
-        };
+        });
     }
     // Bracket [lo, hi]: sum(lo) > budget >= sum(hi). Bisect in log space first.
+    // Every loop is capped: no input can make this search hang.
     let mut hi = mu_max.max(f64::MIN_POSITIVE);
-    while sum(&at(hi)) > budget {
-        hi *= 2.0;
+    if !hi.is_finite() {
+        hi = f64::MAX;
+    }
+    let mut spent = sum(&at(hi));
+    let mut doublings = 0;
+    while spent > budget || spent.is_nan() {
+        if doublings >= MAX_DOUBLINGS || hi >= f64::MAX {
+            return Err(BracketFailure {
+                multiplier: hi,
+                spent,
+                budget,
+            });
+        }
+        hi = (hi * 2.0).min(f64::MAX);
+        spent = sum(&at(hi));
+        doublings += 1;
     }
     let mut lo = hi;
     while sum(&at(lo)) <= budget && lo > 1e-300 {
@@ -92,8 +131,8 @@ pub fn allocate_average_power(
             power.iter_mut().for_each(|p| *p *= g);
         }
     }
-    Allocation {
+    Ok(Allocation {
         power,
         multiplier: hi,
-    }
+    })
 }

@@ -9,7 +9,7 @@
 //! its KKT condition A(B - D)/((A+Bx)(A+Dx)) = A_n + mu is a quadratic per slot,
 //! and mu (the multiplier of C5) is found by bisection.
 
-use super::multiplier::{Allocation, allocate_average_power, kkt_root};
+use super::multiplier::{Allocation, BracketFailure, allocate_average_power, kkt_root};
 use crate::model::{Schedule, SlotLink, System};
 
 /// Slope of the Eve term d/dPa ln(1 + gamma_E) at `pa` (the paper's A_n).
@@ -45,7 +45,7 @@ fn alice_response(c: [f64; 3], slope: f64, mu: f64) -> f64 {
 }
 
 /// Solve (P2) at the schedule's current Pa (the SCA expansion point).
-pub fn optimize_alice_power(sys: &System, sched: &Schedule) -> Allocation {
+pub fn optimize_alice_power(sys: &System, sched: &Schedule) -> Result<Allocation, BracketFailure> {
     let data: Vec<([f64; 3], f64)> = (0..sched.len())
         .map(|n| {
             let l = sched.link(sys, n);

@@ -8,7 +8,7 @@
 //! is the quadratic BD x^2 + (AD + BC) x + AC - K/mu = 0; mu is found by bisection
 //! on the average-power constraint C7.
 
-use super::multiplier::{Allocation, allocate_average_power, kkt_root};
+use super::multiplier::{Allocation, BracketFailure, allocate_average_power, kkt_root};
 use crate::model::{Schedule, System};
 
 /// Coefficients (A, B, C, D) of 1 + gamma_B = (A + B Pb) / (C + D Pb) in one slot.
@@ -42,7 +42,7 @@ fn bob_response(c: [f64; 4], mu: f64) -> f64 {
 }
 
 /// Solve (P3) for the schedule's trajectory, Pa and alpha.
-pub fn optimize_bob_power(sys: &System, sched: &Schedule) -> Allocation {
+pub fn optimize_bob_power(sys: &System, sched: &Schedule) -> Result<Allocation, BracketFailure> {
     let coef: Vec<[f64; 4]> = (0..sched.len())
         .map(|n| {
             let l = sched.link(sys, n);

@@ -23,12 +23,24 @@
 //! The true Bob term decreases in `s`, so with `s >= s(w)` relaxed the surrogate
 //! is `max_{s >= s(w)} G(s) <= G_true(s(w))`, equal at `w0`.
 //!
-//! Eve: `-ln(1 + gamma_E) = ln(1 - c2 / (v + c2 + c3))`, `c2 = a Pa g`,
-//! `c3 = (1 - a) Pa g`, increasing and concave in `v = ||w - w_e||^2 / H^2 + 1`;
-//! `v` is replaced by its tangent at `w0` (below the convex function), so the
-//! Eve part is a minorant as well; it is `-inf` where `v + c3 <= 0`.
+//! Eve: `-ln(1 + gamma_E) = ln(1 - c2 / (v + c2 + c3)) = ln(v + c3) - ln(v + c2 + c3)`,
+//! `c2 = a Pa g`, `c3 = (1 - a) Pa g`, increasing and concave in
+//! `v = ||w - w_e||^2 / H^2 + 1`; `v` is replaced by its tangent `v_t` at `w0`
+//! (below the convex function), so the Eve part is a minorant as well; it is
+//! `-inf` where `v_t + c3 <= 0`. Two forms (docs/solver.md, "Eve term"):
+//!
+//! - **exact in `v_t`** while `sigma0 = (v0 + c3) / (v0 + c2 + c3) >= 0.1`;
+//! - **linearised** at high SNR (`sigma0 < 0.1`): the convex `-ln(v_t + c2 + c3)`
+//!   is replaced by its tangent at `v0` as well (a global under-estimator), so
+//!   the term is `ln(v_t + c3) - ln(u0) - (v_t - v0) / u0`, `u0 = v0 + c2 + c3`.
+//!   The exact form would need `1 - c2 / u` to relative accuracy `sigma0`, which
+//!   an interior-point solver cannot deliver once `sigma0` is ~1e-7.
 
 use crate::model::{Point, System};
+
+/// Smallest `sigma0 = 1 / (1 + gamma_E(w0))` at which the Eve term is kept
+/// exact in `v_t`; below it the dropped curvature is < 1 % of the kept one.
+pub(crate) const EXACT_EVE_MIN_SIGMA: f64 = 0.1;
 
 /// The per-slot data of the surrogate in scaled units (see module docs).
 #[derive(Debug, Clone, PartialEq)]
@@ -52,6 +64,10 @@ pub(crate) struct SlotSurrogate {
     pub w0: Point,
     /// `v(w0) = ||w0 - w_e||^2 / H^2 + 1`.
     pub v0: f64,
+    /// `sigma0 = (v0 + c3) / (v0 + c2 + c3)`: `1 / (1 + gamma_E)` at `w0`.
+    pub sigma0: f64,
+    /// Whether the Eve term is exact in `v_t` (else linearised, module docs).
+    pub eve_exact: bool,
     /// Gradient of `v` at `w0`, `2 (w0 - w_e) / H` (scaled).
     pub grad_v: Point,
 }
@@ -113,6 +129,7 @@ impl SlotSurrogate {
         } else {
             (0.0, 0.0)
         };
+        let sigma0 = (v0 + c3) / (v0 + c2 + c3);
         SlotSurrogate {
             active,
             concave,
@@ -124,6 +141,8 @@ impl SlotSurrogate {
             c3,
             w0: w0s,
             v0,
+            sigma0,
+            eve_exact: sigma0 >= EXACT_EVE_MIN_SIGMA,
             grad_v,
         }
     }
@@ -169,7 +188,9 @@ impl SlotSurrogate {
         self.v0 + self.grad_v[0] * (ws[0] - self.w0[0]) + self.grad_v[1] * (ws[1] - self.w0[1])
     }
 
-    /// Eve part `ln(1 - c2 / (v + c2 + c3))`, `-inf` where `v + c3 <= 0`.
+    /// Eve part at the tangent value `v`: `ln(1 - c2 / (v + c2 + c3))` (exact
+    /// form) or `ln(v + c3) - ln(u0) - (v - v0) / u0` (linearised form);
+    /// `-inf` where `v + c3 <= 0`.
     pub fn eve_at(&self, v: f64) -> f64 {
         if self.c2 == 0.0 {
             return 0.0;
@@ -177,7 +198,14 @@ impl SlotSurrogate {
         if v + self.c3 <= 0.0 {
             return f64::NEG_INFINITY;
         }
-        (-self.c2 / (v + self.c2 + self.c3)).ln_1p()
+        if self.eve_exact {
+            (-self.c2 / (v + self.c2 + self.c3)).ln_1p()
+        } else {
+            // ln((v + c3) / (v0 + c3)) + ln(sigma0) - (v - v0) / u0, each piece O(1).
+            let m0 = self.v0 + self.c3;
+            let u0 = m0 + self.c2;
+            ((v - self.v0) / m0).ln_1p() + self.sigma0.ln() - (v - self.v0) / u0
+        }
     }
 
     /// The surrogate (nats) at the scaled position `ws`.

@@ -1,0 +1,223 @@
+//! The conic program of one trajectory step (docs/solver.md, "Trajectory
+//! step"): the per-slot surrogates of `trajectory_surrogate` and the mobility
+//! constraints C1-C3, in clarabel's form `min q'x` s.t. `A x + s = b`, `s` in
+//! the cones.
+//!
+//! # Scaling
+//!
+//! Lengths are in units of the flying height `H`. Every logarithm is taken of
+//! its argument divided by the argument's value at the expansion point `w0`
+//! (`ln((s + c) / (s0 + c))`, `ln((1 - tau) / sigma0)`, ...), so the exponential
+//! cones see arguments near 1 and variables near 0 whatever the SNR; the
+//! dropped constants do not move the optimiser (the step's value is computed
+//! from `SlotSurrogate` itself).
+//!
+//! Variables per slot: `x, y`; for an active slot also `s` (Bob's squared
+//! distance, `s >= ||w - w_b||^2 + 1`), the kept concave Bob terms and Eve's.
+
+use super::trajectory_surrogate::{SlotSurrogate, scaled};
+use crate::model::System;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::SupportedConeT;
+
+/// Affine expressions `constant + sum coef * var` collected into clarabel's
+/// `A x + s = b` form (`A = -coef`, `b = constant`), cone by cone.
+struct ConeBuilder {
+    rows: usize,
+    ai: Vec<usize>,
+    aj: Vec<usize>,
+    av: Vec<f64>,
+    b: Vec<f64>,
+    cones: Vec<SupportedConeT<f64>>,
+}
+
+type Affine<'a> = (f64, &'a [(usize, f64)]);
+
+impl ConeBuilder {
+    fn new(capacity_rows: usize) -> Self {
+        ConeBuilder {
+            rows: 0,
+            ai: Vec::with_capacity(3 * capacity_rows),
+            aj: Vec::with_capacity(3 * capacity_rows),
+            av: Vec::with_capacity(3 * capacity_rows),
+            b: Vec::with_capacity(capacity_rows),
+            cones: Vec::new(),
+        }
+    }
+
+    fn rows(&mut self, exprs: &[Affine<'_>]) {
+        for &(constant, terms) in exprs {
+            for &(var, coef) in terms {
+                self.ai.push(self.rows);
+                self.aj.push(var);
+                self.av.push(-coef);
+            }
+            self.b.push(constant);
+            self.rows += 1;
+        }
+    }
+
+    fn soc(&mut self, exprs: &[Affine<'_>]) {
+        self.rows(exprs);
+        self.cones
+            .push(SupportedConeT::SecondOrderConeT(exprs.len()));
+    }
+
+    /// `(x, 1, z)` in the exponential cone: `x <= ln z`.
+    fn log(&mut self, x: Affine<'_>, z: Affine<'_>) {
+        self.rows(&[x, (1.0, &[]), z]);
+        self.cones.push(SupportedConeT::ExponentialConeT());
+    }
+}
+
+/// The assembled program: `q`, `A`, `b`, the cones, and each slot's `(x, y)` indices.
+pub(crate) struct Program {
+    pub p: CscMatrix<f64>,
+    pub q: Vec<f64>,
+    pub a: CscMatrix<f64>,
+    pub b: Vec<f64>,
+    pub cones: Vec<SupportedConeT<f64>>,
+    pub xy: Vec<(usize, usize)>,
+}
+
+/// Bob's kept concave terms of one active slot (variable `is` = s): adds the
+/// cones and objective entries of `sum_i ln((s + c_i) / (s0 + c_i))`.
+fn bob_terms(b: &mut ConeBuilder, q: &mut Vec<f64>, slot: &SlotSurrogate, is: usize) {
+    let s0 = slot.s0;
+    match slot.concave[..] {
+        [c1, c2] => {
+            // gm^2 <= X Y, X = (s + c1) / (s0 + c1), Y = (s + c2) / (s0 + c2):
+            // one rotated cone and one exponential cone (objective 2 ln gm).
+            let (igm, it) = (q.len(), q.len() + 1);
+            q.extend([0.0, -2.0]);
+            let (kx, ky) = (1.0 / (s0 + c1), 1.0 / (s0 + c2));
+            let (x0, y0) = (c1 * kx, c2 * ky);
+            b.soc(&[
+                (x0 + y0, &[(is, kx + ky)]),
+                (0.0, &[(igm, 2.0)]),
+                (x0 - y0, &[(is, kx - ky)]),
+            ]);
+            b.log((0.0, &[(it, 1.0)]), (0.0, &[(igm, 1.0)]));
+        }
+        _ => {
+            for &c in &slot.concave {
+                let it = q.len();
+                q.push(-1.0);
+                let k = 1.0 / (s0 + c);
+                b.log((0.0, &[(it, 1.0)]), (c * k, &[(is, k)]));
+            }
+        }
+    }
+}
+
+/// Eve's term of one active slot (module docs of `trajectory_surrogate`).
+fn eve_terms(
+    b: &mut ConeBuilder,
+    q: &mut Vec<f64>,
+    slot: &SlotSurrogate,
+    (ix, iy): (usize, usize),
+) {
+    let g = slot.grad_v;
+    // v_t - v0 = g . w + dv0, affine in (x, y).
+    let dv0 = -g[0] * slot.w0[0] - g[1] * slot.w0[1];
+    let m0 = slot.v0 + slot.c3;
+    let u0 = m0 + slot.c2;
+    if slot.eve_exact {
+        // tau (u / u0) >= tau0 = c2 / u0, t_e <= ln((1 - tau) / sigma0).
+        let (itau, ite) = (q.len(), q.len() + 1);
+        q.extend([0.0, -1.0]);
+        let tau0 = slot.c2 / u0;
+        let k = 1.0 / u0;
+        let uu = [(itau, 1.0), (ix, g[0] * k), (iy, g[1] * k)];
+        let ud = [(itau, 1.0), (ix, -g[0] * k), (iy, -g[1] * k)];
+        b.soc(&[
+            (1.0 + dv0 * k, &uu),
+            (2.0 * tau0.sqrt(), &[]),
+            (-1.0 - dv0 * k, &ud),
+        ]);
+        let ks = 1.0 / slot.sigma0;
+        b.log((0.0, &[(ite, 1.0)]), (ks, &[(itau, -ks)]));
+    } else {
+        // t_e <= ln((v_t + c3) / m0), plus the linear -(v_t - v0) / u0.
+        let ite = q.len();
+        q.push(-1.0);
+        let k = 1.0 / m0;
+        b.log(
+            (0.0, &[(ite, 1.0)]),
+            (1.0 + dv0 * k, &[(ix, g[0] * k), (iy, g[1] * k)]),
+        );
+        q[ix] += g[0] / u0;
+        q[iy] += g[1] / u0;
+    }
+}
+
+/// Assemble the scaled conic program (module docs). `trust`, when given, adds
+/// `||w - w0|| <= trust * d_max` per slot (the fallback's shorter step).
+pub(crate) fn build_program(sys: &System, slots: &[SlotSurrogate], trust: Option<f64>) -> Program {
+    let n = slots.len();
+    let h = sys.height;
+    let d = sys.max_step() / h;
+    let start = scaled(sys, sys.start);
+    let end = scaled(sys, sys.end);
+    let bob = scaled(sys, sys.bob);
+
+    let mut xy = Vec::with_capacity(n);
+    let mut q = Vec::with_capacity(7 * n);
+    let mut b = ConeBuilder::new(19 * n + 3);
+    let mut prev: Option<(usize, usize)> = None;
+    for slot in slots {
+        let (ix, iy) = (q.len(), q.len() + 1);
+        q.extend([0.0, 0.0]);
+        xy.push((ix, iy));
+        // C1 / C2: hop from the previous waypoint (or w_i).
+        match prev {
+            None => b.soc(&[
+                (d, &[]),
+                (-start[0], &[(ix, 1.0)]),
+                (-start[1], &[(iy, 1.0)]),
+            ]),
+            Some((px, py)) => b.soc(&[
+                (d, &[]),
+                (0.0, &[(ix, 1.0), (px, -1.0)]),
+                (0.0, &[(iy, 1.0), (py, -1.0)]),
+            ]),
+        }
+        prev = Some((ix, iy));
+        if let Some(r) = trust {
+            b.soc(&[
+                (r * d, &[]),
+                (-slot.w0[0], &[(ix, 1.0)]),
+                (-slot.w0[1], &[(iy, 1.0)]),
+            ]);
+        }
+        if !slot.active {
+            continue;
+        }
+        let is = q.len();
+        q.push(slot.slope);
+        // s >= ||w - w_b||^2 + 1.
+        b.soc(&[
+            (0.0, &[(is, 1.0)]),
+            (-2.0 * bob[0], &[(ix, 2.0)]),
+            (-2.0 * bob[1], &[(iy, 2.0)]),
+            (-2.0, &[(is, 1.0)]),
+        ]);
+        bob_terms(&mut b, &mut q, slot, is);
+        eve_terms(&mut b, &mut q, slot, (ix, iy));
+    }
+    // C3: last hop to w_f.
+    let (lx, ly) = prev.expect("at least one slot");
+    b.soc(&[(d, &[]), (end[0], &[(lx, -1.0)]), (end[1], &[(ly, -1.0)])]);
+
+    let nvar = q.len();
+    let a = CscMatrix::new_from_triplets(b.rows, nvar, b.ai, b.aj, b.av);
+    let p = CscMatrix::zeros((nvar, nvar));
+    Program {
+        p,
+        q,
+        a,
+        b: b.b,
+        cones: b.cones,
+        xy,
+    }
+}
