@@ -171,7 +171,7 @@ pub fn optimize_trajectory(sys: &System, sched: &Schedule) -> TrajectoryStep {
     let mut iters = 0;
     let mut reasons = Vec::new();
     for (attempt, &(robust, trust)) in FALLBACKS.iter().enumerate() {
-        let prog = build_program(sys, &slots, trust);
+        let prog = build_program(sys, &slots, &w0, trust);
         match solve_program(sys, sched, &prog, clarabel_settings(robust)) {
             Ok((traj, status, t, it)) => {
                 secs += t;
@@ -263,11 +263,12 @@ fn solve_program(
     if sol.x.iter().any(|v| !v.is_finite()) {
         return Err(("clarabel: non-finite solution".into(), secs, iters));
     }
-    let h = sys.height;
+    let u = prog.unit;
     let mut traj: Vec<Point> = prog
         .xy
         .iter()
-        .map(|&(ix, iy)| [sol.x[ix] * h, sol.x[iy] * h])
+        .zip(&prog.origin)
+        .map(|(&(ix, iy), w)| [w[0] + u * sol.x[ix], w[1] + u * sol.x[iy]])
         .collect();
     restore_mobility(sys, &mut traj);
     let mut check = sched.clone();

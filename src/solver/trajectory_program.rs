@@ -5,18 +5,21 @@
 //!
 //! # Scaling
 //!
-//! Lengths are in units of the flying height `H`. Every logarithm is taken of
+//! The variables are the moves `delta = (w - w0) / d_max` (O(1) whatever the
+//! coordinates: every hop is at most `d_max`); the gain constants and squared
+//! distances are in units of the flying height `H` (`P gamma0 / H^2`); Bob's
+//! squared distance is a per-slot ratio `sigma = s / s0`. Every logarithm is taken of
 //! its argument divided by the argument's value at the expansion point `w0`
 //! (`ln((s + c) / (s0 + c))`, `ln((1 - tau) / sigma0)`, ...), so the exponential
 //! cones see arguments near 1 and variables near 0 whatever the SNR; the
 //! dropped constants do not move the optimiser (the step's value is computed
 //! from `SlotSurrogate` itself).
 //!
-//! Variables per slot: `x, y`; for an active slot also `s` (Bob's squared
-//! distance, `s >= ||w - w_b||^2 + 1`), the kept concave Bob terms and Eve's.
+//! Variables per slot: `delta` (2); for an active slot also `sigma`
+//! (`sigma s0 >= ||w - w_b||^2 / H^2 + 1`), the kept concave Bob terms and Eve's.
 
-use super::trajectory_surrogate::{SlotSurrogate, scaled};
-use crate::model::System;
+use super::trajectory_surrogate::SlotSurrogate;
+use crate::model::{Point, System};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::SupportedConeT;
 
@@ -70,7 +73,8 @@ impl ConeBuilder {
     }
 }
 
-/// The assembled program: `q`, `A`, `b`, the cones, and each slot's `(x, y)` indices.
+/// The assembled program: `q`, `A`, `b`, the cones, and each slot's `delta`
+/// indices; the waypoint is `w0 + unit * delta` (m).
 pub(crate) struct Program {
     pub p: CscMatrix<f64>,
     pub q: Vec<f64>,
@@ -78,10 +82,12 @@ pub(crate) struct Program {
     pub b: Vec<f64>,
     pub cones: Vec<SupportedConeT<f64>>,
     pub xy: Vec<(usize, usize)>,
+    pub origin: Vec<Point>,
+    pub unit: f64,
 }
 
-/// Bob's kept concave terms of one active slot (variable `is` = s): adds the
-/// cones and objective entries of `sum_i ln((s + c_i) / (s0 + c_i))`.
+/// Bob's kept concave terms of one active slot (variable `is` = sigma): the
+/// cones and objective entries of `sum_i ln((s0 sigma + c_i) / (s0 + c_i))`.
 fn bob_terms(b: &mut ConeBuilder, q: &mut Vec<f64>, slot: &SlotSurrogate, is: usize) {
     let s0 = slot.s0;
     match slot.concave[..] {
@@ -90,8 +96,8 @@ fn bob_terms(b: &mut ConeBuilder, q: &mut Vec<f64>, slot: &SlotSurrogate, is: us
             // one rotated cone and one exponential cone (objective 2 ln gm).
             let (igm, it) = (q.len(), q.len() + 1);
             q.extend([0.0, -2.0]);
-            let (kx, ky) = (1.0 / (s0 + c1), 1.0 / (s0 + c2));
-            let (x0, y0) = (c1 * kx, c2 * ky);
+            let (kx, ky) = (s0 / (s0 + c1), s0 / (s0 + c2));
+            let (x0, y0) = (c1 / (s0 + c1), c2 / (s0 + c2));
             b.soc(&[
                 (x0 + y0, &[(is, kx + ky)]),
                 (0.0, &[(igm, 2.0)]),
@@ -104,22 +110,22 @@ fn bob_terms(b: &mut ConeBuilder, q: &mut Vec<f64>, slot: &SlotSurrogate, is: us
                 let it = q.len();
                 q.push(-1.0);
                 let k = 1.0 / (s0 + c);
-                b.log((0.0, &[(it, 1.0)]), (c * k, &[(is, k)]));
+                b.log((0.0, &[(it, 1.0)]), (c * k, &[(is, s0 * k)]));
             }
         }
     }
 }
 
-/// Eve's term of one active slot (module docs of `trajectory_surrogate`).
+/// Eve's term of one active slot (module docs of `trajectory_surrogate`);
+/// `ell = d_max / H`, so `v_t - v0 = ell grad_v . delta`.
 fn eve_terms(
     b: &mut ConeBuilder,
     q: &mut Vec<f64>,
     slot: &SlotSurrogate,
     (ix, iy): (usize, usize),
+    ell: f64,
 ) {
-    let g = slot.grad_v;
-    // v_t - v0 = g . w + dv0, affine in (x, y).
-    let dv0 = -g[0] * slot.w0[0] - g[1] * slot.w0[1];
+    let g = [slot.grad_v[0] * ell, slot.grad_v[1] * ell];
     let m0 = slot.v0 + slot.c3;
     let u0 = m0 + slot.c2;
     if slot.eve_exact {
@@ -130,11 +136,7 @@ fn eve_terms(
         let k = 1.0 / u0;
         let uu = [(itau, 1.0), (ix, g[0] * k), (iy, g[1] * k)];
         let ud = [(itau, 1.0), (ix, -g[0] * k), (iy, -g[1] * k)];
-        b.soc(&[
-            (1.0 + dv0 * k, &uu),
-            (2.0 * tau0.sqrt(), &[]),
-            (-1.0 - dv0 * k, &ud),
-        ]);
+        b.soc(&[(1.0, &uu), (2.0 * tau0.sqrt(), &[]), (-1.0, &ud)]);
         let ks = 1.0 / slot.sigma0;
         b.log((0.0, &[(ite, 1.0)]), (ks, &[(itau, -ks)]));
     } else {
@@ -144,70 +146,81 @@ fn eve_terms(
         let k = 1.0 / m0;
         b.log(
             (0.0, &[(ite, 1.0)]),
-            (1.0 + dv0 * k, &[(ix, g[0] * k), (iy, g[1] * k)]),
+            (1.0, &[(ix, g[0] * k), (iy, g[1] * k)]),
         );
         q[ix] += g[0] / u0;
         q[iy] += g[1] / u0;
     }
 }
 
-/// Assemble the scaled conic program (module docs). `trust`, when given, adds
-/// `||w - w0|| <= trust * d_max` per slot (the fallback's shorter step).
-pub(crate) fn build_program(sys: &System, slots: &[SlotSurrogate], trust: Option<f64>) -> Program {
+/// Assemble the scaled conic program (module docs) around `w0` (m). `trust`,
+/// when given, adds `||w - w0|| <= trust * d_max` per slot (the fallback's
+/// shorter step).
+pub(crate) fn build_program(
+    sys: &System,
+    slots: &[SlotSurrogate],
+    w0: &[Point],
+    trust: Option<f64>,
+) -> Program {
     let n = slots.len();
-    let h = sys.height;
-    let d = sys.max_step() / h;
-    let start = scaled(sys, sys.start);
-    let end = scaled(sys, sys.end);
-    let bob = scaled(sys, sys.bob);
+    let unit = sys.max_step();
+    let ell = unit / sys.height;
+    let rel = |a: Point, b: Point| [(a[0] - b[0]) / unit, (a[1] - b[1]) / unit];
 
     let mut xy = Vec::with_capacity(n);
     let mut q = Vec::with_capacity(7 * n);
     let mut b = ConeBuilder::new(19 * n + 3);
     let mut prev: Option<(usize, usize)> = None;
-    for slot in slots {
+    for (k, slot) in slots.iter().enumerate() {
         let (ix, iy) = (q.len(), q.len() + 1);
         q.extend([0.0, 0.0]);
         xy.push((ix, iy));
-        // C1 / C2: hop from the previous waypoint (or w_i).
+        // C1 / C2: hop from the previous waypoint (or w_i), in units of d_max.
         match prev {
-            None => b.soc(&[
-                (d, &[]),
-                (-start[0], &[(ix, 1.0)]),
-                (-start[1], &[(iy, 1.0)]),
-            ]),
-            Some((px, py)) => b.soc(&[
-                (d, &[]),
-                (0.0, &[(ix, 1.0), (px, -1.0)]),
-                (0.0, &[(iy, 1.0), (py, -1.0)]),
-            ]),
+            None => {
+                let r = rel(w0[0], sys.start);
+                b.soc(&[(1.0, &[]), (r[0], &[(ix, 1.0)]), (r[1], &[(iy, 1.0)])]);
+            }
+            Some((px, py)) => {
+                let r = rel(w0[k], w0[k - 1]);
+                b.soc(&[
+                    (1.0, &[]),
+                    (r[0], &[(ix, 1.0), (px, -1.0)]),
+                    (r[1], &[(iy, 1.0), (py, -1.0)]),
+                ]);
+            }
         }
         prev = Some((ix, iy));
         if let Some(r) = trust {
-            b.soc(&[
-                (r * d, &[]),
-                (-slot.w0[0], &[(ix, 1.0)]),
-                (-slot.w0[1], &[(iy, 1.0)]),
-            ]);
+            b.soc(&[(r, &[]), (0.0, &[(ix, 1.0)]), (0.0, &[(iy, 1.0)])]);
         }
         if !slot.active {
             continue;
         }
         let is = q.len();
-        q.push(slot.slope);
-        // s >= ||w - w_b||^2 + 1.
+        q.push(slot.slope * slot.s0);
+        // sigma >= ||z||^2 + e, z = (w - w_b) / (H sqrt(s0)), e = 1 / s0:
+        // ||(2 z, sigma - e - 1)|| <= sigma - e + 1.
+        let rs = slot.s0.sqrt();
+        let zb = [
+            (slot.w0[0] - slot.bob[0]) / rs,
+            (slot.w0[1] - slot.bob[1]) / rs,
+        ];
+        let kz = ell / rs;
+        let e = 1.0 / slot.s0;
         b.soc(&[
-            (0.0, &[(is, 1.0)]),
-            (-2.0 * bob[0], &[(ix, 2.0)]),
-            (-2.0 * bob[1], &[(iy, 2.0)]),
-            (-2.0, &[(is, 1.0)]),
+            (1.0 - e, &[(is, 1.0)]),
+            (2.0 * zb[0], &[(ix, 2.0 * kz)]),
+            (2.0 * zb[1], &[(iy, 2.0 * kz)]),
+            (-1.0 - e, &[(is, 1.0)]),
         ]);
         bob_terms(&mut b, &mut q, slot, is);
-        eve_terms(&mut b, &mut q, slot, (ix, iy));
+        eve_terms(&mut b, &mut q, slot, (ix, iy), ell);
     }
     // C3: last hop to w_f.
     let (lx, ly) = prev.expect("at least one slot");
-    b.soc(&[(d, &[]), (end[0], &[(lx, -1.0)]), (end[1], &[(ly, -1.0)])]);
+    let r = rel(sys.end, w0[n - 1]);
+    b.soc(&[(1.0, &[]), (r[0], &[(lx, -1.0)]), (r[1], &[(ly, -1.0)])]);
 
     let nvar = q.len();
     let a = CscMatrix::new_from_triplets(b.rows, nvar, b.ai, b.aj, b.av);
@@ -219,5 +232,7 @@ pub(crate) fn build_program(sys: &System, slots: &[SlotSurrogate], trust: Option
         b: b.b,
         cones: b.cones,
         xy,
+        origin: w0.to_vec(),
+        unit,
     }
 }

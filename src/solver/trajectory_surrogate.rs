@@ -60,8 +60,9 @@ pub(crate) struct SlotSurrogate {
     /// Eve constants `c2 = a Pa g`, `c3 = (1 - a) Pa g`.
     pub c2: f64,
     pub c3: f64,
-    /// Scaled expansion point `w0 / H`.
+    /// Scaled expansion point `w0 / H` and Bob `w_b / H`.
     pub w0: Point,
+    pub bob: Point,
     /// `v(w0) = ||w0 - w_e||^2 / H^2 + 1`.
     pub v0: f64,
     /// `sigma0 = (v0 + c3) / (v0 + c2 + c3)`: `1 / (1 + gamma_E)` at `w0`.
@@ -140,6 +141,7 @@ impl SlotSurrogate {
             c2,
             c3,
             w0: w0s,
+            bob,
             v0,
             sigma0,
             eve_exact: sigma0 >= EXACT_EVE_MIN_SIGMA,
