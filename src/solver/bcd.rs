@@ -16,7 +16,8 @@ use std::time::Instant;
 /// Stopping rule (scenario `[solver]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BcdSettings {
-    /// Stop when (ASR_k - ASR_{k-1}) / ASR_{k-1} < epsilon.
+    /// Stop when the estimated relative ASR still to gain (the geometric tail
+    /// of the last gains, [`Bcd::terminate`]) is below epsilon.
     pub epsilon: f64,
     /// Iteration cap.
     pub max_iterations: usize,
@@ -113,7 +114,14 @@ pub struct Bcd {
     changed: bool,
     /// A block that failed in the last iteration, and why.
     failure: Option<(Block, String)>,
+    /// Whether the final tight phase (tolerance epsilon * TIGHT_FACTOR) runs.
+    tight: bool,
 }
+
+/// The final phase's tolerance relative to epsilon (docs/solver.md,
+/// "Stopping rule"): the block updates can creep along a valley with gains
+/// far below epsilon for a few iterations before they speed up again.
+pub const TIGHT_FACTOR: f64 = 1e-3;
 
 /// The result of a solve.
 #[derive(Debug, Clone, Serialize)]
@@ -144,6 +152,7 @@ impl Bcd {
             stats: BcdStats::default(),
             changed: false,
             failure: None,
+            tight: false,
         }
     }
 
@@ -213,13 +222,25 @@ impl Bcd {
         self.failure = None;
         let blocks = self.scheme.blocks();
         let cheap = || blocks.iter().filter(|&&b| b != Block::Trajectory);
+        let mut last_gain = f64::INFINITY;
         for _ in 0..self.settings.inner_passes.max(1) {
             let before = self.asr;
             for &b in cheap() {
                 self.update(b);
             }
-            if cheap().next().is_none() || self.asr - before <= 0.1 * self.settings.epsilon * before
-            {
+            // Stop the passes when their geometric tail (as in
+            // `remaining_gain_estimate`) is below epsilon / 10 (relative).
+            let gain = self.asr - before;
+            let r = gain / last_gain;
+            let tail = if gain <= 0.0 {
+                0.0
+            } else if r < 1.0 {
+                gain / (1.0 - r)
+            } else {
+                f64::INFINITY
+            };
+            last_gain = gain;
+            if cheap().next().is_none() || tail <= 0.1 * self.tolerance() * self.asr {
                 break;
             }
         }
@@ -230,8 +251,42 @@ impl Bcd {
         self.asr
     }
 
-    /// Whether to stop, and why (Algorithm 1, step 7).
-    pub fn terminate(&self) -> Option<StopReason> {
+    /// Estimated ASR still to gain (docs/solver.md, "Stopping rule"): with the
+    /// last two gains `g_k`, `g_{k-1}` and their ratio `r = g_k / g_{k-1}`, the
+    /// geometric tail `g_k / (1 - r)` (infinite when `r >= 1`: the gains are
+    /// not shrinking, so a small step is a plateau, not convergence); after
+    /// the first iteration, `2 g_1`. Zero when the last iteration gained nothing.
+    fn remaining_gain_estimate(&self) -> f64 {
+        let h = &self.history;
+        let k = h.len() - 1;
+        let g = h[k] - h[k - 1];
+        if g <= 0.0 {
+            return 0.0;
+        }
+        if k < 2 {
+            return 2.0 * g;
+        }
+        let r = g / (h[k - 1] - h[k - 2]);
+        if r.is_finite() && r < 1.0 {
+            g / (1.0 - r)
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// The current relative tolerance: epsilon, then epsilon * TIGHT_FACTOR.
+    fn tolerance(&self) -> f64 {
+        if self.tight {
+            self.settings.epsilon * TIGHT_FACTOR
+        } else {
+            self.settings.epsilon
+        }
+    }
+
+    /// Whether to stop, and why (Algorithm 1, step 7). Converged means: the
+    /// estimated remaining gain fell below epsilon, and then below
+    /// epsilon * TIGHT_FACTOR in the final phase.
+    pub fn terminate(&mut self) -> Option<StopReason> {
         if self.scheme.blocks().is_empty() {
             return Some(StopReason::NothingToOptimise);
         }
@@ -263,8 +318,11 @@ impl Bcd {
                 "the ASR is 0 and no block raises it".into(),
             ));
         }
-        if (now - prev) / prev.max(f64::MIN_POSITIVE) < self.settings.epsilon {
-            return Some(StopReason::Converged);
+        if self.remaining_gain_estimate() < self.tolerance() * now {
+            if self.tight {
+                return Some(StopReason::Converged);
+            }
+            self.tight = true;
         }
         if k >= self.settings.max_iterations {
             return Some(StopReason::MaxIterations);

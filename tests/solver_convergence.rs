@@ -1,0 +1,143 @@
+//! Issue 8, "JTDORA stops short or sticks": the default stopping rule ends at
+//! the converged value, and JTDORA is at least each of its special cases.
+//!
+//! The full 168-point grid of BENCHMARKS.md (T 100:200:5 s x P_ave -5, 0, 5,
+//! 10 dBm x lambda 0.5, 0.9) is `#[ignore]`d (a few minutes in release):
+//! `cargo test --release --test solver_convergence -- --ignored --nocapture`.
+//! A subset of the grid runs in the normal suite. These are deterministic
+//! solves: no statistical error rate is involved.
+
+use rayon::prelude::*;
+use uavsec::model::System;
+use uavsec::scenario::Scenario;
+use uavsec::solver::{BcdSettings, Scheme, solve_scheme};
+
+/// Relative gap allowed between the default run and the epsilon = 1e-8 run.
+const GAP: f64 = 2e-4;
+
+#[derive(Debug, Clone, Copy)]
+struct Point {
+    t: f64,
+    p: f64,
+    lambda: f64,
+}
+
+fn system(pt: Point) -> (System, BcdSettings) {
+    let mut sc = Scenario::paper();
+    sc.mobility.duration_s = pt.t;
+    sc.power.p_ave_dbm = pt.p;
+    sc.power.lambda = pt.lambda;
+    (sc.system().unwrap(), (&sc.solver).into())
+}
+
+/// ASRs of JTDORA, ANOPC, ANTD, ANERA, TDPC and TDPC with Alice's budget
+/// lambda P_ave (JTDORA's no-AN special case), at `epsilon`.
+fn asrs(pt: Point, epsilon: Option<f64>) -> [f64; 6] {
+    let (sys, mut set) = system(pt);
+    if let Some(e) = epsilon {
+        set.epsilon = e;
+        set.max_iterations = 10_000;
+    }
+    let mut out = [0.0; 6];
+    for (i, s) in Scheme::ALL.iter().enumerate() {
+        let sol = solve_scheme(&sys, *s, set);
+        assert!(sol.stop.is_converged(), "{s} {pt:?}: {}", sol.stop.label());
+        out[i] = sol.asr;
+    }
+    let mut lam = sys.clone();
+    lam.p_ave = pt.lambda * sys.p_ave;
+    out[5] = solve_scheme(&lam, Scheme::Tdpc, set).asr;
+    out
+}
+
+const NAMES: [&str; 6] = ["JTDORA", "ANOPC", "ANTD", "ANERA", "TDPC", "TDPC(lambda)"];
+
+fn check_grid(points: &[Point]) {
+    let rows: Vec<(Point, [f64; 6], [f64; 6])> = points
+        .par_iter()
+        .map(|&pt| (pt, asrs(pt, None), asrs(pt, Some(1e-8))))
+        .collect();
+    let mut failures = Vec::new();
+    let mut worst = [0.0f64; 6];
+    for (pt, def, tight) in &rows {
+        for i in 0..6 {
+            let gap = (tight[i] - def[i]) / tight[i].max(1e-300);
+            worst[i] = worst[i].max(gap);
+            if gap > GAP {
+                failures.push(format!(
+                    "{} {pt:?}: {} vs {} (gap {gap:.2e})",
+                    NAMES[i], def[i], tight[i]
+                ));
+            }
+        }
+        for i in [1, 2, 3, 5] {
+            if def[0] < def[i] {
+                failures.push(format!(
+                    "JTDORA {} < {} {} at {pt:?}",
+                    def[0], NAMES[i], def[i]
+                ));
+            }
+        }
+    }
+    eprintln!(
+        "worst relative gap to epsilon = 1e-8 over {} points:",
+        rows.len()
+    );
+    for i in 0..6 {
+        eprintln!("  {:<13} {:.2e}", NAMES[i], worst[i]);
+    }
+    assert!(
+        failures.is_empty(),
+        "{} failures:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+fn grid() -> Vec<Point> {
+    let mut v = Vec::new();
+    for k in 0..21 {
+        for p in [-5.0, 0.0, 5.0, 10.0] {
+            for lambda in [0.5, 0.9] {
+                v.push(Point {
+                    t: 100.0 + 5.0 * k as f64,
+                    p,
+                    lambda,
+                });
+            }
+        }
+    }
+    v
+}
+
+#[test]
+fn converged_and_above_special_cases_on_a_grid_subset() {
+    let pts: Vec<Point> = grid()
+        .into_iter()
+        .filter(|pt| [110.0, 140.0].contains(&pt.t))
+        .collect();
+    check_grid(&pts);
+}
+
+#[test]
+#[ignore = "168 points, a few minutes in release: run with --ignored"]
+fn converged_and_above_special_cases_on_the_full_grid() {
+    check_grid(&grid());
+}
+
+#[test]
+fn jtdora_leaves_the_no_an_corner_at_lambda_0_9() {
+    for (p, min) in [(0.0, 0.3312), (-5.0, 0.2307)] {
+        let (sys, set) = system(Point {
+            t: 120.0,
+            p,
+            lambda: 0.9,
+        });
+        let sol = solve_scheme(&sys, Scheme::Jtdora, set);
+        assert!(
+            sol.asr >= min,
+            "JTDORA at {p} dBm, lambda 0.9: {} < {min}",
+            sol.asr
+        );
+    }
+}
