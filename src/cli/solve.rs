@@ -40,6 +40,9 @@ pub fn solution_json(s: &Solution, per_slot: bool) -> Value {
         "rejected_steps": s.stats.rejected_steps,
         "trajectory_almost_solved": s.stats.almost_solved,
         "trajectory_failures": s.stats.trajectory_failures,
+        "trajectory_fallbacks": s.stats.trajectory_fallbacks,
+        "power_failures": s.stats.power_failures,
+        "restarts": s.restarts,
     });
     if per_slot {
         v["schedule"] = json!({
@@ -103,8 +106,8 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
         .ok();
         if let Some(why) = &s.stats.last_failure {
             eprintln!(
-                "uavsec: {}: {} trajectory step(s) failed and were skipped (last: {why})",
-                s.scheme, s.stats.trajectory_failures
+                "uavsec: {}: {} trajectory and {} power step(s) failed and were skipped (last: {why})",
+                s.scheme, s.stats.trajectory_failures, s.stats.power_failures
             );
         }
     }

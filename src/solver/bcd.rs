@@ -11,7 +11,6 @@ use super::schemes::{Block, Scheme};
 use super::trajectory::{TrajectoryStatus, optimize_trajectory};
 use crate::model::{Schedule, System};
 use serde::Serialize;
-use std::time::Instant;
 
 /// Stopping rule (scenario `[solver]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,13 +133,25 @@ pub struct Solution {
     pub stop: StopReason,
     pub seconds: f64,
     pub stats: BcdStats,
+    /// Extra starts tried (JTDORA's corner escape, `solve`); the solution is
+    /// the best converged run, `history` that run's.
+    pub restarts: usize,
 }
 
 impl Bcd {
     /// Algorithm 1, step 1: the scheme's feasible starting point.
     pub fn init(sys: &System, scheme: Scheme, settings: BcdSettings) -> Self {
+        Bcd::init_at(sys, scheme, settings, scheme.initial_schedule(sys))
+    }
+
+    /// Start from a given schedule (feasible for the scheme's system).
+    pub fn init_at(
+        sys: &System,
+        scheme: Scheme,
+        settings: BcdSettings,
+        schedule: Schedule,
+    ) -> Self {
         let system = scheme.system(sys);
-        let schedule = scheme.initial_schedule(sys);
         let asr = schedule.asr(&system);
         Bcd {
             scheme,
@@ -328,27 +339,5 @@ impl Bcd {
             return Some(StopReason::MaxIterations);
         }
         None
-    }
-}
-
-/// Run a scheme to termination.
-pub fn solve_scheme(sys: &System, scheme: Scheme, settings: BcdSettings) -> Solution {
-    let t0 = Instant::now();
-    let mut bcd = Bcd::init(sys, scheme, settings);
-    let stop = loop {
-        if let Some(r) = bcd.terminate() {
-            break r;
-        }
-        bcd.next_iter();
-    };
-    Solution {
-        scheme,
-        iterations: bcd.history.len() - 1,
-        asr: bcd.asr,
-        history: bcd.history,
-        schedule: bcd.schedule,
-        stop,
-        seconds: t0.elapsed().as_secs_f64(),
-        stats: bcd.stats,
     }
 }

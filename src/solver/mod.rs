@@ -10,9 +10,11 @@ pub mod multiplier;
 pub mod power_alice;
 pub mod power_bob;
 pub mod schemes;
+pub mod solve;
 pub mod trajectory;
 mod trajectory_program;
 mod trajectory_surrogate;
 
-pub use bcd::{Bcd, BcdSettings, Solution, StopReason, solve_scheme};
+pub use bcd::{Bcd, BcdSettings, Solution, StopReason};
 pub use schemes::{Block, Scheme, parse_schemes};
+pub use solve::solve_scheme;

@@ -1,0 +1,99 @@
+//! Running a scheme to termination, with JTDORA's escape from the no-AN
+//! corner (docs/solver.md, "Corner escape").
+//!
+//! Once every slot has `alpha = 1` or `Pb = 0`, gamma_B no longer depends on
+//! Pb and gamma_E no longer on alpha's AN share in a way a single block can
+//! exploit: every block update is stationary there, so BCD cannot leave the
+//! corner even where AN helps. When JTDORA ends there with Bob's budget
+//! unused, a second start is tried from the same trajectory and Pa with Bob's
+//! budget concentrated at his peak power in the slots nearest Bob and the
+//! split of (P4) for it; the better of the two converged runs is returned
+//! (each run's history is non-decreasing; when the restart point is not below
+//! the first run's end, the two histories are joined into one).
+
+use super::alpha::optimize_alpha;
+use super::bcd::{Bcd, BcdSettings, Solution};
+use super::schemes::Scheme;
+use crate::model::{Schedule, System};
+use std::time::Instant;
+
+/// Run BCD from `bcd`'s start to termination.
+fn run(mut bcd: Bcd, t0: Instant) -> Solution {
+    let stop = loop {
+        if let Some(r) = bcd.terminate() {
+            break r;
+        }
+        bcd.next_iter();
+    };
+    Solution {
+        scheme: bcd.scheme,
+        iterations: bcd.history.len() - 1,
+        asr: bcd.asr,
+        history: bcd.history,
+        schedule: bcd.schedule,
+        stop,
+        seconds: t0.elapsed().as_secs_f64(),
+        stats: bcd.stats,
+        restarts: 0,
+    }
+}
+
+/// Whether a schedule sends no AN at all (alpha = 1 or Pb = 0 in every slot).
+pub fn in_no_an_corner(s: &Schedule) -> bool {
+    s.pb.iter()
+        .zip(&s.alpha)
+        .all(|(&pb, &a)| pb == 0.0 || a >= 1.0)
+}
+
+/// The corner-escape start: `s`'s trajectory and Pa; Bob's whole budget
+/// `N Pb_bar` at his peak `Pb_hat` in the slots of largest `h_ab` (the rest in
+/// the next one, 0 elsewhere: AN helps only where it is strong), and the (P4)
+/// split for those powers.
+pub fn an_restart(sys: &System, s: &Schedule) -> Schedule {
+    let mut r = s.clone();
+    let n = r.len();
+    let h: Vec<f64> = (0..n).map(|k| r.link(sys, k).h_ab).collect();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| h[b].total_cmp(&h[a]).then(a.cmp(&b)));
+    let mut left = sys.budget.pb_bar * n as f64;
+    r.pb.iter_mut().for_each(|p| *p = 0.0);
+    for k in order {
+        if left <= 0.0 {
+            break;
+        }
+        r.pb[k] = left.min(sys.budget.pb_hat);
+        left -= r.pb[k];
+    }
+    r.alpha = optimize_alpha(sys, &r);
+    r
+}
+
+/// Run a scheme to termination (Algorithm 1; JTDORA with the corner escape).
+pub fn solve_scheme(sys: &System, scheme: Scheme, settings: BcdSettings) -> Solution {
+    let t0 = Instant::now();
+    let first = run(Bcd::init(sys, scheme, settings), t0);
+    let budget = scheme.system(sys).budget;
+    if scheme != Scheme::Jtdora || budget.pb_bar <= 0.0 || !in_no_an_corner(&first.schedule) {
+        return first;
+    }
+    let start = an_restart(&scheme.system(sys), &first.schedule);
+    let second = run(Bcd::init_at(sys, scheme, settings, start), t0);
+    let (mut best, other) = if second.asr > first.asr {
+        let mut best = second;
+        if best.history[0] >= first.asr {
+            // The restart point does not lower the ASR: one continuous,
+            // non-decreasing history from the scheme's own start.
+            let mut h = first.history.clone();
+            h.extend_from_slice(&best.history);
+            best.history = h;
+            best.iterations = best.history.len() - 1;
+        }
+        (best, first)
+    } else {
+        (first, second)
+    };
+    best.restarts = 1;
+    best.seconds = t0.elapsed().as_secs_f64();
+    best.stats.clarabel_seconds += other.stats.clarabel_seconds;
+    best
+}
