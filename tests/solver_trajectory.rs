@@ -265,3 +265,47 @@ fn invalid_input_fails_with_w0() {
     assert_eq!(step.trajectory, w0);
     assert!(!step.surrogate_value.is_nan());
 }
+
+#[test]
+fn surrogate_is_a_tight_global_lower_bound_at_high_snr() {
+    // gamma0 = 150 dB: peak SNRs up to the pinned 1e15 at Pa = 1e4 W, so most
+    // samples use the linearised Eve form (sigma0 < 0.1), some the exact one.
+    let mut sc = Scenario::paper();
+    sc.channel.gamma0_db = 150.0;
+    let sys = sc.system().expect("valid scenario");
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(8);
+    for i in 0..3000 {
+        let w0: Point = [
+            rng.random_range(-300.0..300.0),
+            rng.random_range(-300.0..300.0),
+        ];
+        let r = rng.random_range(0.0..60.0);
+        let phi: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+        let w = [w0[0] + r * phi.cos(), w0[1] + r * phi.sin()];
+        let pa = 10f64.powf(rng.random_range(-12.0..4.0));
+        let pb = if i % 4 == 0 {
+            0.0
+        } else {
+            10f64.powf(rng.random_range(-12.0..4.0))
+        };
+        let alpha = if i % 5 == 0 {
+            1.0
+        } else {
+            rng.random_range(0.0..=1.0)
+        };
+        let params = (pa, pb, alpha);
+        let (truth, scale) = true_slot(&sys, w, pa, pb, alpha);
+        let surr = trajectory_surrogate(&sys, params, w0, w);
+        assert!(!surr.is_nan(), "NaN surrogate at {params:?} {w0:?} {w:?}");
+        assert!(
+            surr <= truth + 1e-12 * scale + 1e-15,
+            "surrogate {surr} above truth {truth} at {params:?}, w0 {w0:?}, w {w:?}"
+        );
+        let (truth0, scale0) = true_slot(&sys, w0, pa, pb, alpha);
+        let at0 = trajectory_surrogate(&sys, params, w0, w0);
+        assert!(
+            (at0 - truth0).abs() <= 1e-9 * scale0 + 1e-15,
+            "not tight at w0: {at0} vs {truth0} at {params:?}, w0 {w0:?}"
+        );
+    }
+}
