@@ -141,3 +141,54 @@ fn jtdora_leaves_the_no_an_corner_at_lambda_0_9() {
         );
     }
 }
+
+/// BENCHMARKS.md, "Inner passes": over the full grid, how the default
+/// `inner_passes = 20` compares with Algorithm 1 as printed (`inner_passes = 1`),
+/// per scheme (printed; asserts only that both runs converge).
+#[test]
+#[ignore = "168 points x 2 settings: run with --ignored --nocapture"]
+fn inner_passes_effect_on_the_full_grid() {
+    // Per scheme: (ASR with 20 passes, ASR with 1, seconds with 20, with 1).
+    type Pair = (f64, f64, f64, f64);
+    let rows: Vec<(Point, Vec<Pair>)> = grid()
+        .par_iter()
+        .map(|&pt| {
+            let (sys, set) = system(pt);
+            let one = BcdSettings {
+                inner_passes: 1,
+                ..set
+            };
+            let v = [Scheme::Jtdora, Scheme::Anopc, Scheme::Tdpc]
+                .iter()
+                .map(|&s| {
+                    let a = solve_scheme(&sys, s, set);
+                    let b = solve_scheme(&sys, s, one);
+                    assert!(a.stop.is_converged() && b.stop.is_converged(), "{s} {pt:?}");
+                    (a.asr, b.asr, a.seconds, b.seconds)
+                })
+                .collect();
+            (pt, v)
+        })
+        .collect();
+    for (i, name) in ["JTDORA", "ANOPC", "TDPC"].iter().enumerate() {
+        let lower: Vec<f64> = rows
+            .iter()
+            .map(|(_, v)| v[i].1 - v[i].0)
+            .filter(|&d| d > 0.0)
+            .collect();
+        let higher = rows.iter().filter(|(_, v)| v[i].0 > v[i].1).count();
+        let worst = lower.iter().cloned().fold(0.0, f64::max);
+        let big = lower.iter().filter(|&&d| d > 2e-3).count();
+        let (ta, tb): (f64, f64) = rows
+            .iter()
+            .fold((0.0, 0.0), |(x, y), (_, v)| (x + v[i].2, y + v[i].3));
+        eprintln!(
+            "{name}: inner_passes = 20 lower than = 1 at {} of {} points (max by {worst:.2e}, {big} by > 2e-3), higher at {higher}; total time {ta:.1} s vs {tb:.1} s",
+            lower.len(),
+            rows.len()
+        );
+        for (pt, v) in rows.iter().filter(|(_, v)| v[i].1 - v[i].0 > 2e-3) {
+            eprintln!("  {pt:?}: {} vs {}", v[i].0, v[i].1);
+        }
+    }
+}
