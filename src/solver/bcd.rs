@@ -5,6 +5,7 @@
 //! make rejections rare.
 
 use super::alpha::optimize_alpha;
+use super::extrapolate::extrapolate;
 use super::power_alice::optimize_alice_power;
 use super::power_bob::optimize_bob_power;
 use super::schemes::{Block, Scheme};
@@ -92,6 +93,8 @@ pub struct BcdStats {
     pub trajectory_fallbacks: usize,
     /// Power-block updates whose multiplier search failed (powers kept).
     pub power_failures: usize,
+    /// Iterations whose power/split change was extended (`extrapolate`).
+    pub extrapolations: usize,
     pub last_failure: Option<String>,
     /// Time spent inside clarabel (s).
     pub clarabel_seconds: f64,
@@ -121,6 +124,12 @@ pub struct Bcd {
 /// "Stopping rule"): the block updates can creep along a valley with gains
 /// far below epsilon for a few iterations before they speed up again.
 pub const TIGHT_FACTOR: f64 = 1e-3;
+
+/// The inner passes of the cheap blocks continue (up to `inner_passes`) while
+/// their estimated remaining gain exceeds this fraction of the ASR: fixed,
+/// not tied to epsilon, so a looser epsilon does not change the path the
+/// iterations take, only where they stop.
+pub const INNER_TOLERANCE: f64 = 1e-12;
 
 /// The result of a solve.
 #[derive(Debug, Clone, Serialize)]
@@ -231,6 +240,7 @@ impl Bcd {
     pub fn next_iter(&mut self) -> f64 {
         self.changed = false;
         self.failure = None;
+        let start = self.schedule.clone();
         let blocks = self.scheme.blocks();
         let cheap = || blocks.iter().filter(|&&b| b != Block::Trajectory);
         let mut last_gain = f64::INFINITY;
@@ -251,12 +261,16 @@ impl Bcd {
                 f64::INFINITY
             };
             last_gain = gain;
-            if cheap().next().is_none() || tail <= 0.1 * self.tolerance() * self.asr {
+            if cheap().next().is_none() || tail <= INNER_TOLERANCE * self.asr {
                 break;
             }
         }
         if blocks.contains(&Block::Trajectory) {
             self.update(Block::Trajectory);
+        }
+        if let Some((c, _)) = extrapolate(&self.system, blocks, &self.schedule, &start, self.asr) {
+            self.stats.extrapolations += 1;
+            self.offer(c);
         }
         self.history.push(self.asr);
         self.asr
