@@ -179,6 +179,18 @@ fn inner_passes_effect_on_the_full_grid() {
         let higher = rows.iter().filter(|(_, v)| v[i].0 > v[i].1).count();
         let worst = lower.iter().cloned().fold(0.0, f64::max);
         let big = lower.iter().filter(|&&d| d > 2e-3).count();
+        // Beyond the convergence tolerance of both runs (2e-4 relative).
+        let beyond = rows
+            .iter()
+            .filter(|(_, v)| v[i].1 - v[i].0 > 2e-4 * v[i].1)
+            .count();
+        let beyond_up = rows
+            .iter()
+            .filter(|(_, v)| v[i].0 - v[i].1 > 2e-4 * v[i].1)
+            .count();
+        eprintln!(
+            "{name}: lower by > 2e-4 (relative) at {beyond} points, higher by > 2e-4 at {beyond_up}"
+        );
         let (ta, tb): (f64, f64) = rows
             .iter()
             .fold((0.0, 0.0), |(x, y), (_, v)| (x + v[i].2, y + v[i].3));
