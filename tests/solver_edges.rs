@@ -170,3 +170,23 @@ fn tiny_height_does_not_hang() {
         }
     }
 }
+
+#[test]
+fn a_failed_step_is_never_reported_as_converged() {
+    let t = StopReason::TrajectoryFailed {
+        iteration: 3,
+        reason: "clarabel: InsufficientProgress".into(),
+    };
+    assert!(!t.is_converged());
+    assert_eq!(
+        t.label(),
+        "trajectory-failed at iteration 3: clarabel: InsufficientProgress"
+    );
+    let p = StopReason::PowerFailed {
+        iteration: 1,
+        reason: "power multiplier not bracketed".into(),
+    };
+    assert!(!p.is_converged() && p.label().starts_with("power-failed"));
+    assert!(!StopReason::MaxIterations.is_converged());
+    assert!(StopReason::Converged.is_converged());
+}
