@@ -5,18 +5,19 @@
 //! make rejections rare.
 
 use super::alpha::optimize_alpha;
+use super::extrapolate::extrapolate;
 use super::power_alice::optimize_alice_power;
 use super::power_bob::optimize_bob_power;
 use super::schemes::{Block, Scheme};
 use super::trajectory::{TrajectoryStatus, optimize_trajectory};
 use crate::model::{Schedule, System};
 use serde::Serialize;
-use std::time::Instant;
 
 /// Stopping rule (scenario `[solver]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BcdSettings {
-    /// Stop when (ASR_k - ASR_{k-1}) / ASR_{k-1} < epsilon.
+    /// Stop when the estimated relative ASR still to gain (the geometric tail
+    /// of the last gains, [`Bcd::terminate`]) is below epsilon.
     pub epsilon: f64,
     /// Iteration cap.
     pub max_iterations: usize,
@@ -47,6 +48,12 @@ pub enum StopReason {
     NothingToOptimise,
     /// No block can raise the ASR from zero (e.g. Alice has no power).
     Degenerate(String),
+    /// The trajectory step of the last iteration failed even after every
+    /// fallback: the returned schedule is feasible but NOT a converged point.
+    TrajectoryFailed { iteration: usize, reason: String },
+    /// A power block's multiplier search failed (non-finite gains): the
+    /// returned schedule is feasible but NOT a converged point.
+    PowerFailed { iteration: usize, reason: String },
 }
 
 impl StopReason {
@@ -57,7 +64,19 @@ impl StopReason {
             StopReason::MaxIterations => "max-iterations".into(),
             StopReason::NothingToOptimise => "fixed".into(),
             StopReason::Degenerate(why) => format!("degenerate: {why}"),
+            StopReason::TrajectoryFailed { iteration, reason } => {
+                format!("trajectory-failed at iteration {iteration}: {reason}")
+            }
+            StopReason::PowerFailed { iteration, reason } => {
+                format!("power-failed at iteration {iteration}: {reason}")
+            }
         }
+    }
+
+    /// Whether the loop ended at a point it can vouch for (converged, or
+    /// nothing to optimise); false for a cap or a failed step.
+    pub fn is_converged(&self) -> bool {
+        matches!(self, StopReason::Converged | StopReason::NothingToOptimise)
     }
 }
 
@@ -68,8 +87,14 @@ pub struct BcdStats {
     pub rejected_steps: usize,
     /// Trajectory steps that clarabel solved only to reduced accuracy.
     pub almost_solved: usize,
-    /// Trajectory steps that failed (trajectory kept); the last reason.
+    /// Trajectory steps that failed after every fallback (trajectory kept); the last reason.
     pub trajectory_failures: usize,
+    /// Trajectory steps that needed a fallback solve (and then succeeded).
+    pub trajectory_fallbacks: usize,
+    /// Power-block updates whose multiplier search failed (powers kept).
+    pub power_failures: usize,
+    /// Iterations whose power/split change was extended (`extrapolate`).
+    pub extrapolations: usize,
     pub last_failure: Option<String>,
     /// Time spent inside clarabel (s).
     pub clarabel_seconds: f64,
@@ -89,7 +114,22 @@ pub struct Bcd {
     pub stats: BcdStats,
     /// Whether the last iteration accepted any change to the schedule.
     changed: bool,
+    /// A block that failed in the last iteration, and why.
+    failure: Option<(Block, String)>,
+    /// Whether the final tight phase (tolerance epsilon * TIGHT_FACTOR) runs.
+    tight: bool,
 }
+
+/// The final phase's tolerance relative to epsilon (docs/solver.md,
+/// "Stopping rule"): the block updates can creep along a valley with gains
+/// far below epsilon for a few iterations before they speed up again.
+pub const TIGHT_FACTOR: f64 = 1e-3;
+
+/// The inner passes of the cheap blocks continue (up to `inner_passes`) while
+/// their estimated remaining gain exceeds this fraction of the ASR: fixed,
+/// not tied to epsilon, so a looser epsilon does not change the path the
+/// iterations take, only where they stop.
+pub const INNER_TOLERANCE: f64 = 1e-12;
 
 /// The result of a solve.
 #[derive(Debug, Clone, Serialize)]
@@ -102,13 +142,25 @@ pub struct Solution {
     pub stop: StopReason,
     pub seconds: f64,
     pub stats: BcdStats,
+    /// Extra starts tried (JTDORA's corner escape, `solve`); the solution is
+    /// the best converged run, `history` that run's.
+    pub restarts: usize,
 }
 
 impl Bcd {
     /// Algorithm 1, step 1: the scheme's feasible starting point.
     pub fn init(sys: &System, scheme: Scheme, settings: BcdSettings) -> Self {
+        Bcd::init_at(sys, scheme, settings, scheme.initial_schedule(sys))
+    }
+
+    /// Start from a given schedule (feasible for the scheme's system).
+    pub fn init_at(
+        sys: &System,
+        scheme: Scheme,
+        settings: BcdSettings,
+        schedule: Schedule,
+    ) -> Self {
         let system = scheme.system(sys);
-        let schedule = scheme.initial_schedule(sys);
         let asr = schedule.asr(&system);
         Bcd {
             scheme,
@@ -119,6 +171,8 @@ impl Bcd {
             history: vec![asr],
             stats: BcdStats::default(),
             changed: false,
+            failure: None,
+            tight: false,
         }
     }
 
@@ -140,24 +194,42 @@ impl Bcd {
 
     fn update(&mut self, block: Block) {
         let mut c = self.schedule.clone();
-        match block {
-            Block::AlicePower => c.pa = optimize_alice_power(&self.system, &self.schedule).power,
-            Block::BobPower => c.pb = optimize_bob_power(&self.system, &self.schedule).power,
-            Block::Alpha => c.alpha = optimize_alpha(&self.system, &self.schedule),
+        let power = match block {
+            Block::AlicePower => {
+                optimize_alice_power(&self.system, &self.schedule).map(|a| c.pa = a.power)
+            }
+            Block::BobPower => {
+                optimize_bob_power(&self.system, &self.schedule).map(|a| c.pb = a.power)
+            }
+            Block::Alpha => {
+                c.alpha = optimize_alpha(&self.system, &self.schedule);
+                Ok(())
+            }
             Block::Trajectory => {
                 let step = optimize_trajectory(&self.system, &self.schedule);
                 self.stats.clarabel_seconds += step.clarabel_seconds;
+                if step.attempts > 1 {
+                    self.stats.trajectory_fallbacks += 1;
+                }
                 match step.status {
                     TrajectoryStatus::Solved => {}
                     TrajectoryStatus::AlmostSolved => self.stats.almost_solved += 1,
                     TrajectoryStatus::Failed(why) => {
                         self.stats.trajectory_failures += 1;
-                        self.stats.last_failure = Some(why);
+                        self.stats.last_failure = Some(why.clone());
+                        self.failure = Some((block, why));
                         return;
                     }
                 }
                 c.set_trajectory(&step.trajectory);
+                Ok(())
             }
+        };
+        if let Err(e) = power {
+            self.stats.power_failures += 1;
+            self.stats.last_failure = Some(e.to_string());
+            self.failure = Some((block, e.to_string()));
+            return;
         }
         self.offer(c);
     }
@@ -167,27 +239,79 @@ impl Bcd {
     /// trajectory; returns the new true ASR.
     pub fn next_iter(&mut self) -> f64 {
         self.changed = false;
+        self.failure = None;
+        let start = self.schedule.clone();
         let blocks = self.scheme.blocks();
         let cheap = || blocks.iter().filter(|&&b| b != Block::Trajectory);
+        let mut last_gain = f64::INFINITY;
         for _ in 0..self.settings.inner_passes.max(1) {
             let before = self.asr;
             for &b in cheap() {
                 self.update(b);
             }
-            if cheap().next().is_none() || self.asr - before <= 0.1 * self.settings.epsilon * before
-            {
+            // Stop the passes when their geometric tail (as in
+            // `remaining_gain_estimate`) is below epsilon / 10 (relative).
+            let gain = self.asr - before;
+            let r = gain / last_gain;
+            let tail = if gain <= 0.0 {
+                0.0
+            } else if r < 1.0 {
+                gain / (1.0 - r)
+            } else {
+                f64::INFINITY
+            };
+            last_gain = gain;
+            if cheap().next().is_none() || tail <= INNER_TOLERANCE * self.asr {
                 break;
             }
         }
         if blocks.contains(&Block::Trajectory) {
             self.update(Block::Trajectory);
         }
+        if let Some((c, _)) = extrapolate(&self.system, blocks, &self.schedule, &start, self.asr) {
+            self.stats.extrapolations += 1;
+            self.offer(c);
+        }
         self.history.push(self.asr);
         self.asr
     }
 
-    /// Whether to stop, and why (Algorithm 1, step 7).
-    pub fn terminate(&self) -> Option<StopReason> {
+    /// Estimated ASR still to gain (docs/solver.md, "Stopping rule"): with the
+    /// last two gains `g_k`, `g_{k-1}` and their ratio `r = g_k / g_{k-1}`, the
+    /// geometric tail `g_k / (1 - r)` (infinite when `r >= 1`: the gains are
+    /// not shrinking, so a small step is a plateau, not convergence); after
+    /// the first iteration, `2 g_1`. Zero when the last iteration gained nothing.
+    fn remaining_gain_estimate(&self) -> f64 {
+        let h = &self.history;
+        let k = h.len() - 1;
+        let g = h[k] - h[k - 1];
+        if g <= 0.0 {
+            return 0.0;
+        }
+        if k < 2 {
+            return 2.0 * g;
+        }
+        let r = g / (h[k - 1] - h[k - 2]);
+        if r.is_finite() && r < 1.0 {
+            g / (1.0 - r)
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// The current relative tolerance: epsilon, then epsilon * TIGHT_FACTOR.
+    fn tolerance(&self) -> f64 {
+        if self.tight {
+            self.settings.epsilon * TIGHT_FACTOR
+        } else {
+            self.settings.epsilon
+        }
+    }
+
+    /// Whether to stop, and why (Algorithm 1, step 7). Converged means: the
+    /// estimated remaining gain fell below epsilon, and then below
+    /// epsilon * TIGHT_FACTOR in the final phase.
+    pub fn terminate(&mut self) -> Option<StopReason> {
         if self.scheme.blocks().is_empty() {
             return Some(StopReason::NothingToOptimise);
         }
@@ -201,6 +325,13 @@ impl Bcd {
             }
             return None;
         }
+        if let Some((block, reason)) = &self.failure {
+            let (iteration, reason) = (k, reason.clone());
+            return Some(match block {
+                Block::Trajectory => StopReason::TrajectoryFailed { iteration, reason },
+                _ => StopReason::PowerFailed { iteration, reason },
+            });
+        }
         let (prev, now) = (self.history[k - 1], self.history[k]);
         if now <= 0.0 && prev <= 0.0 {
             // A zero-rate iteration that still moved the schedule (e.g. alpha
@@ -212,34 +343,15 @@ impl Bcd {
                 "the ASR is 0 and no block raises it".into(),
             ));
         }
-        if (now - prev) / prev.max(f64::MIN_POSITIVE) < self.settings.epsilon {
-            return Some(StopReason::Converged);
+        if self.remaining_gain_estimate() < self.tolerance() * now {
+            if self.tight {
+                return Some(StopReason::Converged);
+            }
+            self.tight = true;
         }
         if k >= self.settings.max_iterations {
             return Some(StopReason::MaxIterations);
         }
         None
-    }
-}
-
-/// Run a scheme to termination.
-pub fn solve_scheme(sys: &System, scheme: Scheme, settings: BcdSettings) -> Solution {
-    let t0 = Instant::now();
-    let mut bcd = Bcd::init(sys, scheme, settings);
-    let stop = loop {
-        if let Some(r) = bcd.terminate() {
-            break r;
-        }
-        bcd.next_iter();
-    };
-    Solution {
-        scheme,
-        iterations: bcd.history.len() - 1,
-        asr: bcd.asr,
-        history: bcd.history,
-        schedule: bcd.schedule,
-        stop,
-        seconds: t0.elapsed().as_secs_f64(),
-        stats: bcd.stats,
     }
 }
