@@ -7,14 +7,15 @@ use crate::io::results::read_schedules;
 use crate::model::{Schedule, Tolerance, check_constraints};
 use crate::scenario::Scenario;
 use crate::sim::SimConfig;
+use crate::sim::runner::MAX_THREADS;
 use crate::solver::{Scheme, Solution, parse_schemes, solve_scheme};
 use rayon::prelude::*;
 
 /// Largest accepted `--trials` (symbols per slot).
 pub const MAX_TRIALS: u64 = 1_000_000_000_000;
 
-/// Parse `--trials`: an integer >= 1 written as `100000`, `1_000_000` or `1e5`;
-/// zero, negatives, fractions and non-numbers are rejected.
+/// Parse `--trials`: an integer in 1..=1e12 written as `100000`, `1_000_000`,
+/// `1e5` or `1e+5`; zero, negatives, fractions and non-numbers are rejected.
 pub fn parse_trials(text: &str) -> Result<u64> {
     let bad = |why: &str| {
         Error::input(
@@ -35,9 +36,13 @@ pub fn parse_trials(text: &str) -> Result<u64> {
             v => Ok(v),
         };
     }
-    let ok_chars = t
-        .chars()
-        .all(|c| c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E'));
+    // A '+' is allowed only as the exponent's sign ("1e+3").
+    let plus_ok = t
+        .match_indices('+')
+        .all(|(i, _)| i > 0 && matches!(t.as_bytes()[i - 1], b'e' | b'E'));
+    let ok_chars = plus_ok
+        && t.chars()
+            .all(|c| c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+'));
     let v: f64 = t.parse().map_err(|_| bad("is not a number"))?;
     if !ok_chars || !v.is_finite() {
         return Err(bad("is not a number"));
@@ -130,10 +135,12 @@ pub fn sim_config(sc: &Scenario, mc: &MonteCarloArgs) -> Result<SimConfig> {
             format!("{} is out of range; allowed: >= 2", mc.batches),
         ));
     }
-    if mc.threads == Some(0) {
+    if let Some(t) = mc.threads
+        && !(1..=MAX_THREADS).contains(&t)
+    {
         return Err(Error::input(
             "--threads",
-            "0 is out of range; allowed: >= 1",
+            format!("{t} is out of range; allowed: 1..={MAX_THREADS}"),
         ));
     }
     let trials = parse_trials(&mc.trials)?;
@@ -166,8 +173,11 @@ mod tests {
         assert_eq!(parse_trials("1_000_000").unwrap(), 1_000_000);
         assert_eq!(parse_trials("2.5e3").unwrap(), 2500);
         assert_eq!(parse_trials("1E7").unwrap(), 10_000_000);
+        assert_eq!(parse_trials("1e+3").unwrap(), 1000);
+        assert_eq!(parse_trials("1E+12").unwrap(), 1_000_000_000_000);
         for bad in [
             "0", "-5", "1.5", "0.5e1x", "1e-3", "abc", "", "inf", "nan", "-1e5", "1e13", "0e5",
+            "1e+13", "+1e3", "1+e3", "1e++3", "1.5e+0", "1e+-3",
         ] {
             assert!(parse_trials(bad).is_err(), "{bad}");
         }

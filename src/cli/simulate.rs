@@ -95,9 +95,15 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
                     "asr_analytic": r.asr_analytic,
                     "asr_empirical": r.asr_empirical,
                     "asr_empirical_stderr": r.asr_empirical_stderr,
+                    "asr_signed_analytic": r.asr_signed_analytic,
+                    "asr_signed_empirical": r.asr_signed_empirical,
+                    "asr_z": r.asr_z,
                     "asr_joint_eve_analytic": r.asr_joint_eve_analytic,
                     "asr_joint_eve_empirical": r.asr_joint_eve_empirical,
                     "asr_joint_eve_stderr": r.asr_joint_eve_stderr,
+                    "asr_joint_eve_signed_analytic": r.asr_joint_eve_signed_analytic,
+                    "asr_joint_eve_signed_empirical": r.asr_joint_eve_signed_empirical,
+                    "asr_joint_eve_z": r.asr_joint_eve_z,
                     "asr_mi": r.asr_mi,
                     "asr_mi_joint": r.asr_mi_joint,
                     "max_abs_z": r.max_abs_z,
@@ -174,29 +180,33 @@ fn report_table(
     .ok();
     writeln!(
         o,
-        "{:<8} {:>10} {:>22} {:>10} {:>10} {:>8} {:>12}",
+        "{:<8} {:>9} {:>9} {:>22} {:>9} {:>9} {:>22} {:>8} {:>10}",
         "scheme",
         "ASR (cf)",
-        "ASR (MC) +- 95% CI",
-        "joint (cf)",
-        "joint (MC)",
+        "D (cf)",
+        "D (MC) +- 95% CI",
+        "joint ASR",
+        "joint D",
+        "joint D (MC) +- 95% CI",
         "max|z|",
         "symbols/s"
     )
     .ok();
+    let ci = |m: Option<f64>, s: Option<f64>| match (m, s) {
+        (Some(m), Some(s)) => format!("{m:.5} +- {:.5}", 1.96 * s),
+        _ => "-".into(),
+    };
     for (j, r) in jobs.iter().zip(reports) {
-        let mc = match (r.asr_empirical, r.asr_empirical_stderr) {
-            (Some(m), Some(s)) => format!("{m:.5} +- {:.5}", 1.96 * s),
-            _ => "-".into(),
-        };
         writeln!(
             o,
-            "{:<8} {:>10.5} {:>22} {:>10} {:>10} {:>8} {:>12.3e}",
+            "{:<8} {:>9.5} {:>9.5} {:>22} {:>9} {:>9} {:>22} {:>8} {:>10.3e}",
             j.scheme.name(),
             r.asr_analytic,
-            mc,
+            r.asr_signed_analytic,
+            ci(r.asr_signed_empirical, r.asr_empirical_stderr),
             opt(r.asr_joint_eve_analytic),
-            opt(r.asr_joint_eve_empirical),
+            opt(r.asr_joint_eve_signed_analytic),
+            ci(r.asr_joint_eve_signed_empirical, r.asr_joint_eve_stderr),
             zfmt(r.max_abs_z),
             r.symbols as f64 / r.seconds.max(1e-12)
         )
@@ -204,7 +214,9 @@ fn report_table(
     }
     writeln!(
         o,
-        "  cf = closed form; MC = Monte Carlo; joint = ASR against the Eve that also uses phase I"
+        "  cf = closed form; MC = Monte Carlo; ASR = mean over slots of 0.5 [log2(1+gamma_B) - log2(1+gamma_E)]^+ (closed form only:\n  \
+         clipping noisy estimates at 0 biases them upward); D = the same mean without [.]^+, compared with its estimate;\n  \
+         joint = against the Eve that also uses phase I (no Monte-Carlo estimate for QPSK / 16-QAM: none is unbiased there)"
     )
     .ok();
     if cfg.modulation != Modulation::Gaussian {
@@ -246,7 +258,7 @@ fn report_table(
         for (j, r) in jobs.iter().zip(reports) {
             writeln!(
                 o,
-                "\n{}: slot  gamma_B cf / MC (z)   gamma_E cf / MC (z)   R_sec cf / MC (z)",
+                "\n{}: slot  gamma_B cf / MC (z)   gamma_E cf / MC (z)   signed R cf / MC (z)",
                 j.scheme.name()
             )
             .ok();
@@ -263,8 +275,8 @@ fn report_table(
                     s.gamma_e_z
                         .map(|z| format!("{z:.2}"))
                         .unwrap_or_else(|| "-".into()),
-                    s.rsec_analytic,
-                    opt(s.rsec_empirical),
+                    s.rsec_signed_analytic,
+                    opt(s.rsec_signed_empirical),
                     s.rsec_z
                         .map(|z| format!("{z:.2}"))
                         .unwrap_or_else(|| "-".into()),

@@ -4,7 +4,9 @@ use super::args::ValidateArgs;
 use super::montecarlo::{jobs, sim_config};
 use super::{EXIT_FAIL, emit, print_json, progress_bar};
 use crate::error::Result;
-use crate::sim::{ClosedForms, Criteria, EveMode, SimConfig, validate_closed_forms};
+use crate::sim::{
+    ClosedForms, Criteria, EveMode, SimConfig, Validation, simulate_schedule, validate_report,
+};
 use serde_json::json;
 use std::fmt::Write;
 
@@ -19,6 +21,11 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
     let jobs = jobs(&sc, &a.mc, &a.scheme)?;
     let total = cfg.trials * sys.slots as u64 * jobs.len() as u64;
     let bar = progress_bar(total, "symbols", a.mc.quiet || total < 20_000_000);
+    // The run's false-alarm budget 1e-3 is split evenly over the schemes checked.
+    let run_alpha = Criteria::default().family_alpha;
+    let criteria = Criteria {
+        family_alpha: run_alpha / jobs.len().max(1) as f64,
+    };
     let mut results = Vec::new();
     for job in &jobs {
         let c = SimConfig {
@@ -26,62 +33,92 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
             ..cfg.clone()
         };
         let inc = |n: u64| bar.inc(n);
-        let (v, _) = validate_closed_forms(
-            &job.scheme.system(&sys),
+        let s = job.scheme.system(&sys);
+        let report = simulate_schedule(&s, &job.schedule, &c, Some(&inc))?;
+        let v = validate_report(
+            &s,
             &job.schedule,
-            &c,
+            &report,
             &ClosedForms::default(),
-            Some(&inc),
+            criteria,
         )?;
         results.push((job.scheme, v));
     }
     bar.finish_and_clear();
     let pass = results.iter().all(|(_, v)| v.pass);
-    let c = Criteria::default();
+    let z_scores: usize = results.iter().map(|(_, v)| v.rule.z_scores).sum();
     if a.mc.json {
         let schemes: Vec<_> = results
             .iter()
             .map(|(s, v)| json!({"name": s.name(), "validation": v}))
             .collect();
         print_json(&json!({
-            "pass": pass, "trials": cfg.trials, "seed": cfg.seed,
-            "criteria": {"max_abs_z": c.max_abs_z, "max_rel_err": c.max_rel_err},
+            "pass": pass, "trials": cfg.trials, "batches": cfg.batches, "seed": cfg.seed,
+            "decision_rule": {
+                "family_false_alarm_probability": run_alpha,
+                "per_scheme_false_alarm_probability": criteria.family_alpha,
+                "z_scores": z_scores,
+                "distribution": format!("Student t with {} degrees of freedom (batch means)", cfg.batches - 1),
+                "method": "Bonferroni: each |z| < t_{B-1}(1 - alpha_scheme / (2 K)), K = z-scores of the scheme; silent slot quantities checked exactly",
+            },
             "schemes": schemes,
         }))?;
     } else {
-        let mut o = String::new();
-        writeln!(
-            o,
-            "closed forms of gamma_B (eq. 9) and gamma_E (eq. 10) against the Monte Carlo: {} symbols/slot, seed {}",
-            cfg.trials, cfg.seed
-        )
-        .ok();
-        writeln!(
-            o,
-            "criteria: every |z| < {}, pooled relative error < {} %",
-            c.max_abs_z,
-            100.0 * c.max_rel_err
-        )
-        .ok();
-        for (s, v) in &results {
-            writeln!(
-                o,
-                "{:<8} {}  worst |z| = {:.2} at slot {} ({}), pooled rel. error gamma_B {:.3} %, gamma_E {:.3} %",
-                s.name(),
-                if v.pass { "PASS" } else { "FAIL" },
-                v.max_abs_z,
-                v.worst_slot,
-                v.worst_quantity,
-                100.0 * v.rel_err_gamma_b,
-                100.0 * v.rel_err_gamma_e
-            )
-            .ok();
-            for f in &v.failures {
-                writeln!(o, "         {f}").ok();
-            }
-        }
-        writeln!(o, "verdict: {}", if pass { "PASS" } else { "FAIL" }).ok();
-        emit(&o)?;
+        emit(&text_report(&cfg, run_alpha, z_scores, &results))?;
     }
     Ok(if pass { 0 } else { EXIT_FAIL })
+}
+
+/// The human-readable verdict.
+fn text_report(
+    cfg: &SimConfig,
+    run_alpha: f64,
+    z_scores: usize,
+    results: &[(crate::solver::Scheme, Validation)],
+) -> String {
+    let mut o = String::new();
+    writeln!(
+        o,
+        "closed forms of gamma_B (eq. 9) and gamma_E (eq. 10) against the Monte Carlo: {} symbols/slot, {} batches, seed {}",
+        cfg.trials, cfg.batches, cfg.seed
+    )
+    .ok();
+    writeln!(
+        o,
+        "decision rule: {z_scores} z-scores (Student t, {} df), Bonferroni threshold per scheme; P(a correct closed form fails this run) <= {run_alpha:e}",
+        cfg.batches - 1
+    )
+    .ok();
+    let pass = results.iter().all(|(_, v)| v.pass);
+    for (s, v) in results {
+        writeln!(
+            o,
+            "{:<8} {}  worst |z| = {:.2} at slot {} ({}) of {} z-scores, threshold {:.3}; pooled z gamma_B {:.2}, gamma_E {:.2} (rel. error {:.3} %, {:.3} %)",
+            s.name(),
+            if v.pass { "PASS" } else { "FAIL" },
+            v.max_abs_z,
+            v.worst_slot,
+            v.worst_quantity,
+            v.rule.z_scores,
+            v.rule.threshold,
+            v.pooled_z_gamma_b,
+            v.pooled_z_gamma_e,
+            100.0 * v.rel_err_gamma_b,
+            100.0 * v.rel_err_gamma_e
+        )
+        .ok();
+        if v.silent_excluded > 0 {
+            writeln!(
+                o,
+                "         {} silent slot quantities (no signal: SINR exactly 0) checked exactly, not by z",
+                v.silent_excluded
+            )
+            .ok();
+        }
+        for f in &v.failures {
+            writeln!(o, "         {f}").ok();
+        }
+    }
+    writeln!(o, "verdict: {}", if pass { "PASS" } else { "FAIL" }).ok();
+    o
 }

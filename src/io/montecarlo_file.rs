@@ -46,10 +46,23 @@ pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
     put_f64_attr(&mc, "asr_analytic", r.asr_analytic)?;
     put_opt_attr(&mc, "asr_empirical", r.asr_empirical)?;
     put_opt_attr(&mc, "asr_empirical_stderr", r.asr_empirical_stderr)?;
+    put_f64_attr(&mc, "asr_signed_analytic", r.asr_signed_analytic)?;
+    put_opt_attr(&mc, "asr_signed_empirical", r.asr_signed_empirical)?;
     put_opt_attr(&mc, "asr_z", r.asr_z)?;
     put_opt_attr(&mc, "asr_joint_eve_analytic", r.asr_joint_eve_analytic)?;
     put_opt_attr(&mc, "asr_joint_eve_empirical", r.asr_joint_eve_empirical)?;
     put_opt_attr(&mc, "asr_joint_eve_stderr", r.asr_joint_eve_stderr)?;
+    put_opt_attr(
+        &mc,
+        "asr_joint_eve_signed_analytic",
+        r.asr_joint_eve_signed_analytic,
+    )?;
+    put_opt_attr(
+        &mc,
+        "asr_joint_eve_signed_empirical",
+        r.asr_joint_eve_signed_empirical,
+    )?;
+    put_opt_attr(&mc, "asr_joint_eve_z", r.asr_joint_eve_z)?;
     put_opt_attr(&mc, "asr_mi", r.asr_mi)?;
     put_opt_attr(&mc, "asr_mi_joint", r.asr_mi_joint)?;
     put_f64_attr(&mc, "max_abs_z", r.max_abs_z)?;
@@ -61,7 +74,37 @@ pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
         "batch means over the per-slot batches",
     )?;
     type Field = (&'static str, fn(&SlotResult) -> Option<f64>, &'static str);
-    let fields: [Field; 49] = [
+    let fields: [Field; 55] = [
+        (
+            "silent_bob",
+            |s| Some(f64::from(u8::from(s.silent_bob))),
+            "1",
+        ),
+        (
+            "silent_eve",
+            |s| Some(f64::from(u8::from(s.silent_eve))),
+            "1",
+        ),
+        (
+            "rsec_signed_analytic",
+            |s| Some(s.rsec_signed_analytic),
+            "bit/s/Hz",
+        ),
+        (
+            "rsec_signed_empirical",
+            |s| s.rsec_signed_empirical,
+            "bit/s/Hz",
+        ),
+        (
+            "rsec_joint_signed_analytic",
+            |s| s.rsec_joint_signed_analytic,
+            "bit/s/Hz",
+        ),
+        (
+            "rsec_joint_signed_empirical",
+            |s| s.rsec_joint_signed_empirical,
+            "bit/s/Hz",
+        ),
         ("gamma_b_analytic", |s| Some(s.gamma_b_analytic), "1"),
         ("gamma_b_empirical", |s| Some(s.gamma_b_empirical), "1"),
         ("gamma_b_stderr", |s| Some(s.gamma_b_stderr), "1"),

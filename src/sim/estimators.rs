@@ -33,22 +33,39 @@ use num_complex::Complex64;
 use serde::Serialize;
 
 /// Sums for the regression SINR estimator of one receiver.
+///
+/// The sums are taken of the centred samples `r = y - c s` for a fixed reference
+/// coefficient `c` (the simulator's true signal coefficient). The least-squares fit
+/// of r on s gives `h^ - c` and the same residual, so the estimator is unchanged
+/// algebraically; numerically, `RSS = S_rr - |S_rs|^2 / S_ss` no longer cancels
+/// two numbers of size SNR x M at high SNR (docs/statistics.md).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RegressionAcc {
     pub n: u64,
+    /// Reference coefficient c subtracted from every sample.
+    pub c: Complex64,
     pub syy: f64,
     pub sss: f64,
     pub sys: Complex64,
 }
 
 impl RegressionAcc {
+    /// Empty sums centred at the reference coefficient `c`.
+    pub fn centred(c: Complex64) -> Self {
+        RegressionAcc {
+            c,
+            ..Default::default()
+        }
+    }
+
     /// Add one observation `y` of the known symbol `s`.
     #[inline(always)]
     pub fn push(&mut self, y: Complex64, s: Complex64) {
+        let r = y - self.c * s;
         self.n += 1;
-        self.syy += y.norm_sqr();
+        self.syy += r.norm_sqr();
         self.sss += s.norm_sqr();
-        self.sys += y * s.conj();
+        self.sys += r * s.conj();
     }
 
     /// The unbiased SINR estimate (module docs); needs n >= 3. Finite always.
@@ -56,7 +73,7 @@ impl RegressionAcc {
         if self.n < 3 || self.sss <= 0.0 {
             return 0.0;
         }
-        let h2 = self.sys.norm_sqr() / (self.sss * self.sss);
+        let h2 = (self.sys / self.sss + self.c).norm_sqr();
         let rss = (self.syy - self.sys.norm_sqr() / self.sss).max(f64::MIN_POSITIVE);
         let g = h2 * (self.n as f64 - 2.0) / rss - 1.0 / self.sss;
         if g.is_finite() { g } else { 0.0 }

@@ -48,12 +48,19 @@ use crate::model::SlotLink;
 use num_complex::Complex64;
 use std::f64::consts::LN_2;
 
-/// `f(x) = e^x E1(x)` for x > 0: series for x < 1, Lentz continued fraction otherwise.
+/// `f(x) = e^x E1(x)` for x >= 0: series for x < 1, Lentz continued fraction
+/// otherwise; the limits f(0) = +inf and f(+inf) = 0 are returned exactly, and
+/// NaN (never a panic) for x < 0 or NaN, where f is not defined.
 pub fn exp_e1(x: f64) -> f64 {
+    if x.is_nan() || x < 0.0 {
+        return f64::NAN;
+    }
+    if x == 0.0 {
+        return f64::INFINITY;
+    }
     if x.is_infinite() {
         return 0.0;
     }
-    assert!(x > 0.0, "exp_e1 needs x > 0");
     if x < 1.0 {
         let euler = 0.577_215_664_901_532_9;
         let mut sum = 0.0;
@@ -120,7 +127,8 @@ impl JointEve {
         self.a * (1.0 + u) / (self.c * (1.0 + u) + self.d)
     }
 
-    /// Ergodic rate E log2(1 + gamma_J) in bit (module docs).
+    /// Ergodic rate E log2(1 + gamma_J) in bit (module docs). As mu -> oo,
+    /// f(c1/mu) - f(c2/mu) -> ln(c2/c1) (f(x) = -euler - ln x + O(x ln x)).
     pub fn ergodic_rate(&self) -> f64 {
         let base = ((self.c + self.a + self.d) / (self.c + self.d)).ln();
         if self.mu <= 0.0 || self.a <= 0.0 {
@@ -128,16 +136,24 @@ impl JointEve {
         }
         let c1 = 1.0 + self.d / (self.c + self.a);
         let c2 = 1.0 + self.d / self.c;
-        (base + exp_e1(c1 / self.mu) - exp_e1(c2 / self.mu)) / LN_2
+        let (x1, x2) = (c1 / self.mu, c2 / self.mu);
+        if x1 == 0.0 || x2 == 0.0 {
+            return (base + (c2 / c1).ln()) / LN_2;
+        }
+        (base + exp_e1(x1) - exp_e1(x2)) / LN_2
     }
 
     /// Ergodic SINR E gamma_J (module docs).
     pub fn ergodic_sinr(&self) -> f64 {
         let c2 = 1.0 + self.d / self.c;
+        let x = c2 / self.mu;
         let e_inv = if self.mu <= 0.0 {
             1.0 / c2
+        } else if x == 0.0 {
+            // E[1/(c2 + u)] = f(x)/mu ~ (-euler - ln x)/mu -> 0 as mu -> oo.
+            0.0
         } else {
-            exp_e1(c2 / self.mu) / self.mu
+            exp_e1(x) / self.mu
         };
         (self.a / self.c) * (1.0 - (self.d / self.c) * e_inv)
     }

@@ -8,6 +8,8 @@
 //! - [`estimators`]: streaming monitors with quantified bias, batch means;
 //! - [`joint_eve`]: the analytic joint (phase I + II) Eve;
 //! - [`runner`]: configuration, rayon over work items, index-ordered reduction;
+//! - [`reduce`]: one slot's batches into its result (silent slots, signed rates);
+//! - [`stats`]: Student-t tails and the family-wise (Bonferroni) rule;
 //! - [`validate`]: the closed-form verdict with injectable formulas.
 //!
 //! Stop criterion: a fixed number of symbols per slot (`SimConfig::trials`).
@@ -17,9 +19,11 @@ pub mod estimators;
 pub mod joint_eve;
 pub mod modulation;
 pub mod protocol;
+pub mod reduce;
 pub mod report;
 pub mod rng;
 pub mod runner;
+pub mod stats;
 pub mod validate;
 
 pub use joint_eve::{JointEve, joint_eve_asr};

@@ -142,6 +142,8 @@ fn zf_inverse(c: Complex64) -> Complex64 {
 pub fn run_item<R: Rng + ?Sized>(ch: &SlotChannel, plan: &ItemPlan, rng: &mut R) -> ItemOut {
     let mut out = ItemOut {
         symbols: plan.symbols,
+        bob: RegressionAcc::centred(ch.hb * ch.sa),
+        eve: RegressionAcc::centred(ch.he * ch.sa),
         ..Default::default()
     };
     let m = plan.modulation;

@@ -7,11 +7,17 @@ use serde::Serialize;
 /// Per-slot results: analytic value, empirical estimate, its standard error and
 /// the z-score of their difference. `_e_` is the baseline Eve, `_j_` the joint
 /// Eve (ergodic over the G2G fading); None when that receiver is not simulated
-/// or the alphabet has no bits (BER) / is Gaussian (MI).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// or the alphabet has no bits (BER) / is Gaussian (MI), and the joint Eve's
+/// empirical fields are None for QPSK / 16-QAM (no unbiased estimator there).
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
 pub struct SlotResult {
     pub slot: usize,
     pub symbols: u64,
+    /// Bob's information coefficient sqrt(Pa h_ab alpha) is exactly 0: gamma_B is
+    /// exactly 0, its estimate is set to exactly 0 and its z-score is not a test.
+    pub silent_bob: bool,
+    /// The same for both Eves (sqrt(Pa h_ae alpha) = 0).
+    pub silent_eve: bool,
     pub gamma_b_analytic: f64,
     pub gamma_b_empirical: f64,
     pub gamma_b_stderr: f64,
@@ -26,11 +32,17 @@ pub struct SlotResult {
     pub rate_e_analytic: f64,
     pub rate_e_empirical: Option<f64>,
     pub rate_e_stderr: Option<f64>,
-    /// 0.5 [log2(1+gamma_B) - log2(1+gamma_E)]^+ (eq. (11)).
+    /// 0.5 [log2(1+gamma_B) - log2(1+gamma_E)]^+ (eq. (11)). The empirical
+    /// value clips a noisy estimate at 0: biased upward where the rate is near 0.
     pub rsec_analytic: f64,
     pub rsec_empirical: Option<f64>,
+    /// Standard error of the signed (unclipped) estimate.
     pub rsec_stderr: Option<f64>,
-    /// z of the signed (before [.]^+) difference.
+    /// The signed rate 0.5 (log2(1+gamma_B) - log2(1+gamma_E)) before [.]^+, and its
+    /// estimate (bias O(se^3), docs/statistics.md): the pair to compare.
+    pub rsec_signed_analytic: f64,
+    pub rsec_signed_empirical: Option<f64>,
+    /// z of the signed difference.
     pub rsec_z: Option<f64>,
     /// Ergodic E gamma_J and E log2(1 + gamma_J).
     pub gamma_j_analytic: Option<f64>,
@@ -46,6 +58,8 @@ pub struct SlotResult {
     pub rsec_joint_analytic: Option<f64>,
     pub rsec_joint_empirical: Option<f64>,
     pub rsec_joint_stderr: Option<f64>,
+    pub rsec_joint_signed_analytic: Option<f64>,
+    pub rsec_joint_signed_empirical: Option<f64>,
     pub rsec_joint_z: Option<f64>,
     pub ber_b_theory: Option<f64>,
     pub ber_b_empirical: Option<f64>,
@@ -73,6 +87,8 @@ pub struct SlotResult {
 }
 
 /// The whole run. ASRs pool the slots: stderr = sqrt(sum of per-slot variances) / N.
+/// `asr_empirical` averages the clipped per-slot estimates (biased upward near 0);
+/// `asr_signed_*` are the unclipped means, and `asr_z` compares those.
 /// Every field except `seconds`, `ns_per_symbol`, `threads` and `config.threads`
 /// depends only on (system, schedule, config without threads): bit-identical for any
 /// thread count.
@@ -82,10 +98,16 @@ pub struct SimReport {
     pub asr_analytic: f64,
     pub asr_empirical: Option<f64>,
     pub asr_empirical_stderr: Option<f64>,
+    /// Mean over slots of the signed rate 0.5 (log2(1+gamma_B) - log2(1+gamma_E)).
+    pub asr_signed_analytic: f64,
+    pub asr_signed_empirical: Option<f64>,
     pub asr_z: Option<f64>,
     pub asr_joint_eve_analytic: Option<f64>,
+    /// None for QPSK / 16-QAM (docs/statistics.md "Finite alphabets").
     pub asr_joint_eve_empirical: Option<f64>,
     pub asr_joint_eve_stderr: Option<f64>,
+    pub asr_joint_eve_signed_analytic: Option<f64>,
+    pub asr_joint_eve_signed_empirical: Option<f64>,
     pub asr_joint_eve_z: Option<f64>,
     /// Finite-alphabet ASRs (mean of rsec_mi / rsec_mi_joint).
     pub asr_mi: Option<f64>,
@@ -126,10 +148,18 @@ pub(crate) fn assemble(
 ) -> SimReport {
     let n = per_slot.len() as f64;
     let asr_analytic = per_slot.iter().map(|r| r.rsec_analytic).sum::<f64>() / n;
+    let signed_a = per_slot.iter().map(|r| r.rsec_signed_analytic).sum::<f64>() / n;
     let base = pooled(&per_slot, |r| Some((r.rsec_empirical?, r.rsec_stderr?)));
+    let signed = pooled(&per_slot, |r| {
+        Some((r.rsec_signed_empirical?, r.rsec_stderr?))
+    });
     let joint = pooled(&per_slot, |r| {
         Some((r.rsec_joint_empirical?, r.rsec_joint_stderr?))
     });
+    let joint_signed = pooled(&per_slot, |r| {
+        Some((r.rsec_joint_signed_empirical?, r.rsec_joint_stderr?))
+    });
+    let joint_signed_a = pooled(&per_slot, |r| Some((r.rsec_joint_signed_analytic?, 0.0)));
     let asr_joint_a = cfg.eve.joint().then(|| {
         per_slot
             .iter()
@@ -149,11 +179,17 @@ pub(crate) fn assemble(
         asr_analytic,
         asr_empirical: base.map(|p| p.0),
         asr_empirical_stderr: base.map(|p| p.1),
-        asr_z: base.map(|p| z_score(p.0, asr_analytic, p.1)),
+        asr_signed_analytic: signed_a,
+        asr_signed_empirical: signed.map(|p| p.0),
+        asr_z: signed.map(|p| z_score(p.0, signed_a, p.1)),
         asr_joint_eve_analytic: asr_joint_a,
         asr_joint_eve_empirical: joint.map(|p| p.0),
         asr_joint_eve_stderr: joint.map(|p| p.1),
-        asr_joint_eve_z: joint.zip(asr_joint_a).map(|(p, a)| z_score(p.0, a, p.1)),
+        asr_joint_eve_signed_analytic: joint_signed_a.map(|p| p.0),
+        asr_joint_eve_signed_empirical: joint_signed.map(|p| p.0),
+        asr_joint_eve_z: joint_signed
+            .zip(joint_signed_a)
+            .map(|(p, a)| z_score(p.0, a.0, p.1)),
         asr_mi,
         asr_mi_joint,
         max_abs_z,

@@ -1,10 +1,9 @@
 //! Configuration, the rayon runner over (slot, batch) work items, and the
 //! index-ordered reduction into the report.
 
-use super::estimators::{MeanSe, mean_se, z_score};
-use super::joint_eve::JointEve;
 use super::modulation::Modulation;
 use super::protocol::{ItemOut, ItemPlan, SlotChannel, run_item};
+use super::reduce::reduce_slot;
 use super::report::assemble;
 pub use super::report::{SimReport, SlotResult};
 use super::rng::item_rng;
@@ -15,6 +14,9 @@ use crate::scenario::Scenario;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
+
+/// Largest accepted worker-thread count.
+pub const MAX_THREADS: usize = 1024;
 
 /// Which eavesdroppers to simulate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
@@ -110,15 +112,46 @@ impl SimConfig {
         if !(self.g2g_scale >= 0.0 && self.g2g_scale.is_finite()) {
             return Err(Error::input("g2g_scale", "must be finite and >= 0"));
         }
-        if self.threads == Some(0) {
-            return Err(Error::input("threads", "must be >= 1"));
+        if let Some(t) = self.threads
+            && !(1..=MAX_THREADS).contains(&t)
+        {
+            return Err(Error::input(
+                "threads",
+                format!("{t} is out of range; allowed: 1..={MAX_THREADS}"),
+            ));
         }
         Ok(())
     }
 }
 
-fn log2_1p(g: f64) -> f64 {
-    (1.0 + g).max(1e-300).log2()
+/// Largest SNR-like product (Pa h, Pb h, Pb E|g_be|^2) the simulator accepts: 300 dB.
+/// The pinned scenario ranges keep every one below 1e15; beyond 1e30 the sums of
+/// the estimators would lose their precision.
+pub const MAX_LINK_SNR: f64 = 1e30;
+
+/// Every gain and SNR of every slot is finite and in [0, MAX_LINK_SNR].
+fn check_link_snrs(sys: &System, sched: &Schedule, g2g_scale: f64) -> Result<()> {
+    let mean_g = g2g_scale * g2g_mean_gain(sys.gamma0, distance(sys.bob, sys.eve), sys.eta);
+    for k in 0..sched.len() {
+        let l = sched.link(sys, k);
+        for (name, v) in [
+            ("Pa h_ab", l.pa * l.h_ab),
+            ("Pb h_ab", l.pb * l.h_ab),
+            ("Pa h_ae", l.pa * l.h_ae),
+            ("Pb E|g_be|^2", l.pb * mean_g),
+        ] {
+            if !(0.0..=MAX_LINK_SNR).contains(&v) {
+                return Err(Error::input(
+                    "channel",
+                    format!(
+                        "slot {k}: the SNR {name} = {v:e} is outside [0, {MAX_LINK_SNR:e}]; \
+                         geometry.height_m, the positions, channel.gamma0_db, channel.eta and the powers must keep it finite"
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn check_schedule(sched: &Schedule) -> Result<()> {
@@ -161,6 +194,7 @@ pub fn simulate_schedule(
 ) -> Result<SimReport> {
     cfg.check()?;
     check_schedule(sched)?;
+    check_link_snrs(sys, sched, cfg.g2g_scale)?;
     let start = Instant::now();
     let n_slots = sched.len();
     let nb = cfg.batches as usize;
@@ -205,120 +239,4 @@ pub fn simulate_schedule(
         .collect();
     let seconds = start.elapsed().as_secs_f64();
     Ok(assemble(per_slot, cfg, threads, mean_g, seconds))
-}
-
-fn opt(flag: bool, v: f64) -> Option<f64> {
-    flag.then_some(v)
-}
-
-fn ratio(num: f64, den: f64) -> f64 {
-    if den > 0.0 { num / den } else { 0.0 }
-}
-
-fn reduce_slot(
-    slot: usize,
-    link: &crate::model::SlotLink,
-    mean_g: f64,
-    cfg: &SimConfig,
-    it: &[ItemOut],
-) -> SlotResult {
-    let (bl, jt) = (cfg.eve.baseline(), cfg.eve.joint());
-    // The joint Eve's block estimators ((M-1)/S - 1, psi(M) - ln S) are unbiased
-    // for Gaussian symbols only (S is then Gamma-distributed); with QPSK or
-    // 16-QAM, e.g. in a slot without signal, S is not, so no z-score is formed.
-    let jz = jt && cfg.modulation == Modulation::Gaussian;
-    let stat =
-        |f: &dyn Fn(&ItemOut) -> f64| -> MeanSe { mean_se(&it.iter().map(f).collect::<Vec<_>>()) };
-    let gb = stat(&|o| o.bob.sinr());
-    let ge = stat(&|o| o.eve.sinr());
-    let rb = stat(&|o| log2_1p(o.bob.sinr()));
-    let re = stat(&|o| log2_1p(o.eve.sinr()));
-    let dsec = stat(&|o| 0.5 * (log2_1p(o.bob.sinr()) - log2_1p(o.eve.sinr())));
-    let gj = stat(&|o| ratio(o.joint_sinr_sum, o.joint_sinr_weight));
-    let rj = stat(&|o| ratio(o.joint_rate_sum, o.joint_weight));
-    let dsec_j = stat(&|o| 0.5 * (log2_1p(o.bob.sinr()) - ratio(o.joint_rate_sum, o.joint_weight)));
-    let (w_sum, c_sum): (f64, f64) = it
-        .iter()
-        .map(|o| (o.joint_weight, o.joint_cond_rate_sum))
-        .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
-    let je = JointEve::new(link, mean_g);
-    let (gb_a, ge_a) = (link.sinr_bob(), link.sinr_eve());
-    let (rb_a, re_a) = (log2_1p(gb_a), log2_1p(ge_a));
-    let rj_a = je.ergodic_rate();
-    let (rb_e, re_e) = (log2_1p(gb.mean), log2_1p(ge.mean));
-    let sec_signed = 0.5 * (rb_e - re_e);
-    let sec_j_signed = 0.5 * (rb_e - rj.mean);
-    let has_bits = cfg.modulation.bits_per_symbol() > 0;
-    let ber = |k: usize| stat(&|o: &ItemOut| ratio(o.bit_errors[k] as f64, o.bits[k] as f64));
-    let (ber_b, ber_e, ber_j) = (ber(0), ber(1), ber(2));
-    let bits_j: u64 = it.iter().map(|o| o.bits[2]).sum();
-    let ber_j_th = ratio(
-        it.iter().map(|o| o.joint_ber_theory_sum).sum(),
-        bits_j as f64,
-    );
-    let ber_b_th = cfg.modulation.ber_theory(gb_a);
-    let ber_e_th = cfg.modulation.ber_theory(ge_a);
-    let mi = |k: usize| stat(&|o: &ItemOut| ratio(o.mi_sum[k], o.mi_count[k] as f64));
-    let (mi_b, mi_e, mi_j) = (mi(0), mi(1), mi(2));
-    let b_ok = has_bits;
-    SlotResult {
-        slot,
-        symbols: it.iter().map(|o| o.symbols).sum(),
-        gamma_b_analytic: gb_a,
-        gamma_b_empirical: gb.mean,
-        gamma_b_stderr: gb.stderr,
-        gamma_b_z: z_score(gb.mean, gb_a, gb.stderr),
-        rate_b_analytic: rb_a,
-        rate_b_empirical: rb_e,
-        rate_b_stderr: rb.stderr,
-        gamma_e_analytic: ge_a,
-        gamma_e_empirical: opt(bl, ge.mean),
-        gamma_e_stderr: opt(bl, ge.stderr),
-        gamma_e_z: opt(bl, z_score(ge.mean, ge_a, ge.stderr)),
-        rate_e_analytic: re_a,
-        rate_e_empirical: opt(bl, re_e),
-        rate_e_stderr: opt(bl, re.stderr),
-        rsec_analytic: link.secrecy_rate(),
-        rsec_empirical: opt(bl, sec_signed.max(0.0)),
-        rsec_stderr: opt(bl, dsec.stderr),
-        rsec_z: opt(bl, z_score(sec_signed, 0.5 * (rb_a - re_a), dsec.stderr)),
-        gamma_j_analytic: opt(jt, je.ergodic_sinr()),
-        gamma_j_empirical: opt(jt, gj.mean),
-        gamma_j_stderr: opt(jt, gj.stderr),
-        gamma_j_z: opt(jz, z_score(gj.mean, je.ergodic_sinr(), gj.stderr)),
-        rate_j_analytic: opt(jt, rj_a),
-        rate_j_empirical: opt(jt, rj.mean),
-        rate_j_stderr: opt(jt, rj.stderr),
-        rate_j_z: opt(jz, z_score(rj.mean, rj_a, rj.stderr)),
-        rate_j_conditional: opt(jt, ratio(c_sum, w_sum)),
-        rsec_joint_analytic: opt(jt, (0.5 * (rb_a - rj_a)).max(0.0)),
-        rsec_joint_empirical: opt(jt, sec_j_signed.max(0.0)),
-        rsec_joint_stderr: opt(jt, dsec_j.stderr),
-        rsec_joint_z: opt(
-            jz,
-            z_score(sec_j_signed, 0.5 * (rb_a - rj_a), dsec_j.stderr),
-        ),
-        ber_b_theory: ber_b_th,
-        ber_b_empirical: opt(b_ok, ber_b.mean),
-        ber_b_stderr: opt(b_ok, ber_b.stderr),
-        ber_b_z: ber_b_th.map(|t| z_score(ber_b.mean, t, ber_b.stderr)),
-        ber_e_theory: ber_e_th.filter(|_| bl),
-        ber_e_empirical: opt(b_ok && bl, ber_e.mean),
-        ber_e_stderr: opt(b_ok && bl, ber_e.stderr),
-        ber_e_z: ber_e_th
-            .filter(|_| bl)
-            .map(|t| z_score(ber_e.mean, t, ber_e.stderr)),
-        ber_j_theory: opt(b_ok && jt, ber_j_th),
-        ber_j_empirical: opt(b_ok && jt, ber_j.mean),
-        ber_j_stderr: opt(b_ok && jt, ber_j.stderr),
-        ber_j_z: opt(b_ok && jt, z_score(ber_j.mean, ber_j_th, ber_j.stderr)),
-        mi_b: opt(b_ok, mi_b.mean),
-        mi_b_stderr: opt(b_ok, mi_b.stderr),
-        mi_e: opt(b_ok && bl, mi_e.mean),
-        mi_e_stderr: opt(b_ok && bl, mi_e.stderr),
-        mi_j: opt(b_ok && jt, mi_j.mean),
-        mi_j_stderr: opt(b_ok && jt, mi_j.stderr),
-        rsec_mi: opt(b_ok && bl, (0.5 * (mi_b.mean - mi_e.mean)).max(0.0)),
-        rsec_mi_joint: opt(b_ok && jt, (0.5 * (mi_b.mean - mi_j.mean)).max(0.0)),
-    }
 }
