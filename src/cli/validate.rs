@@ -46,7 +46,7 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
     }
     bar.finish_and_clear();
     let pass = results.iter().all(|(_, v)| v.pass);
-    let z_scores: usize = results.iter().map(|(_, v)| v.rule.z_scores).sum();
+    let z_scores: usize = results.iter().map(|(_, v)| v.rule.tests).sum();
     if a.mc.json {
         let schemes: Vec<_> = results
             .iter()
@@ -57,9 +57,10 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
             "decision_rule": {
                 "family_false_alarm_probability": run_alpha,
                 "per_scheme_false_alarm_probability": criteria.family_alpha,
-                "z_scores": z_scores,
-                "distribution": format!("Student t with {} degrees of freedom (batch means)", cfg.batches - 1),
-                "method": "Bonferroni: each |z| < t_{B-1}(1 - alpha_scheme / (2 K)), K = z-scores of the scheme; silent slot quantities checked exactly",
+                "tests": z_scores,
+                "per_slot_test": "exact: slot-pooled least-squares statistic, noncentral F(2, 2(M-1); 2 gamma S_ss) given the symbols",
+                "pooled_test": format!("z of the sum over slots, Student t with {} degrees of freedom (conservative)", cfg.batches - 1),
+                "method": "Bonferroni: every p-value >= alpha_scheme / K, K = tests of the scheme, alpha_scheme = alpha / schemes; silent slot quantities checked exactly",
             },
             "schemes": schemes,
         }))?;
@@ -85,22 +86,22 @@ fn text_report(
     .ok();
     writeln!(
         o,
-        "decision rule: {z_scores} z-scores (Student t, {} df), Bonferroni threshold per scheme; P(a correct closed form fails this run) <= {run_alpha:e}",
-        cfg.batches - 1
+        "decision rule: {z_scores} tests (exact F test per slot, pooled z over slots), Bonferroni: every p >= alpha / K; P(a correct closed form fails this run) <= {run_alpha:e}"
     )
     .ok();
     let pass = results.iter().all(|(_, v)| v.pass);
     for (s, v) in results {
         writeln!(
             o,
-            "{:<8} {}  worst |z| = {:.2} at slot {} ({}) of {} z-scores, threshold {:.3}; pooled z gamma_B {:.2}, gamma_E {:.2} (rel. error {:.3} %, {:.3} %)",
+            "{:<8} {}  smallest p = {:.2e} at slot {} ({}) of {} tests, level {:.2e}; worst |z| = {:.2}; pooled z gamma_B {:.2}, gamma_E {:.2} (rel. error {:.3} %, {:.3} %)",
             s.name(),
             if v.pass { "PASS" } else { "FAIL" },
-            v.max_abs_z,
+            v.min_p_value,
             v.worst_slot,
             v.worst_quantity,
-            v.rule.z_scores,
-            v.rule.threshold,
+            v.rule.tests,
+            v.rule.per_test_alpha,
+            v.max_abs_z,
             v.pooled_z_gamma_b,
             v.pooled_z_gamma_e,
             100.0 * v.rel_err_gamma_b,

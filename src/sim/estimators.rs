@@ -80,6 +80,43 @@ impl RegressionAcc {
     }
 }
 
+/// The slot-pooled least-squares statistic of one receiver: `t = |h^|^2 S_ss (M - 1) / RSS`
+/// over all `symbols` of the slot, noncentral F(2, 2(M-1); 2 gamma S_ss) given the symbols.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct LsqStat {
+    pub t: f64,
+    pub symbols: u64,
+    pub sss: f64,
+}
+
+impl RegressionAcc {
+    /// The sums of `self` and `o` (same reference coefficient).
+    pub fn merged(&self, o: &RegressionAcc) -> RegressionAcc {
+        RegressionAcc {
+            n: self.n + o.n,
+            c: self.c,
+            syy: self.syy + o.syy,
+            sss: self.sss + o.sss,
+            sys: self.sys + o.sys,
+        }
+    }
+
+    /// The least-squares statistic of these sums (finite; 0 without data).
+    pub fn lsq_stat(&self) -> LsqStat {
+        if self.n < 3 || self.sss <= 0.0 {
+            return LsqStat::default();
+        }
+        let h2 = (self.sys / self.sss + self.c).norm_sqr();
+        let rss = (self.syy - self.sys.norm_sqr() / self.sss).max(f64::MIN_POSITIVE);
+        let t = h2 * self.sss * (self.n as f64 - 1.0) / rss;
+        LsqStat {
+            t: if t.is_finite() { t } else { f64::MAX },
+            symbols: self.n,
+            sss: self.sss,
+        }
+    }
+}
+
 /// Digamma psi(x) for x > 0 (recurrence to x >= 8, then the asymptotic series).
 pub fn digamma(mut x: f64) -> f64 {
     let mut acc = 0.0;

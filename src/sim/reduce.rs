@@ -1,7 +1,7 @@
 //! Reduction of one slot's work items into its [`SlotResult`]
 //! (docs/statistics.md: silent slots, the signed secrecy rate, finite alphabets).
 
-use super::estimators::{MeanSe, mean_se, z_score};
+use super::estimators::{LsqStat, MeanSe, mean_se, z_score};
 use super::joint_eve::JointEve;
 use super::modulation::Modulation;
 use super::protocol::ItemOut;
@@ -16,6 +16,10 @@ pub(crate) fn log2_1p(g: f64) -> f64 {
 }
 
 fn opt(flag: bool, v: f64) -> Option<f64> {
+    flag.then_some(v)
+}
+
+fn opt_stat(flag: bool, v: LsqStat) -> Option<LsqStat> {
     flag.then_some(v)
 }
 
@@ -112,8 +116,16 @@ pub fn reduce_slot(
         .iter()
         .map(|o| (o.joint_weight, o.joint_cond_rate_sum))
         .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+    let pool = |f: fn(&ItemOut) -> &super::estimators::RegressionAcc| {
+        it.iter()
+            .skip(1)
+            .fold(*f(&it[0]), |acc, o| acc.merged(f(o)))
+            .lsq_stat()
+    };
     let mut r = SlotResult {
         slot,
+        lsq_b: pool(|o| &o.bob),
+        lsq_e: opt_stat(bl, pool(|o| &o.eve)),
         symbols: it.iter().map(|o| o.symbols).sum(),
         silent_bob: silent_b,
         silent_eve: silent_e,

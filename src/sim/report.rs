@@ -1,6 +1,6 @@
 //! The report types and the pooling of slots into ASRs.
 
-use super::estimators::z_score;
+use super::estimators::{LsqStat, z_score};
 use super::runner::SimConfig;
 use serde::Serialize;
 
@@ -18,6 +18,9 @@ pub struct SlotResult {
     pub silent_bob: bool,
     /// The same for both Eves (sqrt(Pa h_ae alpha) = 0).
     pub silent_eve: bool,
+    /// Slot-pooled least-squares statistics of Bob and the baseline Eve (the exact test of `validate`).
+    pub lsq_b: LsqStat,
+    pub lsq_e: Option<LsqStat>,
     pub gamma_b_analytic: f64,
     pub gamma_b_empirical: f64,
     pub gamma_b_stderr: f64,

@@ -1,18 +1,20 @@
 //! The `validate` verdict: do the closed forms gamma_B and gamma_E agree with
 //! the signal-level simulation?
 //!
-//! The family of z-scores of one run: per slot gamma_B, gamma_E (and, when the
-//! joint Eve is simulated, E gamma_J and E log2(1 + gamma_J)), plus the pooled
-//! z of gamma_B and of gamma_E over all slots. Each is Student-t with B - 1
-//! degrees of freedom under the null (B batches); the run passes when every
-//! |z| is below the Bonferroni threshold t_{B-1}(1 - alpha / (2K)), so a correct
-//! closed form fails with probability <= alpha (docs/statistics.md). A silent
-//! slot quantity (no signal: SINR exactly 0) is checked exactly instead. The
-//! closed forms are injected, so a test can show that a perturbed formula fails.
+//! The family of tests of one run: per slot gamma_B and gamma_E by the exact
+//! test of the slot-pooled least-squares statistic (noncentral F given the
+//! symbols), when the joint Eve is simulated E gamma_J and E log2(1 + gamma_J) by
+//! their batch-means z (Student t, B - 1 df), and the pooled z of gamma_B and of
+//! gamma_E over all slots (Student t, conservative). The run passes when every
+//! p-value is >= alpha / K (Bonferroni), so a correct closed form fails with
+//! probability <= alpha (docs/statistics.md). A silent slot quantity (no signal:
+//! SINR exactly 0) is checked exactly instead. The closed forms are injected, so
+//! a test can show that a perturbed formula fails.
 
 use super::estimators::z_score;
+use super::report::SlotResult;
 use super::runner::{SimConfig, SimReport, simulate_schedule};
-use super::stats::FamilyRule;
+use super::stats::{FamilyRule, lsq_p_value, t_two_sided_tail};
 use crate::error::{Error, Result};
 use crate::model::{Schedule, SlotLink, System};
 use serde::Serialize;
@@ -52,13 +54,17 @@ impl Default for Criteria {
 pub struct Validation {
     pub pass: bool,
     pub criteria: Criteria,
-    /// The decision rule actually applied: K z-scores, Student-t threshold.
+    /// The decision rule actually applied: K tests at level alpha / K each.
     pub rule: FamilyRule,
-    /// Largest |z| and where: slot and quantity ("gamma_b", "gamma_e", "gamma_j",
+    /// Smallest p-value and where: slot and quantity ("gamma_b", "gamma_e", "gamma_j",
     /// "rate_j"; slot = number of slots for the pooled "gamma_b_pooled", "gamma_e_pooled").
-    pub max_abs_z: f64,
+    pub min_p_value: f64,
     pub worst_slot: usize,
     pub worst_quantity: String,
+    /// Largest batch-means |z| of gamma_B, gamma_E (information; not the test).
+    pub max_abs_z: f64,
+    pub max_abs_z_slot: usize,
+    pub max_abs_z_quantity: String,
     /// z of the pooled differences sum_n (gamma^_n - gamma_n) / sqrt(sum_n se_n^2).
     pub pooled_z_gamma_b: f64,
     pub pooled_z_gamma_e: f64,
@@ -98,8 +104,27 @@ impl Pool {
     }
 }
 
-/// One z-score of the family: (|z|, slot, quantity).
-type Score = (f64, usize, &'static str);
+/// One test of the family: (p-value, slot, quantity).
+type Test = (f64, usize, &'static str);
+
+/// The p-values of one slot's non-silent quantities (the exact F test for gamma_B and
+/// gamma_E; Student t for the joint Eve's batch-means z-scores).
+fn slot_tests(r: &SlotResult, gb: f64, ge: f64, df: f64, n: usize, out: &mut Vec<Test>) {
+    if !r.silent_bob {
+        let s = r.lsq_b;
+        out.push((lsq_p_value(s.t, s.symbols, s.sss, gb), n, "gamma_b"));
+    }
+    if !r.silent_eve {
+        if let Some(s) = r.lsq_e {
+            out.push((lsq_p_value(s.t, s.symbols, s.sss, ge), n, "gamma_e"));
+        }
+        for (name, z) in [("gamma_j", r.gamma_j_z), ("rate_j", r.rate_j_z)] {
+            if let Some(z) = z {
+                out.push((t_two_sided_tail(z, df), n, name));
+            }
+        }
+    }
+}
 
 /// Judge `report` (from `simulate_schedule(sys, sched, ..)` with the baseline
 /// Eve) against the closed forms `forms` with the family-wise rule of `criteria`.
@@ -113,10 +138,11 @@ pub fn validate_report(
     if report.per_slot.len() != sched.len() {
         return Err(Error::input("report", "does not belong to this schedule"));
     }
-    let mut scores: Vec<Score> = Vec::new();
+    let df = f64::from(report.config.batches) - 1.0;
+    let mut tests: Vec<Test> = Vec::new();
     let mut failures = Vec::new();
     let (mut pool_b, mut pool_e) = (Pool::default(), Pool::default());
-    let mut silent = 0;
+    let (mut silent, mut max_z) = (0, (0.0f64, 0usize, "gamma_b"));
     for (n, r) in report.per_slot.iter().enumerate() {
         let link = sched.link(sys, n);
         let (gb, ge) = ((forms.gamma_b)(&link), (forms.gamma_e)(&link));
@@ -143,45 +169,45 @@ pub fn validate_report(
         }
         if !r.silent_bob {
             pool_b.add(r.gamma_b_empirical, gb, r.gamma_b_stderr);
-            scores.push((
-                z_score(r.gamma_b_empirical, gb, r.gamma_b_stderr).abs(),
-                n,
-                "gamma_b",
-            ));
+            let z = z_score(r.gamma_b_empirical, gb, r.gamma_b_stderr).abs();
+            if z > max_z.0 {
+                max_z = (z, n, "gamma_b");
+            }
         }
         if !r.silent_eve {
             pool_e.add(ge_emp, ge, ge_se);
-            scores.push((z_score(ge_emp, ge, ge_se).abs(), n, "gamma_e"));
-            for (name, z) in [("gamma_j", r.gamma_j_z), ("rate_j", r.rate_j_z)] {
-                if let Some(z) = z {
-                    scores.push((z.abs(), n, name));
-                }
+            let z = z_score(ge_emp, ge, ge_se).abs();
+            if z > max_z.0 {
+                max_z = (z, n, "gamma_e");
             }
         }
+        slot_tests(r, gb, ge, df, n, &mut tests);
     }
     let n = sched.len();
     let (zb, ze) = (pool_b.z(), pool_e.z());
-    scores.push((zb.abs(), n, "gamma_b_pooled"));
-    scores.push((ze.abs(), n, "gamma_e_pooled"));
-    let df = f64::from(report.config.batches) - 1.0;
-    let rule = FamilyRule::bonferroni(criteria.family_alpha, scores.len(), df);
-    let worst = scores
+    tests.push((t_two_sided_tail(zb, df), n, "gamma_b_pooled"));
+    tests.push((t_two_sided_tail(ze, df), n, "gamma_e_pooled"));
+    let rule = FamilyRule::bonferroni(criteria.family_alpha, tests.len(), df);
+    let worst = tests
         .iter()
         .copied()
-        .fold((0.0, 0, "gamma_b"), |a, s| if s.0 > a.0 { s } else { a });
-    for &(z, slot, name) in scores.iter().filter(|s| !(s.0 < rule.threshold)) {
+        .fold((1.0, 0, "gamma_b"), |a, t| if t.0 < a.0 { t } else { a });
+    for &(p, slot, name) in tests.iter().filter(|t| !(t.0 >= rule.per_test_alpha)) {
         failures.push(format!(
-            "|z| = {z:.2} for {name} at slot {slot} (threshold {:.3})",
-            rule.threshold
+            "p = {p:.2e} for {name} at slot {slot} (level alpha / K = {:.2e})",
+            rule.per_test_alpha
         ));
     }
     Ok(Validation {
         pass: failures.is_empty(),
         criteria,
         rule,
-        max_abs_z: worst.0,
+        min_p_value: worst.0,
         worst_slot: worst.1,
         worst_quantity: worst.2.to_string(),
+        max_abs_z: max_z.0,
+        max_abs_z_slot: max_z.1,
+        max_abs_z_quantity: max_z.2.to_string(),
         pooled_z_gamma_b: zb,
         pooled_z_gamma_e: ze,
         rel_err_gamma_b: pool_b.rel(),
