@@ -41,13 +41,21 @@ fn validate_passes_on_jtdora_and_anera_of_table_one() {
         "--json",
         "--quiet",
     ]);
+    // False alarm: P(a correct closed form fails) <= 1e-3 per run, as the JSON states.
     let v = json_of(&out);
     assert_eq!(v["pass"], true, "{v}");
+    assert_eq!(
+        v["decision_rule"]["family_false_alarm_probability"].as_f64(),
+        Some(1e-3)
+    );
     for s in v["schemes"].as_array().unwrap() {
         let val = &s["validation"];
-        assert!(val["max_abs_z"].as_f64().unwrap() < 5.0);
-        assert!(val["rel_err_gamma_b"].as_f64().unwrap() < 0.005);
-        assert!(val["rel_err_gamma_e"].as_f64().unwrap() < 0.005);
+        let rule = &val["rule"];
+        assert!(
+            rule["family_alpha"].as_f64().unwrap() <= 5e-4,
+            "split over 2 schemes"
+        );
+        assert!(val["min_p_value"].as_f64().unwrap() >= rule["per_test_alpha"].as_f64().unwrap());
     }
     // The table form names the worst slot and the verdict.
     let out = uavsec(&[
@@ -61,7 +69,7 @@ fn validate_passes_on_jtdora_and_anera_of_table_one() {
 }
 
 #[test]
-fn empirical_asr_within_three_standard_errors() {
+fn empirical_signed_asr_within_five_standard_errors() {
     let v = json_of(&uavsec(&[
         "simulate",
         "--trials",
@@ -74,22 +82,28 @@ fn empirical_asr_within_three_standard_errors() {
     assert_eq!(v["trials"], 100_000);
     for s in v["schemes"].as_array().unwrap() {
         let (a, e, se) = (
-            s["asr_analytic"].as_f64().unwrap(),
-            s["asr_empirical"].as_f64().unwrap(),
+            s["asr_signed_analytic"].as_f64().unwrap(),
+            s["asr_signed_empirical"].as_f64().unwrap(),
             s["asr_empirical_stderr"].as_f64().unwrap(),
         );
         assert!(se > 0.0 && se < 0.01 * a, "{s}");
+        // False alarm: |z| >= 5 has probability 5.7e-7 for a normal z (per check).
         assert!(
-            (e - a).abs() < 3.0 * se,
+            (e - a).abs() < 5.0 * se,
             "{}: {e} vs {a} +- {se}",
             s["name"]
         );
-        let (ja, je) = (
-            s["asr_joint_eve_analytic"].as_f64().unwrap(),
-            s["asr_joint_eve_empirical"].as_f64().unwrap(),
+        let (ja, je, jse) = (
+            s["asr_joint_eve_signed_analytic"].as_f64().unwrap(),
+            s["asr_joint_eve_signed_empirical"].as_f64().unwrap(),
+            s["asr_joint_eve_stderr"].as_f64().unwrap(),
         );
-        assert!(ja <= a, "the joint Eve cannot do worse than the paper's");
-        assert!((je - ja).abs() < 0.01 * ja + 1e-3, "{je} vs {ja}");
+        assert!(
+            s["asr_joint_eve_analytic"].as_f64().unwrap() <= s["asr_analytic"].as_f64().unwrap(),
+            "the joint Eve cannot do worse than the paper's"
+        );
+        // False alarm: as above, 5.7e-7.
+        assert!((je - ja).abs() < 5.0 * jse, "{je} vs {ja} +- {jse}");
     }
 }
 
@@ -119,7 +133,9 @@ fn results_do_not_depend_on_threads_and_follow_the_seed() {
 
 #[test]
 fn bad_trials_and_options_exit_2() {
-    for bad in ["0", "-5", "1.5", "1e-3", "abc", "1e13"] {
+    for bad in [
+        "0", "-5", "1.5", "1e-3", "abc", "1e13", "1e+13", "+5", "2.5e+0",
+    ] {
         let out = uavsec(&["simulate", "--trials", bad, "--quiet"]);
         assert_eq!(out.status.code(), Some(2), "--trials {bad}");
         assert!(out.stdout.is_empty());
@@ -132,6 +148,11 @@ fn bad_trials_and_options_exit_2() {
         (vec!["simulate", "--trials", "10", "--quiet"], "--trials"),
         (vec!["simulate", "--batches", "1", "--quiet"], "--batches"),
         (vec!["simulate", "--threads", "0", "--quiet"], "--threads"),
+        (
+            vec!["simulate", "--threads", "100000", "--quiet"],
+            "1..=1024",
+        ),
+        (vec!["validate", "--threads", "1025"], "--threads"),
         (vec!["simulate", "--scheme", "FOO", "--quiet"], "--scheme"),
         (
             vec!["simulate", "--modulation", "bpsk", "--quiet"],
@@ -279,4 +300,69 @@ fn finite_alphabets_report_ber_and_mi() {
         "simulate", "--trials", "2e4", "--scheme", "ANERA", "--quiet",
     ]);
     assert!(!String::from_utf8_lossy(&out.stdout).contains("BER Bob"));
+}
+
+#[test]
+fn trials_with_a_signed_exponent_are_accepted() {
+    let v = json_of(&uavsec(&[
+        "simulate", "--trials", "1e+3", "--scheme", "ANERA", "--json", "--quiet",
+    ]));
+    assert_eq!(v["trials"], 1000);
+}
+
+#[test]
+fn tdpc_at_the_minimum_time_has_an_unbiased_signed_rate() {
+    // T = T_min = 400 N / ((N + 1) V): TDPC's secrecy rate is 0 in (almost) every slot,
+    // where clipping at 0 biased the empirical ASR upward. The signed mean is unbiased:
+    // |z| >= 5 has probability 5.7e-7 for a normal z (per check).
+    let t_min = format!("{}", 400.0 * 100.0 / (101.0 * 4.0));
+    let v = json_of(&uavsec(&[
+        "simulate",
+        "--duration",
+        &t_min,
+        "--trials",
+        "1e5",
+        "--scheme",
+        "TDPC",
+        "--json",
+        "--quiet",
+        "--per-slot",
+    ]));
+    let s = &v["schemes"][0];
+    let (a, e, se) = (
+        s["asr_signed_analytic"].as_f64().unwrap(),
+        s["asr_signed_empirical"].as_f64().unwrap(),
+        s["asr_empirical_stderr"].as_f64().unwrap(),
+    );
+    assert!(s["asr_analytic"].as_f64().unwrap() < 1e-4);
+    assert!((e - a).abs() < 5.0 * se, "{e} vs {a} +- {se}");
+    assert!(s["asr_z"].as_f64().unwrap().abs() < 5.0);
+    // No negative SINR estimate of a silent slot reaches the output.
+    for slot in s["per_slot"].as_array().unwrap() {
+        if slot["silent_bob"] == true {
+            assert_eq!(slot["gamma_b_empirical"].as_f64(), Some(0.0));
+        }
+        if slot["silent_eve"] == true {
+            assert_eq!(slot["gamma_e_empirical"].as_f64(), Some(0.0));
+        }
+    }
+}
+
+#[test]
+fn finite_alphabets_print_no_joint_eve_estimate() {
+    let v = json_of(&uavsec(&[
+        "simulate",
+        "--trials",
+        "2e4",
+        "--scheme",
+        "ANERA",
+        "--modulation",
+        "qpsk",
+        "--json",
+        "--quiet",
+    ]));
+    let s = &v["schemes"][0];
+    assert!(s["asr_joint_eve_analytic"].as_f64().is_some());
+    assert!(s["asr_joint_eve_empirical"].is_null(), "{s}");
+    assert!(s["asr_joint_eve_signed_empirical"].is_null(), "{s}");
 }

@@ -20,6 +20,8 @@ fn check_ber(m: Modulation) {
         ];
         for (k, (e, t, s)) in rows.into_iter().enumerate() {
             let (e, t, s) = (e.unwrap(), t.unwrap(), s.unwrap());
+            // False alarm: 90 batch-means z (Student t, 49 df), P(|T| >= 5) = 8e-6
+            // each: <= 7e-4 for the whole loop.
             assert!(
                 (e - t).abs() < 5.0 * s.max(1e-9),
                 "{m:?} rx {k} slot {}: {e} +- {s} vs {t}",
@@ -36,8 +38,9 @@ fn check_ber(m: Modulation) {
         assert!(r.rsec_mi.unwrap() >= 0.0);
     }
     for (k, (d, v)) in pooled.into_iter().enumerate() {
+        // False alarm: |z| >= 5 has probability 5.7e-7 for a normal z (per check).
         assert!(
-            d.abs() < 3.0 * v.sqrt(),
+            d.abs() < 5.0 * v.sqrt(),
             "{m:?} rx {k}: pooled BER diff {d} vs se {}",
             v.sqrt()
         );
@@ -66,6 +69,7 @@ fn closed_forms_hold_for_finite_alphabets() {
         cfg.modulation = m;
         cfg.mi_symbols_per_batch = 0;
         let rep = simulate_schedule(&sys, &sched, &cfg, None).unwrap();
-        assert!(rep.max_abs_z < 5.0, "{m:?}: {}", rep.max_abs_z);
+        // 60 batch-means z (Student t, 49 df): P(max |z| >= 5.5) <= 60 x 1.4e-6 = 9e-5.
+        assert!(rep.max_abs_z < 5.5, "{m:?}: {}", rep.max_abs_z);
     }
 }

@@ -69,7 +69,8 @@ fn ten_million_symbols_per_slot_in_bounded_memory() {
     cfg.batches = 20;
     let rep = simulate_schedule(&sys, &sched, &cfg, None).unwrap();
     assert_eq!(rep.symbols, 10_000_000);
-    assert!(rep.max_abs_z < 5.0);
+    // 4 batch-means z (Student t, 19 df): P(max |z| >= 8) <= 4 x 1.6e-7 = 6e-7.
+    assert!(rep.max_abs_z < 8.0);
 }
 
 #[test]

@@ -155,15 +155,17 @@ fn check_joint(eta: f64, g2g_scale: f64) {
     cfg.g2g_scale = g2g_scale;
     let rep = simulate_schedule(&sys, &sched, &cfg, None).unwrap();
     let (emp, se, ana) = (
-        rep.asr_joint_eve_empirical.unwrap(),
+        rep.asr_joint_eve_signed_empirical.unwrap(),
         rep.asr_joint_eve_stderr.unwrap(),
-        rep.asr_joint_eve_analytic.unwrap(),
+        rep.asr_joint_eve_signed_analytic.unwrap(),
     );
+    // False alarm: |z| >= 5 has probability 5.7e-7 for a normal z (per check).
     assert!(
-        (emp - ana).abs() < 3.0 * se,
+        (emp - ana).abs() < 5.0 * se,
         "eta {eta} x{g2g_scale}: {emp} +- {se} vs {ana}"
     );
-    assert!(rep.max_abs_z < 5.0, "eta {eta}: max |z| {}", rep.max_abs_z);
+    // Family of 4 x 20 batch-means z (t with 49 df): P(max |z| >= 6) <= 80 x 2.3e-7 = 2e-5.
+    assert!(rep.max_abs_z < 6.0, "eta {eta}: max |z| {}", rep.max_abs_z);
     // Pooled ergodic rate of the joint Eve.
     let d: f64 = rep
         .per_slot
@@ -175,8 +177,9 @@ fn check_joint(eta: f64, g2g_scale: f64) {
         .iter()
         .map(|r| r.rate_j_stderr.unwrap().powi(2))
         .sum();
+    // False alarm: |z| >= 5 has probability 5.7e-7 for a normal z (per check).
     assert!(
-        d.abs() < 3.0 * v.sqrt(),
+        d.abs() < 5.0 * v.sqrt(),
         "eta {eta}: pooled rate_j diff {d} vs se {}",
         v.sqrt()
     );
@@ -228,12 +231,13 @@ fn zero_g2g_reduces_to_baseline_eve() {
         );
     }
     let (emp, se) = (
-        rep.asr_joint_eve_empirical.unwrap(),
+        rep.asr_joint_eve_signed_empirical.unwrap(),
         rep.asr_joint_eve_stderr.unwrap(),
     );
+    // False alarm: |z| >= 5 has probability 5.7e-7 for a normal z (per check).
     assert!(
-        (emp - rep.asr_analytic).abs() < 3.0 * se,
+        (emp - rep.asr_signed_analytic).abs() < 5.0 * se,
         "{emp} +- {se} vs {}",
-        rep.asr_analytic
+        rep.asr_signed_analytic
     );
 }

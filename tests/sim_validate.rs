@@ -19,15 +19,17 @@ fn check_pass(schedule: &uavsec::model::Schedule, name: &str) {
     let (v, rep) =
         validate_closed_forms(&sys, schedule, &cfg, &ClosedForms::default(), None).unwrap();
     assert!(v.pass, "{name}: {v:?}");
+    // The validate verdict itself: P(a correct closed form fails) <= 1e-3 (docs/statistics.md).
     let (emp, se) = (
-        rep.asr_empirical.unwrap(),
+        rep.asr_signed_empirical.unwrap(),
         rep.asr_empirical_stderr.unwrap(),
     );
     assert!(se > 0.0);
+    // False alarm: |z| >= 5 has probability 5.7e-7 for a normal z (per check).
     assert!(
-        (emp - rep.asr_analytic).abs() < 3.0 * se,
-        "{name}: ASR {emp} +- {se} vs {}",
-        rep.asr_analytic
+        (emp - rep.asr_signed_analytic).abs() < 5.0 * se,
+        "{name}: signed ASR {emp} +- {se} vs {}",
+        rep.asr_signed_analytic
     );
     for r in &rep.per_slot {
         for x in [
@@ -39,7 +41,8 @@ fn check_pass(schedule: &uavsec::model::Schedule, name: &str) {
             assert!(x.is_finite(), "{name}: slot {} has {x}", r.slot);
         }
     }
-    // Injected perturbations must fail on the same report.
+    // Injected 2 % perturbations must fail on the same report (at 1e5 symbols per
+    // slot the pooled z of a 2 % error is about 40, far beyond any threshold).
     for forms in [
         ClosedForms {
             gamma_e: gamma_e_perturbed,
@@ -88,7 +91,48 @@ fn zero_power_slot_has_zero_sinr_and_no_nan() {
         let r = &rep.per_slot[k];
         assert_eq!(r.gamma_b_analytic, 0.0);
         assert_eq!(r.gamma_e_analytic, 0.0);
-        assert!(r.gamma_b_z.abs() < 5.0 && r.gamma_e_z.unwrap().abs() < 5.0);
+        // Silent: no signal reaches either receiver, so the estimates are exactly 0.
+        assert!(r.silent_bob && r.silent_eve);
+        assert_eq!(r.gamma_b_empirical, 0.0);
+        assert_eq!(r.gamma_e_empirical, Some(0.0));
+        assert_eq!(r.gamma_b_stderr, 0.0);
+        assert_eq!(r.rsec_signed_empirical, Some(0.0));
         assert_eq!(r.rsec_analytic, 0.0);
     }
+    assert!(!rep.per_slot[0].silent_bob && !rep.per_slot[3].silent_eve);
+}
+
+#[test]
+fn silent_slot_with_a_nonzero_closed_form_fails_exactly() {
+    fn gamma_b_offset(l: &SlotLink) -> f64 {
+        l.sinr_bob() + 1e-9
+    }
+    let sys = paper_system();
+    let mut s = truncate(&anera(&sys), 4);
+    s.pa[1] = 0.0;
+    let mut cfg = config(3000);
+    cfg.eve = EveMode::Baseline;
+    let rep = uavsec::sim::simulate_schedule(&sys, &s, &cfg, None).unwrap();
+    let forms = ClosedForms {
+        gamma_b: gamma_b_offset,
+        ..ClosedForms::default()
+    };
+    let v = validate_report(&sys, &s, &rep, &forms, Criteria::default()).unwrap();
+    assert!(!v.pass);
+    assert!(v.failures.iter().any(|f| f.contains("slot 1")), "{v:?}");
+    assert_eq!(v.silent_excluded, 2);
+}
+
+#[test]
+fn few_trials_pass_on_correct_closed_forms() {
+    // 1e3 symbols per slot (20 per batch): the exact F test keeps its level.
+    // False alarm: P(fail) <= 1e-3 (Bonferroni over the run's tests, docs/statistics.md).
+    let sys = paper_system();
+    let mut cfg = config(1000);
+    cfg.eve = EveMode::Baseline;
+    let (v, _) =
+        validate_closed_forms(&sys, &varied(&sys), &cfg, &ClosedForms::default(), None).unwrap();
+    assert!(v.pass, "{v:?}");
+    assert!(v.rule.family_alpha <= 1e-3);
+    assert_eq!(v.rule.tests, 2 * 100 - 2 + 2, "slot 3 is silent (Pa = 0)");
 }

@@ -1,0 +1,176 @@
+//! The simulator at the corners of the pinned input box (every gain and SNR in
+//! [0, 1e15]) and beyond it: Ok with finite numbers inside, a typed input error
+//! outside, never a panic or NaN.
+
+use uavsec::error::Error;
+use uavsec::model::{Budget, Schedule, SlotLink, System};
+use uavsec::sim::joint_eve::{JointEve, exp_e1};
+use uavsec::sim::{
+    ClosedForms, Criteria, EveMode, Modulation, SimConfig, simulate_schedule, validate_report,
+};
+
+/// A system with the given geometry and radio constants (powers set by the schedule).
+fn system(height: f64, bob: [f64; 2], eve: [f64; 2], gamma0: f64, eta: f64, p: f64) -> System {
+    System {
+        height,
+        bob,
+        eve,
+        start: [0.0, 0.0],
+        end: [0.0, 0.0],
+        speed: 1.0,
+        duration: 1.0,
+        slots: 3,
+        gamma0,
+        eta,
+        p_ave: p,
+        budget: Budget {
+            pa_bar: p,
+            pa_hat: p,
+            pb_bar: p,
+            pb_hat: p,
+        },
+        alpha_bar: 0.5,
+    }
+}
+
+/// Three slots: above Bob, above Eve, at the far corner of the box.
+fn schedule(sys: &System, pa: f64, pb: f64, alpha: f64) -> Schedule {
+    Schedule {
+        x: vec![sys.bob[0], sys.eve[0], 1e5],
+        y: vec![sys.bob[1], sys.eve[1], -1e5],
+        pa: vec![pa; 3],
+        pb: vec![pb; 3],
+        alpha: vec![alpha; 3],
+    }
+}
+
+fn assert_all_finite(v: &serde_json::Value, path: &str) {
+    match v {
+        serde_json::Value::Number(n) => assert!(n.as_f64().unwrap().is_finite(), "{path}"),
+        serde_json::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .for_each(|(i, x)| assert_all_finite(x, &format!("{path}[{i}]"))),
+        serde_json::Value::Object(o) => o
+            .iter()
+            .for_each(|(k, x)| assert_all_finite(x, &format!("{path}.{k}"))),
+        _ => {}
+    }
+}
+
+#[test]
+fn corners_of_the_pinned_box_give_finite_results_and_pass_validation() {
+    let mut corners = 0;
+    for height in [1.0, 1e4] {
+        for gamma0_db in [0.0f64, 150.0] {
+            for eta in [2.000_001, 10.0] {
+                for (bob, eve) in [([0.0, 0.0], [1.0, 0.0]), ([-1e5, -1e5], [1e5, 1e5])] {
+                    let gamma0 = 10f64.powf(gamma0_db / 10.0);
+                    let d_be = uavsec::model::distance(bob, eve);
+                    // Largest power the derived checks allow (peak 60 dBm x 1000 = 1 kW).
+                    let p_hi = 1e3f64
+                        .min(1e15 * height * height / gamma0)
+                        .min(1e15 * d_be.powf(eta) / gamma0);
+                    for p in [1e-13, p_hi] {
+                        let sys = system(height, bob, eve, gamma0, eta, p);
+                        for (pb, alpha) in [(0.0, 1.0), (p, 0.5), (p, 0.0)] {
+                            check_corner(&sys, &schedule(&sys, p, pb, alpha));
+                            corners += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(corners, 96);
+}
+
+fn check_corner(sys: &System, sched: &Schedule) {
+    for m in [Modulation::Gaussian, Modulation::Qpsk] {
+        let cfg = SimConfig {
+            trials: 300,
+            batches: 3,
+            seed: 7,
+            modulation: m,
+            eve: EveMode::Both,
+            mi_symbols_per_batch: 20,
+            ..SimConfig::default()
+        };
+        let rep = simulate_schedule(sys, sched, &cfg, None)
+            .unwrap_or_else(|e| panic!("{sys:?} {sched:?}: {e}"));
+        let json = serde_json::to_value(&rep).unwrap();
+        assert_all_finite(&json, "report");
+        for r in &rep.per_slot {
+            assert!(r.gamma_b_empirical.is_finite() && r.rsec_signed_analytic.is_finite());
+        }
+        if m == Modulation::Gaussian {
+            // The verdict at each of the 96 corners at level 1e-5: over the whole test
+            // P(any false failure) <= 96 x 1e-5 ~ 1e-3 (Bonferroni).
+            let v = validate_report(
+                sys,
+                sched,
+                &rep,
+                &ClosedForms::default(),
+                Criteria { family_alpha: 1e-5 },
+            )
+            .unwrap();
+            assert!(v.pass, "{sys:?} {sched:?}: {v:?}");
+        }
+    }
+}
+
+#[test]
+fn overflowing_gains_are_an_input_error_not_a_panic() {
+    // The reproducer: Eve 1e-103 m from Bob, H = 1e-150 m.
+    let sys = system(1e-150, [0.0, 0.0], [1e-103, 0.0], 1e8, 3.0, 1e-3);
+    let sched = schedule(&sys, 1e-3, 1e-3, 0.5);
+    for eve in [EveMode::Baseline, EveMode::Both] {
+        let cfg = SimConfig {
+            trials: 300,
+            batches: 3,
+            eve,
+            ..SimConfig::default()
+        };
+        match simulate_schedule(&sys, &sched, &cfg, None) {
+            Err(Error::Input { field, message }) => {
+                assert_eq!(field, "channel");
+                assert!(message.contains("slot 0"), "{message}");
+            }
+            other => panic!("{eve:?}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn exp_e1_limits_never_panic() {
+    assert_eq!(exp_e1(0.0), f64::INFINITY);
+    assert_eq!(exp_e1(f64::INFINITY), 0.0);
+    assert!(exp_e1(-1.0).is_nan() && exp_e1(f64::NAN).is_nan());
+    // f(x) = -euler - ln x + O(x ln x) as x -> 0; f(x) = 1/x - 1/x^2 + ... as x -> oo.
+    let euler = 0.577_215_664_901_532_9;
+    for x in [1e-300, 1e-100, 1e-20] {
+        let f = exp_e1(x);
+        assert!((f - (-euler - f64::ln(x))).abs() < 1e-12 * f, "{x}: {f}");
+    }
+    for x in [1e10, 1e100, 1e300] {
+        let f = exp_e1(x);
+        assert!((f * x - 1.0).abs() < 1e-9, "{x}: {f}");
+    }
+    // The joint Eve's averages stay finite as mu -> oo and match the limit.
+    let link = SlotLink {
+        pa: 1e-3,
+        pb: 1e-3,
+        alpha: 0.5,
+        h_ab: 1e4,
+        h_ae: 1e4,
+    };
+    let mut je = JointEve::new(&link, 1.0);
+    je.mu = f64::INFINITY;
+    let (r_inf, s_inf) = (je.ergodic_rate(), je.ergodic_sinr());
+    je.mu = 1e250;
+    let (r_big, s_big) = (je.ergodic_rate(), je.ergodic_sinr());
+    assert!(r_inf.is_finite() && s_inf.is_finite());
+    assert!((r_inf - r_big).abs() < 1e-12 && (s_inf - s_big).abs() < 1e-12);
+    // As mu -> oo the Eve removes the AN: E gamma_J -> a g3 / C.
+    assert!((s_inf - je.a / je.c).abs() < 1e-12 * s_inf);
+}
