@@ -192,7 +192,9 @@ pub fn validate_report(
         .iter()
         .copied()
         .fold((1.0, 0, "gamma_b"), |a, t| if t.0 < a.0 { t } else { a });
-    for &(p, slot, name) in tests.iter().filter(|t| !(t.0 >= rule.per_test_alpha)) {
+    // A NaN p-value counts as a rejection.
+    let rejected = |p: f64| p.is_nan() || p < rule.per_test_alpha;
+    for &(p, slot, name) in tests.iter().filter(|t| rejected(t.0)) {
         failures.push(format!(
             "p = {p:.2e} for {name} at slot {slot} (level alpha / K = {:.2e})",
             rule.per_test_alpha
