@@ -126,6 +126,28 @@ fn slot_tests(r: &SlotResult, gb: f64, ge: f64, df: f64, n: usize, out: &mut Vec
     }
 }
 
+/// The exact checks of a slot's silent quantities (the closed form must be 0 where
+/// no signal reaches the receiver); returns how many quantities were silent.
+fn silent_checks(r: &SlotResult, gb: f64, ge: f64, n: usize, failures: &mut Vec<String>) -> usize {
+    // A joint Eve adds two quantities per slot (E gamma_J, E log2(1 + gamma_J)).
+    let eve_quantities = if r.gamma_j_z.is_some() { 3 } else { 1 };
+    let mut silent = 0;
+    for (is_silent, name, value, k) in [
+        (r.silent_bob, "gamma_B", gb, 1),
+        (r.silent_eve, "gamma_E", ge, eve_quantities),
+    ] {
+        if is_silent {
+            silent += k;
+            if value != 0.0 {
+                failures.push(format!(
+                    "slot {n}: no signal reaches the receiver (Pa h alpha = 0), so {name} = 0 exactly, but the closed form gives {value:e}"
+                ));
+            }
+        }
+    }
+    silent
+}
+
 /// Judge `report` (from `simulate_schedule(sys, sched, ..)` with the baseline
 /// Eve) against the closed forms `forms` with the family-wise rule of `criteria`.
 pub fn validate_report(
@@ -152,21 +174,7 @@ pub fn validate_report(
                 "validate needs the baseline Eve (EveMode::Baseline or Both)",
             ));
         };
-        // A joint Eve adds two quantities per slot (E gamma_J, E log2(1 + gamma_J)).
-        let eve_quantities = if r.gamma_j_z.is_some() { 3 } else { 1 };
-        for (is_silent, name, value, k) in [
-            (r.silent_bob, "gamma_B", gb, 1),
-            (r.silent_eve, "gamma_E", ge, eve_quantities),
-        ] {
-            if is_silent {
-                silent += k;
-                if value != 0.0 {
-                    failures.push(format!(
-                        "slot {n}: no signal reaches the receiver (Pa h alpha = 0), so {name} = 0 exactly, but the closed form gives {value:e}"
-                    ));
-                }
-            }
-        }
+        silent += silent_checks(r, gb, ge, n, &mut failures);
         if !r.silent_bob {
             pool_b.add(r.gamma_b_empirical, gb, r.gamma_b_stderr);
             let z = z_score(r.gamma_b_empirical, gb, r.gamma_b_stderr).abs();
