@@ -2,7 +2,10 @@
 //! SINRs and rates, schedules and their constraints, the baseline trajectory.
 
 pub mod baseline;
+pub mod eve_region;
+pub mod impairments;
 pub mod link;
+pub mod rician;
 pub mod schedule;
 pub mod system;
 pub mod units;
