@@ -5,6 +5,7 @@ pub mod baseline;
 pub mod eve_region;
 pub mod impairments;
 pub mod link;
+pub mod quadrature;
 pub mod rician;
 pub mod schedule;
 pub mod system;

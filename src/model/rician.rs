@@ -1,1 +1,497 @@
-//! placeholder
+//! Rician block fading on the three air-to-ground links with fixed-gain
+//! forwarding: instantaneous SINRs, the per-slot ergodic secrecy rate and the
+//! secrecy outage probability by Gauss quadrature over the non-central
+//! chi-square gains (docs/impairments.md sections 3-4).
+
+use super::impairments::sinr_bob_residual;
+use super::link::{SlotLink, secrecy_rate_from_sinr};
+use super::quadrature::{bessel_i0_scaled, gauss_legendre};
+
+/// Panel layout of a [`RicianRule`] in the amplitude r = |sqrt(K) + w|.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RuleLayout {
+    /// Gauss-Legendre order per bulk panel.
+    pub order: usize,
+    /// Largest bulk panel width in r.
+    pub panel_width: f64,
+    /// Half-width of the covered range around sqrt(K) (tail mass ~ erfc(tail)).
+    pub tail: f64,
+    /// Gauss-Legendre order per geometric panel of [0, 1] (used when sqrt(K) - tail < 1).
+    pub geo_order: usize,
+    /// Ratio of consecutive geometric panels [1/ratio^(j+1), 1/ratio^j].
+    pub geo_ratio: f64,
+    /// Number of geometric panels; [0, ratio^-geo_panels] is one more panel.
+    pub geo_panels: usize,
+}
+
+impl RuleLayout {
+    /// The default rule: 12 nodes per bulk panel of width <= 2 over sqrt(K) +- 7.5,
+    /// and 9 geometric panels of ratio 4 with 8 nodes each near r = 0.
+    pub const DEFAULT: RuleLayout = RuleLayout {
+        order: 12,
+        panel_width: 2.0,
+        tail: 7.5,
+        geo_order: 8,
+        geo_ratio: 4.0,
+        geo_panels: 9,
+    };
+    /// A much finer rule (tests): 24 nodes per panel of width <= 1 over sqrt(K) +- 9,
+    /// 30 geometric panels of ratio 2 with 16 nodes.
+    pub const FINE: RuleLayout = RuleLayout {
+        order: 24,
+        panel_width: 1.0,
+        tail: 9.0,
+        geo_order: 16,
+        geo_ratio: 2.0,
+        geo_panels: 30,
+    };
+}
+
+/// One panel [lo, hi] in r integrated with Gauss-Legendre rule `gl` (0 bulk, 1 geometric).
+#[derive(Debug, Clone, PartialEq)]
+struct Panel {
+    lo: f64,
+    hi: f64,
+    gl: usize,
+    /// Probability mass below `lo` (normalised).
+    mass_below: f64,
+}
+
+/// Quadrature rule for E[phi(X)], X = |h|^2 / E|h|^2 ~ |sqrt(K) + w|^2 / (K + 1),
+/// w ~ CN(0,1) (docs/impairments.md section 4); K = +inf is the LoS point mass at 1.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RicianRule {
+    k: f64,
+    /// Nodes in normalised power x.
+    x: Vec<f64>,
+    /// Weights (sum 1).
+    w: Vec<f64>,
+    panels: Vec<Panel>,
+    gl: [(Vec<f64>, Vec<f64>); 2],
+    total: f64,
+}
+
+/// Density of the amplitude r: 2 r exp(-(r - sqrt K)^2) I0e(2 sqrt(K) r) = 2 r e^{-(r^2+K)} I0(2 sqrt(K) r).
+fn amplitude_pdf(r: f64, sk: f64) -> f64 {
+    2.0 * r * (-(r - sk) * (r - sk)).exp() * bessel_i0_scaled(2.0 * sk * r)
+}
+
+impl RicianRule {
+    /// The default rule for the linear K-factor `k` >= 0 (+inf = LoS); None for NaN or k < 0.
+    pub fn new(k: f64) -> Option<Self> {
+        Self::with_layout(k, RuleLayout::DEFAULT)
+    }
+
+    /// The rule for the K-factor in dB (+inf dB = LoS, -inf dB = Rayleigh).
+    pub fn from_db(k_db: f64) -> Option<Self> {
+        Self::new(10f64.powf(k_db / 10.0))
+    }
+
+    /// The rule with an explicit panel layout.
+    pub fn with_layout(k: f64, layout: RuleLayout) -> Option<Self> {
+        if k.is_nan()
+            || k < 0.0
+            || layout.order == 0
+            || layout.geo_order == 0
+            || !(layout.panel_width > 0.0 && layout.geo_ratio > 1.0)
+        {
+            return None;
+        }
+        let gl = [
+            gauss_legendre(layout.order),
+            gauss_legendre(layout.geo_order),
+        ];
+        if k == f64::INFINITY {
+            return Some(RicianRule {
+                k,
+                x: vec![1.0],
+                w: vec![1.0],
+                panels: vec![],
+                gl,
+                total: 1.0,
+            });
+        }
+        let sk = k.sqrt();
+        let mut panels = Vec::new();
+        let mut lo = sk - layout.tail;
+        if lo < 1.0 {
+            let mut edge = layout.geo_ratio.powi(-(layout.geo_panels as i32));
+            panels.push(Panel {
+                lo: 0.0,
+                hi: edge,
+                gl: 1,
+                mass_below: 0.0,
+            });
+            for _ in 0..layout.geo_panels {
+                let next = (edge * layout.geo_ratio).min(1.0);
+                panels.push(Panel {
+                    lo: edge,
+                    hi: next,
+                    gl: 1,
+                    mass_below: 0.0,
+                });
+                edge = next;
+            }
+            lo = 1.0;
+        }
+        let hi = sk + layout.tail;
+        let count = ((hi - lo) / layout.panel_width).ceil().max(1.0) as usize;
+        let width = (hi - lo) / count as f64;
+        for j in 0..count {
+            let a = lo + width * j as f64;
+            let b = if j + 1 == count { hi } else { a + width };
+            panels.push(Panel {
+                lo: a,
+                hi: b,
+                gl: 0,
+                mass_below: 0.0,
+            });
+        }
+        let mut rule = RicianRule {
+            k,
+            x: vec![],
+            w: vec![],
+            panels,
+            gl,
+            total: 1.0,
+        };
+        rule.fill_nodes();
+        Some(rule)
+    }
+
+    /// Nodes and weights of every panel, cumulative masses, normalisation and
+    /// pruning of weights below 1e-18 (their nodes lie > 6 sigma out).
+    fn fill_nodes(&mut self) {
+        let sk = self.k.sqrt();
+        let mut mass = 0.0;
+        let (mut x, mut w) = (vec![], vec![]);
+        for p in self.panels.iter_mut() {
+            p.mass_below = mass;
+            for (r, wr) in panel_nodes(&self.gl[p.gl], p.lo, p.hi) {
+                let wi = wr * amplitude_pdf(r, sk);
+                mass += wi;
+                x.push(r * r / (self.k + 1.0));
+                w.push(wi);
+            }
+        }
+        self.total = mass;
+        for p in self.panels.iter_mut() {
+            p.mass_below /= mass;
+        }
+        let keep: Vec<usize> = (0..w.len()).filter(|&i| w[i] >= 1e-18 * mass).collect();
+        let kept: f64 = keep.iter().map(|&i| w[i]).sum();
+        self.x = keep.iter().map(|&i| x[i]).collect();
+        self.w = keep.iter().map(|&i| w[i] / kept).collect();
+    }
+
+    /// The linear K-factor.
+    pub fn k(&self) -> f64 {
+        self.k
+    }
+
+    /// True for the LoS rule (K = +inf).
+    pub fn is_los(&self) -> bool {
+        self.k == f64::INFINITY
+    }
+
+    /// Nodes (normalised power) and weights, sum of weights 1.
+    pub fn nodes(&self) -> (&[f64], &[f64]) {
+        (&self.x, &self.w)
+    }
+
+    /// E[phi(X)] by the rule.
+    pub fn expect(&self, phi: impl Fn(f64) -> f64) -> f64 {
+        self.x.iter().zip(&self.w).map(|(&x, &w)| w * phi(x)).sum()
+    }
+
+    /// CDF P(X <= x) of the normalised power (docs/impairments.md eq. (R4)).
+    pub fn cdf(&self, x: f64) -> f64 {
+        if self.is_los() {
+            return if x >= 1.0 { 1.0 } else { 0.0 };
+        }
+        if x <= 0.0 {
+            return 0.0;
+        }
+        let rho = (x * (self.k + 1.0)).sqrt();
+        let sk = self.k.sqrt();
+        let Some(p) = self.panels.iter().find(|p| rho < p.hi) else {
+            return 1.0;
+        };
+        if rho <= p.lo {
+            return p.mass_below;
+        }
+        let part: f64 = panel_nodes(&self.gl[p.gl], p.lo, rho)
+            .map(|(r, wr)| wr * amplitude_pdf(r, sk))
+            .sum();
+        (p.mass_below + part / self.total).min(1.0)
+    }
+}
+
+impl RicianRule {
+    /// E[phi(X) 1{X < x_hi}] (see [`RicianRule::expect_between`]).
+    pub fn expect_below(&self, x_hi: f64, phi: impl Fn(f64) -> f64) -> f64 {
+        self.expect_between(0.0, x_hi, phi)
+    }
+
+    /// E[phi(X) 1{x_lo < X < x_hi}]: the panels clipped to the interval, each
+    /// clipped panel graded geometrically (ratio 2, 24 sub-panels) towards the
+    /// cut, where the outage integrands steepen (docs/impairments.md section 4).
+    pub fn expect_between(&self, x_lo: f64, x_hi: f64, phi: impl Fn(f64) -> f64) -> f64 {
+        if self.is_los() {
+            return if x_lo < 1.0 && 1.0 < x_hi {
+                phi(1.0)
+            } else {
+                0.0
+            };
+        }
+        if x_hi <= x_lo.max(0.0) {
+            return 0.0;
+        }
+        let (r_lo, r_hi) = (
+            (x_lo.max(0.0) * (self.k + 1.0)).sqrt(),
+            (x_hi * (self.k + 1.0)).sqrt(),
+        );
+        let (sk, scale) = (self.k.sqrt(), 1.0 / (self.k + 1.0));
+        let mut sum = 0.0;
+        let mut add = |gl: &(Vec<f64>, Vec<f64>), lo: f64, hi: f64| {
+            for (r, wr) in panel_nodes(gl, lo, hi) {
+                sum += wr * amplitude_pdf(r, sk) * phi(r * r * scale);
+            }
+        };
+        for p in &self.panels {
+            let (a, b) = (p.lo.max(r_lo), p.hi.min(r_hi));
+            if a >= b {
+                continue;
+            }
+            let (cut_lo, cut_hi) = (p.lo < r_lo, p.hi > r_hi);
+            let mid = 0.5 * (a + b);
+            match (cut_lo, cut_hi) {
+                (false, false) => add(&self.gl[p.gl], a, b),
+                (false, true) => graded(a, b, &mut |u, v| add(&self.gl[1], u, v)),
+                (true, false) => graded(b, a, &mut |u, v| add(&self.gl[1], v, u)),
+                (true, true) => {
+                    graded(mid, b, &mut |u, v| add(&self.gl[1], u, v));
+                    graded(mid, a, &mut |u, v| add(&self.gl[1], v, u));
+                }
+            }
+        }
+        sum / self.total
+    }
+}
+
+/// Sub-panels from `from` to `to` halving the distance to `to` 24 times (works in either direction).
+fn graded(from: f64, to: f64, panel: &mut impl FnMut(f64, f64)) {
+    let mut a = from;
+    for _ in 0..24 {
+        let b = 0.5 * (a + to);
+        panel(a, b);
+        a = b;
+    }
+    panel(a, to);
+}
+
+/// (r, weight) of Gauss-Legendre on [lo, hi].
+fn panel_nodes(
+    gl: &(Vec<f64>, Vec<f64>),
+    lo: f64,
+    hi: f64,
+) -> impl Iterator<Item = (f64, f64)> + '_ {
+    let half = 0.5 * (hi - lo);
+    gl.0.iter()
+        .zip(&gl.1)
+        .map(move |(&xi, &wi)| (lo + half * (xi + 1.0), half * wi))
+}
+
+/// a c x / ((1-a) c x q + 1): the common form of both SINRs (docs/impairments.md eq. (R1)).
+fn sinr_form(a: f64, c: f64, x: f64, q: f64) -> f64 {
+    a * c * x / ((1.0 - a) * c * x * q + 1.0)
+}
+
+/// Instantaneous gamma_B = a Pa|h2|^2 / ((1-a) Pa|h2|^2 (1 + rho Pb|h1|^2)/(Pb h_ab + 1) + 1),
+/// x1 = |h1|^2/h_ab, x2 = |h2|^2/h_ab (docs/impairments.md eq. (R2)).
+pub fn sinr_bob_fading(l: &SlotLink, rho: f64, x1: f64, x2: f64) -> f64 {
+    let g2 = l.pb * l.h_ab;
+    sinr_form(
+        l.alpha,
+        l.pa * l.h_ab,
+        x2,
+        (1.0 + rho * g2 * x1) / (g2 + 1.0),
+    )
+}
+
+/// Instantaneous gamma_E = a Pa|h3|^2 / ((1-a) Pa|h3|^2 (Pb|h1|^2 + 1)/(Pb h_ab + 1) + 1),
+/// x1 = |h1|^2/h_ab, x3 = |h3|^2/h_ae (docs/impairments.md eq. (R3)).
+pub fn sinr_eve_fading(l: &SlotLink, x1: f64, x3: f64) -> f64 {
+    let g2 = l.pb * l.h_ab;
+    sinr_form(l.alpha, l.pa * l.h_ae, x3, (1.0 + g2 * x1) / (g2 + 1.0))
+}
+
+/// E ln(1 + a c X / ((1-a) c X q(Y) + 1)), q(Y) = (1 + b Y)/(g2 + 1), X, Y i.i.d. by `rule`.
+fn ergodic_ln(rule: &RicianRule, a: f64, c: f64, b: f64, g2: f64) -> f64 {
+    let (x, w) = rule.nodes();
+    let inner = |q: f64| -> f64 {
+        x.iter()
+            .zip(w)
+            .map(|(&xi, &wi)| wi * sinr_form(a, c, xi, q).ln_1p())
+            .sum()
+    };
+    if b == 0.0 {
+        return inner(1.0 / (g2 + 1.0));
+    }
+    x.iter()
+        .zip(w)
+        .map(|(&y, &wy)| wy * inner((1.0 + b * y) / (g2 + 1.0)))
+        .sum()
+}
+
+/// E log2(1 + gamma_B) and E log2(1 + gamma_E) of one slot (bit/s/Hz without the 1/2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ErgodicRates {
+    pub bob: f64,
+    pub eve: f64,
+}
+
+/// The slot's ergodic log-rates under the rule's fading, residual rho (docs/impairments.md eq. (R5)).
+pub fn ergodic_rates(rule: &RicianRule, l: &SlotLink, rho: f64) -> ErgodicRates {
+    let ln2 = std::f64::consts::LN_2;
+    if rule.is_los() {
+        return ErgodicRates {
+            bob: sinr_bob_residual(l, rho).ln_1p() / ln2,
+            eve: l.sinr_eve().ln_1p() / ln2,
+        };
+    }
+    let g2 = l.pb * l.h_ab;
+    ErgodicRates {
+        bob: ergodic_ln(rule, l.alpha, l.pa * l.h_ab, rho * g2, g2) / ln2,
+        eve: ergodic_ln(rule, l.alpha, l.pa * l.h_ae, g2, g2) / ln2,
+    }
+}
+
+/// R[n] = 0.5 [E log2(1+gamma_B) - E log2(1+gamma_E)]^+ (docs/impairments.md eq. (R5));
+/// the LoS rule gives the closed form `secrecy_rate_from_sinr(gamma_B(rho), gamma_E)`.
+pub fn ergodic_secrecy_rate(rule: &RicianRule, l: &SlotLink, rho: f64) -> f64 {
+    if rule.is_los() {
+        return secrecy_rate_from_sinr(sinr_bob_residual(l, rho), l.sinr_eve());
+    }
+    let r = ergodic_rates(rule, l, rho);
+    (0.5 * (r.bob - r.eve)).max(0.0)
+}
+
+/// P(0.5 [log2(1+gamma_B) - log2(1+gamma_E)] < R_s) per block
+/// (docs/impairments.md eq. (R6)): given |h1|^2, the outage region in
+/// (|h2|^2, |h3|^2) is integrated exactly in |h2|^2 (its CDF) and by the rule
+/// in |h3|^2, split where the outage becomes certain; then averaged over |h1|^2.
+pub fn secrecy_outage(rule: &RicianRule, l: &SlotLink, rho: f64, target_rate: f64) -> f64 {
+    let scale = (2.0 * target_rate).exp2();
+    if rule.is_los() {
+        let t = scale * (1.0 + l.sinr_eve()) - 1.0;
+        return if sinr_bob_residual(l, rho) < t {
+            1.0
+        } else {
+            0.0
+        };
+    }
+    // Beyond x1_c the outage is certain whatever |h2|^2, |h3|^2, and where the
+    // certain-outage threshold of |h3|^2 goes to infinity (roots of a
+    // quadratic in x1) the conditional probability steepens: split the x1
+    // integral at both (docs/impairments.md section 4).
+    let (g2, a) = (l.pb * l.h_ab, l.alpha);
+    let x1_c = if rho > 0.0 && g2 > 0.0 && a < 1.0 && scale > 1.0 {
+        (a * (g2 + 1.0) / ((1.0 - a) * (scale - 1.0)) - 1.0) / (rho * g2)
+    } else {
+        f64::INFINITY
+    };
+    if x1_c <= 0.0 {
+        return 1.0;
+    }
+    let mut cuts = vec![0.0];
+    cuts.extend(
+        threshold_poles(g2, a, rho, scale)
+            .into_iter()
+            .filter(|&u| u > 0.0 && u < x1_c),
+    );
+    cuts.push(x1_c);
+    let mut total = if x1_c.is_finite() {
+        1.0 - rule.cdf(x1_c)
+    } else {
+        0.0
+    };
+    for pair in cuts.windows(2) {
+        total += rule.expect_between(pair[0], pair[1], |x1| {
+            outage_given_x1(rule, l, rho, scale, x1)
+        });
+    }
+    total.clamp(0.0, 1.0)
+}
+
+/// The x1 where a = ge_b(x1) (1-a) q(x1), i.e. the certain-outage threshold of
+/// |h3|^2 is infinite: roots of A u^2 + B u + C with G = g2 + 1, m = (1-a)(1-scale).
+fn threshold_poles(g2: f64, a: f64, rho: f64, scale: f64) -> Vec<f64> {
+    if a >= 1.0 {
+        return vec![];
+    }
+    let gg = g2 + 1.0;
+    let m = (1.0 - a) * (1.0 - scale);
+    let qa = m * rho * g2 * g2;
+    let qb = g2 * (a * gg + m) + m * rho * g2 - a * scale * gg * rho * g2;
+    let qc = a * gg + m - a * scale * gg;
+    if qa == 0.0 {
+        return if qb != 0.0 { vec![-qc / qb] } else { vec![] };
+    }
+    let disc = qb * qb - 4.0 * qa * qc;
+    if disc < 0.0 {
+        return vec![];
+    }
+    let t = -0.5 * (qb + qb.signum() * disc.sqrt());
+    let mut roots = vec![t / qa];
+    if t != 0.0 {
+        roots.push(qc / t);
+    }
+    roots.sort_by(f64::total_cmp);
+    roots
+}
+
+/// P(outage | |h1|^2 = x1 h_ab) with scale = 2^(2 R_s).
+fn outage_given_x1(rule: &RicianRule, l: &SlotLink, rho: f64, scale: f64, x1: f64) -> f64 {
+    let g2 = l.pb * l.h_ab;
+    let (c1, c3, a) = (l.pa * l.h_ab, l.pa * l.h_ae, l.alpha);
+    let p = (1.0 + rho * g2 * x1) / (g2 + 1.0);
+    let q = (1.0 + g2 * x1) / (g2 + 1.0);
+    // gamma_B < t(x3) = scale (1 + gamma_E(x3)) - 1  <=>  x2 c1 d < t, d = a - t (1-a) p.
+    let x2_threshold = |x3: f64| -> f64 {
+        let t = scale * (1.0 + sinr_form(a, c3, x3, q)) - 1.0;
+        let d = a - t * (1.0 - a) * p;
+        if t <= 0.0 {
+            0.0
+        } else if c1 <= 0.0 || d <= 0.0 {
+            f64::INFINITY
+        } else {
+            t / (c1 * d)
+        }
+    };
+    // d <= 0 (certain outage) <=> gamma_E(x3) >= ge_b; x3_b solves gamma_E(x3_b) = ge_b.
+    let ge_b = if a < 1.0 {
+        (a / ((1.0 - a) * p) + 1.0) / scale - 1.0
+    } else {
+        f64::INFINITY
+    };
+    if ge_b <= 0.0 || c1 <= 0.0 {
+        return if x2_threshold(0.0) > 0.0 || c1 <= 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+    }
+    let den = c3 * (a - ge_b * (1.0 - a) * q);
+    let x3_b = if ge_b.is_finite() && den > 0.0 {
+        ge_b / den
+    } else {
+        f64::INFINITY
+    };
+    let certain = if x3_b.is_finite() {
+        1.0 - rule.cdf(x3_b)
+    } else {
+        0.0
+    };
+    certain + rule.expect_below(x3_b, |x3| rule.cdf(x2_threshold(x3)))
+}

@@ -1,0 +1,263 @@
+//! Rician fading: the quadrature building blocks against independent routes,
+//! the ergodic rates against a much finer rule over the pinned box and against
+//! brute-force channel draws, the K = +inf reduction to the LoS closed forms,
+//! and the secrecy outage against brute force.
+
+use rand::prelude::*;
+use rand_distr::StandardNormal;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use uavsec::model::SlotLink;
+use uavsec::model::impairments::sinr_bob_residual;
+use uavsec::model::quadrature::{bessel_i0_scaled, gauss_legendre};
+use uavsec::model::rician::*;
+
+fn rel(a: f64, b: f64) -> f64 {
+    if a == b {
+        0.0
+    } else {
+        (a - b).abs() / a.abs().max(b.abs())
+    }
+}
+
+fn db(x: f64) -> f64 {
+    10f64.powf(x / 10.0)
+}
+
+#[test]
+fn gauss_legendre_is_exact_for_polynomials() {
+    for m in [1usize, 2, 5, 12, 24, 40] {
+        let (x, w) = gauss_legendre(m);
+        for k in 0..2 * m {
+            let q: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(k as i32)).sum();
+            let exact = if k % 2 == 1 {
+                0.0
+            } else {
+                2.0 / (k as f64 + 1.0)
+            };
+            assert!((q - exact).abs() < 1e-14, "m {m} k {k}: {q} vs {exact}");
+        }
+    }
+}
+
+/// I0(x) e^{-x} = (1/pi) int_0^pi e^{x (cos t - 1)} dt by the trapezoid rule,
+/// which converges geometrically for this smooth periodic integrand.
+fn i0e_trapezoid(x: f64) -> f64 {
+    let n = 20_000;
+    let h = std::f64::consts::PI / n as f64;
+    let f = |t: f64| (x * (t.cos() - 1.0)).exp();
+    let inner: f64 = (1..n).map(|i| f(i as f64 * h)).sum();
+    (inner + 0.5 * (f(0.0) + f(std::f64::consts::PI))) * h / std::f64::consts::PI
+}
+
+#[test]
+fn scaled_bessel_matches_its_integral_form() {
+    let mut worst: f64 = 0.0;
+    for i in 0..=120 {
+        let x = 10f64.powf(-3.0 + 7.0 * i as f64 / 120.0);
+        worst = worst.max(rel(bessel_i0_scaled(x), i0e_trapezoid(x)));
+    }
+    for x in [29.999, 30.0, 30.001] {
+        worst = worst.max(rel(bessel_i0_scaled(x), i0e_trapezoid(x)));
+    }
+    assert!(worst < 1e-13, "worst relative error {worst}");
+    assert_eq!(bessel_i0_scaled(0.0), 1.0);
+}
+
+#[test]
+fn rule_reproduces_the_moments_and_the_rayleigh_cdf() {
+    for i in 0..=16 {
+        let k = db(-20.0 + 5.0 * i as f64);
+        let rule = RicianRule::new(k).unwrap();
+        let m1 = rule.expect(|x| x);
+        let m2 = rule.expect(|x| x * x);
+        // E|sqrt K + w|^2 = K + 1, E|sqrt K + w|^4 = K^2 + 4K + 2.
+        assert!(rel(m1, 1.0) < 1e-13, "K {k}: E X = {m1}");
+        assert!(rel(m2, (k * k + 4.0 * k + 2.0) / ((k + 1.0) * (k + 1.0))) < 1e-12);
+        let mut prev = 0.0;
+        for j in 0..200 {
+            let c = rule.cdf(j as f64 * 0.02);
+            assert!(c >= prev && c <= 1.0);
+            prev = c;
+        }
+    }
+    let ray = RicianRule::new(0.0).unwrap();
+    for j in 1..200 {
+        let x = j as f64 * 0.05;
+        assert!((ray.cdf(x) - (-(-x).exp_m1())).abs() < 1e-13, "x {x}");
+    }
+    assert!(RicianRule::new(f64::NAN).is_none() && RicianRule::new(-1.0).is_none());
+}
+
+fn random_link(rng: &mut impl Rng) -> SlotLink {
+    let mut lu = |lo: f64, hi: f64| 10f64.powf(lo + (hi - lo) * rng.random::<f64>());
+    let (h_ab, h_ae) = (lu(-12.0, 15.0), lu(-12.0, 15.0));
+    SlotLink {
+        pa: 1.0,
+        pb: lu(-27.0, 0.0),
+        alpha: rng.random(),
+        h_ab,
+        h_ae,
+    }
+}
+
+#[test]
+fn infinite_k_gives_the_los_closed_forms() {
+    let los = RicianRule::from_db(f64::INFINITY).unwrap();
+    let near = RicianRule::new(1e9).unwrap();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
+    for _ in 0..2000 {
+        let l = random_link(&mut rng);
+        let rho = [0.0, 1e-3, 1.0][rng.random_range(0..3)];
+        let r = ergodic_secrecy_rate(&los, &l, rho);
+        if rho == 0.0 {
+            assert!(rel(r, l.secrecy_rate()) < 1e-12);
+        }
+        let e = ergodic_rates(&los, &l, rho);
+        assert!(
+            rel(
+                e.eve,
+                l.sinr_eve().log2().max(l.sinr_eve().ln_1p() / 2f64.ln())
+            ) < 1e-12
+        );
+        assert!(rel(e.bob, sinr_bob_residual(&l, rho).ln_1p() / 2f64.ln()) < 1e-12);
+        // Instantaneous forms at unit gains are the LoS SINRs.
+        assert!(rel(sinr_eve_fading(&l, 1.0, 1.0), l.sinr_eve()) < 1e-12);
+        assert!(
+            rel(
+                sinr_bob_fading(&l, rho, 1.0, 1.0),
+                sinr_bob_residual(&l, rho)
+            ) < 1e-12
+        );
+        // Continuity: K = 1e9 is within O(1/sqrt K) of LoS.
+        let en = ergodic_rates(&near, &l, rho);
+        assert!((en.bob - e.bob).abs() <= 1e-3 * (e.bob + 1e-300) + 1e-300);
+        assert!((en.eve - e.eve).abs() <= 1e-3 * (e.eve + 1e-300) + 1e-300);
+        let target = 0.5 * (e.bob - e.eve);
+        let o = secrecy_outage(&los, &l, rho, (target + 0.01).max(0.0));
+        assert!(o == 0.0 || o == 1.0);
+    }
+}
+
+/// The default rule against the FINE rule (4x the nodes per unit of r, a wider
+/// tail) at the corners of the pinned box and at random interior points:
+/// every expectation agrees to 1e-6 relative (measured worst is printed).
+#[test]
+fn default_rule_agrees_with_a_much_finer_rule_over_the_box() {
+    let gains = [1e-12, 1e-3, 1.0, 1e4, 1e15];
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(12);
+    let mut worst: f64 = 0.0;
+    for i in 0..=16 {
+        let k = db(-20.0 + 5.0 * i as f64);
+        let (def, fine) = (
+            RicianRule::new(k).unwrap(),
+            RicianRule::with_layout(k, RuleLayout::FINE).unwrap(),
+        );
+        for case in 0..30 {
+            let mut l = random_link(&mut rng);
+            if case < 20 {
+                // Corners: every gain at an end or an interior decade of the box.
+                l = SlotLink {
+                    pa: 1.0,
+                    pb: 1.0,
+                    alpha: [0.02, 0.5, 0.98, 1.0][case % 4],
+                    ..l
+                };
+                l.h_ab = gains[rng.random_range(0..5)];
+                l.pb = gains[rng.random_range(0..5)] / l.h_ab;
+                l.h_ae = gains[rng.random_range(0..5)];
+            }
+            let rho = [0.0, 1e-3, 1.0][case % 3];
+            let (a, b) = (ergodic_rates(&def, &l, rho), ergodic_rates(&fine, &l, rho));
+            let (eb, ee) = (rel(a.bob, b.bob), rel(a.eve, b.eve));
+            assert!(
+                eb < 1e-6 && ee < 1e-6,
+                "K {k}, {l:?}, rho {rho}: {a:?} vs {b:?}"
+            );
+            worst = worst.max(eb).max(ee);
+        }
+    }
+    println!("worst relative difference default vs fine: {worst:e}");
+}
+
+/// Normalised power |sqrt(K) + w|^2 / (K + 1) of one draw, w ~ CN(0,1).
+fn draw(rng: &mut impl Rng, k: f64) -> f64 {
+    let (re, im): (f64, f64) = (rng.sample(StandardNormal), rng.sample(StandardNormal));
+    let (re, im) = (k.sqrt() + re * 0.5f64.sqrt(), im * 0.5f64.sqrt());
+    (re * re + im * im) / (k + 1.0)
+}
+
+fn z_score(sum: f64, sum_sq: f64, n: f64, mean: f64) -> f64 {
+    let avg = sum / n;
+    let var = (sum_sq / n - avg * avg) * n / (n - 1.0);
+    (avg - mean) / (var / n).sqrt()
+}
+
+/// Quadrature against brute-force channel draws: per (K, link), the means of
+/// log2(1 + gamma_B), log2(1 + gamma_E) and of the outage indicator over 2e5
+/// i.i.d. draws (finite variances), z-scores with the sample variance. 5 K x
+/// 3 links x 3 = 45 z-scores with |z| < 5: family-wise false-alarm
+/// probability <= 45 * 5.7e-7 < 3e-5.
+#[test]
+fn quadrature_matches_brute_force_channel_draws() {
+    let links = [
+        SlotLink {
+            pa: 1e-3,
+            pb: 2e-3,
+            alpha: 0.6,
+            h_ab: 1e4,
+            h_ae: 2e3,
+        },
+        SlotLink {
+            pa: 4e-3,
+            pb: 1e-4,
+            alpha: 0.3,
+            h_ab: 1e6,
+            h_ae: 1e7,
+        },
+        SlotLink {
+            pa: 1.0,
+            pb: 1.0,
+            alpha: 0.9,
+            h_ab: 1e2,
+            h_ae: 1e-1,
+        },
+    ];
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(20261214);
+    let n = 200_000;
+    for kdb in [-20.0, 0.0, 6.0, 15.0, 30.0] {
+        let rule = RicianRule::from_db(kdb).unwrap();
+        for (li, l) in links.iter().enumerate() {
+            let rho = 1e-2;
+            let e = ergodic_rates(&rule, l, rho);
+            let target = 0.5 * (e.bob - e.eve).abs().max(0.05);
+            let p_out = secrecy_outage(&rule, l, rho, target);
+            let mut s = [[0.0f64; 2]; 3];
+            for _ in 0..n {
+                let (x1, x2, x3) = (
+                    draw(&mut rng, rule.k()),
+                    draw(&mut rng, rule.k()),
+                    draw(&mut rng, rule.k()),
+                );
+                let b = sinr_bob_fading(l, rho, x1, x2).ln_1p() / 2f64.ln();
+                let v = sinr_eve_fading(l, x1, x3).ln_1p() / 2f64.ln();
+                let out = if 0.5 * (b - v) < target { 1.0 } else { 0.0 };
+                for (i, y) in [b, v, out].into_iter().enumerate() {
+                    s[i][0] += y;
+                    s[i][1] += y * y;
+                }
+            }
+            let nf = n as f64;
+            let z = [
+                z_score(s[0][0], s[0][1], nf, e.bob),
+                z_score(s[1][0], s[1][1], nf, e.eve),
+                z_score(s[2][0], s[2][1], nf, p_out),
+            ];
+            for (i, zi) in z.iter().enumerate() {
+                assert!(
+                    zi.abs() < 5.0,
+                    "K {kdb} dB, link {li}, quantity {i}: z = {zi} (p_out {p_out})"
+                );
+            }
+        }
+    }
+}
