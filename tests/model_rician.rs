@@ -10,6 +10,7 @@ use uavsec::model::SlotLink;
 use uavsec::model::impairments::sinr_bob_residual;
 use uavsec::model::quadrature::{bessel_i0_scaled, gauss_legendre};
 use uavsec::model::rician::*;
+use uavsec::model::rician_outage::secrecy_outage;
 
 fn rel(a: f64, b: f64) -> f64 {
     if a == b {
@@ -260,4 +261,46 @@ fn quadrature_matches_brute_force_channel_draws() {
             }
         }
     }
+}
+
+/// The outage probability by the default rule against the FINE rule
+/// (absolute difference; measured worst printed).
+#[test]
+fn outage_agrees_with_a_much_finer_rule() {
+    let links = [
+        SlotLink {
+            pa: 4e-3,
+            pb: 1e-4,
+            alpha: 0.3,
+            h_ab: 1e6,
+            h_ae: 1e7,
+        },
+        SlotLink {
+            pa: 1e-3,
+            pb: 2e-3,
+            alpha: 0.6,
+            h_ab: 1e4,
+            h_ae: 2e3,
+        },
+    ];
+    let mut worst: f64 = 0.0;
+    for (kdb, rho, li, target) in [
+        (-20.0, 1e-2, 0, 1.75),
+        (6.0, 0.0, 1, 0.5),
+        (60.0, 1e-2, 1, 0.9),
+        (15.0, 1.0, 0, 0.2),
+    ] {
+        let k = db(kdb);
+        let (def, fine) = (
+            RicianRule::new(k).unwrap(),
+            RicianRule::with_layout(k, RuleLayout::FINE).unwrap(),
+        );
+        let (a, b) = (
+            secrecy_outage(&def, &links[li], rho, target),
+            secrecy_outage(&fine, &links[li], rho, target),
+        );
+        assert!((a - b).abs() < 1e-6, "K {kdb} dB rho {rho}: {a} vs {b}");
+        worst = worst.max((a - b).abs());
+    }
+    println!("worst outage difference default vs fine: {worst:e}");
 }

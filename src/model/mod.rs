@@ -7,6 +7,7 @@ pub mod impairments;
 pub mod link;
 pub mod quadrature;
 pub mod rician;
+pub mod rician_outage;
 pub mod schedule;
 pub mod system;
 pub mod units;

@@ -1,7 +1,7 @@
 //! Rician block fading on the three air-to-ground links with fixed-gain
 //! forwarding: instantaneous SINRs, the per-slot ergodic secrecy rate and the
-//! secrecy outage probability by Gauss quadrature over the non-central
-//! chi-square gains (docs/impairments.md sections 3-4).
+//! quadrature rule over the non-central chi-square gains (the secrecy outage
+//! is in `rician_outage`) (docs/impairments.md sections 3-4).
 
 use super::impairments::sinr_bob_residual;
 use super::link::{SlotLink, secrecy_rate_from_sinr};
@@ -303,7 +303,7 @@ fn panel_nodes(
 }
 
 /// a c x / ((1-a) c x q + 1): the common form of both SINRs (docs/impairments.md eq. (R1)).
-fn sinr_form(a: f64, c: f64, x: f64, q: f64) -> f64 {
+pub(crate) fn sinr_form(a: f64, c: f64, x: f64, q: f64) -> f64 {
     a * c * x / ((1.0 - a) * c * x * q + 1.0)
 }
 
@@ -332,7 +332,7 @@ fn ergodic_ln(rule: &RicianRule, a: f64, c: f64, b: f64, g2: f64) -> f64 {
     let inner = |q: f64| -> f64 {
         x.iter()
             .zip(w)
-            .map(|(&xi, &wi)| wi * sinr_form(a, c, xi, q).ln_1p())
+            .map(|(&xi, &wi)| wi * ln_one_plus_sinr(a * c * xi, (1.0 - a) * c * xi * q))
             .sum()
     };
     if b == 0.0 {
@@ -342,6 +342,18 @@ fn ergodic_ln(rule: &RicianRule, a: f64, c: f64, b: f64, g2: f64) -> f64 {
         .zip(w)
         .map(|(&y, &wy)| wy * inner((1.0 + b * y) / (g2 + 1.0)))
         .sum()
+}
+
+/// ln(1 + s / (i + 1)) = ln((i + 1 + s) / (i + 1)); ln of the ratio (cheaper)
+/// unless the SINR is below 1e-3, where ln_1p keeps the relative accuracy.
+#[inline]
+fn ln_one_plus_sinr(s: f64, i: f64) -> f64 {
+    let den = i + 1.0;
+    if s > 1e-3 * den {
+        ((den + s) / den).ln()
+    } else {
+        (s / den).ln_1p()
+    }
 }
 
 /// E log2(1 + gamma_B) and E log2(1 + gamma_E) of one slot (bit/s/Hz without the 1/2).
@@ -375,123 +387,4 @@ pub fn ergodic_secrecy_rate(rule: &RicianRule, l: &SlotLink, rho: f64) -> f64 {
     }
     let r = ergodic_rates(rule, l, rho);
     (0.5 * (r.bob - r.eve)).max(0.0)
-}
-
-/// P(0.5 [log2(1+gamma_B) - log2(1+gamma_E)] < R_s) per block
-/// (docs/impairments.md eq. (R6)): given |h1|^2, the outage region in
-/// (|h2|^2, |h3|^2) is integrated exactly in |h2|^2 (its CDF) and by the rule
-/// in |h3|^2, split where the outage becomes certain; then averaged over |h1|^2.
-pub fn secrecy_outage(rule: &RicianRule, l: &SlotLink, rho: f64, target_rate: f64) -> f64 {
-    let scale = (2.0 * target_rate).exp2();
-    if rule.is_los() {
-        let t = scale * (1.0 + l.sinr_eve()) - 1.0;
-        return if sinr_bob_residual(l, rho) < t {
-            1.0
-        } else {
-            0.0
-        };
-    }
-    // Beyond x1_c the outage is certain whatever |h2|^2, |h3|^2, and where the
-    // certain-outage threshold of |h3|^2 goes to infinity (roots of a
-    // quadratic in x1) the conditional probability steepens: split the x1
-    // integral at both (docs/impairments.md section 4).
-    let (g2, a) = (l.pb * l.h_ab, l.alpha);
-    let x1_c = if rho > 0.0 && g2 > 0.0 && a < 1.0 && scale > 1.0 {
-        (a * (g2 + 1.0) / ((1.0 - a) * (scale - 1.0)) - 1.0) / (rho * g2)
-    } else {
-        f64::INFINITY
-    };
-    if x1_c <= 0.0 {
-        return 1.0;
-    }
-    let mut cuts = vec![0.0];
-    cuts.extend(
-        threshold_poles(g2, a, rho, scale)
-            .into_iter()
-            .filter(|&u| u > 0.0 && u < x1_c),
-    );
-    cuts.push(x1_c);
-    let mut total = if x1_c.is_finite() {
-        1.0 - rule.cdf(x1_c)
-    } else {
-        0.0
-    };
-    for pair in cuts.windows(2) {
-        total += rule.expect_between(pair[0], pair[1], |x1| {
-            outage_given_x1(rule, l, rho, scale, x1)
-        });
-    }
-    total.clamp(0.0, 1.0)
-}
-
-/// The x1 where a = ge_b(x1) (1-a) q(x1), i.e. the certain-outage threshold of
-/// |h3|^2 is infinite: roots of A u^2 + B u + C with G = g2 + 1, m = (1-a)(1-scale).
-fn threshold_poles(g2: f64, a: f64, rho: f64, scale: f64) -> Vec<f64> {
-    if a >= 1.0 {
-        return vec![];
-    }
-    let gg = g2 + 1.0;
-    let m = (1.0 - a) * (1.0 - scale);
-    let qa = m * rho * g2 * g2;
-    let qb = g2 * (a * gg + m) + m * rho * g2 - a * scale * gg * rho * g2;
-    let qc = a * gg + m - a * scale * gg;
-    if qa == 0.0 {
-        return if qb != 0.0 { vec![-qc / qb] } else { vec![] };
-    }
-    let disc = qb * qb - 4.0 * qa * qc;
-    if disc < 0.0 {
-        return vec![];
-    }
-    let t = -0.5 * (qb + qb.signum() * disc.sqrt());
-    let mut roots = vec![t / qa];
-    if t != 0.0 {
-        roots.push(qc / t);
-    }
-    roots.sort_by(f64::total_cmp);
-    roots
-}
-
-/// P(outage | |h1|^2 = x1 h_ab) with scale = 2^(2 R_s).
-fn outage_given_x1(rule: &RicianRule, l: &SlotLink, rho: f64, scale: f64, x1: f64) -> f64 {
-    let g2 = l.pb * l.h_ab;
-    let (c1, c3, a) = (l.pa * l.h_ab, l.pa * l.h_ae, l.alpha);
-    let p = (1.0 + rho * g2 * x1) / (g2 + 1.0);
-    let q = (1.0 + g2 * x1) / (g2 + 1.0);
-    // gamma_B < t(x3) = scale (1 + gamma_E(x3)) - 1  <=>  x2 c1 d < t, d = a - t (1-a) p.
-    let x2_threshold = |x3: f64| -> f64 {
-        let t = scale * (1.0 + sinr_form(a, c3, x3, q)) - 1.0;
-        let d = a - t * (1.0 - a) * p;
-        if t <= 0.0 {
-            0.0
-        } else if c1 <= 0.0 || d <= 0.0 {
-            f64::INFINITY
-        } else {
-            t / (c1 * d)
-        }
-    };
-    // d <= 0 (certain outage) <=> gamma_E(x3) >= ge_b; x3_b solves gamma_E(x3_b) = ge_b.
-    let ge_b = if a < 1.0 {
-        (a / ((1.0 - a) * p) + 1.0) / scale - 1.0
-    } else {
-        f64::INFINITY
-    };
-    if ge_b <= 0.0 || c1 <= 0.0 {
-        return if x2_threshold(0.0) > 0.0 || c1 <= 0.0 {
-            1.0
-        } else {
-            0.0
-        };
-    }
-    let den = c3 * (a - ge_b * (1.0 - a) * q);
-    let x3_b = if ge_b.is_finite() && den > 0.0 {
-        ge_b / den
-    } else {
-        f64::INFINITY
-    };
-    let certain = if x3_b.is_finite() {
-        1.0 - rule.cdf(x3_b)
-    } else {
-        0.0
-    };
-    certain + rule.expect_below(x3_b, |x3| rule.cdf(x2_threshold(x3)))
 }
