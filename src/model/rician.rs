@@ -178,7 +178,9 @@ impl RicianRule {
         for p in self.panels.iter_mut() {
             p.mass_below /= mass;
         }
-        let keep: Vec<usize> = (0..w.len()).filter(|&i| w[i] >= 1e-18 * mass).collect();
+        let mut keep: Vec<usize> = (0..w.len()).filter(|&i| w[i] >= 1e-18 * mass).collect();
+        // Descending weights, so a 2-D sum can stop where w_x w_y < 1e-17.
+        keep.sort_by(|&i, &j| w[j].total_cmp(&w[i]));
         let kept: f64 = keep.iter().map(|&i| w[i]).sum();
         self.x = keep.iter().map(|&i| x[i]).collect();
         self.w = keep.iter().map(|&i| w[i] / kept).collect();
@@ -194,7 +196,7 @@ impl RicianRule {
         self.k == f64::INFINITY
     }
 
-    /// Nodes (normalised power) and weights, sum of weights 1.
+    /// Nodes (normalised power) and weights in descending weight, sum of weights 1.
     pub fn nodes(&self) -> (&[f64], &[f64]) {
         (&self.x, &self.w)
     }
@@ -329,18 +331,21 @@ pub fn sinr_eve_fading(l: &SlotLink, x1: f64, x3: f64) -> f64 {
 /// E ln(1 + a c X / ((1-a) c X q(Y) + 1)), q(Y) = (1 + b Y)/(g2 + 1), X, Y i.i.d. by `rule`.
 fn ergodic_ln(rule: &RicianRule, a: f64, c: f64, b: f64, g2: f64) -> f64 {
     let (x, w) = rule.nodes();
-    let inner = |q: f64| -> f64 {
+    // Nodes are in descending weight: terms with w_x w_y < 1e-17 are dropped
+    // (at most ~2e4 of them, each below 1e-17 times max ln(1+gamma)).
+    let inner = |q: f64, cut: f64| -> f64 {
         x.iter()
             .zip(w)
+            .take_while(|&(_, &wi)| wi >= cut)
             .map(|(&xi, &wi)| wi * ln_one_plus_sinr(a * c * xi, (1.0 - a) * c * xi * q))
             .sum()
     };
     if b == 0.0 {
-        return inner(1.0 / (g2 + 1.0));
+        return inner(1.0 / (g2 + 1.0), 0.0);
     }
     x.iter()
         .zip(w)
-        .map(|(&y, &wy)| wy * inner((1.0 + b * y) / (g2 + 1.0)))
+        .map(|(&y, &wy)| wy * inner((1.0 + b * y) / (g2 + 1.0), 1e-17 / wy))
         .sum()
 }
 
