@@ -175,3 +175,22 @@ fn worst_case_is_the_minimum_over_the_disk() {
         );
     }
 }
+
+/// A disk larger than the whole flight region: Eve may be under the UAV in
+/// every slot; the worst case is finite and the gain is gamma0 / H^2.
+#[test]
+fn huge_disk_gives_eve_under_the_uav() {
+    let sys = paper();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(6);
+    let s = random_schedule(&sys, &mut rng);
+    let wc = worst_case_asr(&s, &sys, 1e6);
+    assert!(wc.is_finite() && wc >= 0.0 && wc <= s.asr(&sys));
+    for n in 0..s.len() {
+        let g = worst_case_eve_gain(&sys, s.position(n), 1e6);
+        assert_eq!(g, sys.gamma0 / (sys.height * sys.height));
+        assert_eq!(
+            worst_case_eve_position(s.position(n), sys.eve, 1e6),
+            s.position(n)
+        );
+    }
+}

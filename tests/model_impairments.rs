@@ -169,3 +169,44 @@ fn ls_cancellation_matches_the_signal_model() {
         }
     }
 }
+
+/// Gains 0 and the ends of the pinned box, a in {0, 1}: finite, non-negative.
+#[test]
+fn corners_of_the_box_give_finite_numbers() {
+    let gains: [f64; 3] = [0.0, 1e-12, 1e15];
+    for &h_ab in &gains {
+        for &g2 in &gains {
+            for &h_ae in &gains {
+                for alpha in [0.0, 0.5, 1.0] {
+                    let pb = if h_ab > 0.0 { g2 / h_ab } else { g2 };
+                    let l = SlotLink {
+                        pa: 1.0,
+                        pb,
+                        alpha,
+                        h_ab,
+                        h_ae,
+                    };
+                    for rho in [0.0, 1e-6, 1.0] {
+                        let v = [
+                            sinr_bob_residual(&l, rho),
+                            one_plus_sinr_bob_residual(&l, rho),
+                            secrecy_rate_residual(&l, rho),
+                        ];
+                        assert!(
+                            v.iter().all(|x| x.is_finite() && *x >= 0.0),
+                            "{l:?} rho {rho}: {v:?}"
+                        );
+                    }
+                    for n in [2u64, 100, 10_000_000] {
+                        let b = LsBlock::new(n).unwrap();
+                        let v = [sinr_bob_ls(&l, b), secrecy_rate_ls(&l, b)];
+                        assert!(
+                            v.iter().all(|x| x.is_finite() && *x >= 0.0),
+                            "{l:?} L {n}: {v:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

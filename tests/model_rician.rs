@@ -304,3 +304,64 @@ fn outage_agrees_with_a_much_finer_rule() {
     }
     println!("worst outage difference default vs fine: {worst:e}");
 }
+
+/// Corners of the pinned box (gains 0, 1e-12, 1e15; a in {0, 1}; rho in {0, 1};
+/// K at -20 dB, 60 dB and LoS; R_s in {0, 1}): every output finite and in range.
+#[test]
+fn corners_of_the_box_give_finite_numbers() {
+    let gains: [f64; 3] = [0.0, 1e-12, 1e15];
+    let mut n_outage = 0;
+    for kdb in [-20.0, 60.0, f64::INFINITY] {
+        let rule = RicianRule::from_db(kdb).unwrap();
+        for (i, &g1) in gains.iter().enumerate() {
+            for (j, &g2) in gains.iter().enumerate() {
+                for (m, &g3) in gains.iter().enumerate() {
+                    for a in [0.0, 1.0] {
+                        for rho in [0.0, 1.0] {
+                            let l = SlotLink {
+                                pa: 1.0,
+                                pb: g2 / g1.max(1e-12),
+                                alpha: a,
+                                h_ab: g1,
+                                h_ae: g3,
+                            };
+                            let e = ergodic_rates(&rule, &l, rho);
+                            let r = ergodic_secrecy_rate(&rule, &l, rho);
+                            assert!(
+                                e.bob.is_finite() && e.eve.is_finite() && r.is_finite() && r >= 0.0,
+                                "{l:?}"
+                            );
+                            if (i + j + m) % 4 == 0 {
+                                for rs in [0.0, 1.0] {
+                                    let o = secrecy_outage(&rule, &l, rho, rs);
+                                    assert!(
+                                        (0.0..=1.0).contains(&o),
+                                        "{l:?} rho {rho} rs {rs}: {o}"
+                                    );
+                                    n_outage += 1;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(n_outage > 0);
+    // No Bob signal and no Eve signal: gamma_B = gamma_E = 0, never an outage at R_s = 0.
+    let l = SlotLink {
+        pa: 0.0,
+        pb: 1.0,
+        alpha: 0.5,
+        h_ab: 1.0,
+        h_ae: 1.0,
+    };
+    assert_eq!(
+        secrecy_outage(&RicianRule::from_db(0.0).unwrap(), &l, 0.0, 0.0),
+        0.0
+    );
+    assert_eq!(
+        secrecy_outage(&RicianRule::from_db(0.0).unwrap(), &l, 0.0, 0.1),
+        1.0
+    );
+}

@@ -104,12 +104,16 @@ fn outage_given_x1(rule: &RicianRule, l: &SlotLink, rho: f64, scale: f64, x1: f6
     } else {
         f64::INFINITY
     };
-    if ge_b <= 0.0 || c1 <= 0.0 {
-        return if x2_threshold(0.0) > 0.0 || c1 <= 0.0 {
+    if c1 <= 0.0 {
+        // gamma_B = 0: outage iff t > 0, i.e. R_s > 0 or gamma_E > 0 (a.s. when a c3 > 0).
+        return if scale > 1.0 || a * c3 > 0.0 {
             1.0
         } else {
             0.0
         };
+    }
+    if ge_b <= 0.0 {
+        return 1.0;
     }
     let den = c3 * (a - ge_b * (1.0 - a) * q);
     let x3_b = if ge_b.is_finite() && den > 0.0 {
