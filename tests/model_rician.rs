@@ -114,12 +114,7 @@ fn infinite_k_gives_the_los_closed_forms() {
             assert!(rel(r, l.secrecy_rate()) < 1e-12);
         }
         let e = ergodic_rates(&los, &l, rho);
-        assert!(
-            rel(
-                e.eve,
-                l.sinr_eve().log2().max(l.sinr_eve().ln_1p() / 2f64.ln())
-            ) < 1e-12
-        );
+        assert!(rel(e.eve, l.sinr_eve().ln_1p() / 2f64.ln()) < 1e-12);
         assert!(rel(e.bob, sinr_bob_residual(&l, rho).ln_1p() / 2f64.ln()) < 1e-12);
         // Instantaneous forms at unit gains are the LoS SINRs.
         assert!(rel(sinr_eve_fading(&l, 1.0, 1.0), l.sinr_eve()) < 1e-12);

@@ -160,7 +160,7 @@ impl RicianRule {
     }
 
     /// Nodes and weights of every panel, cumulative masses, normalisation and
-    /// pruning of weights below 1e-18 (their nodes lie > 6 sigma out).
+    /// pruning of weights below 1e-18 (their nodes lie in the far tails).
     fn fill_nodes(&mut self) {
         let sk = self.k.sqrt();
         let mut mass = 0.0;
