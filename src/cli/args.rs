@@ -24,12 +24,16 @@ pub enum Command {
     Asr(AsrArgs),
     /// Solve JTDORA and/or the benchmark schemes (BCD / SCA).
     Solve(SolveArgs),
-    /// Solve (and optionally simulate) over a grid of duration, P_ave and lambda.
+    /// Solve (and optionally simulate) over a grid of any numeric scenario fields.
     Sweep(SweepArgs),
     /// Solve, then simulate the two-phase protocol symbol by symbol (Monte Carlo).
     Simulate(SimulateArgs),
     /// Check the closed forms of gamma_B and gamma_E against the Monte Carlo, slot by slot.
     Validate(ValidateArgs),
+    /// Merge the shard files of one sweep (`sweep --shard K/N`) into one file.
+    Merge(MergeArgs),
+    /// Compare the data arrays of two sweep files bit for bit (exit 0 same, 3 different).
+    Compare(CompareArgs),
 }
 
 /// The scenario file and the overrides every command takes.
@@ -141,13 +145,17 @@ pub struct SweepArgs {
     /// Scenario file (TOML); the built-in Table-1 scenario when omitted.
     #[arg(value_name = "SCENARIO")]
     pub scenario: Option<PathBuf>,
-    /// Mission times (s): start:stop:step or a comma list [default: the scenario's].
+    /// An axis: FIELD=start:stop:step or FIELD=v1,v2,... for any numeric scenario
+    /// field by dotted TOML name (e.g. geometry.eve_xy_m.x=-200:200:10); repeatable.
+    #[arg(long = "axis", value_name = "FIELD=SPEC", allow_hyphen_values = true)]
+    pub axis: Vec<String>,
+    /// Mission times (s): start:stop:step or a comma list (axis mobility.duration_s).
     #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     pub duration: Option<String>,
-    /// Average powers (dBm): start:stop:step or a comma list [default: the scenario's].
+    /// Average powers (dBm): start:stop:step or a comma list (axis power.p_ave_dbm).
     #[arg(long = "p-ave-dbm", value_name = "RANGE", allow_hyphen_values = true)]
     pub p_ave_dbm: Option<String>,
-    /// Alice's shares lambda: start:stop:step or a comma list [default: the scenario's].
+    /// Alice's shares lambda: start:stop:step or a comma list (axis power.lambda).
     #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     pub lambda: Option<String>,
     #[command(flatten)]
@@ -156,13 +164,46 @@ pub struct SweepArgs {
     #[arg(long, default_value = "all", value_name = "NAME|all")]
     pub scheme: String,
     /// Also run the Monte Carlo with this many symbols per slot at every point.
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
     pub trials: Option<String>,
+    /// Worker threads, 1..=256 (default: all cores); results do not depend on it.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub threads: Option<i64>,
+    /// Compute only the points k with k mod N = K (0 <= K < N), into its own file.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Continue a killed sweep in its --output file (same arguments).
+    #[arg(long)]
+    pub resume: bool,
+    /// Print the number of points, solves and symbols and a time estimate; compute nothing.
+    #[arg(long)]
+    pub dry_run: bool,
     /// Silence the progress bar.
     #[arg(long)]
     pub quiet: bool,
     #[command(flatten)]
     pub output: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The merged file (created; refused if it exists unless --force).
+    #[arg(value_name = "OUT.h5")]
+    pub output: PathBuf,
+    /// The shard files (`sweep --shard K/N` outputs), every shard once.
+    #[arg(value_name = "SHARD.h5", required = true)]
+    pub shards: Vec<PathBuf>,
+    /// Overwrite an existing OUT.h5.
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    #[arg(value_name = "A.h5")]
+    pub a: PathBuf,
+    #[arg(value_name = "B.h5")]
+    pub b: PathBuf,
 }
 
 /// Eavesdropper receivers to simulate.

@@ -2,6 +2,8 @@
 
 mod args;
 mod asr;
+mod compare;
+mod merge;
 mod montecarlo;
 mod simulate;
 mod solve;
@@ -37,6 +39,8 @@ where
         Command::Sweep(a) => sweep::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Validate(a) => validate::run(a),
+        Command::Merge(a) => merge::run(a),
+        Command::Compare(a) => compare::run(a),
     };
     match result {
         Ok(code) => code,

@@ -1,114 +1,323 @@
-//! A sweep in HDF5: `/sweep` with the axis datasets (duration_s, p_ave_dbm,
-//! lambda, scheme) and arrays indexed by them.
+//! A sweep in HDF5 (docs/hdf5-layout.md, "Sweep files", layout version 2):
+//! every array is indexed by the grid's axes (plus scheme, plus slot), created
+//! at the start with its space allocated, and filled point by point as points
+//! finish; `done` says which points hold results. Writing a point touches raw
+//! data only, then its `done` flag, then flushes, so a killed run leaves a file
+//! that `--resume` continues.
 
-use super::hdf5_file::{group, put_f64_array, put_f64_dataset, put_str_attr, put_str_dataset};
-use crate::error::Result;
+use super::hdf5_file::{put_f64_dataset, put_str_attr, put_str_dataset, put_u64_attr};
+use crate::error::{Error, Result};
 use crate::solver::Solution;
-use crate::sweep::Grid;
-use hdf5::File;
+use crate::sweep::{Grid, Outcome, PointResult, SweepMc};
+use hdf5::dataset::AllocTime;
+use hdf5::types::FixedAscii;
+use hdf5::{Dataset, File, Group, H5Type, Hyperslab, SliceOrIndex};
+use ndarray::{ArrayD, IxDyn};
 
-/// Extra per-(point, scheme) arrays from the Monte Carlo, row-major like `asr`.
-pub struct SweepMonteCarlo<'a> {
-    pub arrays: Vec<(&'a str, Vec<f64>, &'a str)>,
+/// Version of this layout (root attribute `sweep_layout_version` and `/sweep` attribute).
+pub const LAYOUT_VERSION: u64 = 2;
+/// Bytes of a stop reason and of a skip reason (longer text is cut).
+pub type StopText = FixedAscii<64>;
+pub type SkipText = FixedAscii<200>;
+
+/// The trailing dimensions of an array beyond the grid's axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Per {
+    Point,
+    Scheme,
+    Slot,
 }
 
-/// Write the sweep results under `/sweep`.
-pub fn write_sweep(
-    f: &File,
-    grid: &Grid,
-    results: &[Vec<Solution>],
-    mc: Option<&SweepMonteCarlo>,
-) -> Result<()> {
-    let g = group(f, "sweep")?;
-    put_f64_dataset(&g, "duration_s", &grid.duration_s, "s")?;
-    put_f64_dataset(&g, "p_ave_dbm", &grid.p_ave_dbm, "dBm")?;
-    put_f64_dataset(&g, "lambda", &grid.lambda, "1")?;
-    let names: Vec<&str> = grid.schemes.iter().map(|s| s.name()).collect();
-    put_str_dataset(&g, "scheme", &names)?;
-    put_str_attr(&g, "axes", "duration_s,p_ave_dbm,lambda,scheme")?;
-    let shape = [
-        grid.duration_s.len(),
-        grid.p_ave_dbm.len(),
-        grid.lambda.len(),
-        grid.schemes.len(),
-    ];
-    let axes = ["duration_s", "p_ave_dbm", "lambda", "scheme"];
-    let flat = |f: &dyn Fn(&Solution) -> f64| -> Vec<f64> {
-        results.iter().flat_map(|row| row.iter().map(f)).collect()
-    };
-    put_f64_array(&g, "asr", &flat(&|s| s.asr), &shape, "bit/s/Hz", &axes)?;
-    put_f64_array(
-        &g,
-        "iterations",
-        &flat(&|s| s.iterations as f64),
-        &shape,
-        "1",
-        &axes,
-    )?;
-    put_f64_array(&g, "seconds", &flat(&|s| s.seconds), &shape, "s", &axes)?;
-    let almost = flat(&|s| s.stats.almost_solved as f64);
-    put_f64_array(&g, "trajectory_almost_solved", &almost, &shape, "1", &axes)?;
-    let failed = flat(&|s| s.stats.trajectory_failures as f64);
-    put_f64_array(&g, "trajectory_failures", &failed, &shape, "1", &axes)?;
-    let rejected = flat(&|s| s.stats.rejected_steps as f64);
-    put_f64_array(&g, "rejected_steps", &rejected, &shape, "1", &axes)?;
-    let stops: Vec<String> = results
-        .iter()
-        .flat_map(|r| r.iter().map(|s| s.stop.label()))
-        .collect();
-    let stops: Vec<&str> = stops.iter().map(|s| s.as_str()).collect();
-    put_str_dataset(&g, "stop_reason", &stops)?;
-    put_str_attr(
-        &g,
-        "stop_reason_layout",
-        "flattened row-major over duration_s,p_ave_dbm,lambda,scheme",
-    )?;
-    // Schedules: one more axis, the slot.
-    let n = results
-        .first()
-        .and_then(|r| r.first())
-        .map(|s| s.schedule.len())
-        .unwrap_or(0);
-    let mut shape5 = shape.to_vec();
-    shape5.push(n);
-    let axes5 = ["duration_s", "p_ave_dbm", "lambda", "scheme", "slot"];
-    type Field = (&'static str, fn(&Solution) -> &Vec<f64>, &'static str);
-    let fields: [Field; 5] = [
-        ("x", |s| &s.schedule.x, "m"),
-        ("y", |s| &s.schedule.y, "m"),
-        ("pa", |s| &s.schedule.pa, "W"),
-        ("pb", |s| &s.schedule.pb, "W"),
-        ("alpha", |s| &s.schedule.alpha, "1"),
-    ];
-    for (name, get, units) in fields {
-        let data: Vec<f64> = results
-            .iter()
-            .flatten()
-            .flat_map(|s| get(s).iter().copied())
-            .collect();
-        put_f64_array(&g, name, &data, &shape5, units, &axes5)?;
+/// Element type of an array.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Kind {
+    F64,
+    U64,
+    U8,
+    Stop,
+    Skip,
+}
+
+/// One data array of `/sweep`.
+pub struct Var {
+    pub name: &'static str,
+    pub kind: Kind,
+    pub per: Per,
+    pub units: &'static str,
+}
+
+const fn v(name: &'static str, kind: Kind, per: Per, units: &'static str) -> Var {
+    Var {
+        name,
+        kind,
+        per,
+        units,
     }
-    // Convergence: true ASR per iteration, padded with the final value to the
-    // longest run (the `iterations` array says where each run stopped).
-    let longest = results
-        .iter()
-        .flatten()
-        .map(|s| s.history.len())
-        .max()
-        .unwrap_or(1);
-    let history: Vec<f64> = results
-        .iter()
-        .flatten()
-        .flat_map(|s| (0..longest).map(move |k| s.history[k.min(s.history.len() - 1)]))
+}
+
+/// The solver's arrays, then the Monte Carlo's (with `--trials`).
+pub const SOLVE_VARS: [Var; 15] = [
+    v("done", Kind::U8, Per::Point, "1"),
+    v("skipped", Kind::U8, Per::Point, "1"),
+    v("skip_reason", Kind::Skip, Per::Point, ""),
+    v("asr", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("iterations", Kind::U64, Per::Scheme, "1"),
+    v("trajectory_almost_solved", Kind::U64, Per::Scheme, "1"),
+    v("trajectory_failures", Kind::U64, Per::Scheme, "1"),
+    v("rejected_steps", Kind::U64, Per::Scheme, "1"),
+    v("stop_reason", Kind::Stop, Per::Scheme, ""),
+    v("solve_seconds", Kind::F64, Per::Scheme, "s"),
+    v("x", Kind::F64, Per::Slot, "m"),
+    v("y", Kind::F64, Per::Slot, "m"),
+    v("pa", Kind::F64, Per::Slot, "W"),
+    v("pb", Kind::F64, Per::Slot, "W"),
+    v("alpha", Kind::F64, Per::Slot, "1"),
+];
+pub const MC_VARS: [Var; 6] = [
+    v("asr_empirical", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("asr_empirical_stderr", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("asr_joint_eve_analytic", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v(
+        "asr_joint_eve_empirical",
+        Kind::F64,
+        Per::Scheme,
+        "bit/s/Hz",
+    ),
+    v("asr_joint_eve_stderr", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("max_abs_z", Kind::F64, Per::Scheme, "1"),
+];
+/// Arrays whose values are wall-clock times: not compared, not part of the result.
+pub const TIMING_VARS: [&str; 1] = ["solve_seconds"];
+
+/// The arrays of a sweep with or without the Monte Carlo.
+pub fn vars(mc: bool) -> impl Iterator<Item = &'static Var> {
+    SOLVE_VARS.iter().chain(MC_VARS.iter().filter(move |_| mc))
+}
+
+fn h5err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
+    move |e| Error::internal(format!("HDF5 {what}: {e}"))
+}
+
+/// Units of an axis from its field name's suffix.
+fn axis_units(field: &str) -> &'static str {
+    let f = field.trim_end_matches(".x").trim_end_matches(".y");
+    [
+        ("_dbm", "dBm"),
+        ("_db", "dB"),
+        ("_hz", "Hz"),
+        ("_mps", "m/s"),
+        ("_m", "m"),
+        ("_s", "s"),
+    ]
+    .iter()
+    .find(|(s, _)| f.ends_with(s))
+    .map_or("1", |(_, u)| u)
+}
+
+/// Shape and dimension names of `var` in a sweep over `grid` with `slots` slots.
+pub fn var_dims(grid: &Grid, per: Per, slots: usize) -> (Vec<usize>, Vec<String>) {
+    let mut shape = grid.shape();
+    let mut names: Vec<String> = grid.axes.iter().map(|a| a.field.clone()).collect();
+    if per != Per::Point {
+        shape.push(grid.schemes.len());
+        names.push("scheme".into());
+    }
+    if per == Per::Slot {
+        shape.push(slots);
+        names.push("slot".into());
+    }
+    (shape, names)
+}
+
+fn create_var<T: H5Type>(g: &Group, name: &str, shape: &[usize]) -> Result<Dataset> {
+    g.new_dataset::<T>()
+        .shape(shape)
+        .alloc_time(Some(AllocTime::Early))
+        .create(name)
+        .map_err(h5err(name))
+}
+
+/// What identifies a sweep: the attributes `merge` and `--resume` compare.
+pub const IDENTITY_ATTRS: [&str; 7] = [
+    "uavsec_version",
+    "axes",
+    "schemes",
+    "slots",
+    "trials",
+    "batches",
+    "scenario_toml",
+];
+
+/// The sweep's identity and shard, written as `/sweep` attributes.
+pub struct SweepHeader<'a> {
+    pub grid: &'a Grid,
+    pub slots: usize,
+    pub trials: u64,
+    pub batches: u32,
+    pub scenario_toml: String,
+    pub seed: u64,
+    /// (K, N): this file holds the points k with k mod N = K.
+    pub shard: (u64, u64),
+}
+
+/// Create the `/sweep` group: axes as coordinate datasets, every array allocated.
+pub fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
+    let g = f.create_group("sweep").map_err(h5err("sweep"))?;
+    put_u64_attr(&g, "layout_version", LAYOUT_VERSION)?;
+    put_str_attr(&g, "uavsec_version", env!("CARGO_PKG_VERSION"))?;
+    let axes: Vec<&str> = h.grid.axes.iter().map(|a| a.field.as_str()).collect();
+    put_str_attr(&g, "axes", &axes.join(","))?;
+    let names: Vec<&str> = h.grid.schemes.iter().map(|s| s.name()).collect();
+    put_str_attr(&g, "schemes", &names.join(","))?;
+    put_u64_attr(&g, "slots", h.slots as u64)?;
+    put_u64_attr(&g, "trials", h.trials)?;
+    put_u64_attr(&g, "batches", u64::from(h.batches))?;
+    put_u64_attr(&g, "seed", h.seed)?;
+    put_str_attr(&g, "scenario_toml", &h.scenario_toml)?;
+    put_str_attr(&g, "shard", &format!("{}/{}", h.shard.0, h.shard.1))?;
+    put_str_attr(&g, "order", "row-major over the axes; point k = flat index")?;
+    for a in &h.grid.axes {
+        put_f64_dataset(&g, &a.field, &a.values, axis_units(&a.field))?;
+    }
+    put_str_dataset(&g, "scheme", &names)?;
+    let slot: Vec<u64> = (0..h.slots as u64).collect();
+    g.new_dataset_builder()
+        .with_data(&slot)
+        .create("slot")
+        .map_err(h5err("slot"))?;
+    for var in vars(h.trials > 0) {
+        let (shape, dims) = var_dims(h.grid, var.per, h.slots);
+        let ds = match var.kind {
+            Kind::F64 => create_var::<f64>(&g, var.name, &shape)?,
+            Kind::U64 => create_var::<u64>(&g, var.name, &shape)?,
+            Kind::U8 => create_var::<u8>(&g, var.name, &shape)?,
+            Kind::Stop => create_var::<StopText>(&g, var.name, &shape)?,
+            Kind::Skip => create_var::<SkipText>(&g, var.name, &shape)?,
+        };
+        if !var.units.is_empty() {
+            put_str_attr(&ds, "units", var.units)?;
+        }
+        if matches!(var.kind, Kind::Stop | Kind::Skip) {
+            put_str_attr(&ds, "_Encoding", "utf-8")?;
+        }
+        put_str_attr(&ds, "axes", &dims.join(","))?;
+    }
+    Ok(g)
+}
+
+/// Fixed-length ASCII text (non-ASCII bytes become '?', cut to N bytes).
+fn fixed<const N: usize>(s: &str) -> FixedAscii<N> {
+    let ascii: String = s
+        .chars()
+        .map(|c| if c.is_ascii() && c != '\0' { c } else { '?' })
+        .take(N)
         .collect();
-    let mut shape_h = shape.to_vec();
-    shape_h.push(longest);
-    let axes_h = ["duration_s", "p_ave_dbm", "lambda", "scheme", "iteration"];
-    put_f64_array(&g, "history", &history, &shape_h, "bit/s/Hz", &axes_h)?;
-    if let Some(mc) = mc {
-        for (name, data, units) in &mc.arrays {
-            put_f64_array(&g, name, data, &shape, units, &axes)?;
+    FixedAscii::from_ascii(&ascii).unwrap_or_default()
+}
+
+/// Write `data` (the trailing dims of `var`) at the grid index `idx`.
+fn put<T: H5Type>(
+    g: &Group,
+    name: &str,
+    idx: &[usize],
+    tail: &[usize],
+    data: Vec<T>,
+) -> Result<()> {
+    let ds = g.dataset(name).map_err(h5err(name))?;
+    let mut sel: Vec<SliceOrIndex> = idx.iter().map(|&i| SliceOrIndex::Index(i)).collect();
+    sel.extend(tail.iter().map(|&n| SliceOrIndex::from(0..n)));
+    let arr = ArrayD::from_shape_vec(IxDyn(tail), data)
+        .map_err(|e| Error::internal(format!("shape of {name}: {e}")))?;
+    ds.write_slice(&arr, Hyperslab::from(sel))
+        .map_err(h5err(name))
+}
+
+fn scheme_values(sols: &[Solution], mc: Option<&[SweepMc]>, name: &str) -> Option<Vec<f64>> {
+    let s = |f: fn(&Solution) -> f64| Some(sols.iter().map(f).collect());
+    let m = |f: fn(&SweepMc) -> f64| mc.map(|m| m.iter().map(f).collect());
+    match name {
+        "asr" => s(|x| x.asr),
+        "solve_seconds" => s(|x| x.seconds),
+        "asr_empirical" => m(|x| x.asr_empirical),
+        "asr_empirical_stderr" => m(|x| x.asr_empirical_stderr),
+        "asr_joint_eve_analytic" => m(|x| x.asr_joint_eve_analytic),
+        "asr_joint_eve_empirical" => m(|x| x.asr_joint_eve_empirical),
+        "asr_joint_eve_stderr" => m(|x| x.asr_joint_eve_stderr),
+        "max_abs_z" => m(|x| x.max_abs_z),
+        _ => None,
+    }
+}
+
+fn count_values(sols: &[Solution], name: &str) -> Vec<u64> {
+    sols.iter()
+        .map(|s| match name {
+            "iterations" => s.iterations,
+            "trajectory_almost_solved" => s.stats.almost_solved,
+            "trajectory_failures" => s.stats.trajectory_failures,
+            _ => s.stats.rejected_steps,
+        } as u64)
+        .collect()
+}
+
+fn slot_values(sols: &[Solution], name: &str) -> Vec<f64> {
+    sols.iter()
+        .flat_map(|s| {
+            let v = match name {
+                "x" => &s.schedule.x,
+                "y" => &s.schedule.y,
+                "pa" => &s.schedule.pa,
+                "pb" => &s.schedule.pb,
+                _ => &s.schedule.alpha,
+            };
+            v.iter().copied()
+        })
+        .collect()
+}
+
+/// Write one finished point, then its `done` flag, then flush the file.
+pub fn write_point(f: &File, grid: &Grid, slots: usize, mc: bool, r: &PointResult) -> Result<()> {
+    let g = f.group("sweep").map_err(h5err("sweep"))?;
+    let idx = grid.multi_index(r.index);
+    let ns = grid.schemes.len();
+    match &r.outcome {
+        Outcome::Skipped(why) => {
+            put(&g, "skipped", &idx, &[], vec![1u8])?;
+            put(&g, "skip_reason", &idx, &[], vec![fixed::<200>(why)])?;
+        }
+        Outcome::Done { sols, mc: sim } => {
+            for var in vars(mc) {
+                match (var.kind, var.per) {
+                    (Kind::F64, Per::Scheme) => {
+                        let data =
+                            scheme_values(sols, sim.as_deref(), var.name).ok_or_else(|| {
+                                Error::internal(format!("no values for {}", var.name))
+                            })?;
+                        put(&g, var.name, &idx, &[ns], data)?
+                    }
+                    (Kind::F64, Per::Slot) => put(
+                        &g,
+                        var.name,
+                        &idx,
+                        &[ns, slots],
+                        slot_values(sols, var.name),
+                    )?,
+                    (Kind::U64, _) => put(&g, var.name, &idx, &[ns], count_values(sols, var.name))?,
+                    (Kind::Stop, _) => {
+                        let v = sols.iter().map(|s| fixed::<64>(&s.stop.label())).collect();
+                        put(&g, var.name, &idx, &[ns], v)?
+                    }
+                    _ => {}
+                }
+            }
         }
     }
-    Ok(())
+    put(&g, "done", &idx, &[], vec![1u8])?;
+    f.flush().map_err(h5err("flush"))
+}
+
+/// The `done` flags of a sweep file, flattened (point k at index k).
+pub fn read_done(g: &Group) -> Result<Vec<u8>> {
+    g.dataset("done")
+        .and_then(|d| d.read_raw::<u8>())
+        .map_err(h5err("done"))
 }

@@ -26,6 +26,22 @@ pub fn item_seed(seed: u64, stream: u64, slot: u64, batch: u64) -> u64 {
     h
 }
 
+/// FNV-1a (64-bit) of `name`: the stable key of a scheme in random streams
+/// (offset basis 0xcbf29ce484222325, prime 0x100000001b3), so a scheme's draws
+/// never depend on its position in a `--scheme` list.
+pub fn fnv1a64(name: &str) -> u64 {
+    name.bytes().fold(0xCBF2_9CE4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01B3)
+    })
+}
+
+/// The stream id of (global grid point, scheme name) in a sweep: a SplitMix64
+/// chain of the point index and the FNV-1a hash of the name (docs/hdf5-layout.md,
+/// "Random streams"). Independent of the shard and of the thread count.
+pub fn sweep_stream(point: u64, scheme: &str) -> u64 {
+    splitmix64(splitmix64(point ^ 0x5EE9_0000_0000_0001) ^ fnv1a64(scheme))
+}
+
 /// The generator of work item (slot, batch).
 pub fn item_rng(seed: u64, stream: u64, slot: u64, batch: u64) -> Xoshiro256PlusPlus {
     Xoshiro256PlusPlus::seed_from_u64(item_seed(seed, stream, slot, batch))
@@ -44,5 +60,21 @@ mod tests {
         assert_ne!(base, item_seed(1, 2, 3, 0));
         // Swapping coordinates must not collide.
         assert_ne!(item_seed(1, 2, 3, 4), item_seed(1, 2, 4, 3));
+    }
+
+    #[test]
+    fn fnv1a_matches_reference_vectors() {
+        // Reference values of FNV-1a 64 (Fowler, Noll, Vo test suite).
+        assert_eq!(fnv1a64(""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a64("a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(fnv1a64("foobar"), 0x8594_4171_f739_67e8);
+    }
+
+    #[test]
+    fn sweep_streams_differ_by_point_and_scheme() {
+        let s = sweep_stream(7, "JTDORA");
+        assert_ne!(s, sweep_stream(8, "JTDORA"));
+        assert_ne!(s, sweep_stream(7, "TDPC"));
+        assert_eq!(s, sweep_stream(7, "JTDORA"));
     }
 }

@@ -171,12 +171,22 @@ pub fn simulate_schedule(
     let links: Vec<_> = (0..n_slots).map(|n| sched.link(sys, n)).collect();
     let per = cfg.trials / nb as u64;
     let extra = cfg.trials % nb as u64;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(cfg.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| Error::internal(format!("thread pool: {e}")))?;
-    let threads = pool.current_num_threads();
-    let items: Vec<ItemOut> = pool.install(|| {
+    // One rayon pool per process: the CLI builds it once, sized by --threads,
+    // so `cfg.threads` equals the current pool and the items run on it. Only a
+    // library caller asking for another size gets a pool for this call.
+    let own_pool = match cfg.threads {
+        Some(n) if n != rayon::current_num_threads() => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| Error::internal(format!("thread pool: {e}")))?,
+        ),
+        _ => None,
+    };
+    let threads = own_pool
+        .as_ref()
+        .map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
+    let run_items = || {
         (0..n_slots * nb)
             .into_par_iter()
             .map(|i| {
@@ -198,8 +208,12 @@ pub fn simulate_schedule(
                 }
                 out
             })
-            .collect()
-    });
+            .collect::<Vec<ItemOut>>()
+    };
+    let items = match &own_pool {
+        Some(p) => p.install(run_items),
+        None => run_items(),
+    };
     let per_slot: Vec<SlotResult> = (0..n_slots)
         .map(|n| reduce_slot(n, &links[n], mean_g, cfg, &items[n * nb..(n + 1) * nb]))
         .collect();

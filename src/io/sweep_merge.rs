@@ -1,0 +1,307 @@
+//! `merge` and `compare` of sweep files (docs/hdf5-layout.md, "Shards and merge"):
+//! shards of one sweep are checked to be the same sweep and to cover every
+//! point once, then combined point by point into one file whose data arrays
+//! equal the unsharded run's.
+
+use super::hdf5_file::{get_str_attr, put_str_attr, write_atomic, write_provenance};
+use super::sweep_file::{IDENTITY_ATTRS, SweepHeader, TIMING_VARS, create_sweep, read_done, vars};
+use super::{Provenance, parse_scenario};
+use crate::error::{Error, Result};
+use crate::solver::parse_schemes;
+use crate::sweep::{Axis, Grid};
+use hdf5::types::{TypeDescriptor, VarLenUnicode};
+use hdf5::{Dataset, File, Group, H5Type};
+use std::path::{Path, PathBuf};
+
+fn h5err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
+    move |e| Error::internal(format!("HDF5 {what}: {e}"))
+}
+
+/// Open the `/sweep` group of `path`; a file that is not a sweep is bad input.
+pub fn open_sweep(path: &Path) -> Result<(File, Group)> {
+    let bad = |m: String| Error::input(path.display().to_string(), m);
+    let f = File::open(path).map_err(|e| bad(format!("cannot open as HDF5: {e}")))?;
+    let g = f
+        .group("sweep")
+        .map_err(|_| bad("has no /sweep group (not a uavsec sweep file)".into()))?;
+    if g.attr("layout_version").is_err() {
+        return Err(bad("has no sweep layout_version (an old layout)".into()));
+    }
+    Ok((f, g))
+}
+
+/// An attribute as text (strings as they are, integers in decimal).
+pub fn attr_text(g: &Group, name: &str) -> Result<String> {
+    if let Ok(s) = get_str_attr(g, name) {
+        return Ok(s);
+    }
+    g.attr(name)
+        .and_then(|a| a.read_scalar::<u64>())
+        .map(|v| v.to_string())
+        .map_err(h5err(name))
+}
+
+/// The grid a sweep file was made with.
+pub fn read_grid(g: &Group) -> Result<Grid> {
+    let axes = attr_text(g, "axes")?;
+    let axes = axes
+        .split(',')
+        .filter(|a| !a.is_empty())
+        .map(|field| {
+            let values = g
+                .dataset(field)
+                .and_then(|d| d.read_raw::<f64>())
+                .map_err(h5err(field))?;
+            Ok(Axis {
+                field: field.into(),
+                flag: "--axis".into(),
+                values,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Grid {
+        axes,
+        schemes: parse_schemes(&attr_text(g, "schemes")?)?,
+    })
+}
+
+/// The first identity attribute or axis coordinate in which two sweeps differ.
+pub fn identity_difference(a: &Group, b: &Group) -> Result<Option<String>> {
+    for name in IDENTITY_ATTRS {
+        let (x, y) = (attr_text(a, name)?, attr_text(b, name)?);
+        if x != y {
+            return Ok(Some(format!("`{name}` ({x:?} vs {y:?})")));
+        }
+    }
+    let (ga, gb) = (read_grid(a)?, read_grid(b)?);
+    for (x, y) in ga.axes.iter().zip(&gb.axes) {
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        if bits(&x.values) != bits(&y.values) {
+            return Ok(Some(format!("the values of axis `{}`", x.field)));
+        }
+    }
+    Ok(None)
+}
+
+fn shard_of(g: &Group) -> Result<(u64, u64)> {
+    let s = attr_text(g, "shard")?;
+    let (k, n) = s.split_once('/').unwrap_or(("0", "1"));
+    Ok((k.parse().unwrap_or(0), n.parse().unwrap_or(1)))
+}
+
+/// Values of `ds` merged from `parts` (one per shard): block k from the shard that did point k.
+fn merge_values<T: H5Type + Clone>(
+    parts: &[Dataset],
+    owner: &[usize],
+    block: usize,
+) -> Result<Vec<T>> {
+    let data = parts
+        .iter()
+        .map(|d| d.read_raw::<T>().map_err(h5err("read")))
+        .collect::<Result<Vec<_>>>()?;
+    let mut out = data[0].clone();
+    for (k, &s) in owner.iter().enumerate() {
+        out[k * block..(k + 1) * block].clone_from_slice(&data[s][k * block..(k + 1) * block]);
+    }
+    Ok(out)
+}
+
+macro_rules! by_type {
+    ($ds:expr, $f:ident, $($arg:expr),*) => {
+        match $ds.dtype().and_then(|t| t.to_descriptor()).map_err(h5err("dtype"))? {
+            TypeDescriptor::Float(_) => $f::<f64>($($arg),*),
+            TypeDescriptor::Unsigned(hdf5::types::IntSize::U8) => $f::<u8>($($arg),*),
+            TypeDescriptor::Unsigned(_) => $f::<u64>($($arg),*),
+            TypeDescriptor::FixedAscii(64) => $f::<super::sweep_file::StopText>($($arg),*),
+            TypeDescriptor::FixedAscii(200) => $f::<super::sweep_file::SkipText>($($arg),*),
+            TypeDescriptor::VarLenUnicode => $f::<VarLenUnicode>($($arg),*),
+            other => Err(Error::internal(format!("unexpected dtype {other:?}"))),
+        }
+    };
+}
+
+fn write_merged<T: H5Type + Clone>(
+    out: &Dataset,
+    parts: &[Dataset],
+    owner: &[usize],
+    block: usize,
+) -> Result<()> {
+    let v = merge_values::<T>(parts, owner, block)?;
+    out.write_raw(&v).map_err(h5err("write"))
+}
+
+/// Check that `shards` are one sweep covering every point once; return, per
+/// point, which shard holds it.
+fn owners(paths: &[PathBuf], groups: &[Group]) -> Result<Vec<usize>> {
+    let n0 = shard_of(&groups[0])?.1;
+    let mut owner: Vec<Option<usize>> = vec![None; read_done(&groups[0])?.len()];
+    for (s, g) in groups.iter().enumerate() {
+        let name = paths[s].display().to_string();
+        if let Some(d) = identity_difference(&groups[0], g)? {
+            let first = paths[0].display();
+            return Err(Error::input(
+                name,
+                format!("is not the same sweep as {first}: {d} differ"),
+            ));
+        }
+        if shard_of(g)?.1 != n0 {
+            return Err(Error::input(
+                name,
+                format!(
+                    "shard {} of a different split than 1/{n0}",
+                    attr_text(g, "shard")?
+                ),
+            ));
+        }
+        for (k, &d) in read_done(g)?.iter().enumerate() {
+            if d == 0 {
+                continue;
+            }
+            if let Some(t) = owner[k] {
+                let other = paths[t].display();
+                return Err(Error::input(
+                    name,
+                    format!("point {k} is also in {other}; allowed: each point in one shard"),
+                ));
+            }
+            owner[k] = Some(s);
+        }
+    }
+    let missing: Vec<usize> = (0..owner.len()).filter(|&k| owner[k].is_none()).collect();
+    if let Some(&k) = missing.first() {
+        return Err(Error::input(
+            "SHARD.h5",
+            format!(
+                "{} of {} points are in no shard (first: point {k}); give every shard, each finished",
+                missing.len(),
+                owner.len()
+            ),
+        ));
+    }
+    Ok(owner.into_iter().map(|o| o.unwrap_or(0)).collect())
+}
+
+/// Merge the shard files `paths` into `out` (created exclusively, atomically).
+pub fn merge_shards(out: &Path, force: bool, paths: &[PathBuf]) -> Result<usize> {
+    if paths.is_empty() {
+        return Err(Error::input(
+            "SHARD.h5",
+            "no shard given; allowed: one or more sweep files",
+        ));
+    }
+    let opened = paths
+        .iter()
+        .map(|p| open_sweep(p))
+        .collect::<Result<Vec<_>>>()?;
+    let groups: Vec<Group> = opened.iter().map(|(_, g)| g.clone()).collect();
+    let owner = owners(paths, &groups)?;
+    let g0 = &groups[0];
+    let grid = read_grid(g0)?;
+    let scenario = parse_scenario(&attr_text(g0, "scenario_toml")?, "the shards' scenario")?;
+    let num = |n: &str| -> Result<u64> {
+        attr_text(g0, n)?
+            .parse()
+            .map_err(|_| Error::internal(format!("attribute {n}")))
+    };
+    let trials = num("trials")?;
+    let header = SweepHeader {
+        grid: &grid,
+        slots: num("slots")? as usize,
+        trials,
+        batches: num("batches")? as u32,
+        scenario_toml: attr_text(g0, "scenario_toml")?,
+        seed: num("seed")?,
+        shard: (0, 1),
+    };
+    let prov = Provenance::now(&scenario, trials, rayon::current_num_threads());
+    let list: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+    write_atomic(out, force, |f| {
+        write_provenance(f, &prov, "sweep")?;
+        put_str_attr(f, "merged_from_shards", &list.join("\n"))?;
+        let g = create_sweep(f, &header)?;
+        put_str_attr(&g, "merged_from_shards", &list.join("\n"))?;
+        for var in vars(trials > 0) {
+            let parts = groups
+                .iter()
+                .map(|g| g.dataset(var.name).map_err(h5err(var.name)))
+                .collect::<Result<Vec<_>>>()?;
+            let dst = g.dataset(var.name).map_err(h5err(var.name))?;
+            let block = parts[0].size() / owner.len().max(1);
+            by_type!(parts[0], write_merged, &dst, &parts, &owner, block)?;
+        }
+        Ok(())
+    })?;
+    Ok(owner.len())
+}
+
+fn bytes_of<T: H5Type + Clone + std::fmt::Debug>(ds: &Dataset) -> Result<Vec<String>> {
+    Ok(ds
+        .read_raw::<T>()
+        .map_err(h5err("read"))?
+        .iter()
+        .map(|x| format!("{x:?}"))
+        .collect())
+}
+
+fn f64_bits(ds: &Dataset) -> Result<Option<Vec<u64>>> {
+    match ds
+        .dtype()
+        .and_then(|t| t.to_descriptor())
+        .map_err(h5err("dtype"))?
+    {
+        TypeDescriptor::Float(_) => Ok(Some(
+            ds.read_raw::<f64>()
+                .map_err(h5err("read"))?
+                .iter()
+                .map(|x| x.to_bits())
+                .collect(),
+        )),
+        _ => Ok(None),
+    }
+}
+
+/// The first difference between the data arrays of two sweep files (None: identical).
+pub fn first_difference(a: &Path, b: &Path) -> Result<Option<String>> {
+    let ((_fa, ga), (_fb, gb)) = (open_sweep(a)?, open_sweep(b)?);
+    let mut names = ga.member_names().map_err(h5err("members"))?;
+    let names_b = gb.member_names().map_err(h5err("members"))?;
+    names.sort();
+    let mut sorted_b = names_b.clone();
+    sorted_b.sort();
+    if names != sorted_b {
+        return Ok(Some(format!("different arrays: {names:?} vs {sorted_b:?}")));
+    }
+    for name in names.iter().filter(|n| !TIMING_VARS.contains(&n.as_str())) {
+        let (da, db) = (
+            ga.dataset(name).map_err(h5err(name))?,
+            gb.dataset(name).map_err(h5err(name))?,
+        );
+        if da.shape() != db.shape() {
+            return Ok(Some(format!(
+                "`{name}`: shape {:?} vs {:?}",
+                da.shape(),
+                db.shape()
+            )));
+        }
+        let same = match (f64_bits(&da)?, f64_bits(&db)?) {
+            (Some(x), Some(y)) => first_index(&x, &y),
+            (None, None) => {
+                let x: Vec<String> = by_type!(da, bytes_of, &da)?;
+                let y: Vec<String> = by_type!(db, bytes_of, &db)?;
+                first_index(&x, &y)
+            }
+            _ => Some(0),
+        };
+        if let Some(i) = same {
+            return Ok(Some(format!("`{name}` differs first at flat index {i}")));
+        }
+    }
+    Ok(None)
+}
+
+fn first_index<T: PartialEq>(x: &[T], y: &[T]) -> Option<usize> {
+    if x.len() != y.len() {
+        return Some(x.len().min(y.len()));
+    }
+    x.iter().zip(y).position(|(a, b)| a != b)
+}

@@ -1,0 +1,201 @@
+//! Parameter sweeps: a grid over any numeric scenario fields (docs/hdf5-layout.md,
+//! "Sweeps"), every scheme solved (and optionally simulated) at every point,
+//! points keyed by their global row-major index so that shards, threads and
+//! resumed runs give the same numbers.
+
+mod field;
+mod range;
+mod run;
+
+pub use field::{check_field, numeric_fields, scenario_table};
+pub use range::{MAX_AXIS_POINTS, parse_axis, range_count};
+pub use run::{Outcome, PointResult, SweepMc, compute_point, run_points};
+
+use crate::error::{Error, Result};
+use crate::scenario::Scenario;
+use crate::solver::Scheme;
+
+/// Largest number of grid points of one sweep.
+pub const MAX_POINTS: u64 = 1_000_000;
+/// Largest number of solves (points x schemes) of one sweep.
+pub const MAX_SOLVES: u64 = 2_000_000;
+/// Largest number of per-slot values (solves x slots) of one sweep's arrays.
+pub const MAX_SLOT_VALUES: u64 = 50_000_000;
+/// Largest number of simulated symbols (solves x slots x trials) of one sweep.
+pub const MAX_SYMBOLS: f64 = 1e14;
+
+/// One axis: a scenario field by dotted TOML name and its values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    pub field: String,
+    /// The flag that set it (`--duration` or `--axis`), for error messages.
+    pub flag: String,
+    pub values: Vec<f64>,
+}
+
+/// The axes of a sweep (row-major: the last axis varies fastest) and its schemes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    pub axes: Vec<Axis>,
+    pub schemes: Vec<Scheme>,
+}
+
+/// Size of a sweep, checked against the bounds above.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Counts {
+    pub points: u64,
+    pub solves: u64,
+    pub slot_values: u64,
+    pub symbols: f64,
+}
+
+const GRID_FIELDS: &str = "--duration, --p-ave-dbm, --lambda, --axis, --scheme";
+
+fn too_big(what: &str, n: f64, max: f64) -> Error {
+    Error::input(
+        format!("sweep grid ({GRID_FIELDS})"),
+        format!("{n:.3e} {what}; allowed: at most {max:.0e} {what}"),
+    )
+}
+
+impl Grid {
+    /// Number of values per axis.
+    pub fn shape(&self) -> Vec<usize> {
+        self.axes.iter().map(|a| a.values.len()).collect()
+    }
+
+    /// Number of grid points (1 for a grid without axes).
+    pub fn points(&self) -> usize {
+        self.shape().iter().product()
+    }
+
+    /// The per-axis indices of point `k`.
+    pub fn multi_index(&self, mut k: usize) -> Vec<usize> {
+        let mut idx = vec![0; self.axes.len()];
+        for (i, a) in self.axes.iter().enumerate().rev() {
+            idx[i] = k % a.values.len();
+            k /= a.values.len();
+        }
+        idx
+    }
+
+    /// Check the size (computed in floating point, so it never overflows or
+    /// iterates) against MAX_POINTS, MAX_SOLVES, MAX_SLOT_VALUES, MAX_SYMBOLS.
+    pub fn check_size(&self, slots: u64, trials: u64) -> Result<Counts> {
+        let points: f64 = self.axes.iter().map(|a| a.values.len() as f64).product();
+        let solves = points * self.schemes.len() as f64;
+        let slot_values = solves * slots as f64;
+        let symbols = slot_values * trials as f64;
+        if points > MAX_POINTS as f64 {
+            return Err(too_big("grid points", points, MAX_POINTS as f64));
+        }
+        if solves > MAX_SOLVES as f64 {
+            return Err(too_big("solves", solves, MAX_SOLVES as f64));
+        }
+        if slot_values > MAX_SLOT_VALUES as f64 {
+            return Err(too_big(
+                "per-slot values",
+                slot_values,
+                MAX_SLOT_VALUES as f64,
+            ));
+        }
+        if symbols > MAX_SYMBOLS {
+            return Err(too_big("simulated symbols", symbols, MAX_SYMBOLS));
+        }
+        Ok(Counts {
+            points: points as u64,
+            solves: solves as u64,
+            slot_values: slot_values as u64,
+            symbols,
+        })
+    }
+
+    /// Check every axis: a known numeric field, given once, and every value
+    /// in the field's own range (set alone on `base`). A value that is valid
+    /// alone but not with the other axes' values makes a skipped point.
+    pub fn check_axes(&self, base: &Scenario) -> Result<()> {
+        for (i, a) in self.axes.iter().enumerate() {
+            check_field(base, &a.field).map_err(|e| with_flag(e, a))?;
+            if self.axes[..i].iter().any(|b| b.field == a.field) {
+                return Err(Error::input(
+                    &a.field,
+                    "is swept twice; allowed: one axis per field",
+                ));
+            }
+            for &v in &a.values {
+                let mut t = scenario_table(base)?;
+                field::set_field(&mut t, &a.field, v).map_err(|e| with_flag(e, a))?;
+                match field::scenario_from_table(t) {
+                    Err(Error::Input { field, message }) if field == a.field => {
+                        return Err(with_flag(Error::Input { field, message }, a));
+                    }
+                    Err(e @ Error::Internal(_)) => return Err(e),
+                    _ => {}
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The scenario of point `k`; an input error is the reason it is skipped.
+    pub fn scenario(&self, base: &toml::Table, k: usize) -> Result<Scenario> {
+        let mut t = base.clone();
+        for (a, i) in self.axes.iter().zip(self.multi_index(k)) {
+            field::set_field(&mut t, &a.field, a.values[i])?;
+        }
+        field::scenario_from_table(t)
+    }
+}
+
+/// Prefix the flag (`--duration (mobility.duration_s)`) to an input error's field.
+fn with_flag(e: Error, a: &Axis) -> Error {
+    match e {
+        Error::Input { field, message } if a.flag != "--axis" => Error::Input {
+            field: format!("{} ({field})", a.flag),
+            message,
+        },
+        Error::Input { field, message } => Error::Input {
+            field: format!("--axis {field}"),
+            message,
+        },
+        other => other,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn axis(field: &str, n: usize) -> Axis {
+        Axis {
+            field: field.into(),
+            flag: "--axis".into(),
+            values: (0..n).map(|k| k as f64).collect(),
+        }
+    }
+
+    #[test]
+    fn huge_grids_are_refused_without_iterating() {
+        let g = Grid {
+            axes: vec![
+                axis("mobility.duration_s", 10_000),
+                axis("power.p_ave_dbm", 10_000),
+                axis("power.lambda", 10_000),
+            ],
+            schemes: Scheme::ALL.to_vec(),
+        };
+        let e = g.check_size(100, 0).unwrap_err();
+        assert!(e.to_string().contains("at most 1e6 grid points"), "{e}");
+    }
+
+    #[test]
+    fn multi_index_is_row_major() {
+        let g = Grid {
+            axes: vec![axis("a.b", 3), axis("c.d", 4)],
+            schemes: vec![Scheme::Tdpc],
+        };
+        assert_eq!(g.multi_index(0), vec![0, 0]);
+        assert_eq!(g.multi_index(5), vec![1, 1]);
+        assert_eq!(g.multi_index(11), vec![2, 3]);
+    }
+}
