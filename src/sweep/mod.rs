@@ -24,6 +24,9 @@ pub const MAX_SLOT_VALUES: u64 = 50_000_000;
 /// Largest number of simulated symbols (solves x slots x trials) of one sweep.
 pub const MAX_SYMBOLS: f64 = 1e14;
 
+/// Points checked per axis value to tell an out-of-range value from a bad combination.
+const MAX_VALUE_CHECKS: usize = 10_000;
+
 /// One axis: a scenario field by dotted TOML name and its values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
@@ -122,12 +125,14 @@ impl Grid {
                     "is swept twice; allowed: one axis per field",
                 ));
             }
-            for &v in &a.values {
+            for (j, &v) in a.values.iter().enumerate() {
                 let mut t = scenario_table(base)?;
                 field::set_field(&mut t, &a.field, v).map_err(|e| with_flag(e, a))?;
                 match field::scenario_from_table(t) {
                     Err(Error::Input { field, message }) if field == a.field => {
-                        return Err(with_flag(Error::Input { field, message }, a));
+                        if self.invalid_everywhere(base, i, j)? {
+                            return Err(with_flag(Error::Input { field, message }, a));
+                        }
                     }
                     Err(e @ Error::Internal(_)) => return Err(e),
                     _ => {}
@@ -135,6 +140,41 @@ impl Grid {
             }
         }
         Ok(())
+    }
+
+    /// Whether value `j` of axis `i` makes every point with it (checked up to
+    /// MAX_VALUE_CHECKS of them) invalid, naming that axis's field: then it is
+    /// out of the field's range, not merely a bad combination (a skipped point).
+    fn invalid_everywhere(&self, base: &Scenario, i: usize, j: usize) -> Result<bool> {
+        let t = scenario_table(base)?;
+        let shape = self.shape();
+        let others: usize = shape
+            .iter()
+            .enumerate()
+            .filter(|&(a, _)| a != i)
+            .map(|(_, n)| n)
+            .product();
+        for m in 0..others.min(MAX_VALUE_CHECKS) {
+            // Row-major index over the other axes, with axis i fixed at j.
+            let (mut rest, mut k, mut stride) = (m, 0, 1);
+            for (a, &n) in shape.iter().enumerate().rev() {
+                let idx = if a == i {
+                    j
+                } else {
+                    let r = rest % n;
+                    rest /= n;
+                    r
+                };
+                k += idx * stride;
+                stride *= n;
+            }
+            match self.scenario(&t, k) {
+                Err(Error::Input { field, .. }) if field == self.axes[i].field => {}
+                Err(e @ Error::Internal(_)) => return Err(e),
+                _ => return Ok(false),
+            }
+        }
+        Ok(true)
     }
 
     /// The scenario of point `k`; an input error is the reason it is skipped.

@@ -27,7 +27,10 @@ fn number(field: &str, s: &str) -> Result<f64> {
 pub fn range_count(start: f64, stop: f64, step: f64) -> (f64, bool) {
     let q = (stop - start) / step;
     let r = q.round();
-    if (q - r).abs() <= COUNT_TOL * r.abs().max(1.0) {
+    // Relative 1e-9, plus the rounding of start and stop themselves (a few ulps
+    // of the larger, in units of step: 120:120.0000001:1e-8 has q = 10.0000008).
+    let ulps = 4.0 * f64::EPSILON * start.abs().max(stop.abs()) / step;
+    if (q - r).abs() <= COUNT_TOL * r.abs().max(1.0) + ulps {
         (r + 1.0, true)
     } else {
         (q.floor() + 1.0, false)

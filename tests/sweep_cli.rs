@@ -1,0 +1,334 @@
+//! `uavsec sweep`, `merge`, `compare` through the binary: bounds, ranges,
+//! axes, shards, resume, and the values against direct solves.
+
+use hdf5::types::FixedAscii;
+use std::path::Path;
+use std::process::{Command, Output};
+use uavsec::scenario::Scenario;
+use uavsec::solver::{Scheme, solve_scheme};
+
+fn uavsec(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_uavsec"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn ok(out: &Output) {
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "stdout: {}\nstderr: {}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn refused(args: &[&str], field: &str) {
+    let out = uavsec(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(err.contains(field), "{args:?}: {err}");
+}
+
+/// A small 2-D Eve-position sweep with the Monte Carlo.
+const EVE_GRID: [&str; 10] = [
+    "sweep",
+    "--axis",
+    "geometry.eve_xy_m.x=-200:200:100",
+    "--axis",
+    "geometry.eve_xy_m.y=-100,0,100",
+    "--scheme",
+    "JTDORA,TDPC",
+    "--slots",
+    "30",
+    "--quiet",
+];
+
+fn eve_sweep(dir: &Path, name: &str, extra: &[&str]) -> String {
+    let p = dir.join(name).to_str().unwrap().to_string();
+    let mut args: Vec<&str> = EVE_GRID.to_vec();
+    if !extra.contains(&"--trials") {
+        args.extend(["--trials", "1500"]);
+    }
+    args.extend_from_slice(extra);
+    args.extend(["--output", &p]);
+    let out = uavsec(&args);
+    ok(&out);
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("wrote"));
+    p
+}
+
+fn same(a: &str, b: &str) {
+    let out = uavsec(&["compare", a, b]);
+    ok(&out);
+}
+
+#[test]
+fn shards_and_threads_merge_to_the_unsharded_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let one = eve_sweep(dir.path(), "one.h5", &["--threads", "2"]);
+    same(&one, &eve_sweep(dir.path(), "t1.h5", &["--threads", "1"]));
+    for n in [3, 7] {
+        let shards: Vec<String> = (0..n)
+            .map(|k| {
+                eve_sweep(
+                    dir.path(),
+                    &format!("s{k}of{n}.h5"),
+                    &["--shard", &format!("{k}/{n}")],
+                )
+            })
+            .collect();
+        let merged = dir.path().join(format!("merged{n}.h5"));
+        let m = merged.to_str().unwrap();
+        let mut args = vec!["merge", m];
+        args.extend(shards.iter().map(|s| s.as_str()));
+        ok(&uavsec(&args));
+        same(&one, m);
+        // A shard alone is not the sweep; a missing shard or a repeated one is refused.
+        assert_eq!(
+            uavsec(&["compare", &one, &shards[0]]).status.code(),
+            Some(3)
+        );
+        let other = dir.path().join(format!("x{n}.h5"));
+        let x = other.to_str().unwrap();
+        refused(&["merge", x, &shards[0]], "points are in no shard");
+        refused(&["merge", x, &shards[0], &shards[0]], "also in");
+        assert!(!other.exists());
+    }
+    // Shards of a different sweep are refused, naming what differs.
+    let dir2 = dir.path().join("b");
+    std::fs::create_dir(&dir2).unwrap();
+    let a = eve_sweep(&dir2, "a.h5", &["--shard", "0/2"]);
+    let b = eve_sweep(&dir2, "b.h5", &["--shard", "1/2", "--seed", "5"]);
+    refused(
+        &["merge", dir2.join("m.h5").to_str().unwrap(), &a, &b],
+        "scenario_toml",
+    );
+    // Every point's numbers are real: finite, ASR > 0 where Eve is not at Bob.
+    let f = hdf5::File::open(&one).unwrap();
+    let g = f.group("sweep").unwrap();
+    let done = g.dataset("done").unwrap().read_raw::<u8>().unwrap();
+    assert!(done.iter().all(|&d| d == 1));
+    let emp = g
+        .dataset("asr_empirical")
+        .unwrap()
+        .read_raw::<f64>()
+        .unwrap();
+    assert!(emp.iter().all(|x| x.is_finite()));
+    assert_eq!(g.dataset("asr").unwrap().shape(), vec![5, 3, 2]);
+    assert_eq!(g.dataset("x").unwrap().shape(), vec![5, 3, 2, 30]);
+}
+
+#[test]
+fn values_match_direct_solves_and_invalid_points_are_skipped() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.h5");
+    let p = path.to_str().unwrap();
+    let out = uavsec(&[
+        "sweep",
+        "--duration",
+        "90,110",
+        "--lambda",
+        "0.5,0.9",
+        "--scheme",
+        "ANERA,TDPC",
+        "--quiet",
+        "--axis",
+        "geometry.start_xy_m.y=200,100",
+        "--output",
+        p,
+    ]);
+    ok(&out);
+    let f = hdf5::File::open(&path).unwrap();
+    let g = f.group("sweep").unwrap();
+    let asr = g.dataset("asr").unwrap();
+    assert_eq!(asr.shape(), vec![2, 2, 2, 2]);
+    let a = asr.read_raw::<f64>().unwrap();
+    let skipped = g.dataset("skipped").unwrap().read_raw::<u8>().unwrap();
+    let reasons = g
+        .dataset("skip_reason")
+        .unwrap()
+        .read_raw::<FixedAscii<200>>()
+        .unwrap();
+    for (k, &s) in skipped.iter().enumerate() {
+        let (d, l, y) = (k / 4, (k / 2) % 2, k % 2);
+        let mut sc = Scenario::paper();
+        sc.mobility.duration_s = [90.0, 110.0][d];
+        sc.power.lambda = [0.5, 0.9][l];
+        sc.geometry.start_xy_m[1] = [200.0, 100.0][y];
+        match sc.validate() {
+            // T = 90 s is below the minimum flight time from (50, 200) only.
+            Err(_) => {
+                assert_eq!(s, 1, "point {k}");
+                assert!(
+                    reasons[k].as_str().contains("duration"),
+                    "{}",
+                    reasons[k].as_str()
+                );
+            }
+            Ok(()) => {
+                assert_eq!(s, 0, "point {k}");
+                let sys = sc.system().unwrap();
+                let sol = solve_scheme(&sys, Scheme::Tdpc, (&sc.solver).into());
+                assert_eq!(a[k * 2 + 1], sol.asr, "point {k}");
+            }
+        }
+    }
+    assert!(skipped.contains(&1) && skipped.contains(&0));
+}
+
+#[test]
+fn bad_grids_are_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("x.h5");
+    let p = p.to_str().unwrap();
+    let huge = [
+        "sweep",
+        "--duration",
+        "100:10099:1",
+        "--p-ave-dbm",
+        "-200:99.97:0.03",
+        "--lambda",
+        "0:0.9999:0.0001",
+        "--output",
+        p,
+    ];
+    let t = std::time::Instant::now();
+    refused(&huge, "at most 1e6 grid points");
+    assert!(t.elapsed().as_secs_f64() < 5.0);
+    refused(
+        &["sweep", "--duration", "100:160", "--output", p],
+        "--duration",
+    );
+    refused(
+        &["sweep", "--duration", "90:100:5", "--output", p],
+        "--duration",
+    );
+    refused(
+        &["sweep", "--axis", "power.nope=1", "--output", p],
+        "power.nope",
+    );
+    refused(
+        &["sweep", "--axis", "geometry.eve_xy_m=1", "--output", p],
+        "geometry.eve_xy_m",
+    );
+    refused(
+        &["sweep", "--axis", "mobility.slots=10,20", "--output", p],
+        "mobility.slots",
+    );
+    refused(
+        &["sweep", "--axis", "geometry.height_m=0,100", "--output", p],
+        "geometry.height_m",
+    );
+    refused(
+        &[
+            "sweep",
+            "--axis",
+            "power.lambda=0.5",
+            "--lambda",
+            "0.1",
+            "--output",
+            p,
+        ],
+        "twice",
+    );
+    refused(
+        &["sweep", "--axis", "power.lambda", "--output", p],
+        "--axis",
+    );
+    refused(&["sweep", "--threads", "100000", "--output", p], "1..=256");
+    refused(&["sweep", "--threads", "0", "--output", p], "--threads");
+    refused(&["sweep", "--shard", "3/3", "--output", p], "--shard");
+    refused(&["sweep", "--trials", "10", "--output", p], "--trials");
+    assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
+}
+
+#[test]
+fn float_ranges_keep_their_stop() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("l.h5");
+    let p = path.to_str().unwrap();
+    ok(&uavsec(&[
+        "sweep",
+        "--lambda",
+        "0.09:1:0.07",
+        "--scheme",
+        "ANERA",
+        "--quiet",
+        "--output",
+        p,
+    ]));
+    let f = hdf5::File::open(&path).unwrap();
+    let l = f
+        .group("sweep")
+        .unwrap()
+        .dataset("power.lambda")
+        .unwrap()
+        .read_raw::<f64>()
+        .unwrap();
+    assert_eq!(l.len(), 14);
+    assert_eq!(*l.last().unwrap(), 1.0);
+    let out = uavsec(&[
+        "sweep",
+        "--duration",
+        "120:120.0000001:1e-8",
+        "--scheme",
+        "ANERA",
+        "--dry-run",
+    ]);
+    ok(&out);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("points 11\n"));
+}
+
+#[test]
+fn a_killed_sweep_resumes_to_the_same_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = std::time::Instant::now();
+    let full = eve_sweep(
+        dir.path(),
+        "full.h5",
+        &["--trials", "40000", "--threads", "1"],
+    );
+    let whole = t.elapsed();
+    let path = dir.path().join("killed.h5");
+    let p = path.to_str().unwrap();
+    let mut args: Vec<&str> = EVE_GRID.to_vec();
+    args.extend(["--trials", "40000", "--threads", "1", "--output", p]);
+    // Kill it part-way (HDF5's file lock keeps us from polling the file, and
+    // other tests share the cores): bisect the delay until some but not all
+    // points are done.
+    let (mut lo, mut hi) = (0.0, 1.5 * whole.as_secs_f64());
+    let mut n = 0;
+    for _ in 0..10 {
+        let _ = std::fs::remove_file(&path);
+        let delay = 0.5 * (lo + hi);
+        let mut child = Command::new(env!("CARGO_BIN_EXE_uavsec"))
+            .args(&args)
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_secs_f64(delay));
+        child.kill().unwrap(); // SIGKILL
+        child.wait().unwrap();
+        n = hdf5::File::open(&path)
+            .and_then(|f| f.group("sweep")?.dataset("done")?.read_raw::<u8>())
+            .map(|d| d.iter().filter(|&&x| x == 1).count())
+            .unwrap_or(0);
+        match n {
+            0 => lo = delay,
+            15 => hi = delay,
+            _ => break,
+        }
+    }
+    assert!(n >= 1 && n < 15, "killed after {n} of 15 points");
+    // Fresh output without --resume is refused; --resume with other arguments too.
+    refused(&args, "exists");
+    let mut other = args.clone();
+    other.extend(["--resume", "--seed", "9"]);
+    refused(&other, "different sweep");
+    let mut resume = args.clone();
+    resume.push("--resume");
+    let out = uavsec(&resume);
+    ok(&out);
+    same(&full, p);
+}
