@@ -320,7 +320,7 @@ fn a_killed_sweep_resumes_to_the_same_data() {
             _ => break,
         }
     }
-    assert!(n >= 1 && n < 15, "killed after {n} of 15 points");
+    assert!((1..15).contains(&n), "killed after {n} of 15 points");
     // Fresh output without --resume is refused; --resume with other arguments too.
     refused(&args, "exists");
     let mut other = args.clone();

@@ -129,10 +129,10 @@ impl Grid {
                 let mut t = scenario_table(base)?;
                 field::set_field(&mut t, &a.field, v).map_err(|e| with_flag(e, a))?;
                 match field::scenario_from_table(t) {
-                    Err(Error::Input { field, message }) if field == a.field => {
-                        if self.invalid_everywhere(base, i, j)? {
-                            return Err(with_flag(Error::Input { field, message }, a));
-                        }
+                    Err(Error::Input { field, message })
+                        if field == a.field && self.invalid_everywhere(base, i, j)? =>
+                    {
+                        return Err(with_flag(Error::Input { field, message }, a));
                     }
                     Err(e @ Error::Internal(_)) => return Err(e),
                     _ => {}
