@@ -1,5 +1,6 @@
 //! Input and output: scenario files, provenance, HDF5.
 
+pub mod dimscale;
 pub mod hdf5_file;
 pub mod montecarlo_file;
 pub mod provenance;

@@ -5,6 +5,7 @@
 //! data only, then its `done` flag, then flushes, so a killed run leaves a file
 //! that `--resume` continues.
 
+use super::dimscale::{attach_scales, make_scale, write_reference_lists};
 use super::hdf5_file::{put_f64_dataset, put_str_attr, put_str_dataset, put_u64_attr};
 use crate::error::{Error, Result};
 use crate::solver::Solution;
@@ -185,6 +186,12 @@ pub fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
         .with_data(&slot)
         .create("slot")
         .map_err(h5err("slot"))?;
+    let mut scales: Vec<&str> = axes.clone();
+    scales.extend(["scheme", "slot"]);
+    for s in &scales {
+        make_scale(&g, s)?;
+    }
+    let mut uses = Vec::new();
     for var in vars(h.trials > 0) {
         let (shape, dims) = var_dims(h.grid, var.per, h.slots);
         let ds = match var.kind {
@@ -201,7 +208,10 @@ pub fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
             put_str_attr(&ds, "_Encoding", "utf-8")?;
         }
         put_str_attr(&ds, "axes", &dims.join(","))?;
+        attach_scales(&g, var.name, &dims)?;
+        uses.push((var.name.to_string(), dims));
     }
+    write_reference_lists(&g, &uses)?;
     Ok(g)
 }
 
