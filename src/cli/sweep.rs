@@ -118,6 +118,8 @@ struct Plan {
     mc: Option<SimConfig>,
     shard: (u64, u64),
     counts: Counts,
+    /// max_iterations + 1 over the base and any solver.max_iterations axis.
+    history_length: usize,
 }
 
 fn plan(a: &SweepArgs) -> Result<Plan> {
@@ -128,7 +130,16 @@ fn plan(a: &SweepArgs) -> Result<Plan> {
     let grid = grid(a, &base)?;
     let mc = mc_config(a, &base)?;
     let shard = shard(a)?;
-    let counts = grid.check_size(base.mobility.slots, mc.as_ref().map_or(0, |c| c.trials))?;
+    let history_length = grid
+        .axes
+        .iter()
+        .filter(|a| a.field == "solver.max_iterations")
+        .flat_map(|a| a.values.iter().copied())
+        .fold(base.solver.max_iterations as f64, f64::max)
+        .min(1e6) as usize
+        + 1;
+    let trials = mc.as_ref().map_or(0, |c| c.trials);
+    let counts = grid.check_size(base.mobility.slots, history_length as u64, trials)?;
     grid.check_axes(&base)?;
     Ok(Plan {
         base,
@@ -136,6 +147,7 @@ fn plan(a: &SweepArgs) -> Result<Plan> {
         mc,
         shard,
         counts,
+        history_length,
     })
 }
 
@@ -197,6 +209,7 @@ fn header<'a>(p: &'a Plan) -> SweepHeader<'a> {
     SweepHeader {
         grid: &p.grid,
         slots: p.base.mobility.slots as usize,
+        history_length: p.history_length,
         trials: p.mc.as_ref().map_or(0, |c| c.trials),
         batches: p.mc.as_ref().map_or(0, |c| c.batches),
         scenario_toml: p.base.to_toml(),
@@ -319,13 +332,13 @@ fn sweep(a: &SweepArgs, p: &Plan) -> Result<i32> {
         .collect();
     let table = scenario_table(&p.base)?;
     let bar = progress_bar(pending.len() as u64, "grid points", a.quiet);
-    let (slots, mc) = (p.base.mobility.slots as usize, p.mc.is_some());
+    let h = header(p);
     let (mut finished, mut skipped) = (0usize, 0usize);
     run_points(
         &pending,
         |k| compute_point(&table, &p.grid, k, p.mc.as_ref()),
         |r| {
-            write_point(&f, &p.grid, slots, mc, &r)?;
+            write_point(&f, &h, &r)?;
             finished += 1;
             skipped += usize::from(matches!(r.outcome, Outcome::Skipped(_)));
             bar.inc(1);

@@ -27,6 +27,8 @@ pub enum Per {
     Point,
     Scheme,
     Slot,
+    /// Per BCD iteration (the convergence history).
+    Iteration,
 }
 
 /// Element type of an array.
@@ -57,7 +59,7 @@ const fn v(name: &'static str, kind: Kind, per: Per, units: &'static str) -> Var
 }
 
 /// The solver's arrays, then the Monte Carlo's (with `--trials`).
-pub const SOLVE_VARS: [Var; 15] = [
+pub const SOLVE_VARS: [Var; 16] = [
     v("done", Kind::U8, Per::Point, "1"),
     v("skipped", Kind::U8, Per::Point, "1"),
     v("skip_reason", Kind::Skip, Per::Point, ""),
@@ -73,6 +75,7 @@ pub const SOLVE_VARS: [Var; 15] = [
     v("pa", Kind::F64, Per::Slot, "W"),
     v("pb", Kind::F64, Per::Slot, "W"),
     v("alpha", Kind::F64, Per::Slot, "1"),
+    v("history", Kind::F64, Per::Iteration, "bit/s/Hz"),
 ];
 pub const MC_VARS: [Var; 6] = [
     v("asr_empirical", Kind::F64, Per::Scheme, "bit/s/Hz"),
@@ -115,8 +118,14 @@ fn axis_units(field: &str) -> &'static str {
     .map_or("1", |(_, u)| u)
 }
 
-/// Shape and dimension names of `var` in a sweep over `grid` with `slots` slots.
-pub fn var_dims(grid: &Grid, per: Per, slots: usize) -> (Vec<usize>, Vec<String>) {
+/// Shape and dimension names of `var` in a sweep over `grid` with `slots`
+/// slots and convergence histories of `iterations` entries.
+pub fn var_dims(
+    grid: &Grid,
+    per: Per,
+    slots: usize,
+    iterations: usize,
+) -> (Vec<usize>, Vec<String>) {
     let mut shape = grid.shape();
     let mut names: Vec<String> = grid.axes.iter().map(|a| a.field.clone()).collect();
     if per != Per::Point {
@@ -126,6 +135,10 @@ pub fn var_dims(grid: &Grid, per: Per, slots: usize) -> (Vec<usize>, Vec<String>
     if per == Per::Slot {
         shape.push(slots);
         names.push("slot".into());
+    }
+    if per == Per::Iteration {
+        shape.push(iterations);
+        names.push("iteration".into());
     }
     (shape, names)
 }
@@ -139,11 +152,12 @@ fn create_var<T: H5Type>(g: &Group, name: &str, shape: &[usize]) -> Result<Datas
 }
 
 /// What identifies a sweep: the attributes `merge` and `--resume` compare.
-pub const IDENTITY_ATTRS: [&str; 7] = [
+pub const IDENTITY_ATTRS: [&str; 8] = [
     "uavsec_version",
     "axes",
     "schemes",
     "slots",
+    "history_length",
     "trials",
     "batches",
     "scenario_toml",
@@ -153,6 +167,8 @@ pub const IDENTITY_ATTRS: [&str; 7] = [
 pub struct SweepHeader<'a> {
     pub grid: &'a Grid,
     pub slots: usize,
+    /// Entries of each convergence history (max_iterations + 1).
+    pub history_length: usize,
     pub trials: u64,
     pub batches: u32,
     pub scenario_toml: String,
@@ -171,6 +187,7 @@ pub fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
     let names: Vec<&str> = h.grid.schemes.iter().map(|s| s.name()).collect();
     put_str_attr(&g, "schemes", &names.join(","))?;
     put_u64_attr(&g, "slots", h.slots as u64)?;
+    put_u64_attr(&g, "history_length", h.history_length as u64)?;
     put_u64_attr(&g, "trials", h.trials)?;
     put_u64_attr(&g, "batches", u64::from(h.batches))?;
     put_u64_attr(&g, "seed", h.seed)?;
@@ -186,14 +203,19 @@ pub fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
         .with_data(&slot)
         .create("slot")
         .map_err(h5err("slot"))?;
+    let iteration: Vec<u64> = (0..h.history_length as u64).collect();
+    g.new_dataset_builder()
+        .with_data(&iteration)
+        .create("iteration")
+        .map_err(h5err("iteration"))?;
     let mut scales: Vec<&str> = axes.clone();
-    scales.extend(["scheme", "slot"]);
+    scales.extend(["scheme", "slot", "iteration"]);
     for s in &scales {
         make_scale(&g, s)?;
     }
     let mut uses = Vec::new();
     for var in vars(h.trials > 0) {
-        let (shape, dims) = var_dims(h.grid, var.per, h.slots);
+        let (shape, dims) = var_dims(h.grid, var.per, h.slots, h.history_length);
         let ds = match var.kind {
             Kind::F64 => create_var::<f64>(&g, var.name, &shape)?,
             Kind::U64 => create_var::<u64>(&g, var.name, &shape)?,
@@ -284,8 +306,24 @@ fn slot_values(sols: &[Solution], name: &str) -> Vec<f64> {
         .collect()
 }
 
+/// The true ASR per iteration, padded with the final value to `len` entries
+/// (the `iterations` array says where each run stopped).
+fn history_values(sols: &[Solution], len: usize) -> Vec<f64> {
+    sols.iter()
+        .flat_map(|s| {
+            let h = &s.history;
+            (0..len).map(move |k| {
+                h.get(k.min(h.len().saturating_sub(1)))
+                    .copied()
+                    .unwrap_or(s.asr)
+            })
+        })
+        .collect()
+}
+
 /// Write one finished point, then its `done` flag, then flush the file.
-pub fn write_point(f: &File, grid: &Grid, slots: usize, mc: bool, r: &PointResult) -> Result<()> {
+pub fn write_point(f: &File, h: &SweepHeader, r: &PointResult) -> Result<()> {
+    let (grid, slots, mc) = (h.grid, h.slots, h.trials > 0);
     let g = f.group("sweep").map_err(h5err("sweep"))?;
     let idx = grid.multi_index(r.index);
     let ns = grid.schemes.len();
@@ -311,6 +349,10 @@ pub fn write_point(f: &File, grid: &Grid, slots: usize, mc: bool, r: &PointResul
                         &[ns, slots],
                         slot_values(sols, var.name),
                     )?,
+                    (Kind::F64, Per::Iteration) => {
+                        let n = h.history_length;
+                        put(&g, var.name, &idx, &[ns, n], history_values(sols, n))?
+                    }
                     (Kind::U64, _) => put(&g, var.name, &idx, &[ns], count_values(sols, var.name))?,
                     (Kind::Stop, _) => {
                         let v = sols.iter().map(|s| fixed::<64>(&s.stop.label())).collect();

@@ -207,6 +207,7 @@ pub fn merge_shards(out: &Path, force: bool, paths: &[PathBuf]) -> Result<usize>
     let header = SweepHeader {
         grid: &grid,
         slots: num("slots")? as usize,
+        history_length: num("history_length")? as usize,
         trials,
         batches: num("batches")? as u32,
         scenario_toml: attr_text(g0, "scenario_toml")?,

@@ -83,12 +83,13 @@ impl Grid {
     }
 
     /// Check the size (computed in floating point, so it never overflows or
-    /// iterates) against MAX_POINTS, MAX_SOLVES, MAX_SLOT_VALUES, MAX_SYMBOLS.
-    pub fn check_size(&self, slots: u64, trials: u64) -> Result<Counts> {
+    /// iterates) against MAX_POINTS, MAX_SOLVES, MAX_SLOT_VALUES (per-slot and
+    /// per-iteration arrays alike), MAX_SYMBOLS.
+    pub fn check_size(&self, slots: u64, history: u64, trials: u64) -> Result<Counts> {
         let points: f64 = self.axes.iter().map(|a| a.values.len() as f64).product();
         let solves = points * self.schemes.len() as f64;
-        let slot_values = solves * slots as f64;
-        let symbols = slot_values * trials as f64;
+        let slot_values = solves * slots.max(history) as f64;
+        let symbols = solves * slots as f64 * trials as f64;
         if points > MAX_POINTS as f64 {
             return Err(too_big("grid points", points, MAX_POINTS as f64));
         }
@@ -224,7 +225,7 @@ mod tests {
             ],
             schemes: Scheme::ALL.to_vec(),
         };
-        let e = g.check_size(100, 0).unwrap_err();
+        let e = g.check_size(100, 101, 0).unwrap_err();
         assert!(e.to_string().contains("at most 1e6 grid points"), "{e}");
     }
 
