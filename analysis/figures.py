@@ -3,18 +3,26 @@
 
     python analysis/figures.py sweep.h5 run.h5 --out figures/
 
+    python analysis/figures.py sweep.h5 run.h5 --map map.h5 --out figures/
+
 sweep.h5: `uavsec sweep --duration 100:160:10 --p-ave-dbm -5,0,5,10 --lambda 0.5,0.9 --output sweep.h5`
 run.h5:   `uavsec simulate --trials 1e5 --scheme all --output run.h5`
+map.h5:   `uavsec sweep --axis geometry.eve_xy_m.x=-200:200:10 --axis geometry.eve_xy_m.y=-200:200:10 --output map.h5`
 
 Figures (PNG): convergence (paper Fig. 2), trajectories (Fig. 3), ASR vs T
-(Fig. 4), ASR vs P_ave (Fig. 5), Monte Carlo vs analytic per slot, and the
-joint-Eve secrecy loss against eta.
+(Fig. 4), ASR vs P_ave (Fig. 5), Monte Carlo vs analytic per slot, the
+joint-Eve secrecy loss against eta, and (with --map) the secrecy map: ASR over
+Eve's position.
+
+Sweep arrays are indexed by the axes named in the `axes` attribute of
+/sweep (dotted scenario fields), then scheme, then slot or iteration.
 """
 from __future__ import annotations
 
 import argparse
 import os
 import sys
+import warnings
 
 import h5py
 import matplotlib
@@ -47,6 +55,24 @@ def _scenario_attr(f: h5py.File, name: str, default=None):
     return default
 
 
+DURATION, POWER, LAMBDA = "mobility.duration_s", "power.p_ave_dbm", "power.lambda"
+
+
+def _axes(g) -> list[str]:
+    return [a for a in g.attrs["axes"].split(",") if a]
+
+
+def _pick(g, var: str, want: dict[str, float], keep: str | None = None) -> np.ndarray:
+    """`var` with every axis but `keep` fixed at the value nearest `want` (default: the first)."""
+    idx = []
+    for a in _axes(g):
+        if a == keep:
+            idx.append(slice(None))
+        else:
+            idx.append(_nearest(g[a][()], want[a]) if a in want else 0)
+    return g[var][tuple(idx)]
+
+
 def _save(fig, out: str, name: str) -> str:
     path = os.path.join(out, name)
     fig.tight_layout()
@@ -57,19 +83,18 @@ def _save(fig, out: str, name: str) -> str:
 
 def fig_asr_vs_duration(sweep: h5py.File, out: str) -> str:
     g = sweep["sweep"]
-    t = g["duration_s"][()]
+    t = g[DURATION][()]
     names = _names(g["scheme"])
-    asr = g["asr"][()]
-    ip = _nearest(g["p_ave_dbm"][()], 0.0)
-    il = _nearest(g["lambda"][()], 0.5)
+    want = {POWER: 0.0, LAMBDA: 0.5}
+    asr = _pick(g, "asr", want, keep=DURATION)
     fig, ax = plt.subplots(figsize=(6, 4))
     for k, name in enumerate(names):
-        ax.plot(t, asr[:, ip, il, k], label=name, **SCHEME_STYLE.get(name, {}))
+        ax.plot(t, asr[:, k], label=name, **SCHEME_STYLE.get(name, {}))
     ax.set_xlabel("mission time T (s)")
     ax.set_ylabel("ASR (bit/s/Hz)")
-    ax.set_title(
-        f"ASR vs mission time (P_ave = {g['p_ave_dbm'][ip]:g} dBm, lambda = {g['lambda'][il]:g})"
-    )
+    p = g[POWER][_nearest(g[POWER][()], 0.0)]
+    lam = g[LAMBDA][_nearest(g[LAMBDA][()], 0.5)]
+    ax.set_title(f"ASR vs mission time (P_ave = {p:g} dBm, lambda = {lam:g})")
     ax.grid(True, alpha=0.3)
     ax.legend()
     return _save(fig, out, "asr_vs_duration.png")
@@ -77,22 +102,22 @@ def fig_asr_vs_duration(sweep: h5py.File, out: str) -> str:
 
 def fig_asr_vs_power(sweep: h5py.File, out: str) -> str:
     g = sweep["sweep"]
-    p = g["p_ave_dbm"][()]
-    lam = g["lambda"][()]
+    p = g[POWER][()]
+    lam = g[LAMBDA][()]
     names = _names(g["scheme"])
-    asr = g["asr"][()]
-    it = _nearest(g["duration_s"][()], 120.0)
+    t = g[DURATION][_nearest(g[DURATION][()], 120.0)]
     fig, ax = plt.subplots(figsize=(6, 4))
     for il, l in enumerate(lam):
         ls = "-" if il == 0 else "--"
+        asr = _pick(g, "asr", {DURATION: 120.0, LAMBDA: l}, keep=POWER)
         for k, name in enumerate(names):
             if name == "TDPC" and il > 0:
                 continue  # TDPC does not depend on lambda
             label = name if name == "TDPC" else f"{name}, lambda={l:g}"
-            ax.plot(p, asr[it, :, il, k], ls, label=label, **SCHEME_STYLE.get(name, {}))
+            ax.plot(p, asr[:, k], ls, label=label, **SCHEME_STYLE.get(name, {}))
     ax.set_xlabel("average network power P_ave (dBm)")
     ax.set_ylabel("ASR (bit/s/Hz)")
-    ax.set_title(f"ASR vs P_ave (T = {g['duration_s'][it]:g} s)")
+    ax.set_title(f"ASR vs P_ave (T = {t:g} s)")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
     return _save(fig, out, "asr_vs_power.png")
@@ -100,22 +125,21 @@ def fig_asr_vs_power(sweep: h5py.File, out: str) -> str:
 
 def fig_trajectories(sweep: h5py.File, out: str) -> str:
     g = sweep["sweep"]
-    t = g["duration_s"][()]
+    t = g[DURATION][()]
     names = _names(g["scheme"])
-    x, y = g["x"][()], g["y"][()]
-    ip = _nearest(g["p_ave_dbm"][()], 0.0)
-    il = _nearest(g["lambda"][()], 0.5)
     kj = names.index("JTDORA") if "JTDORA" in names else 0
     kb = names.index("ANERA") if "ANERA" in names else None
     bob = _scenario_attr(sweep, "geometry.bob_xy_m", [0.0, 0.0])
     eve = _scenario_attr(sweep, "geometry.eve_xy_m", [100.0, 0.0])
     fig, ax = plt.subplots(figsize=(5.5, 6))
     for j, want in enumerate([100.0, 110.0, 120.0, 140.0]):
-        it = _nearest(t, want)
+        at = {DURATION: want, POWER: 0.0, LAMBDA: 0.5}
+        x, y = _pick(g, "x", at), _pick(g, "y", at)
+        tt = t[_nearest(t, want)]
         c = f"C{j}"
-        ax.plot(x[it, ip, il, kj], y[it, ip, il, kj], "-", color=c, label=f"JTDORA, T={t[it]:g} s")
+        ax.plot(x[kj], y[kj], "-", color=c, label=f"JTDORA, T={tt:g} s")
         if kb is not None:
-            ax.plot(x[it, ip, il, kb], y[it, ip, il, kb], ":", color=c, label=f"baseline, T={t[it]:g} s")
+            ax.plot(x[kb], y[kb], ":", color=c, label=f"baseline, T={tt:g} s")
     ax.plot(*bob, "k^", ms=10, label="Bob")
     ax.plot(*eve, "rx", ms=10, mew=2, label="Eve")
     ax.set_xlabel("x (m)")
@@ -140,11 +164,10 @@ def fig_convergence(run: h5py.File, sweep: h5py.File, out: str) -> str:
     names = _names(sw["scheme"])
     if "history" in sw and "JTDORA" in names:
         k = names.index("JTDORA")
-        ip = _nearest(sw["p_ave_dbm"][()], 0.0)
-        il = _nearest(sw["lambda"][()], 0.5)
-        for it, tt in enumerate(sw["duration_s"][()]):
-            n = int(sw["iterations"][it, ip, il, k])
-            h = sw["history"][it, ip, il, k, : n + 1]
+        for tt in sw[DURATION][()]:
+            at = {DURATION: tt, POWER: 0.0, LAMBDA: 0.5}
+            n = int(_pick(sw, "iterations", at)[k])
+            h = _pick(sw, "history", at)[k, : n + 1]
             ax2.plot(np.arange(n + 1), h, marker="o", ms=3, label=f"T = {tt:g} s")
     ax2.set_title("JTDORA for several mission times")
     for ax in (ax1, ax2):
@@ -154,6 +177,58 @@ def fig_convergence(run: h5py.File, sweep: h5py.File, out: str) -> str:
         ax.legend(fontsize=7)
     fig.suptitle("Convergence of the true ASR")
     return _save(fig, out, "convergence.png")
+
+
+def fig_secrecy_map(m: h5py.File, out: str) -> str:
+    """ASR over Eve's position (a 2-D sweep over geometry.eve_xy_m.x/.y)."""
+    g = m["sweep"]
+    ax_x, ax_y = "geometry.eve_xy_m.x", "geometry.eve_xy_m.y"
+    axes = _axes(g)
+    if sorted(axes) != sorted([ax_x, ax_y]):
+        raise ValueError(f"secrecy map needs axes {ax_x} and {ax_y}; the file has {axes}")
+    names = _names(g["scheme"])
+    asr = g["asr"][()].astype(float)
+    bad = (g["skipped"][()] == 1) | (g["done"][()] == 0)
+    if axes[0] != ax_x:  # arrays as [x, y, ...]
+        asr, bad = np.swapaxes(asr, 0, 1), bad.T
+    asr[bad] = np.nan
+    xs, ys = g[ax_x][()], g[ax_y][()]
+    kj = names.index("JTDORA")
+    bench = [k for k, n in enumerate(names) if n != "JTDORA"]
+    with np.errstate(invalid="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # the skipped point (Eve at Bob) is all-NaN
+        best = np.nanmax(asr[..., bench], axis=-1) if bench else np.full(asr.shape[:2], np.nan)
+    bob = _scenario_attr(m, "geometry.bob_xy_m", [0.0, 0.0])
+    eve = _scenario_attr(m, "geometry.eve_xy_m", [100.0, 0.0])
+    start = _scenario_attr(m, "geometry.start_xy_m", [50.0, 200.0])
+    end = _scenario_attr(m, "geometry.end_xy_m", [50.0, -200.0])
+    ix, iy = _nearest(xs, eve[0]), _nearest(ys, eve[1])
+    tx = g["x"][ix, iy, kj] if axes[0] == ax_x else g["x"][iy, ix, kj]
+    ty = g["y"][ix, iy, kj] if axes[0] == ax_x else g["y"][iy, ix, kj]
+    panels = [(asr[..., kj], "JTDORA ASR", "viridis")]
+    if bench:
+        panels.append((best, "best benchmark ASR (" + ", ".join(names[k] for k in bench) + ")", "viridis"))
+    if "TDPC" in names:
+        panels.append((asr[..., kj] - asr[..., names.index("TDPC")], "JTDORA - TDPC (> 0: where AN pays)", "RdBu_r"))
+    fig, axs = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 4.8), squeeze=False)
+    vmax = np.nanmax([np.nanmax(p[0]) for p in panels[:2]])
+    for ax, (z, title, cmap) in zip(axs[0], panels):
+        span = float(np.nanmax(np.abs(z)))
+        lim = dict(vmin=0.0, vmax=vmax) if cmap == "viridis" else dict(vmin=-span, vmax=span)
+        im = ax.pcolormesh(xs, ys, z.T, shading="nearest", cmap=cmap, **lim)
+        fig.colorbar(im, ax=ax, label="bit/s/Hz")
+        ax.plot(tx, ty, "w-", lw=1.5, label="JTDORA trajectory (nominal Eve)")
+        ax.plot(*bob, "k^", ms=9, mfc="w", label="Bob")
+        ax.plot(*eve, "wx", ms=9, mew=2, label="nominal Eve")
+        ax.plot(*start, "wo", ms=6, label="start")
+        ax.plot(*end, "ws", ms=6, label="end")
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("Eve x (m)")
+        ax.set_ylabel("Eve y (m)")
+        ax.set_aspect("equal")
+    axs[0, 0].legend(fontsize=6, loc="lower left")
+    fig.suptitle("Secrecy map: ASR over Eve's position")
+    return _save(fig, out, "secrecy_map.png")
 
 
 def fig_montecarlo(run: h5py.File, out: str) -> str | None:
@@ -214,6 +289,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("sweep", help="HDF5 file from `uavsec sweep`")
     ap.add_argument("run", help="HDF5 file from `uavsec simulate` (or `uavsec solve`)")
     ap.add_argument("--out", default="figures", help="output directory for the PNGs")
+    ap.add_argument("--map", help="HDF5 file from a 2-D Eve-position sweep (secrecy map)")
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     made = []
@@ -232,6 +308,9 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{a.run}: no Monte-Carlo data; skipping {f.__name__}", file=sys.stderr)
             else:
                 made.append(p)
+    if a.map:
+        with h5py.File(a.map, "r") as m:
+            made.append(fig_secrecy_map(m, a.out))
     for p in made:
         print(p)
     return 0

@@ -70,14 +70,61 @@ def test_sweep_layout(files):
     sweep, _ = files
     with h5py.File(sweep, "r") as f:
         g = f["sweep"]
+        assert int(g.attrs["layout_version"]) == 2
         assert list(g["scheme"].asstr()[()]) == SCHEMES
         assert g["asr"].shape == (4, 3, 2, 5)
-        assert g["asr"].attrs["axes"] == "duration_s,p_ave_dbm,lambda,scheme"
+        assert g["asr"].attrs["axes"] == "mobility.duration_s,power.p_ave_dbm,power.lambda,scheme"
+        assert np.all(g["done"][()] == 1)
         assert np.all(g["asr"][()] >= 0)
         # JTDORA is never below the AN benchmarks.
         a = g["asr"][()]
         for k in (1, 2, 3):
             assert np.all(a[..., 0] >= a[..., k] - 1e-12)
+
+
+@pytest.fixture(scope="module")
+def eve_map(tmp_path_factory):
+    d = tmp_path_factory.mktemp("map")
+    m = d / "map.h5"
+    run("sweep", "--axis", "geometry.eve_xy_m.x=-200:200:100", "--axis", "geometry.eve_xy_m.y=-200:200:200",
+        "--slots", "30", "--trials", "1500", "--quiet", "--output", str(m))
+    return m
+
+
+def test_xarray_opens_the_sweep_with_named_dimensions(eve_map):
+    xr = pytest.importorskip("xarray")
+    with xr.open_dataset(eve_map, group="sweep", engine="h5netcdf") as ds:
+        x, y = "geometry.eve_xy_m.x", "geometry.eve_xy_m.y"
+        assert ds["asr"].dims == (x, y, "scheme")
+        assert ds["x"].dims == (x, y, "scheme", "slot")
+        assert ds["history"].dims == (x, y, "scheme", "iteration")
+        assert ds["done"].dims == (x, y)
+        assert list(ds[x].values) == [-200.0, -100.0, 0.0, 100.0, 200.0]
+        assert list(ds[y].values) == [-200.0, 0.0, 200.0]
+        assert list(ds["scheme"].values) == SCHEMES
+        assert ds.sizes["slot"] == 30
+        assert ds["iterations"].dtype.kind == "u" and ds["trajectory_failures"].dtype.kind == "u"
+        assert ds["stop_reason"].shape == (5, 3, 5)
+        assert isinstance(ds["stop_reason"].values[0, 0, 0], str)
+        assert ds["stop_reason"].sel({x: 100.0, y: 0.0, "scheme": "JTDORA"}).item() != ""
+        # Eve at Bob (0, 0) is the one skipped point, with its reason as a string.
+        assert int(ds["skipped"].sum()) == 1
+        assert "Bob" in ds["skip_reason"].sel({x: 0.0, y: 0.0}).item()
+        a = ds["asr"].sel({x: 100.0, y: 0.0})
+        assert np.all(np.isfinite(a.values)) and np.all(a.values > 0)
+        assert np.all(np.isfinite(ds["asr_empirical"].values))
+
+
+def test_secrecy_map_figure(eve_map, tmp_path):
+    out = tmp_path / "figs"
+    out.mkdir()
+    sys.path.insert(0, str(ROOT / "analysis"))
+    import figures  # noqa: E402
+
+    with h5py.File(eve_map, "r") as m:
+        p = Path(figures.fig_secrecy_map(m, str(out)))
+    assert p.exists() and p.stat().st_size > 10_000
+    assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_figures_make_every_png(files, tmp_path):
