@@ -67,7 +67,8 @@ fn range_values(field: &str, text: &str, a: f64, b: f64, h: f64) -> Result<Vec<f
     Ok(v)
 }
 
-/// Parse `start:stop:step` (stop included when within rounding) or a comma list.
+/// Parse `start:stop:step` (stop included when within rounding) or a comma list
+/// (docs/hdf5-layout.md, "Axis values").
 pub fn parse_axis(field: &str, text: &str) -> Result<Vec<f64>> {
     let values = if text.contains(':') {
         let parts: Vec<&str> = text.split(':').collect();
