@@ -278,7 +278,31 @@ fn float_ranges_keep_their_stop() {
         "--dry-run",
     ]);
     ok(&out);
-    assert!(String::from_utf8_lossy(&out.stdout).contains("points 11\n"));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("points 11\n") && text.contains("solves 11\n"),
+        "{text}"
+    );
+    assert!(text.contains("estimated_seconds "), "{text}");
+    // A dry run touches no file, even with --output.
+    let q = dir.path().join("dry.h5");
+    let out = uavsec(&[
+        "sweep",
+        "--trials",
+        "1e4",
+        "--shard",
+        "1/4",
+        "--dry-run",
+        "--output",
+        q.to_str().unwrap(),
+    ]);
+    ok(&out);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("simulated_symbols 5.000000e6\n") && text.contains("shard_points 0\n"),
+        "{text}"
+    );
+    assert!(!q.exists());
 }
 
 #[test]

@@ -170,36 +170,55 @@ fn shard_points(p: &Plan) -> Vec<usize> {
     (k as usize..p.grid.points()).step_by(n as usize).collect()
 }
 
-/// Print the size and a time estimate from solving (and simulating) the first point.
+/// Seconds to solve, and to simulate with `cal` trials, one point that is not
+/// skipped (the first of up to five of the shard's points).
+fn calibrate(p: &Plan, pts: &[usize], cal: Option<&SimConfig>) -> Result<(f64, f64)> {
+    let table = scenario_table(&p.base)?;
+    for &k in pts.iter().take(5) {
+        let t0 = Instant::now();
+        if let Outcome::Skipped(_) = compute_point(&table, &p.grid, k, None)?.outcome {
+            continue;
+        }
+        let solve = t0.elapsed().as_secs_f64();
+        let Some(cal) = cal else {
+            return Ok((solve, 0.0));
+        };
+        let t1 = Instant::now();
+        compute_point(&table, &p.grid, k, Some(cal))?;
+        return Ok((solve, (t1.elapsed().as_secs_f64() - solve).max(0.0)));
+    }
+    Ok((0.0, 0.0))
+}
+
+/// Print the size (grid and this shard) and a time estimate from a short
+/// calibration: one point solved, and simulated with at most 2e4 trials.
 fn dry_run(p: &Plan) -> Result<i32> {
     let pts = shard_points(p);
-    let table = scenario_table(&p.base)?;
-    let t0 = Instant::now();
-    let cal_mc = p.mc.as_ref().map(|c| SimConfig {
-        trials: c.trials.min(20_000).max(3 * c.batches as u64),
+    let cal = p.mc.as_ref().map(|c| SimConfig {
+        trials: c.trials.min(20_000),
         ..c.clone()
     });
-    if let Some(&k) = pts.first() {
-        compute_point(&table, &p.grid, k, cal_mc.as_ref())?;
-    }
-    let per_point = t0.elapsed().as_secs_f64();
+    let (solve, mc) = calibrate(p, &pts, cal.as_ref())?;
     let scale =
         p.mc.as_ref()
-            .zip(cal_mc.as_ref())
-            .map_or(1.0, |(c, k)| c.trials as f64 / k.trials as f64);
+            .zip(cal.as_ref())
+            .map_or(0.0, |(c, k)| c.trials as f64 / k.trials as f64);
     let cores = rayon::current_num_threads() as f64;
     let share = pts.len() as f64 / p.counts.points.max(1) as f64;
-    let est = per_point * pts.len() as f64 * scale.max(1.0) / cores;
+    let est = (solve + mc * scale) * pts.len() as f64 / cores;
     emit(&format!(
-        "points {}\nsolves {}\nsimulated_symbols {:.6e}\nshard {}/{} ({} points)\nthreads {}\ncalibration_point_seconds {:.3}\nestimated_seconds {:.1}\n",
+        "points {}\nsolves {}\nsimulated_symbols {:.6e}\nshard {}/{}\nshard_points {}\nshard_solves {}\nshard_simulated_symbols {:.6e}\nthreads {}\ncalibration_solve_seconds {:.3}\ncalibration_simulate_seconds {:.3}\nestimated_seconds {:.1}\n",
         p.counts.points,
         p.counts.solves,
-        p.counts.symbols * share,
+        p.counts.symbols,
         p.shard.0,
         p.shard.1,
         pts.len(),
+        pts.len() * p.grid.schemes.len(),
+        p.counts.symbols * share,
         cores,
-        per_point,
+        solve,
+        mc * scale,
         est
     ))?;
     Ok(0)
