@@ -241,6 +241,10 @@ fn bad_grids_are_refused_before_any_work() {
     refused(&["sweep", "--threads", "0", "--output", p], "--threads");
     refused(&["sweep", "--shard", "3/3", "--output", p], "--shard");
     refused(&["sweep", "--trials", "10", "--output", p], "--trials");
+    refused(
+        &["sweep", "--seed", "9223372036854775808", "--output", p],
+        "seed",
+    );
     assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
 }
 
