@@ -95,13 +95,13 @@ fn merge_values<T: H5Type + Clone>(
     owner: &[usize],
     block: usize,
 ) -> Result<Vec<T>> {
-    let data = parts
-        .iter()
-        .map(|d| d.read_raw::<T>().map_err(h5err("read")))
-        .collect::<Result<Vec<_>>>()?;
-    let mut out = data[0].clone();
-    for (k, &s) in owner.iter().enumerate() {
-        out[k * block..(k + 1) * block].clone_from_slice(&data[s][k * block..(k + 1) * block]);
+    // One shard's array in memory at a time (plus the output).
+    let mut out: Vec<T> = parts[0].read_raw::<T>().map_err(h5err("read"))?;
+    for (s, part) in parts.iter().enumerate().skip(1) {
+        let data = part.read_raw::<T>().map_err(h5err("read"))?;
+        for (k, _) in owner.iter().enumerate().filter(|&(_, &o)| o == s) {
+            out[k * block..(k + 1) * block].clone_from_slice(&data[k * block..(k + 1) * block]);
+        }
     }
     Ok(out)
 }
