@@ -1,5 +1,6 @@
 //! Input and output: scenario files, provenance, HDF5.
 
+pub mod dimscale;
 pub mod finite;
 pub mod hdf5_file;
 pub mod montecarlo_file;
@@ -8,6 +9,7 @@ pub mod provenance;
 pub mod results;
 pub mod scenario_file;
 pub mod sweep_file;
+pub mod sweep_merge;
 
 pub use provenance::Provenance;
 pub use scenario_file::{Overrides, PAPER_TOML, load_scenario, parse_scenario};
