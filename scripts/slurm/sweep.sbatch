@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# One shard of a uavsec sweep, as one task of a Slurm array job.
+#
+#   sbatch --array=0-$((N-1)) [sbatch options] sweep.sbatch OUTDIR [SWEEP ARGS...]
+#
+# Task K of an N-task array (K = SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN,
+# N = SLURM_ARRAY_TASK_COUNT; the array must be contiguous with step 1) runs
+#   $UAVSEC sweep SWEEP_ARGS... --shard K/N --output OUTDIR/shard-K.h5
+# The binary is $UAVSEC (an absolute path; `submit` sets it), else `uavsec`
+# from PATH. With --cpus-per-task C the sweep's thread pool gets C threads
+# (RAYON_NUM_THREADS), unless the sweep arguments say --threads themselves.
+# A shard file that already exists is a requeued task that finished: the task
+# leaves it as it is (`uavsec merge` refuses shards of a different sweep).
+# Usually started by scripts/slurm/submit, which also queues the merge.
+#SBATCH --job-name=uavsec-sweep
+set -euo pipefail
+
+die() { echo "sweep.sbatch: $*" >&2; exit 2; }
+
+[ $# -ge 1 ] || die "usage: sbatch --array=0-(N-1) sweep.sbatch OUTDIR [SWEEP ARGS...]"
+outdir=$1
+shift
+[ -d "$outdir" ] || die "OUTDIR '$outdir' is not a directory"
+
+: "${SLURM_ARRAY_TASK_ID:?sweep.sbatch: not an array task (submit with sbatch --array=0-(N-1))}"
+: "${SLURM_ARRAY_TASK_COUNT:?sweep.sbatch: SLURM_ARRAY_TASK_COUNT unset (Slurm >= 17.11 sets it)}"
+min=${SLURM_ARRAY_TASK_MIN:-0}
+max=${SLURM_ARRAY_TASK_MAX:-$((min + SLURM_ARRAY_TASK_COUNT - 1))}
+count=$SLURM_ARRAY_TASK_COUNT
+[ $((max - min + 1)) -eq "$count" ] ||
+  die "array $min-$max has $count tasks: use a contiguous array with step 1 (--array=0-$((count - 1)))"
+shard=$((SLURM_ARRAY_TASK_ID - min))
+
+uavsec=${UAVSEC:-uavsec}
+command -v "$uavsec" >/dev/null 2>&1 || die "uavsec binary '$uavsec' not found (set UAVSEC)"
+
+if [ -n "${SLURM_CPUS_PER_TASK:-}" ]; then
+  export RAYON_NUM_THREADS=$SLURM_CPUS_PER_TASK
+fi
+
+out="$outdir/shard-$shard.h5"
+if [ -e "$out" ]; then
+  echo "sweep.sbatch: $out exists (a requeued task that finished); left as it is"
+  exit 0
+fi
+echo "sweep.sbatch: shard $shard/$count of job ${SLURM_ARRAY_JOB_ID:-?} on $(hostname -s) -> $out"
+quiet=(--quiet) # no progress bar in a log file; clap refuses a repeated flag
+for a in "$@"; do
+  if [ "$a" = --quiet ]; then quiet=(); fi
+done
+exec "$uavsec" sweep "$@" "${quiet[@]}" --shard "$shard/$count" --output "$out"
