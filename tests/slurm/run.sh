@@ -106,20 +106,26 @@ chown munge:munge "$work/munge"
 chmod 755 "$work/munge" # munged: the socket dir must be searchable by all
 export SLURM_CONF=$work/slurm.conf
 
-# stop_pidfile NAME FILE: stop the daemon NAME whose pid FILE holds, if it runs.
-stop_pidfile() {
-  local name=$1 file=$2 pid i
-  [ -s "$file" ] || return 0
-  pid=$(tr -dc 0-9 <"$file")
-  [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null || return 0
-  [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = "$name" ] || return 0
-  kill "$pid" 2>/dev/null || true
-  for ((i = 0; i < 40; i++)); do
-    kill -0 "$pid" 2>/dev/null || return 0
-    sleep 0.25
+# stop_daemons NAME:PIDFILE...: SIGTERM each daemon NAME whose pid file holds
+# a live pid of a process called NAME, wait up to 10 s for all, then SIGKILL.
+stop_daemons() {
+  local spec name file pid i pids=()
+  for spec in "$@"; do
+    name=${spec%%:*} file=${spec#*:}
+    [ -s "$file" ] || continue
+    pid=$(tr -dc 0-9 <"$file")
+    [ -n "$pid" ] && [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = "$name" ] || continue
+    kill "$pid" 2>/dev/null && pids+=("$pid")
   done
-  echo "slurm-test: $name (pid $pid) ignored SIGTERM; SIGKILL" >&2
-  kill -9 "$pid" 2>/dev/null || true
+  for ((i = 0; i < 100; i++)); do
+    local alive=()
+    for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive+=("$pid"); done
+    pids=("${alive[@]}")
+    [ "${#pids[@]}" -gt 0 ] || return 0
+    sleep 0.1
+  done
+  echo "slurm-test: pids ${pids[*]} ignored SIGTERM for 10 s; SIGKILL" >&2
+  kill -9 "${pids[@]}" 2>/dev/null || true
 }
 cleanup() {
   local status=$?
@@ -133,9 +139,8 @@ cleanup() {
       sleep 0.5
     done
   fi
-  stop_pidfile slurmd "$work/run/slurmd.pid"
-  stop_pidfile slurmctld "$work/run/slurmctld.pid"
-  stop_pidfile munged "$work/munge/munged.pid"
+  stop_daemons slurmd:"$work/run/slurmd.pid" slurmctld:"$work/run/slurmctld.pid" \
+    munged:"$work/munge/munged.pid"
   if [ "$status" -ne 0 ]; then
     local f
     for f in "$work"/log/*.log "$work"/munge/munged.log "$work"/out/logs/*.out "$work"/bad/logs/*.out; do
