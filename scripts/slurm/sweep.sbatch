@@ -9,8 +9,10 @@
 # The binary is $UAVSEC (an absolute path; `submit` sets it), else `uavsec`
 # from PATH. With --cpus-per-task C the sweep's thread pool gets C threads
 # (RAYON_NUM_THREADS), unless the sweep arguments say --threads themselves.
-# A shard file that already exists is a requeued task that finished: the task
-# leaves it as it is (`uavsec merge` refuses shards of a different sweep).
+# A shard file that already exists (a requeued task, or `submit --resume`
+# after a killed run) is continued with `uavsec sweep --resume`, which redoes
+# only the points it lacks; a binary without --resume leaves the file as it
+# is. Either way `uavsec merge` refuses shards of a different sweep.
 # Usually started by scripts/slurm/submit, which also queues the merge.
 #SBATCH --job-name=uavsec-sweep
 set -euo pipefail
@@ -39,13 +41,19 @@ if [ -n "${SLURM_CPUS_PER_TASK:-}" ]; then
 fi
 
 out="$outdir/shard-$shard.h5"
+resume=()
 if [ -e "$out" ]; then
-  echo "sweep.sbatch: $out exists (a requeued task that finished); left as it is"
-  exit 0
+  if "$uavsec" sweep --help 2>/dev/null | grep -q -- '--resume'; then
+    echo "sweep.sbatch: $out exists; continuing it (--resume)"
+    resume=(--resume)
+  else
+    echo "sweep.sbatch: $out exists and this uavsec has no --resume; left as it is"
+    exit 0
+  fi
 fi
 echo "sweep.sbatch: shard $shard/$count of job ${SLURM_ARRAY_JOB_ID:-?} on $(hostname -s) -> $out"
 quiet=(--quiet) # no progress bar in a log file; clap refuses a repeated flag
 for a in "$@"; do
   if [ "$a" = --quiet ]; then quiet=(); fi
 done
-exec "$uavsec" sweep "$@" "${quiet[@]}" --shard "$shard/$count" --output "$out"
+exec "$uavsec" sweep "$@" "${quiet[@]}" "${resume[@]}" --shard "$shard/$count" --output "$out"
