@@ -24,8 +24,8 @@ outdir=$1
 shift
 [ -d "$outdir" ] || die "OUTDIR '$outdir' is not a directory"
 
-: "${SLURM_ARRAY_TASK_ID:?sweep.sbatch: not an array task (submit with sbatch --array=0-(N-1))}"
-: "${SLURM_ARRAY_TASK_COUNT:?sweep.sbatch: SLURM_ARRAY_TASK_COUNT unset (Slurm >= 17.11 sets it)}"
+[ -n "${SLURM_ARRAY_TASK_ID:-}" ] || die "not an array task (submit with sbatch --array=0-(N-1))"
+[ -n "${SLURM_ARRAY_TASK_COUNT:-}" ] || die "SLURM_ARRAY_TASK_COUNT unset (Slurm >= 17.11 sets it)"
 min=${SLURM_ARRAY_TASK_MIN:-0}
 max=${SLURM_ARRAY_TASK_MAX:-$((min + SLURM_ARRAY_TASK_COUNT - 1))}
 count=$SLURM_ARRAY_TASK_COUNT
