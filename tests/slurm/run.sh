@@ -50,7 +50,7 @@ if [ -n "${UAVSEC_SLURM_SWEEP:-}" ]; then
   read -r -a sweep_args <<<"$UAVSEC_SLURM_SWEEP"
 else
   sweep_args=(--axis 'geometry.eve_xy_m.x=60,140' --axis 'geometry.eve_xy_m.y=-40,40'
-    --scheme JTDORA,TDPC --trials 2000 --slots 20)
+    --scheme 'JTDORA,TDPC' --trials 2000 --slots 20)
 fi
 
 # --- the submit script's usage errors (no cluster needed): exit 2 ----------
