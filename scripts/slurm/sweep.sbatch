@@ -7,8 +7,9 @@
 # N = SLURM_ARRAY_TASK_COUNT; the array must be contiguous with step 1) runs
 #   $UAVSEC sweep SWEEP_ARGS... --shard K/N --output OUTDIR/shard-K.h5
 # The binary is $UAVSEC (an absolute path; `submit` sets it), else `uavsec`
-# from PATH. With --cpus-per-task C the sweep's thread pool gets C threads
-# (RAYON_NUM_THREADS), unless the sweep arguments say --threads themselves.
+# from PATH. The sweep runs --threads C with C = the task's CPUs
+# (SLURM_CPUS_PER_TASK, else SLURM_CPUS_ON_NODE), unless the sweep arguments
+# set --threads themselves.
 # A shard file that already exists (a requeued task, or `submit --resume`
 # after a killed run) is continued with `uavsec sweep --resume`, which redoes
 # only the points it lacks; a binary without --resume leaves the file as it
@@ -36,14 +37,28 @@ shard=$((SLURM_ARRAY_TASK_ID - min))
 uavsec=${UAVSEC:-uavsec}
 command -v "$uavsec" >/dev/null 2>&1 || die "uavsec binary '$uavsec' not found (set UAVSEC)"
 
-if [ -n "${SLURM_CPUS_PER_TASK:-}" ]; then
-  export RAYON_NUM_THREADS=$SLURM_CPUS_PER_TASK
+help=$("$uavsec" sweep --help 2>/dev/null) || die "'$uavsec sweep --help' failed"
+
+# Threads: the CPUs Slurm gave this task (-c, else all of the allocation on
+# this node), unless the sweep arguments set --threads.
+cpus=${SLURM_CPUS_PER_TASK:-${SLURM_CPUS_ON_NODE:-}}
+threads=()
+if [ -n "$cpus" ]; then
+  [ "$cpus" -le 256 ] || cpus=256 # the range of sweep --threads
+  export RAYON_NUM_THREADS=$cpus
+  user_threads=0
+  for a in "$@"; do
+    case $a in --threads | --threads=*) user_threads=1 ;; esac
+  done
+  if [ "$user_threads" -eq 0 ] && grep -q -- '--threads' <<<"$help"; then
+    threads=(--threads "$cpus")
+  fi
 fi
 
 out="$outdir/shard-$shard.h5"
 resume=()
 if [ -e "$out" ]; then
-  if "$uavsec" sweep --help 2>/dev/null | grep -q -- '--resume'; then
+  if grep -q -- '--resume' <<<"$help"; then
     echo "sweep.sbatch: $out exists; continuing it (--resume)"
     resume=(--resume)
   else
@@ -56,4 +71,4 @@ quiet=(--quiet) # no progress bar in a log file; clap refuses a repeated flag
 for a in "$@"; do
   if [ "$a" = --quiet ]; then quiet=(); fi
 done
-exec "$uavsec" sweep "$@" "${quiet[@]}" "${resume[@]}" --shard "$shard/$count" --output "$out"
+exec "$uavsec" sweep "$@" "${quiet[@]}" "${threads[@]}" "${resume[@]}" --shard "$shard/$count" --output "$out"
