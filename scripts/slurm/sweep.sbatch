@@ -71,4 +71,6 @@ quiet=(--quiet) # no progress bar in a log file; clap refuses a repeated flag
 for a in "$@"; do
   if [ "$a" = --quiet ]; then quiet=(); fi
 done
-exec "$uavsec" sweep "$@" "${quiet[@]}" "${threads[@]}" "${resume[@]}" --shard "$shard/$count" --output "$out"
+cmd=("$uavsec" sweep "$@" "${quiet[@]}" "${threads[@]}" "${resume[@]}" --shard "$shard/$count" --output "$out")
+echo "sweep.sbatch: $(printf '%q ' "${cmd[@]}")"
+exec "${cmd[@]}"
