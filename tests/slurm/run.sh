@@ -23,6 +23,20 @@ t0=$SECONDS
 log() { echo "[slurm-test +$((SECONDS - t0))s] $*"; }
 fail() { echo "slurm-test: FAIL: $*" >&2; exit 1; }
 
+# in_background LIMIT OUTFILE CMD...: run CMD under `timeout LIMIT` in the
+# background, output to OUTFILE, and wait for it; a signal to this script then
+# interrupts the wait at once (the trap stops the child, see cleanup).
+child=''
+in_background() {
+  local limit=$1 outfile=$2 status=0
+  shift 2
+  timeout "$limit" "$@" >"$outfile" 2>&1 </dev/null &
+  child=$!
+  wait "$child" || status=$?
+  child=''
+  return "$status"
+}
+
 # wait_until DESC SECONDS CMD...: poll CMD every 0.5 s until it succeeds.
 wait_until() {
   local desc=$1 limit=$2 end=$((SECONDS + $2))
@@ -130,6 +144,7 @@ stop_daemons() {
 cleanup() {
   local status=$?
   trap - EXIT
+  if [ -n "$child" ]; then kill "$child" 2>/dev/null || true; fi
   if [ -s "$work/run/slurmctld.pid" ]; then
     # Our private cluster's jobs only (SLURM_CONF points at it).
     timeout 10 scancel --full --quiet --user=root >/dev/null 2>&1 || true
@@ -228,9 +243,11 @@ log "cluster up: node $host idle with $cpus CPUs, ports $port/$((port + 1))"
 # --- the sweep through the project's scripts -------------------------------
 cd "$work"
 log "submit: 4-task array + merge: uavsec sweep ${sweep_args[*]}"
-timeout 150 "$submit" --partition test --time 00:05:00 --cpus-per-task 1 --shards 4 \
-  --out "$work/out" --wait -- "${sweep_args[@]}" </dev/null | tee "$work/submit.out" ||
-  fail "submit --wait did not succeed"
+status=0
+in_background 150 "$work/submit.out" "$submit" --partition test --time 00:05:00 \
+  --cpus-per-task 1 --shards 4 --out "$work/out" --wait -- "${sweep_args[@]}" || status=$?
+cat "$work/submit.out"
+[ "$status" -eq 0 ] || fail "submit --wait exited $status"
 grep -q '^array_job_id=[0-9][0-9]*$' "$work/submit.out" || fail "submit printed no array_job_id"
 grep -q '^merge_job_id=[0-9][0-9]*$' "$work/submit.out" || fail "submit printed no merge_job_id"
 for k in 0 1 2 3; do
@@ -247,8 +264,8 @@ log "merged file == local unsharded run (uavsec compare)"
 
 # --- a failing array: the merge must not run ---------------------------------
 status=0
-timeout 60 "$submit" --partition test --time 00:02:00 --shards 2 --out "$work/bad" --wait \
-  -- --slots 0 </dev/null >"$work/bad.out" 2>&1 || status=$?
+in_background 60 "$work/bad.out" "$submit" --partition test --time 00:02:00 --shards 2 \
+  --out "$work/bad" --wait -- --slots 0 || status=$?
 [ "$status" -ne 0 ] || fail "submit --wait succeeded although every shard fails (--slots 0)"
 [ "$status" -ne 124 ] || fail "submit --wait hung on a failing array"
 [ ! -e "$work/bad/merged.h5" ] || fail "a merge ran after failed shards"
