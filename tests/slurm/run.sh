@@ -261,6 +261,12 @@ log "array and merge done"
 "$UAVSEC" compare "$work/out/merged.h5" "$work/local.h5" ||
   fail "merged file from Slurm differs from the local unsharded run"
 log "merged file == local unsharded run (uavsec compare)"
+# ... and compare can tell: another seed gives exit 3.
+"$UAVSEC" sweep "${sweep_args[@]}" --seed 7 --quiet --output "$work/other-seed.h5" </dev/null ||
+  fail "local sweep with --seed 7 failed"
+status=0
+"$UAVSEC" compare "$work/out/merged.h5" "$work/other-seed.h5" >/dev/null || status=$?
+[ "$status" -eq 3 ] || fail "uavsec compare of two seeds exited $status, expected 3"
 
 # --- a failing array: the merge must not run ---------------------------------
 status=0
