@@ -158,7 +158,7 @@ cleanup() {
     munged:"$work/munge/munged.pid"
   if [ "$status" -ne 0 ]; then
     local f
-    for f in "$work"/log/*.log "$work"/munge/munged.log "$work"/out/logs/*.out "$work"/bad/logs/*.out; do
+    for f in "$work"/log/*.log "$work"/munge/munged.log "$work"/{out,resumed,bad}/logs/*.out; do
       [ -s "$f" ] || continue
       echo "---- $f (last lines)" >&2
       tail -n 15 "$f" >&2
@@ -267,6 +267,20 @@ log "merged file == local unsharded run (uavsec compare)"
 status=0
 "$UAVSEC" compare "$work/out/merged.h5" "$work/other-seed.h5" >/dev/null || status=$?
 [ "$status" -eq 3 ] || fail "uavsec compare of two seeds exited $status, expected 3"
+
+# --- submit --resume: a rerun into a directory whose run was cut short ------
+# (shard 2 lost, no merge yet): the kept shards are continued, shard 2 redone.
+mkdir "$work/resumed"
+cp "$work"/out/shard-{0,1,3}.h5 "$work/resumed/"
+status=0
+in_background 150 "$work/resume.out" "$submit" --partition test --time 00:05:00 \
+  --cpus-per-task 1 --shards 4 --out "$work/resumed" --resume --wait -- "${sweep_args[@]}" ||
+  status=$?
+[ "$status" -eq 0 ] || { cat "$work/resume.out"; fail "submit --resume --wait exited $status"; }
+grep -q 'continuing it (--resume)' "$work/resumed/logs/shard-0.out" || fail "shard 0 was not continued with --resume"
+"$UAVSEC" compare "$work/resumed/merged.h5" "$work/local.h5" >/dev/null ||
+  fail "the resumed submission's merged file differs from the local unsharded run"
+log "submit --resume: merged file == local unsharded run"
 
 # --- a failing array: the merge must not run ---------------------------------
 status=0
