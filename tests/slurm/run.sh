@@ -80,6 +80,11 @@ expect_usage_error --shards 4 --out /nonexistent/x --bogus
 expect_usage_error --shards 4 --out /nonexistent/x --cpus-per-task two
 expect_usage_error --shards 4 --out /nonexistent/x -- --shard 1/2
 "$submit" --help | grep -q -- '--dependency=afterok' || fail "submit --help"
+if "$UAVSEC" sweep --help | grep -q -- '--dry-run'; then
+  # Bad sweep arguments are refused before anything is queued.
+  expect_usage_error --uavsec "$UAVSEC" --shards 4 --out /nonexistent/x -- --slots 0
+  expect_usage_error --uavsec "$UAVSEC" --shards 4 --out /nonexistent/x -- --axis 'geometry.eve_xy_m.z=1,2'
+fi
 log "submit usage errors exit 2"
 
 # --- packages ---------------------------------------------------------------
@@ -285,7 +290,7 @@ log "submit --resume: merged file == local unsharded run"
 # --- a failing array: the merge must not run ---------------------------------
 status=0
 in_background 60 "$work/bad.out" "$submit" --partition test --time 00:02:00 --shards 2 \
-  --out "$work/bad" --wait -- --slots 0 || status=$?
+  --out "$work/bad" --no-check --wait -- --slots 0 || status=$?
 [ "$status" -ne 0 ] || fail "submit --wait succeeded although every shard fails (--slots 0)"
 [ "$status" -ne 124 ] || fail "submit --wait hung on a failing array"
 [ ! -e "$work/bad/merged.h5" ] || fail "a merge ran after failed shards"
