@@ -102,15 +102,19 @@ if ! have_slurm; then
   # a policy-rc.d that denies, only for the install, unless one exists.
   own_policy=0
   if [ ! -e /usr/sbin/policy-rc.d ]; then
+    own_policy=1
+    trap 'rm -f /usr/sbin/policy-rc.d' EXIT # also if the install is interrupted
     printf '#!/bin/sh\nexit 101\n' >/usr/sbin/policy-rc.d
     chmod 755 /usr/sbin/policy-rc.d
-    own_policy=1
   fi
   status=0
   { timeout 180 apt-get update -qq &&
     timeout 300 apt-get install -y -qq --no-install-recommends slurm-wlm munge; } </dev/null ||
     status=$?
-  [ "$own_policy" -eq 0 ] || rm -f /usr/sbin/policy-rc.d
+  if [ "$own_policy" -eq 1 ]; then
+    rm -f /usr/sbin/policy-rc.d
+    trap - EXIT
+  fi
   [ "$status" -eq 0 ] || fail "apt-get install slurm-wlm munge failed (status $status)"
   have_slurm || fail "slurm-wlm and munge installed, but a command is still missing"
 fi
