@@ -241,11 +241,30 @@ fn bad_grids_are_refused_before_any_work() {
     refused(&["sweep", "--threads", "0", "--output", p], "--threads");
     refused(&["sweep", "--shard", "3/3", "--output", p], "--shard");
     refused(&["sweep", "--trials", "10", "--output", p], "--trials");
-    refused(
-        &["sweep", "--seed", "9223372036854775808", "--output", p],
-        "seed",
-    );
     assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
+}
+
+#[test]
+fn seeds_above_two_to_the_63_sweep_and_are_stored_exactly() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("seed.h5");
+    let p = path.to_str().unwrap();
+    let seed = u64::MAX;
+    let seed_text = seed.to_string();
+    ok(&uavsec(&[
+        "sweep",
+        "--seed",
+        &seed_text,
+        "--duration",
+        "120",
+        "--scheme",
+        "ANERA",
+        "--quiet",
+        "--output",
+        p,
+    ]));
+    let f = hdf5::File::open(&path).unwrap();
+    assert_eq!(f.attr("seed").unwrap().read_scalar::<u64>().unwrap(), seed);
 }
 
 #[test]

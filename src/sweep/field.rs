@@ -12,18 +12,9 @@ const NOT_SWEEPABLE: [(&str, &str); 1] = [(
     "the per-slot arrays need one slot count for the whole sweep",
 )];
 
-/// The scenario as a TOML table.
+/// The scenario as a TOML table (a seed above 2^63 - 1 becomes its decimal
+/// string, which the scenario parser reads back exactly).
 pub fn scenario_table(s: &Scenario) -> Result<toml::Table> {
-    if s.simulation.seed > i64::MAX as u64 {
-        // TOML integers are i64: such a seed has no TOML form to sweep from.
-        return Err(Error::input(
-            "simulation.seed",
-            format!(
-                "{} is out of range for a sweep; allowed: 0..=2^63-1",
-                s.simulation.seed
-            ),
-        ));
-    }
     toml::Table::try_from(s).map_err(|e| Error::internal(format!("scenario to TOML: {e}")))
 }
 
