@@ -239,14 +239,15 @@ def fig_montecarlo(run: h5py.File, out: str) -> str | None:
     fig, axes = plt.subplots(len(groups), 1, figsize=(7, 2.6 * len(groups)), squeeze=False)
     for ax, (name, mc) in zip(axes[:, 0], groups):
         t = run["schemes"][name]["t"][()]
-        ana = mc["rsec_analytic"][()]
-        emp = mc["rsec_empirical"][()]
+        # The unclipped per-slot rate: its estimate is unbiased (clipping at 0 is not).
+        ana = mc["rsec_signed_analytic"][()]
+        emp = mc["rsec_signed_empirical"][()]
         se = mc["rsec_stderr"][()]
         ax.fill_between(t, emp - 1.96 * se, emp + 1.96 * se, color="C0", alpha=0.3, label="Monte Carlo 95 % CI")
         ax.plot(t, emp, ".", color="C0", ms=3, label="Monte Carlo")
         ax.plot(t, ana, "-", color="k", lw=1, label="closed form")
         ax.set_ylabel("R_sec (bit/s/Hz)")
-        ax.set_title(f"{name}: per-slot secrecy rate")
+        ax.set_title(f"{name}: per-slot secrecy rate before [.]^+")
         ax.grid(True, alpha=0.3)
     axes[-1, 0].set_xlabel("time (s)")
     axes[0, 0].legend(fontsize=7)

@@ -110,12 +110,18 @@ fn shards_and_threads_merge_to_the_unsharded_data() {
     let g = f.group("sweep").unwrap();
     let done = g.dataset("done").unwrap().read_raw::<u8>().unwrap();
     assert!(done.iter().all(|&d| d == 1));
-    let emp = g
-        .dataset("asr_empirical")
-        .unwrap()
-        .read_raw::<f64>()
-        .unwrap();
-    assert!(emp.iter().all(|x| x.is_finite()));
+    let read = |name: &str| g.dataset(name).unwrap().read_raw::<f64>().unwrap();
+    let (emp, ana, se) = (
+        read("asr_signed_empirical"),
+        read("asr_signed_analytic"),
+        read("asr_signed_stderr"),
+    );
+    assert!(emp.iter().chain(&se).all(|x| x.is_finite()));
+    // |z| < 5 per (point, scheme): false alarm <= 30 * 5.7e-7 = 1.7e-5 for the
+    // 30 values (the signed estimate is unbiased; its pooled mean is close to normal).
+    for ((e, a), s) in emp.iter().zip(&ana).zip(&se) {
+        assert!((e - a).abs() < 5.0 * s + 1e-12, "{e} vs {a} +- {s}");
+    }
     assert_eq!(g.dataset("asr").unwrap().shape(), vec![5, 3, 2]);
     assert_eq!(g.dataset("x").unwrap().shape(), vec![5, 3, 2, 30]);
 }
@@ -237,7 +243,7 @@ fn bad_grids_are_refused_before_any_work() {
         &["sweep", "--axis", "power.lambda", "--output", p],
         "--axis",
     );
-    refused(&["sweep", "--threads", "100000", "--output", p], "1..=256");
+    refused(&["sweep", "--threads", "100000", "--output", p], "1..=1024");
     refused(&["sweep", "--threads", "0", "--output", p], "--threads");
     refused(&["sweep", "--shard", "3/3", "--output", p], "--shard");
     refused(&["sweep", "--trials", "10", "--output", p], "--trials");

@@ -63,7 +63,9 @@ def test_run_layout_and_strings(files):
                 assert mc[ds].shape == (n,), ds
                 assert np.all(np.isfinite(mc[ds][()])), ds
             assert np.allclose(mc["rsec_analytic"][()], g["rsec"][()])
-            assert abs(mc.attrs["asr_empirical"] - mc.attrs["asr_analytic"]) < 5 * mc.attrs["asr_empirical_stderr"] + 1e-9
+            # The unbiased (unclipped) pair; |z| < 5: false alarm 5.7e-7 per scheme.
+            z = (mc.attrs["asr_signed_empirical"] - mc.attrs["asr_signed_analytic"]) / mc.attrs["asr_empirical_stderr"]
+            assert abs(z) < 5
 
 
 def test_sweep_layout(files):
@@ -112,7 +114,7 @@ def test_xarray_opens_the_sweep_with_named_dimensions(eve_map):
         assert "Bob" in ds["skip_reason"].sel({x: 0.0, y: 0.0}).item()
         a = ds["asr"].sel({x: 100.0, y: 0.0})
         assert np.all(np.isfinite(a.values)) and np.all(a.values > 0)
-        assert np.all(np.isfinite(ds["asr_empirical"].values))
+        assert np.all(np.isfinite(ds["asr_signed_empirical"].values))
 
 
 def test_secrecy_map_figure(eve_map, tmp_path):

@@ -44,7 +44,7 @@ help=$("$uavsec" sweep --help 2>/dev/null) || die "'$uavsec sweep --help' failed
 cpus=${SLURM_CPUS_PER_TASK:-${SLURM_CPUS_ON_NODE:-}}
 threads=()
 if [ -n "$cpus" ]; then
-  [ "$cpus" -le 256 ] || cpus=256 # the range of sweep --threads
+  [ "$cpus" -le 1024 ] || cpus=1024 # the range of sweep --threads
   export RAYON_NUM_THREADS=$cpus
   user_threads=0
   for a in "$@"; do

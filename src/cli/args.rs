@@ -201,7 +201,7 @@ pub struct SweepArgs {
     /// Also run the Monte Carlo with this many symbols per slot at every point.
     #[arg(long, value_name = "K", allow_hyphen_values = true)]
     pub trials: Option<String>,
-    /// Worker threads, 1..=256 (default: all cores); results do not depend on it.
+    /// Worker threads, 1..=1024 (default: all cores); results do not depend on it.
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub threads: Option<i64>,
     /// Compute only the points k with k mod N = K (0 <= K < N), into its own file.

@@ -10,15 +10,13 @@ use crate::io::sweep_merge::{attr_text, open_sweep};
 use crate::io::{Provenance, load_scenario};
 use crate::scenario::Scenario;
 use crate::sim::SimConfig;
+use crate::sim::runner::MAX_THREADS;
 use crate::solver::parse_schemes;
 use crate::sweep::{
     Axis, Counts, Grid, Outcome, compute_point, parse_axis, run_points, scenario_table,
 };
 use std::path::Path;
 use std::time::Instant;
-
-/// Largest accepted --threads.
-pub const MAX_THREADS: i64 = 256;
 
 /// The grid: the shorthands (in the order duration, P_ave, lambda), then every --axis.
 fn grid(a: &SweepArgs, base: &Scenario) -> Result<Grid> {
@@ -103,7 +101,7 @@ fn mc_config(a: &SweepArgs, base: &Scenario) -> Result<Option<SimConfig>> {
 fn threads(a: &SweepArgs) -> Result<Option<usize>> {
     match a.threads {
         None => Ok(None),
-        Some(n) if (1..=MAX_THREADS).contains(&n) => Ok(Some(n as usize)),
+        Some(n) if n >= 1 && n as u64 <= MAX_THREADS as u64 => Ok(Some(n as usize)),
         Some(n) => Err(Error::input(
             "--threads",
             format!("{n} is out of range; allowed: 1..={MAX_THREADS}"),

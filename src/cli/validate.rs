@@ -4,6 +4,7 @@ use super::args::ValidateArgs;
 use super::montecarlo::{jobs, sim_config};
 use super::{EXIT_FAIL, emit, print_json, progress_bar};
 use crate::error::Result;
+use crate::io::finite::ensure_finite_value;
 use crate::sim::{
     ClosedForms, Criteria, EveMode, SimConfig, Validation, simulate_schedule, validate_report,
 };
@@ -47,6 +48,8 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
         results.push((job.scheme, v));
     }
     bar.finish_and_clear();
+    let verdicts: Vec<&Validation> = results.iter().map(|(_, v)| v).collect();
+    ensure_finite_value("validate results", &verdicts)?;
     let pass = results.iter().all(|(_, v)| v.pass);
     let z_scores: usize = results.iter().map(|(_, v)| v.rule.tests).sum();
     if a.mc.json {

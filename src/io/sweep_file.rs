@@ -77,17 +77,29 @@ pub const SOLVE_VARS: [Var; 16] = [
     v("alpha", Kind::F64, Per::Slot, "1"),
     v("history", Kind::F64, Per::Iteration, "bit/s/Hz"),
 ];
-pub const MC_VARS: [Var; 6] = [
-    v("asr_empirical", Kind::F64, Per::Scheme, "bit/s/Hz"),
-    v("asr_empirical_stderr", Kind::F64, Per::Scheme, "bit/s/Hz"),
+pub const MC_VARS: [Var; 8] = [
+    v("asr_signed_analytic", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("asr_signed_empirical", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("asr_signed_stderr", Kind::F64, Per::Scheme, "bit/s/Hz"),
     v("asr_joint_eve_analytic", Kind::F64, Per::Scheme, "bit/s/Hz"),
     v(
-        "asr_joint_eve_empirical",
+        "asr_joint_eve_signed_analytic",
         Kind::F64,
         Per::Scheme,
         "bit/s/Hz",
     ),
-    v("asr_joint_eve_stderr", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v(
+        "asr_joint_eve_signed_empirical",
+        Kind::F64,
+        Per::Scheme,
+        "bit/s/Hz",
+    ),
+    v(
+        "asr_joint_eve_signed_stderr",
+        Kind::F64,
+        Per::Scheme,
+        "bit/s/Hz",
+    ),
     v("max_abs_z", Kind::F64, Per::Scheme, "1"),
 ];
 /// Arrays whose values are wall-clock times: not compared, not part of the result.
@@ -270,11 +282,13 @@ fn scheme_values(sols: &[Solution], mc: Option<&[SweepMc]>, name: &str) -> Optio
     match name {
         "asr" => s(|x| x.asr),
         "solve_seconds" => s(|x| x.seconds),
-        "asr_empirical" => m(|x| x.asr_empirical),
-        "asr_empirical_stderr" => m(|x| x.asr_empirical_stderr),
+        "asr_signed_analytic" => m(|x| x.asr_signed_analytic),
+        "asr_signed_empirical" => m(|x| x.asr_signed_empirical),
+        "asr_signed_stderr" => m(|x| x.asr_signed_stderr),
         "asr_joint_eve_analytic" => m(|x| x.asr_joint_eve_analytic),
-        "asr_joint_eve_empirical" => m(|x| x.asr_joint_eve_empirical),
-        "asr_joint_eve_stderr" => m(|x| x.asr_joint_eve_stderr),
+        "asr_joint_eve_signed_analytic" => m(|x| x.asr_joint_eve_signed_analytic),
+        "asr_joint_eve_signed_empirical" => m(|x| x.asr_joint_eve_signed_empirical),
+        "asr_joint_eve_signed_stderr" => m(|x| x.asr_joint_eve_signed_stderr),
         "max_abs_z" => m(|x| x.max_abs_z),
         _ => None,
     }

@@ -9,14 +9,19 @@ use crate::solver::{Solution, solve_scheme};
 use rayon::prelude::*;
 use std::sync::mpsc::sync_channel;
 
-/// Monte-Carlo summary of one (grid point, scheme).
+/// Monte-Carlo summary of one (grid point, scheme). Only the unclipped
+/// ("signed") slot means have an unbiased estimate, so the empirical values are
+/// those, beside their analytic counterparts (docs/statistics.md); the sweep
+/// always simulates Gaussian symbols against both Eves, so every one exists.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweepMc {
-    pub asr_empirical: f64,
-    pub asr_empirical_stderr: f64,
+    pub asr_signed_analytic: f64,
+    pub asr_signed_empirical: f64,
+    pub asr_signed_stderr: f64,
     pub asr_joint_eve_analytic: f64,
-    pub asr_joint_eve_empirical: f64,
-    pub asr_joint_eve_stderr: f64,
+    pub asr_joint_eve_signed_analytic: f64,
+    pub asr_joint_eve_signed_empirical: f64,
+    pub asr_joint_eve_signed_stderr: f64,
     pub max_abs_z: f64,
 }
 
@@ -53,12 +58,23 @@ fn simulate_one(
         ..cfg.clone()
     };
     let r = simulate_schedule(&sol.scheme.system(sys), &sol.schedule, &c, None)?;
+    let missing = |what: &str| Error::internal(format!("sweep Monte Carlo without {what}"));
     Ok(SweepMc {
-        asr_empirical: r.asr_empirical.unwrap_or(0.0),
-        asr_empirical_stderr: r.asr_empirical_stderr.unwrap_or(0.0),
-        asr_joint_eve_analytic: r.asr_joint_eve_analytic.unwrap_or(0.0),
-        asr_joint_eve_empirical: r.asr_joint_eve_empirical.unwrap_or(0.0),
-        asr_joint_eve_stderr: r.asr_joint_eve_stderr.unwrap_or(0.0),
+        asr_signed_analytic: r.asr_signed_analytic,
+        asr_signed_empirical: r.asr_signed_empirical.ok_or_else(|| missing("the ASR"))?,
+        asr_signed_stderr: r
+            .asr_empirical_stderr
+            .ok_or_else(|| missing("its stderr"))?,
+        asr_joint_eve_analytic: r
+            .asr_joint_eve_analytic
+            .ok_or_else(|| missing("joint Eve"))?,
+        asr_joint_eve_signed_analytic: r
+            .asr_joint_eve_signed_analytic
+            .ok_or_else(|| missing("joint Eve"))?,
+        asr_joint_eve_signed_empirical: r
+            .asr_joint_eve_signed_empirical
+            .ok_or_else(|| missing("joint Eve"))?,
+        asr_joint_eve_signed_stderr: r.asr_joint_eve_stderr.ok_or_else(|| missing("joint Eve"))?,
         max_abs_z: r.max_abs_z,
     })
 }
