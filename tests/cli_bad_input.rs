@@ -2,42 +2,8 @@
 //! stderr naming the field (and, where there is one, the allowed range).
 
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn uavsec(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavsec"))
-        .args(args)
-        .output()
-        .expect("run uavsec")
-}
-
-fn paper_with(edit: impl Fn(String) -> String) -> String {
-    edit(
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml"))
-            .unwrap(),
-    )
-}
-
-fn assert_bad(out: Output, needles: &[&str]) {
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
-    assert!(
-        out.stdout.is_empty(),
-        "stdout not empty: {}",
-        String::from_utf8_lossy(&out.stdout)
-    );
-    for n in needles {
-        assert!(err.contains(n), "stderr lacks {n:?}: {err}");
-    }
-    assert!(!err.contains("panicked"), "{err}");
-}
-
-fn bad_file(text: &str, needles: &[&str]) {
-    let dir = tempfile::tempdir().unwrap();
-    let p = dir.path().join("s.toml");
-    std::fs::write(&p, text).unwrap();
-    assert_bad(uavsec(&["asr", p.to_str().unwrap()]), needles);
-}
+mod cli_common;
+use cli_common::*;
 
 fn replace(from: &'static str, to: &'static str) -> impl Fn(String) -> String {
     move |s: String| {

@@ -1,0 +1,42 @@
+#![allow(dead_code)]
+//! Shared helpers of the tests that run the binary on bad input: run it, build
+//! a scenario from scenarios/paper.toml, and assert an exit-2 refusal.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// Run the uavsec binary with `args`.
+pub fn uavsec(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_uavsec"))
+        .args(args)
+        .output()
+        .expect("run uavsec")
+}
+
+pub fn paper_with(edit: impl Fn(String) -> String) -> String {
+    edit(
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml"))
+            .unwrap(),
+    )
+}
+
+pub fn assert_bad(out: Output, needles: &[&str]) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
+    assert!(
+        out.stdout.is_empty(),
+        "stdout not empty: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    for n in needles {
+        assert!(err.contains(n), "stderr lacks {n:?}: {err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+pub fn bad_file(text: &str, needles: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("s.toml");
+    std::fs::write(&p, text).unwrap();
+    assert_bad(uavsec(&["asr", p.to_str().unwrap()]), needles);
+}
