@@ -2,6 +2,7 @@
 //! empirical ASR, thread-count determinism, bad `--trials`, and the
 //! `--schedule` round trip through an HDF5 file from `solve`.
 
+mod cli_common;
 use serde_json::Value;
 use std::process::{Command, Output};
 
@@ -32,6 +33,7 @@ fn without_timing(mut v: Value) -> Value {
 
 #[test]
 fn validate_passes_on_jtdora_and_anera_of_table_one() {
+    let _serial = cli_common::hdf5_serial();
     let out = uavsec(&[
         "validate",
         "--trials",
@@ -70,6 +72,7 @@ fn validate_passes_on_jtdora_and_anera_of_table_one() {
 
 #[test]
 fn empirical_signed_asr_within_five_standard_errors() {
+    let _serial = cli_common::hdf5_serial();
     let v = json_of(&uavsec(&[
         "simulate",
         "--trials",
@@ -109,6 +112,7 @@ fn empirical_signed_asr_within_five_standard_errors() {
 
 #[test]
 fn results_do_not_depend_on_threads_and_follow_the_seed() {
+    let _serial = cli_common::hdf5_serial();
     let run = |threads: &str, seed: &str| {
         without_timing(json_of(&uavsec(&[
             "simulate",
@@ -133,6 +137,7 @@ fn results_do_not_depend_on_threads_and_follow_the_seed() {
 
 #[test]
 fn bad_trials_and_options_exit_2() {
+    let _serial = cli_common::hdf5_serial();
     for bad in [
         "0", "-5", "1.5", "1e-3", "abc", "1e13", "1e+13", "+5", "2.5e+0",
     ] {
@@ -175,6 +180,7 @@ fn bad_trials_and_options_exit_2() {
 
 #[test]
 fn schedule_round_trip_through_hdf5() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("solve.h5");
     let p = path.to_str().unwrap();
@@ -246,6 +252,7 @@ fn schedule_round_trip_through_hdf5() {
 
 #[test]
 fn finite_alphabets_report_ber_and_mi() {
+    let _serial = cli_common::hdf5_serial();
     for m in ["qpsk", "16qam"] {
         let out = uavsec(&[
             "simulate",
@@ -304,6 +311,7 @@ fn finite_alphabets_report_ber_and_mi() {
 
 #[test]
 fn trials_with_a_signed_exponent_are_accepted() {
+    let _serial = cli_common::hdf5_serial();
     let v = json_of(&uavsec(&[
         "simulate", "--trials", "1e+3", "--scheme", "ANERA", "--json", "--quiet",
     ]));
@@ -312,6 +320,7 @@ fn trials_with_a_signed_exponent_are_accepted() {
 
 #[test]
 fn tdpc_at_the_minimum_time_has_an_unbiased_signed_rate() {
+    let _serial = cli_common::hdf5_serial();
     // T = T_min = 400 N / ((N + 1) V): TDPC's secrecy rate is 0 in (almost) every slot,
     // where clipping at 0 biased the empirical ASR upward. The signed mean is unbiased:
     // |z| >= 5 has probability 5.7e-7 for a normal z (per check).
@@ -350,6 +359,7 @@ fn tdpc_at_the_minimum_time_has_an_unbiased_signed_rate() {
 
 #[test]
 fn finite_alphabets_print_no_joint_eve_estimate() {
+    let _serial = cli_common::hdf5_serial();
     let v = json_of(&uavsec(&[
         "simulate",
         "--trials",

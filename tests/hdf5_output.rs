@@ -1,6 +1,7 @@
 //! HDF5 output: every dataset and attribute read back, refusal to overwrite,
 //! no file left behind after a failure, schedules read back exactly.
 
+mod cli_common;
 use hdf5::types::VarLenUnicode;
 use std::process::Command;
 use uavsec::Error;
@@ -37,6 +38,7 @@ fn dir_entries(dir: &std::path::Path) -> Vec<String> {
 
 #[test]
 fn solve_output_reads_back() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("run.h5");
     let p = path.to_str().unwrap();
@@ -131,6 +133,7 @@ fn solve_output_reads_back() {
 
 #[test]
 fn existing_file_is_refused_unless_forced() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("run.h5");
     let p = path.to_str().unwrap();
@@ -171,6 +174,7 @@ fn existing_file_is_refused_unless_forced() {
 
 #[test]
 fn no_file_left_after_a_failure() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("x.h5");
     // Injected failure half-way through writing.

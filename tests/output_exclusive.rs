@@ -3,6 +3,7 @@
 //! symbolic links are refused; seeds are stored exactly; a non-finite number
 //! never reaches a file.
 
+mod cli_common;
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use uavsec::Error;
@@ -27,6 +28,7 @@ fn names(d: &Path) -> Vec<String> {
 
 #[test]
 fn of_two_concurrent_runs_exactly_one_writes_and_the_other_exits_2_with_its_results() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let pairs = 20;
     let mut children = Vec::new();
@@ -80,6 +82,7 @@ fn of_two_concurrent_runs_exactly_one_writes_and_the_other_exits_2_with_its_resu
 
 #[test]
 fn fifos_and_symbolic_links_are_refused_even_with_force() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let fifo = dir.path().join("fifo");
     assert!(
@@ -145,6 +148,7 @@ impl FifoLike for std::fs::FileType {
 
 #[test]
 fn seeds_are_stored_exactly_above_two_to_the_63() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     for seed in [u64::MAX, (1u64 << 63) + 1, (1u64 << 63) - 1, 20_210_601] {
         let path = dir.path().join(format!("s{seed}.h5"));
@@ -191,6 +195,7 @@ fn seeds_are_stored_exactly_above_two_to_the_63() {
 
 #[test]
 fn a_non_finite_number_is_an_internal_error_naming_it_and_no_file_is_left() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("x.h5");
     let r = write_atomic(&path, false, |f| {

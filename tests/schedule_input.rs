@@ -2,6 +2,7 @@
 //! are bad input (exit 2, never "internal error"), and the file's stored
 //! scenario is the default that overrides may not contradict.
 
+mod cli_common;
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -50,6 +51,7 @@ fn crafted(path: &Path, x_shape: &[usize]) {
 
 #[test]
 fn huge_or_2d_datasets_are_refused_before_reading() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let huge = dir.path().join("huge.h5");
     // Used to allocate 1.6 GB per dataset (7.8 GB in all) before any check.
@@ -103,6 +105,7 @@ fn huge_or_2d_datasets_are_refused_before_reading() {
 
 #[test]
 fn the_stored_scenario_is_the_default_and_may_not_be_contradicted() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("sol.h5");
     let p = path.to_str().unwrap();

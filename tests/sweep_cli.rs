@@ -1,6 +1,7 @@
 //! `uavsec sweep`, `merge`, `compare` through the binary: bounds, ranges,
 //! axes, shards, resume, and the values against direct solves.
 
+mod cli_common;
 use hdf5::types::FixedAscii;
 use std::path::Path;
 use std::process::{Command, Output};
@@ -66,6 +67,7 @@ fn same(a: &str, b: &str) {
 
 #[test]
 fn shards_and_threads_merge_to_the_unsharded_data() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let one = eve_sweep(dir.path(), "one.h5", &["--threads", "2"]);
     same(&one, &eve_sweep(dir.path(), "t1.h5", &["--threads", "1"]));
@@ -128,6 +130,7 @@ fn shards_and_threads_merge_to_the_unsharded_data() {
 
 #[test]
 fn values_match_direct_solves_and_invalid_points_are_skipped() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("s.h5");
     let p = path.to_str().unwrap();
@@ -186,6 +189,7 @@ fn values_match_direct_solves_and_invalid_points_are_skipped() {
 
 #[test]
 fn bad_grids_are_refused_before_any_work() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("x.h5");
     let p = p.to_str().unwrap();
@@ -252,6 +256,7 @@ fn bad_grids_are_refused_before_any_work() {
 
 #[test]
 fn seeds_above_two_to_the_63_sweep_and_are_stored_exactly() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("seed.h5");
     let p = path.to_str().unwrap();
@@ -275,6 +280,7 @@ fn seeds_above_two_to_the_63_sweep_and_are_stored_exactly() {
 
 #[test]
 fn float_ranges_keep_their_stop() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("l.h5");
     let p = path.to_str().unwrap();
@@ -336,6 +342,7 @@ fn float_ranges_keep_their_stop() {
 
 #[test]
 fn a_killed_sweep_resumes_to_the_same_data() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let t = std::time::Instant::now();
     let full = eve_sweep(

@@ -40,3 +40,15 @@ pub fn bad_file(text: &str, needles: &[&str]) {
     std::fs::write(&p, text).unwrap();
     assert_bad(uavsec(&["asr", p.to_str().unwrap()]), needles);
 }
+
+/// Run the calling test alone among this binary's tests that use HDF5.
+///
+/// A test that holds an HDF5 file open (HDF5 takes an `flock` on it) while
+/// another test of the same process spawns `uavsec` lets the child inherit
+/// that descriptor, and with it the lock; the first test's own `uavsec` on
+/// the file then fails with "unable to lock file" (errno 11) until the other
+/// child exits. Holding this guard for the whole test rules that out.
+pub fn hdf5_serial() -> std::sync::MutexGuard<'static, ()> {
+    static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    LOCK.lock().unwrap_or_else(|e| e.into_inner())
+}
