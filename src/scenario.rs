@@ -39,6 +39,9 @@ pub struct Geometry {
     pub start_xy_m: [f64; 2],
     /// UAV end (x, y) (m). Table 1: (50, -200).
     pub end_xy_m: [f64; 2],
+    /// Radius r (m) of the horizontal disk around `eve_xy_m` where Eve may be
+    /// (docs/robust-eve.md), in [0, 1e6]; 0 (default) is the paper's known Eve.
+    pub eve_uncertainty_m: f64,
 }
 
 impl Default for Geometry {
@@ -49,6 +52,7 @@ impl Default for Geometry {
             eve_xy_m: [100.0, 0.0],
             start_xy_m: [50.0, 200.0],
             end_xy_m: [50.0, -200.0],
+            eve_uncertainty_m: 0.0,
         }
     }
 }
@@ -237,6 +241,13 @@ impl Scenario {
         position("geometry.eve_xy_m", g.eve_xy_m)?;
         position("geometry.start_xy_m", g.start_xy_m)?;
         position("geometry.end_xy_m", g.end_xy_m)?;
+        let r = g.eve_uncertainty_m;
+        closed(
+            "geometry.eve_uncertainty_m",
+            r,
+            limits::EVE_UNCERTAINTY_M,
+            " m",
+        )?;
         let d = distance(g.bob_xy_m, g.eve_xy_m);
         if d < limits::MIN_BOB_EVE_M {
             return Err(Error::input(

@@ -69,6 +69,14 @@ pub struct FixedOverrides {
     /// Master random seed; overrides simulation.seed.
     #[arg(long, value_name = "U64", allow_negative_numbers = true)]
     pub seed: Option<u64>,
+    /// Radius (m) of the disk around Eve's position where she may be, >= 0;
+    /// overrides geometry.eve_uncertainty_m.
+    #[arg(
+        long = "eve-uncertainty-m",
+        value_name = "M",
+        allow_negative_numbers = true
+    )]
+    pub eve_uncertainty_m: Option<f64>,
 }
 
 impl FixedOverrides {
@@ -78,6 +86,7 @@ impl FixedOverrides {
             slots: self.slots,
             eta: self.eta,
             seed: self.seed,
+            eve_uncertainty_m: self.eve_uncertainty_m,
             ..Overrides::default()
         }
     }
@@ -153,9 +162,10 @@ pub struct SolveArgs {
     pub scenario: ScenarioArgs,
     #[command(flatten)]
     pub output: OutputArgs,
-    /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, a comma list, or all.
-    #[arg(long, default_value = "all", value_name = "NAME|all")]
-    pub scheme: String,
+    /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, RJTDORA, RTDPC, a comma list,
+    /// or all (the paper's five).
+    #[arg(long, default_value = "all", value_name = "NAME|all", value_parser = scheme_list)]
+    pub scheme: SchemeList,
     /// Also print the per-slot schedules (JSON: the `schedule` objects).
     #[arg(long)]
     pub per_slot: bool,
@@ -317,4 +327,17 @@ pub struct ValidateArgs {
     /// Scheme(s) whose schedules are checked: a name, a comma list, or all.
     #[arg(long, default_value = "JTDORA,ANERA", value_name = "NAME|all")]
     pub scheme: String,
+}
+
+/// A parsed `--scheme` value: the schemes, each at most once.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SchemeList {
+    pub schemes: Vec<crate::solver::Scheme>,
+}
+
+/// clap value parser of `--scheme` (names, a comma list, or `all`).
+pub fn scheme_list(text: &str) -> std::result::Result<SchemeList, String> {
+    super::distinct_schemes(text)
+        .map(|schemes| SchemeList { schemes })
+        .map_err(|e| e.to_string())
 }

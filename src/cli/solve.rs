@@ -1,7 +1,7 @@
 //! `uavsec solve`: run the BCD for one or all schemes.
 
 use super::args::SolveArgs;
-use super::{distinct_schemes, emit, print_json};
+use super::{emit, print_json};
 use crate::error::Result;
 use crate::io::Provenance;
 use crate::io::finite::ensure_finite_value;
@@ -9,33 +9,44 @@ use crate::io::hdf5_file::{check_output_path, write_atomic, write_provenance};
 use crate::io::results::write_solutions;
 use crate::model::System;
 use crate::scenario::Scenario;
-use crate::solver::{Solution, parse_schemes, solve_scheme};
+use crate::solver::{Scheme, Solution, solve_scheme_at};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
-/// Solve the requested schemes (in parallel; each solve is deterministic).
+/// Solve the requested schemes (in parallel; each solve is deterministic),
+/// each against its Eve model for uncertainty radius `r` (m).
 pub fn solve_all(
     sys: &System,
-    schemes: &str,
+    schemes: &[Scheme],
     settings: crate::solver::BcdSettings,
-) -> Result<Vec<Solution>> {
-    let schemes = parse_schemes(schemes)?;
+    r: f64,
+) -> Vec<Solution> {
     for note in schemes.iter().filter_map(|s| s.budget_note(sys)) {
         eprintln!("uavsec: note: {note}");
     }
-    Ok(schemes
+    schemes
         .par_iter()
-        .map(|&s| solve_scheme(sys, s, settings))
-        .collect())
+        .map(|&s| solve_scheme_at(sys, s, settings, r))
+        .collect()
 }
 
-/// JSON of one solution (SI units: m, W, s).
-pub fn solution_json(s: &Solution, per_slot: bool) -> Value {
+/// The ASR of `s`'s schedule against the paper's Eve and, when `r > 0`, its
+/// worst case over the disk of radius `r` (docs/robust-eve.md (E2)).
+fn evaluated_asr(s: &Solution, r: f64) -> (f64, Option<f64>) {
+    (s.asr_nominal, (r > 0.0).then_some(s.asr_worst_case))
+}
+
+/// JSON of one solution (SI units: m, W, s); `asr` and `history` are against
+/// `eve_model`, `asr_worst_case` is present when `r > 0`.
+pub fn solution_json(s: &Solution, r: f64, per_slot: bool) -> Value {
+    let (nominal, worst) = evaluated_asr(s, r);
     let mut v = json!({
         "name": s.scheme.name(),
+        "eve_model": s.eve_model,
         "asr": s.asr,
+        "asr_nominal": nominal,
         "iterations": s.iterations,
         "history": s.history,
         "stop": s.stop.label(),
@@ -47,6 +58,10 @@ pub fn solution_json(s: &Solution, per_slot: bool) -> Value {
         "power_failures": s.stats.power_failures,
         "restarts": s.restarts,
     });
+    if let Some(w) = worst {
+        v["asr_worst_case"] = json!(w);
+        v["eve_uncertainty_m"] = json!(r);
+    }
     if per_slot {
         v["schedule"] = json!({
             "x": s.schedule.x, "y": s.schedule.y, "pa": s.schedule.pa,
@@ -60,11 +75,11 @@ pub fn solution_json(s: &Solution, per_slot: bool) -> Value {
 pub fn run(a: &SolveArgs) -> Result<i32> {
     let scenario = a.scenario.scenario()?;
     let sys = scenario.system()?;
-    distinct_schemes(&a.scheme)?;
+    let r = scenario.geometry.eve_uncertainty_m;
     if let Some(path) = &a.output.output {
         check_output_path(path, a.output.force)?;
     }
-    let sols = solve_all(&sys, &a.scheme, (&scenario.solver).into())?;
+    let sols = solve_all(&sys, &a.scheme.schemes, (&scenario.solver).into(), r);
     for s in &sols {
         ensure_finite_solution(s)?;
     }
@@ -75,7 +90,7 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
         let prov = Provenance::now(&scenario, 0, rayon::current_num_threads());
         write_atomic(path, a.output.force, |f| {
             write_provenance(f, &prov, "solve")?;
-            write_solutions(f, &sys, &sols).map(|_| ())
+            write_solutions(f, &sys, &sols, r).map(|_| ())
         })?;
     }
     Ok(0)
@@ -83,7 +98,7 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
 
 /// The last guard before output: every number of the solution is finite.
 fn ensure_finite_solution(s: &Solution) -> Result<()> {
-    let asr = [s.asr, s.seconds];
+    let asr = [s.asr, s.seconds, s.asr_nominal, s.asr_worst_case];
     let fields: BTreeMap<&str, &[f64]> = BTreeMap::from([
         ("asr_and_seconds", &asr[..]),
         ("history", &s.history[..]),
@@ -103,11 +118,13 @@ fn print_results(
     sys: &System,
     sols: &[Solution],
 ) -> Result<()> {
+    let r = scenario.geometry.eve_uncertainty_m;
     if a.json {
         let v = json!({
             "duration_s": sys.duration,
             "slots": sys.slots,
-            "schemes": sols.iter().map(|s| solution_json(s, a.per_slot)).collect::<Vec<_>>(),
+            "eve_uncertainty_m": r,
+            "schemes": sols.iter().map(|s| solution_json(s, r, a.per_slot)).collect::<Vec<_>>(),
         });
         return print_json(&v);
     }
@@ -121,18 +138,26 @@ fn print_results(
         scenario.power.lambda
     )
     .ok();
+    if r > 0.0 {
+        writeln!(out, "Eve within r = {r} m of her nominal position").ok();
+    }
+    let wc_head = if r > 0.0 { "worst-case ASR" } else { "" };
     writeln!(
         out,
-        "{:<8} {:>14} {:>10} {:<16} {:>9}",
-        "scheme", "ASR (b/s/Hz)", "iterations", "stop", "seconds"
+        "{:<8} {:>14} {:>14} {:<16} {:>10} {:<16} {:>9}",
+        "scheme", "nominal ASR", wc_head, "designed for", "iterations", "stop", "seconds"
     )
     .ok();
     for s in sols {
+        let (nominal, worst) = evaluated_asr(s, r);
+        let wc = worst.map_or(String::new(), |w| format!("{w:.6}"));
         writeln!(
             out,
-            "{:<8} {:>14.6} {:>10} {:<16} {:>9.3}",
+            "{:<8} {:>14.6} {:>14} {:<16} {:>10} {:<16} {:>9.3}",
             s.scheme.name(),
-            s.asr,
+            nominal,
+            wc,
+            s.eve_model,
             s.iterations,
             s.stop.label(),
             s.seconds

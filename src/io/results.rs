@@ -6,17 +6,31 @@ use super::hdf5_file::{
 };
 use super::scenario_file::parse_scenario;
 use crate::error::{Error, Result};
+use crate::model::eve::{EveModel, Nominal};
 use crate::model::{Schedule, System};
 use crate::scenario::{MAX_SLOTS, Scenario};
 use crate::solver::{Scheme, Solution};
 use hdf5::{File, Group};
 use std::path::Path;
 
-/// Write one scheme's schedule and its analytic per-slot values into `g`.
+/// Write one scheme's schedule and its analytic per-slot values (paper's Eve) into `g`.
 pub fn write_schedule(g: &Group, sys: &System, scheme: Scheme, s: &Schedule) -> Result<()> {
+    write_schedule_against(g, sys, scheme, s, &Nominal)
+}
+
+/// Write one scheme's schedule and its analytic per-slot values against the
+/// Eve model `eve` (named in the attribute `eve_model`) into `g`.
+pub fn write_schedule_against(
+    g: &Group,
+    sys: &System,
+    scheme: Scheme,
+    s: &Schedule,
+    eve: &dyn EveModel,
+) -> Result<()> {
     let ssys = scheme.system(sys);
     put_str_attr(g, "scheme", scheme.name())?;
-    put_f64_attr(g, "asr", s.asr(&ssys))?;
+    put_f64_attr(g, "asr", eve.asr(s, &ssys))?;
+    put_str_attr(g, "eve_model", eve.name())?;
     put_str_attr(g, "asr_units", "bit/s/Hz")?;
     put_f64_attr(g, "pa_bar_w", ssys.budget.pa_bar)?;
     put_f64_attr(g, "pb_bar_w", ssys.budget.pb_bar)?;
@@ -27,7 +41,7 @@ pub fn write_schedule(g: &Group, sys: &System, scheme: Scheme, s: &Schedule) -> 
     put_f64_dataset(g, "pa", &s.pa, "W")?;
     put_f64_dataset(g, "pb", &s.pb, "W")?;
     put_f64_dataset(g, "alpha", &s.alpha, "1")?;
-    let links: Vec<_> = (0..s.len()).map(|n| s.link(&ssys, n)).collect();
+    let links: Vec<_> = (0..s.len()).map(|n| eve.slot_link(s, &ssys, n)).collect();
     put_f64_dataset(
         g,
         "gamma_b",
@@ -40,7 +54,7 @@ pub fn write_schedule(g: &Group, sys: &System, scheme: Scheme, s: &Schedule) -> 
         &links.iter().map(|l| l.sinr_eve()).collect::<Vec<_>>(),
         "1",
     )?;
-    put_f64_dataset(g, "rsec", &s.secrecy_rates(&ssys), "bit/s/Hz")
+    put_f64_dataset(g, "rsec", &eve.secrecy_rates(s, &ssys), "bit/s/Hz")
 }
 
 /// Write the solve's convergence record into `g` (attributes and `convergence/`).
@@ -69,18 +83,25 @@ pub fn write_convergence(g: &Group, sol: &Solution) -> Result<()> {
     )
 }
 
-/// Write one scheme's solution into `g`: schedule, analytic per-slot values, convergence.
-pub fn write_solution(g: &Group, sys: &System, sol: &Solution) -> Result<()> {
-    write_schedule(g, sys, sol.scheme, &sol.schedule)?;
+/// Write one scheme's solution into `g`: schedule, analytic per-slot values
+/// against the scheme's Eve model for uncertainty radius `r` (m), the nominal
+/// ASR, the worst-case ASR when `r > 0` (docs/robust-eve.md), convergence.
+pub fn write_solution(g: &Group, sys: &System, sol: &Solution, r: f64) -> Result<()> {
+    write_schedule_against(g, sys, sol.scheme, &sol.schedule, &*sol.scheme.eve_model(r))?;
+    put_f64_attr(g, "asr_nominal", sol.asr_nominal)?;
+    if r > 0.0 {
+        put_f64_attr(g, "eve_uncertainty_m", r)?;
+        put_f64_attr(g, "asr_worst_case", sol.asr_worst_case)?;
+    }
     write_convergence(g, sol)
 }
 
-/// Write every solution under `/schemes/<NAME>`.
-pub fn write_solutions(f: &File, sys: &System, sols: &[Solution]) -> Result<Group> {
+/// Write every solution under `/schemes/<NAME>` (Eve's uncertainty radius `r`, m).
+pub fn write_solutions(f: &File, sys: &System, sols: &[Solution], r: f64) -> Result<Group> {
     let root = group(f, "schemes")?;
     for sol in sols {
         let g = group(&root, sol.scheme.name())?;
-        write_solution(&g, sys, sol)?;
+        write_solution(&g, sys, sol, r)?;
     }
     Ok(root)
 }
@@ -141,11 +162,11 @@ pub fn read_schedules(path: &Path) -> Result<Vec<(Scheme, Schedule)>> {
         .group("schemes")
         .map_err(|_| bad("no /schemes group (not a uavsec solve output)".into()))?;
     let mut names = root.member_names().map_err(|e| bad(e.to_string()))?;
-    if names.len() > Scheme::ALL.len() {
+    if names.len() > Scheme::REGISTERED.len() {
         return Err(bad(format!(
             "/schemes has {} members; allowed: at most {} (one per scheme)",
             names.len(),
-            Scheme::ALL.len()
+            Scheme::REGISTERED.len()
         )));
     }
     names.sort_by_key(|n| n.parse::<Scheme>().map(|s| s.index()).unwrap_or(u64::MAX));

@@ -59,6 +59,7 @@ pub struct Overrides {
     pub lambda: Option<f64>,
     pub eta: Option<f64>,
     pub seed: Option<u64>,
+    pub eve_uncertainty_m: Option<f64>,
 }
 
 impl Overrides {
@@ -88,6 +89,10 @@ impl Overrides {
         }
         if let Some(v) = self.seed {
             s.simulation.seed = v;
+        }
+        if let Some(v) = self.eve_uncertainty_m {
+            s.geometry.eve_uncertainty_m = v;
+            set.push(("geometry.eve_uncertainty_m", "--eve-uncertainty-m"));
         }
         match s.validate() {
             Ok(()) => Ok(s),

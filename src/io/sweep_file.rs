@@ -59,11 +59,12 @@ const fn v(name: &'static str, kind: Kind, per: Per, units: &'static str) -> Var
 }
 
 /// The solver's arrays, then the Monte Carlo's (with `--trials`).
-pub const SOLVE_VARS: [Var; 16] = [
+pub const SOLVE_VARS: [Var; 17] = [
     v("done", Kind::U8, Per::Point, "1"),
     v("skipped", Kind::U8, Per::Point, "1"),
     v("skip_reason", Kind::Skip, Per::Point, ""),
     v("asr", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("asr_worst_case", Kind::F64, Per::Scheme, "bit/s/Hz"),
     v("iterations", Kind::U64, Per::Scheme, "1"),
     v("trajectory_almost_solved", Kind::U64, Per::Scheme, "1"),
     v("trajectory_failures", Kind::U64, Per::Scheme, "1"),
@@ -269,6 +270,7 @@ fn scheme_values(sols: &[Solution], mc: Option<&[SweepMc]>, name: &str) -> Optio
     let m = |f: fn(&SweepMc) -> f64| mc.map(|m| m.iter().map(f).collect());
     match name {
         "asr" => s(|x| x.asr),
+        "asr_worst_case" => s(|x| x.asr_worst_case),
         "solve_seconds" => s(|x| x.seconds),
         "asr_empirical" => m(|x| x.asr_empirical),
         "asr_empirical_stderr" => m(|x| x.asr_empirical_stderr),

@@ -2,6 +2,7 @@
 //! SINRs and rates, schedules and their constraints, the baseline trajectory.
 
 pub mod baseline;
+pub mod eve;
 pub mod eve_region;
 pub mod impairments;
 pub mod link;
@@ -9,10 +10,12 @@ pub mod quadrature;
 pub mod rician;
 pub mod rician_outage;
 pub mod schedule;
+pub mod stable_hash;
 pub mod system;
 pub mod units;
 
 pub use baseline::{BaselineShape, baseline_shape, baseline_trajectory};
+pub use eve::{EveModel, SharedEve, eve_model};
 pub use link::SlotLink;
 pub use schedule::{Constraint, Schedule, Tolerance, Violation, check_constraints};
 pub use system::{Budget, Point, System, distance, minimum_duration};

@@ -11,6 +11,8 @@ pub const HEIGHT_M: (f64, f64) = (1.0, 10_000.0);
 pub const MAX_COORD_M: f64 = 1e5;
 /// Smallest horizontal Bob-Eve distance (m) (bounds the G2G gain gamma0 / d^eta).
 pub const MIN_BOB_EVE_M: f64 = 1.0;
+/// Radius of Eve's uncertainty disk (m): 0 (known Eve) to 1e6 (beyond any flight region).
+pub const EVE_UNCERTAINTY_M: (f64, f64) = (0.0, 1e6);
 /// UAV speed V (m/s).
 pub const SPEED_MPS: (f64, f64) = (0.1, 200.0);
 /// Largest mission time T (s); the smallest is the minimum flight time.

@@ -8,6 +8,7 @@
 //!   inner = (1+g2)(1+g1+g2)(g3(1+g2) - g1) / (g2 g3),
 //!   a* = 1 if inner <= 0, else clip((1+g1+g2)/g1 - sqrt(inner)/g1, 0, 1).
 
+use crate::model::eve::{EveModel, Nominal};
 use crate::model::{Schedule, SlotLink, System};
 
 /// The optimal split of one slot (corrected eq. (24)); `None` when alpha has
@@ -55,9 +56,14 @@ pub fn rate_in_alpha(g1: f64, g2: f64, g3: f64, a: f64) -> f64 {
 /// power Pa_bar; where the optimum is alpha = 0 (no split gives a positive
 /// rate, so the true rate is 0 for every alpha), alpha = 1 is used instead.
 pub fn optimize_alpha(sys: &System, sched: &Schedule) -> Vec<f64> {
+    optimize_alpha_against(sys, &Nominal, sched)
+}
+
+/// Solve (P4) with Eve's gains from `eve` (ties broken as in [`optimize_alpha`]).
+pub fn optimize_alpha_against(sys: &System, eve: &dyn EveModel, sched: &Schedule) -> Vec<f64> {
     (0..sched.len())
         .map(|n| {
-            let l = sched.link(sys, n);
+            let l = eve.slot_link(sched, sys, n);
             let pa = if l.pa > 0.0 { l.pa } else { sys.budget.pa_bar };
             match optimal_alpha(pa * l.h_ab, l.pb * l.h_ab, pa * l.h_ae) {
                 Some(a) if a > 0.0 => a,

@@ -1,16 +1,17 @@
 //! The BCD driver of Algorithm 1, as `init / next_iter / terminate` with a
 //! typed termination reason. Every block update is evaluated with the TRUE ASR
-//! (eq. (12)); a step that would lower it is rejected, so the recorded history
+//! (eq. (12)) against the run's Eve model (`model::eve`, which the driver
+//! does not inspect); a step that would lower it is rejected, so the recorded history
 //! is non-decreasing by construction and the tests check that the surrogates
 //! make rejections rare.
 
-use super::alpha::optimize_alpha;
+use super::alpha::optimize_alpha_against;
 use super::extrapolate::extrapolate;
-use super::power_alice::optimize_alice_power;
+use super::power_alice::optimize_alice_power_against;
 use super::power_bob::optimize_bob_power;
 use super::schemes::{Block, Scheme};
-use super::trajectory::{TrajectoryStatus, optimize_trajectory};
-use crate::model::{Schedule, System};
+use super::trajectory::{TrajectoryStatus, optimize_trajectory_against};
+use crate::model::{Schedule, SharedEve, System};
 use serde::Serialize;
 
 /// Stopping rule (scenario `[solver]`).
@@ -107,7 +108,10 @@ pub struct Bcd {
     /// The system as the scheme sees it (TDPC's budget).
     pub system: System,
     pub settings: BcdSettings,
+    /// The Eve model every block and the acceptance test use.
+    pub eve: SharedEve,
     pub schedule: Schedule,
+    /// True ASR against `eve`.
     pub asr: f64,
     /// True ASR at the start (index 0) and after every iteration.
     pub history: Vec<f64>,
@@ -135,8 +139,16 @@ pub const INNER_TOLERANCE: f64 = 1e-12;
 #[derive(Debug, Clone, Serialize)]
 pub struct Solution {
     pub scheme: Scheme,
+    /// Name of the Eve model `asr` and `history` are computed against.
+    pub eve_model: String,
     pub schedule: Schedule,
+    /// The ASR against `eve_model` (the acceptance test's ASR).
     pub asr: f64,
+    /// The schedule's ASR against the paper's Eve.
+    pub asr_nominal: f64,
+    /// The schedule's worst-case ASR over Eve's uncertainty disk (equal to
+    /// `asr_nominal` when the radius is 0; docs/robust-eve.md (E2)).
+    pub asr_worst_case: f64,
     pub history: Vec<f64>,
     pub iterations: usize,
     pub stop: StopReason,
@@ -149,8 +161,8 @@ pub struct Solution {
 
 impl Bcd {
     /// Algorithm 1, step 1: the scheme's feasible starting point.
-    pub fn init(sys: &System, scheme: Scheme, settings: BcdSettings) -> Self {
-        Bcd::init_at(sys, scheme, settings, scheme.initial_schedule(sys))
+    pub fn init(sys: &System, scheme: Scheme, settings: BcdSettings, eve: SharedEve) -> Self {
+        Bcd::init_at(sys, scheme, settings, eve, scheme.initial_schedule(sys))
     }
 
     /// Start from a given schedule (feasible for the scheme's system).
@@ -158,14 +170,16 @@ impl Bcd {
         sys: &System,
         scheme: Scheme,
         settings: BcdSettings,
+        eve: SharedEve,
         schedule: Schedule,
     ) -> Self {
         let system = scheme.system(sys);
-        let asr = schedule.asr(&system);
+        let asr = eve.asr(&schedule, &system);
         Bcd {
             scheme,
             system,
             settings,
+            eve,
             schedule,
             asr,
             history: vec![asr],
@@ -182,7 +196,7 @@ impl Bcd {
             self.stats.rejected_steps += 1;
             return;
         }
-        let asr = candidate.asr(&self.system);
+        let asr = self.eve.asr(&candidate, &self.system);
         if asr >= self.asr {
             self.changed |= candidate != self.schedule;
             self.schedule = candidate;
@@ -194,19 +208,19 @@ impl Bcd {
 
     fn update(&mut self, block: Block) {
         let mut c = self.schedule.clone();
+        let eve = &*self.eve;
         let power = match block {
-            Block::AlicePower => {
-                optimize_alice_power(&self.system, &self.schedule).map(|a| c.pa = a.power)
-            }
+            Block::AlicePower => optimize_alice_power_against(&self.system, eve, &self.schedule)
+                .map(|a| c.pa = a.power),
             Block::BobPower => {
                 optimize_bob_power(&self.system, &self.schedule).map(|a| c.pb = a.power)
             }
             Block::Alpha => {
-                c.alpha = optimize_alpha(&self.system, &self.schedule);
+                c.alpha = optimize_alpha_against(&self.system, eve, &self.schedule);
                 Ok(())
             }
             Block::Trajectory => {
-                let step = optimize_trajectory(&self.system, &self.schedule);
+                let step = optimize_trajectory_against(&self.system, eve, &self.schedule);
                 self.stats.clarabel_seconds += step.clarabel_seconds;
                 if step.attempts > 1 {
                     self.stats.trajectory_fallbacks += 1;
@@ -268,7 +282,8 @@ impl Bcd {
         if blocks.contains(&Block::Trajectory) {
             self.update(Block::Trajectory);
         }
-        if let Some((c, _)) = extrapolate(&self.system, blocks, &self.schedule, &start, self.asr) {
+        let (sys, eve) = (&self.system, &*self.eve);
+        if let Some((c, _)) = extrapolate(sys, eve, blocks, &self.schedule, &start, self.asr) {
             self.stats.extrapolations += 1;
             self.offer(c);
         }

@@ -7,7 +7,7 @@
 //! alpha clipped to [0, 1], while the true ASR keeps rising.
 
 use super::schemes::Block;
-use crate::model::{Schedule, System};
+use crate::model::{EveModel, Schedule, System};
 
 /// Largest number of doublings of beta tried per iteration.
 const MAX_DOUBLINGS: usize = 16;
@@ -47,9 +47,10 @@ fn extended(sys: &System, blocks: &[Block], x: &Schedule, prev: &Schedule, beta:
 }
 
 /// The best extrapolation of `x` away from `prev` whose true ASR exceeds
-/// `asr`, or None. The trajectory is `x`'s.
+/// `asr` (against `eve`), or None. The trajectory is `x`'s.
 pub fn extrapolate(
     sys: &System,
+    eve: &dyn EveModel,
     blocks: &[Block],
     x: &Schedule,
     prev: &Schedule,
@@ -63,7 +64,7 @@ pub fn extrapolate(
     let mut beta = 1.0;
     for _ in 0..MAX_DOUBLINGS {
         let c = extended(sys, blocks, x, prev, beta);
-        let a = c.asr(sys);
+        let a = eve.asr(&c, sys);
         let bar = best.as_ref().map_or(asr, |b| b.1);
         if !(c.is_finite() && a > bar) {
             break;

@@ -17,5 +17,5 @@ mod trajectory_program;
 mod trajectory_surrogate;
 
 pub use bcd::{Bcd, BcdSettings, Solution, StopReason};
-pub use schemes::{Block, Scheme, parse_schemes};
-pub use solve::solve_scheme;
+pub use schemes::{Block, Scheme, SchemeDef, parse_schemes, scheme_names};
+pub use solve::{solve_scheme, solve_scheme_against, solve_scheme_at};

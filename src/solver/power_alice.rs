@@ -10,6 +10,7 @@
 //! and mu (the multiplier of C5) is found by bisection.
 
 use super::multiplier::{Allocation, BracketFailure, allocate_average_power, kkt_root};
+use crate::model::eve::{EveModel, Nominal};
 use crate::model::{Schedule, SlotLink, System};
 
 /// Slope of the Eve term d/dPa ln(1 + gamma_E) at `pa` (the paper's A_n).
@@ -44,11 +45,20 @@ fn alice_response(c: [f64; 3], slope: f64, mu: f64) -> f64 {
     kkt_root(b * d, a * (b + d), a * a - k / price)
 }
 
-/// Solve (P2) at the schedule's current Pa (the SCA expansion point).
+/// Solve (P2) at the schedule's current Pa (the SCA expansion point), paper's Eve.
 pub fn optimize_alice_power(sys: &System, sched: &Schedule) -> Result<Allocation, BracketFailure> {
+    optimize_alice_power_against(sys, &Nominal, sched)
+}
+
+/// Solve (P2) at the schedule's current Pa with Eve's gains from `eve`.
+pub fn optimize_alice_power_against(
+    sys: &System,
+    eve: &dyn EveModel,
+    sched: &Schedule,
+) -> Result<Allocation, BracketFailure> {
     let data: Vec<([f64; 3], f64)> = (0..sched.len())
         .map(|n| {
-            let l = sched.link(sys, n);
+            let l = eve.slot_link(sched, sys, n);
             (
                 alice_power_coefficients(l.pb, l.alpha, l.h_ab),
                 eve_term_slope(l.pa, l.alpha, l.h_ae),

@@ -1,8 +1,10 @@
-//! The schemes of the paper's "Numerical results": which blocks each
-//! optimises, what it fixes, and its starting point.
+//! The schemes as data (docs/extending.md, "Scheme"): one [`SchemeDef`] per
+//! scheme in [`REGISTRY`] (which blocks run, whose budget, the start point,
+//! the Eve model), and [`Scheme`], the typed handle `--scheme` parses into.
 
 use crate::error::{Error, Result};
-use crate::model::{Schedule, System, baseline_trajectory};
+use crate::model::stable_hash::fnv1a64;
+use crate::model::{Schedule, SharedEve, System, baseline_trajectory, eve_model};
 use serde::Serialize;
 use std::fmt;
 use std::str::FromStr;
@@ -20,7 +22,90 @@ pub enum Block {
     Trajectory,
 }
 
-/// The five schemes.
+/// How a scheme shares the network power (C5-C8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PowerRule {
+    /// The scenario's split lambda: Alice Pa_bar, Bob Pb_bar (the AN schemes).
+    Split,
+    /// No AN: Alice gets the whole P_ave, Bob nothing, alpha = 1 (TDPC).
+    AliceOnly,
+}
+
+/// One scheme's definition.
+#[derive(Debug)]
+pub struct SchemeDef {
+    /// The name as in the paper (and on the command line, case-insensitive).
+    pub name: &'static str,
+    /// The blocks optimised, in the order of Algorithm 1.
+    pub blocks: &'static [Block],
+    pub power: PowerRule,
+    /// The registered Eve model (`model::eve::REGISTRY`) it is designed against.
+    pub eve: &'static str,
+    /// Whether a run ending in the no-AN corner is restarted (`solve`).
+    pub corner_escape: bool,
+}
+
+const ALL_BLOCKS: &[Block] = &[
+    Block::AlicePower,
+    Block::BobPower,
+    Block::Alpha,
+    Block::Trajectory,
+];
+const NO_AN_BLOCKS: &[Block] = &[Block::AlicePower, Block::Trajectory];
+
+/// Every scheme; the position is `Scheme`'s discriminant. All start from the
+/// baseline trajectory with average powers and the fixed split.
+pub const REGISTRY: [SchemeDef; 7] = [
+    def("JTDORA", ALL_BLOCKS, PowerRule::Split, "nominal", true),
+    def(
+        "ANOPC",
+        &[Block::AlicePower, Block::BobPower],
+        PowerRule::Split,
+        "nominal",
+        false,
+    ),
+    def(
+        "ANTD",
+        &[Block::Trajectory],
+        PowerRule::Split,
+        "nominal",
+        false,
+    ),
+    def("ANERA", &[], PowerRule::Split, "nominal", false),
+    def("TDPC", NO_AN_BLOCKS, PowerRule::AliceOnly, "nominal", false),
+    def(
+        "RJTDORA",
+        ALL_BLOCKS,
+        PowerRule::Split,
+        "worst-case-disk",
+        true,
+    ),
+    def(
+        "RTDPC",
+        NO_AN_BLOCKS,
+        PowerRule::AliceOnly,
+        "worst-case-disk",
+        false,
+    ),
+];
+
+const fn def(
+    name: &'static str,
+    blocks: &'static [Block],
+    power: PowerRule,
+    eve: &'static str,
+    corner_escape: bool,
+) -> SchemeDef {
+    SchemeDef {
+        name,
+        blocks,
+        power,
+        eve,
+        corner_escape,
+    }
+}
+
+/// A scheme: a typed handle on its [`REGISTRY`] entry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 pub enum Scheme {
     /// Joint trajectory design and optimal resource allocation: all four blocks.
@@ -33,10 +118,14 @@ pub enum Scheme {
     Anera,
     /// No AN (alpha = 1, Pb = 0), Alice's budget P_ave; trajectory and Pa optimised.
     Tdpc,
+    /// JTDORA's blocks against the worst-case Eve of the uncertainty disk.
+    Rjtdora,
+    /// TDPC's blocks against the worst-case Eve of the uncertainty disk.
+    Rtdpc,
 }
 
 impl Scheme {
-    /// All schemes in the order of the paper's figures.
+    /// The paper's schemes in the order of its figures (`--scheme all`).
     pub const ALL: [Scheme; 5] = [
         Scheme::Jtdora,
         Scheme::Anopc,
@@ -45,42 +134,61 @@ impl Scheme {
         Scheme::Tdpc,
     ];
 
-    /// The scheme's name as in the paper.
-    pub fn name(self) -> &'static str {
-        match self {
-            Scheme::Jtdora => "JTDORA",
-            Scheme::Anopc => "ANOPC",
-            Scheme::Antd => "ANTD",
-            Scheme::Anera => "ANERA",
-            Scheme::Tdpc => "TDPC",
-        }
+    /// The robust schemes (docs/robust-eve.md).
+    pub const ROBUST: [Scheme; 2] = [Scheme::Rjtdora, Scheme::Rtdpc];
+
+    /// Every registered scheme, in registry order.
+    pub const REGISTERED: [Scheme; 7] = [
+        Scheme::Jtdora,
+        Scheme::Anopc,
+        Scheme::Antd,
+        Scheme::Anera,
+        Scheme::Tdpc,
+        Scheme::Rjtdora,
+        Scheme::Rtdpc,
+    ];
+
+    /// The scheme's definition.
+    pub fn def(self) -> &'static SchemeDef {
+        &REGISTRY[self as usize]
     }
 
-    /// Index used to separate random streams.
+    /// The scheme's name as in the paper.
+    pub fn name(self) -> &'static str {
+        self.def().name
+    }
+
+    /// Position in the registry (kept for the simulator's present keying;
+    /// new code should use [`Scheme::stream_key`]).
     pub fn index(self) -> u64 {
-        Scheme::ALL.iter().position(|&s| s == self).unwrap_or(0) as u64
+        self as u64
+    }
+
+    /// Stable key of the scheme's random streams: FNV-1a of its name, so
+    /// adding a scheme changes no other scheme's numbers.
+    pub fn stream_key(self) -> u64 {
+        fnv1a64(self.name())
     }
 
     /// The blocks the scheme optimises, in the order of Algorithm 1.
     pub fn blocks(self) -> &'static [Block] {
-        match self {
-            Scheme::Jtdora => &[
-                Block::AlicePower,
-                Block::BobPower,
-                Block::Alpha,
-                Block::Trajectory,
-            ],
-            Scheme::Anopc => &[Block::AlicePower, Block::BobPower],
-            Scheme::Antd => &[Block::Trajectory],
-            Scheme::Anera => &[],
-            Scheme::Tdpc => &[Block::AlicePower, Block::Trajectory],
-        }
+        self.def().blocks
+    }
+
+    /// The Eve model the scheme is designed against, for uncertainty radius `r` (m).
+    pub fn eve_model(self, r: f64) -> SharedEve {
+        eve_model(self.def().eve, r).expect("every registry entry names a registered Eve model")
+    }
+
+    /// Whether the scheme sends no AN (TDPC's budget: Alice P_ave, Bob 0).
+    pub fn is_alice_only(self) -> bool {
+        self.def().power == PowerRule::AliceOnly
     }
 
     /// The system as the scheme sees it: TDPC gives Alice the whole P_ave and Bob nothing.
     pub fn system(self, sys: &System) -> System {
         let mut s = sys.clone();
-        if self == Scheme::Tdpc {
+        if self.is_alice_only() {
             s.budget.pa_bar = sys.p_ave;
             s.budget.pb_bar = 0.0;
             s.budget.pb_hat = 0.0;
@@ -92,7 +200,7 @@ impl Scheme {
     /// an AN scheme whose Bob has no AN power (power.lambda = 1).
     pub fn budget_note(self, sys: &System) -> Option<String> {
         let b = self.system(sys).budget;
-        (self != Scheme::Tdpc && b.pb_bar <= 0.0 && b.pa_bar > 0.0).then(|| {
+        (!self.is_alice_only() && b.pb_bar <= 0.0 && b.pa_bar > 0.0).then(|| {
             format!(
                 "{self}: Bob's average AN power is 0 (power.lambda = 1), so {self} runs without AN"
             )
@@ -100,10 +208,10 @@ impl Scheme {
     }
 
     /// The starting schedule: the baseline trajectory, average powers and the
-    /// fixed split (alpha_bar, or 1 for TDPC).
+    /// fixed split (alpha_bar, or 1 without AN).
     pub fn initial_schedule(self, sys: &System) -> Schedule {
         let s = self.system(sys);
-        let alpha = if self == Scheme::Tdpc {
+        let alpha = if self.is_alice_only() {
             1.0
         } else {
             sys.alpha_bar
@@ -123,22 +231,28 @@ impl fmt::Display for Scheme {
     }
 }
 
+/// The allowed `--scheme` values, for error messages and help.
+pub fn scheme_names() -> String {
+    let names: Vec<&str> = REGISTRY.iter().map(|d| d.name).collect();
+    format!("{}, all", names.join(", "))
+}
+
 impl FromStr for Scheme {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self> {
-        Scheme::ALL
+        Scheme::REGISTERED
             .into_iter()
             .find(|k| k.name().eq_ignore_ascii_case(s))
             .ok_or_else(|| {
                 Error::input(
                     "--scheme",
-                    format!("unknown scheme {s:?}; allowed: JTDORA, ANOPC, ANTD, ANERA, TDPC, all"),
+                    format!("unknown scheme {s:?}; allowed: {}", scheme_names()),
                 )
             })
     }
 }
 
-/// Parse `--scheme`: one name or `all`.
+/// Parse `--scheme`: one name, a comma list, or `all` (the paper's five).
 pub fn parse_schemes(s: &str) -> Result<Vec<Scheme>> {
     if s.eq_ignore_ascii_case("all") {
         Ok(Scheme::ALL.to_vec())

@@ -11,10 +11,11 @@
 //! (each run's history is non-decreasing; when the restart point is not below
 //! the first run's end, the two histories are joined into one).
 
-use super::alpha::optimize_alpha;
+use super::alpha::optimize_alpha_against;
 use super::bcd::{Bcd, BcdSettings, Solution};
 use super::schemes::Scheme;
-use crate::model::{Schedule, System};
+use crate::model::eve_region::worst_case_asr;
+use crate::model::{EveModel, Schedule, SharedEve, System};
 use std::time::Instant;
 
 /// Run BCD from `bcd`'s start to termination.
@@ -27,8 +28,11 @@ fn run(mut bcd: Bcd, t0: Instant) -> Solution {
     };
     Solution {
         scheme: bcd.scheme,
+        eve_model: bcd.eve.name().to_string(),
         iterations: bcd.history.len() - 1,
         asr: bcd.asr,
+        asr_nominal: bcd.schedule.asr(&bcd.system),
+        asr_worst_case: bcd.schedule.asr(&bcd.system),
         history: bcd.history,
         schedule: bcd.schedule,
         stop,
@@ -48,8 +52,8 @@ pub fn in_no_an_corner(s: &Schedule) -> bool {
 /// The corner-escape start: `s`'s trajectory and Pa; Bob's whole budget
 /// `N Pb_bar` at his peak `Pb_hat` in the slots of largest `h_ab` (the rest in
 /// the next one, 0 elsewhere: AN helps only where it is strong), and the (P4)
-/// split for those powers.
-pub fn an_restart(sys: &System, s: &Schedule) -> Schedule {
+/// split for those powers (against `eve`).
+pub fn an_restart(sys: &System, eve: &dyn EveModel, s: &Schedule) -> Schedule {
     let mut r = s.clone();
     let n = r.len();
     let h: Vec<f64> = (0..n).map(|k| r.link(sys, k).h_ab).collect();
@@ -64,20 +68,40 @@ pub fn an_restart(sys: &System, s: &Schedule) -> Schedule {
         r.pb[k] = left.min(sys.budget.pb_hat);
         left -= r.pb[k];
     }
-    r.alpha = optimize_alpha(sys, &r);
+    r.alpha = optimize_alpha_against(sys, eve, &r);
     r
 }
 
-/// Run a scheme to termination (Algorithm 1; JTDORA with the corner escape).
+/// Run a scheme to termination against its own Eve model with Eve's
+/// uncertainty radius 0 (Algorithm 1; with the corner escape where the scheme has it).
 pub fn solve_scheme(sys: &System, scheme: Scheme, settings: BcdSettings) -> Solution {
+    solve_scheme_against(sys, scheme, settings, scheme.eve_model(0.0))
+}
+
+/// Run a scheme to termination against its Eve model for uncertainty radius `r` (m).
+/// `asr_worst_case` is the schedule's worst case over the disk of radius `r`.
+pub fn solve_scheme_at(sys: &System, scheme: Scheme, settings: BcdSettings, r: f64) -> Solution {
+    let mut sol = solve_scheme_against(sys, scheme, settings, scheme.eve_model(r));
+    sol.asr_worst_case = worst_case_asr(&sol.schedule, &scheme.system(sys), r);
+    sol
+}
+
+/// Run a scheme's blocks to termination against the Eve model `eve`.
+pub fn solve_scheme_against(
+    sys: &System,
+    scheme: Scheme,
+    settings: BcdSettings,
+    eve: SharedEve,
+) -> Solution {
     let t0 = Instant::now();
-    let first = run(Bcd::init(sys, scheme, settings), t0);
+    let first = run(Bcd::init(sys, scheme, settings, eve.clone()), t0);
     let budget = scheme.system(sys).budget;
-    if scheme != Scheme::Jtdora || budget.pb_bar <= 0.0 || !in_no_an_corner(&first.schedule) {
+    let escape = scheme.def().corner_escape;
+    if !escape || budget.pb_bar <= 0.0 || !in_no_an_corner(&first.schedule) {
         return first;
     }
-    let start = an_restart(&scheme.system(sys), &first.schedule);
-    let second = run(Bcd::init_at(sys, scheme, settings, start), t0);
+    let start = an_restart(&scheme.system(sys), &*eve, &first.schedule);
+    let second = run(Bcd::init_at(sys, scheme, settings, eve, start), t0);
     let (mut best, other) = if second.asr > first.asr {
         let mut best = second;
         if best.history[0] >= first.asr {

@@ -12,8 +12,9 @@
 //! reported `Failed` (trajectory kept).
 
 use super::trajectory_program::{Program, build_program};
-pub use super::trajectory_surrogate::trajectory_surrogate;
 use super::trajectory_surrogate::{SlotSurrogate, scaled};
+pub use super::trajectory_surrogate::{trajectory_surrogate, trajectory_surrogate_against};
+use crate::model::eve::{EveModel, Nominal};
 use crate::model::{Constraint, Point, Schedule, System, Tolerance, check_constraints, distance};
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus,
@@ -130,8 +131,17 @@ fn restore_mobility(sys: &System, traj: &mut [Point]) {
 /// sum of the per-slot surrogates expanded at `sched`'s trajectory `w0`
 /// (which must satisfy C1-C3). The result never decreases the surrogate
 /// below its value at `w0` (= the true sum there): a solution that would is
-/// discarded for `w0`. Never returns NaN.
+/// discarded for `w0`. Never returns NaN. The paper's Eve.
 pub fn optimize_trajectory(sys: &System, sched: &Schedule) -> TrajectoryStep {
+    optimize_trajectory_against(sys, &Nominal, sched)
+}
+
+/// [`optimize_trajectory`] with Eve's term from the model `eve`.
+pub fn optimize_trajectory_against(
+    sys: &System,
+    eve: &dyn EveModel,
+    sched: &Schedule,
+) -> TrajectoryStep {
     if let Err(reason) = validate(sys, sched) {
         let w0: Vec<Point> = (0..sched.x.len().min(sched.y.len()))
             .map(|k| [sched.x[k], sched.y[k]])
@@ -141,7 +151,10 @@ pub fn optimize_trajectory(sys: &System, sched: &Schedule) -> TrajectoryStep {
     let w0 = sched.trajectory();
     let n = sys.slots;
     let slots: Vec<SlotSurrogate> = (0..n)
-        .map(|k| SlotSurrogate::new(sys, sched.pa[k], sched.pb[k], sched.alpha[k], w0[k]))
+        .map(|k| {
+            let params = (sched.pa[k], sched.pb[k], sched.alpha[k]);
+            SlotSurrogate::new(sys, eve, params, w0[k])
+        })
         .collect();
     let value0 = surrogate_sum(sys, &slots, &w0);
     let unchanged = |value: f64| TrajectoryStep {

@@ -36,6 +36,7 @@
 //!   The exact form would need `1 - c2 / u` to relative accuracy `sigma0`, which
 //!   an interior-point solver cannot deliver once `sigma0` is ~1e-7.
 
+use crate::model::eve::{EveModel, Nominal};
 use crate::model::{Point, System};
 
 /// Smallest `sigma0 = 1 / (1 + gamma_E(w0))` at which the Eve term is kept
@@ -69,7 +70,7 @@ pub(crate) struct SlotSurrogate {
     pub sigma0: f64,
     /// Whether the Eve term is exact in `v_t` (else linearised, module docs).
     pub eve_exact: bool,
-    /// Gradient of `v` at `w0`, `2 (w0 - w_e) / H` (scaled).
+    /// Gradient of `v` at `w0` (scaled; `2 (w0 - w_e) / H` for the paper's Eve).
     pub grad_v: Point,
 }
 
@@ -87,15 +88,16 @@ pub(crate) fn scaled_dist_sq(w: Point, g: Point) -> f64 {
 
 impl SlotSurrogate {
     /// Build the surrogate of a slot with powers `pa`, `pb` (W), split `alpha`,
-    /// expanded at the (unscaled) position `w0`.
-    pub fn new(sys: &System, pa: f64, pb: f64, alpha: f64, w0: Point) -> Self {
+    /// expanded at the (unscaled) position `w0`, against `eve` (whose
+    /// `distance_sq_scaled` gives `v0 - 1` and `grad_v`).
+    pub fn new(sys: &System, eve: &dyn EveModel, link_params: (f64, f64, f64), w0: Point) -> Self {
+        let (pa, pb, alpha) = link_params;
         let g = sys.gamma0 / (sys.height * sys.height);
         let w0s = scaled(sys, w0);
         let bob = scaled(sys, sys.bob);
-        let eve = scaled(sys, sys.eve);
         let s0 = scaled_dist_sq(w0s, bob);
-        let v0 = scaled_dist_sq(w0s, eve);
-        let grad_v = [2.0 * (w0s[0] - eve[0]), 2.0 * (w0s[1] - eve[1])];
+        let (f0, grad_v) = eve.distance_sq_scaled(sys, w0s);
+        let v0 = f0 + 1.0;
         let a = alpha;
         let active = pa > 0.0 && a > 0.0;
         let (mut concave, mut convex) = if !active {
@@ -223,14 +225,25 @@ impl SlotSurrogate {
 /// Per-slot surrogate (nats) at candidate position `w`, expanded at `w0`, for
 /// powers `(pa, pb, alpha)`: `<=` the true `ln(1+gamma_B) - ln(1+gamma_E)` at
 /// `w`, equal at `w = w0`. May be `-inf` far from `w0`; never NaN for finite,
-/// valid inputs.
+/// valid inputs. The paper's Eve.
 pub fn trajectory_surrogate(
     sys: &System,
     link_params: (f64, f64, f64),
     w0: Point,
     w: Point,
 ) -> f64 {
-    let (pa, pb, alpha) = link_params;
-    let slot = SlotSurrogate::new(sys, pa, pb, alpha, w0);
+    trajectory_surrogate_against(sys, &Nominal, link_params, w0, w)
+}
+
+/// [`trajectory_surrogate`] against the Eve model `eve`: `<=` the true rate
+/// against `eve` at `w`, equal at `w0` (docs/robust-eve.md (E3)).
+pub fn trajectory_surrogate_against(
+    sys: &System,
+    eve: &dyn EveModel,
+    link_params: (f64, f64, f64),
+    w0: Point,
+    w: Point,
+) -> f64 {
+    let slot = SlotSurrogate::new(sys, eve, link_params, w0);
     slot.value_scaled(scaled(sys, w), scaled(sys, sys.bob))
 }

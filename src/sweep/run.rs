@@ -5,7 +5,7 @@ use super::Grid;
 use crate::error::{Error, Result};
 use crate::sim::rng::sweep_stream;
 use crate::sim::{EveMode, SimConfig, simulate_schedule};
-use crate::solver::{Solution, solve_scheme};
+use crate::solver::{Solution, solve_scheme_at};
 use rayon::prelude::*;
 use std::sync::mpsc::sync_channel;
 
@@ -89,7 +89,7 @@ pub fn compute_point(
     let sols: Vec<Solution> = grid
         .schemes
         .iter()
-        .map(|&s| solve_scheme(&sys, s, (&sc.solver).into()))
+        .map(|&s| solve_scheme_at(&sys, s, (&sc.solver).into(), sc.geometry.eve_uncertainty_m))
         .collect();
     let mc = match mc {
         None => None,
