@@ -1,0 +1,105 @@
+//! `solve` with Eve's uncertainty disk: the JSON and HDF5 carry `asr`,
+//! `eve_model` and `asr_worst_case`; a bad radius exits 2 before computing
+//! and touches no file.
+
+use std::process::{Command, Output};
+
+fn uavsec(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_uavsec"))
+        .args(args)
+        .output()
+        .expect("run uavsec")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = uavsec(args);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+#[test]
+fn solve_reports_the_worst_case_next_to_the_design_asr() {
+    let v = json(&[
+        "solve",
+        "--scheme",
+        "JTDORA,RJTDORA",
+        "--eve-uncertainty-m",
+        "25",
+        "--json",
+    ]);
+    assert_eq!(v["eve_uncertainty_m"], 25.0);
+    let s = v["schemes"].as_array().unwrap();
+    let (jt, rj) = (&s[0], &s[1]);
+    assert_eq!(
+        (jt["name"].as_str(), rj["name"].as_str()),
+        (Some("JTDORA"), Some("RJTDORA"))
+    );
+    assert_eq!(jt["eve_model"], "nominal");
+    assert_eq!(rj["eve_model"], "worst-case-disk");
+    let f = |x: &serde_json::Value, k: &str| x[k].as_f64().unwrap_or_else(|| panic!("{k}"));
+    assert_eq!(f(jt, "asr"), f(jt, "asr_nominal"));
+    assert_eq!(f(rj, "asr"), f(rj, "asr_worst_case"));
+    assert!(f(rj, "asr_worst_case") > f(jt, "asr_worst_case"));
+    assert!(f(jt, "asr_worst_case") < f(jt, "asr"));
+    // r = 0: the worst case is the nominal ASR, and the key is absent.
+    let v0 = json(&["solve", "--scheme", "RJTDORA", "--json"]);
+    let r0 = &v0["schemes"][0];
+    assert!(r0.get("asr_worst_case").is_none());
+    assert_eq!(f(r0, "asr"), f(r0, "asr_nominal"));
+}
+
+#[test]
+fn a_bad_radius_exits_2_before_computing_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().join("o.h5");
+    let o = o.to_str().unwrap();
+    for bad in ["-1", "nan", "inf", "2e6"] {
+        let out = uavsec(&["solve", "--eve-uncertainty-m", bad, "--output", o]);
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("--eve-uncertainty-m") && err.contains("geometry.eve_uncertainty_m"),
+            "{err}"
+        );
+        assert!(!std::path::Path::new(o).exists());
+    }
+    let toml = dir.path().join("s.toml");
+    std::fs::write(&toml, "[geometry]\neve_uncertainty_m = -5.0\n").unwrap();
+    let out = uavsec(&["solve", toml.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("allowed: [0, 1000000] m"));
+}
+
+#[test]
+fn the_hdf5_output_names_the_eve_model_and_the_worst_case() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().join("o.h5");
+    let args = [
+        "solve",
+        "--scheme",
+        "RJTDORA,TDPC",
+        "--eve-uncertainty-m",
+        "10",
+        "--output",
+    ];
+    let out = uavsec(&[&args[..], &[o.to_str().unwrap()]].concat());
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let f = hdf5::File::open(&o).unwrap();
+    let g = f.group("schemes/RJTDORA").unwrap();
+    let attr = |g: &hdf5::Group, k: &str| g.attr(k).unwrap().read_scalar::<f64>().unwrap();
+    assert_eq!(attr(&g, "asr"), attr(&g, "asr_worst_case"));
+    assert_eq!(attr(&g, "eve_uncertainty_m"), 10.0);
+    let t = f.group("schemes/TDPC").unwrap();
+    assert_eq!(attr(&t, "asr"), attr(&t, "asr_nominal"));
+    assert!(attr(&t, "asr_worst_case") < attr(&t, "asr"));
+}
