@@ -1,10 +1,11 @@
 //! JTDORA on Table 1 (T = 120 s) for N = 50 .. 1000, and the split between
-//! clarabel and the rest (printed once per N).
+//! clarabel and the rest (printed once per N); RJTDORA (r = 25 m) against
+//! JTDORA at N = 100 (README "Robust design": within 1.5x).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use uavsec::scenario::Scenario;
-use uavsec::solver::{Scheme, solve_scheme};
+use uavsec::solver::{Scheme, solve_scheme, solve_scheme_at};
 
 fn jtdora(c: &mut Criterion) {
     let mut g = c.benchmark_group("jtdora_table1_T120");
@@ -30,5 +31,29 @@ fn jtdora(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, jtdora);
+fn rjtdora(c: &mut Criterion) {
+    let mut g = c.benchmark_group("robust_table1_T120_N100");
+    g.sample_size(10);
+    let sc = Scenario::paper();
+    let sys = sc.system().unwrap();
+    let settings = (&sc.solver).into();
+    for (name, scheme, r) in [
+        ("JTDORA", Scheme::Jtdora, 0.0),
+        ("RJTDORA_r25", Scheme::Rjtdora, 25.0),
+    ] {
+        let sol = solve_scheme_at(&sys, scheme, settings, r);
+        eprintln!(
+            "{name}: worst-case ASR {:.6}, {} iterations, {:.1} ms",
+            sol.asr_worst_case,
+            sol.iterations,
+            sol.seconds * 1e3
+        );
+        g.bench_function(name, |b| {
+            b.iter(|| black_box(solve_scheme_at(&sys, scheme, settings, r)))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, jtdora, rjtdora);
 criterion_main!(benches);
