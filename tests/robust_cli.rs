@@ -103,3 +103,52 @@ fn the_hdf5_output_names_the_eve_model_and_the_worst_case() {
     assert_eq!(attr(&t, "asr"), attr(&t, "asr_nominal"));
     assert!(attr(&t, "asr_worst_case") < attr(&t, "asr"));
 }
+
+#[test]
+fn a_sweep_over_the_radius_records_the_worst_case() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().join("s.h5");
+    let out = uavsec(&[
+        "sweep",
+        "--axis",
+        "geometry.eve_uncertainty_m=0,25",
+        "--scheme",
+        "JTDORA,RJTDORA",
+        "--slots",
+        "20",
+        "--quiet",
+        "--output",
+        o.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let f = hdf5::File::open(&o).unwrap();
+    let g = f.group("sweep").unwrap();
+    let read = |k: &str| g.dataset(k).unwrap().read_raw::<f64>().unwrap();
+    let (asr, wc) = (read("asr"), read("asr_worst_case"));
+    assert_eq!(g.dataset("asr_worst_case").unwrap().shape(), vec![2, 2]);
+    // [r, scheme]: at r = 0 both equal JTDORA's ASR; at r = 25 RJTDORA's asr
+    // is its worst case and beats JTDORA's worst case.
+    assert_eq!(wc[0], asr[0]);
+    assert_eq!(wc[1], asr[1]);
+    assert_eq!(asr[0].to_bits(), asr[1].to_bits());
+    assert_eq!(wc[3], asr[3]);
+    assert!(wc[3] > wc[2] && wc[2] < asr[2]);
+    // The same numbers as `solve`.
+    let v = json(&[
+        "solve",
+        "--scheme",
+        "JTDORA,RJTDORA",
+        "--slots",
+        "20",
+        "--eve-uncertainty-m",
+        "25",
+        "--json",
+    ]);
+    assert_eq!(v["schemes"][0]["asr_worst_case"].as_f64(), Some(wc[2]));
+    assert_eq!(v["schemes"][1]["asr_worst_case"].as_f64(), Some(wc[3]));
+}

@@ -5,7 +5,7 @@
 use uavsec::model::{Tolerance, check_constraints};
 use uavsec::scenario::Scenario;
 use uavsec::solver::multiplier::allocate_average_power;
-use uavsec::solver::{Scheme, Solution, StopReason, solve_scheme};
+use uavsec::solver::{Scheme, Solution, StopReason, solve_scheme, solve_scheme_at};
 
 fn solve(sc: &Scenario, scheme: Scheme) -> (uavsec::model::System, Solution) {
     let sys = sc.system().unwrap();
@@ -16,6 +16,11 @@ fn solve(sc: &Scenario, scheme: Scheme) -> (uavsec::model::System, Solution) {
 /// The checks every returned solution must pass: finite, C1-C8, true ASR,
 /// non-decreasing history, and a stop reason that vouches for the point.
 fn assert_sound(what: &str, sys: &uavsec::model::System, sol: &Solution) {
+    assert_sound_at(what, sys, sol, 0.0)
+}
+
+/// [`assert_sound`] with the ASR against the scheme's Eve model for radius `r`.
+fn assert_sound_at(what: &str, sys: &uavsec::model::System, sol: &Solution, r: f64) {
     let ssys = sol.scheme.system(sys);
     assert!(
         sol.schedule.is_finite() && sol.asr.is_finite(),
@@ -23,7 +28,12 @@ fn assert_sound(what: &str, sys: &uavsec::model::System, sol: &Solution) {
     );
     check_constraints(&ssys, &sol.schedule, Tolerance::default())
         .unwrap_or_else(|v| panic!("{what}: {v}"));
-    assert_eq!(sol.asr, sol.schedule.asr(&ssys), "{what}");
+    let eve = sol.scheme.eve_model(r);
+    assert_eq!(sol.asr, eve.asr(&sol.schedule, &ssys), "{what}");
+    assert!(
+        sol.asr_worst_case.is_finite() && sol.asr_nominal.is_finite(),
+        "{what}"
+    );
     assert!(sol.history.windows(2).all(|w| w[1] >= w[0]), "{what}");
     assert_eq!(
         sol.stats.trajectory_failures, 0,
@@ -140,6 +150,20 @@ fn every_scheme_sound_at_the_corners_of_the_pinned_box() {
         for scheme in Scheme::ALL {
             let (sys, sol) = solve(&sc, scheme);
             assert_sound(&format!("{scheme}, {what}"), &sys, &sol);
+        }
+    }
+}
+
+#[test]
+fn robust_schemes_sound_at_the_corners_of_the_pinned_box() {
+    // Disks from 1 m to one covering the whole box (Eve under the UAV everywhere).
+    for (what, sc) in corners() {
+        let sys = sc.system().unwrap();
+        for r in [1.0, 50.0, 1e6] {
+            for scheme in Scheme::ROBUST {
+                let sol = solve_scheme_at(&sys, scheme, (&sc.solver).into(), r);
+                assert_sound_at(&format!("{scheme}, r = {r} m, {what}"), &sys, &sol, r);
+            }
         }
     }
 }
