@@ -132,29 +132,34 @@ fn print_results(
         }
     }
     if a.per_slot {
-        for s in sols {
-            writeln!(
-                out,
-                "\n{}: slot x (m) y (m) Pa (mW) Pb (mW) alpha R_sec",
-                s.scheme
-            )
-            .ok();
-            let sys_s = s.scheme.system(sys);
-            let r = s.schedule.secrecy_rates(&sys_s);
-            for (n, rate) in r.iter().enumerate() {
-                writeln!(
-                    out,
-                    "{n:>4} {:>9.3} {:>9.3} {:>8.4} {:>8.4} {:>6.4} {:>8.5}",
-                    s.schedule.x[n],
-                    s.schedule.y[n],
-                    s.schedule.pa[n] * 1e3,
-                    s.schedule.pb[n] * 1e3,
-                    s.schedule.alpha[n],
-                    rate
-                )
-                .ok();
-            }
-        }
+        write_per_slot(&mut out, sys, sols);
     }
     emit(&out)
+}
+
+/// The per-slot table of every solution (rates against the paper's Eve).
+fn write_per_slot(out: &mut String, sys: &System, sols: &[Solution]) {
+    for s in sols {
+        writeln!(
+            out,
+            "\n{}: slot x (m) y (m) Pa (mW) Pb (mW) alpha R_sec",
+            s.scheme
+        )
+        .ok();
+        let sys_s = s.scheme.system(sys);
+        let r = s.schedule.secrecy_rates(&sys_s);
+        for (n, rate) in r.iter().enumerate() {
+            writeln!(
+                out,
+                "{n:>4} {:>9.3} {:>9.3} {:>8.4} {:>8.4} {:>6.4} {:>8.5}",
+                s.schedule.x[n],
+                s.schedule.y[n],
+                s.schedule.pa[n] * 1e3,
+                s.schedule.pb[n] * 1e3,
+                s.schedule.alpha[n],
+                rate
+            )
+            .ok();
+        }
+    }
 }

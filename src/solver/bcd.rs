@@ -104,18 +104,18 @@ pub struct BcdStats {
 /// State of a running BCD.
 #[derive(Debug, Clone)]
 pub struct Bcd {
-    pub scheme: Scheme,
+    pub(crate) scheme: Scheme,
     /// The system as the scheme sees it (TDPC's budget).
-    pub system: System,
-    pub settings: BcdSettings,
+    pub(crate) system: System,
+    pub(crate) settings: BcdSettings,
     /// The Eve model every block and the acceptance test use.
-    pub eve: SharedEve,
-    pub schedule: Schedule,
+    pub(crate) eve: SharedEve,
+    pub(crate) schedule: Schedule,
     /// True ASR against `eve`.
-    pub asr: f64,
+    pub(crate) asr: f64,
     /// True ASR at the start (index 0) and after every iteration.
-    pub history: Vec<f64>,
-    pub stats: BcdStats,
+    pub(crate) history: Vec<f64>,
+    pub(crate) stats: BcdStats,
     /// Whether the last iteration accepted any change to the schedule.
     changed: bool,
     /// A block that failed in the last iteration, and why.
@@ -127,13 +127,13 @@ pub struct Bcd {
 /// The final phase's tolerance relative to epsilon (docs/solver.md,
 /// "Stopping rule"): the block updates can creep along a valley with gains
 /// far below epsilon for a few iterations before they speed up again.
-pub const TIGHT_FACTOR: f64 = 1e-3;
+pub(crate) const TIGHT_FACTOR: f64 = 1e-3;
 
 /// The inner passes of the cheap blocks continue (up to `inner_passes`) while
 /// their estimated remaining gain exceeds this fraction of the ASR: fixed,
 /// not tied to epsilon, so a looser epsilon does not change the path the
 /// iterations take, only where they stop.
-pub const INNER_TOLERANCE: f64 = 1e-12;
+pub(crate) const INNER_TOLERANCE: f64 = 1e-12;
 
 /// The result of a solve.
 #[derive(Debug, Clone, Serialize)]
@@ -188,6 +188,16 @@ impl Bcd {
             failure: None,
             tight: false,
         }
+    }
+
+    /// The current schedule.
+    pub fn schedule(&self) -> &Schedule {
+        &self.schedule
+    }
+
+    /// The true ASR against the run's Eve model at the start and after every iteration.
+    pub fn history(&self) -> &[f64] {
+        &self.history
     }
 
     /// Accept `candidate` if it does not lower the true ASR.

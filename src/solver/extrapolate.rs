@@ -48,7 +48,7 @@ fn extended(sys: &System, blocks: &[Block], x: &Schedule, prev: &Schedule, beta:
 
 /// The best extrapolation of `x` away from `prev` whose true ASR exceeds
 /// `asr` (against `eve`), or None. The trajectory is `x`'s.
-pub fn extrapolate(
+pub(crate) fn extrapolate(
     sys: &System,
     eve: &dyn EveModel,
     blocks: &[Block],

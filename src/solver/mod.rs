@@ -6,7 +6,7 @@
 
 pub mod alpha;
 pub mod bcd;
-pub mod extrapolate;
+mod extrapolate;
 pub mod multiplier;
 pub mod power_alice;
 pub mod power_bob;

@@ -4,7 +4,7 @@
 
 /// The larger root of `a2 x^2 + b x + c0 = 0` (a2 >= 0, b > 0), in the
 /// cancellation-free form -2 c0 / (b + sqrt(b^2 - 4 a2 c0)); valid at a2 = 0.
-pub fn kkt_root(a2: f64, b: f64, c0: f64) -> f64 {
+pub(crate) fn kkt_root(a2: f64, b: f64, c0: f64) -> f64 {
     if c0 == f64::NEG_INFINITY {
         return f64::INFINITY; // k / price overflowed: a price of ~0 buys the peak
     }

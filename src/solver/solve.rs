@@ -43,7 +43,7 @@ fn run(mut bcd: Bcd, t0: Instant) -> Solution {
 }
 
 /// Whether a schedule sends no AN at all (alpha = 1 or Pb = 0 in every slot).
-pub fn in_no_an_corner(s: &Schedule) -> bool {
+pub(crate) fn in_no_an_corner(s: &Schedule) -> bool {
     s.pb.iter()
         .zip(&s.alpha)
         .all(|(&pb, &a)| pb == 0.0 || a >= 1.0)
@@ -53,7 +53,7 @@ pub fn in_no_an_corner(s: &Schedule) -> bool {
 /// `N Pb_bar` at his peak `Pb_hat` in the slots of largest `h_ab` (the rest in
 /// the next one, 0 elsewhere: AN helps only where it is strong), and the (P4)
 /// split for those powers (against `eve`).
-pub fn an_restart(sys: &System, eve: &dyn EveModel, s: &Schedule) -> Schedule {
+pub(crate) fn an_restart(sys: &System, eve: &dyn EveModel, s: &Schedule) -> Schedule {
     let mut r = s.clone();
     let n = r.len();
     let h: Vec<f64> = (0..n).map(|k| r.link(sys, k).h_ab).collect();
