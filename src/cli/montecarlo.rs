@@ -8,7 +8,7 @@ use crate::model::{Schedule, Tolerance, check_constraints};
 use crate::scenario::Scenario;
 use crate::sim::SimConfig;
 use crate::sim::runner::MAX_THREADS;
-use crate::solver::{Scheme, Solution, parse_schemes, solve_scheme};
+use crate::solver::{Scheme, Solution, parse_schemes, solve_scheme_at};
 use rayon::prelude::*;
 
 /// Largest accepted `--trials` (symbols per slot).
@@ -77,7 +77,8 @@ pub fn jobs(sc: &Scenario, mc: &MonteCarloArgs, schemes: &str) -> Result<Vec<Job
         None => Ok(wanted
             .par_iter()
             .map(|&s| {
-                let sol = solve_scheme(&sys, s, (&sc.solver).into());
+                let r = sc.geometry.eve_uncertainty_m;
+                let sol = solve_scheme_at(&sys, s, (&sc.solver).into(), r);
                 Job {
                     scheme: s,
                     schedule: sol.schedule.clone(),
