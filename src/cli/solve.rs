@@ -1,70 +1,46 @@
 //! `uavsec solve`: run the BCD for one or all schemes.
 
 use super::args::SolveArgs;
-use super::{distinct_schemes, emit, print_json};
+use super::{emit, print_json};
 use crate::error::Result;
 use crate::io::Provenance;
 use crate::io::finite::ensure_finite_value;
 use crate::io::hdf5_file::{check_output_path, write_atomic, write_provenance};
-use crate::io::results::write_solutions;
+use crate::io::results::{evaluated_asr, solution_json, write_solutions};
 use crate::model::System;
 use crate::scenario::Scenario;
-use crate::solver::{Solution, parse_schemes, solve_scheme};
+use crate::solver::{Scheme, Solution, solve_scheme_at};
 use rayon::prelude::*;
-use serde_json::{Value, json};
+use serde_json::json;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
-/// Solve the requested schemes (in parallel; each solve is deterministic).
+/// Solve the requested schemes (in parallel; each solve is deterministic),
+/// each against its Eve model for uncertainty radius `r` (m).
 pub fn solve_all(
     sys: &System,
-    schemes: &str,
+    schemes: &[Scheme],
     settings: crate::solver::BcdSettings,
-) -> Result<Vec<Solution>> {
-    let schemes = parse_schemes(schemes)?;
+    r: f64,
+) -> Vec<Solution> {
     for note in schemes.iter().filter_map(|s| s.budget_note(sys)) {
         eprintln!("uavsec: note: {note}");
     }
-    Ok(schemes
+    schemes
         .par_iter()
-        .map(|&s| solve_scheme(sys, s, settings))
-        .collect())
-}
-
-/// JSON of one solution (SI units: m, W, s).
-pub fn solution_json(s: &Solution, per_slot: bool) -> Value {
-    let mut v = json!({
-        "name": s.scheme.name(),
-        "asr": s.asr,
-        "iterations": s.iterations,
-        "history": s.history,
-        "stop": s.stop.label(),
-        "seconds": s.seconds,
-        "rejected_steps": s.stats.rejected_steps,
-        "trajectory_almost_solved": s.stats.almost_solved,
-        "trajectory_failures": s.stats.trajectory_failures,
-        "trajectory_fallbacks": s.stats.trajectory_fallbacks,
-        "power_failures": s.stats.power_failures,
-        "restarts": s.restarts,
-    });
-    if per_slot {
-        v["schedule"] = json!({
-            "x": s.schedule.x, "y": s.schedule.y, "pa": s.schedule.pa,
-            "pb": s.schedule.pb, "alpha": s.schedule.alpha,
-        });
-    }
-    v
+        .map(|&s| solve_scheme_at(sys, s, settings, r))
+        .collect()
 }
 
 /// Run `solve`.
 pub fn run(a: &SolveArgs) -> Result<i32> {
     let scenario = a.scenario.scenario()?;
     let sys = scenario.system()?;
-    distinct_schemes(&a.scheme)?;
+    let r = scenario.geometry.eve_uncertainty_m;
     if let Some(path) = &a.output.output {
         check_output_path(path, a.output.force)?;
     }
-    let sols = solve_all(&sys, &a.scheme, (&scenario.solver).into())?;
+    let sols = solve_all(&sys, &a.scheme.schemes, (&scenario.solver).into(), r);
     for s in &sols {
         ensure_finite_solution(s)?;
     }
@@ -75,7 +51,7 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
         let prov = Provenance::now(&scenario, 0, rayon::current_num_threads());
         write_atomic(path, a.output.force, |f| {
             write_provenance(f, &prov, "solve")?;
-            write_solutions(f, &sys, &sols).map(|_| ())
+            write_solutions(f, &sys, &sols, r).map(|_| ())
         })?;
     }
     Ok(0)
@@ -83,7 +59,7 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
 
 /// The last guard before output: every number of the solution is finite.
 fn ensure_finite_solution(s: &Solution) -> Result<()> {
-    let asr = [s.asr, s.seconds];
+    let asr = [s.asr, s.seconds, s.asr_nominal, s.asr_worst_case];
     let fields: BTreeMap<&str, &[f64]> = BTreeMap::from([
         ("asr_and_seconds", &asr[..]),
         ("history", &s.history[..]),
@@ -103,11 +79,13 @@ fn print_results(
     sys: &System,
     sols: &[Solution],
 ) -> Result<()> {
+    let r = scenario.geometry.eve_uncertainty_m;
     if a.json {
         let v = json!({
             "duration_s": sys.duration,
             "slots": sys.slots,
-            "schemes": sols.iter().map(|s| solution_json(s, a.per_slot)).collect::<Vec<_>>(),
+            "eve_uncertainty_m": r,
+            "schemes": sols.iter().map(|s| solution_json(s, r, a.per_slot)).collect::<Vec<_>>(),
         });
         return print_json(&v);
     }
@@ -121,18 +99,26 @@ fn print_results(
         scenario.power.lambda
     )
     .ok();
+    if r > 0.0 {
+        writeln!(out, "Eve within r = {r} m of her nominal position").ok();
+    }
+    let wc_head = if r > 0.0 { "worst-case ASR" } else { "" };
     writeln!(
         out,
-        "{:<8} {:>14} {:>10} {:<16} {:>9}",
-        "scheme", "ASR (b/s/Hz)", "iterations", "stop", "seconds"
+        "{:<8} {:>14} {:>14} {:<16} {:>10} {:<16} {:>9}",
+        "scheme", "nominal ASR", wc_head, "designed for", "iterations", "stop", "seconds"
     )
     .ok();
     for s in sols {
+        let (nominal, worst) = evaluated_asr(s, r);
+        let wc = worst.map_or(String::new(), |w| format!("{w:.6}"));
         writeln!(
             out,
-            "{:<8} {:>14.6} {:>10} {:<16} {:>9.3}",
+            "{:<8} {:>14.6} {:>14} {:<16} {:>10} {:<16} {:>9.3}",
             s.scheme.name(),
-            s.asr,
+            nominal,
+            wc,
+            s.eve_model,
             s.iterations,
             s.stop.label(),
             s.seconds
@@ -146,29 +132,34 @@ fn print_results(
         }
     }
     if a.per_slot {
-        for s in sols {
-            writeln!(
-                out,
-                "\n{}: slot x (m) y (m) Pa (mW) Pb (mW) alpha R_sec",
-                s.scheme
-            )
-            .ok();
-            let sys_s = s.scheme.system(sys);
-            let r = s.schedule.secrecy_rates(&sys_s);
-            for (n, rate) in r.iter().enumerate() {
-                writeln!(
-                    out,
-                    "{n:>4} {:>9.3} {:>9.3} {:>8.4} {:>8.4} {:>6.4} {:>8.5}",
-                    s.schedule.x[n],
-                    s.schedule.y[n],
-                    s.schedule.pa[n] * 1e3,
-                    s.schedule.pb[n] * 1e3,
-                    s.schedule.alpha[n],
-                    rate
-                )
-                .ok();
-            }
-        }
+        write_per_slot(&mut out, sys, sols);
     }
     emit(&out)
+}
+
+/// The per-slot table of every solution (rates against the paper's Eve).
+fn write_per_slot(out: &mut String, sys: &System, sols: &[Solution]) {
+    for s in sols {
+        writeln!(
+            out,
+            "\n{}: slot x (m) y (m) Pa (mW) Pb (mW) alpha R_sec",
+            s.scheme
+        )
+        .ok();
+        let sys_s = s.scheme.system(sys);
+        let r = s.schedule.secrecy_rates(&sys_s);
+        for (n, rate) in r.iter().enumerate() {
+            writeln!(
+                out,
+                "{n:>4} {:>9.3} {:>9.3} {:>8.4} {:>8.4} {:>6.4} {:>8.5}",
+                s.schedule.x[n],
+                s.schedule.y[n],
+                s.schedule.pa[n] * 1e3,
+                s.schedule.pb[n] * 1e3,
+                s.schedule.alpha[n],
+                rate
+            )
+            .ok();
+        }
+    }
 }
