@@ -7,8 +7,11 @@ use crate::model::units::{db_to_linear, dbm_to_watt};
 use crate::model::{Budget, System, distance, minimum_duration};
 use serde::{Deserialize, Serialize};
 
+pub mod impairments;
 pub mod limits;
 mod seed_repr;
+
+pub use impairments::{BobSettings, Impairments};
 
 pub use limits::MAX_SLOTS;
 use limits::{closed, count, finite, open_closed, position};
@@ -23,6 +26,8 @@ pub struct Scenario {
     pub channel: Channel,
     pub solver: SolverSettings,
     pub simulation: Simulation,
+    /// Bob's receiver in the simulation (issue 10; absent = the paper's).
+    pub bob: BobSettings,
 }
 
 /// Node positions (m). Ground nodes at z = 0, the UAV at z = height_m.
@@ -39,6 +44,10 @@ pub struct Geometry {
     pub start_xy_m: [f64; 2],
     /// UAV end (x, y) (m). Table 1: (50, -200).
     pub end_xy_m: [f64; 2],
+    /// Where Eve really is in the simulation (m; absent = `eve_xy_m`). The solver
+    /// designs for `eve_xy_m` (issue 10, scenario/impairments.rs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eve_true_xy_m: Option<[f64; 2]>,
 }
 
 impl Default for Geometry {
@@ -49,6 +58,7 @@ impl Default for Geometry {
             eve_xy_m: [100.0, 0.0],
             start_xy_m: [50.0, 200.0],
             end_xy_m: [50.0, -200.0],
+            eve_true_xy_m: None,
         }
     }
 }
@@ -227,7 +237,8 @@ impl Scenario {
             1,
             limits::MAX_COHERENCE_SYMBOLS,
         )?;
-        self.validate_derived()
+        self.validate_derived()?;
+        self.validate_impairments()
     }
 
     fn validate_geometry(&self) -> Result<()> {

@@ -284,6 +284,52 @@ pub struct MonteCarloArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub impairments: ImpairmentArgs,
+}
+
+/// Issue 10: what the simulated world relaxes of the designed one (the solver
+/// designs on the ideal model; these change only what is simulated and evaluated).
+#[derive(Debug, Args, Clone, Default)]
+pub struct ImpairmentArgs {
+    /// Fraction of the forwarded AN power Bob's cancellation leaves (dB, <= 0); overrides bob.an_residual_db.
+    #[arg(
+        long = "an-residual-db",
+        value_name = "DB",
+        allow_negative_numbers = true
+    )]
+    pub an_residual_db: Option<f64>,
+    /// Where Eve really is, "X,Y" (m); the design keeps geometry.eve_xy_m. Overrides geometry.eve_true_xy_m.
+    #[arg(long = "eve-true-xy", value_name = "X,Y", allow_hyphen_values = true)]
+    pub eve_true_xy: Option<String>,
+}
+
+impl ImpairmentArgs {
+    /// `sc` with these flags applied and validated (errors name the flag).
+    pub fn apply(&self, mut sc: Scenario) -> Result<Scenario> {
+        if let Some(r) = self.an_residual_db {
+            sc.bob.an_residual_db = Some(r);
+            sc.validate()
+                .map_err(|e| Error::input("--an-residual-db", e.to_string()))?;
+        }
+        if let Some(t) = &self.eve_true_xy {
+            let bad = || {
+                Error::input(
+                    "--eve-true-xy",
+                    format!("{t:?} is not X,Y; allowed: two finite numbers (m), e.g. 80,20"),
+                )
+            };
+            let v: Vec<f64> = t
+                .split(',')
+                .map(|x| x.trim().parse::<f64>().map_err(|_| bad()))
+                .collect::<Result<_>>()?;
+            let [x, y] = v[..] else { return Err(bad()) };
+            sc.geometry.eve_true_xy_m = Some([x, y]);
+            sc.validate()
+                .map_err(|e| Error::input("--eve-true-xy", e.to_string()))?;
+        }
+        Ok(sc)
+    }
 }
 
 #[derive(Debug, Args)]

@@ -8,9 +8,10 @@ use crate::error::Result;
 use crate::io::Provenance;
 use crate::io::finite::ensure_finite_value;
 use crate::io::hdf5_file::{check_output_path, group, write_atomic, write_provenance};
-use crate::io::montecarlo_file::{JointEveCurve, write_joint_eve_curve, write_report};
+use crate::io::montecarlo_file::{DESIGN_NOTE, JointEveCurve, write_joint_eve_curve, write_report};
 use crate::io::results::{write_convergence, write_schedule};
 use crate::model::System;
+use crate::sim::metrics::REPORT_METRICS;
 use crate::sim::{EveMode, Modulation, SimReport, joint_eve_asr, simulate_schedule};
 use serde_json::json;
 use std::fmt::Write;
@@ -38,6 +39,7 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
     let sc = a
         .scenario
         .scenario_with_schedule(a.mc.schedule.as_deref())?;
+    let sc = a.mc.impairments.apply(sc)?;
     let sys = sc.system()?;
     let mut cfg = sim_config(&sc, &a.mc)?;
     cfg.eve = match a.eve {
@@ -100,26 +102,14 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
             .iter()
             .zip(&reports)
             .map(|(j, r)| {
-                let mut v = json!({
-                    "name": j.scheme.name(),
-                    "asr_analytic": r.asr_analytic,
-                    "asr_empirical": r.asr_empirical,
-                    "asr_empirical_stderr": r.asr_empirical_stderr,
-                    "asr_signed_analytic": r.asr_signed_analytic,
-                    "asr_signed_empirical": r.asr_signed_empirical,
-                    "asr_z": r.asr_z,
-                    "asr_joint_eve_analytic": r.asr_joint_eve_analytic,
-                    "asr_joint_eve_empirical": r.asr_joint_eve_empirical,
-                    "asr_joint_eve_stderr": r.asr_joint_eve_stderr,
-                    "asr_joint_eve_signed_analytic": r.asr_joint_eve_signed_analytic,
-                    "asr_joint_eve_signed_empirical": r.asr_joint_eve_signed_empirical,
-                    "asr_joint_eve_z": r.asr_joint_eve_z,
-                    "asr_mi": r.asr_mi,
-                    "asr_mi_joint": r.asr_mi_joint,
-                    "max_abs_z": r.max_abs_z,
-                    "symbols": r.symbols,
-                    "symbols_per_second": r.symbols as f64 / r.seconds.max(1e-12),
-                });
+                let mut v = json!({ "name": j.scheme.name() });
+                for m in REPORT_METRICS {
+                    v[m.name] = match (m.unit, (m.get)(r)) {
+                        ("symbols", Some(x)) => json!(x as u64),
+                        (_, x) => json!(x),
+                    };
+                }
+                v["symbols_per_second"] = json!(r.symbols as f64 / r.seconds.max(1e-12));
                 if a.per_slot {
                     v["per_slot"] = json!(r.per_slot);
                 }
@@ -134,6 +124,9 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
             "eve": format!("{:?}", cfg.eve),
             "duration_s": sys.duration,
             "slots": sys.slots,
+            "impairments": cfg.impairments,
+            "impairments_text": cfg.impairments.describe(),
+            "design_note": DESIGN_NOTE,
             "schemes": schemes,
         }))?;
         write_output()?;
@@ -190,6 +183,14 @@ fn report_table(
         sys.duration, sys.slots, cfg.trials, cfg.batches, cfg.seed, cfg.modulation, cfg.eve, sys.eta
     )
     .ok();
+    if !cfg.impairments.is_ideal() {
+        writeln!(
+            o,
+            "  simulated world differs from the designed one: {}\n  (the solver designed on the ideal model; cf below is in the simulated world)",
+            cfg.impairments.describe()
+        )
+        .ok();
+    }
     writeln!(
         o,
         "{:<8} {:>9} {:>9} {:>22} {:>9} {:>9} {:>22} {:>8} {:>10}",
@@ -231,6 +232,9 @@ fn report_table(
          joint = against the Eve that also uses phase I (no Monte-Carlo estimate for QPSK / 16-QAM: none is unbiased there)"
     )
     .ok();
+    if !cfg.impairments.is_ideal() {
+        designed_vs_realised(&mut o, jobs, reports);
+    }
     if cfg.modulation != Modulation::Gaussian {
         writeln!(
             o,
@@ -298,4 +302,29 @@ fn report_table(
         }
     }
     o
+}
+
+/// Designed ASR (the ideal model) against the realised one (closed form and Monte Carlo).
+fn designed_vs_realised(o: &mut String, jobs: &[Job], reports: &[SimReport]) {
+    writeln!(
+        o,
+        "\n{:<8} {:>13} {:>14} {:>26}",
+        "scheme", "designed ASR", "realised (cf)", "realised (MC) +- 95% CI"
+    )
+    .ok();
+    for (j, r) in jobs.iter().zip(reports) {
+        let mc = match (r.asr_empirical, r.asr_empirical_stderr) {
+            (Some(m), Some(s)) => format!("{m:.5} +- {:.5}", 1.96 * s),
+            _ => "-".into(),
+        };
+        writeln!(
+            o,
+            "{:<8} {:>13.5} {:>14.5} {:>26}",
+            j.scheme.name(),
+            r.asr_ideal,
+            r.asr_analytic,
+            mc
+        )
+        .ok();
+    }
 }

@@ -15,6 +15,7 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
     let sc = a
         .scenario
         .scenario_with_schedule(a.mc.schedule.as_deref())?;
+    let sc = a.mc.impairments.apply(sc)?;
     let sys = sc.system()?;
     let cfg = SimConfig {
         eve: EveMode::Baseline,
@@ -86,6 +87,14 @@ fn text_report(
         cfg.trials, cfg.batches, cfg.seed
     )
     .ok();
+    if !cfg.impairments.is_ideal() {
+        writeln!(
+            o,
+            "simulated world differs from the designed one: {}; the closed forms tested are the simulated world's (gamma_B(rho), Eve at her true position)",
+            cfg.impairments.describe()
+        )
+        .ok();
+    }
     writeln!(
         o,
         "decision rule: {z_scores} tests (exact F test per slot, pooled z over slots), Bonferroni: every p >= alpha / K; P(a correct closed form fails this run) <= {run_alpha:e}"

@@ -6,18 +6,13 @@ use super::hdf5_file::{
     put_u64_attr,
 };
 use crate::error::Result;
-use crate::sim::{SimReport, SlotResult};
+use crate::scenario::Impairments;
+use crate::sim::SimReport;
+use crate::sim::metrics::{REPORT_METRICS, slot_columns};
 use hdf5::Group;
 
-/// Write a per-slot quantity if every slot has it (no NaN is ever written).
-fn put_opt(
-    g: &Group,
-    name: &str,
-    rows: &[SlotResult],
-    f: impl Fn(&SlotResult) -> Option<f64>,
-    units: &str,
-) -> Result<()> {
-    let v: Option<Vec<f64>> = rows.iter().map(&f).collect();
+/// Write a per-slot column if every slot has it (no NaN is ever written).
+fn put_column(g: &Group, name: &str, v: Option<Vec<f64>>, units: &str) -> Result<()> {
     match v {
         Some(v) if v.iter().all(|x| x.is_finite()) => put_f64_dataset(g, name, &v, units),
         _ => Ok(()),
@@ -31,6 +26,25 @@ fn put_opt_attr(g: &Group, name: &str, v: Option<f64>) -> Result<()> {
     }
 }
 
+/// The simulated world's impairments (issue 10) as attributes of `mc`.
+fn write_impairments(mc: &Group, imp: &Impairments) -> Result<()> {
+    put_f64_attr(mc, "an_residual", imp.an_residual)?;
+    if let Some([x, y]) = imp.eve_true_xy_m {
+        put_f64_attr(mc, "eve_true_x_m", x)?;
+        put_f64_attr(mc, "eve_true_y_m", y)?;
+    }
+    let what = if imp.is_ideal() {
+        "none: the simulated world is the paper's".to_string()
+    } else {
+        imp.describe()
+    };
+    put_str_attr(mc, "impairments", &what)?;
+    put_str_attr(mc, "design_note", DESIGN_NOTE)
+}
+
+/// Said in every output: the impairments change the simulation, not the design.
+pub const DESIGN_NOTE: &str = "the solver designs on the paper's ideal model (pure LoS, perfect AN cancellation, Eve at geometry.eve_xy_m); the impairments change only what is simulated and evaluated: asr_ideal is the design's promise, asr_analytic and the estimates are in the simulated world";
+
 /// Write one scheme's Monte-Carlo report into `<g>/montecarlo`.
 pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
     let mc = group(g, "montecarlo")?;
@@ -43,128 +57,30 @@ pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
     put_str_attr(&mc, "modulation", &format!("{:?}", r.config.modulation))?;
     put_str_attr(&mc, "eve", &format!("{:?}", r.config.eve))?;
     put_f64_attr(&mc, "g2g_mean_gain", r.g2g_mean_gain)?;
-    put_f64_attr(&mc, "asr_analytic", r.asr_analytic)?;
-    put_opt_attr(&mc, "asr_empirical", r.asr_empirical)?;
-    put_opt_attr(&mc, "asr_empirical_stderr", r.asr_empirical_stderr)?;
-    put_f64_attr(&mc, "asr_signed_analytic", r.asr_signed_analytic)?;
-    put_opt_attr(&mc, "asr_signed_empirical", r.asr_signed_empirical)?;
-    put_opt_attr(&mc, "asr_z", r.asr_z)?;
-    put_opt_attr(&mc, "asr_joint_eve_analytic", r.asr_joint_eve_analytic)?;
-    put_opt_attr(&mc, "asr_joint_eve_empirical", r.asr_joint_eve_empirical)?;
-    put_opt_attr(&mc, "asr_joint_eve_stderr", r.asr_joint_eve_stderr)?;
-    put_opt_attr(
-        &mc,
-        "asr_joint_eve_signed_analytic",
-        r.asr_joint_eve_signed_analytic,
-    )?;
-    put_opt_attr(
-        &mc,
-        "asr_joint_eve_signed_empirical",
-        r.asr_joint_eve_signed_empirical,
-    )?;
-    put_opt_attr(&mc, "asr_joint_eve_z", r.asr_joint_eve_z)?;
-    put_opt_attr(&mc, "asr_mi", r.asr_mi)?;
-    put_opt_attr(&mc, "asr_mi_joint", r.asr_mi_joint)?;
-    put_f64_attr(&mc, "max_abs_z", r.max_abs_z)?;
-    put_u64_attr(&mc, "symbols", r.symbols)?;
+    write_impairments(&mc, &r.config.impairments)?;
+    for m in REPORT_METRICS {
+        match (m.unit, (m.get)(r)) {
+            ("symbols", Some(v)) => put_u64_attr(&mc, m.name, v as u64)?,
+            (_, v) => put_opt_attr(&mc, m.name, v)?,
+        }
+    }
     put_f64_attr(&mc, "ns_per_symbol", r.ns_per_symbol)?;
     put_str_attr(
         &mc,
         "stderr_method",
         "batch means over the per-slot batches",
     )?;
-    type Field = (&'static str, fn(&SlotResult) -> Option<f64>, &'static str);
-    let fields: [Field; 55] = [
-        (
-            "silent_bob",
-            |s| Some(f64::from(u8::from(s.silent_bob))),
-            "1",
-        ),
-        (
-            "silent_eve",
-            |s| Some(f64::from(u8::from(s.silent_eve))),
-            "1",
-        ),
-        (
-            "rsec_signed_analytic",
-            |s| Some(s.rsec_signed_analytic),
-            "bit/s/Hz",
-        ),
-        (
-            "rsec_signed_empirical",
-            |s| s.rsec_signed_empirical,
-            "bit/s/Hz",
-        ),
-        (
-            "rsec_joint_signed_analytic",
-            |s| s.rsec_joint_signed_analytic,
-            "bit/s/Hz",
-        ),
-        (
-            "rsec_joint_signed_empirical",
-            |s| s.rsec_joint_signed_empirical,
-            "bit/s/Hz",
-        ),
-        ("gamma_b_analytic", |s| Some(s.gamma_b_analytic), "1"),
-        ("gamma_b_empirical", |s| Some(s.gamma_b_empirical), "1"),
-        ("gamma_b_stderr", |s| Some(s.gamma_b_stderr), "1"),
-        ("gamma_b_z", |s| Some(s.gamma_b_z), "1"),
-        ("rate_b_analytic", |s| Some(s.rate_b_analytic), "bit/s/Hz"),
-        ("rate_b_empirical", |s| Some(s.rate_b_empirical), "bit/s/Hz"),
-        ("rate_b_stderr", |s| Some(s.rate_b_stderr), "bit/s/Hz"),
-        ("gamma_e_analytic", |s| Some(s.gamma_e_analytic), "1"),
-        ("gamma_e_empirical", |s| s.gamma_e_empirical, "1"),
-        ("gamma_e_stderr", |s| s.gamma_e_stderr, "1"),
-        ("gamma_e_z", |s| s.gamma_e_z, "1"),
-        ("rate_e_analytic", |s| Some(s.rate_e_analytic), "bit/s/Hz"),
-        ("rate_e_empirical", |s| s.rate_e_empirical, "bit/s/Hz"),
-        ("rate_e_stderr", |s| s.rate_e_stderr, "bit/s/Hz"),
-        ("rsec_analytic", |s| Some(s.rsec_analytic), "bit/s/Hz"),
-        ("rsec_empirical", |s| s.rsec_empirical, "bit/s/Hz"),
-        ("rsec_stderr", |s| s.rsec_stderr, "bit/s/Hz"),
-        ("rsec_z", |s| s.rsec_z, "1"),
-        ("gamma_joint_analytic", |s| s.gamma_j_analytic, "1"),
-        ("gamma_joint_empirical", |s| s.gamma_j_empirical, "1"),
-        ("gamma_joint_stderr", |s| s.gamma_j_stderr, "1"),
-        ("gamma_joint_z", |s| s.gamma_j_z, "1"),
-        ("rate_joint_analytic", |s| s.rate_j_analytic, "bit/s/Hz"),
-        ("rate_joint_empirical", |s| s.rate_j_empirical, "bit/s/Hz"),
-        ("rate_joint_stderr", |s| s.rate_j_stderr, "bit/s/Hz"),
-        ("rate_joint_z", |s| s.rate_j_z, "1"),
-        ("rsec_joint_analytic", |s| s.rsec_joint_analytic, "bit/s/Hz"),
-        (
-            "rsec_joint_empirical",
-            |s| s.rsec_joint_empirical,
-            "bit/s/Hz",
-        ),
-        ("rsec_joint_stderr", |s| s.rsec_joint_stderr, "bit/s/Hz"),
-        ("rsec_joint_z", |s| s.rsec_joint_z, "1"),
-        ("ber_b_theory", |s| s.ber_b_theory, "1"),
-        ("ber_b_empirical", |s| s.ber_b_empirical, "1"),
-        ("ber_b_stderr", |s| s.ber_b_stderr, "1"),
-        ("ber_b_z", |s| s.ber_b_z, "1"),
-        ("ber_e_theory", |s| s.ber_e_theory, "1"),
-        ("ber_e_empirical", |s| s.ber_e_empirical, "1"),
-        ("ber_e_stderr", |s| s.ber_e_stderr, "1"),
-        ("ber_e_z", |s| s.ber_e_z, "1"),
-        ("ber_joint_theory", |s| s.ber_j_theory, "1"),
-        ("ber_joint_empirical", |s| s.ber_j_empirical, "1"),
-        ("ber_joint_stderr", |s| s.ber_j_stderr, "1"),
-        ("ber_joint_z", |s| s.ber_j_z, "1"),
-        ("mi_b", |s| s.mi_b, "bit/symbol"),
-        ("mi_e", |s| s.mi_e, "bit/symbol"),
-        ("mi_joint", |s| s.mi_j, "bit/symbol"),
-        ("rsec_mi", |s| s.rsec_mi, "bit/s/Hz"),
-        ("rsec_mi_joint", |s| s.rsec_mi_joint, "bit/s/Hz"),
-        ("symbols", |s| Some(s.symbols as f64), "symbols"),
-        (
-            "rate_joint_conditional",
-            |s| s.rate_j_conditional,
-            "bit/s/Hz",
-        ),
-    ];
-    for (name, get, units) in fields {
-        put_opt(&mc, name, &r.per_slot, get, units)?;
+    // One dataset per column of the metric table (and of any custom metric).
+    let Some(first) = r.per_slot.first() else {
+        return Ok(());
+    };
+    let rows: Vec<_> = r.per_slot.iter().map(slot_columns).collect();
+    for (c, (name, units, _, _)) in slot_columns(first).iter().enumerate() {
+        let v: Option<Vec<f64>> = rows
+            .iter()
+            .map(|row| row.get(c).and_then(|x| x.3))
+            .collect();
+        put_column(&mc, name, v, units)?;
     }
     Ok(())
 }

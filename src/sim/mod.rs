@@ -4,10 +4,12 @@
 //! and fastiron's self-seeded work items):
 //! - [`rng`]: the per-(seed, stream, slot, batch) Xoshiro256++ generators;
 //! - [`modulation`]: the information source and hard decisions;
-//! - [`protocol`]: the two phases, Bob's AN removal, both Eves (inner loop);
-//! - [`estimators`]: streaming monitors with quantified bias, batch means;
+//! - [`chain`]: source -> channel -> receivers -> monitors of one work item
+//!   (the two phases, Bob's AN removal, both Eves);
+//! - [`estimators`]: the estimators with quantified bias, batch means;
 //! - [`joint_eve`]: the analytic joint (phase I + II) Eve;
 //! - [`runner`]: configuration, rayon over work items, index-ordered reduction;
+//! - [`metrics`]: every Monte-Carlo column declared once (JSON, HDF5, docs);
 //! - [`reduce`]: one slot's batches into its result (silent slots, signed rates);
 //! - [`stats`]: Student-t tails and the family-wise (Bonferroni) rule;
 //! - [`validate`]: the closed-form verdict with injectable formulas.
@@ -15,10 +17,11 @@
 //! Stop criterion: a fixed number of symbols per slot (`SimConfig::trials`).
 //! Results are bit-identical for any thread count.
 
+pub mod chain;
 pub mod estimators;
 pub mod joint_eve;
+pub mod metrics;
 pub mod modulation;
-pub mod protocol;
 pub mod reduce;
 pub mod report;
 pub mod rng;
@@ -28,5 +31,7 @@ pub mod validate;
 
 pub use joint_eve::{JointEve, joint_eve_asr};
 pub use modulation::Modulation;
-pub use runner::{EveMode, SimConfig, SimReport, SlotResult, simulate_schedule};
+pub use runner::{
+    EveMode, SimConfig, SimReport, SlotResult, simulate_schedule, simulate_schedule_with,
+};
 pub use validate::{ClosedForms, Criteria, Validation, validate_closed_forms, validate_report};

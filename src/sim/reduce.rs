@@ -1,13 +1,16 @@
 //! Reduction of one slot's work items into its [`SlotResult`]
 //! (docs/statistics.md: silent slots, the signed secrecy rate, finite alphabets).
 
+use super::chain::monitor::{ItemOut, Regression};
+use super::chain::receiver::Bob;
 use super::estimators::{LsqStat, MeanSe, mean_se, z_score};
 use super::joint_eve::JointEve;
+use super::metrics::{CustomMetric, CustomValue};
 use super::modulation::Modulation;
-use super::protocol::ItemOut;
 use super::report::SlotResult;
 use super::runner::SimConfig;
 use crate::model::SlotLink;
+use crate::model::link::secrecy_rate_from_sinr;
 use std::f64::consts::LN_2;
 
 /// log2(1 + g), floored so that an estimate g <= -1 gives a finite value.
@@ -58,20 +61,20 @@ fn slot_stats(it: &[ItemOut], silent_b: bool, silent_e: bool) -> Stats {
     let stat =
         |f: &dyn Fn(&ItemOut) -> f64| -> MeanSe { mean_se(&it.iter().map(f).collect::<Vec<_>>()) };
     // A silent receiver's estimators are exactly 0 (module docs of `is_silent`).
-    let sb = |o: &ItemOut| if silent_b { 0.0 } else { o.bob.sinr() };
-    let se = |o: &ItemOut| if silent_e { 0.0 } else { o.eve.sinr() };
+    let sb = |o: &ItemOut| if silent_b { 0.0 } else { o.bob.batch_sinr() };
+    let se = |o: &ItemOut| if silent_e { 0.0 } else { o.eve.batch_sinr() };
     let sj = |o: &ItemOut| {
         if silent_e {
             0.0
         } else {
-            ratio(o.joint_sinr_sum, o.joint_sinr_weight)
+            ratio(o.joint.sinr_sum, o.joint.sinr_weight)
         }
     };
     let rj = |o: &ItemOut| {
         if silent_e {
             0.0
         } else {
-            ratio(o.joint_rate_sum, o.joint_weight)
+            ratio(o.joint.rate_sum, o.joint.weight)
         }
     };
     Stats {
@@ -104,7 +107,13 @@ pub fn reduce_slot(
     let silent_e = is_silent(link.pa, link.h_ae, link.alpha);
     let st = slot_stats(it, silent_b, silent_e);
     let je = JointEve::new(link, mean_g);
-    let (gb_a, ge_a) = (link.sinr_bob(), link.sinr_eve());
+    let rho = cfg.impairments.an_residual;
+    let (gb_a, ge_a) = (Bob::analytic_sinr(link, rho), link.sinr_eve());
+    let rsec_a = if rho > 0.0 {
+        secrecy_rate_from_sinr(gb_a, ge_a)
+    } else {
+        link.secrecy_rate()
+    };
     let (rb_a, re_a) = (log2_1p(gb_a), log2_1p(ge_a));
     let rj_a = je.ergodic_rate();
     let (rb_e, re_e) = (log2_1p_debiased(st.gb), log2_1p_debiased(st.ge));
@@ -114,13 +123,16 @@ pub fn reduce_slot(
     let sec_ja_signed = 0.5 * (rb_a - rj_a);
     let (w_sum, c_sum): (f64, f64) = it
         .iter()
-        .map(|o| (o.joint_weight, o.joint_cond_rate_sum))
+        .map(|o| (o.joint.weight, o.joint.cond_rate_sum))
         .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
-    let pool = |f: fn(&ItemOut) -> &super::estimators::RegressionAcc| {
-        it.iter()
-            .skip(1)
-            .fold(*f(&it[0]), |acc, o| acc.merged(f(o)))
-            .lsq_stat()
+    // The exact least-squares statistic pools the slot (slot-constant channels only).
+    let pool = |f: fn(&ItemOut) -> &Regression| -> LsqStat {
+        let mut accs = it.iter().map(|o| f(o).pooled());
+        let Some(Some(first)) = accs.next() else {
+            return LsqStat::default();
+        };
+        accs.try_fold(*first, |acc, o| o.map(|o| acc.merged(o)))
+            .map_or_else(LsqStat::default, |a| a.lsq_stat())
     };
     let mut r = SlotResult {
         slot,
@@ -143,7 +155,7 @@ pub fn reduce_slot(
         rate_e_analytic: re_a,
         rate_e_empirical: opt(bl, re_e),
         rate_e_stderr: opt(bl, st.re.stderr),
-        rsec_analytic: link.secrecy_rate(),
+        rsec_analytic: rsec_a,
         rsec_empirical: opt(bl, sec_signed.max(0.0)),
         rsec_stderr: opt(bl, st.dsec.stderr),
         rsec_signed_analytic: sec_a_signed,
@@ -183,7 +195,9 @@ fn fill_finite_alphabet(r: &mut SlotResult, link: &SlotLink, cfg: &SimConfig, it
         it.iter().map(|o| o.joint_ber_theory_sum).sum(),
         bits_j as f64,
     );
-    let ber_b_th = cfg.modulation.ber_theory(link.sinr_bob());
+    let ber_b_th = cfg
+        .modulation
+        .ber_theory(Bob::analytic_sinr(link, cfg.impairments.an_residual));
     let ber_e_th = cfg.modulation.ber_theory(link.sinr_eve());
     let mi = |k: usize| stat(&|o: &ItemOut| ratio(o.mi_sum[k], o.mi_count[k] as f64));
     let (mi_b, mi_e, mi_j) = (mi(0), mi(1), mi(2));
@@ -209,4 +223,24 @@ fn fill_finite_alphabet(r: &mut SlotResult, link: &SlotLink, cfg: &SimConfig, it
     r.mi_j_stderr = opt(b_ok && jt, mi_j.stderr);
     r.rsec_mi = opt(b_ok && bl, (0.5 * (mi_b.mean - mi_e.mean)).max(0.0));
     r.rsec_mi_joint = opt(b_ok && jt, (0.5 * (mi_b.mean - mi_j.mean)).max(0.0));
+}
+
+/// The custom metrics of one slot: batch means, batch-means stderr, z where analytic.
+pub fn reduce_custom(custom: &[CustomMetric], link: &SlotLink, it: &[ItemOut]) -> Vec<CustomValue> {
+    custom
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
+            let st = mean_se(&it.iter().map(|o| o.custom[k]).collect::<Vec<_>>());
+            let analytic = c.analytic.map(|f| f(link));
+            CustomValue {
+                name: c.name,
+                unit: c.unit,
+                analytic,
+                empirical: st.mean,
+                stderr: st.stderr,
+                z: analytic.map(|a| z_score(st.mean, a, st.stderr)),
+            }
+        })
+        .collect()
 }

@@ -1,15 +1,18 @@
 //! The report types and the pooling of slots into ASRs.
 
 use super::estimators::{LsqStat, z_score};
+use super::metrics::{CustomValue, Role, slot_columns};
 use super::runner::SimConfig;
-use serde::Serialize;
+use serde::ser::SerializeMap;
+use serde::{Serialize, Serializer};
 
 /// Per-slot results: analytic value, empirical estimate, its standard error and
 /// the z-score of their difference. `_e_` is the baseline Eve, `_j_` the joint
 /// Eve (ergodic over the G2G fading); None when that receiver is not simulated
 /// or the alphabet has no bits (BER) / is Gaussian (MI), and the joint Eve's
 /// empirical fields are None for QPSK / 16-QAM (no unbiased estimator there).
-#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+/// Serialised by the metric table (`sim::metrics`), with its column names.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct SlotResult {
     pub slot: usize,
     pub symbols: u64,
@@ -38,6 +41,9 @@ pub struct SlotResult {
     /// 0.5 [log2(1+gamma_B) - log2(1+gamma_E)]^+ (eq. (11)). The empirical
     /// value clips a noisy estimate at 0: biased upward where the rate is near 0.
     pub rsec_analytic: f64,
+    /// The paper's closed form at the designed position and receiver: what the
+    /// design promised (equals rsec_analytic without impairments).
+    pub rsec_ideal: f64,
     pub rsec_empirical: Option<f64>,
     /// Standard error of the signed (unclipped) estimate.
     pub rsec_stderr: Option<f64>,
@@ -87,6 +93,27 @@ pub struct SlotResult {
     /// 0.5 [I_B - I_E]^+ and 0.5 [I_B - I_J]^+.
     pub rsec_mi: Option<f64>,
     pub rsec_mi_joint: Option<f64>,
+    /// The custom metrics' values, in the order they were given.
+    pub custom: Vec<CustomValue>,
+}
+
+impl Serialize for SlotResult {
+    /// `slot`, `lsq_b`, `lsq_e`, then every column of `metrics::slot_columns`.
+    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        let cols = slot_columns(self);
+        let mut m = ser.serialize_map(Some(cols.len() + 3))?;
+        m.serialize_entry("slot", &self.slot)?;
+        m.serialize_entry("lsq_b", &self.lsq_b)?;
+        m.serialize_entry("lsq_e", &self.lsq_e)?;
+        for (name, _, role, v) in cols {
+            match (role, v) {
+                (Role::Flag, Some(x)) => m.serialize_entry(&name, &(x != 0.0))?,
+                (Role::Count, Some(x)) => m.serialize_entry(&name, &(x as u64))?,
+                _ => m.serialize_entry(&name, &v)?,
+            }
+        }
+        m.end()
+    }
 }
 
 /// The whole run. ASRs pool the slots: stderr = sqrt(sum of per-slot variances) / N.
@@ -98,6 +125,9 @@ pub struct SlotResult {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SimReport {
     pub per_slot: Vec<SlotResult>,
+    /// Mean of rsec_ideal: the designed ASR (the paper's model).
+    pub asr_ideal: f64,
+    /// Mean of rsec_analytic: the closed form in the simulated world.
     pub asr_analytic: f64,
     pub asr_empirical: Option<f64>,
     pub asr_empirical_stderr: Option<f64>,
@@ -151,6 +181,7 @@ pub(crate) fn assemble(
 ) -> SimReport {
     let n = per_slot.len() as f64;
     let asr_analytic = per_slot.iter().map(|r| r.rsec_analytic).sum::<f64>() / n;
+    let asr_ideal = per_slot.iter().map(|r| r.rsec_ideal).sum::<f64>() / n;
     let signed_a = per_slot.iter().map(|r| r.rsec_signed_analytic).sum::<f64>() / n;
     let base = pooled(&per_slot, |r| Some((r.rsec_empirical?, r.rsec_stderr?)));
     let signed = pooled(&per_slot, |r| {
@@ -179,6 +210,7 @@ pub(crate) fn assemble(
         .fold(0.0f64, |a, z| a.max(z.abs()));
     let symbols: u64 = per_slot.iter().map(|r| r.symbols).sum();
     SimReport {
+        asr_ideal,
         asr_analytic,
         asr_empirical: base.map(|p| p.0),
         asr_empirical_stderr: base.map(|p| p.1),

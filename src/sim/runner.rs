@@ -1,15 +1,20 @@
 //! Configuration, the rayon runner over (slot, batch) work items, and the
 //! index-ordered reduction into the report.
 
+use super::chain::channel::LosChannel;
+use super::chain::monitor::ItemOut;
+use super::chain::receiver::Bob;
+use super::chain::{ItemPlan, run_item};
+use super::metrics::CustomMetric;
 use super::modulation::Modulation;
-use super::protocol::{ItemOut, ItemPlan, SlotChannel, run_item};
-use super::reduce::reduce_slot;
+use super::reduce::{reduce_custom, reduce_slot};
 use super::report::assemble;
 pub use super::report::{SimReport, SlotResult};
 use super::rng::item_rng;
 use crate::error::{Error, Result};
 use crate::model::link::g2g_mean_gain;
 use crate::model::{Schedule, System, distance};
+use crate::scenario::Impairments;
 use crate::scenario::Scenario;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -62,6 +67,9 @@ pub struct SimConfig {
     pub g2g_scale: f64,
     /// Finite-alphabet MI samples per work item (QPSK / 16-QAM only).
     pub mi_symbols_per_batch: u64,
+    /// What the simulated world relaxes of the designed one (issue 10): the
+    /// closed forms the estimates are compared with follow it; `asr_ideal` does not.
+    pub impairments: Impairments,
 }
 
 impl Default for SimConfig {
@@ -78,6 +86,7 @@ impl Default for SimConfig {
             threads: None,
             g2g_scale: 1.0,
             mi_symbols_per_batch: 1000,
+            impairments: Impairments::default(),
         }
     }
 }
@@ -89,6 +98,7 @@ impl SimConfig {
             seed: sc.simulation.seed,
             coherence_symbols: sc.simulation.coherence_symbols,
             carrier_hz: sc.channel.carrier_hz,
+            impairments: sc.impairments(),
             ..Default::default()
         }
     }
@@ -108,6 +118,10 @@ impl SimConfig {
         }
         if !(self.carrier_hz > 0.0 && self.carrier_hz.is_finite()) {
             return Err(Error::input("carrier_hz", "must be finite and > 0"));
+        }
+        let rho = self.impairments.an_residual;
+        if !(0.0..=1.0).contains(&rho) {
+            return Err(Error::input("bob.an_residual_db", "must be <= 0 dB"));
         }
         if !(self.g2g_scale >= 0.0 && self.g2g_scale.is_finite()) {
             return Err(Error::input("g2g_scale", "must be finite and >= 0"));
@@ -184,7 +198,8 @@ fn check_schedule(sched: &Schedule) -> Result<()> {
     Ok(())
 }
 
-/// Simulate every slot of `sched`. `progress`, if given, is called from the
+/// Simulate every slot of `sched` (designed for `sys`; simulated in
+/// `cfg.impairments.simulated_system(sys)`). `progress`, if given, is called from the
 /// workers with the number of symbols each finished work item added (an increment).
 pub fn simulate_schedule(
     sys: &System,
@@ -192,17 +207,32 @@ pub fn simulate_schedule(
     cfg: &SimConfig,
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<SimReport> {
+    simulate_schedule_with(sys, sched, cfg, progress, &[])
+}
+
+/// [`simulate_schedule`] with custom metrics run beside the declared ones.
+pub fn simulate_schedule_with(
+    sys: &System,
+    sched: &Schedule,
+    cfg: &SimConfig,
+    progress: Option<&(dyn Fn(u64) + Sync)>,
+    custom: &[CustomMetric],
+) -> Result<SimReport> {
     cfg.check()?;
     check_schedule(sched)?;
+    let design = sys;
+    let sim_sys = cfg.impairments.simulated_system(design);
+    let sys = &sim_sys;
     check_link_snrs(sys, sched, cfg.g2g_scale)?;
     let start = Instant::now();
     let n_slots = sched.len();
     let nb = cfg.batches as usize;
     let mean_g = cfg.g2g_scale * g2g_mean_gain(sys.gamma0, distance(sys.bob, sys.eve), sys.eta);
-    let channels: Vec<SlotChannel> = (0..n_slots)
-        .map(|n| SlotChannel::new(sys, sched, n, cfg.carrier_hz, cfg.g2g_scale))
+    let channels: Vec<LosChannel> = (0..n_slots)
+        .map(|n| LosChannel::new(sys, sched, n, cfg.carrier_hz, cfg.g2g_scale))
         .collect();
     let links: Vec<_> = (0..n_slots).map(|n| sched.link(sys, n)).collect();
+    let rho = cfg.impairments.an_residual;
     let per = cfg.trials / nb as u64;
     let extra = cfg.trials % nb as u64;
     // One rayon pool per process: the CLI builds it once, sized by --threads,
@@ -232,11 +262,13 @@ pub fn simulate_schedule(
                     baseline: cfg.eve.baseline(),
                     joint: cfg.eve.joint(),
                     mi_symbols: cfg.mi_symbols_per_batch,
-                    gamma_b: links[slot].sinr_bob(),
+                    gamma_b: Bob::analytic_sinr(&links[slot], rho),
+                    an_keep: 1.0 - rho.sqrt(),
                     gamma_e: links[slot].sinr_eve(),
                 };
                 let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, batch as u64);
-                let out = run_item(&channels[slot], &plan, &mut rng);
+                let mut mons: Vec<_> = custom.iter().map(|c| (c.monitor)()).collect();
+                let out = run_item(&channels[slot], &plan, &mut mons, &mut rng);
                 if let Some(p) = progress {
                     p(plan.symbols);
                 }
@@ -249,7 +281,13 @@ pub fn simulate_schedule(
         None => run_items(),
     };
     let per_slot: Vec<SlotResult> = (0..n_slots)
-        .map(|n| reduce_slot(n, &links[n], mean_g, cfg, &items[n * nb..(n + 1) * nb]))
+        .map(|n| {
+            let it = &items[n * nb..(n + 1) * nb];
+            let mut r = reduce_slot(n, &links[n], mean_g, cfg, it);
+            r.rsec_ideal = sched.link(design, n).secrecy_rate();
+            r.custom = reduce_custom(custom, &links[n], it);
+            r
+        })
         .collect();
     let seconds = start.elapsed().as_secs_f64();
     Ok(assemble(per_slot, cfg, threads, mean_g, seconds))

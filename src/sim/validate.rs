@@ -24,6 +24,8 @@ use serde::Serialize;
 pub struct ClosedForms {
     pub gamma_b: fn(&SlotLink) -> f64,
     pub gamma_e: fn(&SlotLink) -> f64,
+    /// gamma_B with an AN residual rho > 0 at Bob (used when the report has one).
+    pub gamma_b_residual: fn(&SlotLink, f64) -> f64,
 }
 
 impl Default for ClosedForms {
@@ -32,6 +34,7 @@ impl Default for ClosedForms {
         ClosedForms {
             gamma_b: SlotLink::sinr_bob,
             gamma_e: SlotLink::sinr_eve,
+            gamma_b_residual: crate::model::impairments::sinr_bob_residual,
         }
     }
 }
@@ -149,7 +152,7 @@ fn silent_checks(r: &SlotResult, gb: f64, ge: f64, n: usize, failures: &mut Vec<
 }
 
 /// Judge `report` (from `simulate_schedule(sys, sched, ..)` with the baseline
-/// Eve) against the closed forms `forms` with the family-wise rule of `criteria`.
+/// Eve; `sys` the designed system, the report's impairments applied here) against the closed forms `forms` with the family-wise rule of `criteria`.
 pub fn validate_report(
     sys: &System,
     sched: &Schedule,
@@ -165,9 +168,17 @@ pub fn validate_report(
     let mut failures = Vec::new();
     let (mut pool_b, mut pool_e) = (Pool::default(), Pool::default());
     let (mut silent, mut max_z) = (0, (0.0f64, 0usize, "gamma_b"));
+    // The closed forms of the simulated world: Eve at her true position, Bob's residual.
+    let imp = report.config.impairments;
+    let sim_sys = imp.simulated_system(sys);
     for (n, r) in report.per_slot.iter().enumerate() {
-        let link = sched.link(sys, n);
-        let (gb, ge) = ((forms.gamma_b)(&link), (forms.gamma_e)(&link));
+        let link = sched.link(&sim_sys, n);
+        let gb = if imp.an_residual > 0.0 {
+            (forms.gamma_b_residual)(&link, imp.an_residual)
+        } else {
+            (forms.gamma_b)(&link)
+        };
+        let ge = (forms.gamma_e)(&link);
         let (Some(ge_emp), Some(ge_se)) = (r.gamma_e_empirical, r.gamma_e_stderr) else {
             return Err(Error::input(
                 "eve",

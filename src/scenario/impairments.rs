@@ -1,0 +1,115 @@
+//! Issue-10 scenario fields: what the simulation relaxes of the paper's model
+//! (docs/impairments.md). The solver never reads them: it designs on the ideal
+//! model; they change only what is simulated and evaluated.
+
+use super::Scenario;
+use super::limits::{self, position};
+use crate::error::{Error, Result};
+use crate::model::units::{db_to_linear, dbm_to_watt};
+use crate::model::{System, distance};
+use serde::{Deserialize, Serialize};
+
+/// Bob's receiver (`[bob]` table).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct BobSettings {
+    /// Fraction of the forwarded AN power Bob's cancellation leaves (dB, <= 0;
+    /// absent = perfect cancellation).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub an_residual_db: Option<f64>,
+}
+
+/// Largest accepted `bob.an_residual_db` (dB): a residual above the AN itself is not a residual.
+pub const MAX_AN_RESIDUAL_DB: f64 = 0.0;
+
+/// The impairments of the simulated world, in linear units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct Impairments {
+    /// rho: residual fraction of the forwarded AN power at Bob (0 = perfect).
+    pub an_residual: f64,
+    /// Where Eve really is (None = where the design put her).
+    pub eve_true_xy_m: Option<[f64; 2]>,
+}
+
+impl Impairments {
+    /// True when the simulated world is the paper's.
+    pub fn is_ideal(&self) -> bool {
+        self.an_residual == 0.0 && self.eve_true_xy_m.is_none()
+    }
+
+    /// One line naming every impairment (empty when ideal).
+    pub fn describe(&self) -> String {
+        let mut v = Vec::new();
+        if self.an_residual > 0.0 {
+            v.push(format!(
+                "AN residual at Bob {} dB",
+                10.0 * self.an_residual.log10()
+            ));
+        }
+        if let Some([x, y]) = self.eve_true_xy_m {
+            v.push(format!("Eve really at ({x}, {y}) m"));
+        }
+        v.join(", ")
+    }
+
+    /// The system the simulation runs in: `design` with Eve at her true position.
+    pub fn simulated_system(&self, design: &System) -> System {
+        System {
+            eve: self.eve_true_xy_m.unwrap_or(design.eve),
+            ..design.clone()
+        }
+    }
+}
+
+impl Scenario {
+    /// Check the issue-10 fields (exit 2 naming the field).
+    pub(super) fn validate_impairments(&self) -> Result<()> {
+        if let Some(r) = self.bob.an_residual_db
+            && (r.is_nan() || r > MAX_AN_RESIDUAL_DB)
+        {
+            return Err(Error::input(
+                "bob.an_residual_db",
+                format!(
+                    "{r} is out of range; allowed: a number of dB <= {MAX_AN_RESIDUAL_DB} (a fraction of the AN power; -inf = perfect cancellation)"
+                ),
+            ));
+        }
+        let g = &self.geometry;
+        if let Some(p) = g.eve_true_xy_m {
+            position("geometry.eve_true_xy_m", p)?;
+            let d = distance(g.bob_xy_m, p);
+            if d < limits::MIN_BOB_EVE_M {
+                return Err(Error::input(
+                    "geometry.eve_true_xy_m",
+                    format!(
+                        "Eve's true position is {} m from Bob (geometry.bob_xy_m); allowed: a horizontal Bob-Eve distance >= {} m",
+                        limits::num(d),
+                        limits::MIN_BOB_EVE_M
+                    ),
+                ));
+            }
+            let peak = self.power.peak_to_average * dbm_to_watt(self.power.p_ave_dbm);
+            limits::peak_g2g_snr(
+                peak,
+                db_to_linear(self.channel.gamma0_db),
+                d,
+                self.channel.eta,
+            )
+            .map_err(|e| {
+                Error::input(
+                    "geometry.eve_true_xy_m",
+                    format!("at Eve's true position: {e}"),
+                )
+            })?;
+        }
+        Ok(())
+    }
+
+    /// The simulated world's impairments (after `validate`).
+    pub fn impairments(&self) -> Impairments {
+        Impairments {
+            an_residual: self.bob.an_residual_db.map_or(0.0, db_to_linear),
+            eve_true_xy_m: self.geometry.eve_true_xy_m,
+        }
+    }
+}

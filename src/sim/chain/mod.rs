@@ -1,0 +1,159 @@
+//! The simulator chain of one work item, after AFF3CT's modules:
+//! [`source`] -> [`channel`] -> [`receiver`]s -> [`monitor`]s.
+//!
+//! Per coherence block the channel hands its coefficients to every receiver; per
+//! channel use the source emits (s, z), the channel forms the received samples,
+//! and each receiver updates its own monitors. A new channel model is one type
+//! implementing [`channel::Channel`]; a new receiver is one type in the style of
+//! [`receiver::Bob`] (docs/extending-sim.md). Random draws per block: the
+//! channel's; per symbol: s, z, nu_a, nu_e1, nu_b, nu_e2 (twelve normals with
+//! Gaussian s), whatever receivers run.
+
+pub mod channel;
+pub mod monitor;
+pub mod receiver;
+pub mod source;
+
+use super::metrics::SymbolMonitor;
+use super::modulation::Modulation;
+use channel::{Channel, Received};
+use monitor::ItemOut;
+use num_complex::Complex64;
+use rand::Rng;
+use receiver::{Bob, JointEveRx, PaperEve};
+use source::{Emitted, Source};
+
+/// Which receivers an item runs and how.
+#[derive(Debug, Clone, Copy)]
+pub struct ItemPlan {
+    pub symbols: u64,
+    pub coherence: u64,
+    pub modulation: Modulation,
+    pub baseline: bool,
+    pub joint: bool,
+    /// MI samples per item (first symbols of the item).
+    pub mi_symbols: u64,
+    /// Analytic SINRs of Bob and the baseline Eve (noise variance of the MI estimator).
+    pub gamma_b: f64,
+    pub gamma_e: f64,
+    /// 1 - sqrt(rho): the share of his AN term Bob subtracts (1 = perfect).
+    pub an_keep: f64,
+}
+
+/// The receivers of one item.
+#[derive(Clone, Copy)]
+struct Receivers {
+    bob: Bob,
+    eve: PaperEve,
+    joint: JointEveRx,
+}
+
+/// Run one work item of `plan.symbols` symbols over channel `ch`.
+/// `monitors`: the custom metrics' monitors of this item (empty: the fast path).
+pub fn run_item<C: Channel, R: Rng + ?Sized>(
+    ch: &C,
+    plan: &ItemPlan,
+    monitors: &mut [Box<dyn SymbolMonitor>],
+    rng: &mut R,
+) -> ItemOut {
+    let m = plan.modulation;
+    let src = Source { modulation: m };
+    let nbits = m.bits_per_symbol() as u64;
+    let points = m.points();
+    let b0 = ch.reference();
+    let mut r = Receivers {
+        bob: Bob::new(&b0, plan.gamma_b, plan.an_keep, !C::SLOT_CONSTANT),
+        eve: PaperEve::new(&b0, plan.gamma_e, !C::SLOT_CONSTANT),
+        joint: JointEveRx::default(),
+    };
+    let mut done = 0u64;
+    while done < plan.symbols {
+        let len = plan.coherence.min(plan.symbols - done);
+        let b = ch.block(rng);
+        r.bob.begin_block(&b);
+        if plan.baseline {
+            r.eve.begin_block(&b);
+        }
+        if plan.joint {
+            r.joint.begin_block(&b);
+        }
+        // Finite alphabets (BER, MI) and Gaussian symbols get separate loops.
+        let mon = &mut *monitors;
+        match (nbits > 0, mon.is_empty()) {
+            (true, true) => run_block::<true, false, _, _>(
+                ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
+            ),
+            (false, true) => run_block::<false, false, _, _>(
+                ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
+            ),
+            (true, false) => run_block::<true, true, _, _>(
+                ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
+            ),
+            (false, false) => run_block::<false, true, _, _>(
+                ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
+            ),
+        }
+        r.bob.end_block(nbits * len);
+        if plan.baseline {
+            r.eve.end_block(nbits * len);
+        }
+        if plan.joint {
+            r.joint.end_block(len, m);
+        }
+        done += len;
+    }
+    ItemOut {
+        symbols: plan.symbols,
+        bob: r.bob.sinr,
+        eve: r.eve.sinr,
+        joint: r.joint.mse,
+        bit_errors: [
+            r.bob.det.bit_errors,
+            r.eve.det.bit_errors,
+            r.joint.det.bit_errors,
+        ],
+        bits: [r.bob.det.bits, r.eve.det.bits, r.joint.det.bits],
+        joint_ber_theory_sum: r.joint.ber_theory_sum,
+        mi_sum: [r.bob.det.mi_sum, r.eve.det.mi_sum, r.joint.det.mi_sum],
+        mi_count: [r.bob.det.mi_count, r.eve.det.mi_count, r.joint.det.mi_count],
+        custom: monitors.iter().map(|m| m.batch_value()).collect(),
+    }
+}
+
+/// The `len` channel uses of one block, from symbol `done` of the item on. The
+/// receivers are copied into locals for the loop (kept in registers).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
+    ch: &C,
+    b: &channel::Block,
+    src: &Source,
+    points: &[Complex64],
+    plan: &ItemPlan,
+    done: u64,
+    len: u64,
+    rx: &mut Receivers,
+    monitors: &mut [Box<dyn SymbolMonitor>],
+    rng: &mut R,
+) {
+    let m = plan.modulation;
+    let (mut bob, mut eve, mut joint) = (rx.bob, rx.eve, rx.joint);
+    for k in 0..len {
+        let e: Emitted = src.emit(rng);
+        let y: Received = ch.transmit(b, &e, rng);
+        let fa = FA.then_some((m, points, done + k < plan.mi_symbols));
+        bob.observe(&e, &y, fa);
+        if plan.baseline {
+            eve.observe(&e, &y, fa);
+        }
+        if plan.joint {
+            joint.observe(&e, &y, fa);
+        }
+        if CUSTOM {
+            for mon in monitors.iter_mut() {
+                mon.observe(&e, b, &y);
+            }
+        }
+    }
+    (rx.bob, rx.eve, rx.joint) = (bob, eve, joint);
+}

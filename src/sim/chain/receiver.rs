@@ -1,0 +1,241 @@
+//! The receiver modules: Bob (AN removed), the paper's Eve (phase II only) and
+//! the joint Eve (LMMSE over phases I and II). Each owns its estimators (the
+//! monitors of [`super::monitor`]) and names its analytic counterpart
+//! (docs/statistics.md, docs/joint-eve.md, docs/extending-sim.md).
+
+use super::channel::{Block, Received};
+use super::monitor::{BlockMse, Regression};
+use super::source::Emitted;
+use crate::model::SlotLink;
+use crate::model::impairments::sinr_bob_residual;
+use crate::sim::joint_eve::{JointEve, lmmse_combiner};
+use crate::sim::modulation::{Modulation, mi_sample};
+use num_complex::Complex64;
+
+/// 1 / gamma, the noise variance of a unit-signal MI sample (inf at gamma = 0).
+fn sig2(g: f64) -> f64 {
+    if g > 0.0 { 1.0 / g } else { f64::INFINITY }
+}
+
+/// The zero-forcing equaliser 1 / c (1 where c = 0: the receiver is silent).
+fn zf_inverse(c: Complex64) -> Complex64 {
+    if c.norm_sqr() > 0.0 {
+        c.inv()
+    } else {
+        Complex64::new(1.0, 0.0)
+    }
+}
+
+/// Hard-decision bit errors and finite-alphabet MI samples of one receiver.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Detection {
+    /// Bit errors of the current block (added to `bit_errors` when it ends).
+    pub block_errors: u64,
+    pub bit_errors: u64,
+    pub bits: u64,
+    pub mi_sum: f64,
+    pub mi_count: u64,
+}
+
+impl Detection {
+    #[inline(always)]
+    fn decide(&mut self, m: Modulation, r: Complex64, bits: u64) {
+        self.block_errors += (m.decide(r) ^ bits).count_ones() as u64;
+    }
+    #[inline(always)]
+    fn mi(&mut self, points: &[Complex64], s: Complex64, r: Complex64, sigma2: f64) {
+        self.mi_sum += mi_sample(points, s, r, sigma2);
+        self.mi_count += 1;
+    }
+    /// Close a block of `bits` bits (`keep`: whether its errors count).
+    fn end_block(&mut self, bits: u64, keep: bool) {
+        if keep {
+            self.bit_errors += self.block_errors;
+            self.bits += bits;
+        }
+        self.block_errors = 0;
+    }
+}
+
+/// Bob: subtracts the share `keep` of his AN term (1: perfect cancellation; a
+/// residual fraction rho of the AN power is keep = 1 - sqrt(rho)) and regresses on s.
+#[derive(Debug, Clone, Copy)]
+pub struct Bob {
+    pub sinr: Regression,
+    pub det: Detection,
+    an: Complex64,
+    keep: f64,
+    inv: Complex64,
+    sig2: f64,
+}
+
+impl Bob {
+    /// Analytic SINR, the counterpart of [`Bob::sinr`]: gamma_B (eq. 9), or with
+    /// a residual rho > 0 gamma_B(rho) (docs/impairments.md eq. (I1)).
+    pub fn analytic_sinr(link: &SlotLink, rho: f64) -> f64 {
+        if rho > 0.0 {
+            sinr_bob_residual(link, rho)
+        } else {
+            link.sinr_bob()
+        }
+    }
+    pub fn new(first: &Block, gamma: f64, keep: f64, per_block: bool) -> Self {
+        Bob {
+            sinr: Regression::new(first.hb * first.sa, per_block),
+            det: Detection::default(),
+            an: first.bob_an() * keep,
+            keep,
+            inv: zf_inverse(first.hb * first.sa),
+            sig2: sig2(gamma),
+        }
+    }
+    #[inline(always)]
+    pub fn begin_block(&mut self, b: &Block) {
+        self.an = b.bob_an() * self.keep;
+        self.inv = zf_inverse(b.hb * b.sa);
+        self.sinr.begin_block(b.hb * b.sa);
+    }
+    #[inline(always)]
+    pub fn observe(
+        &mut self,
+        e: &Emitted,
+        r: &Received,
+        fa: Option<(Modulation, &[Complex64], bool)>,
+    ) {
+        let yb = r.yb - self.an * e.z;
+        self.sinr.push(yb, e.s);
+        if let Some((m, points, mi)) = fa {
+            let rb = yb * self.inv;
+            self.det.decide(m, rb, e.bits);
+            if mi {
+                self.det.mi(points, e.s, rb, self.sig2);
+            }
+        }
+    }
+}
+
+/// The paper's Eve: phase II only, AN treated as noise.
+#[derive(Debug, Clone, Copy)]
+pub struct PaperEve {
+    pub sinr: Regression,
+    pub det: Detection,
+    inv: Complex64,
+    sig2: f64,
+}
+
+impl PaperEve {
+    /// Analytic SINR gamma_E (eq. 10), the counterpart of [`PaperEve::sinr`].
+    pub fn analytic_sinr(link: &SlotLink) -> f64 {
+        link.sinr_eve()
+    }
+    pub fn new(first: &Block, gamma: f64, per_block: bool) -> Self {
+        PaperEve {
+            sinr: Regression::new(first.he * first.sa, per_block),
+            det: Detection::default(),
+            inv: zf_inverse(first.he * first.sa),
+            sig2: sig2(gamma),
+        }
+    }
+    #[inline(always)]
+    pub fn begin_block(&mut self, b: &Block) {
+        self.inv = zf_inverse(b.he * b.sa);
+        self.sinr.begin_block(b.he * b.sa);
+    }
+    #[inline(always)]
+    pub fn observe(
+        &mut self,
+        e: &Emitted,
+        r: &Received,
+        fa: Option<(Modulation, &[Complex64], bool)>,
+    ) {
+        self.sinr.push(r.ye2, e.s);
+        if let Some((m, points, mi)) = fa {
+            let re = r.ye2 * self.inv;
+            self.det.decide(m, re, e.bits);
+            if mi {
+                self.det.mi(points, e.s, re, self.sig2);
+            }
+        }
+    }
+}
+
+/// The joint Eve: LMMSE combiner of (y_e1, y_e2) per block, knowing her channels.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct JointEveRx {
+    pub mse: BlockMse,
+    pub det: Detection,
+    /// Sum over blocks of bits_k * BER_theory(gamma_J(u_k)).
+    pub ber_theory_sum: f64,
+    v1: Complex64,
+    w1c: Complex64,
+    w2c: Complex64,
+    mmse_scale: f64,
+    unbiased: f64,
+    sig2: f64,
+    gamma: f64,
+}
+
+impl JointEveRx {
+    /// Her analytic counterpart: the ergodic closed forms over the G2G fading.
+    pub fn analytic(link: &SlotLink, mean_g: f64) -> JointEve {
+        JointEve::new(link, mean_g)
+    }
+    #[inline(always)]
+    pub fn begin_block(&mut self, b: &Block) {
+        let c_s = b.he * b.sa;
+        let c_z = b.he * b.fwd * b.kz;
+        let d2 = 1.0 + (b.he * b.fwd).norm_sqr();
+        let (w, gamma_j) = lmmse_combiner(c_s, c_z, d2, b.v1);
+        (self.w1c, self.w2c) = (w[0].conj(), w[1].conj());
+        self.mmse_scale = 1.0 / (1.0 + gamma_j);
+        self.unbiased = if gamma_j > 0.0 { 1.0 / gamma_j } else { 1.0 };
+        self.sig2 = sig2(gamma_j);
+        self.gamma = gamma_j;
+        self.v1 = b.v1;
+        self.mse.begin_block();
+    }
+    #[inline(always)]
+    pub fn observe(
+        &mut self,
+        e: &Emitted,
+        r: &Received,
+        fa: Option<(Modulation, &[Complex64], bool)>,
+    ) {
+        let ye1 = self.v1 * e.z + r.nu_e1;
+        let rj = self.w1c * ye1 + self.w2c * r.ye2;
+        self.mse.push((rj * self.mmse_scale - e.s).norm_sqr());
+        if let Some((m, points, mi)) = fa {
+            let rju = rj * self.unbiased;
+            self.det.decide(m, rju, e.bits);
+            if mi {
+                self.det.mi(points, e.s, rju, self.sig2);
+            }
+        }
+    }
+    /// Close a block of `len` symbols with `nbits` bits per symbol.
+    pub fn end_block(&mut self, len: u64, m: Modulation) {
+        self.mse.end_block(len, self.gamma);
+        let nbits = m.bits_per_symbol() as u64;
+        let theory = m.ber_theory(self.gamma);
+        self.det.end_block(nbits * len, theory.is_some());
+        if let Some(p) = theory {
+            self.ber_theory_sum += p * (nbits * len) as f64;
+        }
+    }
+}
+
+impl Bob {
+    /// Close a block of `bits` bits.
+    pub fn end_block(&mut self, bits: u64) {
+        self.sinr.end_block();
+        self.det.end_block(bits, bits > 0);
+    }
+}
+
+impl PaperEve {
+    /// Close a block of `bits` bits.
+    pub fn end_block(&mut self, bits: u64) {
+        self.sinr.end_block();
+        self.det.end_block(bits, bits > 0);
+    }
+}

@@ -1,0 +1,246 @@
+//! The Monte-Carlo metrics, declared once (docs/hdf5-layout.md, docs/extending-sim.md).
+//!
+//! Every per-slot column (name, unit, role, meaning, accessor) is one row of
+//! [`SLOT_METRICS`]; every per-scheme summary one row of [`REPORT_METRICS`]. These
+//! tables drive the JSON keys, the HDF5 dataset and attribute names and the tables
+//! of `docs/hdf5-layout.md` (a test holds all four equal). A metric defined outside
+//! the crate is a [`CustomMetric`]: its monitor runs in the chain, and its columns
+//! `<name>_{analytic,empirical,stderr,z}` join the same outputs.
+
+use super::chain::channel::{Block, Received};
+use super::chain::source::Emitted;
+use super::report::{SimReport, SlotResult};
+use crate::model::SlotLink;
+use serde::Serialize;
+
+/// What a column holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// The closed form (the analytic counterpart).
+    Analytic,
+    /// A Monte-Carlo estimate.
+    Empirical,
+    /// Batch-means standard error of an estimate.
+    Stderr,
+    /// (empirical - analytic) / stderr.
+    Z,
+    /// A 0/1 flag (boolean in JSON).
+    Flag,
+    /// An integer count (integer in JSON).
+    Count,
+}
+
+impl Role {
+    /// The spelling in the docs table.
+    pub fn name(self) -> &'static str {
+        match self {
+            Role::Analytic => "analytic",
+            Role::Empirical => "empirical",
+            Role::Stderr => "stderr",
+            Role::Z => "z",
+            Role::Flag => "flag",
+            Role::Count => "count",
+        }
+    }
+}
+
+/// One per-slot column.
+#[derive(Clone, Copy)]
+pub struct SlotMetric {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub role: Role,
+    pub meaning: &'static str,
+    pub get: fn(&SlotResult) -> Option<f64>,
+}
+
+/// One per-scheme summary.
+#[derive(Clone, Copy)]
+pub struct ReportMetric {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub meaning: &'static str,
+    pub get: fn(&SimReport) -> Option<f64>,
+}
+
+const B: &str = "bit/s/Hz";
+
+macro_rules! m {
+    ($n:literal, $u:expr, $r:ident, $m:literal, $g:expr) => {
+        SlotMetric {
+            name: $n,
+            unit: $u,
+            role: Role::$r,
+            meaning: $m,
+            get: $g,
+        }
+    };
+}
+
+/// Every per-slot Monte-Carlo column, in output order.
+#[rustfmt::skip]
+pub const SLOT_METRICS: &[SlotMetric] = &[
+    m!("symbols", "symbols", Count, "symbols simulated in the slot", |s| Some(s.symbols as f64)),
+    m!("silent_bob", "1", Flag, "1 where sqrt(Pa h_ab alpha) = 0: gamma_B and its estimate are exactly 0", |s| Some(f64::from(u8::from(s.silent_bob)))),
+    m!("silent_eve", "1", Flag, "the same for both Eves (sqrt(Pa h_ae alpha) = 0)", |s| Some(f64::from(u8::from(s.silent_eve)))),
+    m!("gamma_b_analytic", "1", Analytic, "Bob's SINR gamma_B (eq. 9; with an AN residual rho, eq. (I1) of docs/impairments.md)", |s| Some(s.gamma_b_analytic)),
+    m!("gamma_b_empirical", "1", Empirical, "unbiased regression estimate of gamma_B, mean of the batches", |s| Some(s.gamma_b_empirical)),
+    m!("gamma_b_stderr", "1", Stderr, "its batch-means standard error", |s| Some(s.gamma_b_stderr)),
+    m!("gamma_b_z", "1", Z, "z-score of gamma_B", |s| Some(s.gamma_b_z)),
+    m!("rate_b_analytic", B, Analytic, "log2(1 + gamma_B)", |s| Some(s.rate_b_analytic)),
+    m!("rate_b_empirical", B, Empirical, "second-order estimate of log2(1 + gamma_B)", |s| Some(s.rate_b_empirical)),
+    m!("rate_b_stderr", B, Stderr, "standard error of the batch values of log2(1 + gamma_B^)", |s| Some(s.rate_b_stderr)),
+    m!("gamma_e_analytic", "1", Analytic, "the paper's Eve's SINR gamma_E (eq. 10, phase II only)", |s| Some(s.gamma_e_analytic)),
+    m!("gamma_e_empirical", "1", Empirical, "unbiased regression estimate of gamma_E", |s| s.gamma_e_empirical),
+    m!("gamma_e_stderr", "1", Stderr, "its standard error", |s| s.gamma_e_stderr),
+    m!("gamma_e_z", "1", Z, "z-score of gamma_E", |s| s.gamma_e_z),
+    m!("rate_e_analytic", B, Analytic, "log2(1 + gamma_E)", |s| Some(s.rate_e_analytic)),
+    m!("rate_e_empirical", B, Empirical, "second-order estimate of log2(1 + gamma_E)", |s| s.rate_e_empirical),
+    m!("rate_e_stderr", B, Stderr, "its standard error", |s| s.rate_e_stderr),
+    m!("rsec_analytic", B, Analytic, "secrecy rate 0.5 [log2(1+gamma_B) - log2(1+gamma_E)]^+ (eq. 11) in the simulated world", |s| Some(s.rsec_analytic)),
+    m!("rsec_ideal", B, Analytic, "the paper's secrecy rate at the designed Eve position with perfect cancellation (what the design promised)", |s| Some(s.rsec_ideal)),
+    m!("rsec_empirical", B, Empirical, "its estimate clipped at 0 (biased upward near 0)", |s| s.rsec_empirical),
+    m!("rsec_stderr", B, Stderr, "standard error of the signed estimate", |s| s.rsec_stderr),
+    m!("rsec_z", "1", Z, "z-score of the signed rate", |s| s.rsec_z),
+    m!("rsec_signed_analytic", B, Analytic, "the secrecy rate before [.]^+", |s| Some(s.rsec_signed_analytic)),
+    m!("rsec_signed_empirical", B, Empirical, "its estimate (bias O(se^3); stderr: rsec_stderr)", |s| s.rsec_signed_empirical),
+    m!("gamma_joint_analytic", "1", Analytic, "joint Eve (LMMSE over phases I and II): ergodic E gamma_J", |s| s.gamma_j_analytic),
+    m!("gamma_joint_empirical", "1", Empirical, "per-block MSE estimate of E gamma_J (Gaussian symbols only)", |s| s.gamma_j_empirical),
+    m!("gamma_joint_stderr", "1", Stderr, "its standard error", |s| s.gamma_j_stderr),
+    m!("gamma_joint_z", "1", Z, "z-score of E gamma_J", |s| s.gamma_j_z),
+    m!("rate_joint_analytic", B, Analytic, "ergodic E log2(1 + gamma_J)", |s| s.rate_j_analytic),
+    m!("rate_joint_empirical", B, Empirical, "per-block MSE estimate of E log2(1 + gamma_J) (Gaussian only)", |s| s.rate_j_empirical),
+    m!("rate_joint_stderr", B, Stderr, "its standard error", |s| s.rate_j_stderr),
+    m!("rate_joint_z", "1", Z, "z-score of E log2(1 + gamma_J)", |s| s.rate_j_z),
+    m!("rate_joint_conditional", B, Analytic, "mean of log2(1 + gamma_J(u_k)) over the drawn blocks", |s| s.rate_j_conditional),
+    m!("rsec_joint_analytic", B, Analytic, "secrecy rate against the joint Eve, clipped", |s| s.rsec_joint_analytic),
+    m!("rsec_joint_empirical", B, Empirical, "its estimate, clipped", |s| s.rsec_joint_empirical),
+    m!("rsec_joint_stderr", B, Stderr, "standard error of the signed estimate", |s| s.rsec_joint_stderr),
+    m!("rsec_joint_z", "1", Z, "z-score of the signed rate", |s| s.rsec_joint_z),
+    m!("rsec_joint_signed_analytic", B, Analytic, "the joint-Eve secrecy rate before [.]^+", |s| s.rsec_joint_signed_analytic),
+    m!("rsec_joint_signed_empirical", B, Empirical, "its estimate", |s| s.rsec_joint_signed_empirical),
+    m!("ber_b_theory", "1", Analytic, "Bob's bit error rate, theory (QPSK, 16-QAM)", |s| s.ber_b_theory),
+    m!("ber_b_empirical", "1", Empirical, "Bob's counted bit error rate", |s| s.ber_b_empirical),
+    m!("ber_b_stderr", "1", Stderr, "its standard error", |s| s.ber_b_stderr),
+    m!("ber_b_z", "1", Z, "z-score of Bob's BER", |s| s.ber_b_z),
+    m!("ber_e_theory", "1", Analytic, "the paper's Eve's BER, theory", |s| s.ber_e_theory),
+    m!("ber_e_empirical", "1", Empirical, "her counted BER", |s| s.ber_e_empirical),
+    m!("ber_e_stderr", "1", Stderr, "its standard error", |s| s.ber_e_stderr),
+    m!("ber_e_z", "1", Z, "z-score of her BER", |s| s.ber_e_z),
+    m!("ber_joint_theory", "1", Analytic, "the joint Eve's BER theory, averaged over the drawn blocks", |s| s.ber_j_theory),
+    m!("ber_joint_empirical", "1", Empirical, "her counted BER", |s| s.ber_j_empirical),
+    m!("ber_joint_stderr", "1", Stderr, "its standard error", |s| s.ber_j_stderr),
+    m!("ber_joint_z", "1", Z, "z-score of her BER", |s| s.ber_j_z),
+    m!("mi_b", "bit/symbol", Empirical, "finite-alphabet mutual information at Bob (QPSK, 16-QAM)", |s| s.mi_b),
+    m!("mi_b_stderr", "bit/symbol", Stderr, "its standard error", |s| s.mi_b_stderr),
+    m!("mi_e", "bit/symbol", Empirical, "the same at the paper's Eve", |s| s.mi_e),
+    m!("mi_e_stderr", "bit/symbol", Stderr, "its standard error", |s| s.mi_e_stderr),
+    m!("mi_joint", "bit/symbol", Empirical, "the same at the joint Eve", |s| s.mi_j),
+    m!("mi_joint_stderr", "bit/symbol", Stderr, "its standard error", |s| s.mi_j_stderr),
+    m!("rsec_mi", B, Empirical, "0.5 [I_B - I_E]^+", |s| s.rsec_mi),
+    m!("rsec_mi_joint", B, Empirical, "0.5 [I_B - I_J]^+", |s| s.rsec_mi_joint),
+];
+
+macro_rules! r {
+    ($n:literal, $u:expr, $m:literal, $g:expr) => {
+        ReportMetric {
+            name: $n,
+            unit: $u,
+            meaning: $m,
+            get: $g,
+        }
+    };
+}
+
+/// Every per-scheme summary (JSON keys, HDF5 attributes of `montecarlo`).
+#[rustfmt::skip]
+pub const REPORT_METRICS: &[ReportMetric] = &[
+    r!("asr_ideal", B, "mean of rsec_ideal: the designed ASR (eq. 12 on the ideal model)", |r| Some(r.asr_ideal)),
+    r!("asr_analytic", B, "mean over slots of rsec_analytic (eq. 12 in the simulated world)", |r| Some(r.asr_analytic)),
+    r!("asr_empirical", B, "mean of the clipped per-slot estimates (biased upward near 0)", |r| r.asr_empirical),
+    r!("asr_empirical_stderr", B, "sqrt(sum of per-slot variances) / N", |r| r.asr_empirical_stderr),
+    r!("asr_signed_analytic", B, "mean of rsec_signed_analytic", |r| Some(r.asr_signed_analytic)),
+    r!("asr_signed_empirical", B, "mean of rsec_signed_empirical", |r| r.asr_signed_empirical),
+    r!("asr_z", "1", "z-score of the signed ASR", |r| r.asr_z),
+    r!("asr_joint_eve_analytic", B, "mean of rsec_joint_analytic", |r| r.asr_joint_eve_analytic),
+    r!("asr_joint_eve_empirical", B, "mean of rsec_joint_empirical", |r| r.asr_joint_eve_empirical),
+    r!("asr_joint_eve_stderr", B, "its standard error", |r| r.asr_joint_eve_stderr),
+    r!("asr_joint_eve_signed_analytic", B, "mean of rsec_joint_signed_analytic", |r| r.asr_joint_eve_signed_analytic),
+    r!("asr_joint_eve_signed_empirical", B, "mean of rsec_joint_signed_empirical", |r| r.asr_joint_eve_signed_empirical),
+    r!("asr_joint_eve_z", "1", "z-score of the signed joint-Eve ASR", |r| r.asr_joint_eve_z),
+    r!("asr_mi", B, "mean of rsec_mi (QPSK, 16-QAM)", |r| r.asr_mi),
+    r!("asr_mi_joint", B, "mean of rsec_mi_joint", |r| r.asr_mi_joint),
+    r!("max_abs_z", "1", "largest |z| over gamma_b, gamma_e, gamma_joint, rate_joint of all slots", |r| Some(r.max_abs_z)),
+    r!("symbols", "symbols", "symbols simulated in total", |r| Some(r.symbols as f64)),
+];
+
+/// A per-symbol monitor of a [`CustomMetric`]: one per work item (batch).
+pub trait SymbolMonitor: Send {
+    /// One channel use: what the source emitted, the block's coefficients, the samples.
+    fn observe(&mut self, e: &Emitted, b: &Block, y: &Received);
+    /// The batch's value (its mean over batches is the estimate).
+    fn batch_value(&self) -> f64;
+}
+
+/// A metric defined outside the crate (one definition: name, unit, estimator, analytic).
+pub struct CustomMetric {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub meaning: &'static str,
+    /// The analytic counterpart per slot, if any (then a z-score is reported).
+    pub analytic: Option<fn(&SlotLink) -> f64>,
+    /// A fresh monitor for one work item.
+    pub monitor: fn() -> Box<dyn SymbolMonitor>,
+}
+
+/// One slot's value of a custom metric.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct CustomValue {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub analytic: Option<f64>,
+    pub empirical: f64,
+    pub stderr: f64,
+    pub z: Option<f64>,
+}
+
+/// Every column of slot `s`: the declared ones, then the custom metrics'.
+pub fn slot_columns(s: &SlotResult) -> Vec<(String, &'static str, Role, Option<f64>)> {
+    let mut v: Vec<_> = SLOT_METRICS
+        .iter()
+        .map(|m| (m.name.to_string(), m.unit, m.role, (m.get)(s)))
+        .collect();
+    for c in &s.custom {
+        let col = |suffix: &str| format!("{}_{suffix}", c.name);
+        v.push((col("analytic"), c.unit, Role::Analytic, c.analytic));
+        v.push((col("empirical"), c.unit, Role::Empirical, Some(c.empirical)));
+        v.push((col("stderr"), c.unit, Role::Stderr, Some(c.stderr)));
+        v.push((col("z"), "1", Role::Z, c.z));
+    }
+    v
+}
+
+/// The Markdown table of [`SLOT_METRICS`] (as in docs/hdf5-layout.md).
+pub fn slot_metrics_table() -> String {
+    let mut o =
+        String::from("| dataset / JSON key | units | role | meaning |\n|---|---|---|---|\n");
+    for m in SLOT_METRICS {
+        o.push_str(&format!(
+            "| `{}` | {} | {} | {} |\n",
+            m.name,
+            m.unit,
+            m.role.name(),
+            m.meaning
+        ));
+    }
+    o
+}
+
+/// The Markdown table of [`REPORT_METRICS`] (as in docs/hdf5-layout.md).
+pub fn report_metrics_table() -> String {
+    let mut o = String::from("| attribute / JSON key | units | meaning |\n|---|---|---|\n");
+    for m in REPORT_METRICS {
+        o.push_str(&format!("| `{}` | {} | {} |\n", m.name, m.unit, m.meaning));
+    }
+    o
+}

@@ -1,0 +1,82 @@
+//! Issue-10 flags on the command line: bad values exit 2 naming the flag and
+//! the field before any computation; good ones say in the output that the
+//! simulated world differs from the designed one.
+
+use std::process::{Command, Output};
+
+fn uavsec(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_uavsec"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn bad_impairments_exit_2_naming_the_field() {
+    for (args, needles) in [
+        (
+            vec!["--an-residual-db", "1"],
+            vec!["--an-residual-db", "bob.an_residual_db"],
+        ),
+        (
+            vec!["--an-residual-db", "nan"],
+            vec!["--an-residual-db", "bob.an_residual_db"],
+        ),
+        (
+            vec!["--eve-true-xy", "0,0.5"],
+            vec!["--eve-true-xy", "geometry.eve_true_xy_m"],
+        ),
+        (vec!["--eve-true-xy", "1"], vec!["--eve-true-xy", "X,Y"]),
+        (
+            vec!["--eve-true-xy", "1,inf"],
+            vec!["--eve-true-xy", "geometry.eve_true_xy_m"],
+        ),
+    ] {
+        for cmd in ["simulate", "validate"] {
+            let mut a = vec![cmd, "--trials", "300", "--quiet"];
+            a.extend(&args);
+            let out = uavsec(&a);
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{a:?}: {err}");
+            assert!(out.stdout.is_empty(), "{a:?}");
+            for n in &needles {
+                assert!(err.contains(n), "{a:?}: stderr lacks {n:?}: {err}");
+            }
+        }
+    }
+}
+
+#[test]
+fn impaired_runs_name_the_impairments_and_report_the_design() {
+    let args = [
+        "simulate",
+        "--trials",
+        "3000",
+        "--quiet",
+        "--an-residual-db",
+        "-30",
+        "--eve-true-xy",
+        "80,20",
+    ];
+    let out = uavsec(&args);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("simulated world differs from the designed one"),
+        "{text}"
+    );
+    assert!(text.contains("AN residual at Bob -30 dB"), "{text}");
+    assert!(text.contains("designed ASR"), "{text}");
+    let mut j = args.to_vec();
+    j.push("--json");
+    let out = uavsec(&j);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["design_note"].as_str().unwrap().contains("ideal model"));
+    let s = &v["schemes"][0];
+    let (ideal, ana) = (
+        s["asr_ideal"].as_f64().unwrap(),
+        s["asr_analytic"].as_f64().unwrap(),
+    );
+    assert!(ideal > ana, "{ideal} vs {ana}");
+    assert!(s["asr_empirical"].as_f64().is_some() && s["asr_empirical_stderr"].as_f64().is_some());
+}
