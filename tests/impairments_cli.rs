@@ -80,3 +80,45 @@ fn impaired_runs_name_the_impairments_and_report_the_design() {
     assert!(ideal > ana, "{ideal} vs {ana}");
     assert!(s["asr_empirical"].as_f64().is_some() && s["asr_empirical_stderr"].as_f64().is_some());
 }
+
+#[test]
+fn the_hdf5_file_carries_the_impairments_and_the_design() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("imp.h5");
+    let p = path.to_str().unwrap();
+    let out = uavsec(&[
+        "simulate",
+        "--trials",
+        "3000",
+        "--quiet",
+        "--an-residual-db",
+        "-20",
+        "--eve-true-xy",
+        "80,20",
+        "--output",
+        p,
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let f = hdf5::File::open(&path).unwrap();
+    let mc = f.group("schemes/JTDORA/montecarlo").unwrap();
+    let s = |n: &str| -> String {
+        mc.attr(n)
+            .unwrap()
+            .read_scalar::<hdf5::types::VarLenUnicode>()
+            .unwrap()
+            .to_string()
+    };
+    let x = |n: &str| -> f64 { mc.attr(n).unwrap().read_scalar::<f64>().unwrap() };
+    assert!(s("impairments").contains("AN residual at Bob -20 dB"));
+    assert!(s("design_note").contains("ideal model"));
+    assert!((x("an_residual") - 0.01).abs() < 1e-15);
+    assert_eq!((x("eve_true_x_m"), x("eve_true_y_m")), (80.0, 20.0));
+    assert!(x("asr_ideal") > x("asr_analytic"));
+    let ideal = mc.dataset("rsec_ideal").unwrap().read_raw::<f64>().unwrap();
+    assert_eq!(ideal.len(), 100);
+}

@@ -48,9 +48,27 @@ struct Receivers {
     joint: JointEveRx,
 }
 
-/// Run one work item of `plan.symbols` symbols over channel `ch`.
-/// `monitors`: the custom metrics' monitors of this item (empty: the fast path).
+/// Run one work item of `plan.symbols` symbols over channel `ch`, with the
+/// custom metrics' `monitors` (empty: the paper's path, instantiated apart so
+/// that its inner loop stays as small as without custom metrics).
 pub fn run_item<C: Channel, R: Rng + ?Sized>(
+    ch: &C,
+    plan: &ItemPlan,
+    monitors: &mut [Box<dyn SymbolMonitor>],
+    rng: &mut R,
+) -> ItemOut {
+    if monitors.is_empty() {
+        run_item_impl::<false, C, R>(ch, plan, monitors, rng)
+    } else {
+        run_item_impl::<true, C, R>(ch, plan, monitors, rng)
+    }
+}
+
+/// [`run_item`], with or without custom monitors: one function per
+/// instantiation, so that each stays small enough for LLVM to inline the normal
+/// draws into its loop (measured: 9 % of the time when both share one body).
+#[inline(never)]
+fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     ch: &C,
     plan: &ItemPlan,
     monitors: &mut [Box<dyn SymbolMonitor>],
@@ -70,7 +88,7 @@ pub fn run_item<C: Channel, R: Rng + ?Sized>(
     while done < plan.symbols {
         let len = plan.coherence.min(plan.symbols - done);
         let b = ch.block(rng);
-        r.bob.begin_block(&b);
+        r.bob.begin_block(&b, plan.an_keep);
         if plan.baseline {
             r.eve.begin_block(&b);
         }
@@ -79,19 +97,14 @@ pub fn run_item<C: Channel, R: Rng + ?Sized>(
         }
         // Finite alphabets (BER, MI) and Gaussian symbols get separate loops.
         let mon = &mut *monitors;
-        match (nbits > 0, mon.is_empty()) {
-            (true, true) => run_block::<true, false, _, _>(
+        if nbits > 0 {
+            run_block::<true, CUSTOM, _, _>(
                 ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
-            ),
-            (false, true) => run_block::<false, false, _, _>(
+            );
+        } else {
+            run_block::<false, CUSTOM, _, _>(
                 ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
-            ),
-            (true, false) => run_block::<true, true, _, _>(
-                ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
-            ),
-            (false, false) => run_block::<false, true, _, _>(
-                ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
-            ),
+            );
         }
         r.bob.end_block(nbits * len);
         if plan.baseline {
@@ -116,7 +129,11 @@ pub fn run_item<C: Channel, R: Rng + ?Sized>(
         joint_ber_theory_sum: r.joint.ber_theory_sum,
         mi_sum: [r.bob.det.mi_sum, r.eve.det.mi_sum, r.joint.det.mi_sum],
         mi_count: [r.bob.det.mi_count, r.eve.det.mi_count, r.joint.det.mi_count],
-        custom: monitors.iter().map(|m| m.batch_value()).collect(),
+        custom: if CUSTOM {
+            monitors.iter().map(|m| m.batch_value()).collect()
+        } else {
+            Vec::new()
+        },
     }
 }
 

@@ -64,7 +64,6 @@ pub struct Bob {
     pub sinr: Regression,
     pub det: Detection,
     an: Complex64,
-    keep: f64,
     inv: Complex64,
     sig2: f64,
 }
@@ -84,14 +83,13 @@ impl Bob {
             sinr: Regression::new(first.hb * first.sa, per_block),
             det: Detection::default(),
             an: first.bob_an() * keep,
-            keep,
             inv: zf_inverse(first.hb * first.sa),
             sig2: sig2(gamma),
         }
     }
     #[inline(always)]
-    pub fn begin_block(&mut self, b: &Block) {
-        self.an = b.bob_an() * self.keep;
+    pub fn begin_block(&mut self, b: &Block, keep: f64) {
+        self.an = b.bob_an() * keep;
         self.inv = zf_inverse(b.hb * b.sa);
         self.sinr.begin_block(b.hb * b.sa);
     }
