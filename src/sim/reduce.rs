@@ -2,9 +2,8 @@
 //! (docs/statistics.md: silent slots, the signed secrecy rate, finite alphabets).
 
 use super::chain::monitor::{ItemOut, Regression};
-use super::chain::receiver::Bob;
+use super::chain::receiver::{Bob, JointEveRx, PaperEve};
 use super::estimators::{LsqStat, MeanSe, mean_se, z_score};
-use super::joint_eve::JointEve;
 use super::metrics::{CustomMetric, CustomValue};
 use super::modulation::Modulation;
 use super::report::SlotResult;
@@ -106,9 +105,9 @@ pub fn reduce_slot(
     let silent_b = is_silent(link.pa, link.h_ab, link.alpha);
     let silent_e = is_silent(link.pa, link.h_ae, link.alpha);
     let st = slot_stats(it, silent_b, silent_e);
-    let je = JointEve::new(link, mean_g);
+    let je = JointEveRx::analytic(link, mean_g);
     let rho = cfg.impairments.an_residual;
-    let (gb_a, ge_a) = (Bob::analytic_sinr(link, rho), link.sinr_eve());
+    let (gb_a, ge_a) = (Bob::analytic_sinr(link, rho), PaperEve::analytic_sinr(link));
     let rsec_a = if rho > 0.0 {
         secrecy_rate_from_sinr(gb_a, ge_a)
     } else {

@@ -174,3 +174,71 @@ fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     }
     (rx.bob, rx.eve, rx.joint) = (bob, eve, joint);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::channel::{Block, Channel, LosChannel};
+    use super::*;
+    use crate::model::baseline_trajectory;
+    use crate::model::{Schedule, System};
+    use crate::scenario::Scenario;
+    use crate::sim::estimators::mean_se;
+    use crate::sim::rng::item_rng;
+
+    /// The paper's channel declared as changing per block: the regression
+    /// monitors then estimate per coherence block.
+    struct PerBlock(LosChannel);
+
+    impl Channel for PerBlock {
+        const SLOT_CONSTANT: bool = false;
+        fn reference(&self) -> Block {
+            self.0.reference()
+        }
+        fn block<R: Rng + ?Sized>(&self, rng: &mut R) -> Block {
+            self.0.block(rng)
+        }
+    }
+
+    fn slot() -> (System, Schedule) {
+        let sys = Scenario::paper().system().unwrap();
+        let traj = baseline_trajectory(&sys);
+        let sched = Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, 0.6);
+        (sys, sched)
+    }
+
+    #[test]
+    fn per_block_regression_is_unbiased() {
+        let (sys, sched) = slot();
+        let n = 40;
+        let link = sched.link(&sys, n);
+        let ch = PerBlock(LosChannel::new(&sys, &sched, n, 2.4e9, 1.0));
+        let plan = ItemPlan {
+            symbols: 2000,
+            coherence: 50,
+            modulation: Modulation::Gaussian,
+            baseline: true,
+            joint: false,
+            mi_symbols: 0,
+            gamma_b: link.sinr_bob(),
+            gamma_e: link.sinr_eve(),
+            an_keep: 1.0,
+        };
+        let (mut b, mut e) = (Vec::new(), Vec::new());
+        for item in 0..400 {
+            let mut rng = item_rng(7, 0, n as u64, item);
+            let out = run_item(&ch, &plan, &mut [], &mut rng);
+            assert!(out.bob.pooled().is_none());
+            b.push(out.bob.batch_sinr());
+            e.push(out.eve.batch_sinr());
+        }
+        // 400 independent item values, each a mean of 40 unbiased block estimates:
+        // the batch-means z is t(399), P(|z| > 5) < 1e-6 per check, 2e-6 for both.
+        for (v, a) in [
+            (mean_se(&b), link.sinr_bob()),
+            (mean_se(&e), link.sinr_eve()),
+        ] {
+            let z = (v.mean - a) / v.stderr;
+            assert!(z.abs() < 5.0, "{} vs {a}: z = {z}", v.mean);
+        }
+    }
+}
