@@ -392,3 +392,53 @@ fn a_killed_sweep_resumes_to_the_same_data() {
     ok(&out);
     same(&full, p);
 }
+
+/// A scheme's Monte-Carlo draws are keyed by its name (rng.rs
+/// `scheme_stream`): the same with other schemes beside it, in any order, and
+/// equal to point 0 of a one-point sweep.
+#[test]
+fn simulate_streams_are_keyed_by_scheme_name_and_match_a_one_point_sweep() {
+    let _serial = cli_common::hdf5_serial();
+    let signed = |schemes: &str| -> Vec<(String, f64)> {
+        let out = uavsec(&[
+            "simulate", "--scheme", schemes, "--trials", "2000", "--json", "--quiet",
+        ]);
+        ok(&out);
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["schemes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| {
+                let name = s["name"].as_str().unwrap().to_string();
+                (name, s["asr_signed_empirical"].as_f64().unwrap())
+            })
+            .collect()
+    };
+    let alone = signed("JTDORA");
+    let with_others = signed("TDPC,ANERA,JTDORA");
+    assert_eq!(alone[0].1.to_bits(), with_others[2].1.to_bits());
+    assert_eq!(with_others[0].1.to_bits(), signed("TDPC")[0].1.to_bits());
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("one.h5");
+    ok(&uavsec(&[
+        "sweep",
+        "--scheme",
+        "JTDORA",
+        "--trials",
+        "2000",
+        "--quiet",
+        "--output",
+        path.to_str().unwrap(),
+    ]));
+    let f = hdf5::File::open(&path).unwrap();
+    let swept = f
+        .group("sweep")
+        .unwrap()
+        .dataset("asr_signed_empirical")
+        .unwrap();
+    assert_eq!(
+        swept.read_raw::<f64>().unwrap()[0].to_bits(),
+        alone[0].1.to_bits()
+    );
+}

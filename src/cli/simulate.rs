@@ -62,7 +62,7 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
     let mut reports = Vec::new();
     for job in &jobs {
         let c = crate::sim::SimConfig {
-            stream: job.scheme.index(),
+            stream: crate::sim::rng::scheme_stream(job.scheme.name()),
             ..cfg.clone()
         };
         let inc = |n: u64| bar.inc(n);

@@ -33,7 +33,7 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
     let mut results = Vec::new();
     for job in &jobs {
         let c = SimConfig {
-            stream: job.scheme.index(),
+            stream: crate::sim::rng::scheme_stream(job.scheme.name()),
             ..cfg.clone()
         };
         let inc = |n: u64| bar.inc(n);

@@ -26,20 +26,22 @@ pub fn item_seed(seed: u64, stream: u64, slot: u64, batch: u64) -> u64 {
     h
 }
 
-/// FNV-1a (64-bit) of `name`: the stable key of a scheme in random streams
-/// (offset basis 0xcbf29ce484222325, prime 0x100000001b3), so a scheme's draws
-/// never depend on its position in a `--scheme` list.
-pub fn fnv1a64(name: &str) -> u64 {
-    name.bytes().fold(0xCBF2_9CE4_8422_2325, |h, b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01B3)
-    })
-}
+/// FNV-1a (64-bit) of a scheme's name: its stable key in random streams
+/// (one definition, in `model::stable_hash`).
+pub use crate::model::stable_hash::fnv1a64;
 
 /// The stream id of (global grid point, scheme name) in a sweep: a SplitMix64
 /// chain of the point index and the FNV-1a hash of the name (docs/hdf5-layout.md,
 /// "Random streams"). Independent of the shard and of the thread count.
 pub fn sweep_stream(point: u64, scheme: &str) -> u64 {
     splitmix64(splitmix64(point ^ 0x5EE9_0000_0000_0001) ^ fnv1a64(scheme))
+}
+
+/// The stream of `scheme` in a single run (`simulate`, `validate`): that of
+/// point 0 of a sweep, so a one-point sweep with `--trials` draws the same
+/// numbers, and adding or reordering schemes changes no scheme's draws.
+pub fn scheme_stream(scheme: &str) -> u64 {
+    sweep_stream(0, scheme)
 }
 
 /// The generator of work item (slot, batch).
