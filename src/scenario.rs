@@ -310,47 +310,28 @@ impl Scenario {
     pub fn mission_difference(&self, other: &Scenario) -> Option<(&'static str, String, String)> {
         let (a, b) = (&self.geometry, &other.geometry);
         let (m, n) = (&self.mobility, &other.mobility);
+        let xy = |v: [f64; 2]| format!("{v:?}");
         let pairs: [(&'static str, String, String); 8] = [
             (
                 "geometry.height_m",
-                format!("{}", a.height_m),
-                format!("{}", b.height_m),
+                a.height_m.to_string(),
+                b.height_m.to_string(),
             ),
-            (
-                "geometry.bob_xy_m",
-                format!("{:?}", a.bob_xy_m),
-                format!("{:?}", b.bob_xy_m),
-            ),
-            (
-                "geometry.eve_xy_m",
-                format!("{:?}", a.eve_xy_m),
-                format!("{:?}", b.eve_xy_m),
-            ),
-            (
-                "geometry.start_xy_m",
-                format!("{:?}", a.start_xy_m),
-                format!("{:?}", b.start_xy_m),
-            ),
-            (
-                "geometry.end_xy_m",
-                format!("{:?}", a.end_xy_m),
-                format!("{:?}", b.end_xy_m),
-            ),
+            ("geometry.bob_xy_m", xy(a.bob_xy_m), xy(b.bob_xy_m)),
+            ("geometry.eve_xy_m", xy(a.eve_xy_m), xy(b.eve_xy_m)),
+            ("geometry.start_xy_m", xy(a.start_xy_m), xy(b.start_xy_m)),
+            ("geometry.end_xy_m", xy(a.end_xy_m), xy(b.end_xy_m)),
             (
                 "mobility.speed_mps",
-                format!("{}", m.speed_mps),
-                format!("{}", n.speed_mps),
+                m.speed_mps.to_string(),
+                n.speed_mps.to_string(),
             ),
             (
                 "mobility.duration_s",
-                format!("{}", m.duration_s),
-                format!("{}", n.duration_s),
+                m.duration_s.to_string(),
+                n.duration_s.to_string(),
             ),
-            (
-                "mobility.slots",
-                format!("{}", m.slots),
-                format!("{}", n.slots),
-            ),
+            ("mobility.slots", m.slots.to_string(), n.slots.to_string()),
         ];
         pairs.into_iter().find(|(_, x, y)| x != y)
     }
