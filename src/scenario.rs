@@ -51,6 +51,11 @@ pub struct Geometry {
     /// designs for `eve_xy_m` (issue 10, scenario/impairments.rs).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub eve_true_xy_m: Option<[f64; 2]>,
+    /// Simulate Eve, per slot, at that slot's worst point of the disk of radius
+    /// `eve_uncertainty_m` (the disk's point nearest to the UAV; docs/robust-eve.md
+    /// section 5). Excludes `eve_true_xy_m`.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub eve_at_worst_point: bool,
 }
 
 impl Default for Geometry {
@@ -63,6 +68,7 @@ impl Default for Geometry {
             end_xy_m: [50.0, -200.0],
             eve_uncertainty_m: 0.0,
             eve_true_xy_m: None,
+            eve_at_worst_point: false,
         }
     }
 }

@@ -32,10 +32,12 @@ fn fingerprint(r: &SimReport) -> String {
 const RESIDUAL: Impairments = Impairments {
     an_residual: 0.01,
     eve_true_xy_m: None,
+    ..Impairments::IDEAL
 };
 const MOVED: Impairments = Impairments {
     an_residual: 0.0,
     eve_true_xy_m: Some([80.0, 20.0]),
+    ..Impairments::IDEAL
 };
 
 fn perturbed_residual(l: &SlotLink, rho: f64) -> f64 {
@@ -49,6 +51,7 @@ fn residual_and_moved_eve_pass_validate_and_perturbed_forms_fail() {
     let both = Impairments {
         an_residual: 0.001,
         eve_true_xy_m: Some([80.0, 20.0]),
+        ..Impairments::IDEAL
     };
     for imp in [RESIDUAL, MOVED, both] {
         let r = simulate_schedule(&sys, &sched, &cfg_with(imp), None).unwrap();
@@ -70,6 +73,7 @@ fn residual_and_moved_eve_pass_validate_and_perturbed_forms_fail() {
     let strong = Impairments {
         an_residual: 0.3,
         eve_true_xy_m: None,
+        ..Impairments::IDEAL
     };
     let r = simulate_schedule(&sys, &sched, &cfg_with(strong), None).unwrap();
     let v = validate_report(
@@ -94,6 +98,7 @@ fn residual_and_moved_eve_pass_validate_and_perturbed_forms_fail() {
     let far = Impairments {
         an_residual: 0.0,
         eve_true_xy_m: Some([600.0, -400.0]),
+        ..Impairments::IDEAL
     };
     let mut r = simulate_schedule(&sys, &sched, &cfg_with(far), None).unwrap();
     r.config.impairments = Impairments::default();
@@ -119,10 +124,12 @@ fn reductions_give_the_paper_numbers_bit_for_bit() {
         Impairments {
             an_residual: uavsec::model::units::db_to_linear(f64::NEG_INFINITY),
             eve_true_xy_m: None,
+            ..Impairments::IDEAL
         },
         Impairments {
             an_residual: 0.0,
             eve_true_xy_m: Some(sys.eve),
+            ..Impairments::IDEAL
         },
     ] {
         let r = simulate_schedule(&sys, &sched, &cfg_with(imp), None).unwrap();

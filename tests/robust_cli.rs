@@ -152,3 +152,135 @@ fn a_sweep_over_the_radius_records_the_worst_case() {
     assert_eq!(v["schemes"][0]["asr_worst_case"].as_f64(), Some(wc[2]));
     assert_eq!(v["schemes"][1]["asr_worst_case"].as_f64(), Some(wc[3]));
 }
+
+#[test]
+fn simulate_reports_the_worst_case_for_every_scheme_in_json_table_and_hdf5() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().join("m.h5");
+    let common = [
+        "--scheme",
+        "JTDORA,RJTDORA,TDPC",
+        "--slots",
+        "20",
+        "--trials",
+        "600",
+        "--batches",
+        "10",
+        "--quiet",
+    ];
+    let solve = json(
+        &[
+            &["solve", "--eve-uncertainty-m", "25", "--json"][..],
+            &common[..4],
+        ]
+        .concat(),
+    );
+    let sim = json(
+        &[
+            &["simulate", "--eve-uncertainty-m", "25", "--json"][..],
+            &common[..],
+        ]
+        .concat(),
+    );
+    for k in 0..3 {
+        let (a, b) = (&solve["schemes"][k], &sim["schemes"][k]);
+        assert_eq!(a["name"], b["name"]);
+        assert_eq!(b["asr_worst_case"].as_f64(), a["asr_worst_case"].as_f64());
+        assert!(b["asr_worst_case"].as_f64().is_some(), "{b}");
+    }
+    // r = 0: no worst case.
+    let sim0 = json(&[&["simulate", "--json"][..], &common[..]].concat());
+    assert!(sim0["schemes"][0].get("asr_worst_case").is_none());
+    // The table names it; HDF5 stores it as an attribute of montecarlo.
+    let out = uavsec(
+        &[
+            &["simulate", "--eve-uncertainty-m", "25", "--output"][..],
+            &[o.to_str().unwrap()],
+            &common[..],
+        ]
+        .concat(),
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(table.contains("worst-case ASR (cf)"), "{table}");
+    let f = hdf5::File::open(&o).unwrap();
+    for (k, s) in ["JTDORA", "RJTDORA", "TDPC"].iter().enumerate() {
+        let g = f.group(&format!("schemes/{s}/montecarlo")).unwrap();
+        let v = g
+            .attr("asr_worst_case")
+            .unwrap()
+            .read_scalar::<f64>()
+            .unwrap();
+        assert_eq!(Some(v), sim["schemes"][k]["asr_worst_case"].as_f64());
+    }
+}
+
+#[test]
+fn the_worst_point_option_matches_the_worst_case_and_excludes_a_true_position() {
+    let common = [
+        "--scheme",
+        "RJTDORA",
+        "--slots",
+        "20",
+        "--trials",
+        "2000",
+        "--batches",
+        "10",
+        "--quiet",
+    ];
+    let v = json(
+        &[
+            &[
+                "simulate",
+                "--eve-uncertainty-m",
+                "50",
+                "--eve-at-worst-point",
+                "--json",
+            ][..],
+            &common[..],
+        ]
+        .concat(),
+    );
+    let s = &v["schemes"][0];
+    let f = |k: &str| s[k].as_f64().unwrap_or_else(|| panic!("{k}"));
+    assert!(
+        (f("asr_analytic") - f("asr_worst_case")).abs() < 1e-12,
+        "{s}"
+    );
+    let out = uavsec(
+        &[
+            &[
+                "validate",
+                "--eve-uncertainty-m",
+                "50",
+                "--eve-at-worst-point",
+            ][..],
+            &common[..],
+        ]
+        .concat(),
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let out = uavsec(
+        &[
+            &["simulate", "--eve-at-worst-point", "--eve-true-xy", "80,20"][..],
+            &common[..],
+        ]
+        .concat(),
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--eve-at-worst-point") && err.contains("geometry.eve_true_xy_m"),
+        "{err}"
+    );
+}

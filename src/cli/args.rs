@@ -312,6 +312,9 @@ pub struct ImpairmentArgs {
     /// Where Eve really is, "X,Y" (m); the design keeps geometry.eve_xy_m. Overrides geometry.eve_true_xy_m.
     #[arg(long = "eve-true-xy", value_name = "X,Y", allow_hyphen_values = true)]
     pub eve_true_xy: Option<String>,
+    /// Simulate Eve, per slot, at that slot's worst point of the geometry.eve_uncertainty_m disk (the point nearest to the UAV). Sets geometry.eve_at_worst_point.
+    #[arg(long = "eve-at-worst-point")]
+    pub eve_at_worst_point: bool,
 }
 
 impl ImpairmentArgs {
@@ -337,6 +340,11 @@ impl ImpairmentArgs {
             sc.geometry.eve_true_xy_m = Some([x, y]);
             sc.validate()
                 .map_err(|e| Error::input("--eve-true-xy", e.to_string()))?;
+        }
+        if self.eve_at_worst_point {
+            sc.geometry.eve_at_worst_point = true;
+            sc.validate()
+                .map_err(|e| Error::input("--eve-at-worst-point", e.to_string()))?;
         }
         Ok(sc)
     }

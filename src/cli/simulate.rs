@@ -104,6 +104,10 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
             .map(|(j, r)| {
                 let mut v = json!({ "name": j.scheme.name() });
                 for m in REPORT_METRICS {
+                    // Without an uncertainty disk there is no worst case to report.
+                    if m.name == "asr_worst_case" && r.asr_worst_case.is_none() {
+                        continue;
+                    }
                     v[m.name] = match (m.unit, (m.get)(r)) {
                         ("symbols", Some(x)) => json!(x as u64),
                         (_, x) => json!(x),
@@ -235,6 +239,9 @@ fn report_table(
     if !cfg.impairments.is_ideal() {
         designed_vs_realised(&mut o, jobs, reports);
     }
+    if cfg.impairments.eve_uncertainty_m > 0.0 {
+        worst_case_table(&mut o, cfg.impairments.eve_uncertainty_m, jobs, reports);
+    }
     if cfg.modulation != Modulation::Gaussian {
         writeln!(
             o,
@@ -302,6 +309,19 @@ fn report_table(
         }
     }
     o
+}
+
+/// Each schedule's worst-case ASR over Eve's uncertainty disk of radius `r` (m).
+fn worst_case_table(o: &mut String, r: f64, jobs: &[Job], reports: &[SimReport]) {
+    writeln!(
+        o,
+        "\n{:<8} {:>22}   (closed form over the r = {r} m disk, docs/robust-eve.md)",
+        "scheme", "worst-case ASR (cf)"
+    )
+    .ok();
+    for (j, rep) in jobs.iter().zip(reports) {
+        writeln!(o, "{:<8} {:>22}", j.scheme.name(), opt(rep.asr_worst_case)).ok();
+    }
 }
 
 /// Designed ASR (the ideal model) against the realised one (closed form and Monte Carlo).

@@ -5,8 +5,9 @@
 use super::Scenario;
 use super::limits::{self, position};
 use crate::error::{Error, Result};
+use crate::model::eve_region::worst_case_eve_position;
 use crate::model::units::{db_to_linear, dbm_to_watt};
-use crate::model::{System, distance};
+use crate::model::{Point, System, distance};
 use serde::{Deserialize, Serialize};
 
 /// Bob's receiver (`[bob]` table).
@@ -29,12 +30,26 @@ pub struct Impairments {
     pub an_residual: f64,
     /// Where Eve really is (None = where the design put her).
     pub eve_true_xy_m: Option<[f64; 2]>,
+    /// Radius r (m) of Eve's uncertainty disk around the designed position
+    /// (`geometry.eve_uncertainty_m`): `asr_worst_case` is reported when r > 0.
+    pub eve_uncertainty_m: f64,
+    /// Eve simulated, per slot, at the disk's point nearest to the UAV (the
+    /// worst case of docs/robust-eve.md section 2).
+    pub eve_at_worst_point: bool,
 }
 
 impl Impairments {
+    /// The paper's world: no impairment, no uncertainty disk.
+    pub const IDEAL: Impairments = Impairments {
+        an_residual: 0.0,
+        eve_true_xy_m: None,
+        eve_uncertainty_m: 0.0,
+        eve_at_worst_point: false,
+    };
+
     /// True when the simulated world is the paper's.
     pub fn is_ideal(&self) -> bool {
-        self.an_residual == 0.0 && self.eve_true_xy_m.is_none()
+        self.an_residual == 0.0 && self.eve_true_xy_m.is_none() && !self.eve_at_worst_point
     }
 
     /// One line naming every impairment (empty when ideal).
@@ -49,6 +64,12 @@ impl Impairments {
         if let Some([x, y]) = self.eve_true_xy_m {
             v.push(format!("Eve really at ({x}, {y}) m"));
         }
+        if self.eve_at_worst_point {
+            v.push(format!(
+                "Eve at each slot's worst point of the {} m disk",
+                self.eve_uncertainty_m
+            ));
+        }
         v.join(", ")
     }
 
@@ -56,6 +77,18 @@ impl Impairments {
     pub fn simulated_system(&self, design: &System) -> System {
         System {
             eve: self.eve_true_xy_m.unwrap_or(design.eve),
+            ..design.clone()
+        }
+    }
+
+    /// The simulated system of a slot with the UAV at `w`: Eve at the disk's point
+    /// nearest to `w` with `eve_at_worst_point`, else [`Self::simulated_system`].
+    pub fn simulated_system_at(&self, design: &System, w: Point) -> System {
+        if !self.eve_at_worst_point {
+            return self.simulated_system(design);
+        }
+        System {
+            eve: worst_case_eve_position(w, design.eve, self.eve_uncertainty_m),
             ..design.clone()
         }
     }
@@ -75,6 +108,12 @@ impl Scenario {
             ));
         }
         let g = &self.geometry;
+        if g.eve_at_worst_point && g.eve_true_xy_m.is_some() {
+            return Err(Error::input(
+                "geometry.eve_at_worst_point",
+                "cannot be combined with geometry.eve_true_xy_m; allowed: one of the two",
+            ));
+        }
         if let Some(p) = g.eve_true_xy_m {
             position("geometry.eve_true_xy_m", p)?;
             let d = distance(g.bob_xy_m, p);
@@ -110,6 +149,8 @@ impl Scenario {
         Impairments {
             an_residual: self.bob.an_residual_db.map_or(0.0, db_to_linear),
             eve_true_xy_m: self.geometry.eve_true_xy_m,
+            eve_uncertainty_m: self.geometry.eve_uncertainty_m,
+            eve_at_worst_point: self.geometry.eve_at_worst_point,
         }
     }
 }

@@ -156,6 +156,7 @@ macro_rules! r {
 #[rustfmt::skip]
 pub const REPORT_METRICS: &[ReportMetric] = &[
     r!("asr_ideal", B, "mean of rsec_ideal: the designed ASR (eq. 12 on the ideal model)", |r| Some(r.asr_ideal)),
+    r!("asr_worst_case", B, "the schedule's worst-case ASR over the geometry.eve_uncertainty_m disk (docs/robust-eve.md (E2)); absent when r = 0", |r| r.asr_worst_case),
     r!("asr_analytic", B, "mean over slots of rsec_analytic (eq. 12 in the simulated world)", |r| Some(r.asr_analytic)),
     r!("asr_empirical", B, "mean of the clipped per-slot estimates (biased upward near 0)", |r| r.asr_empirical),
     r!("asr_empirical_stderr", B, "sqrt(sum of per-slot variances) / N", |r| r.asr_empirical_stderr),

@@ -129,6 +129,9 @@ pub struct SimReport {
     pub asr_ideal: f64,
     /// Mean of rsec_analytic: the closed form in the simulated world.
     pub asr_analytic: f64,
+    /// The schedule's worst-case ASR over Eve's uncertainty disk (closed form,
+    /// docs/robust-eve.md (E2)); None when the radius is 0.
+    pub asr_worst_case: Option<f64>,
     pub asr_empirical: Option<f64>,
     pub asr_empirical_stderr: Option<f64>,
     /// Mean over slots of the signed rate 0.5 (log2(1+gamma_B) - log2(1+gamma_E)).
@@ -212,6 +215,7 @@ pub(crate) fn assemble(
     SimReport {
         asr_ideal,
         asr_analytic,
+        asr_worst_case: None,
         asr_empirical: base.map(|p| p.0),
         asr_empirical_stderr: base.map(|p| p.1),
         asr_signed_analytic: signed_a,

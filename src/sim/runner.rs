@@ -12,6 +12,7 @@ use super::report::assemble;
 pub use super::report::{SimReport, SlotResult};
 use super::rng::item_rng;
 use crate::error::{Error, Result};
+use crate::model::eve_region::worst_case_asr;
 use crate::model::link::g2g_mean_gain;
 use crate::model::{Schedule, System, distance};
 use crate::scenario::Impairments;
@@ -143,10 +144,27 @@ impl SimConfig {
 /// the estimators would lose their precision.
 pub const MAX_LINK_SNR: f64 = 1e30;
 
-/// Every gain and SNR of every slot is finite and in [0, MAX_LINK_SNR].
-fn check_link_snrs(sys: &System, sched: &Schedule, g2g_scale: f64) -> Result<()> {
-    let mean_g = g2g_scale * g2g_mean_gain(sys.gamma0, distance(sys.bob, sys.eve), sys.eta);
-    for k in 0..sched.len() {
+/// Every gain and SNR of every slot is finite and in [0, MAX_LINK_SNR]; slot k
+/// is simulated in `systems[k]` (Eve may move from slot to slot: `moving`, and then
+/// each of her points must be >= MIN_BOB_EVE_M from Bob, as the scenario's are).
+fn check_link_snrs(
+    systems: &[System],
+    sched: &Schedule,
+    g2g_scale: f64,
+    moving: bool,
+) -> Result<()> {
+    for (k, sys) in systems.iter().enumerate() {
+        let d_be = distance(sys.bob, sys.eve);
+        if moving && d_be < crate::scenario::limits::MIN_BOB_EVE_M {
+            return Err(Error::input(
+                "geometry.eve_at_worst_point",
+                format!(
+                    "slot {k}: the worst point of the disk is {d_be:e} m from Bob; allowed: a horizontal Bob-Eve distance >= {} m (shrink geometry.eve_uncertainty_m)",
+                    crate::scenario::limits::MIN_BOB_EVE_M
+                ),
+            ));
+        }
+        let mean_g = g2g_scale * g2g_mean_gain(sys.gamma0, d_be, sys.eta);
         let l = sched.link(sys, k);
         for (name, v) in [
             ("Pa h_ab", l.pa * l.h_ab),
@@ -221,17 +239,26 @@ pub fn simulate_schedule_with(
     cfg.check()?;
     check_schedule(sched)?;
     let design = sys;
-    let sim_sys = cfg.impairments.simulated_system(design);
-    let sys = &sim_sys;
-    check_link_snrs(sys, sched, cfg.g2g_scale)?;
+    let imp = &cfg.impairments;
+    let systems: Vec<System> = (0..sched.len())
+        .map(|n| imp.simulated_system_at(design, sched.position(n)))
+        .collect();
+    check_link_snrs(&systems, sched, cfg.g2g_scale, imp.eve_at_worst_point)?;
     let start = Instant::now();
     let n_slots = sched.len();
     let nb = cfg.batches as usize;
-    let mean_g = cfg.g2g_scale * g2g_mean_gain(sys.gamma0, distance(sys.bob, sys.eve), sys.eta);
+    let g2g = |s: &System| cfg.g2g_scale * g2g_mean_gain(s.gamma0, distance(s.bob, s.eve), s.eta);
+    let mean_gs: Vec<f64> = systems.iter().map(g2g).collect();
+    // The report's E|g_be|^2: Eve's fixed one, or its mean over the slots when she moves.
+    let mean_g = if imp.eve_at_worst_point {
+        mean_gs.iter().sum::<f64>() / n_slots as f64
+    } else {
+        g2g(&imp.simulated_system(design))
+    };
     let channels: Vec<LosChannel> = (0..n_slots)
-        .map(|n| LosChannel::new(sys, sched, n, cfg.carrier_hz, cfg.g2g_scale))
+        .map(|n| LosChannel::new(&systems[n], sched, n, cfg.carrier_hz, cfg.g2g_scale))
         .collect();
-    let links: Vec<_> = (0..n_slots).map(|n| sched.link(sys, n)).collect();
+    let links: Vec<_> = (0..n_slots).map(|n| sched.link(&systems[n], n)).collect();
     let rho = cfg.impairments.an_residual;
     let per = cfg.trials / nb as u64;
     let extra = cfg.trials % nb as u64;
@@ -283,12 +310,15 @@ pub fn simulate_schedule_with(
     let per_slot: Vec<SlotResult> = (0..n_slots)
         .map(|n| {
             let it = &items[n * nb..(n + 1) * nb];
-            let mut r = reduce_slot(n, &links[n], mean_g, cfg, it);
+            let mut r = reduce_slot(n, &links[n], mean_gs[n], cfg, it);
             r.rsec_ideal = sched.link(design, n).secrecy_rate();
             r.custom = reduce_custom(custom, &links[n], it);
             r
         })
         .collect();
     let seconds = start.elapsed().as_secs_f64();
-    Ok(assemble(per_slot, cfg, threads, mean_g, seconds))
+    let mut report = assemble(per_slot, cfg, threads, mean_g, seconds);
+    let r = imp.eve_uncertainty_m;
+    report.asr_worst_case = (r > 0.0).then(|| worst_case_asr(sched, design, r));
+    Ok(report)
 }

@@ -170,9 +170,8 @@ pub fn validate_report(
     let (mut silent, mut max_z) = (0, (0.0f64, 0usize, "gamma_b"));
     // The closed forms of the simulated world: Eve at her true position, Bob's residual.
     let imp = report.config.impairments;
-    let sim_sys = imp.simulated_system(sys);
     for (n, r) in report.per_slot.iter().enumerate() {
-        let link = sched.link(&sim_sys, n);
+        let link = sched.link(&imp.simulated_system_at(sys, sched.position(n)), n);
         let gb = if imp.an_residual > 0.0 {
             (forms.gamma_b_residual)(&link, imp.an_residual)
         } else {

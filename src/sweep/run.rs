@@ -114,6 +114,8 @@ pub fn compute_point(
                 seed: sc.simulation.seed,
                 coherence_symbols: sc.simulation.coherence_symbols,
                 carrier_hz: sc.channel.carrier_hz,
+                // The point's simulated world (e.g. the uncertainty radius of an axis).
+                impairments: sc.impairments(),
                 ..cfg.clone()
             };
             match sols
