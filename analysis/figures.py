@@ -8,11 +8,15 @@
 sweep.h5: `uavsec sweep --duration 100:160:10 --p-ave-dbm -5,0,5,10 --lambda 0.5,0.9 --output sweep.h5`
 run.h5:   `uavsec simulate --trials 1e5 --scheme all --output run.h5`
 map.h5:   `uavsec sweep --axis geometry.eve_xy_m.x=-200:200:10 --axis geometry.eve_xy_m.y=-200:200:10 --output map.h5`
+robust.h5: `uavsec sweep --axis geometry.eve_uncertainty_m=0,10,25,50,100 --scheme JTDORA,RJTDORA,TDPC --output robust.h5`
+mc.h5:     the same sweep with `worst.toml` (`[geometry]` `eve_at_worst_point = true`) and `--trials 1e5`: Monte
+           Carlo with Eve at each slot's worst point of the disk (`--robust robust.h5 --robust-mc mc.h5`)
 
 Figures (PNG): convergence (paper Fig. 2), trajectories (Fig. 3), ASR vs T
 (Fig. 4), ASR vs P_ave (Fig. 5), Monte Carlo vs analytic per slot, the
 joint-Eve secrecy loss against eta, and (with --map) the secrecy map: ASR over
-Eve's position.
+Eve's position; (with --robust) worst-case ASR against Eve's uncertainty radius r and the
+robust trajectories with the disk drawn.
 
 Sweep arrays are indexed by the axes named in the `axes` attribute of
 /sweep (dotted scenario fields), then scheme, then slot or iteration.
@@ -37,6 +41,8 @@ SCHEME_STYLE = {
     "ANTD": dict(color="C2", marker="^"),
     "ANERA": dict(color="C7", marker="v"),
     "TDPC": dict(color="C1", marker="D"),
+    "RJTDORA": dict(color="C4", marker="P"),
+    "RTDPC": dict(color="C5", marker="X"),
 }
 
 
@@ -232,6 +238,62 @@ def fig_secrecy_map(m: h5py.File, out: str) -> str:
     return _save(fig, out, "secrecy_map.png")
 
 
+RADIUS = "geometry.eve_uncertainty_m"
+
+
+def fig_robust(f: h5py.File, out: str, mc: h5py.File | None = None) -> str:
+    """Worst-case ASR against r (with Monte Carlo at the worst point from `mc`), and
+    RJTDORA's trajectory beside JTDORA's for r = 25 and 50 m with the disk drawn."""
+    g = f["sweep"]
+    for h in [g] + ([mc["sweep"]] if mc is not None else []):
+        if _axes(h) != [RADIUS]:
+            raise ValueError(f"the robust figure needs the one axis {RADIUS}; a file has {_axes(h)}")
+    r, names = g[RADIUS][()], _names(g["scheme"])
+    wc = g["asr_worst_case"][()]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.8))
+    for k, name in enumerate(names):
+        ax1.plot(r, wc[:, k], label=f"{name} (closed form)", **SCHEME_STYLE.get(name, {}))
+    if mc is not None:
+        h = mc["sweep"]
+        if "asr_signed_empirical" not in h:
+            raise ValueError("the Monte-Carlo file has no asr_signed_empirical (run the sweep with --trials)")
+        for k, name in enumerate(_names(h["scheme"])):
+            m, se = h["asr_signed_empirical"][:, k], h["asr_signed_stderr"][:, k]
+            c = SCHEME_STYLE.get(name, {}).get("color")
+            # What the signed estimate is unbiased for: the worst-case rate without [.]^+ per slot.
+            ax1.plot(h[RADIUS][()], h["asr_signed_analytic"][:, k], ":", color=c, lw=1.2,
+                     label=f"{name}, signed (no [.]^+)")
+            ax1.errorbar(h[RADIUS][()], m, yerr=1.96 * se, fmt="none", ecolor=c, capsize=5)
+            ax1.plot(h[RADIUS][()], m, "_", ms=16, mew=2, color=c)
+    ax1.set_xlabel("radius r of Eve's uncertainty disk (m)")
+    ax1.set_ylabel("worst-case ASR (bit/s/Hz)")
+    note = "; bars: Monte Carlo (signed), Eve at each slot's worst point, 95 % CI" if mc is not None else ""
+    ax1.set_title("Worst-case ASR over the disk" + note, fontsize=9)
+    ax1.grid(True, alpha=0.3)
+    ax1.legend(fontsize=7)
+    bob = _scenario_attr(f, "geometry.bob_xy_m", [0.0, 0.0])
+    eve = _scenario_attr(f, "geometry.eve_xy_m", [100.0, 0.0])
+    kj = names.index("JTDORA")
+    x, y = g["x"][()], g["y"][()]
+    ax2.plot(x[0, kj], y[0, kj], "-", color=SCHEME_STYLE["JTDORA"]["color"], label="JTDORA (designed for r = 0)")
+    if "RJTDORA" in names:
+        kr = names.index("RJTDORA")
+        for want, ls in [(25.0, "--"), (50.0, ":")]:
+            i = _nearest(r, want)
+            ax2.plot(x[i, kr], y[i, kr], ls, color=SCHEME_STYLE["RJTDORA"]["color"], lw=1.8,
+                     label=f"RJTDORA, r = {r[i]:g} m")
+            ax2.add_patch(plt.Circle(eve, r[i], fill=False, ls=ls, color="k", lw=1.0))
+    ax2.plot(*bob, "k^", ms=10, label="Bob")
+    ax2.plot(*eve, "rx", ms=10, mew=2, label="nominal Eve (disk centre)")
+    ax2.set_xlabel("x (m)")
+    ax2.set_ylabel("y (m)")
+    ax2.set_title("Trajectories and Eve's uncertainty disks", fontsize=9)
+    ax2.set_aspect("equal", adjustable="datalim")
+    ax2.grid(True, alpha=0.3)
+    ax2.legend(fontsize=7)
+    return _save(fig, out, "robust_eve.png")
+
+
 def fig_montecarlo(run: h5py.File, out: str) -> str | None:
     groups = [(n, g["montecarlo"]) for n, g in run["schemes"].items() if "montecarlo" in g]
     if not groups:
@@ -288,31 +350,44 @@ def fig_joint_eve(run: h5py.File, out: str) -> str | None:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("sweep", help="HDF5 file from `uavsec sweep`")
-    ap.add_argument("run", help="HDF5 file from `uavsec simulate` (or `uavsec solve`)")
+    ap.add_argument("sweep", nargs="?", help="HDF5 file from `uavsec sweep`")
+    ap.add_argument("run", nargs="?", help="HDF5 file from `uavsec simulate` (or `uavsec solve`)")
     ap.add_argument("--out", default="figures", help="output directory for the PNGs")
     ap.add_argument("--map", help="HDF5 file from a 2-D Eve-position sweep (secrecy map)")
+    ap.add_argument("--robust", help="HDF5 file from a sweep over geometry.eve_uncertainty_m (robust design)")
+    ap.add_argument("--robust-mc", help="the same sweep with --trials and geometry.eve_at_worst_point = true")
     a = ap.parse_args(argv)
+    if (a.sweep is None) != (a.run is None) or (a.sweep is None and not (a.map or a.robust)):
+        print("give SWEEP and RUN, or only --map / --robust", file=sys.stderr)
+        return 2
     os.makedirs(a.out, exist_ok=True)
     made = []
-    with h5py.File(a.sweep, "r") as sweep, h5py.File(a.run, "r") as run:
-        if "sweep" not in sweep:
-            print(f"{a.sweep}: not a uavsec sweep file (no /sweep group)", file=sys.stderr)
-            return 2
-        if "schemes" not in run:
-            print(f"{a.run}: not a uavsec solve/simulate file (no /schemes group)", file=sys.stderr)
-            return 2
-        made += [fig_asr_vs_duration(sweep, a.out), fig_asr_vs_power(sweep, a.out), fig_trajectories(sweep, a.out)]
-        made.append(fig_convergence(run, sweep, a.out))
-        for f in (fig_montecarlo, fig_joint_eve):
-            p = f(run, a.out)
-            if p is None:
-                print(f"{a.run}: no Monte-Carlo data; skipping {f.__name__}", file=sys.stderr)
-            else:
-                made.append(p)
+    if a.sweep is not None:
+        with h5py.File(a.sweep, "r") as sweep, h5py.File(a.run, "r") as run:
+            if "sweep" not in sweep:
+                print(f"{a.sweep}: not a uavsec sweep file (no /sweep group)", file=sys.stderr)
+                return 2
+            if "schemes" not in run:
+                print(f"{a.run}: not a uavsec solve/simulate file (no /schemes group)", file=sys.stderr)
+                return 2
+            made += [fig_asr_vs_duration(sweep, a.out), fig_asr_vs_power(sweep, a.out), fig_trajectories(sweep, a.out)]
+            made.append(fig_convergence(run, sweep, a.out))
+            for f in (fig_montecarlo, fig_joint_eve):
+                p = f(run, a.out)
+                if p is None:
+                    print(f"{a.run}: no Monte-Carlo data; skipping {f.__name__}", file=sys.stderr)
+                else:
+                    made.append(p)
     if a.map:
         with h5py.File(a.map, "r") as m:
             made.append(fig_secrecy_map(m, a.out))
+    if a.robust:
+        with h5py.File(a.robust, "r") as f:
+            if a.robust_mc:
+                with h5py.File(a.robust_mc, "r") as mc:
+                    made.append(fig_robust(f, a.out, mc))
+            else:
+                made.append(fig_robust(f, a.out))
     for p in made:
         print(p)
     return 0

@@ -140,3 +140,26 @@ def test_figures_make_every_png(files, tmp_path):
         p = out / name
         assert p.exists() and p.stat().st_size > 10_000, name
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_robust_figure_from_a_radius_sweep_and_its_worst_point_monte_carlo(tmp_path):
+    """Closed-form sweep over r plus the same sweep simulated at the per-slot worst point."""
+    cf, mc = tmp_path / "robust.h5", tmp_path / "mc.h5"
+    worst = tmp_path / "worst.toml"
+    worst.write_text("[geometry]\neve_at_worst_point = true\n")
+    common = ["--axis", "geometry.eve_uncertainty_m=0,25,50", "--scheme", "JTDORA,RJTDORA,TDPC",
+              "--slots", "20", "--quiet"]
+    run("sweep", *common, "--output", str(cf))
+    run("sweep", str(worst), *common, "--trials", "2000", "--output", str(mc))
+    with h5py.File(cf, "r") as f, h5py.File(mc, "r") as m:
+        a, b = f["sweep"], m["sweep"]
+        assert np.array_equal(a["asr_worst_case"][()], b["asr_worst_case"][()])
+        # RJTDORA at the worst point: the signed closed form is its worst-case ASR.
+        assert np.allclose(b["asr_signed_analytic"][:, 1], b["asr_worst_case"][:, 1], rtol=0, atol=1e-12)
+        # |z| < 5 for 3 radii x 3 schemes: family-wise false alarm <= 9 x 5.7e-7 = 5.1e-6.
+        z = (b["asr_signed_empirical"][()] - b["asr_signed_analytic"][()]) / b["asr_signed_stderr"][()]
+        assert np.all(np.abs(z) < 5), z
+    out = tmp_path / "fig"
+    subprocess.run([sys.executable, str(ROOT / "analysis" / "figures.py"), "--robust", str(cf),
+                    "--robust-mc", str(mc), "--out", str(out)], check=True)
+    assert (out / "robust_eve.png").stat().st_size > 10_000
