@@ -211,6 +211,17 @@ fn simulate_reports_the_worst_case_for_every_scheme_in_json_table_and_hdf5() {
     let f = hdf5::File::open(&o).unwrap();
     for (k, s) in ["JTDORA", "RJTDORA", "TDPC"].iter().enumerate() {
         let g = f.group(&format!("schemes/{s}/montecarlo")).unwrap();
+        let radius = g
+            .attr("eve_uncertainty_m")
+            .unwrap()
+            .read_scalar::<f64>()
+            .unwrap();
+        let worst = g
+            .attr("eve_at_worst_point")
+            .unwrap()
+            .read_scalar::<u64>()
+            .unwrap();
+        assert_eq!((radius, worst), (25.0, 0));
         let v = g
             .attr("asr_worst_case")
             .unwrap()

@@ -33,6 +33,8 @@ fn write_impairments(mc: &Group, imp: &Impairments) -> Result<()> {
         put_f64_attr(mc, "eve_true_x_m", x)?;
         put_f64_attr(mc, "eve_true_y_m", y)?;
     }
+    put_f64_attr(mc, "eve_uncertainty_m", imp.eve_uncertainty_m)?;
+    put_u64_attr(mc, "eve_at_worst_point", u64::from(imp.eve_at_worst_point))?;
     let what = if imp.is_ideal() {
         "none: the simulated world is the paper's".to_string()
     } else {
