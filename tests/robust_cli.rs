@@ -295,3 +295,32 @@ fn the_worst_point_option_matches_the_worst_case_and_excludes_a_true_position() 
         "{err}"
     );
 }
+
+#[test]
+fn a_worst_point_at_bob_exits_2_naming_the_option() {
+    // r = 100 m around Eve at (100, 0) reaches Bob at (0, 0), and RJTDORA flies over him.
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().join("w.h5");
+    let out = uavsec(&[
+        "simulate",
+        "--scheme",
+        "RJTDORA",
+        "--eve-uncertainty-m",
+        "100",
+        "--eve-at-worst-point",
+        "--trials",
+        "300",
+        "--batches",
+        "10",
+        "--quiet",
+        "--output",
+        o.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("geometry.eve_at_worst_point") && err.contains(">= 1 m"),
+        "{err}"
+    );
+    assert!(!o.exists());
+}
