@@ -77,6 +77,10 @@ fn empirical_asr_is_above_the_worst_case_on_and_inside_the_disk() {
             r.asr_signed_empirical.unwrap(),
             r.asr_empirical_stderr.unwrap(),
         );
+        eprintln!(
+            "Eve at {p:?}: closed form {at_p:.5}, MC {m:.5} +- {se:.5}, (MC - wc) / se = {:.1}",
+            (m - wc) / se
+        );
         // One-sided, false alarm <= 2.9e-7 (module doc).
         assert!(
             m >= wc - 5.0 * se,
@@ -105,6 +109,10 @@ fn at_the_per_slot_worst_point_the_empirical_asr_is_the_worst_case() {
     // mean the estimate is compared with is the worst-case ASR itself.
     assert!((r.asr_signed_analytic - wc).abs() < 1e-12);
     let z = r.asr_z.unwrap();
+    eprintln!(
+        "worst point: MC {:?} vs worst case {wc:.5}, z = {z:.2}",
+        r.asr_signed_empirical
+    );
     // Two-sided, false alarm <= 5.7e-7 (module doc).
     assert!(
         z.abs() < 5.0,

@@ -319,8 +319,25 @@ fn worst_case_table(o: &mut String, r: f64, jobs: &[Job], reports: &[SimReport])
         "scheme", "worst-case ASR (cf)"
     )
     .ok();
+    let at_worst = reports
+        .first()
+        .is_some_and(|r| r.config.impairments.eve_at_worst_point);
     for (j, rep) in jobs.iter().zip(reports) {
-        writeln!(o, "{:<8} {:>22}", j.scheme.name(), opt(rep.asr_worst_case)).ok();
+        let mc = match (at_worst, rep.asr_signed_empirical, rep.asr_empirical_stderr) {
+            (true, Some(m), Some(s)) => format!(
+                "   D (cf) {:.5}, D (MC) {m:.5} +- {:.5} with Eve at each slot's worst point",
+                rep.asr_signed_analytic,
+                1.96 * s
+            ),
+            _ => String::new(),
+        };
+        writeln!(
+            o,
+            "{:<8} {:>22}{mc}",
+            j.scheme.name(),
+            opt(rep.asr_worst_case)
+        )
+        .ok();
     }
 }
 
