@@ -324,3 +324,40 @@ fn a_worst_point_at_bob_exits_2_naming_the_option() {
     );
     assert!(!o.exists());
 }
+
+#[test]
+fn a_sweep_over_the_radius_simulates_each_point_at_its_own_worst_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let (toml, o) = (dir.path().join("w.toml"), dir.path().join("w.h5"));
+    std::fs::write(&toml, "[geometry]\neve_at_worst_point = true\n").unwrap();
+    let out = uavsec(&[
+        "sweep",
+        toml.to_str().unwrap(),
+        "--axis",
+        "geometry.eve_uncertainty_m=0,25",
+        "--scheme",
+        "RJTDORA",
+        "--slots",
+        "20",
+        "--trials",
+        "600",
+        "--quiet",
+        "--output",
+        o.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let f = hdf5::File::open(&o).unwrap();
+    let g = f.group("sweep").unwrap();
+    let read = |k: &str| g.dataset(k).unwrap().read_raw::<f64>().unwrap();
+    let (wc, signed) = (read("asr_worst_case"), read("asr_signed_analytic"));
+    // The point's radius reaches the simulation: the closed form simulated is the worst case.
+    for k in 0..2 {
+        assert!((wc[k] - signed[k]).abs() < 1e-12, "{wc:?} {signed:?}");
+    }
+    assert!(wc[1] < wc[0]);
+}
