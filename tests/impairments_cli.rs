@@ -2,6 +2,7 @@
 //! the field before any computation; good ones say in the output that the
 //! simulated world differs from the designed one.
 
+mod cli_common;
 use std::process::{Command, Output};
 
 fn uavsec(args: &[&str]) -> Output {
@@ -13,6 +14,7 @@ fn uavsec(args: &[&str]) -> Output {
 
 #[test]
 fn bad_impairments_exit_2_naming_the_field() {
+    let _serial = cli_common::hdf5_serial();
     for (args, needles) in [
         (
             vec!["--an-residual-db", "1"],
@@ -48,6 +50,7 @@ fn bad_impairments_exit_2_naming_the_field() {
 
 #[test]
 fn impaired_runs_name_the_impairments_and_report_the_design() {
+    let _serial = cli_common::hdf5_serial();
     let args = [
         "simulate",
         "--trials",
@@ -83,6 +86,7 @@ fn impaired_runs_name_the_impairments_and_report_the_design() {
 
 #[test]
 fn the_hdf5_file_carries_the_impairments_and_the_design() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("imp.h5");
     let p = path.to_str().unwrap();

@@ -2,6 +2,7 @@
 //! `eve_model` and `asr_worst_case`; a bad radius exits 2 before computing
 //! and touches no file.
 
+mod cli_common;
 use std::process::{Command, Output};
 
 fn uavsec(args: &[&str]) -> Output {
@@ -11,19 +12,25 @@ fn uavsec(args: &[&str]) -> Output {
         .expect("run uavsec")
 }
 
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = uavsec(args);
+/// The run succeeded (its stderr shown otherwise).
+fn assert_ok(out: &Output) {
     assert_eq!(
         out.status.code(),
         Some(0),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = uavsec(args);
+    assert_ok(&out);
     serde_json::from_slice(&out.stdout).expect("JSON")
 }
 
 #[test]
 fn solve_reports_the_worst_case_next_to_the_design_asr() {
+    let _serial = cli_common::hdf5_serial();
     let v = json(&[
         "solve",
         "--scheme",
@@ -55,6 +62,7 @@ fn solve_reports_the_worst_case_next_to_the_design_asr() {
 
 #[test]
 fn a_bad_radius_exits_2_before_computing_and_writes_nothing() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let o = dir.path().join("o.h5");
     let o = o.to_str().unwrap();
@@ -77,6 +85,7 @@ fn a_bad_radius_exits_2_before_computing_and_writes_nothing() {
 
 #[test]
 fn the_hdf5_output_names_the_eve_model_and_the_worst_case() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let o = dir.path().join("o.h5");
     let args = [
@@ -88,12 +97,7 @@ fn the_hdf5_output_names_the_eve_model_and_the_worst_case() {
         "--output",
     ];
     let out = uavsec(&[&args[..], &[o.to_str().unwrap()]].concat());
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let f = hdf5::File::open(&o).unwrap();
     let g = f.group("schemes/RJTDORA").unwrap();
     let attr = |g: &hdf5::Group, k: &str| g.attr(k).unwrap().read_scalar::<f64>().unwrap();
@@ -106,6 +110,7 @@ fn the_hdf5_output_names_the_eve_model_and_the_worst_case() {
 
 #[test]
 fn a_sweep_over_the_radius_records_the_worst_case() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let o = dir.path().join("s.h5");
     let out = uavsec(&[
@@ -120,12 +125,7 @@ fn a_sweep_over_the_radius_records_the_worst_case() {
         "--output",
         o.to_str().unwrap(),
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let f = hdf5::File::open(&o).unwrap();
     let g = f.group("sweep").unwrap();
     let read = |k: &str| g.dataset(k).unwrap().read_raw::<f64>().unwrap();
@@ -155,6 +155,7 @@ fn a_sweep_over_the_radius_records_the_worst_case() {
 
 #[test]
 fn simulate_reports_the_worst_case_for_every_scheme_in_json_table_and_hdf5() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let o = dir.path().join("m.h5");
     let common = [
@@ -200,12 +201,7 @@ fn simulate_reports_the_worst_case_for_every_scheme_in_json_table_and_hdf5() {
         ]
         .concat(),
     );
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let table = String::from_utf8_lossy(&out.stdout);
     assert!(table.contains("worst-case ASR (cf)"), "{table}");
     let f = hdf5::File::open(&o).unwrap();
@@ -233,6 +229,7 @@ fn simulate_reports_the_worst_case_for_every_scheme_in_json_table_and_hdf5() {
 
 #[test]
 fn the_worst_point_option_matches_the_worst_case_and_excludes_a_true_position() {
+    let _serial = cli_common::hdf5_serial();
     let common = [
         "--scheme",
         "RJTDORA",
@@ -298,6 +295,7 @@ fn the_worst_point_option_matches_the_worst_case_and_excludes_a_true_position() 
 
 #[test]
 fn a_worst_point_at_bob_exits_2_naming_the_option() {
+    let _serial = cli_common::hdf5_serial();
     // r = 100 m around Eve at (100, 0) reaches Bob at (0, 0), and RJTDORA flies over him.
     let dir = tempfile::tempdir().unwrap();
     let o = dir.path().join("w.h5");
@@ -327,6 +325,7 @@ fn a_worst_point_at_bob_exits_2_naming_the_option() {
 
 #[test]
 fn a_sweep_over_the_radius_simulates_each_point_at_its_own_worst_point() {
+    let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let (toml, o) = (dir.path().join("w.toml"), dir.path().join("w.h5"));
     std::fs::write(&toml, "[geometry]\neve_at_worst_point = true\n").unwrap();
@@ -345,12 +344,7 @@ fn a_sweep_over_the_radius_simulates_each_point_at_its_own_worst_point() {
         "--output",
         o.to_str().unwrap(),
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let f = hdf5::File::open(&o).unwrap();
     let g = f.group("sweep").unwrap();
     let read = |k: &str| g.dataset(k).unwrap().read_raw::<f64>().unwrap();
