@@ -2,6 +2,7 @@
 //!
 //! Structure (after AFF3CT's source -> channel -> receiver -> monitor chain,
 //! and fastiron's self-seeded work items):
+//! - [`analytic`]: the analytic secrecy rate in the simulated world (one definition);
 //! - [`rng`]: the per-(seed, stream, slot, batch) Xoshiro256++ generators;
 //! - [`modulation`]: the information source and hard decisions;
 //! - [`chain`]: source -> channel -> receivers -> monitors of one work item
@@ -17,6 +18,7 @@
 //! Stop criterion: a fixed number of symbols per slot (`SimConfig::trials`).
 //! Results are bit-identical for any thread count.
 
+pub mod analytic;
 pub mod chain;
 pub mod estimators;
 pub mod joint_eve;

@@ -1,6 +1,7 @@
 //! Reduction of one slot's work items into its [`SlotResult`]
 //! (docs/statistics.md: silent slots, the signed secrecy rate, finite alphabets).
 
+use super::analytic::slot_secrecy_rate_analytic;
 use super::chain::monitor::{ItemOut, Regression};
 use super::chain::receiver::{Bob, JointEveRx, PaperEve};
 use super::estimators::{LsqStat, MeanSe, mean_se, z_score};
@@ -9,7 +10,6 @@ use super::modulation::Modulation;
 use super::report::SlotResult;
 use super::runner::SimConfig;
 use crate::model::SlotLink;
-use crate::model::link::secrecy_rate_from_sinr;
 use std::f64::consts::LN_2;
 
 /// log2(1 + g), floored so that an estimate g <= -1 gives a finite value.
@@ -108,11 +108,7 @@ pub fn reduce_slot(
     let je = JointEveRx::analytic(link, mean_g);
     let rho = cfg.impairments.an_residual;
     let (gb_a, ge_a) = (Bob::analytic_sinr(link, rho), PaperEve::analytic_sinr(link));
-    let rsec_a = if rho > 0.0 {
-        secrecy_rate_from_sinr(gb_a, ge_a)
-    } else {
-        link.secrecy_rate()
-    };
+    let rsec_a = slot_secrecy_rate_analytic(link, &cfg.impairments);
     let (rb_a, re_a) = (log2_1p(gb_a), log2_1p(ge_a));
     let rj_a = je.ergodic_rate();
     let (rb_e, re_e) = (log2_1p_debiased(st.gb), log2_1p_debiased(st.ge));

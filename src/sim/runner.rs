@@ -1,6 +1,7 @@
 //! Configuration, the rayon runner over (slot, batch) work items, and the
 //! index-ordered reduction into the report.
 
+use super::analytic::simulated_link;
 use super::chain::channel::LosChannel;
 use super::chain::monitor::ItemOut;
 use super::chain::receiver::Bob;
@@ -258,7 +259,9 @@ pub fn simulate_schedule_with(
     let channels: Vec<LosChannel> = (0..n_slots)
         .map(|n| LosChannel::new(&systems[n], sched, n, cfg.carrier_hz, cfg.g2g_scale))
         .collect();
-    let links: Vec<_> = (0..n_slots).map(|n| sched.link(&systems[n], n)).collect();
+    let links: Vec<_> = (0..n_slots)
+        .map(|n| simulated_link(design, sched, imp, n))
+        .collect();
     let rho = cfg.impairments.an_residual;
     let per = cfg.trials / nb as u64;
     let extra = cfg.trials % nb as u64;
