@@ -13,7 +13,8 @@ use crate::sim::SimConfig;
 use crate::sim::runner::MAX_THREADS;
 use crate::solver::parse_schemes;
 use crate::sweep::{
-    Axis, Counts, Grid, Outcome, compute_point, parse_axis, run_points, scenario_table,
+    Axis, Counts, Grid, Outcome, compute_point, design_groups, parse_axis, run_points,
+    scenario_table,
 };
 use std::path::Path;
 use std::time::Instant;
@@ -351,17 +352,15 @@ fn sweep(a: &SweepArgs, p: &Plan) -> Result<i32> {
     let bar = progress_bar(pending.len() as u64, "grid points", a.quiet);
     let h = header(p);
     let (mut finished, mut skipped) = (0usize, 0usize);
-    run_points(
-        &pending,
-        |k| compute_point(&table, &p.grid, k, p.mc.as_ref()),
-        |r| {
-            write_point(&f, &h, &r)?;
-            finished += 1;
-            skipped += usize::from(matches!(r.outcome, Outcome::Skipped(_)));
-            bar.inc(1);
-            Ok(())
-        },
-    )?;
+    // The solve cache: one solve per distinct design among this shard's points.
+    let groups = design_groups(&p.grid, &pending, true);
+    run_points(&table, &p.grid, &groups, p.mc.as_ref(), |r| {
+        write_point(&f, &h, &r)?;
+        finished += 1;
+        skipped += usize::from(matches!(r.outcome, Outcome::Skipped(_)));
+        bar.inc(1);
+        Ok(())
+    })?;
     bar.finish_and_clear();
     f.close()
         .map_err(|e| Error::internal(format!("HDF5 close: {e}")))?;

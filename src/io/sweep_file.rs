@@ -59,12 +59,14 @@ const fn v(name: &'static str, kind: Kind, per: Per, units: &'static str) -> Var
 }
 
 /// The solver's arrays, then the Monte Carlo's (with `--trials`).
-pub const SOLVE_VARS: [Var; 17] = [
+pub const SOLVE_VARS: [Var; 19] = [
     v("done", Kind::U8, Per::Point, "1"),
     v("skipped", Kind::U8, Per::Point, "1"),
     v("skip_reason", Kind::Skip, Per::Point, ""),
     v("asr", Kind::F64, Per::Scheme, "bit/s/Hz"),
     v("asr_worst_case", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("asr_ideal", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("asr_analytic", Kind::F64, Per::Scheme, "bit/s/Hz"),
     v("iterations", Kind::U64, Per::Scheme, "1"),
     v("trajectory_almost_solved", Kind::U64, Per::Scheme, "1"),
     v("trajectory_failures", Kind::U64, Per::Scheme, "1"),
@@ -129,6 +131,25 @@ fn axis_units(field: &str) -> &'static str {
     .iter()
     .find(|(s, _)| f.ends_with(s))
     .map_or("1", |(_, u)| u)
+}
+
+/// An axis's coordinate dataset. The one place a sweep file may hold an
+/// infinite number: an optional field's axis value `inf` / `-inf` (which the
+/// field's validation accepted, e.g. `bob.an_residual_db = -inf`, perfect
+/// cancellation), kept as given so that `.sel()` finds it.
+fn put_axis(g: &Group, a: &crate::sweep::Axis) -> Result<()> {
+    if a.values.iter().all(|v| v.is_finite()) {
+        return put_f64_dataset(g, &a.field, &a.values, axis_units(&a.field));
+    }
+    if a.values.iter().any(|v| v.is_nan()) {
+        return Err(Error::internal(format!("axis {} has a NaN", a.field)));
+    }
+    let ds = g
+        .new_dataset_builder()
+        .with_data(&a.values)
+        .create(a.field.as_str())
+        .map_err(h5err(&a.field))?;
+    put_str_attr(&ds, "units", axis_units(&a.field))
 }
 
 /// Shape and dimension names of `var` in a sweep over `grid` with `slots`
@@ -208,7 +229,7 @@ pub fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
     put_str_attr(&g, "shard", &format!("{}/{}", h.shard.0, h.shard.1))?;
     put_str_attr(&g, "order", "row-major over the axes; point k = flat index")?;
     for a in &h.grid.axes {
-        put_f64_dataset(&g, &a.field, &a.values, axis_units(&a.field))?;
+        put_axis(&g, a)?;
     }
     put_str_dataset(&g, "scheme", &names)?;
     let slot: Vec<u64> = (0..h.slots as u64).collect();
@@ -277,12 +298,20 @@ fn put<T: H5Type>(
         .map_err(h5err(name))
 }
 
-fn scheme_values(sols: &[Solution], mc: Option<&[SweepMc]>, name: &str) -> Option<Vec<f64>> {
+fn scheme_values(
+    sols: &[Solution],
+    analytic: &[f64],
+    mc: Option<&[SweepMc]>,
+    name: &str,
+) -> Option<Vec<f64>> {
     let s = |f: fn(&Solution) -> f64| Some(sols.iter().map(f).collect());
     let m = |f: fn(&SweepMc) -> f64| mc.map(|m| m.iter().map(f).collect());
     match name {
         "asr" => s(|x| x.asr),
         "asr_worst_case" => s(|x| x.asr_worst_case),
+        // The paper's closed form at the designed Eve: simulate's asr_ideal.
+        "asr_ideal" => s(|x| x.asr_nominal),
+        "asr_analytic" => Some(analytic.to_vec()),
         "solve_seconds" => s(|x| x.seconds),
         "asr_signed_analytic" => m(|x| x.asr_signed_analytic),
         "asr_signed_empirical" => m(|x| x.asr_signed_empirical),
@@ -348,12 +377,16 @@ pub fn write_point(f: &File, h: &SweepHeader, r: &PointResult) -> Result<()> {
             put(&g, "skipped", &idx, &[], vec![1u8])?;
             put(&g, "skip_reason", &idx, &[], vec![fixed::<200>(why)])?;
         }
-        Outcome::Done { sols, mc: sim } => {
+        Outcome::Done {
+            sols,
+            analytic,
+            mc: sim,
+        } => {
             for var in vars(mc) {
                 match (var.kind, var.per) {
                     (Kind::F64, Per::Scheme) => {
-                        let data =
-                            scheme_values(sols, sim.as_deref(), var.name).ok_or_else(|| {
+                        let data = scheme_values(sols, analytic, sim.as_deref(), var.name)
+                            .ok_or_else(|| {
                                 Error::internal(format!("no values for {}", var.name))
                             })?;
                         put(&g, var.name, &idx, &[ns], data)?

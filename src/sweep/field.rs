@@ -1,7 +1,9 @@
 //! Any numeric scenario field as a sweep axis, by its dotted TOML name
 //! (`power.lambda`, `geometry.eve_xy_m.x`): the scenario is serialised to a
 //! TOML table, the field set there, and the table deserialised and validated,
-//! so every present and future numeric field is sweepable.
+//! so every present and future numeric field is sweepable. Optional fields
+//! (absent from the serialised scenario when unset) are declared in
+//! [`OPTIONAL_FIELDS`]; the fields the solver never reads in [`SIMULATION_ONLY`].
 
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;
@@ -11,6 +13,115 @@ const NOT_SWEEPABLE: [(&str, &str); 1] = [(
     "mobility.slots",
     "the per-slot arrays need one slot count for the whole sweep",
 )];
+
+/// An optional numeric scenario field: what its absence means, and for a pair
+/// the field whose components an absent pair's other component takes.
+pub struct OptionalField {
+    pub name: &'static str,
+    pub absent: &'static str,
+    pub pair_default: Option<&'static str>,
+}
+
+/// Optional numeric fields a sweep axis may set (docs/hdf5-layout.md, "Grid,
+/// points and dimensions"). Adding one is one line here.
+pub const OPTIONAL_FIELDS: [OptionalField; 2] = [
+    OptionalField {
+        name: "bob.an_residual_db",
+        absent: "perfect cancellation (the same as -inf)",
+        pair_default: None,
+    },
+    OptionalField {
+        name: "geometry.eve_true_xy_m",
+        absent: "Eve where the design put her (geometry.eve_xy_m)",
+        pair_default: Some("geometry.eve_xy_m"),
+    },
+    // Issue 10, at merge (one line each):
+    // OptionalField { name: "channel.rician_k_db", absent: "pure LoS (the same as inf)", pair_default: None },
+    // OptionalField { name: "simulation.target_rate", absent: "each slot's design rate", pair_default: None },
+];
+
+/// Scenario fields (or whole `[sections]`) the solver never reads: they change
+/// only what is simulated and evaluated, so points differing only in them share
+/// one design (the solve cache, docs/hdf5-layout.md "Solve cache").
+pub const SIMULATION_ONLY: [&str; 5] = [
+    "bob",
+    "simulation",
+    "geometry.eve_true_xy_m",
+    "geometry.eve_at_worst_point",
+    "channel.carrier_hz",
+    // Issue 10, at merge: "channel.rician_k_db" (simulation.target_rate is in "simulation").
+];
+
+/// Whether `field` (dotted, pair components included) is simulation-only.
+pub fn is_simulation_only(field: &str) -> bool {
+    SIMULATION_ONLY
+        .iter()
+        .any(|s| field == *s || field.starts_with(&format!("{s}.")))
+}
+
+/// The optional field `field` names (itself or a component of it).
+fn optional(field: &str) -> Option<&'static OptionalField> {
+    let base = field.trim_end_matches(".x").trim_end_matches(".y");
+    OPTIONAL_FIELDS.iter().find(|o| {
+        (o.pair_default.is_none() && o.name == field)
+            || (o.pair_default.is_some() && o.name == base && base != field)
+    })
+}
+
+/// Whether `field` is one of [`OPTIONAL_FIELDS`] (or a component of a pair there).
+pub fn is_optional(field: &str) -> bool {
+    optional(field).is_some()
+}
+
+/// Insert the absent optional field `field` into `t` (a scalar as 0.0, to be
+/// set; a pair as a copy of its default pair) so that it can be set.
+fn insert_absent(t: &mut toml::Table, field: &str) -> Result<()> {
+    let Some(o) = optional(field) else {
+        return Ok(());
+    };
+    let (section, key) = o
+        .name
+        .split_once('.')
+        .ok_or_else(|| Error::internal("optional field without a section"))?;
+    let value = match o.pair_default {
+        None => toml::Value::Float(0.0),
+        Some(d) => {
+            let (ds, dk) = d
+                .split_once('.')
+                .ok_or_else(|| Error::internal("pair default without a section"))?;
+            t.get(ds)
+                .and_then(|v| v.get(dk))
+                .cloned()
+                .ok_or_else(|| Error::internal(format!("no {d} in the scenario")))?
+        }
+    };
+    let sec = t
+        .entry(section)
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    if let Some(sec) = sec.as_table_mut() {
+        sec.entry(key).or_insert(value);
+    }
+    Ok(())
+}
+
+/// The design-relevant part of a scenario table as text: the table with every
+/// [`SIMULATION_ONLY`] field removed, serialised (the solve cache's key).
+pub fn design_key(t: &toml::Table) -> Result<String> {
+    let mut d = t.clone();
+    for f in SIMULATION_ONLY {
+        match f.split_once('.') {
+            None => {
+                d.remove(f);
+            }
+            Some((s, k)) => {
+                if let Some(sec) = d.get_mut(s).and_then(|v| v.as_table_mut()) {
+                    sec.remove(k);
+                }
+            }
+        }
+    }
+    toml::to_string(&d).map_err(|e| Error::internal(format!("design key: {e}")))
+}
 
 /// The scenario as a TOML table (a seed above 2^63 - 1 becomes its decimal
 /// string, which the scenario parser reads back exactly).
@@ -35,6 +146,17 @@ pub fn numeric_fields(t: &toml::Table) -> Vec<String> {
             }
         }
     }
+    for o in &OPTIONAL_FIELDS {
+        let names = match o.pair_default {
+            None => vec![o.name.to_string()],
+            Some(_) => vec![format!("{}.x", o.name), format!("{}.y", o.name)],
+        };
+        for n in names {
+            if !out.contains(&n) {
+                out.push(n);
+            }
+        }
+    }
     out.retain(|n| NOT_SWEEPABLE.iter().all(|(f, _)| f != n));
     out
 }
@@ -48,6 +170,7 @@ fn slot<'a>(t: &'a mut toml::Table, field: &str) -> Result<&'a mut toml::Value> 
         ));
     }
     let known = numeric_fields(t).join(", ");
+    insert_absent(t, field)?;
     let unknown = || {
         Error::input(
             field,
@@ -145,5 +268,64 @@ mod tests {
         }
         let mut t = scenario_table(&base).unwrap();
         assert!(set_field(&mut t, "simulation.coherence_symbols", 1.5).is_err());
+    }
+
+    #[test]
+    fn optional_fields_are_axes_with_their_absent_defaults() {
+        let base = Scenario::paper();
+        for f in [
+            "bob.an_residual_db",
+            "geometry.eve_true_xy_m.x",
+            "geometry.eve_true_xy_m.y",
+        ] {
+            check_field(&base, f).unwrap();
+            assert!(numeric_fields(&scenario_table(&base).unwrap()).contains(&f.to_string()));
+        }
+        let mut t = scenario_table(&base).unwrap();
+        set_field(&mut t, "geometry.eve_true_xy_m.y", 20.0).unwrap();
+        set_field(&mut t, "bob.an_residual_db", f64::NEG_INFINITY).unwrap();
+        let s = scenario_from_table(t).unwrap();
+        // The absent pair's other component is the designed Eve's.
+        assert_eq!(s.geometry.eve_true_xy_m, Some([100.0, 20.0]));
+        assert_eq!(s.bob.an_residual_db, Some(f64::NEG_INFINITY));
+        assert_eq!(s.impairments().an_residual, 0.0);
+        let mut t = scenario_table(&base).unwrap();
+        set_field(&mut t, "bob.an_residual_db", 3.0).unwrap();
+        match scenario_from_table(t) {
+            Err(Error::Input { field, .. }) => assert_eq!(field, "bob.an_residual_db"),
+            other => panic!("{other:?}"),
+        }
+        assert!(check_field(&base, "bob.an_residual").is_err());
+        assert!(check_field(&base, "geometry.eve_true_xy_m").is_err());
+    }
+
+    #[test]
+    fn the_design_key_ignores_exactly_the_simulation_only_fields() {
+        let base = Scenario::paper();
+        let key = |f: &str, v: f64| {
+            let mut t = scenario_table(&base).unwrap();
+            set_field(&mut t, f, v).unwrap();
+            design_key(&t).unwrap()
+        };
+        let k0 = design_key(&scenario_table(&base).unwrap()).unwrap();
+        for (f, v) in [
+            ("bob.an_residual_db", -20.0),
+            ("geometry.eve_true_xy_m.x", 80.0),
+            ("simulation.coherence_symbols", 7.0),
+            ("simulation.seed", 5.0),
+            ("channel.carrier_hz", 1e9),
+        ] {
+            assert!(is_simulation_only(f), "{f}");
+            assert_eq!(key(f, v), k0, "{f}");
+        }
+        for (f, v) in [
+            ("geometry.eve_xy_m.x", 80.0),
+            ("geometry.eve_uncertainty_m", 10.0),
+            ("power.lambda", 0.3),
+            ("channel.eta", 3.5),
+        ] {
+            assert!(!is_simulation_only(f), "{f}");
+            assert_ne!(key(f, v), k0, "{f}");
+        }
     }
 }

@@ -7,9 +7,14 @@ mod field;
 mod range;
 mod run;
 
-pub use field::{check_field, numeric_fields, scenario_table};
+pub use field::{
+    OPTIONAL_FIELDS, SIMULATION_ONLY, check_field, design_key, is_simulation_only, numeric_fields,
+    scenario_table,
+};
 pub use range::{MAX_AXIS_POINTS, parse_axis, range_count};
-pub use run::{Outcome, PointResult, SweepMc, compute_point, run_points};
+pub use run::{
+    Outcome, PointResult, SweepMc, compute_group, compute_point, design_groups, run_points,
+};
 
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;
@@ -131,7 +136,8 @@ impl Grid {
                 field::set_field(&mut t, &a.field, v).map_err(|e| with_flag(e, a))?;
                 match field::scenario_from_table(t) {
                     Err(Error::Input { field, message })
-                        if field == a.field && self.invalid_everywhere(base, i, j)? =>
+                        if names_axis(&field, &a.field)
+                            && self.invalid_everywhere(base, i, j)? =>
                     {
                         return Err(with_flag(Error::Input { field, message }, a));
                     }
@@ -170,7 +176,7 @@ impl Grid {
                 stride *= n;
             }
             match self.scenario(&t, k) {
-                Err(Error::Input { field, .. }) if field == self.axes[i].field => {}
+                Err(Error::Input { field, .. }) if names_axis(&field, &self.axes[i].field) => {}
                 Err(e @ Error::Internal(_)) => return Err(e),
                 _ => return Ok(false),
             }
@@ -178,14 +184,31 @@ impl Grid {
         Ok(true)
     }
 
+    /// The scenario table of point `k`: the present fields' axes first, then
+    /// the optional fields' (so an absent pair's default is the point's own).
+    pub fn table(&self, base: &toml::Table, k: usize) -> Result<toml::Table> {
+        let mut t = base.clone();
+        let idx = self.multi_index(k);
+        for optional in [false, true] {
+            for (a, &i) in self.axes.iter().zip(&idx) {
+                if field::is_optional(&a.field) == optional {
+                    field::set_field(&mut t, &a.field, a.values[i])?;
+                }
+            }
+        }
+        Ok(t)
+    }
+
     /// The scenario of point `k`; an input error is the reason it is skipped.
     pub fn scenario(&self, base: &toml::Table, k: usize) -> Result<Scenario> {
-        let mut t = base.clone();
-        for (a, i) in self.axes.iter().zip(self.multi_index(k)) {
-            field::set_field(&mut t, &a.field, a.values[i])?;
-        }
-        field::scenario_from_table(t)
+        field::scenario_from_table(self.table(base, k)?)
     }
+}
+
+/// Whether a validation error about `field` is about the axis `axis` (a pair's
+/// error names the pair, its axes the components).
+fn names_axis(field: &str, axis: &str) -> bool {
+    field == axis || axis.strip_suffix(".x").or(axis.strip_suffix(".y")) == Some(field)
 }
 
 /// Prefix the flag (`--duration (mobility.duration_s)`) to an input error's field.

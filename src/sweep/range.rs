@@ -9,6 +9,16 @@ pub const MAX_AXIS_POINTS: usize = 10_000;
 /// Relative tolerance within which (stop - start) / step counts as an integer.
 const COUNT_TOL: f64 = 1e-9;
 
+/// A list value: a number, or `inf` / `-inf` (an optional field's "absent"
+/// end, e.g. `bob.an_residual_db=-inf`; the field's validation decides).
+fn list_number(field: &str, s: &str) -> Result<f64> {
+    match s.trim() {
+        "inf" | "+inf" => Ok(f64::INFINITY),
+        "-inf" => Ok(f64::NEG_INFINITY),
+        _ => number(field, s),
+    }
+}
+
 fn number(field: &str, s: &str) -> Result<f64> {
     let v: f64 = s
         .trim()
@@ -67,34 +77,46 @@ fn range_values(field: &str, text: &str, a: f64, b: f64, h: f64) -> Result<Vec<f
     Ok(v)
 }
 
-/// Parse `start:stop:step` (stop included when within rounding) or a comma list
-/// (docs/hdf5-layout.md, "Axis values").
+/// Parse `start:stop:step` (stop included when within rounding).
+fn parse_range(field: &str, text: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = text.split(':').collect();
+    if parts.len() != 3 {
+        return Err(Error::input(
+            field,
+            format!("{text:?} is not a range; allowed: start:stop:step or a comma list"),
+        ));
+    }
+    let (a, b, h) = (
+        number(field, parts[0])?,
+        number(field, parts[1])?,
+        number(field, parts[2])?,
+    );
+    range_values(field, text, a, b, h)
+}
+
+/// Parse a comma list whose items are numbers, `inf`, `-inf` or ranges
+/// `start:stop:step` (docs/hdf5-layout.md, "Axis values"): `-inf,-60:0:10`.
 pub fn parse_axis(field: &str, text: &str) -> Result<Vec<f64>> {
-    let values = if text.contains(':') {
-        let parts: Vec<&str> = text.split(':').collect();
-        if parts.len() != 3 {
-            return Err(Error::input(
-                field,
-                format!("{text:?} is not a range; allowed: start:stop:step or a comma list"),
-            ));
-        }
-        let (a, b, h) = (
-            number(field, parts[0])?,
-            number(field, parts[1])?,
-            number(field, parts[2])?,
-        );
-        range_values(field, text, a, b, h)?
-    } else {
-        if text.split(',').count() > MAX_AXIS_POINTS {
-            return Err(Error::input(
-                field,
-                format!("more than {MAX_AXIS_POINTS} values; allowed: 1..={MAX_AXIS_POINTS}"),
-            ));
-        }
-        text.split(',')
-            .map(|s| number(field, s))
-            .collect::<Result<Vec<f64>>>()?
+    let too_many = || {
+        Error::input(
+            field,
+            format!("more than {MAX_AXIS_POINTS} values; allowed: 1..={MAX_AXIS_POINTS}"),
+        )
     };
+    if text.split(',').count() > MAX_AXIS_POINTS {
+        return Err(too_many());
+    }
+    let mut values = Vec::new();
+    for item in text.split(',') {
+        if item.contains(':') {
+            values.extend(parse_range(field, item.trim())?);
+        } else {
+            values.push(list_number(field, item)?);
+        }
+        if values.len() > MAX_AXIS_POINTS {
+            return Err(too_many());
+        }
+    }
     if values.is_empty() {
         return Err(Error::input(field, "no value; allowed: 1..=10000 values"));
     }
@@ -119,6 +141,8 @@ mod tests {
         assert_eq!(parse_axis("x", "5:5:1").unwrap(), vec![5.0]);
         assert_eq!(parse_axis("x", "1,2.5").unwrap(), vec![1.0, 2.5]);
         assert_eq!(parse_axis("x", "-200:200:100").unwrap().len(), 5);
+        let v = parse_axis("x", "-inf, -60:0:30,inf").unwrap();
+        assert_eq!(v, vec![f64::NEG_INFINITY, -60.0, -30.0, 0.0, f64::INFINITY]);
     }
 
     #[test]
@@ -132,6 +156,10 @@ mod tests {
             "0:1e9:1e-3",
             "nan",
             "0:inf:1",
+            "-inf:0:1",
+            "1,nan",
+            "1,,2",
+            "0:1e4:1,1",
         ] {
             match parse_axis("--duration", bad) {
                 Err(Error::Input { field, .. }) => assert_eq!(field, "--duration", "{bad}"),

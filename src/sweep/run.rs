@@ -1,13 +1,20 @@
-//! Solving and simulating one grid point, and running a list of points in
-//! parallel on the current rayon pool while one writer consumes the results.
+//! Solving and simulating grid points, and running them in parallel on the
+//! current rayon pool while one writer consumes the results. Points that differ
+//! only in simulation-only fields share one design, solved once per process
+//! (the solve cache, docs/hdf5-layout.md "Solve cache").
 
 use super::Grid;
+use super::field::{design_key, is_simulation_only, scenario_from_table};
 use crate::error::{Error, Result};
+use crate::model::System;
+use crate::scenario::Scenario;
+use crate::sim::analytic::asr_analytic;
 use crate::sim::rng::sweep_stream;
 use crate::sim::{EveMode, SimConfig, simulate_schedule};
 use crate::solver::{Solution, solve_scheme_at};
 use rayon::prelude::*;
-use std::sync::mpsc::sync_channel;
+use std::collections::HashMap;
+use std::sync::mpsc::{SyncSender, sync_channel};
 
 /// Monte-Carlo summary of one (grid point, scheme). Only the unclipped
 /// ("signed") slot means have an unbiased estimate, so the empirical values are
@@ -30,9 +37,11 @@ pub struct SweepMc {
 pub enum Outcome {
     /// The point's scenario is invalid (the reason, naming the field).
     Skipped(String),
-    /// Every scheme solved, in the grid's scheme order, and simulated if asked.
+    /// Every scheme solved, in the grid's scheme order, its `asr_analytic` in
+    /// the point's simulated world, and the Monte Carlo if asked.
     Done {
         sols: Vec<Solution>,
+        analytic: Vec<f64>,
         mc: Option<Vec<SweepMc>>,
     },
 }
@@ -44,10 +53,12 @@ pub struct PointResult {
     pub outcome: Outcome,
 }
 
-/// Simulate `sol` at point `k` with the stream of (k, scheme name) (rng.rs).
+/// Simulate `sol` at point `k` with the stream of (k, scheme name) (rng.rs);
+/// its `asr_analytic` must be `analytic`, the solver-only value, bit for bit.
 fn simulate_one(
-    sys: &crate::model::System,
+    sys: &System,
     sol: &Solution,
+    analytic: f64,
     k: usize,
     cfg: &SimConfig,
 ) -> Result<SweepMc> {
@@ -58,6 +69,13 @@ fn simulate_one(
         ..cfg.clone()
     };
     let r = simulate_schedule(&sol.scheme.system(sys), &sol.schedule, &c, None)?;
+    if r.asr_analytic.to_bits() != analytic.to_bits() {
+        return Err(Error::internal(format!(
+            "{}: the Monte Carlo's asr_analytic {} is not the solver-only {analytic}",
+            sol.scheme.name(),
+            r.asr_analytic
+        )));
+    }
     let missing = |what: &str| Error::internal(format!("sweep Monte Carlo without {what}"));
     Ok(SweepMc {
         asr_signed_analytic: r.asr_signed_analytic,
@@ -79,67 +97,190 @@ fn simulate_one(
     })
 }
 
-/// Solve every scheme at point `k` (and simulate with `mc`); an invalid
-/// scenario or system at the point is a skip, an internal failure an error.
+/// A valid grid point: its scenario, system and design key (field.rs).
+struct Point {
+    k: usize,
+    sc: Scenario,
+    sys: System,
+    key: String,
+}
+
+/// The point `k`, or its skip (an invalid scenario or system is a skip, an
+/// internal failure an error).
+fn setup(
+    base: &toml::Table,
+    grid: &Grid,
+    k: usize,
+) -> Result<std::result::Result<Point, PointResult>> {
+    let made = grid.table(base, k).and_then(|t| {
+        let key = design_key(&t)?;
+        let sc = scenario_from_table(t)?;
+        let sys = sc.system()?;
+        Ok(Point { k, sc, sys, key })
+    });
+    match made {
+        Ok(p) => Ok(Ok(p)),
+        Err(e @ Error::Input { .. }) => Ok(Err(PointResult {
+            index: k,
+            outcome: Outcome::Skipped(e.to_string()),
+        })),
+        Err(e) => Err(e),
+    }
+}
+
+/// Solve every scheme of the grid at `p` (the design: the ideal model).
+fn solve_design(p: &Point, grid: &Grid) -> Vec<Solution> {
+    let settings = (&p.sc.solver).into();
+    let r = p.sc.geometry.eve_uncertainty_m;
+    grid.schemes
+        .iter()
+        .map(|&s| solve_scheme_at(&p.sys, s, settings, r))
+        .collect()
+}
+
+/// The point's result from its design `sols`: `asr_analytic` per scheme in the
+/// point's simulated world (sim::analytic, the one definition), and the Monte
+/// Carlo with `mc` (whose `asr_analytic` must be the same number).
+fn finish(p: &Point, sols: Vec<Solution>, mc: Option<&SimConfig>) -> Result<PointResult> {
+    let imp = p.sc.impairments();
+    let analytic: Vec<f64> = sols
+        .iter()
+        .map(|s| asr_analytic(&s.scheme.system(&p.sys), &s.schedule, &imp))
+        .collect();
+    let mc = match mc {
+        None => None,
+        Some(cfg) => {
+            let cfg = SimConfig {
+                seed: p.sc.simulation.seed,
+                coherence_symbols: p.sc.simulation.coherence_symbols,
+                carrier_hz: p.sc.channel.carrier_hz,
+                impairments: imp,
+                ..cfg.clone()
+            };
+            let sim: Result<Vec<SweepMc>> = sols
+                .iter()
+                .zip(&analytic)
+                .map(|(s, &a)| simulate_one(&p.sys, s, a, p.k, &cfg))
+                .collect();
+            match sim {
+                Ok(v) => Some(v),
+                Err(e @ Error::Input { .. }) => {
+                    return Ok(PointResult {
+                        index: p.k,
+                        outcome: Outcome::Skipped(e.to_string()),
+                    });
+                }
+                Err(e) => return Err(e),
+            }
+        }
+    };
+    Ok(PointResult {
+        index: p.k,
+        outcome: Outcome::Done { sols, analytic, mc },
+    })
+}
+
+/// Solve every scheme at point `k` (and simulate with `mc`), without the cache.
 pub fn compute_point(
     base: &toml::Table,
     grid: &Grid,
     k: usize,
     mc: Option<&SimConfig>,
 ) -> Result<PointResult> {
-    let skip = |e: Error| match e {
-        Error::Input { .. } => Ok(PointResult {
-            index: k,
-            outcome: Outcome::Skipped(e.to_string()),
-        }),
-        other => Err(other),
-    };
-    let sc = match grid.scenario(base, k) {
-        Ok(s) => s,
-        Err(e) => return skip(e),
-    };
-    let sys = match sc.system() {
-        Ok(s) => s,
-        Err(e) => return skip(e),
-    };
-    let sols: Vec<Solution> = grid
-        .schemes
-        .iter()
-        .map(|&s| solve_scheme_at(&sys, s, (&sc.solver).into(), sc.geometry.eve_uncertainty_m))
-        .collect();
-    let mc = match mc {
-        None => None,
-        Some(cfg) => {
-            let cfg = SimConfig {
-                seed: sc.simulation.seed,
-                coherence_symbols: sc.simulation.coherence_symbols,
-                carrier_hz: sc.channel.carrier_hz,
-                // The point's simulated world (e.g. the uncertainty radius of an axis).
-                impairments: sc.impairments(),
-                ..cfg.clone()
-            };
-            match sols
-                .iter()
-                .map(|s| simulate_one(&sys, s, k, &cfg))
-                .collect()
-            {
-                Ok(v) => Some(v),
-                Err(e) => return skip(e),
-            }
+    match setup(base, grid, k)? {
+        Err(skip) => Ok(skip),
+        Ok(p) => {
+            let sols = solve_design(&p, grid);
+            finish(&p, sols, mc)
         }
-    };
-    Ok(PointResult {
-        index: k,
-        outcome: Outcome::Done { sols, mc },
-    })
+    }
 }
 
-/// Compute `pending` points in parallel on the current rayon pool and hand
-/// each result to `sink` on one writer thread as it finishes (at most
-/// `2 x threads` results in flight: memory bounded by a few points).
-pub fn run_points<C, S>(pending: &[usize], compute: C, sink: S) -> Result<()>
+/// The points of `pending` grouped by design: equal indices on every axis
+/// that is not simulation-only (field.rs), in order of their first point.
+/// With `cached = false` every point is its own group.
+pub fn design_groups(grid: &Grid, pending: &[usize], cached: bool) -> Vec<Vec<usize>> {
+    if !cached {
+        return pending.iter().map(|&k| vec![k]).collect();
+    }
+    let design: Vec<bool> = grid
+        .axes
+        .iter()
+        .map(|a| !is_simulation_only(&a.field))
+        .collect();
+    let mut at: HashMap<Vec<usize>, usize> = HashMap::new();
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for &k in pending {
+        let id: Vec<usize> = grid
+            .multi_index(k)
+            .into_iter()
+            .zip(&design)
+            .filter_map(|(i, &d)| d.then_some(i))
+            .collect();
+        let g = *at.entry(id).or_insert_with(|| {
+            groups.push(Vec::new());
+            groups.len() - 1
+        });
+        groups[g].push(k);
+    }
+    groups
+}
+
+/// Compute the points of one design group: the design is solved once, at the
+/// group's first valid point, and reused at every point whose design key is
+/// the same text (a point with another key, which the grouping never makes,
+/// would be solved itself). The points after the first run in parallel.
+pub fn compute_group(
+    base: &toml::Table,
+    grid: &Grid,
+    pts: &[usize],
+    mc: Option<&SimConfig>,
+    tx: &SyncSender<PointResult>,
+) -> Result<()> {
+    let send = |tx: &SyncSender<PointResult>, r| {
+        tx.send(r)
+            .map_err(|_| Error::internal("the sweep writer stopped"))
+    };
+    let mut design: Option<(String, Vec<Solution>)> = None;
+    let mut first = 0;
+    while design.is_none() && first < pts.len() {
+        let k = pts[first];
+        first += 1;
+        match setup(base, grid, k)? {
+            Err(skip) => send(tx, skip)?,
+            Ok(p) => {
+                let sols = solve_design(&p, grid);
+                send(tx, finish(&p, sols.clone(), mc)?)?;
+                design = Some((p.key, sols));
+            }
+        }
+    }
+    pts[first..]
+        .par_iter()
+        .try_for_each_with(tx.clone(), |tx, &k| {
+            let r = match setup(base, grid, k)? {
+                Err(skip) => skip,
+                Ok(p) => match &design {
+                    Some((key, sols)) if *key == p.key => finish(&p, sols.clone(), mc)?,
+                    _ => finish(&p, solve_design(&p, grid), mc)?,
+                },
+            };
+            send(tx, r)
+        })
+}
+
+/// Compute the design `groups` in parallel on the current rayon pool (each
+/// group with [`compute_group`]) and hand each point's result to `sink` on one
+/// writer thread as it finishes (at most `2 x threads` results in flight:
+/// memory bounded by a few points).
+pub fn run_points<S>(
+    base: &toml::Table,
+    grid: &Grid,
+    groups: &[Vec<usize>],
+    mc: Option<&SimConfig>,
+    sink: S,
+) -> Result<()>
 where
-    C: Fn(usize) -> Result<PointResult> + Sync,
     S: FnMut(PointResult) -> Result<()> + Send,
 {
     let (tx, rx) = sync_channel::<PointResult>(2 * rayon::current_num_threads());
@@ -151,11 +292,9 @@ where
             }
             Ok(())
         });
-        let work = pending.par_iter().try_for_each_with(tx, |tx, &k| {
-            let r = compute(k)?;
-            tx.send(r)
-                .map_err(|_| Error::internal("the sweep writer stopped"))
-        });
+        let work = groups
+            .par_iter()
+            .try_for_each_with(tx, |tx, pts| compute_group(base, grid, pts, mc, tx));
         let written = writer
             .join()
             .unwrap_or_else(|_| Err(Error::internal("the sweep writer panicked")));
