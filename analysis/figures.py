@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import os
+from contextlib import nullcontext
 import sys
 import warnings
 
@@ -35,37 +36,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-SCHEME_STYLE = {
-    "JTDORA": dict(color="C3", marker="o"),
-    "ANOPC": dict(color="C0", marker="s"),
-    "ANTD": dict(color="C2", marker="^"),
-    "ANERA": dict(color="C7", marker="v"),
-    "TDPC": dict(color="C1", marker="D"),
-    "RJTDORA": dict(color="C4", marker="P"),
-    "RTDPC": dict(color="C5", marker="X"),
-}
-
-
-def _names(ds) -> list[str]:
-    return [s for s in ds.asstr()[()]]
-
-
-def _nearest(values: np.ndarray, want: float) -> int:
-    return int(np.argmin(np.abs(np.asarray(values) - want)))
-
-
-def _scenario_attr(f: h5py.File, name: str, default=None):
-    g = f.get("scenario")
-    if g is not None and name in g.attrs:
-        return g.attrs[name]
-    return default
-
+import relaxed  # noqa: E402
+from figcommon import SCHEME_STYLE, _axes, _names, _nearest, _save, _scenario_attr  # noqa: E402
 
 DURATION, POWER, LAMBDA = "mobility.duration_s", "power.p_ave_dbm", "power.lambda"
-
-
-def _axes(g) -> list[str]:
-    return [a for a in g.attrs["axes"].split(",") if a]
 
 
 def _pick(g, var: str, want: dict[str, float], keep: str | None = None) -> np.ndarray:
@@ -77,14 +51,6 @@ def _pick(g, var: str, want: dict[str, float], keep: str | None = None) -> np.nd
         else:
             idx.append(_nearest(g[a][()], want[a]) if a in want else 0)
     return g[var][tuple(idx)]
-
-
-def _save(fig, out: str, name: str) -> str:
-    path = os.path.join(out, name)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-    return path
 
 
 def fig_asr_vs_duration(sweep: h5py.File, out: str) -> str:
@@ -348,6 +314,28 @@ def fig_joint_eve(run: h5py.File, out: str) -> str | None:
     return _save(fig, out, "joint_eve_loss_vs_eta.png")
 
 
+RELAXED = [("rician", "channel.rician_k_db"), ("residual", "bob.an_residual_db"),
+           ("coherence", "simulation.coherence_symbols"),
+           ("eve-offset", "geometry.eve_true_xy_m.x/.y (2-D, around the designed Eve)")]
+
+
+def relaxed_figures(a) -> list[str]:
+    """The relaxed-assumption figures asked for on the command line."""
+    made = []
+    for flag, fig in [("rician", relaxed.fig_asr_vs_rician), ("residual", relaxed.fig_asr_vs_residual),
+                      ("coherence", relaxed.fig_asr_vs_coherence), ("eve_offset", None)]:
+        path, mc_path = getattr(a, flag), getattr(a, flag + "_mc")
+        if not path:
+            continue
+        with h5py.File(path, "r") as f, (h5py.File(mc_path, "r") if mc_path else nullcontext()) as mc:
+            if fig is None:
+                with h5py.File(a.eve_offset_bound, "r") as b:
+                    made.append(relaxed.fig_eve_offset(f, b, a.out, mc))
+            else:
+                made.append(fig(f, a.out, mc))
+    return made
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("sweep", nargs="?", help="HDF5 file from `uavsec sweep`")
@@ -356,9 +344,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--map", help="HDF5 file from a 2-D Eve-position sweep (secrecy map)")
     ap.add_argument("--robust", help="HDF5 file from a sweep over geometry.eve_uncertainty_m (robust design)")
     ap.add_argument("--robust-mc", help="the same sweep with --trials and geometry.eve_at_worst_point = true")
+    for flag, what in RELAXED:
+        ap.add_argument(f"--{flag}", help=f"sweep over {what} (relaxed.py); analytic lines")
+        ap.add_argument(f"--{flag}-mc", help="the same kind of sweep with --trials: Monte-Carlo points")
+    ap.add_argument("--eve-offset-bound", help="sweep over geometry.eve_uncertainty_m: the worst-case bound")
     a = ap.parse_args(argv)
-    if (a.sweep is None) != (a.run is None) or (a.sweep is None and not (a.map or a.robust)):
-        print("give SWEEP and RUN, or only --map / --robust", file=sys.stderr)
+    relaxed_given = any(getattr(a, f.replace("-", "_")) for f, _ in RELAXED)
+    if (a.sweep is None) != (a.run is None) or (a.sweep is None and not (a.map or a.robust or relaxed_given)):
+        print("give SWEEP and RUN, or only --map / --robust / --rician / --residual / --coherence / --eve-offset",
+              file=sys.stderr)
+        return 2
+    if a.eve_offset and not a.eve_offset_bound:
+        print("--eve-offset needs --eve-offset-bound (a sweep over geometry.eve_uncertainty_m)", file=sys.stderr)
         return 2
     os.makedirs(a.out, exist_ok=True)
     made = []
@@ -388,6 +385,7 @@ def main(argv: list[str] | None = None) -> int:
                     made.append(fig_robust(f, a.out, mc))
             else:
                 made.append(fig_robust(f, a.out))
+    made += relaxed_figures(a)
     for p in made:
         print(p)
     return 0
