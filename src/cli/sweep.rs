@@ -189,8 +189,9 @@ fn calibrate(p: &Plan, pts: &[usize], cal: Option<&SimConfig>) -> Result<(f64, f
     Ok((0.0, 0.0))
 }
 
-/// Print the size (grid and this shard) and a time estimate from a short
-/// calibration: one point solved, and simulated with at most 2e4 trials.
+/// Print the size (grid and this shard, with its number of distinct designs,
+/// each solved once) and a time estimate from a short calibration: one point
+/// solved, and simulated with at most 2e4 trials.
 fn dry_run(p: &Plan) -> Result<i32> {
     let pts = shard_points(p);
     let cal = p.mc.as_ref().map(|c| SimConfig {
@@ -204,9 +205,11 @@ fn dry_run(p: &Plan) -> Result<i32> {
             .map_or(0.0, |(c, k)| c.trials as f64 / k.trials as f64);
     let cores = rayon::current_num_threads() as f64;
     let share = pts.len() as f64 / p.counts.points.max(1) as f64;
-    let est = (solve + mc * scale) * pts.len() as f64 / cores;
+    // The solve cache: one solve per distinct design of the shard.
+    let designs = design_groups(&p.grid, &pts, true).len();
+    let est = (solve * designs as f64 + mc * scale * pts.len() as f64) / cores;
     emit(&format!(
-        "points {}\nsolves {}\nsimulated_symbols {:.6e}\nshard {}/{}\nshard_points {}\nshard_solves {}\nshard_simulated_symbols {:.6e}\nthreads {}\ncalibration_solve_seconds {:.3}\ncalibration_simulate_seconds {:.3}\nestimated_seconds {:.1}\n",
+        "points {}\nsolves {}\nsimulated_symbols {:.6e}\nshard {}/{}\nshard_points {}\nshard_solves {}\nshard_designs {}\nshard_simulated_symbols {:.6e}\nthreads {}\ncalibration_solve_seconds {:.3}\ncalibration_simulate_seconds {:.3}\nestimated_seconds {:.1}\n",
         p.counts.points,
         p.counts.solves,
         p.counts.symbols,
@@ -214,6 +217,7 @@ fn dry_run(p: &Plan) -> Result<i32> {
         p.shard.1,
         pts.len(),
         pts.len() * p.grid.schemes.len(),
+        designs,
         p.counts.symbols * share,
         cores,
         solve,
