@@ -8,12 +8,14 @@
 use super::dimscale::{attach_scales, make_scale, write_reference_lists};
 use super::hdf5_file::{put_f64_dataset, put_str_attr, put_str_dataset, put_u64_attr};
 use crate::error::{Error, Result};
-use crate::solver::Solution;
-use crate::sweep::{Grid, Outcome, PointResult, SweepMc};
+use crate::sweep::{Grid, Outcome, PointResult};
 use hdf5::dataset::AllocTime;
 use hdf5::types::FixedAscii;
 use hdf5::{Dataset, File, Group, H5Type, Hyperslab, SliceOrIndex};
 use ndarray::{ArrayD, IxDyn};
+
+mod values;
+use values::{count_values, history_values, scheme_values, slot_values};
 
 /// Version of this layout (root attribute `sweep_layout_version` and `/sweep` attribute).
 pub const LAYOUT_VERSION: u64 = 2;
@@ -296,74 +298,6 @@ fn put<T: H5Type>(
         .map_err(|e| Error::internal(format!("shape of {name}: {e}")))?;
     ds.write_slice(&arr, Hyperslab::from(sel))
         .map_err(h5err(name))
-}
-
-fn scheme_values(
-    sols: &[Solution],
-    analytic: &[f64],
-    mc: Option<&[SweepMc]>,
-    name: &str,
-) -> Option<Vec<f64>> {
-    let s = |f: fn(&Solution) -> f64| Some(sols.iter().map(f).collect());
-    let m = |f: fn(&SweepMc) -> f64| mc.map(|m| m.iter().map(f).collect());
-    match name {
-        "asr" => s(|x| x.asr),
-        "asr_worst_case" => s(|x| x.asr_worst_case),
-        // The paper's closed form at the designed Eve: simulate's asr_ideal.
-        "asr_ideal" => s(|x| x.asr_nominal),
-        "asr_analytic" => Some(analytic.to_vec()),
-        "solve_seconds" => s(|x| x.seconds),
-        "asr_signed_analytic" => m(|x| x.asr_signed_analytic),
-        "asr_signed_empirical" => m(|x| x.asr_signed_empirical),
-        "asr_signed_stderr" => m(|x| x.asr_signed_stderr),
-        "asr_joint_eve_analytic" => m(|x| x.asr_joint_eve_analytic),
-        "asr_joint_eve_signed_analytic" => m(|x| x.asr_joint_eve_signed_analytic),
-        "asr_joint_eve_signed_empirical" => m(|x| x.asr_joint_eve_signed_empirical),
-        "asr_joint_eve_signed_stderr" => m(|x| x.asr_joint_eve_signed_stderr),
-        "max_abs_z" => m(|x| x.max_abs_z),
-        _ => None,
-    }
-}
-
-fn count_values(sols: &[Solution], name: &str) -> Vec<u64> {
-    sols.iter()
-        .map(|s| match name {
-            "iterations" => s.iterations,
-            "trajectory_almost_solved" => s.stats.almost_solved,
-            "trajectory_failures" => s.stats.trajectory_failures,
-            _ => s.stats.rejected_steps,
-        } as u64)
-        .collect()
-}
-
-fn slot_values(sols: &[Solution], name: &str) -> Vec<f64> {
-    sols.iter()
-        .flat_map(|s| {
-            let v = match name {
-                "x" => &s.schedule.x,
-                "y" => &s.schedule.y,
-                "pa" => &s.schedule.pa,
-                "pb" => &s.schedule.pb,
-                _ => &s.schedule.alpha,
-            };
-            v.iter().copied()
-        })
-        .collect()
-}
-
-/// The true ASR per iteration, padded with the final value to `len` entries
-/// (the `iterations` array says where each run stopped).
-fn history_values(sols: &[Solution], len: usize) -> Vec<f64> {
-    sols.iter()
-        .flat_map(|s| {
-            let h = &s.history;
-            (0..len).map(move |k| {
-                h.get(k.min(h.len().saturating_sub(1)))
-                    .copied()
-                    .unwrap_or(s.asr)
-            })
-        })
-        .collect()
 }
 
 /// Write one finished point, then its `done` flag, then flush the file.
