@@ -106,3 +106,33 @@ fn a_cached_mismatch_sweep_in_three_shards_merges_to_the_unsharded_data() {
         assert_eq!(ana[at(3, l, 1, 1)], ana[at(0, l, 1, 1)]);
     }
 }
+
+#[test]
+fn files_of_another_layout_version_are_refused() {
+    let _serial = cli_common::hdf5_serial();
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("old.h5");
+    let old = p.to_str().unwrap();
+    ok(&uavsec(&[
+        "sweep", "--lambda", "0.5", "--slots", "10", "--quiet", "--output", old,
+    ]));
+    {
+        let f = hdf5::File::open_rw(old).unwrap();
+        let a = f.group("sweep").unwrap().attr("layout_version").unwrap();
+        a.write_scalar(&2u64).unwrap();
+    }
+    let m = dir.path().join("m.h5");
+    for args in [
+        vec!["merge", m.to_str().unwrap(), old],
+        vec!["compare", old, old],
+        vec![
+            "sweep", "--lambda", "0.5", "--slots", "10", "--quiet", "--resume", "--output", old,
+        ],
+    ] {
+        let r = uavsec(&args);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("layout_version 2"), "{args:?}: {err}");
+    }
+    assert!(!m.exists());
+}

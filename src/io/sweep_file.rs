@@ -1,4 +1,4 @@
-//! A sweep in HDF5 (docs/hdf5-layout.md, "Sweep files", layout version 2):
+//! A sweep in HDF5 (docs/hdf5-layout.md, "Sweep files", layout version 3):
 //! every array is indexed by the grid's axes (plus scheme, plus slot), created
 //! at the start with its space allocated, and filled point by point as points
 //! finish; `done` says which points hold results. Writing a point touches raw
@@ -18,7 +18,7 @@ mod values;
 use values::{count_values, history_values, scheme_values, slot_values};
 
 /// Version of this layout (root attribute `sweep_layout_version` and `/sweep` attribute).
-pub const LAYOUT_VERSION: u64 = 2;
+pub const LAYOUT_VERSION: u64 = 3;
 /// Bytes of a stop reason and of a skip reason (longer text is cut).
 pub type StopText = FixedAscii<64>;
 pub type SkipText = FixedAscii<200>;

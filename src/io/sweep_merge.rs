@@ -4,7 +4,9 @@
 //! equal the unsharded run's.
 
 use super::hdf5_file::{get_str_attr, put_str_attr, write_atomic, write_provenance};
-use super::sweep_file::{IDENTITY_ATTRS, SweepHeader, TIMING_VARS, create_sweep, read_done, vars};
+use super::sweep_file::{
+    IDENTITY_ATTRS, LAYOUT_VERSION, SweepHeader, TIMING_VARS, create_sweep, read_done, vars,
+};
 use super::{Provenance, parse_scenario};
 use crate::error::{Error, Result};
 use crate::solver::parse_schemes;
@@ -24,8 +26,17 @@ pub fn open_sweep(path: &Path) -> Result<(File, Group)> {
     let g = f
         .group("sweep")
         .map_err(|_| bad("has no /sweep group (not a uavsec sweep file)".into()))?;
-    if g.attr("layout_version").is_err() {
-        return Err(bad("has no sweep layout_version (an old layout)".into()));
+    match g
+        .attr("layout_version")
+        .and_then(|a| a.read_scalar::<u64>())
+    {
+        Err(_) => return Err(bad("has no sweep layout_version (an old layout)".into())),
+        Ok(v) if v != LAYOUT_VERSION => {
+            return Err(bad(format!(
+                "has sweep layout_version {v}; allowed: {LAYOUT_VERSION} (this uavsec's)"
+            )));
+        }
+        Ok(_) => {}
     }
     Ok((f, g))
 }
