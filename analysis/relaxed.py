@@ -33,10 +33,12 @@ def _valid(g) -> np.ndarray:
     return (g["done"][()] == 1) & (g["skipped"][()] == 0)
 
 
-def _plot_x(v: np.ndarray) -> np.ndarray:
+def _plot_x(v: np.ndarray, ref: np.ndarray | None = None) -> np.ndarray:
     """Where to draw axis values: an infinite value (the absent field: LoS, perfect
-    cancellation) one spacing beyond the finite ones, where its own tick goes."""
-    fin = v[np.isfinite(v)]
+    cancellation) one spacing beyond the finite ones of `ref` (default `v`: the
+    figure's main file), where its own tick goes."""
+    r = v if ref is None else ref
+    fin = r[np.isfinite(r)]
     x = v.copy()
     if fin.size and not np.all(np.isfinite(v)):
         span = (fin.max() - fin.min()) or 1.0
@@ -60,11 +62,11 @@ def _ticks(ax, v: np.ndarray, x: np.ndarray, inf_label: dict) -> None:
     ax.set_xticks(t, labels)
 
 
-def _mc_points(ax, h, axis: str) -> None:
+def _mc_points(ax, h, axis: str, ref: np.ndarray) -> None:
     v = _one_axis(h, axis, "the Monte-Carlo file")
     if "asr_signed_empirical" not in h:
         raise ValueError("the Monte-Carlo file has no asr_signed_empirical (run the sweep with --trials)")
-    x = _plot_x(v)
+    x = _plot_x(v, ref)
     ok = _valid(h)
     for k, name in enumerate(_names(h["scheme"])):
         c = SCHEME_STYLE.get(name, {}).get("color")
@@ -90,7 +92,7 @@ def fig_asr_vs_axis(f: h5py.File, out: str, axis: str, name: str, xlabel: str, t
         inf = ~np.isfinite(v) & ok
         ax.plot(x[inf], a[inf, k], st.get("marker", "o"), color=st.get("color"), ms=7, mfc="none")
     if mc is not None:
-        _mc_points(ax, mc["sweep"], axis)
+        _mc_points(ax, mc["sweep"], axis, v)
         ax.plot([], [], "o", color="gray", ms=3, label="Monte Carlo, signed ASR, 95 % CI")
         ax.plot([], [], "_", color="k", ms=12, mew=1.5, label="its analytic value (signed)")
     if log:

@@ -136,3 +136,10 @@ def test_crossing_interpolates_the_first_sign_change():
     a, b = np.array([3.0, 3.0, 1.0, 0.0]), np.array([2.0, 2.0, 2.0, 2.0])
     assert relaxed.crossing(v, a, b) == pytest.approx(-15.0)
     assert relaxed.crossing(v, a + 5, b) is None
+
+
+def test_infinite_axis_values_are_drawn_where_the_main_file_puts_them():
+    ref = np.array([0.0, 10.0, 20.0, 30.0, np.inf])
+    x = relaxed._plot_x(np.array([0.0, 15.0, np.inf]), ref)
+    assert x[-1] == relaxed._plot_x(ref)[-1] > 30.0
+    assert relaxed._plot_x(np.array([-np.inf, -60.0, 0.0]))[0] < -60.0
