@@ -43,6 +43,32 @@ fn out_of_range_optional_axes_are_refused_naming_the_field() {
         assert!(err.contains(field), "{axis}: {err}");
         assert!(!out.exists(), "{axis}");
     }
+    // A value that conflicts with the base scenario at every point is refused too.
+    let worst = dir.path().join("worst.toml");
+    std::fs::write(
+        &worst,
+        "[geometry]\neve_at_worst_point = true\neve_uncertainty_m = 10\n",
+    )
+    .unwrap();
+    let r = uavsec(&[
+        "sweep",
+        worst.to_str().unwrap(),
+        "--axis",
+        "geometry.eve_true_xy_m.x=80,90",
+        "--axis",
+        "power.lambda=0.4,0.6",
+        "--quiet",
+        "--output",
+        o,
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("geometry.eve_at_worst_point")
+            && err.contains("--axis geometry.eve_true_xy_m.x"),
+        "{err}"
+    );
+    assert!(!out.exists());
 }
 
 #[test]

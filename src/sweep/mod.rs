@@ -136,10 +136,19 @@ impl Grid {
                 field::set_field(&mut t, &a.field, v).map_err(|e| with_flag(e, a))?;
                 match field::scenario_from_table(t) {
                     Err(Error::Input { field, message })
-                        if names_axis(&field, &a.field)
-                            && self.invalid_everywhere(base, i, j)? =>
+                        if self.invalid_everywhere(base, i, j, &field)? =>
                     {
-                        return Err(with_flag(Error::Input { field, message }, a));
+                        if names_axis(&field, &a.field) {
+                            return Err(with_flag(Error::Input { field, message }, a));
+                        }
+                        // Invalid with a base field: the base and this value conflict.
+                        return Err(Error::Input {
+                            field,
+                            message: format!(
+                                "{message} (at every point of --axis {}={v})",
+                                a.field
+                            ),
+                        });
                     }
                     Err(e @ Error::Internal(_)) => return Err(e),
                     _ => {}
@@ -150,9 +159,10 @@ impl Grid {
     }
 
     /// Whether value `j` of axis `i` makes every point with it (checked up to
-    /// MAX_VALUE_CHECKS of them) invalid, naming that axis's field: then it is
-    /// out of the field's range, not merely a bad combination (a skipped point).
-    fn invalid_everywhere(&self, base: &Scenario, i: usize, j: usize) -> Result<bool> {
+    /// MAX_VALUE_CHECKS of them) invalid, naming `field` (the axis's, or a base
+    /// field it conflicts with): then the value is out of range or in conflict
+    /// with the scenario, not merely a bad combination (a skipped point).
+    fn invalid_everywhere(&self, base: &Scenario, i: usize, j: usize, field: &str) -> Result<bool> {
         let t = scenario_table(base)?;
         let shape = self.shape();
         let others: usize = shape
@@ -176,7 +186,7 @@ impl Grid {
                 stride *= n;
             }
             match self.scenario(&t, k) {
-                Err(Error::Input { field, .. }) if names_axis(&field, &self.axes[i].field) => {}
+                Err(Error::Input { field: f, .. }) if f == field => {}
                 Err(e @ Error::Internal(_)) => return Err(e),
                 _ => return Ok(false),
             }
