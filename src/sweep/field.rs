@@ -24,7 +24,7 @@ pub struct OptionalField {
 
 /// Optional numeric fields a sweep axis may set (docs/hdf5-layout.md, "Grid,
 /// points and dimensions"). Adding one is one line here.
-pub const OPTIONAL_FIELDS: [OptionalField; 2] = [
+pub const OPTIONAL_FIELDS: &[OptionalField] = &[
     OptionalField {
         name: "bob.an_residual_db",
         absent: "perfect cancellation (the same as -inf)",
@@ -43,7 +43,7 @@ pub const OPTIONAL_FIELDS: [OptionalField; 2] = [
 /// Scenario fields (or whole `[sections]`) the solver never reads: they change
 /// only what is simulated and evaluated, so points differing only in them share
 /// one design (the solve cache, docs/hdf5-layout.md "Solve cache").
-pub const SIMULATION_ONLY: [&str; 5] = [
+pub const SIMULATION_ONLY: &[&str] = &[
     "bob",
     "simulation",
     "geometry.eve_true_xy_m",
@@ -111,7 +111,7 @@ pub fn design_key(t: &toml::Table) -> Result<String> {
     for f in SIMULATION_ONLY {
         match f.split_once('.') {
             None => {
-                d.remove(f);
+                d.remove(*f);
             }
             Some((s, k)) => {
                 if let Some(sec) = d.get_mut(s).and_then(|v| v.as_table_mut()) {
@@ -146,7 +146,7 @@ pub fn numeric_fields(t: &toml::Table) -> Vec<String> {
             }
         }
     }
-    for o in &OPTIONAL_FIELDS {
+    for o in OPTIONAL_FIELDS {
         let names = match o.pair_default {
             None => vec![o.name.to_string()],
             Some(_) => vec![format!("{}.x", o.name), format!("{}.y", o.name)],
