@@ -56,6 +56,7 @@ def test_residual_sweep_opens_in_xarray_and_makes_its_figure(tmp_path):
         j, t = a.sel(scheme="JTDORA").values, a.sel(scheme="TDPC").values
         assert np.all(np.diff(j) < 0) and np.all(t == t[0])
         assert np.all(ds["done"].values == 1)
+        assert "ideal model" in ds.attrs["design_note"]
     with h5py.File(mc, "r") as f:
         g = f["sweep"]
         assert np.all(np.abs(z_scores(g)) < Z_MAX), z_scores(g)

@@ -230,6 +230,7 @@ pub fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
     put_str_attr(&g, "scenario_toml", &h.scenario_toml)?;
     put_str_attr(&g, "shard", &format!("{}/{}", h.shard.0, h.shard.1))?;
     put_str_attr(&g, "order", "row-major over the axes; point k = flat index")?;
+    put_str_attr(&g, "design_note", super::montecarlo_file::DESIGN_NOTE)?;
     for a in &h.grid.axes {
         put_axis(&g, a)?;
     }
