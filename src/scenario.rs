@@ -134,6 +134,10 @@ pub struct Channel {
     /// Carrier frequency (Hz), in [1e6, 1e12], used only for the deterministic LoS phase
     /// of the link-level simulator. Default 2.4 GHz.
     pub carrier_hz: f64,
+    /// Rician K-factor (dB) of the simulated air-to-ground links: a number >= -20
+    /// or +inf; absent or +inf = pure LoS (the paper). Issue 10, scenario/impairments.rs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rician_k_db: Option<f64>,
 }
 
 impl Default for Channel {
@@ -142,6 +146,7 @@ impl Default for Channel {
             gamma0_db: 80.0,
             eta: 3.0,
             carrier_hz: 2.4e9,
+            rician_k_db: None,
         }
     }
 }
@@ -180,6 +185,10 @@ pub struct Simulation {
     pub seed: u64,
     /// Symbols per G2G coherence block (one draw of g_be per block), 1..=1e7. Default 100.
     pub coherence_symbols: u64,
+    /// Secrecy-outage target rate (bit/s/Hz, finite, >= 0); absent = each slot's
+    /// designed rate rsec_ideal. Issue 10, scenario/impairments.rs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_rate: Option<f64>,
 }
 
 impl Default for Simulation {
@@ -187,6 +196,7 @@ impl Default for Simulation {
         Simulation {
             seed: 20_210_601,
             coherence_symbols: 100,
+            target_rate: None,
         }
     }
 }

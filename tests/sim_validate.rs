@@ -36,7 +36,7 @@ fn check_pass(schedule: &uavsec::model::Schedule, name: &str) {
             r.gamma_b_empirical,
             r.gamma_b_stderr,
             r.gamma_b_z,
-            r.rate_b_empirical,
+            r.rate_b_empirical.unwrap(),
         ] {
             assert!(x.is_finite(), "{name}: slot {} has {x}", r.slot);
         }

@@ -312,6 +312,12 @@ pub struct ImpairmentArgs {
     /// Where Eve really is, "X,Y" (m); the design keeps geometry.eve_xy_m. Overrides geometry.eve_true_xy_m.
     #[arg(long = "eve-true-xy", value_name = "X,Y", allow_hyphen_values = true)]
     pub eve_true_xy: Option<String>,
+    /// Rician K-factor (dB, >= -20, or inf = pure LoS) of the simulated air-to-ground links; overrides channel.rician_k_db.
+    #[arg(long = "rician-k-db", value_name = "DB", allow_negative_numbers = true)]
+    pub rician_k_db: Option<f64>,
+    /// Secrecy-outage target rate (bit/s/Hz, >= 0; default: each slot's designed rate); overrides simulation.target_rate.
+    #[arg(long = "target-rate", value_name = "R")]
+    pub target_rate: Option<f64>,
     /// Simulate Eve, per slot, at that slot's worst point of the geometry.eve_uncertainty_m disk (the point nearest to the UAV). Sets geometry.eve_at_worst_point.
     #[arg(long = "eve-at-worst-point")]
     pub eve_at_worst_point: bool,
@@ -340,6 +346,16 @@ impl ImpairmentArgs {
             sc.geometry.eve_true_xy_m = Some([x, y]);
             sc.validate()
                 .map_err(|e| Error::input("--eve-true-xy", e.to_string()))?;
+        }
+        if let Some(k) = self.rician_k_db {
+            sc.channel.rician_k_db = Some(k);
+            sc.validate()
+                .map_err(|e| Error::input("--rician-k-db", e.to_string()))?;
+        }
+        if let Some(t) = self.target_rate {
+            sc.simulation.target_rate = Some(t);
+            sc.validate()
+                .map_err(|e| Error::input("--target-rate", e.to_string()))?;
         }
         if self.eve_at_worst_point {
             sc.geometry.eve_at_worst_point = true;

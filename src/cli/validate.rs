@@ -22,6 +22,7 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
         eve: EveMode::Baseline,
         ..sim_config(&sc, &a.mc)?
     };
+    crate::sim::validate::check_fading_batches(&cfg)?;
     let jobs = jobs(&sc, &a.mc, &a.scheme)?;
     let total = cfg.trials * sys.slots as u64 * jobs.len() as u64;
     let bar = progress_bar(total, "symbols", a.mc.quiet || total < 20_000_000);
@@ -64,7 +65,11 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
                 "family_false_alarm_probability": run_alpha,
                 "per_scheme_false_alarm_probability": criteria.family_alpha,
                 "tests": z_scores,
-                "per_slot_test": "exact: slot-pooled least-squares statistic, noncentral F(2, 2(M-1); 2 gamma S_ss) given the symbols",
+                "per_slot_test": if cfg.impairments.rician_k.is_some() {
+                    format!("Rician fading: batch-means z of E gamma_B, E gamma_E, E log2(1+gamma_B), E log2(1+gamma_E), Student t with {} degrees of freedom", cfg.batches - 1)
+                } else {
+                    "exact: slot-pooled least-squares statistic, noncentral F(2, 2(M-1); 2 gamma S_ss) given the symbols".to_string()
+                },
                 "pooled_test": format!("z of the sum over slots, Student t with {} degrees of freedom (conservative)", cfg.batches - 1),
                 "method": "Bonferroni: every p-value >= alpha_scheme / K, K = tests of the scheme, alpha_scheme = alpha / schemes; silent slot quantities checked exactly",
             },
@@ -93,14 +98,19 @@ fn text_report(
     if !cfg.impairments.is_ideal() {
         writeln!(
             o,
-            "simulated world differs from the designed one: {}; the closed forms tested are the simulated world's (gamma_B(rho), Eve at her true position)",
+            "simulated world differs from the designed one: {}; the closed forms tested are the simulated world's (gamma_B(rho), Eve at her true position, under fading E gamma and E log2(1 + gamma) by quadrature)",
             cfg.impairments.describe()
         )
         .ok();
     }
+    let per_slot = if cfg.impairments.rician_k.is_some() {
+        "batch-means Student t per slot"
+    } else {
+        "exact F test per slot"
+    };
     writeln!(
         o,
-        "decision rule: {z_scores} tests (exact F test per slot, pooled z over slots), Bonferroni: every p >= alpha / K; P(a correct closed form fails this run) <= {run_alpha:e}"
+        "decision rule: {z_scores} tests ({per_slot}, pooled z over slots), Bonferroni: every p >= alpha / K; P(a correct closed form fails this run) <= {run_alpha:e}"
     )
     .ok();
     let pass = results.iter().all(|(_, v)| v.pass);

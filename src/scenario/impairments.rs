@@ -36,6 +36,12 @@ pub struct Impairments {
     /// Eve simulated, per slot, at the disk's point nearest to the UAV (the
     /// worst case of docs/robust-eve.md section 2).
     pub eve_at_worst_point: bool,
+    /// Linear Rician K-factor of the three air-to-ground links (None = pure LoS,
+    /// the paper; `channel.rician_k_db`, docs/impairments.md section 3).
+    pub rician_k: Option<f64>,
+    /// Secrecy-outage target (bit/s/Hz; None = each slot's rsec_ideal;
+    /// `simulation.target_rate`). Changes no rate, only the outage columns.
+    pub target_rate: Option<f64>,
 }
 
 impl Impairments {
@@ -45,16 +51,27 @@ impl Impairments {
         eve_true_xy_m: None,
         eve_uncertainty_m: 0.0,
         eve_at_worst_point: false,
+        rician_k: None,
+        target_rate: None,
     };
 
     /// True when the simulated world is the paper's.
     pub fn is_ideal(&self) -> bool {
-        self.an_residual == 0.0 && self.eve_true_xy_m.is_none() && !self.eve_at_worst_point
+        self.an_residual == 0.0
+            && self.eve_true_xy_m.is_none()
+            && !self.eve_at_worst_point
+            && self.rician_k.is_none()
     }
 
     /// One line naming every impairment (empty when ideal).
     pub fn describe(&self) -> String {
         let mut v = Vec::new();
+        if let Some(k) = self.rician_k {
+            v.push(format!(
+                "Rician block fading K = {} dB on the air-to-ground links",
+                limits::num(10.0 * k.log10())
+            ));
+        }
         if self.an_residual > 0.0 {
             v.push(format!(
                 "AN residual at Bob {} dB",
@@ -97,6 +114,25 @@ impl Impairments {
 impl Scenario {
     /// Check the issue-10 fields (exit 2 naming the field).
     pub(super) fn validate_impairments(&self) -> Result<()> {
+        if let Some(k) = self.channel.rician_k_db
+            && !(k >= limits::MIN_RICIAN_K_DB && k != f64::NEG_INFINITY)
+        {
+            return Err(Error::input(
+                "channel.rician_k_db",
+                format!(
+                    "{k} is out of range; allowed: a number of dB >= {} or +inf (pure LoS)",
+                    limits::MIN_RICIAN_K_DB
+                ),
+            ));
+        }
+        if let Some(t) = self.simulation.target_rate
+            && !(t.is_finite() && t >= 0.0)
+        {
+            return Err(Error::input(
+                "simulation.target_rate",
+                format!("{t} is out of range; allowed: a finite number of bit/s/Hz >= 0"),
+            ));
+        }
         if let Some(r) = self.bob.an_residual_db
             && (r.is_nan() || r > MAX_AN_RESIDUAL_DB)
         {
@@ -151,6 +187,13 @@ impl Scenario {
             eve_true_xy_m: self.geometry.eve_true_xy_m,
             eve_uncertainty_m: self.geometry.eve_uncertainty_m,
             eve_at_worst_point: self.geometry.eve_at_worst_point,
+            // +inf dB is the paper's LoS channel (the LoS path, bit for bit).
+            rician_k: self
+                .channel
+                .rician_k_db
+                .filter(|k| k.is_finite())
+                .map(db_to_linear),
+            target_rate: self.simulation.target_rate,
         }
     }
 }

@@ -29,6 +29,8 @@ pub const GAMMA0_DB: (f64, f64) = (0.0, 150.0);
 pub const ETA: (f64, f64) = (2.0, 10.0);
 /// Carrier frequency (Hz).
 pub const CARRIER_HZ: (f64, f64) = (1e6, 1e12);
+/// Smallest Rician K-factor (dB) of `channel.rician_k_db` (+inf = LoS is also accepted).
+pub const MIN_RICIAN_K_DB: f64 = -20.0;
 /// Largest number of symbols per G2G coherence block.
 pub const MAX_COHERENCE_SYMBOLS: u64 = 10_000_000;
 /// Largest peak SNR (linear; 150 dB) of the air-to-ground and the G2G links.

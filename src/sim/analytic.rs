@@ -1,21 +1,132 @@
-//! The analytic secrecy rate in the simulated world: one definition that
-//! `simulate` (per slot `rsec_analytic`, `asr_analytic`), `validate` and `sweep`
-//! (solver-only `asr_analytic`) all use (docs/impairments.md section 5).
+//! The analytic counterparts in the simulated world: one definition that
+//! `simulate` (per slot `rsec_analytic`, `asr_analytic`, the SINR and rate
+//! columns), `validate` and `sweep` (solver-only `asr_analytic`) all use
+//! (docs/impairments.md sections 3 and 5).
 
-use crate::model::impairments::sinr_bob_residual;
+use super::chain::receiver::Bob;
 use crate::model::link::secrecy_rate_from_sinr;
+use crate::model::rician::{
+    ErgodicRates, RicianRule, ergodic_rates, sinr_bob_fading, sinr_eve_fading,
+};
 use crate::model::{Schedule, SlotLink, System};
 use crate::scenario::Impairments;
 
-/// Slot secrecy rate `0.5 [log2(1+gamma_B) - log2(1+gamma_E)]^+` of `link` (already
-/// at Eve's simulated position) with the impairments `imp` (eq. (I1) for a residual).
-pub fn slot_secrecy_rate_analytic(link: &SlotLink, imp: &Impairments) -> f64 {
-    let rho = imp.an_residual;
-    if rho > 0.0 {
-        secrecy_rate_from_sinr(sinr_bob_residual(link, rho), link.sinr_eve())
+/// The fading rule of the simulated world, built once per run (None = pure LoS).
+pub fn fading_rule(imp: &Impairments) -> Option<RicianRule> {
+    imp.rician_k.and_then(RicianRule::new)
+}
+
+/// One slot's analytic values: SINR columns (E gamma under fading), rate columns
+/// (E log2(1 + gamma)), and the secrecy rate signed and clipped.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlotAnalytic {
+    pub gamma_b: f64,
+    pub gamma_e: f64,
+    pub rate_b: f64,
+    pub rate_e: f64,
+    pub rsec_signed: f64,
+    pub rsec: f64,
+}
+
+/// log2(1 + g), floored so that an estimate g <= -1 gives a finite value.
+pub(crate) fn log2_1p(g: f64) -> f64 {
+    (1.0 + g).max(1e-300).log2()
+}
+
+/// E gamma_B and E gamma_E under the rule's fading with residual rho (tensor
+/// product of the rule over x1 and x2, x3; docs/impairments.md eqs. (R1)-(R3)).
+pub fn mean_sinrs(rule: &RicianRule, l: &SlotLink, rho: f64) -> (f64, f64) {
+    let (x, w) = rule.nodes();
+    let e2 = |f: &dyn Fn(f64, f64) -> f64| -> f64 {
+        x.iter()
+            .zip(w)
+            .map(|(&u, &wu)| wu * x.iter().zip(w).map(|(&v, &wv)| wv * f(u, v)).sum::<f64>())
+            .sum()
+    };
+    let gb = if rho > 0.0 {
+        e2(&|x1, x2| sinr_bob_fading(l, rho, x1, x2))
     } else {
-        link.secrecy_rate()
+        rule.expect(|x2| sinr_bob_fading(l, 0.0, 1.0, x2))
+    };
+    (gb, e2(&|x1, x3| sinr_eve_fading(l, x1, x3)))
+}
+
+/// The slot's analytic values with the fading formulas `rates` and `sinrs`
+/// (injectable, so that `validate` can show that a perturbed formula fails).
+pub fn slot_analytic_with(
+    link: &SlotLink,
+    imp: &Impairments,
+    rule: Option<&RicianRule>,
+    rates: fn(&RicianRule, &SlotLink, f64) -> ErgodicRates,
+    sinrs: fn(&RicianRule, &SlotLink, f64) -> (f64, f64),
+) -> SlotAnalytic {
+    let rho = imp.an_residual;
+    let Some(rule) = rule else {
+        let (gb, ge) = (Bob::analytic_sinr(link, rho), link.sinr_eve());
+        let (rb, re) = (log2_1p(gb), log2_1p(ge));
+        let rsec = if rho > 0.0 {
+            secrecy_rate_from_sinr(gb, ge)
+        } else {
+            link.secrecy_rate()
+        };
+        return SlotAnalytic {
+            gamma_b: gb,
+            gamma_e: ge,
+            rate_b: rb,
+            rate_e: re,
+            rsec_signed: 0.5 * (rb - re),
+            rsec,
+        };
+    };
+    let r = rates(rule, link, rho);
+    let (gb, ge) = sinrs(rule, link, rho);
+    let signed = 0.5 * (r.bob - r.eve);
+    SlotAnalytic {
+        gamma_b: gb,
+        gamma_e: ge,
+        rate_b: r.bob,
+        rate_e: r.eve,
+        rsec_signed: signed,
+        rsec: signed.max(0.0),
     }
+}
+
+/// [`slot_analytic_with`] with the model's formulas: eq. (11) / (I1) under LoS,
+/// eq. (R5) and the mean SINRs under fading.
+pub fn slot_analytic(
+    link: &SlotLink,
+    imp: &Impairments,
+    rule: Option<&RicianRule>,
+) -> SlotAnalytic {
+    slot_analytic_with(link, imp, rule, ergodic_rates, mean_sinrs)
+}
+
+/// Slot secrecy rate of `link` (already at Eve's simulated position) in the
+/// simulated world: `0.5 [.]^+` of eq. (11), (I1) or (R5).
+pub fn slot_secrecy_rate_analytic(
+    link: &SlotLink,
+    imp: &Impairments,
+    rule: Option<&RicianRule>,
+) -> f64 {
+    if rule.is_none() {
+        // Only the rate is needed: no SINR means by quadrature.
+        return slot_analytic(link, imp, None).rsec;
+    }
+    let r = ergodic_rates(rule.unwrap(), link, imp.an_residual);
+    (0.5 * (r.bob - r.eve)).max(0.0)
+}
+
+/// F2: stand-in for `sim::outage::slot_outage_analytic` (F2's file, same
+/// signature; the lead swaps it in): P(block secrecy rate < target), eq. (R6).
+pub fn slot_outage_analytic(rule: &RicianRule, link: &SlotLink, rho: f64, target: f64) -> f64 {
+    crate::model::rician_outage::secrecy_outage(rule, link, rho, target)
+}
+
+/// F2: the single call site of `model::joint_eve_fading::ergodic_joint_eve_rate(rule,
+/// link, mean_g)` (the joint Eve's E log2(1 + gamma_J) under Rician fading); until
+/// it lands the joint-Eve analytic is absent under fading.
+pub fn joint_eve_rate_fading(_rule: &RicianRule, _link: &SlotLink, _mean_g: f64) -> Option<f64> {
+    None
 }
 
 /// The link of slot `n` in the simulated world: Eve at her true (or per-slot
@@ -28,8 +139,11 @@ pub fn simulated_link(design: &System, sched: &Schedule, imp: &Impairments, n: u
 /// simulated world (no Monte Carlo; what `simulate` reports beside its estimate).
 pub fn asr_analytic(design: &System, sched: &Schedule, imp: &Impairments) -> f64 {
     let n = sched.len();
+    let rule = fading_rule(imp);
     (0..n)
-        .map(|k| slot_secrecy_rate_analytic(&simulated_link(design, sched, imp, k), imp))
+        .map(|k| {
+            slot_secrecy_rate_analytic(&simulated_link(design, sched, imp, k), imp, rule.as_ref())
+        })
         .sum::<f64>()
         / n as f64
 }

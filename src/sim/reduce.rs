@@ -1,21 +1,19 @@
 //! Reduction of one slot's work items into its [`SlotResult`]
 //! (docs/statistics.md: silent slots, the signed secrecy rate, finite alphabets).
 
-use super::analytic::slot_secrecy_rate_analytic;
-use super::chain::monitor::{ItemOut, Regression};
-use super::chain::receiver::{Bob, JointEveRx, PaperEve};
+use super::analytic::{
+    SlotAnalytic, joint_eve_rate_fading, log2_1p, slot_analytic, slot_outage_analytic,
+};
+use super::chain::monitor::{BlockMse, ItemOut, Regression};
+use super::chain::receiver::{Bob, JointEveRx};
 use super::estimators::{LsqStat, MeanSe, mean_se, z_score};
 use super::metrics::{CustomMetric, CustomValue};
 use super::modulation::Modulation;
 use super::report::SlotResult;
 use super::runner::SimConfig;
 use crate::model::SlotLink;
+use crate::model::rician::RicianRule;
 use std::f64::consts::LN_2;
-
-/// log2(1 + g), floored so that an estimate g <= -1 gives a finite value.
-pub(crate) fn log2_1p(g: f64) -> f64 {
-    (1.0 + g).max(1e-300).log2()
-}
 
 fn opt(flag: bool, v: f64) -> Option<f64> {
     flag.then_some(v)
@@ -54,14 +52,33 @@ struct Stats {
     gj: MeanSe,
     rj: MeanSe,
     dsec_j: MeanSe,
+    outage: MeanSe,
 }
 
-fn slot_stats(it: &[ItemOut], silent_b: bool, silent_e: bool) -> Stats {
+/// psi(M) - ln S per block, symbol-weighted mean in bit (docs/statistics.md
+/// "Block estimators under fading").
+fn block_rate(m: &BlockMse) -> f64 {
+    ratio(m.rate_sum, m.weight)
+}
+
+/// `fading`: the rates are the per-block LMMSE estimates (unbiased for E log2(1 +
+/// gamma)); otherwise log2(1 + batch SINR estimate) as on the paper's channel.
+fn slot_stats(it: &[ItemOut], silent_b: bool, silent_e: bool, fading: bool) -> Stats {
     let stat =
         |f: &dyn Fn(&ItemOut) -> f64| -> MeanSe { mean_se(&it.iter().map(f).collect::<Vec<_>>()) };
     // A silent receiver's estimators are exactly 0 (module docs of `is_silent`).
     let sb = |o: &ItemOut| if silent_b { 0.0 } else { o.bob.batch_sinr() };
     let se = |o: &ItemOut| if silent_e { 0.0 } else { o.eve.batch_sinr() };
+    let rb = |o: &ItemOut| match (silent_b, fading) {
+        (true, _) => 0.0,
+        (false, true) => block_rate(&o.bob_rate),
+        (false, false) => log2_1p(o.bob.batch_sinr()),
+    };
+    let re = |o: &ItemOut| match (silent_e, fading) {
+        (true, _) => 0.0,
+        (false, true) => block_rate(&o.eve_rate),
+        (false, false) => log2_1p(o.eve.batch_sinr()),
+    };
     let sj = |o: &ItemOut| {
         if silent_e {
             0.0
@@ -69,53 +86,70 @@ fn slot_stats(it: &[ItemOut], silent_b: bool, silent_e: bool) -> Stats {
             ratio(o.joint.sinr_sum, o.joint.sinr_weight)
         }
     };
-    let rj = |o: &ItemOut| {
-        if silent_e {
-            0.0
-        } else {
-            ratio(o.joint.rate_sum, o.joint.weight)
-        }
-    };
+    let rj = |o: &ItemOut| if silent_e { 0.0 } else { block_rate(&o.joint) };
     Stats {
         gb: stat(&|o| sb(o)),
         ge: stat(&|o| se(o)),
-        rb: stat(&|o| log2_1p(sb(o))),
-        re: stat(&|o| log2_1p(se(o))),
-        dsec: stat(&|o| 0.5 * (log2_1p(sb(o)) - log2_1p(se(o)))),
+        rb: stat(&|o| rb(o)),
+        re: stat(&|o| re(o)),
+        dsec: stat(&|o| 0.5 * (rb(o) - re(o))),
         gj: stat(&|o| sj(o)),
         rj: stat(&|o| rj(o)),
-        dsec_j: stat(&|o| 0.5 * (log2_1p(sb(o)) - rj(o))),
+        dsec_j: stat(&|o| 0.5 * (rb(o) - rj(o))),
+        outage: stat(&|o| ratio(o.outage_symbols as f64, o.symbols as f64)),
+    }
+}
+
+/// What the reduction of one slot needs besides its items.
+pub struct SlotContext<'a> {
+    pub link: &'a SlotLink,
+    /// E|g_be|^2 of the slot.
+    pub mean_g: f64,
+    /// The run's fading rule (None = the paper's LoS channel).
+    pub rule: Option<&'a RicianRule>,
+    /// The slot's secrecy-outage target (bit/s/Hz).
+    pub target_rate: f64,
+}
+
+/// The joint Eve's analytic E gamma_J and E log2(1 + gamma_J): the closed forms
+/// over the G2G fading under LoS; under Rician fading only the rate (F2), if any.
+fn joint_analytic(ctx: &SlotContext) -> (Option<f64>, Option<f64>) {
+    match ctx.rule {
+        None => {
+            let je = JointEveRx::analytic(ctx.link, ctx.mean_g);
+            (Some(je.ergodic_sinr()), Some(je.ergodic_rate()))
+        }
+        Some(rule) => (None, joint_eve_rate_fading(rule, ctx.link, ctx.mean_g)),
     }
 }
 
 /// The slot's result from its batches `it` (index order).
-pub fn reduce_slot(
-    slot: usize,
-    link: &SlotLink,
-    mean_g: f64,
-    cfg: &SimConfig,
-    it: &[ItemOut],
-) -> SlotResult {
+pub fn reduce_slot(slot: usize, ctx: &SlotContext, cfg: &SimConfig, it: &[ItemOut]) -> SlotResult {
+    let link = ctx.link;
     let (bl, jt) = (cfg.eve.baseline(), cfg.eve.joint());
-    // The joint Eve's block estimators ((M-1)/S - 1, psi(M) - ln S) are unbiased
-    // for Gaussian symbols only (S is then Gamma-distributed); with QPSK or
-    // 16-QAM they are biased, so no joint-Eve estimate is reported beside its
-    // analytic value (docs/statistics.md "Finite alphabets").
-    let jz = jt && cfg.modulation == Modulation::Gaussian;
+    let fading = ctx.rule.is_some();
+    // The block estimators ((M-1)/S - 1, psi(M) - ln S) are unbiased for Gaussian
+    // symbols only (S is then Gamma-distributed); with QPSK or 16-QAM they are
+    // biased, so none is reported beside its analytic value: the joint Eve's,
+    // and under fading Bob's and the paper's Eve's rates (docs/statistics.md).
+    let gauss = cfg.modulation == Modulation::Gaussian;
+    let jz = jt && gauss;
+    let rates_ok = gauss || !fading;
     let silent_b = is_silent(link.pa, link.h_ab, link.alpha);
     let silent_e = is_silent(link.pa, link.h_ae, link.alpha);
-    let st = slot_stats(it, silent_b, silent_e);
-    let je = JointEveRx::analytic(link, mean_g);
-    let rho = cfg.impairments.an_residual;
-    let (gb_a, ge_a) = (Bob::analytic_sinr(link, rho), PaperEve::analytic_sinr(link));
-    let rsec_a = slot_secrecy_rate_analytic(link, &cfg.impairments);
-    let (rb_a, re_a) = (log2_1p(gb_a), log2_1p(ge_a));
-    let rj_a = je.ergodic_rate();
-    let (rb_e, re_e) = (log2_1p_debiased(st.gb), log2_1p_debiased(st.ge));
-    let sec_signed = 0.5 * (rb_e - re_e);
-    let sec_a_signed = 0.5 * (rb_a - re_a);
+    let st = slot_stats(it, silent_b, silent_e, fading);
+    let a: SlotAnalytic = slot_analytic(link, &cfg.impairments, ctx.rule);
+    let (gj_a, rj_a) = joint_analytic(ctx);
+    // Under LoS the rates are second-order estimates from the SINR estimates; under
+    // fading the per-block estimates, exactly unbiased for E log2(1 + gamma).
+    let (rb_e, re_e, sec_signed) = if fading {
+        (st.rb.mean, st.re.mean, st.dsec.mean)
+    } else {
+        let (rb, re) = (log2_1p_debiased(st.gb), log2_1p_debiased(st.ge));
+        (rb, re, 0.5 * (rb - re))
+    };
     let sec_j_signed = 0.5 * (rb_e - st.rj.mean);
-    let sec_ja_signed = 0.5 * (rb_a - rj_a);
+    let sec_ja_signed = rj_a.map(|r| 0.5 * (a.rate_b - r));
     let (w_sum, c_sum): (f64, f64) = it
         .iter()
         .map(|o| (o.joint.weight, o.joint.cond_rate_sum))
@@ -129,6 +163,7 @@ pub fn reduce_slot(
         accs.try_fold(*first, |acc, o| o.map(|o| acc.merged(o)))
             .map_or_else(LsqStat::default, |a| a.lsq_stat())
     };
+    let sz = |m: &MeanSe, v: f64| z_score(m.mean, v, m.stderr);
     let mut r = SlotResult {
         slot,
         lsq_b: pool(|o| &o.bob),
@@ -136,49 +171,67 @@ pub fn reduce_slot(
         symbols: it.iter().map(|o| o.symbols).sum(),
         silent_bob: silent_b,
         silent_eve: silent_e,
-        gamma_b_analytic: gb_a,
+        gamma_b_analytic: a.gamma_b,
         gamma_b_empirical: st.gb.mean,
         gamma_b_stderr: st.gb.stderr,
-        gamma_b_z: z_score(st.gb.mean, gb_a, st.gb.stderr),
-        rate_b_analytic: rb_a,
-        rate_b_empirical: rb_e,
-        rate_b_stderr: st.rb.stderr,
-        gamma_e_analytic: ge_a,
+        gamma_b_z: sz(&st.gb, a.gamma_b),
+        rate_b_analytic: a.rate_b,
+        rate_b_empirical: opt(rates_ok, rb_e),
+        rate_b_stderr: opt(rates_ok, st.rb.stderr),
+        rate_b_z: opt(fading && gauss, sz(&st.rb, a.rate_b)),
+        gamma_e_analytic: a.gamma_e,
         gamma_e_empirical: opt(bl, st.ge.mean),
         gamma_e_stderr: opt(bl, st.ge.stderr),
-        gamma_e_z: opt(bl, z_score(st.ge.mean, ge_a, st.ge.stderr)),
-        rate_e_analytic: re_a,
-        rate_e_empirical: opt(bl, re_e),
-        rate_e_stderr: opt(bl, st.re.stderr),
-        rsec_analytic: rsec_a,
-        rsec_empirical: opt(bl, sec_signed.max(0.0)),
-        rsec_stderr: opt(bl, st.dsec.stderr),
-        rsec_signed_analytic: sec_a_signed,
-        rsec_signed_empirical: opt(bl, sec_signed),
-        rsec_z: opt(bl, z_score(sec_signed, sec_a_signed, st.dsec.stderr)),
-        gamma_j_analytic: opt(jt, je.ergodic_sinr()),
+        gamma_e_z: opt(bl, sz(&st.ge, a.gamma_e)),
+        rate_e_analytic: a.rate_e,
+        rate_e_empirical: opt(bl && rates_ok, re_e),
+        rate_e_stderr: opt(bl && rates_ok, st.re.stderr),
+        rate_e_z: opt(bl && fading && gauss, sz(&st.re, a.rate_e)),
+        rsec_analytic: a.rsec,
+        rsec_empirical: opt(bl && rates_ok, sec_signed.max(0.0)),
+        rsec_stderr: opt(bl && rates_ok, st.dsec.stderr),
+        rsec_signed_analytic: a.rsec_signed,
+        rsec_signed_empirical: opt(bl && rates_ok, sec_signed),
+        rsec_z: opt(
+            bl && rates_ok,
+            z_score(sec_signed, a.rsec_signed, st.dsec.stderr),
+        ),
+        gamma_j_analytic: gj_a.filter(|_| jt),
         gamma_j_empirical: opt(jz, st.gj.mean),
         gamma_j_stderr: opt(jz, st.gj.stderr),
-        gamma_j_z: opt(jz, z_score(st.gj.mean, je.ergodic_sinr(), st.gj.stderr)),
-        rate_j_analytic: opt(jt, rj_a),
+        gamma_j_z: gj_a.filter(|_| jz).map(|g| sz(&st.gj, g)),
+        rate_j_analytic: rj_a.filter(|_| jt),
         rate_j_empirical: opt(jz, st.rj.mean),
         rate_j_stderr: opt(jz, st.rj.stderr),
-        rate_j_z: opt(jz, z_score(st.rj.mean, rj_a, st.rj.stderr)),
+        rate_j_z: rj_a.filter(|_| jz).map(|g| sz(&st.rj, g)),
         rate_j_conditional: opt(jt, ratio(c_sum, w_sum)),
-        rsec_joint_analytic: opt(jt, sec_ja_signed.max(0.0)),
+        rsec_joint_analytic: sec_ja_signed.filter(|_| jt).map(|v| v.max(0.0)),
         rsec_joint_empirical: opt(jz, sec_j_signed.max(0.0)),
         rsec_joint_stderr: opt(jz, st.dsec_j.stderr),
-        rsec_joint_signed_analytic: opt(jt, sec_ja_signed),
+        rsec_joint_signed_analytic: sec_ja_signed.filter(|_| jt),
         rsec_joint_signed_empirical: opt(jz, sec_j_signed),
-        rsec_joint_z: opt(jz, z_score(sec_j_signed, sec_ja_signed, st.dsec_j.stderr)),
+        rsec_joint_z: sec_ja_signed
+            .filter(|_| jz)
+            .map(|v| z_score(sec_j_signed, v, st.dsec_j.stderr)),
+        secrecy_outage_analytic: ctx.rule.map(|rule| {
+            slot_outage_analytic(rule, link, cfg.impairments.an_residual, ctx.target_rate)
+        }),
+        secrecy_outage_empirical: opt(fading, st.outage.mean),
+        secrecy_outage_stderr: opt(fading, st.outage.stderr),
         ..SlotResult::default()
     };
-    fill_finite_alphabet(&mut r, link, cfg, it);
+    fill_finite_alphabet(&mut r, link, cfg, it, fading);
     r
 }
 
 /// BER and finite-alphabet MI fields (QPSK / 16-QAM only).
-fn fill_finite_alphabet(r: &mut SlotResult, link: &SlotLink, cfg: &SimConfig, it: &[ItemOut]) {
+fn fill_finite_alphabet(
+    r: &mut SlotResult,
+    link: &SlotLink,
+    cfg: &SimConfig,
+    it: &[ItemOut],
+    fading: bool,
+) {
     let (bl, jt) = (cfg.eve.baseline(), cfg.eve.joint());
     let b_ok = cfg.modulation.bits_per_symbol() > 0;
     let stat =
@@ -190,10 +243,17 @@ fn fill_finite_alphabet(r: &mut SlotResult, link: &SlotLink, cfg: &SimConfig, it
         it.iter().map(|o| o.joint_ber_theory_sum).sum(),
         bits_j as f64,
     );
-    let ber_b_th = cfg
-        .modulation
-        .ber_theory(Bob::analytic_sinr(link, cfg.impairments.an_residual));
-    let ber_e_th = cfg.modulation.ber_theory(link.sinr_eve());
+    // Under fading the closed-form BER at the mean channel is not the mean BER:
+    // no theory is printed for Bob and the paper's Eve there.
+    let ber_b_th = (!fading)
+        .then(|| {
+            cfg.modulation
+                .ber_theory(Bob::analytic_sinr(link, cfg.impairments.an_residual))
+        })
+        .flatten();
+    let ber_e_th = (!fading)
+        .then(|| cfg.modulation.ber_theory(link.sinr_eve()))
+        .flatten();
     let mi = |k: usize| stat(&|o: &ItemOut| ratio(o.mi_sum[k], o.mi_count[k] as f64));
     let (mi_b, mi_e, mi_j) = (mi(0), mi(1), mi(2));
     r.ber_b_theory = ber_b_th;

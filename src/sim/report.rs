@@ -29,8 +29,11 @@ pub struct SlotResult {
     pub gamma_b_stderr: f64,
     pub gamma_b_z: f64,
     pub rate_b_analytic: f64,
-    pub rate_b_empirical: f64,
-    pub rate_b_stderr: f64,
+    /// None under fading with QPSK / 16-QAM (the block estimator is biased there).
+    pub rate_b_empirical: Option<f64>,
+    pub rate_b_stderr: Option<f64>,
+    /// Under fading (Gaussian symbols): z of the per-block rate estimate.
+    pub rate_b_z: Option<f64>,
     pub gamma_e_analytic: f64,
     pub gamma_e_empirical: Option<f64>,
     pub gamma_e_stderr: Option<f64>,
@@ -38,6 +41,7 @@ pub struct SlotResult {
     pub rate_e_analytic: f64,
     pub rate_e_empirical: Option<f64>,
     pub rate_e_stderr: Option<f64>,
+    pub rate_e_z: Option<f64>,
     /// 0.5 [log2(1+gamma_B) - log2(1+gamma_E)]^+ (eq. (11)). The empirical
     /// value clips a noisy estimate at 0: biased upward where the rate is near 0.
     pub rsec_analytic: f64,
@@ -53,6 +57,11 @@ pub struct SlotResult {
     pub rsec_signed_empirical: Option<f64>,
     /// z of the signed difference.
     pub rsec_z: Option<f64>,
+    /// Under Rician fading: P(block secrecy rate < target) (docs/impairments.md
+    /// eq. (R6)), the symbol-weighted fraction of blocks in outage and its stderr.
+    pub secrecy_outage_analytic: Option<f64>,
+    pub secrecy_outage_empirical: Option<f64>,
+    pub secrecy_outage_stderr: Option<f64>,
     /// Ergodic E gamma_J and E log2(1 + gamma_J).
     pub gamma_j_analytic: Option<f64>,
     pub gamma_j_empirical: Option<f64>,
@@ -145,6 +154,10 @@ pub struct SimReport {
     pub asr_joint_eve_signed_analytic: Option<f64>,
     pub asr_joint_eve_signed_empirical: Option<f64>,
     pub asr_joint_eve_z: Option<f64>,
+    /// Means over slots of the secrecy-outage columns (fading only).
+    pub secrecy_outage_analytic: Option<f64>,
+    pub secrecy_outage_empirical: Option<f64>,
+    pub secrecy_outage_stderr: Option<f64>,
     /// Finite-alphabet ASRs (mean of rsec_mi / rsec_mi_joint).
     pub asr_mi: Option<f64>,
     pub asr_mi_joint: Option<f64>,
@@ -197,18 +210,25 @@ pub(crate) fn assemble(
         Some((r.rsec_joint_signed_empirical?, r.rsec_joint_stderr?))
     });
     let joint_signed_a = pooled(&per_slot, |r| Some((r.rsec_joint_signed_analytic?, 0.0)));
-    let asr_joint_a = cfg.eve.joint().then(|| {
-        per_slot
-            .iter()
-            .filter_map(|r| r.rsec_joint_analytic)
-            .sum::<f64>()
-            / n
+    let asr_joint_a = pooled(&per_slot, |r| Some((r.rsec_joint_analytic?, 0.0))).map(|p| p.0);
+    let outage_a = pooled(&per_slot, |r| Some((r.secrecy_outage_analytic?, 0.0))).map(|p| p.0);
+    let outage = pooled(&per_slot, |r| {
+        Some((r.secrecy_outage_empirical?, r.secrecy_outage_stderr?))
     });
     let asr_mi = pooled(&per_slot, |r| Some((r.rsec_mi?, 0.0))).map(|p| p.0);
     let asr_mi_joint = pooled(&per_slot, |r| Some((r.rsec_mi_joint?, 0.0))).map(|p| p.0);
     let max_abs_z = per_slot
         .iter()
-        .flat_map(|r| [Some(r.gamma_b_z), r.gamma_e_z, r.gamma_j_z, r.rate_j_z])
+        .flat_map(|r| {
+            [
+                Some(r.gamma_b_z),
+                r.gamma_e_z,
+                r.gamma_j_z,
+                r.rate_j_z,
+                r.rate_b_z,
+                r.rate_e_z,
+            ]
+        })
         .flatten()
         .fold(0.0f64, |a, z| a.max(z.abs()));
     let symbols: u64 = per_slot.iter().map(|r| r.symbols).sum();
@@ -229,6 +249,9 @@ pub(crate) fn assemble(
         asr_joint_eve_z: joint_signed
             .zip(joint_signed_a)
             .map(|(p, a)| z_score(p.0, a.0, p.1)),
+        secrecy_outage_analytic: outage_a,
+        secrecy_outage_empirical: outage.map(|p| p.0),
+        secrecy_outage_stderr: outage.map(|p| p.1),
         asr_mi,
         asr_mi_joint,
         max_abs_z,

@@ -1,21 +1,22 @@
 //! Configuration, the rayon runner over (slot, batch) work items, and the
 //! index-ordered reduction into the report.
 
-use super::analytic::simulated_link;
-use super::chain::channel::LosChannel;
+use super::analytic::{fading_rule, simulated_link};
+use super::chain::channel::{Channel, LosChannel};
+use super::chain::fading::RicianChannel;
 use super::chain::monitor::ItemOut;
 use super::chain::receiver::Bob;
 use super::chain::{ItemPlan, run_item};
 use super::metrics::CustomMetric;
 use super::modulation::Modulation;
-use super::reduce::{reduce_custom, reduce_slot};
+use super::reduce::{SlotContext, reduce_custom, reduce_slot};
 use super::report::assemble;
 pub use super::report::{SimReport, SlotResult};
 use super::rng::item_rng;
 use crate::error::{Error, Result};
 use crate::model::eve_region::worst_case_asr;
 use crate::model::link::g2g_mean_gain;
-use crate::model::{Schedule, System, distance};
+use crate::model::{Schedule, SlotLink, System, distance};
 use crate::scenario::Impairments;
 use crate::scenario::Scenario;
 use rayon::prelude::*;
@@ -125,6 +126,22 @@ impl SimConfig {
         if !(0.0..=1.0).contains(&rho) {
             return Err(Error::input("bob.an_residual_db", "must be <= 0 dB"));
         }
+        if let Some(k) = self.impairments.rician_k
+            && !(k >= 0.0 && k.is_finite())
+        {
+            return Err(Error::input(
+                "channel.rician_k_db",
+                "the linear K-factor must be finite and >= 0 (None = LoS)",
+            ));
+        }
+        if let Some(t) = self.impairments.target_rate
+            && !(t >= 0.0 && t.is_finite())
+        {
+            return Err(Error::input(
+                "simulation.target_rate",
+                "must be finite and >= 0 bit/s/Hz",
+            ));
+        }
         if !(self.g2g_scale >= 0.0 && self.g2g_scale.is_finite()) {
             return Err(Error::input("g2g_scale", "must be finite and >= 0"));
         }
@@ -229,6 +246,72 @@ pub fn simulate_schedule(
     simulate_schedule_with(sys, sched, cfg, progress, &[])
 }
 
+/// Everything the work items of one run share.
+struct Run<'a> {
+    cfg: &'a SimConfig,
+    links: &'a [SlotLink],
+    /// Per slot: the secrecy-outage target (bit/s/Hz).
+    targets: &'a [f64],
+    custom: &'a [CustomMetric],
+    progress: Option<&'a (dyn Fn(u64) + Sync)>,
+}
+
+impl Run<'_> {
+    /// Every (slot, batch) work item over the slots' `channels`, in index order.
+    fn items<C: Channel>(&self, channels: &[C]) -> Vec<ItemOut> {
+        let cfg = self.cfg;
+        let nb = cfg.batches as usize;
+        let (per, extra) = (cfg.trials / nb as u64, cfg.trials % nb as u64);
+        let rho = cfg.impairments.an_residual;
+        (0..channels.len() * nb)
+            .into_par_iter()
+            .map(|i| {
+                let (slot, batch) = (i / nb, i % nb);
+                let plan = ItemPlan {
+                    symbols: per + u64::from((batch as u64) < extra),
+                    coherence: cfg.coherence_symbols,
+                    modulation: cfg.modulation,
+                    baseline: cfg.eve.baseline(),
+                    joint: cfg.eve.joint(),
+                    mi_symbols: cfg.mi_symbols_per_batch,
+                    gamma_b: Bob::analytic_sinr(&self.links[slot], rho),
+                    an_keep: 1.0 - rho.sqrt(),
+                    gamma_e: self.links[slot].sinr_eve(),
+                    an_residual: rho,
+                    target_rate: self.targets[slot],
+                };
+                let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, batch as u64);
+                let mut mons: Vec<_> = self.custom.iter().map(|c| (c.monitor)()).collect();
+                let out = run_item(&channels[slot], &plan, &mut mons, &mut rng);
+                if let Some(p) = self.progress {
+                    p(plan.symbols);
+                }
+                out
+            })
+            .collect()
+    }
+}
+
+/// The LoS channel of every slot, or with a K-factor the Rician one (the LoS
+/// path is the paper's exactly), and their work items.
+fn run_channels(run: &Run, systems: &[System], sched: &Schedule) -> Vec<ItemOut> {
+    let cfg = run.cfg;
+    let (fc, g2g) = (cfg.carrier_hz, cfg.g2g_scale);
+    let n = sched.len();
+    match cfg.impairments.rician_k {
+        None => run.items(
+            &(0..n)
+                .map(|k| LosChannel::new(&systems[k], sched, k, fc, g2g))
+                .collect::<Vec<_>>(),
+        ),
+        Some(kf) => run.items(
+            &(0..n)
+                .map(|k| RicianChannel::new(&systems[k], sched, k, fc, g2g, kf))
+                .collect::<Vec<_>>(),
+        ),
+    }
+}
+
 /// [`simulate_schedule`] with custom metrics run beside the declared ones.
 pub fn simulate_schedule_with(
     sys: &System,
@@ -256,15 +339,18 @@ pub fn simulate_schedule_with(
     } else {
         g2g(&imp.simulated_system(design))
     };
-    let channels: Vec<LosChannel> = (0..n_slots)
-        .map(|n| LosChannel::new(&systems[n], sched, n, cfg.carrier_hz, cfg.g2g_scale))
-        .collect();
     let links: Vec<_> = (0..n_slots)
         .map(|n| simulated_link(design, sched, imp, n))
         .collect();
-    let rho = cfg.impairments.an_residual;
-    let per = cfg.trials / nb as u64;
-    let extra = cfg.trials % nb as u64;
+    let ideal: Vec<f64> = (0..n_slots)
+        .map(|n| sched.link(design, n).secrecy_rate())
+        .collect();
+    let targets: Vec<f64> = match imp.target_rate {
+        Some(t) => vec![t; n_slots],
+        None => ideal.clone(),
+    };
+    // The fading rule, built once per run (docs/impairments.md section 4).
+    let rule = fading_rule(imp);
     // One rayon pool per process: the CLI builds it once, sized by --threads,
     // so `cfg.threads` equals the current pool and the items run on it. Only a
     // library caller asking for another size gets a pool for this call.
@@ -280,45 +366,37 @@ pub fn simulate_schedule_with(
     let threads = own_pool
         .as_ref()
         .map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
-    let run_items = || {
-        (0..n_slots * nb)
+    let run = Run {
+        cfg,
+        links: &links,
+        targets: &targets,
+        custom,
+        progress,
+    };
+    // Slots reduce independently (the outage quadrature is ~0.1 s per slot).
+    let work = || {
+        let items = run_channels(&run, &systems, sched);
+        (0..n_slots)
             .into_par_iter()
-            .map(|i| {
-                let (slot, batch) = (i / nb, i % nb);
-                let plan = ItemPlan {
-                    symbols: per + u64::from((batch as u64) < extra),
-                    coherence: cfg.coherence_symbols,
-                    modulation: cfg.modulation,
-                    baseline: cfg.eve.baseline(),
-                    joint: cfg.eve.joint(),
-                    mi_symbols: cfg.mi_symbols_per_batch,
-                    gamma_b: Bob::analytic_sinr(&links[slot], rho),
-                    an_keep: 1.0 - rho.sqrt(),
-                    gamma_e: links[slot].sinr_eve(),
+            .map(|n| {
+                let it = &items[n * nb..(n + 1) * nb];
+                let ctx = SlotContext {
+                    link: &links[n],
+                    mean_g: mean_gs[n],
+                    rule: rule.as_ref(),
+                    target_rate: targets[n],
                 };
-                let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, batch as u64);
-                let mut mons: Vec<_> = custom.iter().map(|c| (c.monitor)()).collect();
-                let out = run_item(&channels[slot], &plan, &mut mons, &mut rng);
-                if let Some(p) = progress {
-                    p(plan.symbols);
-                }
-                out
+                let mut r = reduce_slot(n, &ctx, cfg, it);
+                r.rsec_ideal = ideal[n];
+                r.custom = reduce_custom(custom, &links[n], it);
+                r
             })
-            .collect::<Vec<ItemOut>>()
+            .collect::<Vec<SlotResult>>()
     };
-    let items = match &own_pool {
-        Some(p) => p.install(run_items),
-        None => run_items(),
+    let per_slot = match &own_pool {
+        Some(p) => p.install(work),
+        None => work(),
     };
-    let per_slot: Vec<SlotResult> = (0..n_slots)
-        .map(|n| {
-            let it = &items[n * nb..(n + 1) * nb];
-            let mut r = reduce_slot(n, &links[n], mean_gs[n], cfg, it);
-            r.rsec_ideal = sched.link(design, n).secrecy_rate();
-            r.custom = reduce_custom(custom, &links[n], it);
-            r
-        })
-        .collect();
     let seconds = start.elapsed().as_secs_f64();
     let mut report = assemble(per_slot, cfg, threads, mean_g, seconds);
     let r = imp.eve_uncertainty_m;

@@ -8,14 +8,19 @@
 //! gamma_E over all slots (Student t, conservative). The run passes when every
 //! p-value is >= alpha / K (Bonferroni), so a correct closed form fails with
 //! probability <= alpha (docs/statistics.md). A silent slot quantity (no signal:
-//! SINR exactly 0) is checked exactly instead. The closed forms are injected, so
-//! a test can show that a perturbed formula fails.
+//! SINR exactly 0) is checked exactly instead. Under Rician fading the exact F
+//! test does not apply (the channel changes per block): per slot E gamma_B,
+//! E gamma_E and E log2(1 + gamma_B), E log2(1 + gamma_E) are tested by their
+//! batch-means z (Student t) with the same Bonferroni rule. The closed forms are
+//! injected, so a test can show that a perturbed formula fails.
 
+use super::analytic::{fading_rule, mean_sinrs};
 use super::estimators::z_score;
 use super::report::SlotResult;
 use super::runner::{SimConfig, SimReport, simulate_schedule};
 use super::stats::{FamilyRule, lsq_p_value, t_two_sided_tail};
 use crate::error::{Error, Result};
+use crate::model::rician::{ErgodicRates, RicianRule, ergodic_rates};
 use crate::model::{Schedule, SlotLink, System};
 use serde::Serialize;
 
@@ -26,6 +31,10 @@ pub struct ClosedForms {
     pub gamma_e: fn(&SlotLink) -> f64,
     /// gamma_B with an AN residual rho > 0 at Bob (used when the report has one).
     pub gamma_b_residual: fn(&SlotLink, f64) -> f64,
+    /// Under Rician fading: E log2(1 + gamma_B), E log2(1 + gamma_E) (eq. (R5)).
+    pub ergodic_rates: fn(&RicianRule, &SlotLink, f64) -> ErgodicRates,
+    /// Under Rician fading: E gamma_B, E gamma_E.
+    pub mean_sinrs: fn(&RicianRule, &SlotLink, f64) -> (f64, f64),
 }
 
 impl Default for ClosedForms {
@@ -35,6 +44,8 @@ impl Default for ClosedForms {
             gamma_b: SlotLink::sinr_bob,
             gamma_e: SlotLink::sinr_eve,
             gamma_b_residual: crate::model::impairments::sinr_bob_residual,
+            ergodic_rates,
+            mean_sinrs,
         }
     }
 }
@@ -129,6 +140,41 @@ fn slot_tests(r: &SlotResult, gb: f64, ge: f64, df: f64, n: usize, out: &mut Vec
     }
 }
 
+/// Under fading: the batch-means z of E gamma_B, E gamma_E and (Gaussian
+/// symbols) E log2(1 + gamma_B), E log2(1 + gamma_E), each Student t with B - 1
+/// degrees of freedom (docs/statistics.md "Block estimators under fading").
+fn fading_tests(r: &SlotResult, an: &FadingForms, df: f64, n: usize, out: &mut Vec<Test>) {
+    let mut t = |emp: Option<f64>, se: Option<f64>, ana: f64, name| {
+        if let (Some(e), Some(s)) = (emp, se) {
+            out.push((t_two_sided_tail(z_score(e, ana, s), df), n, name));
+        }
+    };
+    if !r.silent_bob {
+        t(
+            Some(r.gamma_b_empirical),
+            Some(r.gamma_b_stderr),
+            an.gamma_b,
+            "gamma_b",
+        );
+        t(r.rate_b_empirical, r.rate_b_stderr, an.rates.bob, "rate_b");
+    }
+    if !r.silent_eve {
+        t(r.gamma_e_empirical, r.gamma_e_stderr, an.gamma_e, "gamma_e");
+        t(r.rate_e_empirical, r.rate_e_stderr, an.rates.eve, "rate_e");
+        // The joint Eve's rate z, once her fading closed form exists (F2).
+        if let Some(z) = r.rate_j_z {
+            out.push((t_two_sided_tail(z, df), n, "rate_j"));
+        }
+    }
+}
+
+/// One slot's closed forms under fading.
+struct FadingForms {
+    gamma_b: f64,
+    gamma_e: f64,
+    rates: ErgodicRates,
+}
+
 /// The exact checks of a slot's silent quantities (the closed form must be 0 where
 /// no signal reaches the receiver); returns how many quantities were silent.
 fn silent_checks(r: &SlotResult, gb: f64, ge: f64, n: usize, failures: &mut Vec<String>) -> usize {
@@ -163,21 +209,36 @@ pub fn validate_report(
     if report.per_slot.len() != sched.len() {
         return Err(Error::input("report", "does not belong to this schedule"));
     }
+    check_fading_batches(&report.config)?;
     let df = f64::from(report.config.batches) - 1.0;
     let mut tests: Vec<Test> = Vec::new();
     let mut failures = Vec::new();
     let (mut pool_b, mut pool_e) = (Pool::default(), Pool::default());
     let (mut silent, mut max_z) = (0, (0.0f64, 0usize, "gamma_b"));
-    // The closed forms of the simulated world: Eve at her true position, Bob's residual.
+    // The closed forms of the simulated world: Eve at her true position, Bob's
+    // residual, Rician fading (then the exact F test, which needs a channel
+    // constant over the slot, gives way to the batch-means t tests).
     let imp = report.config.impairments;
+    let rule = fading_rule(&imp);
     for (n, r) in report.per_slot.iter().enumerate() {
         let link = sched.link(&imp.simulated_system_at(sys, sched.position(n)), n);
-        let gb = if imp.an_residual > 0.0 {
-            (forms.gamma_b_residual)(&link, imp.an_residual)
-        } else {
-            (forms.gamma_b)(&link)
+        let fading = rule.as_ref().map(|rule| {
+            let (gamma_b, gamma_e) = (forms.mean_sinrs)(rule, &link, imp.an_residual);
+            let rates = (forms.ergodic_rates)(rule, &link, imp.an_residual);
+            FadingForms {
+                gamma_b,
+                gamma_e,
+                rates,
+            }
+        });
+        let (gb, ge) = match &fading {
+            Some(f) => (f.gamma_b, f.gamma_e),
+            None if imp.an_residual > 0.0 => (
+                (forms.gamma_b_residual)(&link, imp.an_residual),
+                (forms.gamma_e)(&link),
+            ),
+            None => ((forms.gamma_b)(&link), (forms.gamma_e)(&link)),
         };
-        let ge = (forms.gamma_e)(&link);
         let (Some(ge_emp), Some(ge_se)) = (r.gamma_e_empirical, r.gamma_e_stderr) else {
             return Err(Error::input(
                 "eve",
@@ -199,7 +260,10 @@ pub fn validate_report(
                 max_z = (z, n, "gamma_e");
             }
         }
-        slot_tests(r, gb, ge, df, n, &mut tests);
+        match &fading {
+            Some(f) => fading_tests(r, f, df, n, &mut tests),
+            None => slot_tests(r, gb, ge, df, n, &mut tests),
+        }
     }
     let n = sched.len();
     let (zb, ze) = (pool_b.z(), pool_e.z());
@@ -237,6 +301,28 @@ pub fn validate_report(
     })
 }
 
+/// Fewest coherence blocks per batch `validate` accepts under fading: each batch
+/// value is a mean over its blocks' channel draws, and the Student t rule needs
+/// batch values close to normal (docs/statistics.md "Block estimators under fading").
+pub const MIN_FADING_BLOCKS_PER_BATCH: u64 = 10;
+
+/// Under fading, at least [`MIN_FADING_BLOCKS_PER_BATCH`] blocks per batch (checked
+/// before any simulation; the error names the settings).
+pub fn check_fading_batches(cfg: &SimConfig) -> Result<()> {
+    let per_batch = cfg.trials / u64::from(cfg.batches.max(1));
+    let blocks = per_batch / cfg.coherence_symbols.max(1);
+    if cfg.impairments.rician_k.is_some() && blocks < MIN_FADING_BLOCKS_PER_BATCH {
+        return Err(Error::input(
+            "--trials, --batches, simulation.coherence_symbols",
+            format!(
+                "under Rician fading validate needs >= {MIN_FADING_BLOCKS_PER_BATCH} coherence blocks per batch, got {blocks}; allowed: trials >= {} (= {MIN_FADING_BLOCKS_PER_BATCH} x batches x coherence_symbols)",
+                MIN_FADING_BLOCKS_PER_BATCH * u64::from(cfg.batches) * cfg.coherence_symbols
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Simulate `sched` and judge the closed forms `forms` (default criteria: family-wise
 /// false-alarm probability <= 1e-3 per run). Returns the verdict and the report.
 pub fn validate_closed_forms(
@@ -246,6 +332,7 @@ pub fn validate_closed_forms(
     forms: &ClosedForms,
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<(Validation, SimReport)> {
+    check_fading_batches(cfg)?;
     let report = simulate_schedule(sys, sched, cfg, progress)?;
     let v = validate_report(sys, sched, &report, forms, Criteria::default())?;
     Ok((v, report))

@@ -6,10 +6,12 @@
 //! and each receiver updates its own monitors. A new channel model is one type
 //! implementing [`channel::Channel`]; a new receiver is one type in the style of
 //! [`receiver::Bob`] (docs/extending-sim.md). Random draws per block: the
-//! channel's; per symbol: s, z, nu_a, nu_e1, nu_b, nu_e2 (twelve normals with
-//! Gaussian s), whatever receivers run.
+//! channel's (the Rician channel of [`fading`]: w1, w2, w3, g_be); per symbol:
+//! s, z, nu_a, nu_e1, nu_b, nu_e2 (twelve normals with Gaussian s), whatever
+//! receivers run.
 
 pub mod channel;
+pub mod fading;
 pub mod monitor;
 pub mod receiver;
 pub mod source;
@@ -38,6 +40,10 @@ pub struct ItemPlan {
     pub gamma_e: f64,
     /// 1 - sqrt(rho): the share of his AN term Bob subtracts (1 = perfect).
     pub an_keep: f64,
+    /// rho: Bob's AN residual (the outage event's gamma_B).
+    pub an_residual: f64,
+    /// Secrecy-outage target (bit/s/Hz) of the per-block outage count (fading only).
+    pub target_rate: f64,
 }
 
 /// The receivers of one item.
@@ -79,6 +85,9 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     let nbits = m.bits_per_symbol() as u64;
     let points = m.points();
     let b0 = ch.reference();
+    // Under fading: per-block LMMSE rate monitors and the outage count.
+    let fading = !C::SLOT_CONSTANT;
+    let mut outage_symbols = 0u64;
     let mut r = Receivers {
         bob: Bob::new(&b0, plan.gamma_b, plan.an_keep, !C::SLOT_CONSTANT),
         eve: PaperEve::new(&b0, plan.gamma_e, !C::SLOT_CONSTANT),
@@ -88,9 +97,12 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     while done < plan.symbols {
         let len = plan.coherence.min(plan.symbols - done);
         let b = ch.block(rng);
-        r.bob.begin_block(&b, plan.an_keep);
+        r.bob.begin_block(&b, plan.an_keep, fading);
         if plan.baseline {
-            r.eve.begin_block(&b);
+            r.eve.begin_block(&b, fading);
+        }
+        if fading && fading::block_in_outage(&b, plan.an_residual, plan.target_rate) {
+            outage_symbols += len;
         }
         if plan.joint {
             r.joint.begin_block(&b);
@@ -106,9 +118,9 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
                 ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
             );
         }
-        r.bob.end_block(nbits * len);
+        r.bob.end_block(len, nbits * len, fading);
         if plan.baseline {
-            r.eve.end_block(nbits * len);
+            r.eve.end_block(len, nbits * len, fading);
         }
         if plan.joint {
             r.joint.end_block(len, m);
@@ -120,6 +132,9 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
         bob: r.bob.sinr,
         eve: r.eve.sinr,
         joint: r.joint.mse,
+        bob_rate: r.bob.rate.mse,
+        eve_rate: r.eve.rate.mse,
+        outage_symbols,
         bit_errors: [
             r.bob.det.bit_errors,
             r.eve.det.bit_errors,
@@ -155,13 +170,14 @@ fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
 ) {
     let m = plan.modulation;
     let (mut bob, mut eve, mut joint) = (rx.bob, rx.eve, rx.joint);
+    let fading = !C::SLOT_CONSTANT;
     for k in 0..len {
         let e: Emitted = src.emit(rng);
         let y: Received = ch.transmit(b, &e, rng);
         let fa = FA.then_some((m, points, done + k < plan.mi_symbols));
-        bob.observe(&e, &y, fa);
+        bob.observe(&e, &y, fa, fading);
         if plan.baseline {
-            eve.observe(&e, &y, fa);
+            eve.observe(&e, &y, fa, fading);
         }
         if plan.joint {
             joint.observe(&e, &y, fa);
@@ -222,6 +238,8 @@ mod tests {
             gamma_b: link.sinr_bob(),
             gamma_e: link.sinr_eve(),
             an_keep: 1.0,
+            an_residual: 0.0,
+            target_rate: 0.0,
         };
         let (mut b, mut e) = (Vec::new(), Vec::new());
         for item in 0..400 {

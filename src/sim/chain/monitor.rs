@@ -116,6 +116,12 @@ pub struct ItemOut {
     pub bob: Regression,
     pub eve: Regression,
     pub joint: BlockMse,
+    /// Under fading: Bob's and the paper's Eve's per-block LMMSE rate monitors
+    /// (empty on slot-constant channels).
+    pub bob_rate: BlockMse,
+    pub eve_rate: BlockMse,
+    /// Under fading: symbols of the blocks in secrecy outage (0 otherwise).
+    pub outage_symbols: u64,
     /// Bit errors and bits at [Bob, baseline Eve, joint Eve].
     pub bit_errors: [u64; 3],
     pub bits: [u64; 3],

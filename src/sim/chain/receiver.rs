@@ -4,6 +4,7 @@
 //! (docs/statistics.md, docs/joint-eve.md, docs/extending-sim.md).
 
 use super::channel::{Block, Received};
+use super::fading::{bob_signal_noise, eve_signal_noise};
 use super::monitor::{BlockMse, Regression};
 use super::source::Emitted;
 use crate::model::SlotLink;
@@ -23,6 +24,34 @@ fn zf_inverse(c: Complex64) -> Complex64 {
         c.inv()
     } else {
         Complex64::new(1.0, 0.0)
+    }
+}
+
+/// The per-block LMMSE rate monitor of a single-sample receiver under fading
+/// (docs/statistics.md "Block estimators under fading"): per symbol the error
+/// |w^* y - s|^2 of the LMMSE estimate given the block's coefficient and its
+/// known noise-plus-interference variance; per block psi(M) - ln S.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LmmseRate {
+    pub mse: BlockMse,
+    /// conj(w) = conj(c) / (|c|^2 + N).
+    wc: Complex64,
+    /// The block's true SINR |c|^2 / N.
+    pub gamma: f64,
+}
+
+impl LmmseRate {
+    /// Start a block with signal coefficient `c` and noise-plus-interference `n`.
+    #[inline(always)]
+    fn begin_block(&mut self, c: Complex64, n: f64) {
+        let p = c.norm_sqr();
+        self.wc = c.conj() / (p + n);
+        self.gamma = p / n;
+        self.mse.begin_block();
+    }
+    #[inline(always)]
+    fn push(&mut self, y: Complex64, s: Complex64) {
+        self.mse.push((self.wc * y - s).norm_sqr());
     }
 }
 
@@ -62,6 +91,8 @@ impl Detection {
 #[derive(Debug, Clone, Copy)]
 pub struct Bob {
     pub sinr: Regression,
+    /// Under fading only (per-block mode): the LMMSE rate monitor.
+    pub rate: LmmseRate,
     pub det: Detection,
     an: Complex64,
     inv: Complex64,
@@ -81,17 +112,25 @@ impl Bob {
     pub fn new(first: &Block, gamma: f64, keep: f64, per_block: bool) -> Self {
         Bob {
             sinr: Regression::new(first.hb * first.sa, per_block),
+            rate: LmmseRate::default(),
             det: Detection::default(),
             an: first.bob_an() * keep,
             inv: zf_inverse(first.hb * first.sa),
             sig2: sig2(gamma),
         }
     }
+    /// Start a block; `fading`: also the LMMSE rate monitor and the MI noise
+    /// variance from the block's own SINR.
     #[inline(always)]
-    pub fn begin_block(&mut self, b: &Block, keep: f64) {
+    pub fn begin_block(&mut self, b: &Block, keep: f64, fading: bool) {
         self.an = b.bob_an() * keep;
         self.inv = zf_inverse(b.hb * b.sa);
         self.sinr.begin_block(b.hb * b.sa);
+        if fading {
+            let (c, n) = bob_signal_noise(b, keep);
+            self.rate.begin_block(c, n);
+            self.sig2 = sig2(self.rate.gamma);
+        }
     }
     #[inline(always)]
     pub fn observe(
@@ -99,9 +138,13 @@ impl Bob {
         e: &Emitted,
         r: &Received,
         fa: Option<(Modulation, &[Complex64], bool)>,
+        fading: bool,
     ) {
         let yb = r.yb - self.an * e.z;
         self.sinr.push(yb, e.s);
+        if fading {
+            self.rate.push(yb, e.s);
+        }
         if let Some((m, points, mi)) = fa {
             let rb = yb * self.inv;
             self.det.decide(m, rb, e.bits);
@@ -116,6 +159,8 @@ impl Bob {
 #[derive(Debug, Clone, Copy)]
 pub struct PaperEve {
     pub sinr: Regression,
+    /// Under fading only (per-block mode): the LMMSE rate monitor.
+    pub rate: LmmseRate,
     pub det: Detection,
     inv: Complex64,
     sig2: f64,
@@ -129,15 +174,22 @@ impl PaperEve {
     pub fn new(first: &Block, gamma: f64, per_block: bool) -> Self {
         PaperEve {
             sinr: Regression::new(first.he * first.sa, per_block),
+            rate: LmmseRate::default(),
             det: Detection::default(),
             inv: zf_inverse(first.he * first.sa),
             sig2: sig2(gamma),
         }
     }
+    /// Start a block (`fading`: as [`Bob::begin_block`]).
     #[inline(always)]
-    pub fn begin_block(&mut self, b: &Block) {
+    pub fn begin_block(&mut self, b: &Block, fading: bool) {
         self.inv = zf_inverse(b.he * b.sa);
         self.sinr.begin_block(b.he * b.sa);
+        if fading {
+            let (c, n) = eve_signal_noise(b);
+            self.rate.begin_block(c, n);
+            self.sig2 = sig2(self.rate.gamma);
+        }
     }
     #[inline(always)]
     pub fn observe(
@@ -145,8 +197,12 @@ impl PaperEve {
         e: &Emitted,
         r: &Received,
         fa: Option<(Modulation, &[Complex64], bool)>,
+        fading: bool,
     ) {
         self.sinr.push(r.ye2, e.s);
+        if fading {
+            self.rate.push(r.ye2, e.s);
+        }
         if let Some((m, points, mi)) = fa {
             let re = r.ye2 * self.inv;
             self.det.decide(m, re, e.bits);
@@ -223,17 +279,23 @@ impl JointEveRx {
 }
 
 impl Bob {
-    /// Close a block of `bits` bits.
-    pub fn end_block(&mut self, bits: u64) {
+    /// Close a block of `len` symbols and `bits` bits (`fading`: the rate monitor too).
+    pub fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
         self.sinr.end_block();
+        if fading {
+            self.rate.mse.end_block(len, self.rate.gamma);
+        }
         self.det.end_block(bits, bits > 0);
     }
 }
 
 impl PaperEve {
-    /// Close a block of `bits` bits.
-    pub fn end_block(&mut self, bits: u64) {
+    /// Close a block of `len` symbols and `bits` bits (`fading`: the rate monitor too).
+    pub fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
         self.sinr.end_block();
+        if fading {
+            self.rate.mse.end_block(len, self.rate.gamma);
+        }
         self.det.end_block(bits, bits > 0);
     }
 }
