@@ -82,6 +82,9 @@ pub struct Validation {
     /// z of the pooled differences sum_n (gamma^_n - gamma_n) / sqrt(sum_n se_n^2).
     pub pooled_z_gamma_b: f64,
     pub pooled_z_gamma_e: f64,
+    /// Under fading: the same pooled z of E log2(1 + gamma_B) and E log2(1 + gamma_E).
+    pub pooled_z_rate_b: Option<f64>,
+    pub pooled_z_rate_e: Option<f64>,
     /// Pooled relative errors |sum_n (gamma^_n - gamma_n)| / sum_n gamma_n (information only).
     pub rel_err_gamma_b: f64,
     pub rel_err_gamma_e: f64,
@@ -214,6 +217,8 @@ pub fn validate_report(
     let mut tests: Vec<Test> = Vec::new();
     let mut failures = Vec::new();
     let (mut pool_b, mut pool_e) = (Pool::default(), Pool::default());
+    let (mut pool_rb, mut pool_re) = (Pool::default(), Pool::default());
+    let mut rates_pooled = false;
     let (mut silent, mut max_z) = (0, (0.0f64, 0usize, "gamma_b"));
     // The closed forms of the simulated world: Eve at her true position, Bob's
     // residual, Rician fading (then the exact F test, which needs a channel
@@ -260,6 +265,17 @@ pub fn validate_report(
                 max_z = (z, n, "gamma_e");
             }
         }
+        if let Some(f) = &fading {
+            if let (Some(eb), Some(sb), false) = (r.rate_b_empirical, r.rate_b_stderr, r.silent_bob)
+            {
+                pool_rb.add(eb, f.rates.bob, sb);
+                rates_pooled = true;
+            }
+            if let (Some(ee), Some(se), false) = (r.rate_e_empirical, r.rate_e_stderr, r.silent_eve)
+            {
+                pool_re.add(ee, f.rates.eve, se);
+            }
+        }
         match &fading {
             Some(f) => fading_tests(r, f, df, n, &mut tests),
             None => slot_tests(r, gb, ge, df, n, &mut tests),
@@ -267,6 +283,11 @@ pub fn validate_report(
     }
     let n = sched.len();
     let (zb, ze) = (pool_b.z(), pool_e.z());
+    let (zrb, zre) = (pool_rb.z(), pool_re.z());
+    if rates_pooled {
+        tests.push((t_two_sided_tail(zrb, df), n, "rate_b_pooled"));
+        tests.push((t_two_sided_tail(zre, df), n, "rate_e_pooled"));
+    }
     tests.push((t_two_sided_tail(zb, df), n, "gamma_b_pooled"));
     tests.push((t_two_sided_tail(ze, df), n, "gamma_e_pooled"));
     let rule = FamilyRule::bonferroni(criteria.family_alpha, tests.len(), df);
@@ -294,6 +315,8 @@ pub fn validate_report(
         max_abs_z_quantity: max_z.2.to_string(),
         pooled_z_gamma_b: zb,
         pooled_z_gamma_e: ze,
+        pooled_z_rate_b: rates_pooled.then_some(zrb),
+        pooled_z_rate_e: rates_pooled.then_some(zre),
         rel_err_gamma_b: pool_b.rel(),
         rel_err_gamma_e: pool_e.rel(),
         silent_excluded: silent,
