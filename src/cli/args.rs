@@ -313,10 +313,10 @@ pub struct ImpairmentArgs {
     #[arg(long = "eve-true-xy", value_name = "X,Y", allow_hyphen_values = true)]
     pub eve_true_xy: Option<String>,
     /// Rician K-factor (dB, >= -20, or inf = pure LoS) of the simulated air-to-ground links; overrides channel.rician_k_db.
-    #[arg(long = "rician-k-db", value_name = "DB", allow_negative_numbers = true)]
+    #[arg(long = "rician-k-db", value_name = "DB", allow_hyphen_values = true)]
     pub rician_k_db: Option<f64>,
     /// Secrecy-outage target rate (bit/s/Hz, >= 0; default: each slot's designed rate); overrides simulation.target_rate.
-    #[arg(long = "target-rate", value_name = "R")]
+    #[arg(long = "target-rate", value_name = "R", allow_hyphen_values = true)]
     pub target_rate: Option<f64>,
     /// Simulate Eve, per slot, at that slot's worst point of the geometry.eve_uncertainty_m disk (the point nearest to the UAV). Sets geometry.eve_at_worst_point.
     #[arg(long = "eve-at-worst-point")]

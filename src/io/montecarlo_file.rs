@@ -34,6 +34,16 @@ fn write_impairments(mc: &Group, imp: &Impairments) -> Result<()> {
         put_f64_attr(mc, "eve_true_y_m", y)?;
     }
     put_f64_attr(mc, "eve_uncertainty_m", imp.eve_uncertainty_m)?;
+    // Rician K (linear and dB) only under fading: absent = pure LoS.
+    if let Some(k) = imp.rician_k {
+        put_f64_attr(mc, "rician_k", k)?;
+        if k > 0.0 {
+            put_f64_attr(mc, "rician_k_db", 10.0 * k.log10())?;
+        }
+    }
+    if let Some(t) = imp.target_rate {
+        put_f64_attr(mc, "target_rate", t)?;
+    }
     put_u64_attr(mc, "eve_at_worst_point", u64::from(imp.eve_at_worst_point))?;
     let what = if imp.is_ideal() {
         "none: the simulated world is the paper's".to_string()
