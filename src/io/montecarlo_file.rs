@@ -55,7 +55,7 @@ fn write_impairments(mc: &Group, imp: &Impairments) -> Result<()> {
 }
 
 /// Said in every output: the impairments change the simulation, not the design.
-pub const DESIGN_NOTE: &str = "the solver designs on the paper's ideal model (pure LoS, perfect AN cancellation, Eve at geometry.eve_xy_m); the impairments change only what is simulated and evaluated: asr_ideal is the design's promise, asr_analytic and the estimates are in the simulated world";
+pub const DESIGN_NOTE: &str = "the solver designs on the paper's ideal model (pure LoS without small-scale fading, perfect AN cancellation, Eve at geometry.eve_xy_m); the impairments change only what is simulated and evaluated: asr_ideal is the design's promise, asr_analytic and the estimates are in the simulated world";
 
 /// Write one scheme's Monte-Carlo report into `<g>/montecarlo`.
 pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {

@@ -170,14 +170,13 @@ fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
 ) {
     let m = plan.modulation;
     let (mut bob, mut eve, mut joint) = (rx.bob, rx.eve, rx.joint);
-    let fading = !C::SLOT_CONSTANT;
     for k in 0..len {
         let e: Emitted = src.emit(rng);
         let y: Received = ch.transmit(b, &e, rng);
         let fa = FA.then_some((m, points, done + k < plan.mi_symbols));
-        bob.observe(&e, &y, fa, fading);
+        bob.observe(&e, &y, fa);
         if plan.baseline {
-            eve.observe(&e, &y, fa, fading);
+            eve.observe(&e, &y, fa);
         }
         if plan.joint {
             joint.observe(&e, &y, fa);

@@ -9,6 +9,7 @@ use super::monitor::{BlockMse, Regression};
 use super::source::Emitted;
 use crate::model::SlotLink;
 use crate::model::impairments::sinr_bob_residual;
+use crate::sim::estimators::RegressionAcc;
 use crate::sim::joint_eve::{JointEve, lmmse_combiner};
 use crate::sim::modulation::{Modulation, mi_sample};
 use num_complex::Complex64;
@@ -28,14 +29,19 @@ fn zf_inverse(c: Complex64) -> Complex64 {
 }
 
 /// The per-block LMMSE rate monitor of a single-sample receiver under fading
-/// (docs/statistics.md "Block estimators under fading"): per symbol the error
-/// |w^* y - s|^2 of the LMMSE estimate given the block's coefficient and its
-/// known noise-plus-interference variance; per block psi(M) - ln S.
+/// (docs/statistics.md "Block estimators under fading"): the error sum
+/// S = sum |w^* y - s|^2 of the LMMSE estimate given the block's coefficient c
+/// and its known noise-plus-interference variance N, and psi(M) - ln S per block.
+/// With y = c s + n and e = a s + b n (a = -N/D, b = c^*/D, D = |c|^2 + N),
+/// S = a^2 sum|s|^2 + |b|^2 sum|n|^2 + 2 a Re(b sum n s^*): exactly the block's
+/// regression sums centred at c, so no work per symbol.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct LmmseRate {
     pub mse: BlockMse,
-    /// conj(w) = conj(c) / (|c|^2 + N).
-    wc: Complex64,
+    /// a = -N / D.
+    a: f64,
+    /// b = c^* / D.
+    b: Complex64,
     /// The block's true SINR |c|^2 / N.
     pub gamma: f64,
 }
@@ -45,13 +51,20 @@ impl LmmseRate {
     #[inline(always)]
     fn begin_block(&mut self, c: Complex64, n: f64) {
         let p = c.norm_sqr();
-        self.wc = c.conj() / (p + n);
+        let d = p + n;
+        self.a = -n / d;
+        self.b = c.conj() / d;
         self.gamma = p / n;
-        self.mse.begin_block();
     }
-    #[inline(always)]
-    fn push(&mut self, y: Complex64, s: Complex64) {
-        self.mse.push((self.wc * y - s).norm_sqr());
+    /// Close a block from its regression sums centred at c (`acc`).
+    #[inline]
+    fn end_block(&mut self, acc: &RegressionAcc) {
+        let s = self.a * self.a * acc.sss
+            + self.b.norm_sqr() * acc.syy
+            + 2.0 * self.a * (self.b * acc.sys).re;
+        self.mse.begin_block();
+        self.mse.push(s.max(0.0));
+        self.mse.end_block(acc.n, self.gamma);
     }
 }
 
@@ -138,13 +151,9 @@ impl Bob {
         e: &Emitted,
         r: &Received,
         fa: Option<(Modulation, &[Complex64], bool)>,
-        fading: bool,
     ) {
         let yb = r.yb - self.an * e.z;
         self.sinr.push(yb, e.s);
-        if fading {
-            self.rate.push(yb, e.s);
-        }
         if let Some((m, points, mi)) = fa {
             let rb = yb * self.inv;
             self.det.decide(m, rb, e.bits);
@@ -197,12 +206,8 @@ impl PaperEve {
         e: &Emitted,
         r: &Received,
         fa: Option<(Modulation, &[Complex64], bool)>,
-        fading: bool,
     ) {
         self.sinr.push(r.ye2, e.s);
-        if fading {
-            self.rate.push(r.ye2, e.s);
-        }
         if let Some((m, points, mi)) = fa {
             let re = r.ye2 * self.inv;
             self.det.decide(m, re, e.bits);
@@ -281,10 +286,11 @@ impl JointEveRx {
 impl Bob {
     /// Close a block of `len` symbols and `bits` bits (`fading`: the rate monitor too).
     pub fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
-        self.sinr.end_block();
         if fading {
-            self.rate.mse.end_block(len, self.rate.gamma);
+            debug_assert_eq!(self.sinr.acc.n, len);
+            self.rate.end_block(&self.sinr.acc);
         }
+        self.sinr.end_block();
         self.det.end_block(bits, bits > 0);
     }
 }
@@ -292,10 +298,11 @@ impl Bob {
 impl PaperEve {
     /// Close a block of `len` symbols and `bits` bits (`fading`: the rate monitor too).
     pub fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
-        self.sinr.end_block();
         if fading {
-            self.rate.mse.end_block(len, self.rate.gamma);
+            debug_assert_eq!(self.sinr.acc.n, len);
+            self.rate.end_block(&self.sinr.acc);
         }
+        self.sinr.end_block();
         self.det.end_block(bits, bits > 0);
     }
 }
