@@ -41,11 +41,17 @@ fn eve_power() -> CustomMetric {
 }
 
 fn run(m: Modulation) -> SimReport {
+    run_with(m, None)
+}
+
+/// `rician_k`: the linear K-factor of the fading columns (None = LoS).
+fn run_with(m: Modulation, rician_k: Option<f64>) -> SimReport {
     let sys = paper_system();
     let sched = truncate(&varied(&sys), 6);
     let mut cfg = config(20_000);
     cfg.batches = 20;
     cfg.modulation = m;
+    cfg.impairments.rician_k = rician_k;
     simulate_schedule_with(&sys, &sched, &cfg, None, &[eve_power()]).unwrap()
 }
 
@@ -82,11 +88,15 @@ fn json_keys_and_hdf5_datasets_are_the_metric_names() {
     expect.extend(custom_columns());
     let dir = tempfile::tempdir().unwrap();
     let mut in_hdf5 = BTreeSet::new();
-    for (k, m) in [Modulation::Gaussian, Modulation::Qpsk]
-        .into_iter()
-        .enumerate()
+    for (k, (m, rician_k)) in [
+        (Modulation::Gaussian, None),
+        (Modulation::Qpsk, None),
+        (Modulation::Gaussian, Some(4.0)),
+    ]
+    .into_iter()
+    .enumerate()
     {
-        let r = run(m);
+        let r = run_with(m, rician_k);
         let v = serde_json::to_value(&r.per_slot[0]).unwrap();
         let keys: BTreeSet<String> = v
             .as_object()
@@ -114,8 +124,8 @@ fn json_keys_and_hdf5_datasets_are_the_metric_names() {
             }
         }
     }
-    // Every declared column is written by one of the two runs (QPSK: BER and MI;
-    // Gaussian: the joint Eve's estimates).
+    // Every declared column is written by one of the three runs (QPSK: BER and
+    // MI; Gaussian: the joint Eve's estimates; fading: the rate z and outage).
     assert_eq!(in_hdf5, expect, "HDF5 datasets");
 }
 
