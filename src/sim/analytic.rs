@@ -176,4 +176,25 @@ mod tests {
         assert_eq!(a.to_bits(), r.asr_analytic.to_bits());
         assert!(a != r.asr_ideal);
     }
+
+    /// The same under Rician fading (one rule per run in both).
+    #[test]
+    fn asr_analytic_is_the_simulators_under_fading() {
+        let mut sc = Scenario::paper();
+        sc.channel.rician_k_db = Some(6.0);
+        sc.bob.an_residual_db = Some(-30.0);
+        sc.validate().unwrap();
+        let sys = sc.system().unwrap();
+        let traj: Vec<_> = baseline_trajectory(&sys).into_iter().step_by(25).collect();
+        let sched = Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, 0.6);
+        let cfg = SimConfig {
+            trials: 300,
+            batches: 2,
+            ..SimConfig::from_scenario(&sc)
+        };
+        let r = simulate_schedule(&sys, &sched, &cfg, None).unwrap();
+        let a = asr_analytic(&sys, &sched, &cfg.impairments);
+        assert_eq!(a.to_bits(), r.asr_analytic.to_bits());
+        assert!(a < r.asr_ideal);
+    }
 }
