@@ -2,21 +2,16 @@
 //! index-ordered reduction into the report.
 
 use super::analytic::{fading_rule, simulated_link};
-use super::chain::channel::{Channel, LosChannel};
-use super::chain::fading::RicianChannel;
-use super::chain::monitor::ItemOut;
-use super::chain::receiver::Bob;
-use super::chain::{ItemPlan, run_item};
+use super::chain::items::{Run, run_channels};
 use super::metrics::CustomMetric;
 use super::modulation::Modulation;
 use super::reduce::{SlotContext, reduce_custom, reduce_slot};
 use super::report::assemble;
 pub use super::report::{SimReport, SlotResult};
-use super::rng::item_rng;
 use crate::error::{Error, Result};
 use crate::model::eve_region::worst_case_asr;
 use crate::model::link::g2g_mean_gain;
-use crate::model::{Schedule, SlotLink, System, distance};
+use crate::model::{Schedule, System, distance};
 use crate::scenario::Impairments;
 use crate::scenario::Scenario;
 use rayon::prelude::*;
@@ -244,72 +239,6 @@ pub fn simulate_schedule(
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<SimReport> {
     simulate_schedule_with(sys, sched, cfg, progress, &[])
-}
-
-/// Everything the work items of one run share.
-struct Run<'a> {
-    cfg: &'a SimConfig,
-    links: &'a [SlotLink],
-    /// Per slot: the secrecy-outage target (bit/s/Hz).
-    targets: &'a [f64],
-    custom: &'a [CustomMetric],
-    progress: Option<&'a (dyn Fn(u64) + Sync)>,
-}
-
-impl Run<'_> {
-    /// Every (slot, batch) work item over the slots' `channels`, in index order.
-    fn items<C: Channel>(&self, channels: &[C]) -> Vec<ItemOut> {
-        let cfg = self.cfg;
-        let nb = cfg.batches as usize;
-        let (per, extra) = (cfg.trials / nb as u64, cfg.trials % nb as u64);
-        let rho = cfg.impairments.an_residual;
-        (0..channels.len() * nb)
-            .into_par_iter()
-            .map(|i| {
-                let (slot, batch) = (i / nb, i % nb);
-                let plan = ItemPlan {
-                    symbols: per + u64::from((batch as u64) < extra),
-                    coherence: cfg.coherence_symbols,
-                    modulation: cfg.modulation,
-                    baseline: cfg.eve.baseline(),
-                    joint: cfg.eve.joint(),
-                    mi_symbols: cfg.mi_symbols_per_batch,
-                    gamma_b: Bob::analytic_sinr(&self.links[slot], rho),
-                    an_keep: 1.0 - rho.sqrt(),
-                    gamma_e: self.links[slot].sinr_eve(),
-                    an_residual: rho,
-                    target_rate: self.targets[slot],
-                };
-                let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, batch as u64);
-                let mut mons: Vec<_> = self.custom.iter().map(|c| (c.monitor)()).collect();
-                let out = run_item(&channels[slot], &plan, &mut mons, &mut rng);
-                if let Some(p) = self.progress {
-                    p(plan.symbols);
-                }
-                out
-            })
-            .collect()
-    }
-}
-
-/// The LoS channel of every slot, or with a K-factor the Rician one (the LoS
-/// path is the paper's exactly), and their work items.
-fn run_channels(run: &Run, systems: &[System], sched: &Schedule) -> Vec<ItemOut> {
-    let cfg = run.cfg;
-    let (fc, g2g) = (cfg.carrier_hz, cfg.g2g_scale);
-    let n = sched.len();
-    match cfg.impairments.rician_k {
-        None => run.items(
-            &(0..n)
-                .map(|k| LosChannel::new(&systems[k], sched, k, fc, g2g))
-                .collect::<Vec<_>>(),
-        ),
-        Some(kf) => run.items(
-            &(0..n)
-                .map(|k| RicianChannel::new(&systems[k], sched, k, fc, g2g, kf))
-                .collect::<Vec<_>>(),
-        ),
-    }
 }
 
 /// [`simulate_schedule`] with custom metrics run beside the declared ones.

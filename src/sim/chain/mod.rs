@@ -12,6 +12,7 @@
 
 pub mod channel;
 pub mod fading;
+pub mod items;
 pub mod monitor;
 pub mod receiver;
 pub mod source;

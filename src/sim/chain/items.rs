@@ -1,0 +1,80 @@
+//! Every (slot, batch) work item of one run, over the slots' channels: the LoS
+//! channel of the paper, or the Rician one when the run has a K-factor
+//! (docs/extending-sim.md; the runner in `sim::runner` reduces them).
+
+use super::channel::{Channel, LosChannel};
+use super::fading::RicianChannel;
+use super::monitor::ItemOut;
+use super::receiver::Bob;
+use super::{ItemPlan, run_item};
+use crate::model::{Schedule, SlotLink, System};
+use crate::sim::metrics::CustomMetric;
+use crate::sim::rng::item_rng;
+use crate::sim::runner::SimConfig;
+use rayon::prelude::*;
+
+/// Everything the work items of one run share.
+pub struct Run<'a> {
+    pub cfg: &'a SimConfig,
+    pub links: &'a [SlotLink],
+    /// Per slot: the secrecy-outage target (bit/s/Hz).
+    pub targets: &'a [f64],
+    pub custom: &'a [CustomMetric],
+    pub progress: Option<&'a (dyn Fn(u64) + Sync)>,
+}
+
+impl Run<'_> {
+    /// Every (slot, batch) work item over the slots' `channels`, in index order.
+    fn items<C: Channel>(&self, channels: &[C]) -> Vec<ItemOut> {
+        let cfg = self.cfg;
+        let nb = cfg.batches as usize;
+        let (per, extra) = (cfg.trials / nb as u64, cfg.trials % nb as u64);
+        let rho = cfg.impairments.an_residual;
+        (0..channels.len() * nb)
+            .into_par_iter()
+            .map(|i| {
+                let (slot, batch) = (i / nb, i % nb);
+                let plan = ItemPlan {
+                    symbols: per + u64::from((batch as u64) < extra),
+                    coherence: cfg.coherence_symbols,
+                    modulation: cfg.modulation,
+                    baseline: cfg.eve.baseline(),
+                    joint: cfg.eve.joint(),
+                    mi_symbols: cfg.mi_symbols_per_batch,
+                    gamma_b: Bob::analytic_sinr(&self.links[slot], rho),
+                    an_keep: 1.0 - rho.sqrt(),
+                    gamma_e: self.links[slot].sinr_eve(),
+                    an_residual: rho,
+                    target_rate: self.targets[slot],
+                };
+                let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, batch as u64);
+                let mut mons: Vec<_> = self.custom.iter().map(|c| (c.monitor)()).collect();
+                let out = run_item(&channels[slot], &plan, &mut mons, &mut rng);
+                if let Some(p) = self.progress {
+                    p(plan.symbols);
+                }
+                out
+            })
+            .collect()
+    }
+}
+
+/// The LoS channel of every slot, or with a K-factor the Rician one (the LoS
+/// path is the paper's exactly), and their work items.
+pub fn run_channels(run: &Run, systems: &[System], sched: &Schedule) -> Vec<ItemOut> {
+    let cfg = run.cfg;
+    let (fc, g2g) = (cfg.carrier_hz, cfg.g2g_scale);
+    let n = sched.len();
+    match cfg.impairments.rician_k {
+        None => run.items(
+            &(0..n)
+                .map(|k| LosChannel::new(&systems[k], sched, k, fc, g2g))
+                .collect::<Vec<_>>(),
+        ),
+        Some(kf) => run.items(
+            &(0..n)
+                .map(|k| RicianChannel::new(&systems[k], sched, k, fc, g2g, kf))
+                .collect::<Vec<_>>(),
+        ),
+    }
+}
