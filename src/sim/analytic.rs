@@ -129,6 +129,12 @@ pub fn joint_eve_rate_fading(_rule: &RicianRule, _link: &SlotLink, _mean_g: f64)
     None
 }
 
+/// F2: the single call site of `model::joint_eve_fading::ergodic_joint_eve_sinr(rule,
+/// link, mean_g)` (her E gamma_J under Rician fading); None until it lands.
+pub fn joint_eve_sinr_fading(_rule: &RicianRule, _link: &SlotLink, _mean_g: f64) -> Option<f64> {
+    None
+}
+
 /// The link of slot `n` in the simulated world: Eve at her true (or per-slot
 /// worst) position, the schedule as designed.
 pub fn simulated_link(design: &System, sched: &Schedule, imp: &Impairments, n: usize) -> SlotLink {

@@ -2,7 +2,8 @@
 //! (docs/statistics.md: silent slots, the signed secrecy rate, finite alphabets).
 
 use super::analytic::{
-    SlotAnalytic, joint_eve_rate_fading, log2_1p, slot_analytic, slot_outage_analytic,
+    SlotAnalytic, joint_eve_rate_fading, joint_eve_sinr_fading, log2_1p, slot_analytic,
+    slot_outage_analytic,
 };
 use super::chain::monitor::{BlockMse, ItemOut, Regression};
 use super::chain::receiver::{Bob, JointEveRx};
@@ -119,7 +120,10 @@ fn joint_analytic(ctx: &SlotContext) -> (Option<f64>, Option<f64>) {
             let je = JointEveRx::analytic(ctx.link, ctx.mean_g);
             (Some(je.ergodic_sinr()), Some(je.ergodic_rate()))
         }
-        Some(rule) => (None, joint_eve_rate_fading(rule, ctx.link, ctx.mean_g)),
+        Some(rule) => (
+            joint_eve_sinr_fading(rule, ctx.link, ctx.mean_g),
+            joint_eve_rate_fading(rule, ctx.link, ctx.mean_g),
+        ),
     }
 }
 

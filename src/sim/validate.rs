@@ -164,9 +164,11 @@ fn fading_tests(r: &SlotResult, an: &FadingForms, df: f64, n: usize, out: &mut V
     if !r.silent_eve {
         t(r.gamma_e_empirical, r.gamma_e_stderr, an.gamma_e, "gamma_e");
         t(r.rate_e_empirical, r.rate_e_stderr, an.rates.eve, "rate_e");
-        // The joint Eve's rate z, once her fading closed form exists (F2).
-        if let Some(z) = r.rate_j_z {
-            out.push((t_two_sided_tail(z, df), n, "rate_j"));
+        // The joint Eve's z-scores, once her fading closed forms exist (F2).
+        for (name, z) in [("gamma_j", r.gamma_j_z), ("rate_j", r.rate_j_z)] {
+            if let Some(z) = z {
+                out.push((t_two_sided_tail(z, df), n, name));
+            }
         }
     }
 }
