@@ -4,10 +4,12 @@
 //! (docs/statistics.md, docs/joint-eve.md, docs/extending-sim.md).
 
 use super::channel::{Block, Received};
+use super::fading::{bob_signal_noise, eve_signal_noise};
 use super::monitor::{BlockMse, Regression};
 use super::source::Emitted;
 use crate::model::SlotLink;
 use crate::model::impairments::sinr_bob_residual;
+use crate::sim::estimators::RegressionAcc;
 use crate::sim::joint_eve::{JointEve, lmmse_combiner};
 use crate::sim::modulation::{Modulation, mi_sample};
 use num_complex::Complex64;
@@ -23,6 +25,46 @@ fn zf_inverse(c: Complex64) -> Complex64 {
         c.inv()
     } else {
         Complex64::new(1.0, 0.0)
+    }
+}
+
+/// The per-block LMMSE rate monitor of a single-sample receiver under fading
+/// (docs/statistics.md "Block estimators under fading"): the error sum
+/// S = sum |w^* y - s|^2 of the LMMSE estimate given the block's coefficient c
+/// and its known noise-plus-interference variance N, and psi(M) - ln S per block.
+/// With y = c s + n and e = a s + b n (a = -N/D, b = c^*/D, D = |c|^2 + N),
+/// S = a^2 sum|s|^2 + |b|^2 sum|n|^2 + 2 a Re(b sum n s^*): exactly the block's
+/// regression sums centred at c, so no work per symbol.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LmmseRate {
+    pub mse: BlockMse,
+    /// a = -N / D.
+    a: f64,
+    /// b = c^* / D.
+    b: Complex64,
+    /// The block's true SINR |c|^2 / N.
+    pub gamma: f64,
+}
+
+impl LmmseRate {
+    /// Start a block with signal coefficient `c` and noise-plus-interference `n`.
+    #[inline(always)]
+    fn begin_block(&mut self, c: Complex64, n: f64) {
+        let p = c.norm_sqr();
+        let d = p + n;
+        self.a = -n / d;
+        self.b = c.conj() / d;
+        self.gamma = p / n;
+    }
+    /// Close a block from its regression sums centred at c (`acc`).
+    #[inline]
+    fn end_block(&mut self, acc: &RegressionAcc) {
+        let s = self.a * self.a * acc.sss
+            + self.b.norm_sqr() * acc.syy
+            + 2.0 * self.a * (self.b * acc.sys).re;
+        self.mse.begin_block();
+        self.mse.push(s.max(0.0));
+        self.mse.end_block(acc.n, self.gamma);
     }
 }
 
@@ -62,6 +104,8 @@ impl Detection {
 #[derive(Debug, Clone, Copy)]
 pub struct Bob {
     pub sinr: Regression,
+    /// Under fading only (per-block mode): the LMMSE rate monitor.
+    pub rate: LmmseRate,
     pub det: Detection,
     an: Complex64,
     inv: Complex64,
@@ -81,17 +125,25 @@ impl Bob {
     pub fn new(first: &Block, gamma: f64, keep: f64, per_block: bool) -> Self {
         Bob {
             sinr: Regression::new(first.hb * first.sa, per_block),
+            rate: LmmseRate::default(),
             det: Detection::default(),
             an: first.bob_an() * keep,
             inv: zf_inverse(first.hb * first.sa),
             sig2: sig2(gamma),
         }
     }
+    /// Start a block; `fading`: also the LMMSE rate monitor and the MI noise
+    /// variance from the block's own SINR.
     #[inline(always)]
-    pub fn begin_block(&mut self, b: &Block, keep: f64) {
+    pub fn begin_block(&mut self, b: &Block, keep: f64, fading: bool) {
         self.an = b.bob_an() * keep;
         self.inv = zf_inverse(b.hb * b.sa);
         self.sinr.begin_block(b.hb * b.sa);
+        if fading {
+            let (c, n) = bob_signal_noise(b, keep);
+            self.rate.begin_block(c, n);
+            self.sig2 = sig2(self.rate.gamma);
+        }
     }
     #[inline(always)]
     pub fn observe(
@@ -116,6 +168,8 @@ impl Bob {
 #[derive(Debug, Clone, Copy)]
 pub struct PaperEve {
     pub sinr: Regression,
+    /// Under fading only (per-block mode): the LMMSE rate monitor.
+    pub rate: LmmseRate,
     pub det: Detection,
     inv: Complex64,
     sig2: f64,
@@ -129,15 +183,22 @@ impl PaperEve {
     pub fn new(first: &Block, gamma: f64, per_block: bool) -> Self {
         PaperEve {
             sinr: Regression::new(first.he * first.sa, per_block),
+            rate: LmmseRate::default(),
             det: Detection::default(),
             inv: zf_inverse(first.he * first.sa),
             sig2: sig2(gamma),
         }
     }
+    /// Start a block (`fading`: as [`Bob::begin_block`]).
     #[inline(always)]
-    pub fn begin_block(&mut self, b: &Block) {
+    pub fn begin_block(&mut self, b: &Block, fading: bool) {
         self.inv = zf_inverse(b.he * b.sa);
         self.sinr.begin_block(b.he * b.sa);
+        if fading {
+            let (c, n) = eve_signal_noise(b);
+            self.rate.begin_block(c, n);
+            self.sig2 = sig2(self.rate.gamma);
+        }
     }
     #[inline(always)]
     pub fn observe(
@@ -223,16 +284,24 @@ impl JointEveRx {
 }
 
 impl Bob {
-    /// Close a block of `bits` bits.
-    pub fn end_block(&mut self, bits: u64) {
+    /// Close a block of `len` symbols and `bits` bits (`fading`: the rate monitor too).
+    pub fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
+        if fading {
+            debug_assert_eq!(self.sinr.acc.n, len);
+            self.rate.end_block(&self.sinr.acc);
+        }
         self.sinr.end_block();
         self.det.end_block(bits, bits > 0);
     }
 }
 
 impl PaperEve {
-    /// Close a block of `bits` bits.
-    pub fn end_block(&mut self, bits: u64) {
+    /// Close a block of `len` symbols and `bits` bits (`fading`: the rate monitor too).
+    pub fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
+        if fading {
+            debug_assert_eq!(self.sinr.acc.n, len);
+            self.rate.end_block(&self.sinr.acc);
+        }
         self.sinr.end_block();
         self.det.end_block(bits, bits > 0);
     }
