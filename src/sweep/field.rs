@@ -35,9 +35,16 @@ pub const OPTIONAL_FIELDS: &[OptionalField] = &[
         absent: "Eve where the design put her (geometry.eve_xy_m)",
         pair_default: Some("geometry.eve_xy_m"),
     },
-    // Issue 10, at merge (one line each):
-    // OptionalField { name: "channel.rician_k_db", absent: "pure LoS (the same as inf)", pair_default: None },
-    // OptionalField { name: "simulation.target_rate", absent: "each slot's design rate", pair_default: None },
+    OptionalField {
+        name: "channel.rician_k_db",
+        absent: "pure LoS (the same as inf)",
+        pair_default: None,
+    },
+    OptionalField {
+        name: "simulation.target_rate",
+        absent: "each slot's design rate",
+        pair_default: None,
+    },
 ];
 
 /// Scenario fields (or whole `[sections]`) the solver never reads: they change
@@ -49,7 +56,7 @@ pub const SIMULATION_ONLY: &[&str] = &[
     "geometry.eve_true_xy_m",
     "geometry.eve_at_worst_point",
     "channel.carrier_hz",
-    // Issue 10, at merge: "channel.rician_k_db" (simulation.target_rate is in "simulation").
+    "channel.rician_k_db",
 ];
 
 /// Whether `field` (dotted, pair components included) is simulation-only.
