@@ -4,6 +4,7 @@ use crate::error::{Error, Result};
 use crate::io::results::read_stored_scenario;
 use crate::io::{Overrides, load_scenario};
 use crate::scenario::Scenario;
+use crate::scenario::impairments::AnCancellation;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 
@@ -268,6 +269,13 @@ pub enum ModulationArg {
     Qam16,
 }
 
+/// Bob's AN cancellation (`--an-cancellation`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AnCancellationArg {
+    Perfect,
+    Estimated,
+}
+
 /// Monte-Carlo options shared by `simulate` and `validate`.
 #[derive(Debug, Args, Clone)]
 pub struct MonteCarloArgs {
@@ -309,6 +317,10 @@ pub struct ImpairmentArgs {
         allow_negative_numbers = true
     )]
     pub an_residual_db: Option<f64>,
+    /// Bob's AN cancellation: perfect (the paper) or estimated (least squares per
+    /// coherence block of simulation.coherence_symbols). Overrides bob.an_cancellation.
+    #[arg(long = "an-cancellation", value_enum, value_name = "MODE")]
+    pub an_cancellation: Option<AnCancellationArg>,
     /// Where Eve really is, "X,Y" (m); the design keeps geometry.eve_xy_m. Overrides geometry.eve_true_xy_m.
     #[arg(long = "eve-true-xy", value_name = "X,Y", allow_hyphen_values = true)]
     pub eve_true_xy: Option<String>,
@@ -324,6 +336,14 @@ impl ImpairmentArgs {
             sc.bob.an_residual_db = Some(r);
             sc.validate()
                 .map_err(|e| Error::input("--an-residual-db", e.to_string()))?;
+        }
+        if let Some(m) = self.an_cancellation {
+            sc.bob.an_cancellation = match m {
+                AnCancellationArg::Perfect => AnCancellation::Perfect,
+                AnCancellationArg::Estimated => AnCancellation::Estimated,
+            };
+            sc.validate()
+                .map_err(|e| Error::input("--an-cancellation", e.to_string()))?;
         }
         if let Some(t) = &self.eve_true_xy {
             let bad = || {

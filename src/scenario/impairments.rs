@@ -6,6 +6,7 @@ use super::Scenario;
 use super::limits::{self, position};
 use crate::error::{Error, Result};
 use crate::model::eve_region::worst_case_eve_position;
+use crate::model::impairments::LsBlock;
 use crate::model::units::{db_to_linear, dbm_to_watt};
 use crate::model::{Point, System, distance};
 use serde::{Deserialize, Serialize};
@@ -18,10 +19,37 @@ pub struct BobSettings {
     /// absent = perfect cancellation).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub an_residual_db: Option<f64>,
+    /// How Bob removes his AN: with the true coefficient ("perfect", default) or
+    /// with its least-squares estimate per coherence block ("estimated",
+    /// docs/impairments.md section 2).
+    #[serde(skip_serializing_if = "AnCancellation::is_perfect")]
+    pub an_cancellation: AnCancellation,
+}
+
+/// Bob's AN cancellation (`bob.an_cancellation`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum AnCancellation {
+    /// Bob subtracts his AN with the true composite coefficient (the paper).
+    #[default]
+    Perfect,
+    /// Bob subtracts `c_hat z`, `c_hat` the least-squares estimate from the same
+    /// coherence block (docs/impairments.md eqs. (I3)-(I6)).
+    Estimated,
+}
+
+impl AnCancellation {
+    /// True for the paper's perfect cancellation.
+    pub fn is_perfect(&self) -> bool {
+        *self == AnCancellation::Perfect
+    }
 }
 
 /// Largest accepted `bob.an_residual_db` (dB): a residual above the AN itself is not a residual.
 pub const MAX_AN_RESIDUAL_DB: f64 = 0.0;
+
+/// Smallest coherence block (symbols) for LS-estimated cancellation (docs/impairments.md (I3)).
+pub const MIN_LS_BLOCK_SYMBOLS: u64 = 2;
 
 /// The impairments of the simulated world, in linear units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
@@ -36,6 +64,10 @@ pub struct Impairments {
     /// Eve simulated, per slot, at the disk's point nearest to the UAV (the
     /// worst case of docs/robust-eve.md section 2).
     pub eve_at_worst_point: bool,
+    /// Bob's AN cancellation; with `Estimated`, `ls_block_symbols` is its block L.
+    pub an_cancellation: AnCancellation,
+    /// L: symbols per coherence block of the LS estimate (`simulation.coherence_symbols`).
+    pub ls_block_symbols: u64,
 }
 
 impl Impairments {
@@ -45,11 +77,24 @@ impl Impairments {
         eve_true_xy_m: None,
         eve_uncertainty_m: 0.0,
         eve_at_worst_point: false,
+        an_cancellation: AnCancellation::Perfect,
+        ls_block_symbols: 0,
     };
 
     /// True when the simulated world is the paper's.
     pub fn is_ideal(&self) -> bool {
-        self.an_residual == 0.0 && self.eve_true_xy_m.is_none() && !self.eve_at_worst_point
+        self.an_residual == 0.0
+            && self.eve_true_xy_m.is_none()
+            && !self.eve_at_worst_point
+            && self.an_cancellation.is_perfect()
+    }
+
+    /// The LS block when Bob estimates his AN coefficient (None: perfect).
+    pub fn ls_block(&self) -> Option<LsBlock> {
+        match self.an_cancellation {
+            AnCancellation::Perfect => None,
+            AnCancellation::Estimated => LsBlock::new(self.ls_block_symbols),
+        }
     }
 
     /// One line naming every impairment (empty when ideal).
@@ -59,6 +104,12 @@ impl Impairments {
             v.push(format!(
                 "AN residual at Bob {} dB",
                 10.0 * self.an_residual.log10()
+            ));
+        }
+        if !self.an_cancellation.is_perfect() {
+            v.push(format!(
+                "Bob's AN cancellation LS-estimated per block of {} symbols",
+                self.ls_block_symbols
             ));
         }
         if let Some([x, y]) = self.eve_true_xy_m {
@@ -107,6 +158,7 @@ impl Scenario {
                 ),
             ));
         }
+        self.validate_an_cancellation()?;
         let g = &self.geometry;
         if g.eve_at_worst_point && g.eve_true_xy_m.is_some() {
             return Err(Error::input(
@@ -144,6 +196,30 @@ impl Scenario {
         Ok(())
     }
 
+    /// `bob.an_cancellation = "estimated"` needs blocks of >= 2 symbols and no fixed residual.
+    fn validate_an_cancellation(&self) -> Result<()> {
+        if self.bob.an_cancellation.is_perfect() {
+            return Ok(());
+        }
+        let l = self.simulation.coherence_symbols;
+        if l < MIN_LS_BLOCK_SYMBOLS {
+            return Err(Error::input(
+                "bob.an_cancellation",
+                format!(
+                    "\"estimated\" needs simulation.coherence_symbols >= {MIN_LS_BLOCK_SYMBOLS} (it is {l}): with one symbol per block the least-squares estimate of the AN coefficient absorbs the whole sample; allowed: \"perfect\", or \"estimated\" with simulation.coherence_symbols in {MIN_LS_BLOCK_SYMBOLS}..={}",
+                    limits::MAX_COHERENCE_SYMBOLS
+                ),
+            ));
+        }
+        if self.bob.an_residual_db.is_some() {
+            return Err(Error::input(
+                "bob.an_cancellation",
+                "\"estimated\" cannot be combined with bob.an_residual_db (two models of the same residual); allowed: one of bob.an_cancellation = \"estimated\" and bob.an_residual_db",
+            ));
+        }
+        Ok(())
+    }
+
     /// The simulated world's impairments (after `validate`).
     pub fn impairments(&self) -> Impairments {
         Impairments {
@@ -151,6 +227,8 @@ impl Scenario {
             eve_true_xy_m: self.geometry.eve_true_xy_m,
             eve_uncertainty_m: self.geometry.eve_uncertainty_m,
             eve_at_worst_point: self.geometry.eve_at_worst_point,
+            an_cancellation: self.bob.an_cancellation,
+            ls_block_symbols: self.simulation.coherence_symbols,
         }
     }
 }
