@@ -2,19 +2,41 @@
 //! `simulate` (per slot `rsec_analytic`, `asr_analytic`), `validate` and `sweep`
 //! (solver-only `asr_analytic`) all use (docs/impairments.md section 5).
 
+use super::chain::receiver::Bob;
+use super::ls_estimate::sinr_bob_ls_mean_block;
 use crate::model::impairments::sinr_bob_residual;
 use crate::model::link::secrecy_rate_from_sinr;
 use crate::model::{Schedule, SlotLink, System};
 use crate::scenario::Impairments;
 
 /// Slot secrecy rate `0.5 [log2(1+gamma_B) - log2(1+gamma_E)]^+` of `link` (already
-/// at Eve's simulated position) with the impairments `imp` (eq. (I1) for a residual).
+/// at Eve's simulated position) with the impairments `imp` (eq. (I1) for a residual,
+/// (I6) at L = `simulation.coherence_symbols` for LS-estimated cancellation).
 pub fn slot_secrecy_rate_analytic(link: &SlotLink, imp: &Impairments) -> f64 {
+    slot_secrecy_rate_at_block(link, imp, imp.ls_block_symbols as f64)
+}
+
+/// [`slot_secrecy_rate_analytic`] with LS blocks of mean length `mean_block`
+/// (the simulated blocks, docs/impairments.md (I8); unused without LS cancellation).
+pub fn slot_secrecy_rate_at_block(link: &SlotLink, imp: &Impairments, mean_block: f64) -> f64 {
+    if imp.ls_block().is_some() {
+        return secrecy_rate_from_sinr(sinr_bob_ls_mean_block(link, mean_block), link.sinr_eve());
+    }
     let rho = imp.an_residual;
     if rho > 0.0 {
         secrecy_rate_from_sinr(sinr_bob_residual(link, rho), link.sinr_eve())
     } else {
         link.secrecy_rate()
+    }
+}
+
+/// Bob's analytic SINR in the simulated world, the counterpart of his regression
+/// estimate: gamma_B, gamma_B(rho) (I1), or gamma_LS (I6) at mean block `mean_block`.
+pub fn bob_sinr_analytic(link: &SlotLink, imp: &Impairments, mean_block: f64) -> f64 {
+    if imp.ls_block().is_some() {
+        sinr_bob_ls_mean_block(link, mean_block)
+    } else {
+        Bob::analytic_sinr(link, imp.an_residual)
     }
 }
 

@@ -9,6 +9,7 @@
 //!   (the two phases, Bob's AN removal, both Eves);
 //! - [`estimators`]: the estimators with quantified bias, batch means;
 //! - [`joint_eve`]: the analytic joint (phase I + II) Eve;
+//! - [`ls_estimate`]: Bob's SINR with LS-estimated AN cancellation (analytic, jackknife);
 //! - [`runner`]: configuration, rayon over work items, index-ordered reduction;
 //! - [`metrics`]: every Monte-Carlo column declared once (JSON, HDF5, docs);
 //! - [`reduce`]: one slot's batches into its result (silent slots, signed rates);
@@ -22,6 +23,7 @@ pub mod analytic;
 pub mod chain;
 pub mod estimators;
 pub mod joint_eve;
+pub mod ls_estimate;
 pub mod metrics;
 pub mod modulation;
 pub mod reduce;

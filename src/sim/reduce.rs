@@ -1,10 +1,11 @@
 //! Reduction of one slot's work items into its [`SlotResult`]
 //! (docs/statistics.md: silent slots, the signed secrecy rate, finite alphabets).
 
-use super::analytic::slot_secrecy_rate_analytic;
+use super::analytic::{bob_sinr_analytic, slot_secrecy_rate_at_block};
 use super::chain::monitor::{ItemOut, Regression};
 use super::chain::receiver::{Bob, JointEveRx, PaperEve};
 use super::estimators::{LsqStat, MeanSe, mean_se, z_score};
+use super::ls_estimate::{jackknife_pseudo_values, slot_mean_block};
 use super::metrics::{CustomMetric, CustomValue};
 use super::modulation::Modulation;
 use super::report::SlotResult;
@@ -56,11 +57,15 @@ struct Stats {
     dsec_j: MeanSe,
 }
 
-fn slot_stats(it: &[ItemOut], silent_b: bool, silent_e: bool) -> Stats {
+fn slot_stats(it: &[ItemOut], bob: &[(f64, f64)], silent_e: bool) -> Stats {
     let stat =
         |f: &dyn Fn(&ItemOut) -> f64| -> MeanSe { mean_se(&it.iter().map(f).collect::<Vec<_>>()) };
+    let per_bob = |f: fn(&(f64, f64)) -> f64| mean_se(&bob.iter().map(f).collect::<Vec<_>>());
+    // Per batch: (Bob's SINR value, his rate value), index order of `it`.
+    let both = |f: &dyn Fn(f64, &ItemOut) -> f64| -> MeanSe {
+        mean_se(&it.iter().zip(bob).map(|(o, b)| f(b.1, o)).collect::<Vec<_>>())
+    };
     // A silent receiver's estimators are exactly 0 (module docs of `is_silent`).
-    let sb = |o: &ItemOut| if silent_b { 0.0 } else { o.bob.batch_sinr() };
     let se = |o: &ItemOut| if silent_e { 0.0 } else { o.eve.batch_sinr() };
     let sj = |o: &ItemOut| {
         if silent_e {
@@ -77,15 +82,40 @@ fn slot_stats(it: &[ItemOut], silent_b: bool, silent_e: bool) -> Stats {
         }
     };
     Stats {
-        gb: stat(&|o| sb(o)),
+        gb: per_bob(|b| b.0),
         ge: stat(&|o| se(o)),
-        rb: stat(&|o| log2_1p(sb(o))),
+        rb: per_bob(|b| b.1),
         re: stat(&|o| log2_1p(se(o))),
-        dsec: stat(&|o| 0.5 * (log2_1p(sb(o)) - log2_1p(se(o)))),
+        dsec: both(&|rb, o| 0.5 * (rb - log2_1p(se(o)))),
         gj: stat(&|o| sj(o)),
         rj: stat(&|o| rj(o)),
-        dsec_j: stat(&|o| 0.5 * (log2_1p(sb(o)) - rj(o))),
+        dsec_j: both(&|rb, o| 0.5 * (rb - rj(o))),
     }
+}
+
+/// Bob's per-batch (SINR, rate) values: his batch estimates, or with LS
+/// cancellation the jackknife pseudo-values of the slot-pooled estimate and
+/// their linearised rates (docs/statistics.md "Bob with LS-estimated cancellation").
+fn bob_batch_values(it: &[ItemOut], silent_b: bool, ls: bool) -> Vec<(f64, f64)> {
+    if silent_b {
+        return vec![(0.0, 0.0); it.len()];
+    }
+    if !ls {
+        return it
+            .iter()
+            .map(|o| {
+                let g = o.bob.batch_sinr();
+                (g, log2_1p(g))
+            })
+            .collect();
+    }
+    let accs: Vec<_> = it.iter().map(|o| o.bob.acc).collect();
+    let p = jackknife_pseudo_values(&accs);
+    let theta = p.iter().sum::<f64>() / p.len().max(1) as f64;
+    let one = (1.0 + theta).max(1e-300);
+    p.iter()
+        .map(|&g| (g, log2_1p(theta) + (g - theta) / (one * LN_2)))
+        .collect()
 }
 
 /// The slot's result from its batches `it` (index order).
@@ -104,11 +134,17 @@ pub fn reduce_slot(
     let jz = jt && cfg.modulation == Modulation::Gaussian;
     let silent_b = is_silent(link.pa, link.h_ab, link.alpha);
     let silent_e = is_silent(link.pa, link.h_ae, link.alpha);
-    let st = slot_stats(it, silent_b, silent_e);
+    let imp = &cfg.impairments;
+    let ls = imp.ls_block().is_some();
+    let st = slot_stats(it, &bob_batch_values(it, silent_b, ls), silent_e);
     let je = JointEveRx::analytic(link, mean_g);
-    let rho = cfg.impairments.an_residual;
-    let (gb_a, ge_a) = (Bob::analytic_sinr(link, rho), PaperEve::analytic_sinr(link));
-    let rsec_a = slot_secrecy_rate_analytic(link, &cfg.impairments);
+    // With LS cancellation: (I6) at the simulated blocks' mean length (I8).
+    let lbar = slot_mean_block(cfg);
+    let (gb_a, ge_a) = (
+        bob_sinr_analytic(link, imp, lbar),
+        PaperEve::analytic_sinr(link),
+    );
+    let rsec_a = slot_secrecy_rate_at_block(link, imp, lbar);
     let (rb_a, re_a) = (log2_1p(gb_a), log2_1p(ge_a));
     let rj_a = je.ergodic_rate();
     let (rb_e, re_e) = (log2_1p_debiased(st.gb), log2_1p_debiased(st.ge));
@@ -131,7 +167,12 @@ pub fn reduce_slot(
     };
     let mut r = SlotResult {
         slot,
-        lsq_b: pool(|o| &o.bob),
+        // Bob's exact F test does not apply to LS-cancelled samples (not white).
+        lsq_b: if ls {
+            LsqStat::default()
+        } else {
+            pool(|o| &o.bob)
+        },
         lsq_e: opt_stat(bl, pool(|o| &o.eve)),
         symbols: it.iter().map(|o| o.symbols).sum(),
         silent_bob: silent_b,
@@ -181,6 +222,8 @@ pub fn reduce_slot(
 fn fill_finite_alphabet(r: &mut SlotResult, link: &SlotLink, cfg: &SimConfig, it: &[ItemOut]) {
     let (bl, jt) = (cfg.eve.baseline(), cfg.eve.joint());
     let b_ok = cfg.modulation.bits_per_symbol() > 0;
+    // No hard decisions with LS cancellation (sim::chain::receiver_ls docs).
+    let bob_ok = b_ok && cfg.impairments.ls_block().is_none();
     let stat =
         |f: &dyn Fn(&ItemOut) -> f64| -> MeanSe { mean_se(&it.iter().map(f).collect::<Vec<_>>()) };
     let ber = |k: usize| stat(&|o: &ItemOut| ratio(o.bit_errors[k] as f64, o.bits[k] as f64));
@@ -192,13 +235,14 @@ fn fill_finite_alphabet(r: &mut SlotResult, link: &SlotLink, cfg: &SimConfig, it
     );
     let ber_b_th = cfg
         .modulation
-        .ber_theory(Bob::analytic_sinr(link, cfg.impairments.an_residual));
+        .ber_theory(Bob::analytic_sinr(link, cfg.impairments.an_residual))
+        .filter(|_| bob_ok);
     let ber_e_th = cfg.modulation.ber_theory(link.sinr_eve());
     let mi = |k: usize| stat(&|o: &ItemOut| ratio(o.mi_sum[k], o.mi_count[k] as f64));
     let (mi_b, mi_e, mi_j) = (mi(0), mi(1), mi(2));
     r.ber_b_theory = ber_b_th;
-    r.ber_b_empirical = opt(b_ok, ber_b.mean);
-    r.ber_b_stderr = opt(b_ok, ber_b.stderr);
+    r.ber_b_empirical = opt(bob_ok, ber_b.mean);
+    r.ber_b_stderr = opt(bob_ok, ber_b.stderr);
     r.ber_b_z = ber_b_th.map(|t| z_score(ber_b.mean, t, ber_b.stderr));
     r.ber_e_theory = ber_e_th.filter(|_| bl);
     r.ber_e_empirical = opt(b_ok && bl, ber_e.mean);
@@ -210,14 +254,14 @@ fn fill_finite_alphabet(r: &mut SlotResult, link: &SlotLink, cfg: &SimConfig, it
     r.ber_j_empirical = opt(b_ok && jt, ber_j.mean);
     r.ber_j_stderr = opt(b_ok && jt, ber_j.stderr);
     r.ber_j_z = opt(b_ok && jt, z_score(ber_j.mean, ber_j_th, ber_j.stderr));
-    r.mi_b = opt(b_ok, mi_b.mean);
-    r.mi_b_stderr = opt(b_ok, mi_b.stderr);
+    r.mi_b = opt(bob_ok, mi_b.mean);
+    r.mi_b_stderr = opt(bob_ok, mi_b.stderr);
     r.mi_e = opt(b_ok && bl, mi_e.mean);
     r.mi_e_stderr = opt(b_ok && bl, mi_e.stderr);
     r.mi_j = opt(b_ok && jt, mi_j.mean);
     r.mi_j_stderr = opt(b_ok && jt, mi_j.stderr);
-    r.rsec_mi = opt(b_ok && bl, (0.5 * (mi_b.mean - mi_e.mean)).max(0.0));
-    r.rsec_mi_joint = opt(b_ok && jt, (0.5 * (mi_b.mean - mi_j.mean)).max(0.0));
+    r.rsec_mi = opt(bob_ok && bl, (0.5 * (mi_b.mean - mi_e.mean)).max(0.0));
+    r.rsec_mi_joint = opt(bob_ok && jt, (0.5 * (mi_b.mean - mi_j.mean)).max(0.0));
 }
 
 /// The custom metrics of one slot: batch means, batch-means stderr, z where analytic.

@@ -125,6 +125,18 @@ impl SimConfig {
         if !(0.0..=1.0).contains(&rho) {
             return Err(Error::input("bob.an_residual_db", "must be <= 0 dB"));
         }
+        let imp = &self.impairments;
+        if !imp.an_cancellation.is_perfect()
+            && (imp.ls_block().is_none() || imp.ls_block_symbols != self.coherence_symbols)
+        {
+            return Err(Error::input(
+                "bob.an_cancellation",
+                format!(
+                    "\"estimated\" needs coherence blocks of >= 2 symbols, the same in the impairments ({}) and the simulation ({}); allowed: simulation.coherence_symbols >= 2",
+                    imp.ls_block_symbols, self.coherence_symbols
+                ),
+            ));
+        }
         if !(self.g2g_scale >= 0.0 && self.g2g_scale.is_finite()) {
             return Err(Error::input("g2g_scale", "must be finite and >= 0"));
         }
@@ -294,6 +306,7 @@ pub fn simulate_schedule_with(
                     mi_symbols: cfg.mi_symbols_per_batch,
                     gamma_b: Bob::analytic_sinr(&links[slot], rho),
                     an_keep: 1.0 - rho.sqrt(),
+                    ls: imp.ls_block().is_some(),
                     gamma_e: links[slot].sinr_eve(),
                 };
                 let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, batch as u64);

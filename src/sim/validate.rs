@@ -8,10 +8,13 @@
 //! gamma_E over all slots (Student t, conservative). The run passes when every
 //! p-value is >= alpha / K (Bonferroni), so a correct closed form fails with
 //! probability <= alpha (docs/statistics.md). A silent slot quantity (no signal:
-//! SINR exactly 0) is checked exactly instead. The closed forms are injected, so
+//! SINR exactly 0) is checked exactly instead. With LS-estimated cancellation
+//! Bob's per-slot test is his jackknife z (Student t, B - 1 df) against gamma_LS
+//! (docs/statistics.md). The closed forms are injected, so
 //! a test can show that a perturbed formula fails.
 
 use super::estimators::z_score;
+use super::ls_estimate::slot_mean_block;
 use super::report::SlotResult;
 use super::runner::{SimConfig, SimReport, simulate_schedule};
 use super::stats::{FamilyRule, lsq_p_value, t_two_sided_tail};
@@ -26,6 +29,8 @@ pub struct ClosedForms {
     pub gamma_e: fn(&SlotLink) -> f64,
     /// gamma_B with an AN residual rho > 0 at Bob (used when the report has one).
     pub gamma_b_residual: fn(&SlotLink, f64) -> f64,
+    /// gamma_LS of LS-estimated cancellation at a mean block length (docs/impairments.md (I6), (I8)).
+    pub gamma_b_ls: fn(&SlotLink, f64) -> f64,
 }
 
 impl Default for ClosedForms {
@@ -35,6 +40,7 @@ impl Default for ClosedForms {
             gamma_b: SlotLink::sinr_bob,
             gamma_e: SlotLink::sinr_eve,
             gamma_b_residual: crate::model::impairments::sinr_bob_residual,
+            gamma_b_ls: super::ls_estimate::sinr_bob_ls_mean_block,
         }
     }
 }
@@ -111,11 +117,17 @@ impl Pool {
 type Test = (f64, usize, &'static str);
 
 /// The p-values of one slot's non-silent quantities (the exact F test for gamma_B and
-/// gamma_E; Student t for the joint Eve's batch-means z-scores).
-fn slot_tests(r: &SlotResult, gb: f64, ge: f64, df: f64, n: usize, out: &mut Vec<Test>) {
+/// gamma_E; Student t for the joint Eve's batch-means z-scores, and for Bob's
+/// jackknife z with LS-estimated cancellation, `ls`).
+fn slot_tests(r: &SlotResult, gb: f64, ge: f64, df: f64, ls: bool, n: usize, out: &mut Vec<Test>) {
     if !r.silent_bob {
         let s = r.lsq_b;
-        out.push((lsq_p_value(s.t, s.symbols, s.sss, gb), n, "gamma_b"));
+        let p = if ls {
+            t_two_sided_tail(z_score(r.gamma_b_empirical, gb, r.gamma_b_stderr), df)
+        } else {
+            lsq_p_value(s.t, s.symbols, s.sss, gb)
+        };
+        out.push((p, n, "gamma_b"));
     }
     if !r.silent_eve {
         if let Some(s) = r.lsq_e {
@@ -170,9 +182,13 @@ pub fn validate_report(
     let (mut silent, mut max_z) = (0, (0.0f64, 0usize, "gamma_b"));
     // The closed forms of the simulated world: Eve at her true position, Bob's residual.
     let imp = report.config.impairments;
+    let ls = imp.ls_block().is_some();
+    let lbar = slot_mean_block(&report.config);
     for (n, r) in report.per_slot.iter().enumerate() {
         let link = sched.link(&imp.simulated_system_at(sys, sched.position(n)), n);
-        let gb = if imp.an_residual > 0.0 {
+        let gb = if ls {
+            (forms.gamma_b_ls)(&link, lbar)
+        } else if imp.an_residual > 0.0 {
             (forms.gamma_b_residual)(&link, imp.an_residual)
         } else {
             (forms.gamma_b)(&link)
@@ -199,7 +215,7 @@ pub fn validate_report(
                 max_z = (z, n, "gamma_e");
             }
         }
-        slot_tests(r, gb, ge, df, n, &mut tests);
+        slot_tests(r, gb, ge, df, ls, n, &mut tests);
     }
     let n = sched.len();
     let (zb, ze) = (pool_b.z(), pool_e.z());

@@ -12,6 +12,7 @@
 pub mod channel;
 pub mod monitor;
 pub mod receiver;
+pub mod receiver_ls;
 pub mod source;
 
 use super::metrics::SymbolMonitor;
@@ -21,6 +22,7 @@ use monitor::ItemOut;
 use num_complex::Complex64;
 use rand::Rng;
 use receiver::{Bob, JointEveRx, PaperEve};
+use receiver_ls::BobLs;
 use source::{Emitted, Source};
 
 /// Which receivers an item runs and how.
@@ -38,12 +40,16 @@ pub struct ItemPlan {
     pub gamma_e: f64,
     /// 1 - sqrt(rho): the share of his AN term Bob subtracts (1 = perfect).
     pub an_keep: f64,
+    /// Bob estimates his AN coefficient per block by least squares ([`BobLs`];
+    /// slot-constant channels only: the cancelled sums are pooled over the item).
+    pub ls: bool,
 }
 
 /// The receivers of one item.
 #[derive(Clone, Copy)]
 struct Receivers {
     bob: Bob,
+    bob_ls: BobLs,
     eve: PaperEve,
     joint: JointEveRx,
 }
@@ -81,6 +87,7 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     let b0 = ch.reference();
     let mut r = Receivers {
         bob: Bob::new(&b0, plan.gamma_b, plan.an_keep, !C::SLOT_CONSTANT),
+        bob_ls: BobLs::default(),
         eve: PaperEve::new(&b0, plan.gamma_e, !C::SLOT_CONSTANT),
         joint: JointEveRx::default(),
     };
@@ -88,7 +95,11 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     while done < plan.symbols {
         let len = plan.coherence.min(plan.symbols - done);
         let b = ch.block(rng);
-        r.bob.begin_block(&b, plan.an_keep);
+        if plan.ls {
+            r.bob_ls.begin_block(&b);
+        } else {
+            r.bob.begin_block(&b, plan.an_keep);
+        }
         if plan.baseline {
             r.eve.begin_block(&b);
         }
@@ -106,7 +117,13 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
                 ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
             );
         }
-        r.bob.end_block(nbits * len);
+        if plan.ls {
+            // No hard decisions with LS cancellation (receiver_ls module docs).
+            r.bob_ls.end_block(&mut r.bob.sinr);
+            r.bob.end_block(0);
+        } else {
+            r.bob.end_block(nbits * len);
+        }
         if plan.baseline {
             r.eve.end_block(nbits * len);
         }
@@ -154,12 +171,16 @@ fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     rng: &mut R,
 ) {
     let m = plan.modulation;
-    let (mut bob, mut eve, mut joint) = (rx.bob, rx.eve, rx.joint);
+    let (mut bob, mut bob_ls, mut eve, mut joint) = (rx.bob, rx.bob_ls, rx.eve, rx.joint);
     for k in 0..len {
         let e: Emitted = src.emit(rng);
         let y: Received = ch.transmit(b, &e, rng);
         let fa = FA.then_some((m, points, done + k < plan.mi_symbols));
-        bob.observe(&e, &y, fa);
+        if plan.ls {
+            bob_ls.observe(&e, &y);
+        } else {
+            bob.observe(&e, &y, fa);
+        }
         if plan.baseline {
             eve.observe(&e, &y, fa);
         }
@@ -172,7 +193,7 @@ fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
             }
         }
     }
-    (rx.bob, rx.eve, rx.joint) = (bob, eve, joint);
+    (rx.bob, rx.bob_ls, rx.eve, rx.joint) = (bob, bob_ls, eve, joint);
 }
 
 #[cfg(test)]
@@ -222,6 +243,7 @@ mod tests {
             gamma_b: link.sinr_bob(),
             gamma_e: link.sinr_eve(),
             an_keep: 1.0,
+            ls: false,
         };
         let (mut b, mut e) = (Vec::new(), Vec::new());
         for item in 0..400 {
