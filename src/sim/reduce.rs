@@ -63,7 +63,12 @@ fn slot_stats(it: &[ItemOut], bob: &[(f64, f64)], silent_e: bool) -> Stats {
     let per_bob = |f: fn(&(f64, f64)) -> f64| mean_se(&bob.iter().map(f).collect::<Vec<_>>());
     // Per batch: (Bob's SINR value, his rate value), index order of `it`.
     let both = |f: &dyn Fn(f64, &ItemOut) -> f64| -> MeanSe {
-        mean_se(&it.iter().zip(bob).map(|(o, b)| f(b.1, o)).collect::<Vec<_>>())
+        mean_se(
+            &it.iter()
+                .zip(bob)
+                .map(|(o, b)| f(b.1, o))
+                .collect::<Vec<_>>(),
+        )
     };
     // A silent receiver's estimators are exactly 0 (module docs of `is_silent`).
     let se = |o: &ItemOut| if silent_e { 0.0 } else { o.eve.batch_sinr() };

@@ -22,6 +22,10 @@ use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
 
+/// Fewest batches per slot with LS-estimated cancellation (the jackknife's bias
+/// measured against its standard error, docs/statistics.md).
+pub const MIN_LS_BATCHES: u32 = 50;
+
 /// Largest accepted worker-thread count.
 pub const MAX_THREADS: usize = 1024;
 
@@ -134,6 +138,15 @@ impl SimConfig {
                 format!(
                     "\"estimated\" needs coherence blocks of >= 2 symbols, the same in the impairments ({}) and the simulation ({}); allowed: simulation.coherence_symbols >= 2",
                     imp.ls_block_symbols, self.coherence_symbols
+                ),
+            ));
+        }
+        if !imp.an_cancellation.is_perfect() && self.batches < MIN_LS_BATCHES {
+            return Err(Error::input(
+                "batches",
+                format!(
+                    "{} batches (--batches) with bob.an_cancellation = \"estimated\"; allowed: >= {MIN_LS_BATCHES} (Bob's jackknifed estimate is unbiased to < 0.02 standard errors only from {MIN_LS_BATCHES} batches on, docs/statistics.md)",
+                    self.batches
                 ),
             ));
         }

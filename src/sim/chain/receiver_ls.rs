@@ -153,14 +153,24 @@ mod tests {
             }
             let szz: f64 = v.iter().map(|t| t.2.norm_sqr()).sum();
             let c_hat = v.iter().map(|t| t.2.conj() * t.0).sum::<Complex64>() / szz;
-            let q: Vec<(Complex64, Complex64)> =
-                v.iter().map(|t| (t.0 - c_hat * t.2 - h * t.1, t.1)).collect();
+            let q: Vec<(Complex64, Complex64)> = v
+                .iter()
+                .map(|t| (t.0 - c_hat * t.2 - h * t.1, t.1))
+                .collect();
             let sqq: f64 = q.iter().map(|t| t.0.norm_sqr()).sum();
             let sqs: Complex64 = q.iter().map(|t| t.0 * t.1.conj()).sum();
             let d = ls.cancelled();
             let scale = 1.0 + sqq + h.norm_sqr() * len as f64;
-            assert!((d.sqq - sqq).abs() < 1e-10 * scale, "{len}: {} vs {sqq}", d.sqq);
-            assert!((d.sqs - sqs).norm() < 1e-10 * scale, "{len}: {} vs {sqs}", d.sqs);
+            assert!(
+                (d.sqq - sqq).abs() < 1e-10 * scale,
+                "{len}: {} vs {sqq}",
+                d.sqq
+            );
+            assert!(
+                (d.sqs - sqs).norm() < 1e-10 * scale,
+                "{len}: {} vs {sqs}",
+                d.sqs
+            );
             assert_eq!(d.n, len as u64);
         }
     }
