@@ -35,7 +35,7 @@ fn digest(r: &SimReport) -> u64 {
             eat(v);
         }
     }
-    eat(r.asr_empirical);
+    eat(r.asr_empirical.unwrap_or(-1.0));
     eat(r.asr_analytic);
     h
 }
@@ -61,4 +61,4 @@ fn perfect_cancellation_is_bit_identical_to_before() {
     assert_eq!(d, GOLDEN);
 }
 
-const GOLDEN: [u64; 2] = [0, 0];
+const GOLDEN: [u64; 2] = [0xb9fd_1ae4_2663_1d25, 0x299f_0376_0961_aa66];
