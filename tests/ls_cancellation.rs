@@ -182,18 +182,35 @@ fn false_alarm_rate_of_the_ls_rule() {
     let sys = paper_system();
     let sched = truncate(&varied(&sys), 40);
     let crit = Criteria { family_alpha: 0.05 };
-    for (l, trials) in [(2u64, 10_000u64), (10, 10_000), (100, 10_000), (100, 1000)] {
-        let runs = 200;
+    for (l, trials, runs) in [
+        (2u64, 10_000u64, 200u64),
+        (10, 10_000, 200),
+        (100, 10_000, 200),
+        (100, 1000, 200),
+        (100, 100_000, 100),
+        (1000, 100_000, 100),
+    ] {
+        let mut worst = std::collections::BTreeMap::new();
         let failed = (0..runs)
             .filter(|&s| {
-                let rep = run(&sys, &sched, &cfg(trials, l, 5000 + s));
-                !validate_report(&sys, &sched, &rep, &ClosedForms::default(), crit)
-                    .unwrap()
-                    .pass
+                let c = SimConfig {
+                    eve: EveMode::Baseline,
+                    ..cfg(trials, l, 5000 + s)
+                };
+                let rep = run(&sys, &sched, &c);
+                let v = validate_report(&sys, &sched, &rep, &ClosedForms::default(), crit).unwrap();
+                if !v.pass {
+                    *worst.entry(v.worst_quantity.clone()).or_insert(0) += 1;
+                }
+                !v.pass
             })
             .count();
+        println!("  failed runs by smallest-p quantity: {worst:?}");
         println!("L = {l}, {trials} symbols/slot: {failed} of {runs} runs failed at alpha = 0.05");
-        // Binomial(200, 0.05): P(X >= 25) < 2e-3.
-        assert!(failed < 25, "L = {l}: {failed}");
+        // X ~ Binomial(runs, <= 0.05): P(X >= 0.125 runs + 5) < 1e-5 for 100 and 200 runs.
+        assert!(
+            (failed as f64) < 0.125 * runs as f64 + 5.0,
+            "L = {l}: {failed}"
+        );
     }
 }

@@ -64,7 +64,11 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
                 "family_false_alarm_probability": run_alpha,
                 "per_scheme_false_alarm_probability": criteria.family_alpha,
                 "tests": z_scores,
-                "per_slot_test": "exact: slot-pooled least-squares statistic, noncentral F(2, 2(M-1); 2 gamma S_ss) given the symbols",
+                "per_slot_test": if cfg.impairments.ls_block().is_some() {
+                    "gamma_B: jackknife batch-means z against gamma_LS, Student t with batches - 1 degrees of freedom (LS-estimated cancellation); gamma_E: exact, slot-pooled least-squares statistic, noncentral F(2, 2(M-1); 2 gamma S_ss) given the symbols"
+                } else {
+                    "exact: slot-pooled least-squares statistic, noncentral F(2, 2(M-1); 2 gamma S_ss) given the symbols"
+                },
                 "pooled_test": format!("z of the sum over slots, Student t with {} degrees of freedom (conservative)", cfg.batches - 1),
                 "method": "Bonferroni: every p-value >= alpha_scheme / K, K = tests of the scheme, alpha_scheme = alpha / schemes; silent slot quantities checked exactly",
             },
@@ -93,14 +97,19 @@ fn text_report(
     if !cfg.impairments.is_ideal() {
         writeln!(
             o,
-            "simulated world differs from the designed one: {}; the closed forms tested are the simulated world's (gamma_B(rho), Eve at her true position)",
+            "simulated world differs from the designed one: {}; the closed forms tested are the simulated world's (gamma_B(rho) or gamma_LS, Eve at her true position)",
             cfg.impairments.describe()
         )
         .ok();
     }
+    let per_slot = if cfg.impairments.ls_block().is_some() {
+        "per slot: jackknife z of gamma_B (LS-estimated cancellation, Student t) and exact F test of gamma_E"
+    } else {
+        "exact F test per slot"
+    };
     writeln!(
         o,
-        "decision rule: {z_scores} tests (exact F test per slot, pooled z over slots), Bonferroni: every p >= alpha / K; P(a correct closed form fails this run) <= {run_alpha:e}"
+        "decision rule: {z_scores} tests ({per_slot}, pooled z over slots), Bonferroni: every p >= alpha / K; P(a correct closed form fails this run) <= {run_alpha:e}"
     )
     .ok();
     let pass = results.iter().all(|(_, v)| v.pass);

@@ -145,7 +145,7 @@ impl SimConfig {
             return Err(Error::input(
                 "batches",
                 format!(
-                    "{} batches (--batches) with bob.an_cancellation = \"estimated\"; allowed: >= {MIN_LS_BATCHES} (Bob's jackknifed estimate is unbiased to < 0.02 standard errors only from {MIN_LS_BATCHES} batches on, docs/statistics.md)",
+                    "{} batches (--batches) with bob.an_cancellation = \"estimated\"; allowed: >= {MIN_LS_BATCHES} (the bias of Bob's jackknifed SINR estimate, measured below 0.05 of its standard error at {MIN_LS_BATCHES} batches, reaches 0.2 at 2 batches; docs/statistics.md)",
                     self.batches
                 ),
             ));
