@@ -8,9 +8,11 @@
 //! form fails a run by its family-wise budget (Bonferroni over the run's tests,
 //! 1e-3 per run; Bob's per-slot test is the jackknife z against Student t with
 //! B - 1 df, whose mean is unbiased to < 0.02 standard errors, measured in
-//! tests/ls_cancellation_bias.rs). The tests below expecting a pass make 8 runs:
-//! a spurious failure has probability <= 8e-3 for a fresh seed (the seeds are
-//! fixed, so the outcome is reproducible).
+//! tests/ls_cancellation_bias.rs). The tests below expecting a pass make 8 runs,
+//! 6 with >= 20 blocks per batch (false-alarm rate <= 1e-3 each) and 2 with
+//! fewer (measured up to about 2e-3, docs/statistics.md): a spurious failure has
+//! probability <= 1e-2 for a fresh seed (the seeds are fixed, so the outcome is
+//! reproducible).
 
 mod common;
 use common::*;
