@@ -67,6 +67,8 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
                 "tests": z_scores,
                 "per_slot_test": if cfg.impairments.rician_k.is_some() {
                     format!("Rician fading: batch-means z of E gamma_B, E gamma_E, E log2(1+gamma_B), E log2(1+gamma_E), Student t with {} degrees of freedom", cfg.batches - 1)
+                } else if cfg.impairments.ls_block().is_some() {
+                    "gamma_B: jackknife batch-means z against gamma_LS, Student t with batches - 1 degrees of freedom (LS-estimated cancellation); gamma_E: exact, slot-pooled least-squares statistic, noncentral F(2, 2(M-1); 2 gamma S_ss) given the symbols".to_string()
                 } else {
                     "exact: slot-pooled least-squares statistic, noncentral F(2, 2(M-1); 2 gamma S_ss) given the symbols".to_string()
                 },
@@ -98,13 +100,15 @@ fn text_report(
     if !cfg.impairments.is_ideal() {
         writeln!(
             o,
-            "simulated world differs from the designed one: {}; the closed forms tested are the simulated world's (gamma_B(rho), Eve at her true position, under fading E gamma and E log2(1 + gamma) by quadrature)",
+            "simulated world differs from the designed one: {}; the closed forms tested are the simulated world's (gamma_B(rho) or gamma_LS, Eve at her true position, under fading E gamma and E log2(1 + gamma) by quadrature)",
             cfg.impairments.describe()
         )
         .ok();
     }
     let per_slot = if cfg.impairments.rician_k.is_some() {
         "batch-means Student t per slot"
+    } else if cfg.impairments.ls_block().is_some() {
+        "per slot: jackknife z of gamma_B (LS-estimated cancellation, Student t) and exact F test of gamma_E"
     } else {
         "exact F test per slot"
     };

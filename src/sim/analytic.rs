@@ -4,6 +4,7 @@
 //! (docs/impairments.md sections 3 and 5).
 
 use super::chain::receiver::Bob;
+use super::ls_estimate::sinr_bob_ls_mean_block;
 use crate::model::link::secrecy_rate_from_sinr;
 use crate::model::rician::{
     ErgodicRates, RicianRule, ergodic_rates, sinr_bob_fading, sinr_eve_fading,
@@ -53,18 +54,21 @@ pub fn mean_sinrs(rule: &RicianRule, l: &SlotLink, rho: f64) -> (f64, f64) {
 
 /// The slot's analytic values with the fading formulas `rates` and `sinrs`
 /// (injectable, so that `validate` can show that a perturbed formula fails).
+/// `mean_block`: the simulated LS blocks' mean length (eq. (I8); used only with
+/// LS-estimated cancellation, which is refused under fading).
 pub fn slot_analytic_with(
     link: &SlotLink,
     imp: &Impairments,
     rule: Option<&RicianRule>,
+    mean_block: f64,
     rates: fn(&RicianRule, &SlotLink, f64) -> ErgodicRates,
     sinrs: fn(&RicianRule, &SlotLink, f64) -> (f64, f64),
 ) -> SlotAnalytic {
     let rho = imp.an_residual;
     let Some(rule) = rule else {
-        let (gb, ge) = (Bob::analytic_sinr(link, rho), link.sinr_eve());
+        let (gb, ge) = (bob_sinr_analytic(link, imp, mean_block), link.sinr_eve());
         let (rb, re) = (log2_1p(gb), log2_1p(ge));
-        let rsec = if rho > 0.0 {
+        let rsec = if rho > 0.0 || imp.ls_block().is_some() {
             secrecy_rate_from_sinr(gb, ge)
         } else {
             link.secrecy_rate()
@@ -98,7 +102,28 @@ pub fn slot_analytic(
     imp: &Impairments,
     rule: Option<&RicianRule>,
 ) -> SlotAnalytic {
-    slot_analytic_with(link, imp, rule, ergodic_rates, mean_sinrs)
+    slot_analytic_at_block(link, imp, rule, imp.ls_block_symbols as f64)
+}
+
+/// [`slot_analytic`] with LS blocks of mean length `mean_block` (the simulated
+/// blocks, docs/impairments.md (I8); unused without LS cancellation).
+pub fn slot_analytic_at_block(
+    link: &SlotLink,
+    imp: &Impairments,
+    rule: Option<&RicianRule>,
+    mean_block: f64,
+) -> SlotAnalytic {
+    slot_analytic_with(link, imp, rule, mean_block, ergodic_rates, mean_sinrs)
+}
+
+/// Bob's analytic SINR on the LoS channel, the counterpart of his regression
+/// estimate: gamma_B, gamma_B(rho) (I1), or gamma_LS (I6) at mean block `mean_block`.
+pub fn bob_sinr_analytic(link: &SlotLink, imp: &Impairments, mean_block: f64) -> f64 {
+    if imp.ls_block().is_some() {
+        sinr_bob_ls_mean_block(link, mean_block)
+    } else {
+        Bob::analytic_sinr(link, imp.an_residual)
+    }
 }
 
 /// Slot secrecy rate of `link` (already at Eve's simulated position) in the

@@ -2,12 +2,13 @@
 //! (docs/statistics.md: silent slots, the signed secrecy rate, finite alphabets).
 
 use super::analytic::{
-    SlotAnalytic, joint_eve_rate_fading, joint_eve_sinr_fading, log2_1p, slot_analytic,
+    SlotAnalytic, joint_eve_rate_fading, joint_eve_sinr_fading, log2_1p, slot_analytic_at_block,
     slot_outage_analytic,
 };
 use super::chain::monitor::{BlockMse, ItemOut, Regression};
 use super::chain::receiver::{Bob, JointEveRx};
 use super::estimators::{LsqStat, MeanSe, mean_se, z_score};
+use super::ls_estimate::{jackknife_pseudo_values, slot_mean_block};
 use super::metrics::{CustomMetric, CustomValue};
 use super::modulation::Modulation;
 use super::report::SlotResult;
@@ -62,19 +63,23 @@ fn block_rate(m: &BlockMse) -> f64 {
     ratio(m.rate_sum, m.weight)
 }
 
-/// `fading`: the rates are the per-block LMMSE estimates (unbiased for E log2(1 +
-/// gamma)); otherwise log2(1 + batch SINR estimate) as on the paper's channel.
-fn slot_stats(it: &[ItemOut], silent_b: bool, silent_e: bool, fading: bool) -> Stats {
+/// The slot's per-batch statistics; `bob`: Bob's per-batch (SINR, rate) values
+/// ([`bob_batch_values`]).
+fn slot_stats(it: &[ItemOut], bob: &[(f64, f64)], silent_e: bool, fading: bool) -> Stats {
     let stat =
         |f: &dyn Fn(&ItemOut) -> f64| -> MeanSe { mean_se(&it.iter().map(f).collect::<Vec<_>>()) };
-    // A silent receiver's estimators are exactly 0 (module docs of `is_silent`).
-    let sb = |o: &ItemOut| if silent_b { 0.0 } else { o.bob.batch_sinr() };
-    let se = |o: &ItemOut| if silent_e { 0.0 } else { o.eve.batch_sinr() };
-    let rb = |o: &ItemOut| match (silent_b, fading) {
-        (true, _) => 0.0,
-        (false, true) => block_rate(&o.bob_rate),
-        (false, false) => log2_1p(o.bob.batch_sinr()),
+    let per_bob = |f: fn(&(f64, f64)) -> f64| mean_se(&bob.iter().map(f).collect::<Vec<_>>());
+    // Per batch: f(Bob's rate value, the batch), index order of `it`.
+    let both = |f: &dyn Fn(f64, &ItemOut) -> f64| -> MeanSe {
+        mean_se(
+            &it.iter()
+                .zip(bob)
+                .map(|(o, b)| f(b.1, o))
+                .collect::<Vec<_>>(),
+        )
     };
+    // A silent receiver's estimators are exactly 0 (module docs of `is_silent`).
+    let se = |o: &ItemOut| if silent_e { 0.0 } else { o.eve.batch_sinr() };
     let re = |o: &ItemOut| match (silent_e, fading) {
         (true, _) => 0.0,
         (false, true) => block_rate(&o.eve_rate),
@@ -89,16 +94,50 @@ fn slot_stats(it: &[ItemOut], silent_b: bool, silent_e: bool, fading: bool) -> S
     };
     let rj = |o: &ItemOut| if silent_e { 0.0 } else { block_rate(&o.joint) };
     Stats {
-        gb: stat(&|o| sb(o)),
+        gb: per_bob(|b| b.0),
         ge: stat(&|o| se(o)),
-        rb: stat(&|o| rb(o)),
+        rb: per_bob(|b| b.1),
         re: stat(&|o| re(o)),
-        dsec: stat(&|o| 0.5 * (rb(o) - re(o))),
+        dsec: both(&|rb, o| 0.5 * (rb - re(o))),
         gj: stat(&|o| sj(o)),
         rj: stat(&|o| rj(o)),
-        dsec_j: stat(&|o| 0.5 * (rb(o) - rj(o))),
+        dsec_j: both(&|rb, o| 0.5 * (rb - rj(o))),
         outage: stat(&|o| ratio(o.outage_symbols as f64, o.symbols as f64)),
     }
+}
+
+/// Bob's per-batch (SINR, rate) values: under fading his per-block LMMSE rate
+/// estimates (unbiased for E log2(1 + gamma)); on the LoS channel his batch SINR
+/// estimate and log2(1 + it), or with LS cancellation the jackknife
+/// pseudo-values of the slot-pooled estimate and their linearised rates
+/// (docs/statistics.md "Bob with LS-estimated cancellation").
+fn bob_batch_values(it: &[ItemOut], silent_b: bool, ls: bool, fading: bool) -> Vec<(f64, f64)> {
+    if silent_b {
+        return vec![(0.0, 0.0); it.len()];
+    }
+    if !ls {
+        return it
+            .iter()
+            .map(|o| {
+                let g = o.bob.batch_sinr();
+                (
+                    g,
+                    if fading {
+                        block_rate(&o.bob_rate)
+                    } else {
+                        log2_1p(g)
+                    },
+                )
+            })
+            .collect();
+    }
+    let accs: Vec<_> = it.iter().map(|o| o.bob.acc).collect();
+    let p = jackknife_pseudo_values(&accs);
+    let theta = p.iter().sum::<f64>() / p.len().max(1) as f64;
+    let one = (1.0 + theta).max(1e-300);
+    p.iter()
+        .map(|&g| (g, log2_1p(theta) + (g - theta) / (one * LN_2)))
+        .collect()
 }
 
 /// What the reduction of one slot needs besides its items.
@@ -141,8 +180,16 @@ pub fn reduce_slot(slot: usize, ctx: &SlotContext, cfg: &SimConfig, it: &[ItemOu
     let rates_ok = gauss || !fading;
     let silent_b = is_silent(link.pa, link.h_ab, link.alpha);
     let silent_e = is_silent(link.pa, link.h_ae, link.alpha);
-    let st = slot_stats(it, silent_b, silent_e, fading);
-    let a: SlotAnalytic = slot_analytic(link, &cfg.impairments, ctx.rule);
+    let ls = cfg.impairments.ls_block().is_some();
+    let st = slot_stats(
+        it,
+        &bob_batch_values(it, silent_b, ls, fading),
+        silent_e,
+        fading,
+    );
+    // With LS cancellation: (I6) at the simulated blocks' mean length (I8).
+    let a: SlotAnalytic =
+        slot_analytic_at_block(link, &cfg.impairments, ctx.rule, slot_mean_block(cfg));
     let (gj_a, rj_a) = joint_analytic(ctx);
     // Under LoS the rates are second-order estimates from the SINR estimates; under
     // fading the per-block estimates, exactly unbiased for E log2(1 + gamma).
@@ -170,7 +217,12 @@ pub fn reduce_slot(slot: usize, ctx: &SlotContext, cfg: &SimConfig, it: &[ItemOu
     let sz = |m: &MeanSe, v: f64| z_score(m.mean, v, m.stderr);
     let mut r = SlotResult {
         slot,
-        lsq_b: pool(|o| &o.bob),
+        // Bob's exact F test does not apply to LS-cancelled samples (not white).
+        lsq_b: if ls {
+            LsqStat::default()
+        } else {
+            pool(|o| &o.bob)
+        },
         lsq_e: opt_stat(bl, pool(|o| &o.eve)),
         symbols: it.iter().map(|o| o.symbols).sum(),
         silent_bob: silent_b,
@@ -238,6 +290,8 @@ fn fill_finite_alphabet(
 ) {
     let (bl, jt) = (cfg.eve.baseline(), cfg.eve.joint());
     let b_ok = cfg.modulation.bits_per_symbol() > 0;
+    // No hard decisions with LS cancellation (sim::chain::receiver_ls docs).
+    let bob_ok = b_ok && cfg.impairments.ls_block().is_none();
     let stat =
         |f: &dyn Fn(&ItemOut) -> f64| -> MeanSe { mean_se(&it.iter().map(f).collect::<Vec<_>>()) };
     let ber = |k: usize| stat(&|o: &ItemOut| ratio(o.bit_errors[k] as f64, o.bits[k] as f64));
@@ -254,15 +308,16 @@ fn fill_finite_alphabet(
             cfg.modulation
                 .ber_theory(Bob::analytic_sinr(link, cfg.impairments.an_residual))
         })
-        .flatten();
+        .flatten()
+        .filter(|_| bob_ok);
     let ber_e_th = (!fading)
         .then(|| cfg.modulation.ber_theory(link.sinr_eve()))
         .flatten();
     let mi = |k: usize| stat(&|o: &ItemOut| ratio(o.mi_sum[k], o.mi_count[k] as f64));
     let (mi_b, mi_e, mi_j) = (mi(0), mi(1), mi(2));
     r.ber_b_theory = ber_b_th;
-    r.ber_b_empirical = opt(b_ok, ber_b.mean);
-    r.ber_b_stderr = opt(b_ok, ber_b.stderr);
+    r.ber_b_empirical = opt(bob_ok, ber_b.mean);
+    r.ber_b_stderr = opt(bob_ok, ber_b.stderr);
     r.ber_b_z = ber_b_th.map(|t| z_score(ber_b.mean, t, ber_b.stderr));
     r.ber_e_theory = ber_e_th.filter(|_| bl);
     r.ber_e_empirical = opt(b_ok && bl, ber_e.mean);
@@ -274,14 +329,14 @@ fn fill_finite_alphabet(
     r.ber_j_empirical = opt(b_ok && jt, ber_j.mean);
     r.ber_j_stderr = opt(b_ok && jt, ber_j.stderr);
     r.ber_j_z = opt(b_ok && jt, z_score(ber_j.mean, ber_j_th, ber_j.stderr));
-    r.mi_b = opt(b_ok, mi_b.mean);
-    r.mi_b_stderr = opt(b_ok, mi_b.stderr);
+    r.mi_b = opt(bob_ok, mi_b.mean);
+    r.mi_b_stderr = opt(bob_ok, mi_b.stderr);
     r.mi_e = opt(b_ok && bl, mi_e.mean);
     r.mi_e_stderr = opt(b_ok && bl, mi_e.stderr);
     r.mi_j = opt(b_ok && jt, mi_j.mean);
     r.mi_j_stderr = opt(b_ok && jt, mi_j.stderr);
-    r.rsec_mi = opt(b_ok && bl, (0.5 * (mi_b.mean - mi_e.mean)).max(0.0));
-    r.rsec_mi_joint = opt(b_ok && jt, (0.5 * (mi_b.mean - mi_j.mean)).max(0.0));
+    r.rsec_mi = opt(bob_ok && bl, (0.5 * (mi_b.mean - mi_e.mean)).max(0.0));
+    r.rsec_mi_joint = opt(bob_ok && jt, (0.5 * (mi_b.mean - mi_j.mean)).max(0.0));
 }
 
 /// The custom metrics of one slot: batch means, batch-means stderr, z where analytic.

@@ -18,6 +18,10 @@ use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
 
+/// Fewest batches per slot with LS-estimated cancellation (the jackknife's bias
+/// measured against its standard error, docs/statistics.md).
+pub const MIN_LS_BATCHES: u32 = 50;
+
 /// Largest accepted worker-thread count.
 pub const MAX_THREADS: usize = 1024;
 
@@ -135,6 +139,27 @@ impl SimConfig {
             return Err(Error::input(
                 "simulation.target_rate",
                 "must be finite and >= 0 bit/s/Hz",
+            ));
+        }
+        let imp = &self.impairments;
+        if !imp.an_cancellation.is_perfect()
+            && (imp.ls_block().is_none() || imp.ls_block_symbols != self.coherence_symbols)
+        {
+            return Err(Error::input(
+                "bob.an_cancellation",
+                format!(
+                    "\"estimated\" needs coherence blocks of >= 2 symbols, the same in the impairments ({}) and the simulation ({}); allowed: simulation.coherence_symbols >= 2",
+                    imp.ls_block_symbols, self.coherence_symbols
+                ),
+            ));
+        }
+        if !imp.an_cancellation.is_perfect() && self.batches < MIN_LS_BATCHES {
+            return Err(Error::input(
+                "batches",
+                format!(
+                    "{} batches (--batches) with bob.an_cancellation = \"estimated\"; allowed: >= {MIN_LS_BATCHES} (the bias of Bob's jackknifed SINR estimate, measured below 0.05 of its standard error at {MIN_LS_BATCHES} batches, reaches 0.2 at 2 batches; docs/statistics.md)",
+                    self.batches
+                ),
             ));
         }
         if !(self.g2g_scale >= 0.0 && self.g2g_scale.is_finite()) {

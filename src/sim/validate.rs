@@ -11,11 +11,14 @@
 //! SINR exactly 0) is checked exactly instead. Under Rician fading the exact F
 //! test does not apply (the channel changes per block): per slot E gamma_B,
 //! E gamma_E and E log2(1 + gamma_B), E log2(1 + gamma_E) are tested by their
-//! batch-means z (Student t) with the same Bonferroni rule. The closed forms are
-//! injected, so a test can show that a perturbed formula fails.
+//! batch-means z (Student t) with the same Bonferroni rule. With LS-estimated
+//! cancellation Bob's per-slot test is his jackknife z (Student t, B - 1 df)
+//! against gamma_LS (docs/statistics.md). The closed forms are injected, so a
+//! test can show that a perturbed formula fails.
 
 use super::analytic::{fading_rule, mean_sinrs};
 use super::estimators::z_score;
+use super::ls_estimate::slot_mean_block;
 use super::report::SlotResult;
 use super::runner::{SimConfig, SimReport, simulate_schedule};
 use super::stats::{FamilyRule, lsq_p_value, t_two_sided_tail};
@@ -35,6 +38,8 @@ pub struct ClosedForms {
     pub ergodic_rates: fn(&RicianRule, &SlotLink, f64) -> ErgodicRates,
     /// Under Rician fading: E gamma_B, E gamma_E.
     pub mean_sinrs: fn(&RicianRule, &SlotLink, f64) -> (f64, f64),
+    /// gamma_LS of LS-estimated cancellation at a mean block length (docs/impairments.md (I6), (I8)).
+    pub gamma_b_ls: fn(&SlotLink, f64) -> f64,
 }
 
 impl Default for ClosedForms {
@@ -46,6 +51,7 @@ impl Default for ClosedForms {
             gamma_b_residual: crate::model::impairments::sinr_bob_residual,
             ergodic_rates,
             mean_sinrs,
+            gamma_b_ls: super::ls_estimate::sinr_bob_ls_mean_block,
         }
     }
 }
@@ -125,11 +131,17 @@ impl Pool {
 type Test = (f64, usize, &'static str);
 
 /// The p-values of one slot's non-silent quantities (the exact F test for gamma_B and
-/// gamma_E; Student t for the joint Eve's batch-means z-scores).
-fn slot_tests(r: &SlotResult, gb: f64, ge: f64, df: f64, n: usize, out: &mut Vec<Test>) {
+/// gamma_E; Student t for the joint Eve's batch-means z-scores, and for Bob's
+/// jackknife z with LS-estimated cancellation, `ls`).
+fn slot_tests(r: &SlotResult, gb: f64, ge: f64, df: f64, ls: bool, n: usize, out: &mut Vec<Test>) {
     if !r.silent_bob {
         let s = r.lsq_b;
-        out.push((lsq_p_value(s.t, s.symbols, s.sss, gb), n, "gamma_b"));
+        let p = if ls {
+            t_two_sided_tail(z_score(r.gamma_b_empirical, gb, r.gamma_b_stderr), df)
+        } else {
+            lsq_p_value(s.t, s.symbols, s.sss, gb)
+        };
+        out.push((p, n, "gamma_b"));
     }
     if !r.silent_eve {
         if let Some(s) = r.lsq_e {
@@ -227,6 +239,8 @@ pub fn validate_report(
     // constant over the slot, gives way to the batch-means t tests).
     let imp = report.config.impairments;
     let rule = fading_rule(&imp);
+    let ls = imp.ls_block().is_some();
+    let lbar = slot_mean_block(&report.config);
     for (n, r) in report.per_slot.iter().enumerate() {
         let link = sched.link(&imp.simulated_system_at(sys, sched.position(n)), n);
         let fading = rule.as_ref().map(|rule| {
@@ -240,6 +254,7 @@ pub fn validate_report(
         });
         let (gb, ge) = match &fading {
             Some(f) => (f.gamma_b, f.gamma_e),
+            None if ls => ((forms.gamma_b_ls)(&link, lbar), (forms.gamma_e)(&link)),
             None if imp.an_residual > 0.0 => (
                 (forms.gamma_b_residual)(&link, imp.an_residual),
                 (forms.gamma_e)(&link),
@@ -280,7 +295,7 @@ pub fn validate_report(
         }
         match &fading {
             Some(f) => fading_tests(r, f, df, n, &mut tests),
-            None => slot_tests(r, gb, ge, df, n, &mut tests),
+            None => slot_tests(r, gb, ge, df, ls, n, &mut tests),
         }
     }
     let n = sched.len();
@@ -331,17 +346,31 @@ pub fn validate_report(
 /// batch values close to normal (docs/statistics.md "Block estimators under fading").
 pub const MIN_FADING_BLOCKS_PER_BATCH: u64 = 10;
 
-/// Under fading, at least [`MIN_FADING_BLOCKS_PER_BATCH`] blocks per batch (checked
-/// before any simulation; the error names the settings).
+/// Fewest LS blocks per batch `validate` accepts with LS-estimated cancellation:
+/// the jackknife pseudo-values are skewed when a batch holds few blocks, and the
+/// measured false-alarm rate reached about 2 alpha at 2 blocks per batch, alpha from
+/// 20 on (docs/statistics.md "Bob with LS-estimated cancellation").
+pub const MIN_LS_BLOCKS_PER_BATCH: u64 = 20;
+
+/// Under fading, at least [`MIN_FADING_BLOCKS_PER_BATCH`] blocks per batch, and with
+/// LS-estimated cancellation at least [`MIN_LS_BLOCKS_PER_BATCH`] (checked before
+/// any simulation; the error names the settings).
 pub fn check_fading_batches(cfg: &SimConfig) -> Result<()> {
     let per_batch = cfg.trials / u64::from(cfg.batches.max(1));
     let blocks = per_batch / cfg.coherence_symbols.max(1);
-    if cfg.impairments.rician_k.is_some() && blocks < MIN_FADING_BLOCKS_PER_BATCH {
+    let (need, what) = if cfg.impairments.rician_k.is_some() {
+        (MIN_FADING_BLOCKS_PER_BATCH, "under Rician fading")
+    } else if cfg.impairments.ls_block().is_some() {
+        (MIN_LS_BLOCKS_PER_BATCH, "with LS-estimated AN cancellation")
+    } else {
+        return Ok(());
+    };
+    if blocks < need {
         return Err(Error::input(
             "--trials, --batches, simulation.coherence_symbols",
             format!(
-                "under Rician fading validate needs >= {MIN_FADING_BLOCKS_PER_BATCH} coherence blocks per batch, got {blocks}; allowed: trials >= {} (= {MIN_FADING_BLOCKS_PER_BATCH} x batches x coherence_symbols)",
-                MIN_FADING_BLOCKS_PER_BATCH * u64::from(cfg.batches) * cfg.coherence_symbols
+                "{what} validate needs >= {need} coherence blocks per batch, got {blocks}; allowed: trials >= {} (= {need} x batches x coherence_symbols)",
+                need * u64::from(cfg.batches) * cfg.coherence_symbols
             ),
         ));
     }

@@ -46,6 +46,7 @@ impl Run<'_> {
                     gamma_e: self.links[slot].sinr_eve(),
                     an_residual: rho,
                     target_rate: self.targets[slot],
+                    ls: cfg.impairments.ls_block().is_some(),
                 };
                 let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, batch as u64);
                 let mut mons: Vec<_> = self.custom.iter().map(|c| (c.monitor)()).collect();

@@ -15,6 +15,7 @@ pub mod fading;
 pub mod items;
 pub mod monitor;
 pub mod receiver;
+pub mod receiver_ls;
 pub mod source;
 
 use super::metrics::SymbolMonitor;
@@ -24,6 +25,7 @@ use monitor::ItemOut;
 use num_complex::Complex64;
 use rand::Rng;
 use receiver::{Bob, JointEveRx, PaperEve};
+use receiver_ls::BobLs;
 use source::{Emitted, Source};
 
 /// Which receivers an item runs and how.
@@ -45,12 +47,16 @@ pub struct ItemPlan {
     pub an_residual: f64,
     /// Secrecy-outage target (bit/s/Hz) of the per-block outage count (fading only).
     pub target_rate: f64,
+    /// Bob estimates his AN coefficient per block by least squares ([`BobLs`];
+    /// slot-constant channels only: the cancelled sums are pooled over the item).
+    pub ls: bool,
 }
 
 /// The receivers of one item.
 #[derive(Clone, Copy)]
 struct Receivers {
     bob: Bob,
+    bob_ls: BobLs,
     eve: PaperEve,
     joint: JointEveRx,
 }
@@ -91,6 +97,7 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     let mut outage_symbols = 0u64;
     let mut r = Receivers {
         bob: Bob::new(&b0, plan.gamma_b, plan.an_keep, !C::SLOT_CONSTANT),
+        bob_ls: BobLs::default(),
         eve: PaperEve::new(&b0, plan.gamma_e, !C::SLOT_CONSTANT),
         joint: JointEveRx::default(),
     };
@@ -98,7 +105,11 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     while done < plan.symbols {
         let len = plan.coherence.min(plan.symbols - done);
         let b = ch.block(rng);
-        r.bob.begin_block(&b, plan.an_keep, fading);
+        if plan.ls {
+            r.bob_ls.begin_block(&b);
+        } else {
+            r.bob.begin_block(&b, plan.an_keep, fading);
+        }
         if plan.baseline {
             r.eve.begin_block(&b, fading);
         }
@@ -119,7 +130,13 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
                 ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
             );
         }
-        r.bob.end_block(len, nbits * len, fading);
+        if plan.ls {
+            // No hard decisions with LS cancellation (receiver_ls module docs).
+            r.bob_ls.end_block(&mut r.bob.sinr);
+            r.bob.end_block(len, 0, fading);
+        } else {
+            r.bob.end_block(len, nbits * len, fading);
+        }
         if plan.baseline {
             r.eve.end_block(len, nbits * len, fading);
         }
@@ -170,12 +187,16 @@ fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     rng: &mut R,
 ) {
     let m = plan.modulation;
-    let (mut bob, mut eve, mut joint) = (rx.bob, rx.eve, rx.joint);
+    let (mut bob, mut bob_ls, mut eve, mut joint) = (rx.bob, rx.bob_ls, rx.eve, rx.joint);
     for k in 0..len {
         let e: Emitted = src.emit(rng);
         let y: Received = ch.transmit(b, &e, rng);
         let fa = FA.then_some((m, points, done + k < plan.mi_symbols));
-        bob.observe(&e, &y, fa);
+        if plan.ls {
+            bob_ls.observe(&e, &y);
+        } else {
+            bob.observe(&e, &y, fa);
+        }
         if plan.baseline {
             eve.observe(&e, &y, fa);
         }
@@ -188,7 +209,7 @@ fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
             }
         }
     }
-    (rx.bob, rx.eve, rx.joint) = (bob, eve, joint);
+    (rx.bob, rx.bob_ls, rx.eve, rx.joint) = (bob, bob_ls, eve, joint);
 }
 
 #[cfg(test)]
@@ -240,6 +261,7 @@ mod tests {
             an_keep: 1.0,
             an_residual: 0.0,
             target_rate: 0.0,
+            ls: false,
         };
         let (mut b, mut e) = (Vec::new(), Vec::new());
         for item in 0..400 {
