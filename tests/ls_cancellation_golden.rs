@@ -19,7 +19,7 @@ fn digest(r: &SimReport) -> u64 {
         for v in [
             s.gamma_b_empirical,
             s.gamma_b_stderr,
-            s.rate_b_empirical,
+            s.rate_b_empirical.unwrap_or(-1.0),
             s.gamma_b_analytic,
             s.rsec_analytic,
             s.lsq_b.t,
