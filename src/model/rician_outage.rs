@@ -6,20 +6,30 @@ use super::impairments::sinr_bob_residual;
 use super::link::SlotLink;
 use super::rician::{RicianRule, sinr_form};
 
+/// Rates within this many bit/s/Hz below the target are not an outage, so a
+/// tie (a LoS slot whose target is its own design rate) is decided the same
+/// way by every route, not by rounding (docs/impairments.md section 4).
+pub const OUTAGE_TIE_BITS: f64 = 1e-9;
+
+/// The outage event of one block: 0.5 [log2(1+gamma_B) - log2(1+gamma_E)] <
+/// R_s - [`OUTAGE_TIE_BITS`] (docs/impairments.md eq. (R6)).
+pub fn rate_in_outage(gamma_b: f64, gamma_e: f64, target_rate: f64) -> bool {
+    let rate = 0.5 * (gamma_b.ln_1p() - gamma_e.ln_1p()) / std::f64::consts::LN_2;
+    rate < target_rate - OUTAGE_TIE_BITS
+}
+
 /// P(0.5 [log2(1+gamma_B) - log2(1+gamma_E)] < R_s) per block
-/// (docs/impairments.md eq. (R6)): given |h1|^2, the outage region in
-/// (|h2|^2, |h3|^2) is integrated exactly in |h2|^2 (its CDF) and by the rule
-/// in |h3|^2, split where the outage becomes certain; then averaged over |h1|^2.
+/// (docs/impairments.md eq. (R6), with R_s lowered by [`OUTAGE_TIE_BITS`]):
+/// given |h1|^2, the outage region in (|h2|^2, |h3|^2) is integrated exactly
+/// in |h2|^2 (its CDF) and by the rule in |h3|^2, split where the outage
+/// becomes certain; then averaged over |h1|^2. The LoS rule gives the 0/1
+/// indicator [`rate_in_outage`] of the closed forms.
 pub fn secrecy_outage(rule: &RicianRule, l: &SlotLink, rho: f64, target_rate: f64) -> f64 {
-    let scale = (2.0 * target_rate).exp2();
     if rule.is_los() {
-        let t = scale * (1.0 + l.sinr_eve()) - 1.0;
-        return if sinr_bob_residual(l, rho) < t {
-            1.0
-        } else {
-            0.0
-        };
+        let out = rate_in_outage(sinr_bob_residual(l, rho), l.sinr_eve(), target_rate);
+        return if out { 1.0 } else { 0.0 };
     }
+    let scale = (2.0 * (target_rate - OUTAGE_TIE_BITS)).exp2();
     // Beyond x1_c the outage is certain whatever |h2|^2, |h3|^2, and where the
     // certain-outage threshold of |h3|^2 goes to infinity (roots of a
     // quadratic in x1) the conditional probability steepens: split the x1

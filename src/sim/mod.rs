@@ -9,6 +9,7 @@
 //!   (the two phases, Bob's AN removal, both Eves);
 //! - [`estimators`]: the estimators with quantified bias, batch means;
 //! - [`joint_eve`]: the analytic joint (phase I + II) Eve;
+//! - [`outage`]: the secrecy outage per block (analytic and the block event);
 //! - [`runner`]: configuration, rayon over work items, index-ordered reduction;
 //! - [`metrics`]: every Monte-Carlo column declared once (JSON, HDF5, docs);
 //! - [`reduce`]: one slot's batches into its result (silent slots, signed rates);
@@ -24,6 +25,7 @@ pub mod estimators;
 pub mod joint_eve;
 pub mod metrics;
 pub mod modulation;
+pub mod outage;
 pub mod reduce;
 pub mod report;
 pub mod rng;

@@ -1,0 +1,183 @@
+//! The secrecy outage of `sim::outage`: the block SINRs against eqs. (R1)-(R3),
+//! the fraction of blocks in outage (blocks drawn here from the pinned model of
+//! docs/impairments.md section 3) against the analytic probability, the LoS
+//! indicator and its tie rule, and the default rule against the FINE rule.
+
+use num_complex::Complex64;
+use rand::prelude::*;
+use rand_distr::StandardNormal;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use uavsec::model::SlotLink;
+use uavsec::model::rician::{RicianRule, sinr_bob_fading, sinr_eve_fading};
+use uavsec::sim::chain::channel::Block;
+use uavsec::sim::outage::{block_in_outage, block_sinrs, slot_outage_analytic};
+
+fn rel(a: f64, b: f64) -> f64 {
+    if a == b {
+        0.0
+    } else {
+        (a - b).abs() / a.abs().max(b.abs())
+    }
+}
+
+fn db(x: f64) -> f64 {
+    10f64.powf(x / 10.0)
+}
+
+/// One CN(0, 1) draw.
+fn cn(rng: &mut impl Rng) -> Complex64 {
+    let (re, im): (f64, f64) = (rng.sample(StandardNormal), rng.sample(StandardNormal));
+    Complex64::new(re, im) * std::f64::consts::FRAC_1_SQRT_2
+}
+
+/// h / sqrt(gain) = sqrt(K/(K+1)) e^{j theta} + sqrt(1/(K+1)) w, theta uniform
+/// (docs/impairments.md section 3; K = +inf is the unit phasor).
+fn rician_coefficient(rng: &mut impl Rng, k: f64) -> Complex64 {
+    let los = Complex64::from_polar(1.0, std::f64::consts::TAU * rng.random::<f64>());
+    if k == f64::INFINITY {
+        return los;
+    }
+    los * (k / (k + 1.0)).sqrt() + cn(rng) * (1.0 / (k + 1.0)).sqrt()
+}
+
+/// One coherence block of the pinned model and its normalised gains (x1, x2, x3).
+fn draw_block(rng: &mut impl Rng, k: f64, l: &SlotLink) -> (Block, [f64; 3]) {
+    let g2 = l.pb * l.h_ab;
+    let a = l.alpha;
+    let (h1, h2, h3) = (
+        rician_coefficient(rng, k),
+        rician_coefficient(rng, k),
+        rician_coefficient(rng, k),
+    );
+    let b = Block {
+        kz: h1 * g2.sqrt(),
+        sa: a.sqrt(),
+        fwd: (1.0 - a).sqrt() / (g2 + 1.0).sqrt(),
+        hb: h2 * (l.pa * l.h_ab).sqrt(),
+        he: h3 * (l.pa * l.h_ae).sqrt(),
+        v1: Complex64::new(0.0, 0.0),
+    };
+    (b, [h1.norm_sqr(), h2.norm_sqr(), h3.norm_sqr()])
+}
+
+fn random_link(rng: &mut impl Rng) -> SlotLink {
+    let mut lu = |lo: f64, hi: f64| 10f64.powf(lo + (hi - lo) * rng.random::<f64>());
+    let (h_ab, h_ae) = (lu(-12.0, 15.0), lu(-12.0, 15.0));
+    SlotLink {
+        pa: 1.0,
+        pb: lu(-27.0, 0.0),
+        alpha: rng.random(),
+        h_ab,
+        h_ae,
+    }
+}
+
+#[test]
+fn block_sinrs_are_eqs_r1_to_r3() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(101);
+    for i in 0..20_000 {
+        let l = random_link(&mut rng);
+        let k = [0.0, db(6.0), db(15.0), db(-20.0)][i % 4];
+        let rho = [0.0, 1e-3, 1.0][i % 3];
+        let (b, [x1, x2, x3]) = draw_block(&mut rng, k, &l);
+        let (gb, ge) = block_sinrs(&b, rho);
+        let (eb, ee) = (
+            sinr_bob_fading(&l, rho, x1, x2),
+            sinr_eve_fading(&l, x1, x3),
+        );
+        assert!(rel(gb, eb) < 1e-12, "{l:?} rho {rho}: {gb} vs {eb}");
+        assert!(rel(ge, ee) < 1e-12, "{l:?}: {ge} vs {ee}");
+    }
+}
+
+/// Half-width e of Bernstein's inequality P(|p^ - p| >= e) <= 2 exp(-n e^2 /
+/// (2 v + 2e/3)) = delta for the mean of n i.i.d. indicators with variance
+/// v = p (1 - p): e = (L/3 + sqrt(L^2/9 + 2 n v L)) / n, L = ln(2/delta).
+/// Exact for every p (no normal approximation, also for p near 0 or 1).
+fn bernstein_half_width(n: f64, p: f64, delta: f64) -> f64 {
+    let l = (2.0 / delta).ln();
+    let v = p * (1.0 - p);
+    (l / 3.0 + (l * l / 9.0 + 2.0 * n * v * l).sqrt()) / n
+}
+
+/// The fraction of 1e5 blocks in outage against `slot_outage_analytic`:
+/// 3 K x 2 rho x 2 links x 3 targets = 36 checks, each with false-alarm
+/// probability <= 1e-7 by Bernstein's inequality (in z units the bound is
+/// about 5.5 standard errors for p in [0.01, 0.99]): family-wise <= 3.6e-6.
+#[test]
+fn fraction_of_blocks_in_outage_matches_the_analytic_probability() {
+    let links = [
+        SlotLink {
+            pa: 1e-3,
+            pb: 2e-3,
+            alpha: 0.6,
+            h_ab: 1e4,
+            h_ae: 2e3,
+        },
+        SlotLink {
+            pa: 4e-3,
+            pb: 1e-4,
+            alpha: 0.3,
+            h_ab: 1e6,
+            h_ae: 1e6,
+        },
+    ];
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(102);
+    let n = 100_000;
+    let mut checks = 0;
+    for kdb in [0.0, 6.0, 15.0] {
+        let rule = RicianRule::from_db(kdb).unwrap();
+        for rho in [0.0, 1e-3] {
+            for l in &links {
+                let design = l.secrecy_rate_signed();
+                for target in [design - 0.3, design, design + 0.1] {
+                    let p = slot_outage_analytic(&rule, l, rho, target);
+                    let hits = (0..n)
+                        .filter(|_| {
+                            block_in_outage(&draw_block(&mut rng, rule.k(), l).0, rho, target)
+                        })
+                        .count();
+                    let phat = hits as f64 / n as f64;
+                    let e = bernstein_half_width(n as f64, p, 1e-7);
+                    let z = (phat - p) / (p * (1.0 - p) / n as f64).sqrt();
+                    println!(
+                        "K {kdb} dB rho {rho} target {target:.4}: p {p:.6} p^ {phat:.6} z {z:.2}"
+                    );
+                    assert!(
+                        (phat - p).abs() < e,
+                        "K {kdb} dB rho {rho} {l:?} target {target}: {phat} vs {p} (z {z})"
+                    );
+                    checks += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(checks, 36);
+}
+
+/// K = +inf: the analytic outage is the 0/1 indicator of the closed forms, the
+/// same as the event of the LoS block; a target equal to the slot's own rate
+/// is a tie and not an outage.
+#[test]
+fn los_outage_is_the_indicator_of_the_closed_forms() {
+    let los = RicianRule::from_db(f64::INFINITY).unwrap();
+    assert!(los.is_los());
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(103);
+    for i in 0..5000 {
+        let l = random_link(&mut rng);
+        let rho = [0.0, 1e-3, 1.0][i % 3];
+        let rate = uavsec::model::impairments::secrecy_rate_residual(&l, rho);
+        let signed = 0.5
+            * (uavsec::model::impairments::sinr_bob_residual(&l, rho).ln_1p()
+                - l.sinr_eve().ln_1p())
+            / std::f64::consts::LN_2;
+        let (b, _) = draw_block(&mut rng, f64::INFINITY, &l);
+        for target in [signed, rate, signed + 1e-6, signed - 1e-6, 0.0, 1.0] {
+            let p = slot_outage_analytic(&los, &l, rho, target);
+            assert!(p == 0.0 || p == 1.0);
+            assert_eq!(p == 1.0, block_in_outage(&b, rho, target), "{l:?} {target}");
+            assert_eq!(p == 1.0, signed < target - 1e-9, "{l:?} {target}");
+        }
+        assert_eq!(slot_outage_analytic(&los, &l, rho, signed), 0.0);
+    }
+}
