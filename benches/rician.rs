@@ -1,12 +1,13 @@
 //! Cost of the Rician quadrature: building a rule for one K, the per-slot
 //! ergodic secrecy rate (2-D rules for Bob with rho > 0 and for Eve), and the
-//! per-slot secrecy outage probability.
+//! per-slot secrecy outage probability (the fast route beside the reference
+//! route it replaced, in the same run).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use uavsec::model::SlotLink;
 use uavsec::model::rician::{RicianRule, ergodic_secrecy_rate};
-use uavsec::model::rician_outage::secrecy_outage;
+use uavsec::model::rician_outage::{secrecy_outage, secrecy_outage_reference};
 
 fn bench(c: &mut Criterion) {
     let link = SlotLink {
@@ -29,10 +30,17 @@ fn bench(c: &mut Criterion) {
             });
         }
     }
-    let rule = RicianRule::from_db(6.0).unwrap();
-    g.bench_function("outage_k_6db_rho_1e-3", |b| {
-        b.iter(|| secrecy_outage(&rule, black_box(&link), 1e-3, black_box(0.5)))
-    });
+    for kdb in [0.0, 6.0, 15.0] {
+        let rule = RicianRule::from_db(kdb).unwrap();
+        for rho in [0.0, 1e-3] {
+            g.bench_function(format!("outage_k_{kdb}db_rho_{rho}"), |b| {
+                b.iter(|| secrecy_outage(&rule, black_box(&link), rho, black_box(0.5)))
+            });
+            g.bench_function(format!("outage_reference_k_{kdb}db_rho_{rho}"), |b| {
+                b.iter(|| secrecy_outage_reference(&rule, black_box(&link), rho, black_box(0.5)))
+            });
+        }
+    }
     g.finish();
 }
 

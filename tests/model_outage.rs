@@ -8,7 +8,8 @@ use rand::prelude::*;
 use rand_distr::StandardNormal;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::SlotLink;
-use uavsec::model::rician::{RicianRule, sinr_bob_fading, sinr_eve_fading};
+use uavsec::model::rician::{RicianRule, RuleLayout, sinr_bob_fading, sinr_eve_fading};
+use uavsec::model::rician_outage::{secrecy_outage, secrecy_outage_reference};
 use uavsec::sim::chain::channel::Block;
 use uavsec::sim::outage::{block_in_outage, block_sinrs, slot_outage_analytic};
 
@@ -180,4 +181,108 @@ fn los_outage_is_the_indicator_of_the_closed_forms() {
         }
         assert_eq!(slot_outage_analytic(&los, &l, rho, signed), 0.0);
     }
+}
+
+/// The default rule's fast outage against the reference route (Gauss-Legendre
+/// CDF, full grading) on the FINE rule: absolute difference <= 1e-6 (measured
+/// worst printed) at the test points of `tests/model_rician.rs`, the bench
+/// link, links at the corners of the pinned box and random links, with K from
+/// -20 to 60 dB, rho in {0, 1e-3, 1} and targets around the LoS rate.
+#[test]
+fn fast_outage_agrees_with_the_reference_route_on_the_fine_rule() {
+    let mut cases: Vec<(f64, f64, SlotLink, f64)> = vec![];
+    let l_a = SlotLink {
+        pa: 4e-3,
+        pb: 1e-4,
+        alpha: 0.3,
+        h_ab: 1e6,
+        h_ae: 1e7,
+    };
+    let l_b = SlotLink {
+        pa: 1e-3,
+        pb: 2e-3,
+        alpha: 0.6,
+        h_ab: 1e4,
+        h_ae: 2e3,
+    };
+    let bench = SlotLink {
+        pa: 1e-3,
+        pb: 1e-3,
+        alpha: 0.5,
+        h_ab: 1e4,
+        h_ae: 5e3,
+    };
+    cases.extend([
+        (-20.0, 1e-2, l_a, 1.75),
+        (6.0, 0.0, l_b, 0.5),
+        (60.0, 1e-2, l_b, 0.9),
+        (15.0, 1.0, l_a, 0.2),
+    ]);
+    for kdb in [0.0, 6.0, 15.0] {
+        for rho in [0.0, 1e-3] {
+            cases.push((kdb, rho, bench, 0.5));
+        }
+    }
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(104);
+    let corner = [1e-12, 1e-3, 1.0, 1e4, 1e15];
+    for i in 0..24 {
+        let mut l = random_link(&mut rng);
+        if i % 2 == 0 {
+            l.h_ab = corner[rng.random_range(0..5)];
+            l.pb = corner[rng.random_range(0..5)] / l.h_ab;
+            l.h_ae = corner[rng.random_range(0..5)];
+        }
+        let kdb = [-20.0, 0.0, 6.0, 15.0, 30.0, 60.0][i % 6];
+        let rho = [0.0, 1e-3, 1.0][i % 3];
+        let signed = 0.5
+            * (uavsec::model::impairments::sinr_bob_residual(&l, rho).ln_1p()
+                - l.sinr_eve().ln_1p())
+            / std::f64::consts::LN_2;
+        cases.push((kdb, rho, l, (signed + [-0.2, 0.0, 0.2][i % 3]).max(0.0)));
+    }
+    let mut worst: f64 = 0.0;
+    for (kdb, rho, l, target) in cases {
+        let k = db(kdb);
+        let (def, fine) = (
+            RicianRule::new(k).unwrap(),
+            RicianRule::with_layout(k, RuleLayout::FINE).unwrap(),
+        );
+        let fast = secrecy_outage(&def, &l, rho, target);
+        let reference = secrecy_outage_reference(&fine, &l, rho, target);
+        println!("K {kdb} rho {rho} target {target:.4}: {fast:.12} vs {reference:.12}");
+        assert!(
+            (fast - reference).abs() <= 1e-6,
+            "K {kdb} dB rho {rho} {l:?} target {target}: {fast} vs {reference}"
+        );
+        worst = worst.max((fast - reference).abs());
+    }
+    println!("worst outage difference fast default vs reference fine: {worst:e}");
+}
+
+/// The CDF by the panels' Chebyshev interpolants against Gauss-Legendre from
+/// each panel start (the reference route), for both layouts over K from -20
+/// to 60 dB; and the Rayleigh CDF 1 - e^{-x}.
+#[test]
+fn interpolated_cdf_matches_gauss_legendre() {
+    let mut worst: f64 = 0.0;
+    for i in 0..=16 {
+        let k = db(-20.0 + 5.0 * i as f64);
+        for layout in [RuleLayout::DEFAULT, RuleLayout::FINE] {
+            let rule = RicianRule::with_layout(k, layout).unwrap();
+            let top = rule.x_max();
+            for j in 0..=3000 {
+                let x = top * 1.05 * (j as f64 / 3000.0).powi(3);
+                let d = (rule.cdf(x) - rule.cdf_by_gauss_legendre(x)).abs();
+                worst = worst.max(d);
+                assert!(d < 1e-14, "K {k} x {x}: {d}");
+            }
+            assert_eq!(rule.cdf(top * 1.001), 1.0);
+        }
+    }
+    let ray = RicianRule::new(0.0).unwrap();
+    for j in 1..2000 {
+        let x = j as f64 * 0.005;
+        assert!((ray.cdf(x) + (-x).exp_m1()).abs() < 1e-14, "x {x}");
+    }
+    println!("worst CDF difference interpolant vs Gauss-Legendre: {worst:e}");
 }

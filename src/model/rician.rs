@@ -7,6 +7,8 @@ use super::impairments::sinr_bob_residual;
 use super::link::{SlotLink, secrecy_rate_from_sinr};
 use super::quadrature::{bessel_i0_scaled, gauss_legendre};
 
+mod panels;
+
 /// Panel layout of a [`RicianRule`] in the amplitude r = |sqrt(K) + w|.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RuleLayout {
@@ -55,6 +57,30 @@ struct Panel {
     gl: usize,
     /// Probability mass below `lo` (normalised).
     mass_below: f64,
+    /// The panel's nodes (normalised power x, normalised weight), unpruned.
+    nodes: Vec<(f64, f64)>,
+    /// Chebyshev coefficients in u = (2r - lo - hi)/(hi - lo) of the normalised density in r.
+    pdf: Vec<f64>,
+    /// Chebyshev coefficients of the normalised mass from `lo` to r.
+    cdf: Vec<f64>,
+    /// The panel's normalised mass and the weighted mean of its node powers.
+    mass: f64,
+    centroid: f64,
+}
+
+impl Panel {
+    /// A panel with no nodes yet (filled by `RicianRule::fill_nodes`).
+    const EMPTY: Panel = Panel {
+        lo: 0.0,
+        hi: 0.0,
+        gl: 0,
+        mass_below: 0.0,
+        nodes: Vec::new(),
+        pdf: Vec::new(),
+        cdf: Vec::new(),
+        mass: 0.0,
+        centroid: 0.0,
+    };
 }
 
 /// Quadrature rule for E[phi(X)], X = |h|^2 / E|h|^2 ~ |sqrt(K) + w|^2 / (K + 1),
@@ -67,7 +93,8 @@ pub struct RicianRule {
     /// Weights (sum 1).
     w: Vec<f64>,
     panels: Vec<Panel>,
-    gl: [(Vec<f64>, Vec<f64>); 2],
+    /// Gauss-Legendre rules: bulk, geometric, graded sub-panels of the fast outage.
+    gl: [(Vec<f64>, Vec<f64>); 3],
     total: f64,
 }
 
@@ -100,6 +127,7 @@ impl RicianRule {
         let gl = [
             gauss_legendre(layout.order),
             gauss_legendre(layout.geo_order),
+            gauss_legendre(panels::GRADED_ORDER),
         ];
         if k == f64::INFINITY {
             return Some(RicianRule {
@@ -120,7 +148,7 @@ impl RicianRule {
                 lo: 0.0,
                 hi: edge,
                 gl: 1,
-                mass_below: 0.0,
+                ..Panel::EMPTY
             });
             for _ in 0..layout.geo_panels {
                 let next = (edge * layout.geo_ratio).min(1.0);
@@ -128,7 +156,7 @@ impl RicianRule {
                     lo: edge,
                     hi: next,
                     gl: 1,
-                    mass_below: 0.0,
+                    ..Panel::EMPTY
                 });
                 edge = next;
             }
@@ -144,7 +172,7 @@ impl RicianRule {
                 lo: a,
                 hi: b,
                 gl: 0,
-                mass_below: 0.0,
+                ..Panel::EMPTY
             });
         }
         let mut rule = RicianRule {
@@ -175,8 +203,16 @@ impl RicianRule {
             }
         }
         self.total = mass;
+        let scale = 1.0 / (self.k + 1.0);
         for p in self.panels.iter_mut() {
             p.mass_below /= mass;
+            p.nodes = panel_nodes(&self.gl[p.gl], p.lo, p.hi)
+                .map(|(r, wr)| (r * r * scale, wr * amplitude_pdf(r, sk) / mass))
+                .collect();
+            p.pdf = panels::chebyshev_fit(|r| amplitude_pdf(r, sk) / mass, p.lo, p.hi);
+            p.cdf = panels::chebyshev_integral(&p.pdf, 0.5 * (p.hi - p.lo));
+            p.mass = p.nodes.iter().map(|n| n.1).sum();
+            p.centroid = p.nodes.iter().map(|n| n.0 * n.1).sum::<f64>() / p.mass.max(1e-300);
         }
         let mut keep: Vec<usize> = (0..w.len()).filter(|&i| w[i] >= 1e-18 * mass).collect();
         // Descending weights, so a 2-D sum can stop where w_x w_y < 1e-17.
@@ -206,8 +242,20 @@ impl RicianRule {
         self.x.iter().zip(&self.w).map(|(&x, &w)| w * phi(x)).sum()
     }
 
-    /// CDF P(X <= x) of the normalised power (docs/impairments.md eq. (R4)).
+    /// CDF P(X <= x) of the normalised power by the panels' Chebyshev
+    /// interpolants of the mass (docs/impairments.md eq. (R4)).
     pub fn cdf(&self, x: f64) -> f64 {
+        if self.is_los() {
+            return if x >= 1.0 { 1.0 } else { 0.0 };
+        }
+        if x <= 0.0 {
+            return 0.0;
+        }
+        self.cdf_r((x * (self.k + 1.0)).sqrt())
+    }
+
+    /// The same CDF by Gauss-Legendre from the panel start (the reference route).
+    pub fn cdf_by_gauss_legendre(&self, x: f64) -> f64 {
         if self.is_los() {
             return if x >= 1.0 { 1.0 } else { 0.0 };
         }
@@ -227,69 +275,6 @@ impl RicianRule {
             .sum();
         (p.mass_below + part / self.total).min(1.0)
     }
-}
-
-impl RicianRule {
-    /// E[phi(X) 1{X < x_hi}] (see [`RicianRule::expect_between`]).
-    pub fn expect_below(&self, x_hi: f64, phi: impl Fn(f64) -> f64) -> f64 {
-        self.expect_between(0.0, x_hi, phi)
-    }
-
-    /// E[phi(X) 1{x_lo < X < x_hi}]: the panels clipped to the interval, each
-    /// clipped panel graded geometrically (ratio 2, 24 sub-panels) towards the
-    /// cut, where the outage integrands steepen (docs/impairments.md section 4).
-    pub fn expect_between(&self, x_lo: f64, x_hi: f64, phi: impl Fn(f64) -> f64) -> f64 {
-        if self.is_los() {
-            return if x_lo < 1.0 && 1.0 < x_hi {
-                phi(1.0)
-            } else {
-                0.0
-            };
-        }
-        if x_hi <= x_lo.max(0.0) {
-            return 0.0;
-        }
-        let (r_lo, r_hi) = (
-            (x_lo.max(0.0) * (self.k + 1.0)).sqrt(),
-            (x_hi * (self.k + 1.0)).sqrt(),
-        );
-        let (sk, scale) = (self.k.sqrt(), 1.0 / (self.k + 1.0));
-        let mut sum = 0.0;
-        let mut add = |gl: &(Vec<f64>, Vec<f64>), lo: f64, hi: f64| {
-            for (r, wr) in panel_nodes(gl, lo, hi) {
-                sum += wr * amplitude_pdf(r, sk) * phi(r * r * scale);
-            }
-        };
-        for p in &self.panels {
-            let (a, b) = (p.lo.max(r_lo), p.hi.min(r_hi));
-            if a >= b {
-                continue;
-            }
-            let (cut_lo, cut_hi) = (p.lo < r_lo, p.hi > r_hi);
-            let mid = 0.5 * (a + b);
-            match (cut_lo, cut_hi) {
-                (false, false) => add(&self.gl[p.gl], a, b),
-                (false, true) => graded(a, b, &mut |u, v| add(&self.gl[1], u, v)),
-                (true, false) => graded(b, a, &mut |u, v| add(&self.gl[1], v, u)),
-                (true, true) => {
-                    graded(mid, b, &mut |u, v| add(&self.gl[1], u, v));
-                    graded(mid, a, &mut |u, v| add(&self.gl[1], v, u));
-                }
-            }
-        }
-        sum / self.total
-    }
-}
-
-/// Sub-panels from `from` to `to` halving the distance to `to` 24 times (works in either direction).
-fn graded(from: f64, to: f64, panel: &mut impl FnMut(f64, f64)) {
-    let mut a = from;
-    for _ in 0..24 {
-        let b = 0.5 * (a + to);
-        panel(a, b);
-        a = b;
-    }
-    panel(a, to);
 }
 
 /// (r, weight) of Gauss-Legendre on [lo, hi].
