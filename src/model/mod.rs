@@ -5,6 +5,7 @@ pub mod baseline;
 pub mod eve;
 pub mod eve_region;
 pub mod impairments;
+pub mod joint_eve_fading;
 pub mod link;
 pub mod quadrature;
 pub mod rician;

@@ -93,8 +93,9 @@ pub struct RicianRule {
     /// Weights (sum 1).
     w: Vec<f64>,
     panels: Vec<Panel>,
-    /// Gauss-Legendre rules: bulk, geometric, graded sub-panels of the fast outage.
-    gl: [(Vec<f64>, Vec<f64>); 3],
+    /// Gauss-Legendre rules: bulk, geometric, and the fast outage's graded
+    /// sub-panels with and without the monotone stop.
+    gl: [(Vec<f64>, Vec<f64>); 4],
     total: f64,
 }
 
@@ -127,6 +128,7 @@ impl RicianRule {
         let gl = [
             gauss_legendre(layout.order),
             gauss_legendre(layout.geo_order),
+            gauss_legendre(panels::GRADED_ORDER_MONOTONE),
             gauss_legendre(panels::GRADED_ORDER),
         ];
         if k == f64::INFINITY {

@@ -17,8 +17,10 @@ const MONOTONE_TOL: f64 = 1e-13;
 /// A panel or sub-panel with less mass is one evaluation at its centre (error
 /// at most its mass: the integrands lie in [0, 1]).
 const COLLAPSE_MASS: f64 = 1e-11;
-/// Gauss-Legendre order of the fast route's graded sub-panels.
-pub(super) const GRADED_ORDER: usize = 6;
+/// Gauss-Legendre orders of the fast route's graded sub-panels, towards a cut
+/// with the monotone stop (the x3 integral) and without (the x1 integral).
+pub(super) const GRADED_ORDER_MONOTONE: usize = 6;
+pub(super) const GRADED_ORDER: usize = 4;
 
 /// Chebyshev coefficients d_j (f ~ sum_j d_j T_j(u), r = mid + half u) of f on
 /// [lo, hi] from its values at the first-kind points.
@@ -246,6 +248,7 @@ impl RicianRule {
     ) -> f64 {
         let scale = 1.0 / (self.k + 1.0);
         let mass_to = self.panel_mass_to(i, to);
+        let gl = if phi_to.is_some() { 2 } else { 3 };
         let (mut a, mut sum) = (from, 0.0);
         for _ in 0..HALVINGS {
             let rem = (mass_to - self.panel_mass_to(i, a)).abs();
@@ -259,15 +262,22 @@ impl RicianRule {
                 }
             }
             let b = 0.5 * (a + to);
-            sum += self.sub_panel(i, a, b, phi);
+            sum += self.sub_panel(i, gl, a, b, phi);
             a = b;
         }
-        sum + self.sub_panel(i, a, to, phi)
+        sum + self.sub_panel(i, gl, a, to, phi)
     }
 
-    /// Gauss-Legendre (GRADED_ORDER) on [u, v] (either order) inside panel i,
-    /// one evaluation at the centre below COLLAPSE_MASS.
-    fn sub_panel(&self, i: usize, u: f64, v: f64, phi: &mut impl FnMut(f64) -> f64) -> f64 {
+    /// Gauss-Legendre rule `gl` on [u, v] (either order) inside panel i, one
+    /// evaluation at the centre below COLLAPSE_MASS.
+    fn sub_panel(
+        &self,
+        i: usize,
+        gl: usize,
+        u: f64,
+        v: f64,
+        phi: &mut impl FnMut(f64) -> f64,
+    ) -> f64 {
         let scale = 1.0 / (self.k + 1.0);
         let mass = (self.panel_mass_to(i, v) - self.panel_mass_to(i, u)).abs();
         if mass < COLLAPSE_MASS {
@@ -276,7 +286,7 @@ impl RicianRule {
         }
         let pdf = &self.panels[i].pdf;
         let mut sum = 0.0;
-        for (r, wr) in panel_nodes(&self.gl[2], u.min(v), u.max(v)) {
+        for (r, wr) in panel_nodes(&self.gl[gl], u.min(v), u.max(v)) {
             let w = wr * chebyshev_eval(pdf, self.panel_u(i, r)).max(0.0);
             if w >= MASS_SKIP {
                 sum += w * phi(r * r * scale);

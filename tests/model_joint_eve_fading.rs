@@ -1,0 +1,194 @@
+//! The joint Eve under Rician fading of the air-to-ground links: the LoS rule
+//! gives today's closed form, the block constants equal h^H R^{-1} h of the
+//! explicit 2x2 signal model, the quadrature agrees with a much finer rule and
+//! with brute-force draws of (x1, x3, g_be).
+
+use num_complex::Complex64;
+use rand::prelude::*;
+use rand_distr::{Exp1, StandardNormal};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use uavsec::model::SlotLink;
+use uavsec::model::joint_eve_fading::{JointEve, ergodic_joint_eve_rate, ergodic_joint_eve_sinr};
+use uavsec::model::rician::{RicianRule, RuleLayout};
+
+fn rel(a: f64, b: f64) -> f64 {
+    if a == b {
+        0.0
+    } else {
+        (a - b).abs() / a.abs().max(b.abs())
+    }
+}
+
+fn db(x: f64) -> f64 {
+    10f64.powf(x / 10.0)
+}
+
+fn cn(rng: &mut impl Rng) -> Complex64 {
+    let (re, im): (f64, f64) = (rng.sample(StandardNormal), rng.sample(StandardNormal));
+    Complex64::new(re, im) * std::f64::consts::FRAC_1_SQRT_2
+}
+
+/// h / sqrt(gain) of the pinned Rician model (docs/impairments.md section 3).
+fn rician_coefficient(rng: &mut impl Rng, k: f64) -> Complex64 {
+    let los = Complex64::from_polar(1.0, std::f64::consts::TAU * rng.random::<f64>());
+    los * (k / (k + 1.0)).sqrt() + cn(rng) * (1.0 / (k + 1.0)).sqrt()
+}
+
+fn links() -> [SlotLink; 3] {
+    [
+        SlotLink {
+            pa: 1e-3,
+            pb: 5e-4,
+            alpha: 0.6,
+            h_ab: 1e4,
+            h_ae: 2e3,
+        },
+        SlotLink {
+            pa: 4e-3,
+            pb: 1e-4,
+            alpha: 0.3,
+            h_ab: 1e6,
+            h_ae: 1e7,
+        },
+        SlotLink {
+            pa: 1.0,
+            pb: 1.0,
+            alpha: 0.9,
+            h_ab: 1e2,
+            h_ae: 1e-1,
+        },
+    ]
+}
+
+/// gamma_J = h^H R^{-1} h, R = v v^H + diag(1, d2), from the block's
+/// coefficients (explicit 2x2 inverse, no Sherman-Morrison).
+fn lmmse_sinr_explicit(c_s: Complex64, c_z: Complex64, d2: f64, v1: Complex64) -> f64 {
+    let r11 = v1.norm_sqr() + 1.0;
+    let r22 = c_z.norm_sqr() + d2;
+    let r12 = v1 * c_z.conj();
+    let det = r11 * r22 - r12.norm_sqr();
+    // h = (0, c_s): h^H R^{-1} h = |c_s|^2 (R^{-1})_22 = |c_s|^2 r11 / det.
+    c_s.norm_sqr() * r11 / det
+}
+
+#[test]
+fn los_rule_gives_the_closed_form() {
+    let los = RicianRule::from_db(f64::INFINITY).unwrap();
+    let near = RicianRule::new(1e9).unwrap();
+    for l in links() {
+        for mean_g in [0.0, 1e-3, 1.0, 1e3] {
+            let je = JointEve::new(&l, mean_g);
+            assert_eq!(ergodic_joint_eve_rate(&los, &l, mean_g), je.ergodic_rate());
+            assert_eq!(ergodic_joint_eve_sinr(&los, &l, mean_g), je.ergodic_sinr());
+            assert!(
+                rel(
+                    JointEve::with_fading(&l, mean_g, 1.0, 1.0).ergodic_rate(),
+                    je.ergodic_rate()
+                ) < 1e-12
+            );
+            // K = 1e9 is within O(1/sqrt K) of LoS.
+            assert!(rel(ergodic_joint_eve_rate(&near, &l, mean_g), je.ergodic_rate()) < 1e-3);
+        }
+    }
+}
+
+/// The block constants against the explicit signal model: Eve's coefficients
+/// c_s = sqrt(a) h_e, c_z = h_e fwd k_z, d2 = 1 + |h_e fwd|^2 from Rician draws.
+#[test]
+fn block_constants_are_the_lmmse_sinr_of_the_signal_model() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(201);
+    for i in 0..20_000 {
+        let l = links()[i % 3];
+        let k = [0.0, db(6.0), db(15.0)][i % 3];
+        let g2 = l.pb * l.h_ab;
+        let (h1, h3) = (
+            rician_coefficient(&mut rng, k),
+            rician_coefficient(&mut rng, k),
+        );
+        let kz = h1 * g2.sqrt();
+        let he = h3 * (l.pa * l.h_ae).sqrt();
+        let fwd = (1.0 - l.alpha).sqrt() / (g2 + 1.0).sqrt();
+        let mean_g: f64 = 0.3;
+        let v1 = cn(&mut rng) * (l.pb * mean_g).sqrt();
+        let explicit = lmmse_sinr_explicit(
+            he * l.alpha.sqrt(),
+            he * fwd * kz,
+            1.0 + (he * fwd).norm_sqr(),
+            v1,
+        );
+        let je = JointEve::with_fading(&l, mean_g, h1.norm_sqr(), h3.norm_sqr());
+        let closed = je.sinr(v1.norm_sqr());
+        assert!(
+            rel(explicit, closed) < 1e-10,
+            "{l:?}: {explicit} vs {closed}"
+        );
+    }
+}
+
+/// The default rule against the FINE rule: relative difference <= 1e-6
+/// (measured worst printed) over K from -20 to 60 dB, the three links and
+/// G2G mean gains from 0 to 1e3.
+#[test]
+fn default_rule_agrees_with_a_much_finer_rule() {
+    let mut worst: f64 = 0.0;
+    for i in 0..=16 {
+        let k = db(-20.0 + 5.0 * i as f64);
+        let (def, fine) = (
+            RicianRule::new(k).unwrap(),
+            RicianRule::with_layout(k, RuleLayout::FINE).unwrap(),
+        );
+        for l in links() {
+            for mean_g in [0.0, 1e-2, 1.0, 1e3] {
+                let (a, b) = (
+                    ergodic_joint_eve_rate(&def, &l, mean_g),
+                    ergodic_joint_eve_rate(&fine, &l, mean_g),
+                );
+                let (s, t) = (
+                    ergodic_joint_eve_sinr(&def, &l, mean_g),
+                    ergodic_joint_eve_sinr(&fine, &l, mean_g),
+                );
+                assert!(
+                    rel(a, b) < 1e-6 && rel(s, t) < 1e-6,
+                    "K {k} {l:?} {mean_g}: {a} {b} {s} {t}"
+                );
+                worst = worst.max(rel(a, b)).max(rel(s, t));
+            }
+        }
+    }
+    println!("worst relative difference default vs fine: {worst:e}");
+}
+
+/// Brute force: 2e5 draws of (x1, x3) from the pinned model and u ~ Exp(mu),
+/// the mean of log2(1 + gamma_J) against the quadrature; z-scores with the
+/// sample variance (finite: log2(1 + gamma_J) <= log2(1 + A/C) has all moments).
+/// 3 K x 3 links x 2 mean gains = 18 z-scores with |z| < 5: family-wise
+/// false-alarm probability <= 18 x 5.7e-7 < 1.1e-5.
+#[test]
+fn quadrature_matches_brute_force_draws() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(202);
+    let n = 200_000;
+    for kdb in [0.0, 6.0, 15.0] {
+        let rule = RicianRule::from_db(kdb).unwrap();
+        for l in links() {
+            for mean_g in [0.1, 1e3] {
+                let expected = ergodic_joint_eve_rate(&rule, &l, mean_g);
+                let (mut s1, mut s2) = (0.0, 0.0);
+                for _ in 0..n {
+                    let x1 = rician_coefficient(&mut rng, rule.k()).norm_sqr();
+                    let x3 = rician_coefficient(&mut rng, rule.k()).norm_sqr();
+                    let e: f64 = rng.sample(Exp1);
+                    let u = l.pb * mean_g * e;
+                    let y = JointEve::with_fading(&l, mean_g, x1, x3).sinr(u).ln_1p() / 2f64.ln();
+                    s1 += y;
+                    s2 += y * y;
+                }
+                let nf = n as f64;
+                let mean = s1 / nf;
+                let var = (s2 / nf - mean * mean) * nf / (nf - 1.0);
+                let z = (mean - expected) / (var / nf).sqrt();
+                println!("K {kdb} mean_g {mean_g}: {mean:.6} vs {expected:.6} z {z:.2}");
+                assert!(z.abs() < 5.0, "K {kdb} dB {l:?} mean_g {mean_g}: z = {z}");
+            }
+        }
+    }
+}
