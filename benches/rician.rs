@@ -1,11 +1,12 @@
 //! Cost of the Rician quadrature: building a rule for one K, the per-slot
 //! ergodic secrecy rate (2-D rules for Bob with rho > 0 and for Eve), and the
 //! per-slot secrecy outage probability (the fast route beside the reference
-//! route it replaced, in the same run).
+//! route it replaced, in the same run), and the joint Eve's ergodic rate.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use uavsec::model::SlotLink;
+use uavsec::model::joint_eve_fading::ergodic_joint_eve_rate;
 use uavsec::model::rician::{RicianRule, ergodic_secrecy_rate};
 use uavsec::model::rician_outage::{secrecy_outage, secrecy_outage_reference};
 
@@ -40,6 +41,14 @@ fn bench(c: &mut Criterion) {
                 b.iter(|| secrecy_outage_reference(&rule, black_box(&link), rho, black_box(0.5)))
             });
         }
+    }
+    for kdb in [0.0, 6.0, 15.0] {
+        let rule = RicianRule::from_db(kdb).unwrap();
+        // Table 1's G2G mean gain at d_be = 100 m, eta = 2.5 (mu = Pb E|g_be|^2 = 0.5 with Pb = 0.5 mW).
+        let mean_g = 1e3;
+        g.bench_function(format!("joint_eve_rate_k_{kdb}db"), |b| {
+            b.iter(|| ergodic_joint_eve_rate(&rule, black_box(&link), black_box(mean_g)))
+        });
     }
     g.finish();
 }

@@ -8,7 +8,9 @@ use rand::prelude::*;
 use rand_distr::{Exp1, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::SlotLink;
-use uavsec::model::joint_eve_fading::{JointEve, ergodic_joint_eve_rate, ergodic_joint_eve_sinr};
+use uavsec::model::joint_eve_fading::{
+    JointEve, ergodic_joint_eve_rate, ergodic_joint_eve_sinr, exp_e1, exp_e1_fast,
+};
 use uavsec::model::rician::{RicianRule, RuleLayout};
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -191,4 +193,18 @@ fn quadrature_matches_brute_force_draws() {
             }
         }
     }
+}
+
+/// The fading path's e^x E1(x) (series up to x < 2) against the closed form's
+/// (continued fraction from x = 1): relative 1e-13 over x from 1e-6 to 1e3.
+#[test]
+fn fast_exp_e1_matches_the_closed_forms() {
+    let mut worst: f64 = 0.0;
+    for i in 0..=9000 {
+        let x = 10f64.powf(-6.0 + 9.0 * i as f64 / 9000.0);
+        let d = rel(exp_e1_fast(x), exp_e1(x));
+        worst = worst.max(d);
+        assert!(d < 1e-13, "x {x}: {} vs {}", exp_e1_fast(x), exp_e1(x));
+    }
+    println!("worst relative difference: {worst:e}");
 }

@@ -188,8 +188,45 @@ impl JointEve {
     }
 }
 
+/// f(x) = e^x E1(x) as [`exp_e1`], but by the series up to x < 2 (where the
+/// continued fraction converges slowest; the series' cancellation costs at
+/// most a factor e^2 of the rounding there): the fading averages' inner loop.
+pub fn exp_e1_fast(x: f64) -> f64 {
+    if !(x > 0.0 && x < 2.0) {
+        return exp_e1(x);
+    }
+    let euler = 0.577_215_664_901_532_9;
+    let (mut sum, mut term) = (0.0, 1.0);
+    for k in 1..200 {
+        term *= -x / k as f64;
+        let t = -term / k as f64;
+        sum += t;
+        if t.abs() < 1e-17 * sum.abs() {
+            break;
+        }
+    }
+    (-euler - x.ln() + sum) * x.exp()
+}
+
+/// E log2(1 + gamma_J) of the constants `je` as [`JointEve::ergodic_rate`]
+/// with [`exp_e1_fast`].
+fn ergodic_rate_fast(je: &JointEve) -> f64 {
+    let base = ((je.c + je.a + je.d) / (je.c + je.d)).ln();
+    if je.mu <= 0.0 || je.a <= 0.0 {
+        return base / LN_2;
+    }
+    let c1 = 1.0 + je.d / (je.c + je.a);
+    let c2 = 1.0 + je.d / je.c;
+    let (x1, x2) = (c1 / je.mu, c2 / je.mu);
+    if x1 == 0.0 || x2 == 0.0 {
+        return (base + (c2 / c1).ln()) / LN_2;
+    }
+    (base + exp_e1_fast(x1) - exp_e1_fast(x2)) / LN_2
+}
+
 /// E_{x1, x3}[phi(x1, x3)] by the tensor rule; products of weights below
-/// 1e-17 are dropped (the nodes are in descending weight).
+/// 1e-13 are dropped (the nodes are in descending weight; the dropped mass is
+/// below 5e-11 for every K, and the integrands are at most ~60 times their mean).
 fn expect_over_x1_x3(rule: &RicianRule, phi: impl Fn(f64, f64) -> f64) -> f64 {
     let (x, w) = rule.nodes();
     x.iter()
@@ -198,7 +235,7 @@ fn expect_over_x1_x3(rule: &RicianRule, phi: impl Fn(f64, f64) -> f64) -> f64 {
             let inner: f64 = x
                 .iter()
                 .zip(w)
-                .take_while(|&(_, &w3)| w3 >= 1e-17 / w1)
+                .take_while(|&(_, &w3)| w3 >= 1e-13 / w1)
                 .map(|(&x3, &w3)| w3 * phi(x1, x3))
                 .sum();
             w1 * inner
@@ -215,7 +252,7 @@ pub fn ergodic_joint_eve_rate(rule: &RicianRule, link: &SlotLink, mean_g: f64) -
         return JointEve::new(link, mean_g).ergodic_rate();
     }
     expect_over_x1_x3(rule, |x1, x3| {
-        JointEve::with_fading(link, mean_g, x1, x3).ergodic_rate()
+        ergodic_rate_fast(&JointEve::with_fading(link, mean_g, x1, x3))
     })
 }
 

@@ -182,8 +182,9 @@ impl RicianRule {
     /// E[phi(X) 1{x_lo < X < x_hi}] as [`RicianRule::expect_between`], but
     /// unclipped panels by their stored nodes, the density of graded
     /// sub-panels by the interpolants, masses below MASS_SKIP skipped, and,
-    /// when `phi` is non-decreasing with phi(x_hi) = `phi_hi`, the grading
-    /// towards x_hi stopped once the remainder is known to MONOTONE_TOL
+    /// when `phi` is non-decreasing with phi(x_hi) = `phi_hi`, a panel whose
+    /// end values pin its integral to MONOTONE_TOL taken as their mean and the
+    /// grading towards x_hi stopped once the remainder is pinned likewise
     /// (docs/impairments.md section 4).
     pub fn expect_between_adaptive(
         &self,
@@ -206,7 +207,9 @@ impl RicianRule {
             (x_lo.max(0.0) * (self.k + 1.0)).sqrt(),
             (x_hi * (self.k + 1.0)).sqrt(),
         );
-        let mut sum = 0.0;
+        let (mut sum, scale) = (0.0, 1.0 / (self.k + 1.0));
+        // With a monotone phi, phi at the previous panel's end (shared with this start).
+        let mut at_end: Option<f64> = None;
         let start = self.panels.partition_point(|p| p.hi <= r_lo);
         for i in start..self.panels.len() {
             let p = &self.panels[i];
@@ -215,6 +218,18 @@ impl RicianRule {
             }
             let (a, b) = (p.lo.max(r_lo), p.hi.min(r_hi));
             let mid = 0.5 * (a + b);
+            let unclipped = p.lo >= r_lo && p.hi <= r_hi;
+            if unclipped && phi_hi.is_some() {
+                // Monotone phi: the panel's integral lies between mass * phi(lo)
+                // and mass * phi(hi); their mean when that pins it to MONOTONE_TOL.
+                let f_lo = at_end.unwrap_or_else(|| phi(p.lo * p.lo * scale));
+                let f_hi = phi(p.hi * p.hi * scale);
+                at_end = Some(f_hi);
+                if p.mass * (f_hi - f_lo).abs() <= 2.0 * MONOTONE_TOL {
+                    sum += p.mass * 0.5 * (f_lo + f_hi);
+                    continue;
+                }
+            }
             sum += match (p.lo < r_lo, p.hi > r_hi) {
                 (false, false) if p.mass < COLLAPSE_MASS => p.mass * phi(p.centroid),
                 (false, false) => p
