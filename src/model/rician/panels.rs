@@ -27,16 +27,21 @@ pub(super) const GRADED_ORDER: usize = 4;
 pub(super) fn chebyshev_fit(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> Vec<f64> {
     let n = CHEB_SAMPLES;
     let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
-    let theta = |k: usize| std::f64::consts::PI * (k as f64 + 0.5) / n as f64;
-    let values: Vec<f64> = (0..n).map(|k| f(mid + half * theta(k).cos())).collect();
-    (0..n)
-        .map(|j| {
-            let c: f64 = (0..n)
-                .map(|k| values[k] * (j as f64 * theta(k)).cos())
-                .sum();
-            c * if j == 0 { 1.0 } else { 2.0 } / n as f64
-        })
-        .collect()
+    let mut d = vec![0.0; n];
+    for k in 0..n {
+        // T_j(u_k) by the recurrence T_{j+1} = 2 u T_j - T_{j-1}.
+        let u = (std::f64::consts::PI * (k as f64 + 0.5) / n as f64).cos();
+        let fk = f(mid + half * u);
+        let (mut t0, mut t1) = (1.0, u);
+        for dj in d.iter_mut() {
+            *dj += fk * t0;
+            (t0, t1) = (t1, 2.0 * u * t1 - t0);
+        }
+    }
+    for (j, dj) in d.iter_mut().enumerate() {
+        *dj *= if j == 0 { 1.0 } else { 2.0 } / n as f64;
+    }
+    d
 }
 
 /// Coefficients of r -> int_lo^r f, from f's coefficients `d` (`half` = (hi - lo)/2):
