@@ -195,16 +195,31 @@ fn quadrature_matches_brute_force_draws() {
     }
 }
 
-/// The fading path's e^x E1(x) (series up to x < 2) against the closed form's
-/// (continued fraction from x = 1): relative 1e-13 over x from 1e-6 to 1e3.
+/// The fading path's e^x E1(x) (series up to x < 2, a two-ulp stop beyond)
+/// against the closed form's `exp_e1` for x from 1e-6 to 100 and against the
+/// asymptotic series sum_k (-1)^k k! / x^(k+1) (20 terms: truncation below
+/// 1e-24 relative) from 100 to 1e18 (where `exp_e1` may run its 1000 steps
+/// and drift by up to ~1e-13): relative 1e-13.
 #[test]
 fn fast_exp_e1_matches_the_closed_forms() {
+    let asymptotic = |x: f64| {
+        let (mut term, mut sum) = (1.0 / x, 0.0);
+        for k in 0..20 {
+            sum += term;
+            term *= -((k + 1) as f64) / x;
+        }
+        sum
+    };
     let mut worst: f64 = 0.0;
-    for i in 0..=9000 {
-        let x = 10f64.powf(-6.0 + 9.0 * i as f64 / 9000.0);
-        let d = rel(exp_e1_fast(x), exp_e1(x));
+    for i in 0..=24000 {
+        let x = 10f64.powf(-6.0 + 24.0 * i as f64 / 24000.0);
+        let reference = if x < 100.0 { exp_e1(x) } else { asymptotic(x) };
+        let d = rel(exp_e1_fast(x), reference);
         worst = worst.max(d);
-        assert!(d < 1e-13, "x {x}: {} vs {}", exp_e1_fast(x), exp_e1(x));
+        assert!(d < 1e-13, "x {x}: {} vs {reference}", exp_e1_fast(x));
     }
     println!("worst relative difference: {worst:e}");
+    assert_eq!(exp_e1_fast(0.0), f64::INFINITY);
+    assert_eq!(exp_e1_fast(f64::INFINITY), 0.0);
+    assert!(exp_e1_fast(-1.0).is_nan());
 }

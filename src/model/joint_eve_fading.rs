@@ -188,12 +188,33 @@ impl JointEve {
     }
 }
 
-/// f(x) = e^x E1(x) as [`exp_e1`], but by the series up to x < 2 (where the
-/// continued fraction converges slowest; the series' cancellation costs at
-/// most a factor e^2 of the rounding there): the fading averages' inner loop.
+/// f(x) = e^x E1(x) as [`exp_e1`], for the fading averages' inner loop: the
+/// series up to x < 2 (where the continued fraction converges slowest; the
+/// series' cancellation costs at most a factor e^2 of the rounding there),
+/// and beyond, the same continued fraction stopped at |del - 1| <= 4.5e-16
+/// (two ulps: `exp_e1`'s 1e-16 can be missed by rounding for large x, which
+/// then runs all its 1000 steps).
 pub fn exp_e1_fast(x: f64) -> f64 {
-    if !(x > 0.0 && x < 2.0) {
+    if !(x > 0.0 && x.is_finite()) {
         return exp_e1(x);
+    }
+    if x >= 2.0 {
+        let mut b = x + 1.0;
+        let mut c = 1e300;
+        let mut d = 1.0 / b;
+        let mut h = d;
+        for i in 1..1000 {
+            let an = -((i * i) as f64);
+            b += 2.0;
+            d = 1.0 / (an * d + b);
+            c = b + an / c;
+            let del = c * d;
+            h *= del;
+            if (del - 1.0).abs() <= 4.5e-16 {
+                break;
+            }
+        }
+        return h;
     }
     let euler = 0.577_215_664_901_532_9;
     let (mut sum, mut term) = (0.0, 1.0);
