@@ -223,3 +223,36 @@ fn fast_exp_e1_matches_the_closed_forms() {
     assert_eq!(exp_e1_fast(f64::INFINITY), 0.0);
     assert!(exp_e1_fast(-1.0).is_nan());
 }
+
+/// Corners of the pinned box (gains 0, 1e-12, 1e15; a in {0, 1}; phase-I SNR
+/// mean 0, 1e-12, 1e15; K at -20 dB, 60 dB and LoS): finite, non-negative.
+#[test]
+fn corners_of_the_box_give_finite_numbers() {
+    let gains: [f64; 3] = [0.0, 1e-12, 1e15];
+    for kdb in [-20.0, 60.0, f64::INFINITY] {
+        let rule = RicianRule::from_db(kdb).unwrap();
+        for &g1 in &gains {
+            for &g2 in &gains {
+                for &g3 in &gains {
+                    for a in [0.0, 1.0] {
+                        for &mu in &gains {
+                            let pb = g2 / g1.max(1e-12);
+                            let l = SlotLink {
+                                pa: 1.0,
+                                pb,
+                                alpha: a,
+                                h_ab: g1,
+                                h_ae: g3,
+                            };
+                            let mean_g = if pb > 0.0 { mu / pb } else { 0.0 };
+                            let r = ergodic_joint_eve_rate(&rule, &l, mean_g);
+                            let s = ergodic_joint_eve_sinr(&rule, &l, mean_g);
+                            assert!(r.is_finite() && r >= 0.0, "{l:?} {mean_g}: {r}");
+                            assert!(s.is_finite() && s >= 0.0, "{l:?} {mean_g}: {s}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

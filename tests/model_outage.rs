@@ -286,3 +286,47 @@ fn interpolated_cdf_matches_gauss_legendre() {
     }
     println!("worst CDF difference interpolant vs Gauss-Legendre: {worst:e}");
 }
+
+/// Corners of the pinned box: blocks with gains 0, 1e-12, 1e15 (and a fading
+/// draw of 60 in power) give finite SINRs; the analytic outage lies in [0, 1]
+/// for rho in {0, 1}, targets 0, 1 and 25 bit/s/Hz, K at -20 dB, 60 dB, LoS.
+#[test]
+fn corners_of_the_box_give_finite_outages() {
+    let gains: [f64; 3] = [0.0, 1e-12, 1e15];
+    for &g1 in &gains {
+        for &g2 in &gains {
+            for &g3 in &gains {
+                for a in [0.0, 0.5, 1.0] {
+                    let b = Block {
+                        kz: Complex64::new((60.0 * g2).sqrt(), 0.0),
+                        sa: f64::sqrt(a),
+                        fwd: (1.0 - a).sqrt() / (g2 + 1.0).sqrt(),
+                        hb: Complex64::new(0.0, (60.0 * g1).sqrt()),
+                        he: Complex64::new((60.0 * g3).sqrt(), 0.0),
+                        v1: Complex64::new(0.0, 0.0),
+                    };
+                    for rho in [0.0, 1.0] {
+                        let (gb, ge) = block_sinrs(&b, rho);
+                        assert!(gb.is_finite() && ge.is_finite() && gb >= 0.0 && ge >= 0.0);
+                    }
+                    for kdb in [-20.0, 60.0, f64::INFINITY] {
+                        let rule = RicianRule::from_db(kdb).unwrap();
+                        let l = SlotLink {
+                            pa: 1.0,
+                            pb: g2 / g1.max(1e-12),
+                            alpha: a,
+                            h_ab: g1,
+                            h_ae: g3,
+                        };
+                        for rho in [0.0, 1.0] {
+                            for target in [0.0, 1.0, 25.0] {
+                                let p = slot_outage_analytic(&rule, &l, rho, target);
+                                assert!((0.0..=1.0).contains(&p), "{l:?} {rho} {target}: {p}");
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
