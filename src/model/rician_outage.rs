@@ -1,6 +1,7 @@
 //! Secrecy outage probability per block under the pinned Rician model:
 //! P(0.5 [log2(1+gamma_B) - log2(1+gamma_E)] < R_s) by quadrature with the
-//! breakpoints of the outage region (docs/impairments.md section 4).
+//! breakpoints of the outage region, by a fast route (what the simulator
+//! calls) and the reference route it replaced (docs/impairments.md section 4).
 
 use super::impairments::sinr_bob_residual;
 use super::link::SlotLink;
