@@ -139,8 +139,8 @@ fn fading_report_columns() {
         ..cfg(fading(6.0), 20_000, 8)
     };
     let r = simulate_schedule(&sys, &sched, &c, None).unwrap();
-    // The joint Eve: Monte Carlo always, analytic absent under fading (F2).
-    assert!(r.asr_joint_eve_analytic.is_none());
+    // The joint Eve: Monte Carlo always, analytic by eq. (R7) under fading.
+    assert!(r.asr_joint_eve_analytic.is_some());
     assert!(r.asr_joint_eve_empirical.is_some());
     assert!(r.secrecy_outage_analytic.is_some() && r.secrecy_outage_empirical.is_some());
     assert!(
@@ -152,7 +152,7 @@ fn fading_report_columns() {
     for s in &r.per_slot {
         assert!(s.lsq_b.symbols == 0, "no pooled F statistic under fading");
         assert!(s.rate_b_z.is_some() && s.rate_e_z.is_some());
-        assert!(s.gamma_j_analytic.is_none() && s.rate_j_analytic.is_none());
+        assert!(s.gamma_j_analytic.is_some() && s.rate_j_analytic.is_some());
     }
     // The joint Eve's per-block estimate against the mean over the drawn blocks
     // of log2(1 + gamma_J(block coefficients)): unbiased given the draws, so

@@ -5,6 +5,8 @@
 
 use super::chain::receiver::Bob;
 use super::ls_estimate::sinr_bob_ls_mean_block;
+pub use super::outage::slot_outage_analytic;
+use crate::model::joint_eve_fading::{ergodic_joint_eve_rate, ergodic_joint_eve_sinr};
 use crate::model::link::secrecy_rate_from_sinr;
 use crate::model::rician::{
     ErgodicRates, RicianRule, ergodic_rates, sinr_bob_fading, sinr_eve_fading,
@@ -141,23 +143,15 @@ pub fn slot_secrecy_rate_analytic(
     (0.5 * (r.bob - r.eve)).max(0.0)
 }
 
-/// F2: stand-in for `sim::outage::slot_outage_analytic` (F2's file, same
-/// signature; the lead swaps it in): P(block secrecy rate < target), eq. (R6).
-pub fn slot_outage_analytic(rule: &RicianRule, link: &SlotLink, rho: f64, target: f64) -> f64 {
-    crate::model::rician_outage::secrecy_outage(rule, link, rho, target)
+/// The joint Eve's E log2(1 + gamma_J) under Rician fading (docs/impairments.md
+/// eq. (R7)); `Option` so that a model without it can report it absent.
+pub fn joint_eve_rate_fading(rule: &RicianRule, link: &SlotLink, mean_g: f64) -> Option<f64> {
+    Some(ergodic_joint_eve_rate(rule, link, mean_g))
 }
 
-/// F2: the single call site of `model::joint_eve_fading::ergodic_joint_eve_rate(rule,
-/// link, mean_g)` (the joint Eve's E log2(1 + gamma_J) under Rician fading); until
-/// it lands the joint-Eve analytic is absent under fading.
-pub fn joint_eve_rate_fading(_rule: &RicianRule, _link: &SlotLink, _mean_g: f64) -> Option<f64> {
-    None
-}
-
-/// F2: the single call site of `model::joint_eve_fading::ergodic_joint_eve_sinr(rule,
-/// link, mean_g)` (her E gamma_J under Rician fading); None until it lands.
-pub fn joint_eve_sinr_fading(_rule: &RicianRule, _link: &SlotLink, _mean_g: f64) -> Option<f64> {
-    None
+/// The joint Eve's E gamma_J under Rician fading (docs/impairments.md eq. (R7)).
+pub fn joint_eve_sinr_fading(rule: &RicianRule, link: &SlotLink, mean_g: f64) -> Option<f64> {
+    Some(ergodic_joint_eve_sinr(rule, link, mean_g))
 }
 
 /// The link of slot `n` in the simulated world: Eve at her true (or per-slot

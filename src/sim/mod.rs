@@ -10,6 +10,7 @@
 //! - [`estimators`]: the estimators with quantified bias, batch means;
 //! - [`joint_eve`]: the analytic joint (phase I + II) Eve;
 //! - [`ls_estimate`]: Bob's SINR with LS-estimated AN cancellation (analytic, jackknife);
+//! - [`outage`]: the secrecy outage per block (analytic and the block event);
 //! - [`runner`]: configuration, rayon over work items, index-ordered reduction;
 //! - [`metrics`]: every Monte-Carlo column declared once (JSON, HDF5, docs);
 //! - [`reduce`]: one slot's batches into its result (silent slots, signed rates);
@@ -26,6 +27,7 @@ pub mod joint_eve;
 pub mod ls_estimate;
 pub mod metrics;
 pub mod modulation;
+pub mod outage;
 pub mod reduce;
 pub mod report;
 pub mod rng;

@@ -152,7 +152,7 @@ pub struct SlotContext<'a> {
 }
 
 /// The joint Eve's analytic E gamma_J and E log2(1 + gamma_J): the closed forms
-/// over the G2G fading under LoS; under Rician fading only the rate (F2), if any.
+/// over the G2G fading under LoS; under Rician fading by the 2-D rule over x1, x3 (eq. (R7)).
 fn joint_analytic(ctx: &SlotContext) -> (Option<f64>, Option<f64>) {
     match ctx.rule {
         None => {

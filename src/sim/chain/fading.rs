@@ -90,17 +90,3 @@ pub fn eve_signal_noise(b: &Block) -> (Complex64, f64) {
     let hf = (b.he * b.fwd).norm_sqr();
     (b.he * b.sa, hf * (b.kz.norm_sqr() + 1.0) + 1.0)
 }
-
-/// F2: stand-in for `sim::outage::block_in_outage(b, rho, target)` (F2's file,
-/// same signature; the lead swaps it in at merge): the block is in secrecy
-/// outage when 0.5 [log2(1 + gamma_B,k) - log2(1 + gamma_E,k)] < target, with
-/// the block's SINRs from its coefficients and Bob's AN residual rho.
-#[inline]
-pub fn block_in_outage(b: &Block, rho: f64, target: f64) -> bool {
-    let a = b.sa * b.sa;
-    let f2 = b.fwd * b.fwd;
-    let (kz2, hb2, he2) = (b.kz.norm_sqr(), b.hb.norm_sqr(), b.he.norm_sqr());
-    let gb = a * hb2 / (hb2 * f2 * (1.0 + rho * kz2) + 1.0);
-    let ge = a * he2 / (he2 * f2 * (1.0 + kz2) + 1.0);
-    0.5 * (gb.ln_1p() - ge.ln_1p()) / std::f64::consts::LN_2 < target
-}

@@ -113,7 +113,7 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
         if plan.baseline {
             r.eve.begin_block(&b, fading);
         }
-        if fading && fading::block_in_outage(&b, plan.an_residual, plan.target_rate) {
+        if fading && crate::sim::outage::block_in_outage(&b, plan.an_residual, plan.target_rate) {
             outage_symbols += len;
         }
         if plan.joint {
