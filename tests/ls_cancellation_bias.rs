@@ -56,6 +56,8 @@ fn measure(
         gamma_e: link.sinr_eve(),
         an_keep: 1.0,
         ls: true,
+        an_residual: 0.0,
+        target_rate: 0.0,
     };
     let lbar = per as f64 / item_blocks(per, l) as f64;
     let g = sinr_bob_ls_mean_block(link, lbar);

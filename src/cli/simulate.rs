@@ -341,27 +341,34 @@ fn worst_case_table(o: &mut String, r: f64, jobs: &[Job], reports: &[SimReport])
     }
 }
 
-/// Designed ASR (the ideal model) against the realised one (closed form and Monte Carlo).
+/// Designed ASR (the ideal model) against the realised one: its closed form, and
+/// the signed D (no [.]^+) closed form beside its unbiased Monte-Carlo estimate.
 fn designed_vs_realised(o: &mut String, jobs: &[Job], reports: &[SimReport]) {
     writeln!(
         o,
-        "\n{:<8} {:>13} {:>14} {:>26}",
-        "scheme", "designed ASR", "realised (cf)", "realised (MC) +- 95% CI"
+        "\n{:<8} {:>13} {:>14} {:>14} {:>26}",
+        "scheme", "designed ASR", "realised (cf)", "realised D (cf)", "realised D (MC) +- 95% CI"
     )
     .ok();
     for (j, r) in jobs.iter().zip(reports) {
-        let mc = match (r.asr_empirical, r.asr_empirical_stderr) {
+        let mc = match (r.asr_signed_empirical, r.asr_empirical_stderr) {
             (Some(m), Some(s)) => format!("{m:.5} +- {:.5}", 1.96 * s),
             _ => "-".into(),
         };
         writeln!(
             o,
-            "{:<8} {:>13.5} {:>14.5} {:>26}",
+            "{:<8} {:>13.5} {:>14.5} {:>15.5} {:>26}",
             j.scheme.name(),
             r.asr_ideal,
             r.asr_analytic,
+            r.asr_signed_analytic,
             mc
         )
         .ok();
     }
+    writeln!(
+        o,
+        "  designed = the paper's closed form of the schedule; realised = in the simulated world; D = without [.]^+ (the quantity with an unbiased estimate)"
+    )
+    .ok();
 }
