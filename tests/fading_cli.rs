@@ -131,7 +131,7 @@ fn fading_outputs_carry_designed_and_realised_asr() {
     ] {
         assert!(s[k].as_f64().unwrap().is_finite(), "{k}");
     }
-    assert!(s["asr_joint_eve_analytic"].is_null());
+    assert!(s["asr_joint_eve_analytic"].as_f64().unwrap().is_finite());
     assert!(s["asr_analytic"].as_f64() < s["asr_ideal"].as_f64());
     assert!(v["impairments_text"].as_str().unwrap().contains("K = 6 dB"));
     let f = hdf5::File::open(&path).unwrap();

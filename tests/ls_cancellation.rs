@@ -106,9 +106,16 @@ fn truncated_blocks_use_their_mean_length() {
             &rep,
             &ClosedForms::default(),
             Criteria::default(),
-        )
-        .unwrap();
-        assert!(v.pass, "L = {l}: {:?}", v.failures);
+        );
+        if l == 3 {
+            let v = v.unwrap();
+            assert!(v.pass, "L = {l}: {:?}", v.failures);
+        } else {
+            // One block per batch: validate refuses it (its false-alarm rate is
+            // established from 20 blocks per batch on, docs/statistics.md).
+            let e = v.unwrap_err().to_string();
+            assert!(e.contains("blocks per batch"), "{e}");
+        }
     }
 }
 

@@ -22,6 +22,7 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
         eve: EveMode::Baseline,
         ..sim_config(&sc, &a.mc)?
     };
+    cfg.check()?;
     crate::sim::validate::check_fading_batches(&cfg)?;
     let jobs = jobs(&sc, &a.mc, &a.scheme)?;
     let total = cfg.trials * sys.slots as u64 * jobs.len() as u64;

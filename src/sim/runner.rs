@@ -105,7 +105,8 @@ impl SimConfig {
         }
     }
 
-    fn check(&self) -> Result<()> {
+    /// Check the settings (exit 2 naming the field) before any simulation.
+    pub(crate) fn check(&self) -> Result<()> {
         if self.batches < 2 {
             return Err(Error::input("batches", "must be >= 2"));
         }

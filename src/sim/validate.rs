@@ -386,6 +386,7 @@ pub fn validate_closed_forms(
     forms: &ClosedForms,
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<(Validation, SimReport)> {
+    cfg.check()?;
     check_fading_batches(cfg)?;
     let report = simulate_schedule(sys, sched, cfg, progress)?;
     let v = validate_report(sys, sched, &report, forms, Criteria::default())?;
