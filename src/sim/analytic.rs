@@ -4,7 +4,7 @@
 //! (docs/impairments.md sections 3 and 5).
 
 use super::chain::receiver::Bob;
-use super::ls_estimate::sinr_bob_ls_mean_block;
+use super::ls_estimate::{ls_cancels, sinr_bob_ls_mean_block};
 pub use super::outage::slot_outage_analytic;
 use crate::model::joint_eve_fading::{ergodic_joint_eve_rate, ergodic_joint_eve_sinr};
 use crate::model::link::secrecy_rate_from_sinr;
@@ -70,7 +70,7 @@ pub fn slot_analytic_with(
     let Some(rule) = rule else {
         let (gb, ge) = (bob_sinr_analytic(link, imp, mean_block), link.sinr_eve());
         let (rb, re) = (log2_1p(gb), log2_1p(ge));
-        let rsec = if rho > 0.0 || imp.ls_block().is_some() {
+        let rsec = if rho > 0.0 || ls_cancels(imp, link) {
             secrecy_rate_from_sinr(gb, ge)
         } else {
             link.secrecy_rate()
@@ -121,7 +121,7 @@ pub fn slot_analytic_at_block(
 /// Bob's analytic SINR on the LoS channel, the counterpart of his regression
 /// estimate: gamma_B, gamma_B(rho) (I1), or gamma_LS (I6) at mean block `mean_block`.
 pub fn bob_sinr_analytic(link: &SlotLink, imp: &Impairments, mean_block: f64) -> f64 {
-    if imp.ls_block().is_some() {
+    if ls_cancels(imp, link) {
         sinr_bob_ls_mean_block(link, mean_block)
     } else {
         Bob::analytic_sinr(link, imp.an_residual)

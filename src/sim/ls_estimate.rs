@@ -7,6 +7,15 @@ use super::estimators::RegressionAcc;
 use super::runner::SimConfig;
 use crate::model::SlotLink;
 use crate::model::impairments::BobSamplePowers;
+use crate::scenario::Impairments;
+
+/// Whether Bob estimates and cancels his AN in a slot of `l`: with LS-estimated
+/// cancellation, when the schedule puts AN on his link (|c|^2 > 0: Pb > 0 and
+/// alpha < 1); otherwise there is nothing to cancel and his sample is the
+/// paper's (docs/impairments.md section 5).
+pub fn ls_cancels(imp: &Impairments, l: &SlotLink) -> bool {
+    imp.ls_block().is_some() && BobSamplePowers::of(l).an > 0.0
+}
 
 /// gamma_LS = a g1 / ((1-a) g1/(g2+1) + 1 + sigma^2/(L-1)) at a mean block length
 /// `mean_block` = symbols / blocks >= 1 (docs/impairments.md eqs. (I6), (I8)); the
@@ -70,6 +79,32 @@ mod tests {
     use crate::model::impairments::{LsBlock, sinr_bob_ls};
     use crate::model::{Schedule, System, baseline_trajectory};
     use crate::scenario::Scenario;
+
+    /// Without AN on Bob's link (Pb = 0, as TDPC, or alpha = 1) there is nothing
+    /// to cancel: estimated cancellation gives the paper's numbers bit for bit.
+    #[test]
+    fn no_an_means_nothing_to_cancel() {
+        let mut sc = Scenario::paper();
+        sc.bob.an_cancellation = crate::scenario::impairments::AnCancellation::Estimated;
+        sc.validate().unwrap();
+        let imp = sc.impairments();
+        let sys: System = sc.system().unwrap();
+        let traj = baseline_trajectory(&sys);
+        for sched in [
+            Schedule::constant(&traj, sys.budget.pa_bar, 0.0, 0.6),
+            Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, 1.0),
+        ] {
+            let ideal = crate::scenario::Impairments::IDEAL;
+            let (a, b) = (
+                crate::sim::analytic::asr_analytic(&sys, &sched, &imp),
+                crate::sim::analytic::asr_analytic(&sys, &sched, &ideal),
+            );
+            assert_eq!(a.to_bits(), b.to_bits());
+            assert!(!ls_cancels(&imp, &sched.link(&sys, 0)));
+        }
+        let sched = Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, 0.6);
+        assert!(ls_cancels(&imp, &sched.link(&sys, 0)));
+    }
 
     fn links() -> Vec<SlotLink> {
         let sys: System = Scenario::paper().system().unwrap();

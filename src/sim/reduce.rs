@@ -8,7 +8,7 @@ use super::analytic::{
 use super::chain::monitor::{BlockMse, ItemOut, Regression};
 use super::chain::receiver::{Bob, JointEveRx};
 use super::estimators::{LsqStat, MeanSe, mean_se, z_score};
-use super::ls_estimate::{jackknife_pseudo_values, slot_mean_block};
+use super::ls_estimate::{jackknife_pseudo_values, ls_cancels, slot_mean_block};
 use super::metrics::{CustomMetric, CustomValue};
 use super::modulation::Modulation;
 use super::report::SlotResult;
@@ -180,7 +180,7 @@ pub fn reduce_slot(slot: usize, ctx: &SlotContext, cfg: &SimConfig, it: &[ItemOu
     let rates_ok = gauss || !fading;
     let silent_b = is_silent(link.pa, link.h_ab, link.alpha);
     let silent_e = is_silent(link.pa, link.h_ae, link.alpha);
-    let ls = cfg.impairments.ls_block().is_some();
+    let ls = ls_cancels(&cfg.impairments, link);
     let st = slot_stats(
         it,
         &bob_batch_values(it, silent_b, ls, fading),

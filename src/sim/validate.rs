@@ -18,7 +18,7 @@
 
 use super::analytic::{fading_rule, mean_sinrs};
 use super::estimators::z_score;
-use super::ls_estimate::slot_mean_block;
+use super::ls_estimate::{ls_cancels, slot_mean_block};
 use super::report::SlotResult;
 use super::runner::{SimConfig, SimReport, simulate_schedule};
 use super::stats::{FamilyRule, lsq_p_value, t_two_sided_tail};
@@ -239,7 +239,6 @@ pub fn validate_report(
     // constant over the slot, gives way to the batch-means t tests).
     let imp = report.config.impairments;
     let rule = fading_rule(&imp);
-    let ls = imp.ls_block().is_some();
     let lbar = slot_mean_block(&report.config);
     for (n, r) in report.per_slot.iter().enumerate() {
         let link = sched.link(&imp.simulated_system_at(sys, sched.position(n)), n);
@@ -254,7 +253,9 @@ pub fn validate_report(
         });
         let (gb, ge) = match &fading {
             Some(f) => (f.gamma_b, f.gamma_e),
-            None if ls => ((forms.gamma_b_ls)(&link, lbar), (forms.gamma_e)(&link)),
+            None if ls_cancels(&imp, &link) => {
+                ((forms.gamma_b_ls)(&link, lbar), (forms.gamma_e)(&link))
+            }
             None if imp.an_residual > 0.0 => (
                 (forms.gamma_b_residual)(&link, imp.an_residual),
                 (forms.gamma_e)(&link),
@@ -295,7 +296,7 @@ pub fn validate_report(
         }
         match &fading {
             Some(f) => fading_tests(r, f, df, n, &mut tests),
-            None => slot_tests(r, gb, ge, df, ls, n, &mut tests),
+            None => slot_tests(r, gb, ge, df, ls_cancels(&imp, &link), n, &mut tests),
         }
     }
     let n = sched.len();

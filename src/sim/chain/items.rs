@@ -8,6 +8,7 @@ use super::monitor::ItemOut;
 use super::receiver::Bob;
 use super::{ItemPlan, run_item};
 use crate::model::{Schedule, SlotLink, System};
+use crate::sim::ls_estimate::ls_cancels;
 use crate::sim::metrics::CustomMetric;
 use crate::sim::rng::item_rng;
 use crate::sim::runner::SimConfig;
@@ -46,7 +47,7 @@ impl Run<'_> {
                     gamma_e: self.links[slot].sinr_eve(),
                     an_residual: rho,
                     target_rate: self.targets[slot],
-                    ls: cfg.impairments.ls_block().is_some(),
+                    ls: ls_cancels(&cfg.impairments, &self.links[slot]),
                 };
                 let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, batch as u64);
                 let mut mons: Vec<_> = self.custom.iter().map(|c| (c.monitor)()).collect();
