@@ -1,5 +1,5 @@
 //! Shared pieces of the two power sub-problems (P2, P3): the positive root of
-//! the per-slot KKT quadratic, and the bisection on the multiplier of the
+//! the per-slot KKT quadratic, and the bracketed search for the multiplier of the
 //! average-power constraint.
 
 /// The larger root of `a2 x^2 + b x + c0 = 0` (a2 >= 0, b > 0), in the
@@ -68,6 +68,15 @@ pub fn allocate_average_power(
     };
     let budget = average * slots as f64;
     let sum = |v: &[f64]| v.iter().sum::<f64>();
+    // The same sum as `sum(&at(mu))`, without the vector.
+    let spent_at = |mu: f64| -> f64 {
+        (0..slots)
+            .map(|n| {
+                let x = response(n, mu);
+                if x.is_nan() { 0.0 } else { x.clamp(0.0, peak) }
+            })
+            .sum()
+    };
     let free = at(0.0);
     if sum(&free) <= budget {
         return Ok(Allocation {
@@ -75,13 +84,14 @@ pub fn allocate_average_power(
             multiplier: 0.0,
         });
     }
-    // Bracket [lo, hi]: sum(lo) > budget >= sum(hi). Bisect in log space first.
+    // Bracket [lo, hi]: sum(lo) > budget >= sum(hi); log-space bisection while
+    // hi / lo > 4, then the secant steps below.
     // Every loop is capped: no input can make this search hang.
     let mut hi = mu_max.max(f64::MIN_POSITIVE);
     if !hi.is_finite() {
         hi = f64::MAX;
     }
-    let mut spent = sum(&at(hi));
+    let mut spent = spent_at(hi);
     let mut doublings = 0;
     while spent > budget || spent.is_nan() {
         if doublings >= MAX_DOUBLINGS || hi >= f64::MAX {
@@ -92,26 +102,51 @@ pub fn allocate_average_power(
             });
         }
         hi = (hi * 2.0).min(f64::MAX);
-        spent = sum(&at(hi));
+        spent = spent_at(hi);
         doublings += 1;
     }
+    let excess = |mu: f64| spent_at(mu) - budget;
     let mut lo = hi;
-    while sum(&at(lo)) <= budget && lo > 1e-300 {
+    while excess(lo) <= 0.0 && lo > 1e-300 {
         lo *= 0.5;
     }
+    // Safeguarded Illinois (regula falsi) on excess(mu), continuous and
+    // non-increasing, with the bracket invariant excess(lo) > 0 >= excess(hi);
+    // `w_lo`, `w_hi` are the (Illinois-halved) weights of the secant. When two
+    // steps together have not halved the bracket the next step bisects.
+    let mut e_hi = excess(hi);
+    let (mut w_lo, mut w_hi) = (excess(lo), e_hi);
+    let mut last_side = 0i8;
+    let mut widths = [f64::INFINITY; 2];
     for _ in 0..200 {
+        if hi - lo <= 1e-15 * hi || -e_hi <= 1e-15 * budget {
+            break;
+        }
+        let width = hi - lo;
         let mid = if hi / lo > 4.0 {
             (lo * hi).sqrt()
         } else {
-            0.5 * (lo + hi)
+            let secant = hi - w_hi * (hi - lo) / (w_hi - w_lo);
+            if width > 0.5 * widths[1] || !(secant > lo && secant < hi) {
+                0.5 * (lo + hi)
+            } else {
+                secant
+            }
         };
-        if sum(&at(mid)) > budget {
-            lo = mid;
+        widths = [width, widths[0]];
+        let e = excess(mid);
+        if e > 0.0 {
+            (lo, w_lo) = (mid, e);
+            if last_side == -1 {
+                w_hi *= 0.5;
+            }
+            last_side = -1;
         } else {
-            hi = mid;
-        }
-        if hi - lo <= 1e-15 * hi {
-            break;
+            (hi, e_hi, w_hi) = (mid, e, e);
+            if last_side == 1 {
+                w_lo *= 0.5;
+            }
+            last_side = 1;
         }
     }
     let mut power = at(hi);
