@@ -309,3 +309,37 @@ fn surrogate_is_a_tight_global_lower_bound_at_high_snr() {
         );
     }
 }
+
+/// docs/solver.md, "reuse of the factorisation set-up": a BCD run reuses its
+/// clarabel solver between trajectory steps; a cloned `Bcd` starts with an
+/// empty cache and so builds every solver afresh. Both must take the same
+/// iterates, bit for bit (deterministic: no tolerance involved).
+#[test]
+fn reused_clarabel_setup_gives_the_same_iterates_as_a_new_solver() {
+    use uavsec::solver::{Bcd, BcdSettings, Scheme};
+    for (eve, t) in [([100.0, 0.0], 120.0), ([10.0, 10.0], 140.0)] {
+        let mut sc = Scenario::paper();
+        sc.geometry.eve_xy_m = eve;
+        sc.mobility.duration_s = t;
+        let sys = sc.system().expect("valid scenario");
+        let settings: BcdSettings = (&sc.solver).into();
+        for scheme in [Scheme::Jtdora, Scheme::Tdpc, Scheme::Antd] {
+            let mut cached = Bcd::init(&sys, scheme, settings, scheme.eve_model(0.0));
+            for k in 0..8 {
+                let mut fresh = cached.clone();
+                cached.next_iter();
+                fresh.next_iter();
+                assert_eq!(
+                    cached.schedule(),
+                    fresh.schedule(),
+                    "{scheme} {eve:?} iteration {k}"
+                );
+                assert_eq!(
+                    cached.history(),
+                    fresh.history(),
+                    "{scheme} {eve:?} iteration {k}"
+                );
+            }
+        }
+    }
+}

@@ -6,11 +6,12 @@
 //! make rejections rare.
 
 use super::alpha::optimize_alpha_against;
+use super::clarabel_reuse::SolverCache;
 use super::extrapolate::extrapolate;
 use super::power_alice::optimize_alice_power_against;
 use super::power_bob::optimize_bob_power;
 use super::schemes::{Block, Scheme};
-use super::trajectory::{TrajectoryStatus, optimize_trajectory_against};
+use super::trajectory::{TrajectoryStatus, optimize_trajectory_reusing};
 use crate::model::{Schedule, SharedEve, System};
 use serde::Serialize;
 
@@ -122,6 +123,8 @@ pub struct Bcd {
     failure: Option<(Block, String)>,
     /// Whether the final tight phase (tolerance epsilon * TIGHT_FACTOR) runs.
     tight: bool,
+    /// The trajectory steps' clarabel set-up, reused between iterations.
+    solver_cache: SolverCache,
 }
 
 /// The final phase's tolerance relative to epsilon (docs/solver.md,
@@ -187,6 +190,7 @@ impl Bcd {
             changed: false,
             failure: None,
             tight: false,
+            solver_cache: SolverCache::default(),
         }
     }
 
@@ -230,7 +234,8 @@ impl Bcd {
                 Ok(())
             }
             Block::Trajectory => {
-                let step = optimize_trajectory_against(&self.system, eve, &self.schedule);
+                let cache = &mut self.solver_cache;
+                let step = optimize_trajectory_reusing(&self.system, eve, &self.schedule, cache);
                 self.stats.clarabel_seconds += step.clarabel_seconds;
                 if step.attempts > 1 {
                     self.stats.trajectory_fallbacks += 1;
@@ -335,7 +340,8 @@ impl Bcd {
 
     /// Whether to stop, and why (Algorithm 1, step 7). Converged means: the
     /// estimated remaining gain fell below epsilon, and then below
-    /// epsilon * TIGHT_FACTOR in the final phase.
+    /// epsilon * TIGHT_FACTOR in the final phase (at once if the same positive
+    /// estimate already is), or the last iteration changed nothing (a fixed point).
     pub fn terminate(&mut self) -> Option<StopReason> {
         if self.scheme.blocks().is_empty() {
             return Some(StopReason::NothingToOptimise);
@@ -368,8 +374,17 @@ impl Bcd {
                 "the ASR is 0 and no block raises it".into(),
             ));
         }
-        if self.remaining_gain_estimate() < self.tolerance() * now {
-            if self.tight {
+        if !self.changed {
+            // The iteration accepted no change: every later one would repeat
+            // it exactly (each block reads only the schedule), a fixed point.
+            return Some(StopReason::Converged);
+        }
+        let estimate = self.remaining_gain_estimate();
+        if estimate < self.tolerance() * now {
+            // The tail bound may already meet the final tolerance when phase 1
+            // ends; a zero gain (estimate 0) from a changed schedule does not.
+            let tight_met = estimate > 0.0 && estimate < self.settings.epsilon * TIGHT_FACTOR * now;
+            if self.tight || tight_met {
                 return Some(StopReason::Converged);
             }
             self.tight = true;

@@ -6,6 +6,7 @@
 
 pub mod alpha;
 pub mod bcd;
+mod clarabel_reuse;
 mod extrapolate;
 pub mod multiplier;
 pub mod power_alice;

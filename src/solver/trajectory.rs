@@ -11,14 +11,13 @@
 //! `||w - w0|| <= r d_max` with r = 1, 1/4. Only when all fail is the step
 //! reported `Failed` (trajectory kept).
 
+use super::clarabel_reuse::SolverCache;
 use super::trajectory_program::{Program, build_program};
 use super::trajectory_surrogate::{SlotSurrogate, scaled};
 pub use super::trajectory_surrogate::{trajectory_surrogate, trajectory_surrogate_against};
 use crate::model::eve::{EveModel, Nominal};
 use crate::model::{Constraint, Point, Schedule, System, Tolerance, check_constraints, distance};
-use clarabel::solver::{
-    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus,
-};
+use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, SolverStatus};
 use std::time::Instant;
 
 /// Outcome of one trajectory step.
@@ -142,6 +141,17 @@ pub fn optimize_trajectory_against(
     eve: &dyn EveModel,
     sched: &Schedule,
 ) -> TrajectoryStep {
+    optimize_trajectory_reusing(sys, eve, sched, &mut SolverCache::default())
+}
+
+/// [`optimize_trajectory_against`], the first attempt through `cache` (the
+/// BCD run's clarabel set-up, reused while the program's pattern stays).
+pub(crate) fn optimize_trajectory_reusing(
+    sys: &System,
+    eve: &dyn EveModel,
+    sched: &Schedule,
+    cache: &mut SolverCache,
+) -> TrajectoryStep {
     if let Err(reason) = validate(sys, sched) {
         let w0: Vec<Point> = (0..sched.x.len().min(sched.y.len()))
             .map(|k| [sched.x[k], sched.y[k]])
@@ -185,7 +195,13 @@ pub fn optimize_trajectory_against(
     let mut reasons = Vec::new();
     for (attempt, &(robust, trust)) in FALLBACKS.iter().enumerate() {
         let prog = build_program(sys, &slots, &w0, trust);
-        match solve_program(sys, sched, &prog, clarabel_settings(robust)) {
+        let mut fresh = SolverCache::default();
+        let solver_cache = if attempt == 0 {
+            &mut *cache
+        } else {
+            &mut fresh
+        };
+        match solve_program(sys, sched, &prog, clarabel_settings(robust), solver_cache) {
             Ok((traj, status, t, it)) => {
                 secs += t;
                 iters += it;
@@ -257,14 +273,13 @@ fn solve_program(
     sched: &Schedule,
     prog: &Program,
     settings: DefaultSettings<f64>,
+    cache: &mut SolverCache,
 ) -> Attempt {
     let started = Instant::now();
-    let mut solver =
-        match DefaultSolver::new(&prog.p, &prog.q, &prog.a, &prog.b, &prog.cones, settings) {
-            Ok(s) => s,
-            Err(e) => return Err((format!("clarabel setup: {e:?}"), 0.0, 0)),
-        };
-    solver.solve();
+    let solver = match cache.solve(prog, settings) {
+        Ok(s) => s,
+        Err(why) => return Err((why, 0.0, 0)),
+    };
     let secs = started.elapsed().as_secs_f64();
     let sol = &solver.solution;
     let iters = sol.iterations;
