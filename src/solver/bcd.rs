@@ -298,8 +298,7 @@ impl Bcd {
             self.update(Block::Trajectory);
         }
         let (sys, eve) = (&self.system, &*self.eve);
-        let (x, asr, tight) = (&self.schedule, self.asr, self.tight);
-        if let Some((c, _)) = extrapolate(sys, eve, blocks, x, &start, asr, tight) {
+        if let Some((c, _)) = extrapolate(sys, eve, blocks, &self.schedule, &start, self.asr) {
             self.stats.extrapolations += 1;
             self.offer(c);
         }

@@ -4,9 +4,8 @@
 //! After each iteration the change of those blocks is extended,
 //! `x + beta (x - x_prev)` for beta = 1, 2, 4, ..., projected back onto
 //! C5-C8 (clipped to [0, peak], then scaled down to the average budget) and
-//! alpha clipped to [0, 1], and in the final phase of the stopping rule the
-//! trajectory (when the scheme optimises it) pulled back into C1-C3, while
-//! the true ASR keeps rising.
+//! alpha clipped to [0, 1], and the trajectory (when the scheme optimises it)
+//! pulled back into C1-C3, while the true ASR keeps rising.
 
 use super::schemes::Block;
 use super::trajectory::{max_hop, restore_mobility};
@@ -32,14 +31,7 @@ fn extend_power(x: &[f64], prev: &[f64], beta: f64, average: f64, peak: f64) -> 
 }
 
 /// The extrapolated schedule for `beta` (only the blocks in `blocks` move).
-fn extended(
-    sys: &System,
-    blocks: &[Block],
-    x: &Schedule,
-    prev: &Schedule,
-    beta: f64,
-    trajectory: bool,
-) -> Schedule {
+fn extended(sys: &System, blocks: &[Block], x: &Schedule, prev: &Schedule, beta: f64) -> Schedule {
     let b = sys.budget;
     let mut c = x.clone();
     if blocks.contains(&Block::AlicePower) {
@@ -53,7 +45,7 @@ fn extended(
             *a = (x.alpha[k] + beta * (x.alpha[k] - prev.alpha[k])).clamp(0.0, 1.0);
         }
     }
-    if trajectory && blocks.contains(&Block::Trajectory) {
+    if blocks.contains(&Block::Trajectory) {
         if let Some(t) = extended_trajectory(sys, x, prev, beta) {
             c.set_trajectory(&t);
         }
@@ -82,8 +74,7 @@ fn extended_trajectory(
 }
 
 /// The best extrapolation of `x` away from `prev` whose true ASR exceeds
-/// `asr` (against `eve`), or None; the trajectory is extended only when
-/// `trajectory` (the BCD's final phase), else it is `x`'s.
+/// `asr` (against `eve`), or None. The trajectory is `x`'s.
 pub(crate) fn extrapolate(
     sys: &System,
     eve: &dyn EveModel,
@@ -91,19 +82,19 @@ pub(crate) fn extrapolate(
     x: &Schedule,
     prev: &Schedule,
     asr: f64,
-    trajectory: bool,
 ) -> Option<(Schedule, f64)> {
     let moved = x.pa != prev.pa
         || x.pb != prev.pb
         || x.alpha != prev.alpha
-        || (trajectory && (x.x != prev.x || x.y != prev.y));
+        || x.x != prev.x
+        || x.y != prev.y;
     if !moved || x.len() != prev.len() {
         return None;
     }
     let mut best: Option<(Schedule, f64)> = None;
     let mut beta = 1.0;
     for _ in 0..MAX_DOUBLINGS {
-        let c = extended(sys, blocks, x, prev, beta, trajectory);
+        let c = extended(sys, blocks, x, prev, beta);
         let a = eve.asr(&c, sys);
         let bar = best.as_ref().map_or(asr, |b| b.1);
         if !(c.is_finite() && a > bar) {
