@@ -99,6 +99,7 @@ fn chain(c: &mut Criterion, sys: &System, sched: &Schedule) {
         an_keep: 1.0,
         an_residual: 0.0,
         target_rate: link.secrecy_rate(),
+        ls: false,
     };
     let mut g = c.benchmark_group("chain");
     g.throughput(Throughput::Elements(SYMBOLS));
