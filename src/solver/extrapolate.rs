@@ -1,15 +1,13 @@
-//! Extrapolation of the power, split and trajectory blocks (docs/solver.md,
+//! Extrapolation of the power and split blocks (docs/solver.md,
 //! "Extrapolation"): BCD on (Pa, Pb, alpha) can creep along a shallow valley
 //! with gains of 1e-8 per iteration for a dozen iterations before it speeds up.
 //! After each iteration the change of those blocks is extended,
 //! `x + beta (x - x_prev)` for beta = 1, 2, 4, ..., projected back onto
 //! C5-C8 (clipped to [0, peak], then scaled down to the average budget) and
-//! alpha clipped to [0, 1], and the trajectory (when the scheme optimises it)
-//! pulled back into C1-C3, while the true ASR keeps rising.
+//! alpha clipped to [0, 1], while the true ASR keeps rising.
 
 use super::schemes::Block;
-use super::trajectory::{max_hop, restore_mobility};
-use crate::model::{EveModel, Point, Schedule, System};
+use crate::model::{EveModel, Schedule, System};
 
 /// Largest number of doublings of beta tried per iteration.
 const MAX_DOUBLINGS: usize = 16;
@@ -45,32 +43,7 @@ fn extended(sys: &System, blocks: &[Block], x: &Schedule, prev: &Schedule, beta:
             *a = (x.alpha[k] + beta * (x.alpha[k] - prev.alpha[k])).clamp(0.0, 1.0);
         }
     }
-    if blocks.contains(&Block::Trajectory) {
-        if let Some(t) = extended_trajectory(sys, x, prev, beta) {
-            c.set_trajectory(&t);
-        }
-    }
     c
-}
-
-/// `w + beta (w - w_prev)` pulled back into C1-C3 (towards the straight
-/// line, `restore_mobility`), or None if that does not make it feasible.
-fn extended_trajectory(
-    sys: &System,
-    x: &Schedule,
-    prev: &Schedule,
-    beta: f64,
-) -> Option<Vec<Point>> {
-    let mut t: Vec<Point> = (0..x.len())
-        .map(|k| {
-            [
-                x.x[k] + beta * (x.x[k] - prev.x[k]),
-                x.y[k] + beta * (x.y[k] - prev.y[k]),
-            ]
-        })
-        .collect();
-    restore_mobility(sys, &mut t);
-    (max_hop(sys, &t) <= sys.max_step()).then_some(t)
 }
 
 /// The best extrapolation of `x` away from `prev` whose true ASR exceeds
@@ -83,11 +56,7 @@ pub(crate) fn extrapolate(
     prev: &Schedule,
     asr: f64,
 ) -> Option<(Schedule, f64)> {
-    let moved = x.pa != prev.pa
-        || x.pb != prev.pb
-        || x.alpha != prev.alpha
-        || x.x != prev.x
-        || x.y != prev.y;
+    let moved = x.pa != prev.pa || x.pb != prev.pb || x.alpha != prev.alpha;
     if !moved || x.len() != prev.len() {
         return None;
     }

@@ -97,7 +97,7 @@ fn validate(sys: &System, sched: &Schedule) -> Result<(), String> {
 }
 
 /// Largest hop of `w_i -> traj -> w_f`.
-pub(crate) fn max_hop(sys: &System, traj: &[Point]) -> f64 {
+fn max_hop(sys: &System, traj: &[Point]) -> f64 {
     let mut hop = distance(sys.start, traj[0]).max(distance(traj[traj.len() - 1], sys.end));
     for pair in traj.windows(2) {
         hop = hop.max(distance(pair[0], pair[1]));
@@ -108,7 +108,7 @@ pub(crate) fn max_hop(sys: &System, traj: &[Point]) -> f64 {
 /// Pull a trajectory whose hops exceed `d_max` by solver round-off back into
 /// C1-C3: the convex combination with the uniform straight line (hops
 /// `L / (N + 1) < d_max`) whose largest hop is `d_max`.
-pub(crate) fn restore_mobility(sys: &System, traj: &mut [Point]) {
+fn restore_mobility(sys: &System, traj: &mut [Point]) {
     let n = traj.len();
     let d = sys.max_step();
     let h_line = distance(sys.start, sys.end) / (n as f64 + 1.0);
