@@ -68,7 +68,9 @@ fn json(args: &[&str]) -> serde_json::Value {
 }
 
 /// The LoS path is the pre-fading code's: the values were printed by the binary
-/// of commit 7f47696 (before fading) for these arguments.
+/// of commit 7f47696 (before fading) for these arguments, and re-pinned after the
+/// solver speed-up of issue 12 changed the Table-1 schedule in its last digits
+/// (the pre-fading binary gives these same numbers on that schedule, `--schedule`).
 #[test]
 fn los_numbers_are_unchanged_bit_for_bit() {
     let _serial = cli_common::hdf5_serial();
@@ -88,11 +90,11 @@ fn los_numbers_are_unchanged_bit_for_bit() {
         let s = &v["schemes"][0];
         assert_eq!(
             s["asr_signed_empirical"].as_f64().unwrap(),
-            0.3386957981292422
+            0.3386958259160281
         );
         assert_eq!(
             s["asr_joint_eve_signed_empirical"].as_f64().unwrap(),
-            0.33023383171657883
+            0.3302338462653767
         );
         assert!(v["impairments"]["rician_k"].is_null());
     }
