@@ -27,6 +27,7 @@ pub mod joint_eve;
 pub mod ls_estimate;
 pub mod metrics;
 pub mod modulation;
+pub mod normal;
 pub mod outage;
 pub mod reduce;
 pub mod report;

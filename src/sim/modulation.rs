@@ -2,9 +2,9 @@
 //! unit average power; hard decisions, bit-error theory and the Monte-Carlo
 //! estimator of the finite-alphabet mutual information.
 
+use crate::sim::normal::standard_normal;
 use num_complex::Complex64;
-use rand::{Rng, RngExt};
-use rand_distr::StandardNormal;
+use rand::Rng;
 use serde::Serialize;
 use std::f64::consts::{FRAC_1_SQRT_2, LN_2};
 
@@ -43,8 +43,8 @@ impl Modulation {
     pub fn draw<R: Rng + ?Sized>(self, rng: &mut R) -> (Complex64, u64) {
         match self {
             Modulation::Gaussian => {
-                let re: f64 = rng.sample(StandardNormal);
-                let im: f64 = rng.sample(StandardNormal);
+                let re = standard_normal(rng);
+                let im = standard_normal(rng);
                 (Complex64::new(re * FRAC_1_SQRT_2, im * FRAC_1_SQRT_2), 0)
             }
             Modulation::Qpsk => {

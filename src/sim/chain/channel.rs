@@ -11,9 +11,9 @@
 use super::source::Emitted;
 use crate::model::link::{distance_sq, g2g_mean_gain};
 use crate::model::{Schedule, System, distance};
+use crate::sim::normal::standard_normal;
 use num_complex::Complex64;
-use rand::{Rng, RngExt};
-use rand_distr::StandardNormal;
+use rand::Rng;
 use std::f64::consts::{FRAC_1_SQRT_2, TAU};
 
 /// Speed of light (m/s).
@@ -27,8 +27,8 @@ pub fn los_phase(d: f64, carrier_hz: f64) -> f64 {
 /// One CN(0, 1) draw (two standard normals, real part first).
 #[inline(always)]
 pub fn cn<R: Rng + ?Sized>(rng: &mut R) -> Complex64 {
-    let re: f64 = rng.sample(StandardNormal);
-    let im: f64 = rng.sample(StandardNormal);
+    let re = standard_normal(rng);
+    let im = standard_normal(rng);
     Complex64::new(re * FRAC_1_SQRT_2, im * FRAC_1_SQRT_2)
 }
 
