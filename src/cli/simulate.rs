@@ -124,8 +124,8 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
             "trials": cfg.trials,
             "seed": cfg.seed,
             "batches": cfg.batches,
-            "modulation": format!("{:?}", cfg.modulation),
-            "eve": format!("{:?}", cfg.eve),
+            "modulation": cfg.modulation.cli_name(),
+            "eve": cfg.eve.cli_name(),
             "duration_s": sys.duration,
             "slots": sys.slots,
             "impairments": cfg.impairments,
@@ -183,8 +183,8 @@ fn report_table(
     writeln!(o, "uavsec link-level Monte Carlo").ok();
     writeln!(
         o,
-        "  T = {} s, N = {}, trials = {} symbols/slot, {} batches, seed = {}, {:?} symbols, Eve: {:?}, eta = {}",
-        sys.duration, sys.slots, cfg.trials, cfg.batches, cfg.seed, cfg.modulation, cfg.eve, sys.eta
+        "  T = {} s, N = {}, trials = {} symbols/slot, {} batches, seed = {}, {} symbols, Eve: {}, eta = {}",
+        sys.duration, sys.slots, cfg.trials, cfg.batches, cfg.seed, cfg.modulation.cli_name(), cfg.eve.cli_name(), sys.eta
     )
     .ok();
     if !cfg.impairments.is_ideal() {
@@ -245,8 +245,8 @@ fn report_table(
     if cfg.modulation != Modulation::Gaussian {
         writeln!(
             o,
-            "\n{:?} symbols: BER averaged over slots (MC / theory), and the finite-alphabet secrecy rate",
-            cfg.modulation
+            "\n{} symbols: BER averaged over slots (MC / theory), and the finite-alphabet secrecy rate",
+            cfg.modulation.cli_name()
         )
         .ok();
         writeln!(

@@ -66,8 +66,8 @@ pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
     put_u64_attr(&mc, "stream", r.config.stream)?;
     put_u64_attr(&mc, "coherence_symbols", r.config.coherence_symbols)?;
     put_f64_attr(&mc, "carrier_hz", r.config.carrier_hz)?;
-    put_str_attr(&mc, "modulation", &format!("{:?}", r.config.modulation))?;
-    put_str_attr(&mc, "eve", &format!("{:?}", r.config.eve))?;
+    put_str_attr(&mc, "modulation", r.config.modulation.cli_name())?;
+    put_str_attr(&mc, "eve", r.config.eve.cli_name())?;
     put_f64_attr(&mc, "g2g_mean_gain", r.g2g_mean_gain)?;
     write_impairments(&mc, &r.config.impairments)?;
     for m in REPORT_METRICS {

@@ -9,7 +9,9 @@ use serde::Serialize;
 use std::f64::consts::{FRAC_1_SQRT_2, LN_2};
 
 /// The alphabet of the information symbol s.
+/// Written to files with the CLI's spelling (`--modulation`): [`Modulation::cli_name`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "lowercase")]
 pub enum Modulation {
     /// s ~ CN(0, 1): the capacity-achieving input of the closed forms.
     #[default]
@@ -17,7 +19,19 @@ pub enum Modulation {
     /// Gray QPSK, (+-1 +- j) / sqrt(2), 2 bits per symbol.
     Qpsk,
     /// Gray 16-QAM, per dimension {-3, -1, 1, 3} / sqrt(10), 4 bits per symbol.
+    #[serde(rename = "16qam")]
     Qam16,
+}
+
+impl Modulation {
+    /// The `--modulation` value of this alphabet (the name every output uses).
+    pub fn cli_name(self) -> &'static str {
+        match self {
+            Modulation::Gaussian => "gaussian",
+            Modulation::Qpsk => "qpsk",
+            Modulation::Qam16 => "16qam",
+        }
+    }
 }
 
 const QAM16_SCALE: f64 = 0.316_227_766_016_837_94; // 1 / sqrt(10)

@@ -7,6 +7,9 @@
 //! `StandardNormal::sample` flipped with unrelated code changes, costing up to
 //! 60 % of the simulator's time (BENCHMARKS.md "Fading").
 
+// The tables are rand_distr's, verbatim: the literals parse to the same f64s.
+#![allow(clippy::excessive_precision)]
+
 use rand::Rng;
 
 /// R of the normal ziggurat (rand_distr's `ZIG_NORM_R`).

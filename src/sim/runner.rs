@@ -26,7 +26,9 @@ pub const MIN_LS_BATCHES: u32 = 50;
 pub const MAX_THREADS: usize = 1024;
 
 /// Which eavesdroppers to simulate.
+/// Written to files with the CLI's spelling (`--eve`): [`EveMode::cli_name`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "lowercase")]
 pub enum EveMode {
     /// The paper's Eve: phase II only, AN treated as noise (gamma_E).
     Baseline,
@@ -38,6 +40,14 @@ pub enum EveMode {
 }
 
 impl EveMode {
+    /// The `--eve` value of this mode (the name every output uses).
+    pub fn cli_name(self) -> &'static str {
+        match self {
+            EveMode::Baseline => "baseline",
+            EveMode::Joint => "joint",
+            EveMode::Both => "both",
+        }
+    }
     pub fn baseline(self) -> bool {
         matches!(self, EveMode::Baseline | EveMode::Both)
     }
