@@ -1,6 +1,8 @@
 #![allow(dead_code)]
 //! Shared fixtures of the simulator tests.
 
+pub mod corners;
+
 use uavsec::model::{Schedule, System, baseline_trajectory};
 use uavsec::scenario::Scenario;
 use uavsec::sim::SimConfig;
