@@ -3,7 +3,7 @@
 //! outside, never a panic or NaN.
 
 use uavsec::error::Error;
-use uavsec::model::{Budget, Schedule, SlotLink, System};
+use uavsec::model::{Schedule, SlotLink, System};
 use uavsec::sim::joint_eve::{JointEve, exp_e1};
 use uavsec::sim::{
     ClosedForms, Criteria, EveMode, Modulation, SimConfig, simulate_schedule, validate_report,
