@@ -7,32 +7,11 @@ use uavsec::scenario::Impairments;
 use uavsec::sim::{EveMode, Modulation, SimConfig, simulate_schedule};
 
 mod common;
-use common::corners::{assert_all_finite, schedule, system};
+use common::corners::{assert_all_finite, for_each_corner};
 
 #[test]
 fn fading_at_the_corners_of_the_pinned_box_gives_finite_results() {
-    let mut corners = 0;
-    for height in [1.0, 1e4] {
-        for gamma0_db in [0.0f64, 150.0] {
-            for eta in [2.000_001, 10.0] {
-                for (bob, eve) in [([0.0, 0.0], [1.0, 0.0]), ([-1e5, -1e5], [1e5, 1e5])] {
-                    let gamma0 = 10f64.powf(gamma0_db / 10.0);
-                    let d_be = uavsec::model::distance(bob, eve);
-                    let p_hi = 1e3f64
-                        .min(1e15 * height * height / gamma0)
-                        .min(1e15 * d_be.powf(eta) / gamma0);
-                    for p in [1e-13, p_hi] {
-                        let sys = system(height, bob, eve, gamma0, eta, p);
-                        for (pb, alpha) in [(0.0, 1.0), (p, 0.5), (p, 0.0)] {
-                            check_corner(&sys, &schedule(&sys, p, pb, alpha));
-                            corners += 1;
-                        }
-                    }
-                }
-            }
-        }
-    }
-    assert_eq!(corners, 96);
+    assert_eq!(for_each_corner(check_corner), 96);
 }
 
 fn check_corner(sys: &System, sched: &Schedule) {

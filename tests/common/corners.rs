@@ -51,3 +51,33 @@ pub fn assert_all_finite(v: &serde_json::Value, path: &str) {
         _ => {}
     }
 }
+
+/// Calls `f` at every corner of the pinned box (heights 1 and 1e4 m, gamma0 0 and
+/// 150 dB, eta just above 2 and 10, Bob-Eve 1 m apart and 2.8e5 m apart, the
+/// smallest and the largest power the derived checks allow, and three
+/// (Pb, alpha) settings) and returns how many there were (96).
+pub fn for_each_corner(mut f: impl FnMut(&System, &Schedule)) -> usize {
+    let mut corners = 0;
+    for height in [1.0, 1e4] {
+        for gamma0_db in [0.0f64, 150.0] {
+            for eta in [2.000_001, 10.0] {
+                for (bob, eve) in [([0.0, 0.0], [1.0, 0.0]), ([-1e5, -1e5], [1e5, 1e5])] {
+                    let gamma0 = 10f64.powf(gamma0_db / 10.0);
+                    let d_be = uavsec::model::distance(bob, eve);
+                    // Largest power the derived checks allow (peak 60 dBm x 1000 = 1 kW).
+                    let p_hi = 1e3f64
+                        .min(1e15 * height * height / gamma0)
+                        .min(1e15 * d_be.powf(eta) / gamma0);
+                    for p in [1e-13, p_hi] {
+                        let sys = system(height, bob, eve, gamma0, eta, p);
+                        for (pb, alpha) in [(0.0, 1.0), (p, 0.5), (p, 0.0)] {
+                            f(&sys, &schedule(&sys, p, pb, alpha));
+                            corners += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    corners
+}
