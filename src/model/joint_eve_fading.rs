@@ -142,6 +142,12 @@ impl JointEve {
     /// Ergodic rate E log2(1 + gamma_J) in bit (module docs). As mu -> oo,
     /// f(c1/mu) - f(c2/mu) -> ln(c2/c1) (f(x) = -euler - ln x + O(x ln x)).
     pub fn ergodic_rate(&self) -> f64 {
+        self.ergodic_rate_with(exp_e1)
+    }
+
+    /// [`JointEve::ergodic_rate`] with `e1(x)` = e^x E1(x) supplied ([`exp_e1`]
+    /// or [`exp_e1_fast`]).
+    fn ergodic_rate_with(&self, e1: fn(f64) -> f64) -> f64 {
         let base = ((self.c + self.a + self.d) / (self.c + self.d)).ln();
         if self.mu <= 0.0 || self.a <= 0.0 {
             return base / LN_2;
@@ -152,7 +158,7 @@ impl JointEve {
         if x1 == 0.0 || x2 == 0.0 {
             return (base + (c2 / c1).ln()) / LN_2;
         }
-        (base + exp_e1(x1) - exp_e1(x2)) / LN_2
+        (base + e1(x1) - e1(x2)) / LN_2
     }
 
     /// Ergodic SINR E gamma_J (module docs).
@@ -229,22 +235,6 @@ pub fn exp_e1_fast(x: f64) -> f64 {
     (-euler - x.ln() + sum) * x.exp()
 }
 
-/// E log2(1 + gamma_J) of the constants `je` as [`JointEve::ergodic_rate`]
-/// with [`exp_e1_fast`].
-fn ergodic_rate_fast(je: &JointEve) -> f64 {
-    let base = ((je.c + je.a + je.d) / (je.c + je.d)).ln();
-    if je.mu <= 0.0 || je.a <= 0.0 {
-        return base / LN_2;
-    }
-    let c1 = 1.0 + je.d / (je.c + je.a);
-    let c2 = 1.0 + je.d / je.c;
-    let (x1, x2) = (c1 / je.mu, c2 / je.mu);
-    if x1 == 0.0 || x2 == 0.0 {
-        return (base + (c2 / c1).ln()) / LN_2;
-    }
-    (base + exp_e1_fast(x1) - exp_e1_fast(x2)) / LN_2
-}
-
 /// E_{x1, x3}[phi(x1, x3)] by the tensor rule; products of weights below
 /// 1e-13 are dropped (the nodes are in descending weight; the dropped mass is
 /// below 5e-11 for every K, and the integrands are at most ~60 times their mean).
@@ -273,7 +263,7 @@ pub fn ergodic_joint_eve_rate(rule: &RicianRule, link: &SlotLink, mean_g: f64) -
         return JointEve::new(link, mean_g).ergodic_rate();
     }
     expect_over_x1_x3(rule, |x1, x3| {
-        ergodic_rate_fast(&JointEve::with_fading(link, mean_g, x1, x3))
+        JointEve::with_fading(link, mean_g, x1, x3).ergodic_rate_with(exp_e1_fast)
     })
 }
 

@@ -180,6 +180,26 @@ mod tests {
     use crate::scenario::Scenario;
     use crate::sim::{SimConfig, simulate_schedule};
 
+    /// The solver-only `asr_analytic` of `sc`'s world on the baseline trajectory
+    /// (every `step`-th waypoint) and the simulator's, and its `asr_ideal`.
+    fn both_asr_analytic(sc: &Scenario, step: usize) -> (f64, f64, f64) {
+        sc.validate().unwrap();
+        let sys = sc.system().unwrap();
+        let traj: Vec<_> = baseline_trajectory(&sys)
+            .into_iter()
+            .step_by(step)
+            .collect();
+        let sched = Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, 0.6);
+        let cfg = SimConfig {
+            trials: 300,
+            batches: 2,
+            ..SimConfig::from_scenario(sc)
+        };
+        let r = simulate_schedule(&sys, &sched, &cfg, None).unwrap();
+        let a = asr_analytic(&sys, &sched, &cfg.impairments);
+        (a, r.asr_analytic, r.asr_ideal)
+    }
+
     /// The solver-only `asr_analytic` is the simulator's, bit for bit, with a
     /// residual and Eve moved (the one-definition rule).
     #[test]
@@ -187,19 +207,9 @@ mod tests {
         let mut sc = Scenario::paper();
         sc.bob.an_residual_db = Some(-20.0);
         sc.geometry.eve_true_xy_m = Some([80.0, 20.0]);
-        sc.validate().unwrap();
-        let sys = sc.system().unwrap();
-        let traj = baseline_trajectory(&sys);
-        let sched = Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, 0.6);
-        let cfg = SimConfig {
-            trials: 300,
-            batches: 2,
-            ..SimConfig::from_scenario(&sc)
-        };
-        let r = simulate_schedule(&sys, &sched, &cfg, None).unwrap();
-        let a = asr_analytic(&sys, &sched, &cfg.impairments);
-        assert_eq!(a.to_bits(), r.asr_analytic.to_bits());
-        assert!(a != r.asr_ideal);
+        let (a, sim, ideal) = both_asr_analytic(&sc, 1);
+        assert_eq!(a.to_bits(), sim.to_bits());
+        assert!(a != ideal);
     }
 
     /// The same under Rician fading (one rule per run in both).
@@ -208,18 +218,8 @@ mod tests {
         let mut sc = Scenario::paper();
         sc.channel.rician_k_db = Some(6.0);
         sc.bob.an_residual_db = Some(-30.0);
-        sc.validate().unwrap();
-        let sys = sc.system().unwrap();
-        let traj: Vec<_> = baseline_trajectory(&sys).into_iter().step_by(25).collect();
-        let sched = Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, 0.6);
-        let cfg = SimConfig {
-            trials: 300,
-            batches: 2,
-            ..SimConfig::from_scenario(&sc)
-        };
-        let r = simulate_schedule(&sys, &sched, &cfg, None).unwrap();
-        let a = asr_analytic(&sys, &sched, &cfg.impairments);
-        assert_eq!(a.to_bits(), r.asr_analytic.to_bits());
-        assert!(a < r.asr_ideal);
+        let (a, sim, ideal) = both_asr_analytic(&sc, 25);
+        assert_eq!(a.to_bits(), sim.to_bits());
+        assert!(a < ideal);
     }
 }

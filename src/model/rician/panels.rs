@@ -124,20 +124,11 @@ impl RicianRule {
     /// cut, where the outage integrands steepen (docs/impairments.md section 4).
     /// The reference route of [`RicianRule::expect_between_adaptive`].
     pub fn expect_between(&self, x_lo: f64, x_hi: f64, phi: impl Fn(f64) -> f64) -> f64 {
-        if self.is_los() {
-            return if x_lo < 1.0 && 1.0 < x_hi {
-                phi(1.0)
-            } else {
-                0.0
-            };
-        }
-        if x_hi <= x_lo.max(0.0) {
-            return 0.0;
-        }
-        let (r_lo, r_hi) = (
-            (x_lo.max(0.0) * (self.k + 1.0)).sqrt(),
-            (x_hi * (self.k + 1.0)).sqrt(),
-        );
+        let (r_lo, r_hi) = match self.amplitude_interval(x_lo, x_hi) {
+            Interval::PointMass(inside) => return if inside { phi(1.0) } else { 0.0 },
+            Interval::Empty => return 0.0,
+            Interval::Amplitudes(lo, hi) => (lo, hi),
+        };
         let (sk, scale) = (self.k.sqrt(), 1.0 / (self.k + 1.0));
         let mut sum = 0.0;
         let mut add = |gl: &(Vec<f64>, Vec<f64>), lo: f64, hi: f64| {
@@ -163,6 +154,32 @@ impl RicianRule {
             }
         }
         sum / self.total
+    }
+}
+
+/// The interval (x_lo, x_hi) of a `RicianRule::expect_between*` as the rule sees it.
+enum Interval {
+    /// The LoS rule (point mass at x = 1): whether 1 lies inside.
+    PointMass(bool),
+    /// Nothing of [0, inf) inside.
+    Empty,
+    /// The interval in amplitude r = sqrt(x (K + 1)).
+    Amplitudes(f64, f64),
+}
+
+impl RicianRule {
+    /// (x_lo, x_hi) for the expectations over an interval (module docs).
+    fn amplitude_interval(&self, x_lo: f64, x_hi: f64) -> Interval {
+        if self.is_los() {
+            return Interval::PointMass(x_lo < 1.0 && 1.0 < x_hi);
+        }
+        if x_hi <= x_lo.max(0.0) {
+            return Interval::Empty;
+        }
+        Interval::Amplitudes(
+            (x_lo.max(0.0) * (self.k + 1.0)).sqrt(),
+            (x_hi * (self.k + 1.0)).sqrt(),
+        )
     }
 }
 
@@ -198,20 +215,11 @@ impl RicianRule {
         phi_hi: Option<f64>,
         phi: &mut impl FnMut(f64) -> f64,
     ) -> f64 {
-        if self.is_los() {
-            return if x_lo < 1.0 && 1.0 < x_hi {
-                phi(1.0)
-            } else {
-                0.0
-            };
-        }
-        if x_hi <= x_lo.max(0.0) {
-            return 0.0;
-        }
-        let (r_lo, r_hi) = (
-            (x_lo.max(0.0) * (self.k + 1.0)).sqrt(),
-            (x_hi * (self.k + 1.0)).sqrt(),
-        );
+        let (r_lo, r_hi) = match self.amplitude_interval(x_lo, x_hi) {
+            Interval::PointMass(inside) => return if inside { phi(1.0) } else { 0.0 },
+            Interval::Empty => return 0.0,
+            Interval::Amplitudes(lo, hi) => (lo, hi),
+        };
         let (mut sum, scale) = (0.0, 1.0 / (self.k + 1.0));
         // With a monotone phi, phi at the previous panel's end (shared with this start).
         let mut at_end: Option<f64> = None;
