@@ -83,7 +83,12 @@ fn los_numbers_are_unchanged_bit_for_bit() {
         "--json",
         "--quiet",
     ];
-    for extra in [&[][..], &["--rician-k-db", "inf"][..]] {
+    // 1000 dB is above the quadrature's point-mass limit (K > 1e32): LoS too.
+    for extra in [
+        &[][..],
+        &["--rician-k-db", "inf"][..],
+        &["--rician-k-db", "1000"][..],
+    ] {
         let mut a = base.to_vec();
         a.extend(extra);
         let v = json(&a);

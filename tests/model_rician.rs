@@ -360,3 +360,29 @@ fn corners_of_the_box_give_finite_numbers() {
         1.0
     );
 }
+
+/// An absurd but allowed K-factor (up to 1e300 dB, and the overflow to +inf)
+/// is the LoS point mass: finite, and the LoS closed forms exactly (it was NaN
+/// from about 400 dB before the point-mass limit).
+#[test]
+fn huge_k_factors_are_the_los_point_mass() {
+    use uavsec::model::rician::{RicianRule, ergodic_secrecy_rate};
+    let sys = uavsec::scenario::Scenario::paper().system().unwrap();
+    let traj = uavsec::model::baseline_trajectory(&sys);
+    let sched = uavsec::model::Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, 0.6);
+    let los = RicianRule::new(f64::INFINITY).unwrap();
+    for k_db in [330.0, 400.0, 1000.0, 1e300] {
+        let rule = RicianRule::from_db(k_db).unwrap();
+        assert!(rule.is_los(), "{k_db} dB");
+        for n in [0, 40, 99] {
+            let l = sched.link(&sys, n);
+            for rho in [0.0, 1e-3] {
+                let (a, b) = (
+                    ergodic_secrecy_rate(&rule, &l, rho),
+                    ergodic_secrecy_rate(&los, &l, rho),
+                );
+                assert!(a.is_finite() && a.to_bits() == b.to_bits(), "{k_db} dB");
+            }
+        }
+    }
+}

@@ -104,6 +104,12 @@ fn amplitude_pdf(r: f64, sk: f64) -> f64 {
     2.0 * r * (-(r - sk) * (r - sk)).exp() * bessel_i0_scaled(2.0 * sk * r)
 }
 
+/// Above this linear K-factor the rule is the LoS point mass: x = |sqrt K + w|^2 /
+/// (K + 1) has standard deviation sqrt(2K + 1) / (K + 1) < 1.5e-16, below the
+/// resolution of an f64 at 1, and the panels around sqrt K would lose every digit
+/// (docs/impairments.md section 4).
+pub const K_POINT_MASS: f64 = 1e32;
+
 impl RicianRule {
     /// The default rule for the linear K-factor `k` >= 0 (+inf = LoS); None for NaN or k < 0.
     pub fn new(k: f64) -> Option<Self> {
@@ -131,9 +137,9 @@ impl RicianRule {
             gauss_legendre(panels::GRADED_ORDER_MONOTONE),
             gauss_legendre(panels::GRADED_ORDER),
         ];
-        if k == f64::INFINITY {
+        if k > K_POINT_MASS {
             return Some(RicianRule {
-                k,
+                k: f64::INFINITY,
                 x: vec![1.0],
                 w: vec![1.0],
                 panels: vec![],

@@ -267,12 +267,13 @@ impl Scenario {
             eve_true_xy_m: self.geometry.eve_true_xy_m,
             eve_uncertainty_m: self.geometry.eve_uncertainty_m,
             eve_at_worst_point: self.geometry.eve_at_worst_point,
-            // +inf dB is the paper's LoS channel (the LoS path, bit for bit).
+            // +inf dB is the paper's LoS channel (the LoS path, bit for bit), and
+            // so is any K above the point-mass limit of the quadrature rule.
             rician_k: self
                 .channel
                 .rician_k_db
-                .filter(|k| k.is_finite())
-                .map(db_to_linear),
+                .map(db_to_linear)
+                .filter(|&k| k <= crate::model::rician::K_POINT_MASS),
             target_rate: self.simulation.target_rate,
             an_cancellation: self.bob.an_cancellation,
             ls_block_symbols: self.simulation.coherence_symbols,
