@@ -2,8 +2,9 @@
 //!
 //! Layers, each depending only on those above it in this list:
 //! [`model`] (pure closed forms) <- [`scenario`] (parameters) <- [`solver`]
-//! (BCD / SCA, schemes) <- [`sim`] (link-level Monte Carlo) <- [`io`]
-//! (scenario files, HDF5) <- [`cli`].
+//! (BCD / SCA, schemes) <- [`sim`] (link-level Monte Carlo) <- [`study`] and
+//! [`sweep`] (what a command does) <- [`io`] (scenario files, HDF5) <- [`cli`]
+//! (parse, call, print).
 
 pub mod cli;
 pub mod error;
@@ -12,6 +13,7 @@ pub mod model;
 pub mod scenario;
 pub mod sim;
 pub mod solver;
+pub mod study;
 pub mod sweep;
 
 pub use error::{Error, Result};

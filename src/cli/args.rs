@@ -206,15 +206,16 @@ pub struct SweepArgs {
     pub lambda: Option<String>,
     #[command(flatten)]
     pub fixed: FixedOverrides,
-    /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, a comma list, or all.
-    #[arg(long, default_value = "all", value_name = "NAME|all")]
-    pub scheme: String,
+    /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, RJTDORA, RTDPC, a comma list,
+    /// or all (the paper's five).
+    #[arg(long, default_value = "all", value_name = "NAME|all", value_parser = scheme_list)]
+    pub scheme: SchemeList,
     /// Also run the Monte Carlo with this many symbols per slot at every point.
     #[arg(long, value_name = "K", allow_hyphen_values = true)]
     pub trials: Option<String>,
     /// Worker threads, 1..=1024 (default: all cores); results do not depend on it.
-    #[arg(long, value_name = "N", allow_negative_numbers = true)]
-    pub threads: Option<i64>,
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = thread_count)]
+    pub threads: Option<usize>,
     /// Compute only the points k with k mod N = K (0 <= K < N), into its own file.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
@@ -290,8 +291,8 @@ pub struct MonteCarloArgs {
     /// Batches per slot for the batch-means standard errors (>= 2).
     #[arg(long, default_value_t = 50, value_name = "B")]
     pub batches: u32,
-    /// Worker threads (default: all cores); results do not depend on it.
-    #[arg(long, value_name = "N")]
+    /// Worker threads, 1..=1024 (default: all cores); results do not depend on it.
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = thread_count)]
     pub threads: Option<usize>,
     /// Read the schedules from an earlier `solve` output instead of solving.
     #[arg(long, value_name = "FILE.h5")]
@@ -392,9 +393,10 @@ pub struct SimulateArgs {
     pub scenario: ScenarioArgs,
     #[command(flatten)]
     pub mc: MonteCarloArgs,
-    /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, a comma list, or all.
-    #[arg(long, default_value = "JTDORA", value_name = "NAME|all")]
-    pub scheme: String,
+    /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, RJTDORA, RTDPC, a comma list,
+    /// or all (the paper's five).
+    #[arg(long, default_value = "JTDORA", value_name = "NAME|all", value_parser = scheme_list)]
+    pub scheme: SchemeList,
     /// Eavesdropper receivers: the paper's (baseline), phase I + II (joint), or both.
     #[arg(long, value_enum, default_value_t = EveArg::Both)]
     pub eve: EveArg,
@@ -415,8 +417,8 @@ pub struct ValidateArgs {
     #[command(flatten)]
     pub mc: MonteCarloArgs,
     /// Scheme(s) whose schedules are checked: a name, a comma list, or all.
-    #[arg(long, default_value = "JTDORA,ANERA", value_name = "NAME|all")]
-    pub scheme: String,
+    #[arg(long, default_value = "JTDORA,ANERA", value_name = "NAME|all", value_parser = scheme_list)]
+    pub scheme: SchemeList,
 }
 
 /// A parsed `--scheme` value: the schemes, each at most once.
@@ -430,4 +432,14 @@ pub fn scheme_list(text: &str) -> std::result::Result<SchemeList, String> {
     super::distinct_schemes(text)
         .map(|schemes| SchemeList { schemes })
         .map_err(|e| e.to_string())
+}
+
+/// clap value parser of `--threads`: an integer in 1..=MAX_THREADS.
+pub fn thread_count(text: &str) -> std::result::Result<usize, String> {
+    use crate::sim::runner::MAX_THREADS;
+    let bad = || format!("{text:?} is out of range; allowed: an integer in 1..={MAX_THREADS}");
+    match text.trim().parse::<i128>() {
+        Ok(n) if n >= 1 && n <= MAX_THREADS as i128 => Ok(n as usize),
+        _ => Err(bad()),
+    }
 }

@@ -33,7 +33,15 @@ where
             return code;
         }
     };
-    let result = match &cli.command {
+    // The process's one rayon pool, sized by --threads: every parallel loop of
+    // the command (solves, simulation work items, sweep points) runs on it.
+    let threads = match &cli.command {
+        Command::Sweep(a) => a.threads,
+        Command::Simulate(a) => a.mc.threads,
+        Command::Validate(a) => a.mc.threads,
+        _ => None,
+    };
+    let dispatch = || match &cli.command {
         Command::Asr(a) => asr::run(a),
         Command::Solve(a) => solve::run(a),
         Command::Sweep(a) => sweep::run(a),
@@ -42,6 +50,7 @@ where
         Command::Merge(a) => merge::run(a),
         Command::Compare(a) => compare::run(a),
     };
+    let result = crate::study::with_pool(threads, dispatch).and_then(|r| r);
     match result {
         Ok(code) => code,
         Err(e) => {

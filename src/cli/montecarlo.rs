@@ -1,18 +1,15 @@
 //! Pieces shared by `simulate` and `validate`: the trial-count parser, the
-//! schedules to simulate (solved or read back), and the simulator config.
+//! designs to study (solved, or read from `--schedule`), and the simulator
+//! configuration from the flags.
 
 use super::args::MonteCarloArgs;
 use crate::error::{Error, Result};
 use crate::io::results::read_schedules;
-use crate::model::{Schedule, Tolerance, check_constraints};
 use crate::scenario::Scenario;
 use crate::sim::SimConfig;
-use crate::sim::runner::MAX_THREADS;
-use crate::solver::{Scheme, Solution, parse_schemes, solve_scheme_at};
-use rayon::prelude::*;
-
-/// Largest accepted `--trials` (symbols per slot).
-pub const MAX_TRIALS: u64 = 1_000_000_000_000;
+use crate::sim::runner::MAX_TRIALS;
+use crate::solver::Scheme;
+use crate::study::{Design, GivenSchedules, budget_notes, designs_from_schedules, solve_designs};
 
 /// Parse `--trials`: an integer in 1..=1e12 written as `100000`, `1_000_000`,
 /// `1e5` or `1e+5`; zero, negatives, fractions and non-numbers are rejected.
@@ -59,108 +56,36 @@ pub fn parse_trials(text: &str) -> Result<u64> {
     Ok(v as u64)
 }
 
-/// One schedule to simulate, with its solve when it was solved here.
-pub struct Job {
-    pub scheme: Scheme,
-    pub schedule: Schedule,
-    pub solution: Option<Solution>,
-}
-
-/// The schedules of `schemes`: solved now, or read from `--schedule` and checked.
-pub fn jobs(sc: &Scenario, mc: &MonteCarloArgs, schemes: &str) -> Result<Vec<Job>> {
-    let sys = sc.system()?;
-    let wanted = parse_schemes(schemes)?;
-    for note in wanted.iter().filter_map(|s| s.budget_note(&sys)) {
+/// The designs of `schemes` (budget notes on stderr first): solved now, or
+/// read from `--schedule` and checked against the scenario.
+pub fn designs(sc: &Scenario, mc: &MonteCarloArgs, schemes: &[Scheme]) -> Result<Vec<Design>> {
+    for note in budget_notes(&sc.system()?, schemes) {
         eprintln!("uavsec: note: {note}");
     }
     match &mc.schedule {
-        None => Ok(wanted
-            .par_iter()
-            .map(|&s| {
-                let r = sc.geometry.eve_uncertainty_m;
-                let sol = solve_scheme_at(&sys, s, (&sc.solver).into(), r);
-                Job {
-                    scheme: s,
-                    schedule: sol.schedule.clone(),
-                    solution: Some(sol),
-                }
-            })
-            .collect()),
+        None => solve_designs(sc, schemes),
         Some(path) => {
-            let all = read_schedules(path)?;
-            let mut out = Vec::new();
-            for s in wanted {
-                let Some((_, sched)) = all.iter().find(|(k, _)| *k == s) else {
-                    let have: Vec<&str> = all.iter().map(|(k, _)| k.name()).collect();
-                    return Err(Error::input(
-                        "--schedule",
-                        format!(
-                            "{} has no {s} schedule (it has {}); choose with --scheme",
-                            path.display(),
-                            have.join(", ")
-                        ),
-                    ));
-                };
-                if sched.len() != sys.slots {
-                    return Err(Error::input(
-                        "--schedule",
-                        format!(
-                            "{s} has {} slots but the scenario has {}; pass the scenario it was solved with",
-                            sched.len(),
-                            sys.slots
-                        ),
-                    ));
-                }
-                check_constraints(&s.system(&sys), sched, Tolerance::default()).map_err(|v| {
-                    Error::input(
-                        "--schedule",
-                        format!("{s} schedule is not feasible for this scenario: {v}"),
-                    )
-                })?;
-                out.push(Job {
-                    scheme: s,
-                    schedule: sched.clone(),
-                    solution: None,
-                });
-            }
-            Ok(out)
+            let given = GivenSchedules {
+                field: "--schedule".into(),
+                origin: path.display().to_string(),
+                schedules: read_schedules(path)?,
+            };
+            designs_from_schedules(sc, schemes, &given)
         }
     }
 }
 
-/// The simulator configuration from the scenario and the options.
+/// The simulator configuration from the scenario and the flags, checked
+/// (`SimConfig::check`: the one home of its limits) before any work.
 pub fn sim_config(sc: &Scenario, mc: &MonteCarloArgs) -> Result<SimConfig> {
-    if mc.batches < 2 {
-        return Err(Error::input(
-            "--batches",
-            format!("{} is out of range; allowed: >= 2", mc.batches),
-        ));
-    }
-    if let Some(t) = mc.threads
-        && !(1..=MAX_THREADS).contains(&t)
-    {
-        return Err(Error::input(
-            "--threads",
-            format!("{t} is out of range; allowed: 1..={MAX_THREADS}"),
-        ));
-    }
-    let trials = parse_trials(&mc.trials)?;
-    if trials < 3 * mc.batches as u64 {
-        return Err(Error::input(
-            "--trials",
-            format!(
-                "{trials} is too few for {} batches; allowed: >= 3 x --batches = {}",
-                mc.batches,
-                3 * mc.batches as u64
-            ),
-        ));
-    }
-    Ok(SimConfig {
-        trials,
+    let cfg = SimConfig {
+        trials: parse_trials(&mc.trials)?,
         batches: mc.batches,
         threads: mc.threads,
         ..SimConfig::from_scenario(sc)
-    })
+    };
+    cfg.check()?;
+    Ok(cfg)
 }
 
 #[cfg(test)]

@@ -2,24 +2,20 @@
 //! Carlo, print a link-level-simulator style report, optionally write HDF5.
 
 use super::args::{EveArg, ModulationArg, SimulateArgs};
-use super::montecarlo::{Job, jobs, sim_config};
-use super::{distinct_schemes, emit, print_json, progress_bar};
+use super::montecarlo::{designs, sim_config};
+use super::{emit, print_json, progress_bar};
 use crate::error::Result;
 use crate::io::Provenance;
 use crate::io::finite::ensure_finite_value;
 use crate::io::hdf5_file::{check_output_path, group, write_atomic, write_provenance};
-use crate::io::montecarlo_file::{DESIGN_NOTE, JointEveCurve, write_joint_eve_curve, write_report};
+use crate::io::montecarlo_file::{DESIGN_NOTE, write_joint_eve_curve, write_report};
 use crate::io::results::{write_convergence, write_schedule};
 use crate::model::System;
 use crate::sim::metrics::REPORT_METRICS;
-use crate::sim::{EveMode, Modulation, SimReport, joint_eve_asr, simulate_schedule};
+use crate::sim::{EveMode, Modulation, SimReport};
+use crate::study::{Design, joint_eve_curve, simulate_designs, slot_averaged_ber};
 use serde_json::json;
 use std::fmt::Write;
-
-/// eta grid of the joint-Eve curve in the HDF5 output.
-fn eta_grid() -> Vec<f64> {
-    (0..=30).map(|k| 2.1 + 0.1 * k as f64).collect()
-}
 
 /// A z-score for a table: fixed-point when moderate, scientific otherwise.
 fn zfmt(z: f64) -> String {
@@ -52,27 +48,14 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         ModulationArg::Qpsk => Modulation::Qpsk,
         ModulationArg::Qam16 => Modulation::Qam16,
     };
-    distinct_schemes(&a.scheme)?;
     if let Some(path) = &a.output.output {
         check_output_path(path, a.output.force)?;
     }
-    let jobs = jobs(&sc, &a.mc, &a.scheme)?;
+    let jobs = designs(&sc, &a.mc, &a.scheme.schemes)?;
     let total = cfg.trials * sys.slots as u64 * jobs.len() as u64;
     let bar = progress_bar(total, "symbols", a.mc.quiet || total < 20_000_000);
-    let mut reports = Vec::new();
-    for job in &jobs {
-        let c = crate::sim::SimConfig {
-            stream: crate::sim::rng::scheme_stream(job.scheme.name()),
-            ..cfg.clone()
-        };
-        let inc = |n: u64| bar.inc(n);
-        reports.push(simulate_schedule(
-            &job.scheme.system(&sys),
-            &job.schedule,
-            &c,
-            Some(&inc),
-        )?);
-    }
+    let inc = |n: u64| bar.inc(n);
+    let reports = simulate_designs(&sys, &jobs, &cfg, Some(&inc))?;
     bar.finish_and_clear();
     ensure_finite_value("simulate results", &reports)?;
     // Written after the results are printed: a run that loses the race for
@@ -141,41 +124,10 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
     Ok(0)
 }
 
-/// The joint Eve's secrecy loss against eta (analytic), and at the scenario's eta (Monte Carlo).
-fn joint_eve_curve<'a>(sys: &System, jobs: &'a [Job], reports: &[SimReport]) -> JointEveCurve<'a> {
-    let eta = eta_grid();
-    let mut loss = Vec::new();
-    for &e in &eta {
-        let s = System {
-            eta: e,
-            ..sys.clone()
-        };
-        for j in jobs {
-            let ss = j.scheme.system(&s);
-            loss.push((j.schedule.asr(&ss) - joint_eve_asr(&ss, &j.schedule)).max(0.0));
-        }
-    }
-    let loss_mc: Option<Vec<(f64, f64)>> = reports
-        .iter()
-        .map(|r| {
-            let (b, j) = (r.asr_empirical?, r.asr_joint_eve_empirical?);
-            let (sb, sj) = (r.asr_empirical_stderr?, r.asr_joint_eve_stderr?);
-            Some((b - j, sb.hypot(sj)))
-        })
-        .collect();
-    JointEveCurve {
-        eta,
-        schemes: jobs.iter().map(|j| j.scheme.name()).collect(),
-        loss,
-        eta_mc: sys.eta,
-        loss_mc,
-    }
-}
-
 fn report_table(
     sys: &System,
     cfg: &crate::sim::SimConfig,
-    jobs: &[Job],
+    jobs: &[Design],
     reports: &[SimReport],
     per_slot: bool,
 ) -> String {
@@ -256,10 +208,7 @@ fn report_table(
         )
         .ok();
         for (j, r) in jobs.iter().zip(reports) {
-            let mean = |f: fn(&crate::sim::SlotResult) -> Option<f64>| -> Option<f64> {
-                let v: Option<Vec<f64>> = r.per_slot.iter().map(f).collect();
-                v.map(|v| v.iter().sum::<f64>() / v.len().max(1) as f64)
-            };
+            let ber = slot_averaged_ber(r);
             let pair = |e: Option<f64>, t: Option<f64>| match (e, t) {
                 (Some(e), Some(t)) => format!("{e:.3e} / {t:.3e}"),
                 _ => "-".into(),
@@ -268,9 +217,9 @@ fn report_table(
                 o,
                 "{:<8} {:>21} {:>21} {:>21} {:>10} {:>10}",
                 j.scheme.name(),
-                pair(mean(|s| s.ber_b_empirical), mean(|s| s.ber_b_theory)),
-                pair(mean(|s| s.ber_e_empirical), mean(|s| s.ber_e_theory)),
-                pair(mean(|s| s.ber_j_empirical), mean(|s| s.ber_j_theory)),
+                pair(ber.bob.0, ber.bob.1),
+                pair(ber.eve.0, ber.eve.1),
+                pair(ber.joint_eve.0, ber.joint_eve.1),
                 opt(r.asr_mi),
                 opt(r.asr_mi_joint)
             )
@@ -312,7 +261,7 @@ fn report_table(
 }
 
 /// Each schedule's worst-case ASR over Eve's uncertainty disk of radius `r` (m).
-fn worst_case_table(o: &mut String, r: f64, jobs: &[Job], reports: &[SimReport]) {
+fn worst_case_table(o: &mut String, r: f64, jobs: &[Design], reports: &[SimReport]) {
     writeln!(
         o,
         "\n{:<8} {:>22}   (closed form over the r = {r} m disk, docs/robust-eve.md)",
@@ -343,7 +292,7 @@ fn worst_case_table(o: &mut String, r: f64, jobs: &[Job], reports: &[SimReport])
 
 /// Designed ASR (the ideal model) against the realised one: its closed form, and
 /// the signed D (no [.]^+) closed form beside its unbiased Monte-Carlo estimate.
-fn designed_vs_realised(o: &mut String, jobs: &[Job], reports: &[SimReport]) {
+fn designed_vs_realised(o: &mut String, jobs: &[Design], reports: &[SimReport]) {
     writeln!(
         o,
         "\n{:<8} {:>13} {:>14} {:>14} {:>26}",

@@ -9,28 +9,11 @@ use crate::io::hdf5_file::{check_output_path, write_atomic, write_provenance};
 use crate::io::results::{evaluated_asr, solution_json, write_solutions};
 use crate::model::System;
 use crate::scenario::Scenario;
-use crate::solver::{Scheme, Solution, solve_scheme_at};
-use rayon::prelude::*;
+use crate::solver::Solution;
+use crate::study::{budget_notes, solve_all};
 use serde_json::json;
 use std::collections::BTreeMap;
 use std::fmt::Write;
-
-/// Solve the requested schemes (in parallel; each solve is deterministic),
-/// each against its Eve model for uncertainty radius `r` (m).
-pub fn solve_all(
-    sys: &System,
-    schemes: &[Scheme],
-    settings: crate::solver::BcdSettings,
-    r: f64,
-) -> Vec<Solution> {
-    for note in schemes.iter().filter_map(|s| s.budget_note(sys)) {
-        eprintln!("uavsec: note: {note}");
-    }
-    schemes
-        .par_iter()
-        .map(|&s| solve_scheme_at(sys, s, settings, r))
-        .collect()
-}
 
 /// Run `solve`.
 pub fn run(a: &SolveArgs) -> Result<i32> {
@@ -39,6 +22,9 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
     let r = scenario.geometry.eve_uncertainty_m;
     if let Some(path) = &a.output.output {
         check_output_path(path, a.output.force)?;
+    }
+    for note in budget_notes(&sys, &a.scheme.schemes) {
+        eprintln!("uavsec: note: {note}");
     }
     let sols = solve_all(&sys, &a.scheme.schemes, (&scenario.solver).into(), r);
     for s in &sols {

@@ -4,20 +4,14 @@ use super::args::SweepArgs;
 use super::montecarlo::parse_trials;
 use super::{emit, progress_bar};
 use crate::error::{Error, Result};
-use crate::io::hdf5_file::{check_output_path, write_provenance};
-use crate::io::sweep_file::{SweepHeader, create_sweep, read_done, write_point};
-use crate::io::sweep_merge::{attr_text, open_sweep};
-use crate::io::{Provenance, load_scenario};
+use crate::io::load_scenario;
+use crate::io::sweep_file::{read_done, write_point};
+use crate::io::sweep_output::{create_sweep_output, reopen_sweep_output, sweep_header};
 use crate::scenario::Scenario;
 use crate::sim::SimConfig;
-use crate::sim::runner::MAX_THREADS;
-use crate::solver::parse_schemes;
-use crate::sweep::{
-    Axis, Counts, Grid, Outcome, compute_point, design_groups, parse_axis, run_points,
-    scenario_table,
-};
+use crate::study::{DryRunEstimate, SweepPlan};
+use crate::sweep::{Axis, Grid, Outcome, parse_axis};
 use std::path::Path;
-use std::time::Instant;
 
 /// The grid: the shorthands (in the order duration, P_ave, lambda), then every --axis.
 fn grid(a: &SweepArgs, base: &Scenario) -> Result<Grid> {
@@ -59,7 +53,7 @@ fn grid(a: &SweepArgs, base: &Scenario) -> Result<Grid> {
     }
     Ok(Grid {
         axes,
-        schemes: parse_schemes(&a.scheme)?,
+        schemes: a.scheme.schemes.clone(),
     })
 }
 
@@ -83,45 +77,18 @@ fn shard(a: &SweepArgs) -> Result<(u64, u64)> {
     Ok((k, n))
 }
 
+/// The Monte Carlo of `--trials` (checked with the plan).
 fn mc_config(a: &SweepArgs, base: &Scenario) -> Result<Option<SimConfig>> {
     let Some(t) = &a.trials else { return Ok(None) };
-    let trials = parse_trials(t)?;
-    let cfg = SimConfig {
-        trials,
+    Ok(Some(SimConfig {
+        trials: parse_trials(t)?,
+        threads: a.threads,
         ..SimConfig::from_scenario(base)
-    };
-    if trials < 3 * cfg.batches as u64 {
-        return Err(Error::input(
-            "--trials",
-            format!("{trials} is too few; allowed: >= {}", 3 * cfg.batches),
-        ));
-    }
-    Ok(Some(cfg))
+    }))
 }
 
-fn threads(a: &SweepArgs) -> Result<Option<usize>> {
-    match a.threads {
-        None => Ok(None),
-        Some(n) if n >= 1 && n as u64 <= MAX_THREADS as u64 => Ok(Some(n as usize)),
-        Some(n) => Err(Error::input(
-            "--threads",
-            format!("{n} is out of range; allowed: 1..={MAX_THREADS}"),
-        )),
-    }
-}
-
-/// Everything `sweep` needs, checked before any work.
-struct Plan {
-    base: Scenario,
-    grid: Grid,
-    mc: Option<SimConfig>,
-    shard: (u64, u64),
-    counts: Counts,
-    /// max_iterations + 1 over the base and any solver.max_iterations axis.
-    history_length: usize,
-}
-
-fn plan(a: &SweepArgs) -> Result<Plan> {
+/// The checked plan of these arguments.
+fn plan(a: &SweepArgs) -> Result<SweepPlan> {
     let base = a
         .fixed
         .overrides()
@@ -129,85 +96,25 @@ fn plan(a: &SweepArgs) -> Result<Plan> {
     let grid = grid(a, &base)?;
     let mc = mc_config(a, &base)?;
     let shard = shard(a)?;
-    let history_length = grid
-        .axes
-        .iter()
-        .filter(|a| a.field == "solver.max_iterations")
-        .flat_map(|a| a.values.iter().copied())
-        .fold(base.solver.max_iterations as f64, f64::max)
-        .min(1e6) as usize
-        + 1;
-    let trials = mc.as_ref().map_or(0, |c| c.trials);
-    let counts = grid.check_size(base.mobility.slots, history_length as u64, trials)?;
-    grid.check_axes(&base)?;
-    Ok(Plan {
-        base,
-        grid,
-        mc,
-        shard,
-        counts,
-        history_length,
-    })
+    SweepPlan::new(base, grid, mc, shard)
 }
 
-/// Run `sweep`.
+/// Run `sweep` (on the process's pool, sized by --threads).
 pub fn run(a: &SweepArgs) -> Result<i32> {
     let p = plan(a)?;
-    let n = threads(a)?;
-    if !a.dry_run && a.output.output.is_none() {
+    if a.dry_run {
+        return dry_run(&p);
+    }
+    let Some(path) = a.output.output.as_deref() else {
         return Err(Error::input("--output", "sweep needs --output FILE.h5"));
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(n.unwrap_or(0))
-        .build()
-        .map_err(|e| Error::internal(format!("thread pool: {e}")))?;
-    pool.install(|| if a.dry_run { dry_run(&p) } else { sweep(a, &p) })
-}
-
-fn shard_points(p: &Plan) -> Vec<usize> {
-    let (k, n) = p.shard;
-    (k as usize..p.grid.points()).step_by(n as usize).collect()
-}
-
-/// Seconds to solve, and to simulate with `cal` trials, one point that is not
-/// skipped (the first of up to five of the shard's points).
-fn calibrate(p: &Plan, pts: &[usize], cal: Option<&SimConfig>) -> Result<(f64, f64)> {
-    let table = scenario_table(&p.base)?;
-    for &k in pts.iter().take(5) {
-        let t0 = Instant::now();
-        if let Outcome::Skipped(_) = compute_point(&table, &p.grid, k, None)?.outcome {
-            continue;
-        }
-        let solve = t0.elapsed().as_secs_f64();
-        let Some(cal) = cal else {
-            return Ok((solve, 0.0));
-        };
-        let t1 = Instant::now();
-        compute_point(&table, &p.grid, k, Some(cal))?;
-        return Ok((solve, (t1.elapsed().as_secs_f64() - solve).max(0.0)));
-    }
-    Ok((0.0, 0.0))
+    };
+    sweep(a, path, &p)
 }
 
 /// Print the size (grid and this shard, with its number of distinct designs,
-/// each solved once) and a time estimate from a short calibration: one point
-/// solved, and simulated with at most 2e4 trials.
-fn dry_run(p: &Plan) -> Result<i32> {
-    let pts = shard_points(p);
-    let cal = p.mc.as_ref().map(|c| SimConfig {
-        trials: c.trials.min(20_000),
-        ..c.clone()
-    });
-    let (solve, mc) = calibrate(p, &pts, cal.as_ref())?;
-    let scale =
-        p.mc.as_ref()
-            .zip(cal.as_ref())
-            .map_or(0.0, |(c, k)| c.trials as f64 / k.trials as f64);
-    let cores = rayon::current_num_threads() as f64;
-    let share = pts.len() as f64 / p.counts.points.max(1) as f64;
-    // The solve cache: one solve per distinct design of the shard.
-    let designs = design_groups(&p.grid, &pts, true).len();
-    let est = (solve * designs as f64 + mc * scale * pts.len() as f64) / cores;
+/// each solved once) and a time estimate from a short calibration.
+fn dry_run(p: &SweepPlan) -> Result<i32> {
+    let e = DryRunEstimate::of(p)?;
     emit(&format!(
         "points {}\nsolves {}\nsimulated_symbols {:.6e}\nshard {}/{}\nshard_points {}\nshard_solves {}\nshard_designs {}\nshard_simulated_symbols {:.6e}\nthreads {}\ncalibration_solve_seconds {:.3}\ncalibration_simulate_seconds {:.3}\nestimated_seconds {:.1}\n",
         p.counts.points,
@@ -215,150 +122,34 @@ fn dry_run(p: &Plan) -> Result<i32> {
         p.counts.symbols,
         p.shard.0,
         p.shard.1,
-        pts.len(),
-        pts.len() * p.grid.schemes.len(),
-        designs,
-        p.counts.symbols * share,
-        cores,
-        solve,
-        mc * scale,
-        est
+        e.shard_points,
+        e.shard_solves,
+        e.shard_designs,
+        e.shard_symbols,
+        e.threads as f64,
+        e.calibration_solve_seconds,
+        e.calibration_simulate_seconds,
+        e.estimated_seconds
     ))?;
     Ok(0)
 }
 
-fn header<'a>(p: &'a Plan) -> SweepHeader<'a> {
-    SweepHeader {
-        grid: &p.grid,
-        slots: p.base.mobility.slots as usize,
-        history_length: p.history_length,
-        trials: p.mc.as_ref().map_or(0, |c| c.trials),
-        batches: p.mc.as_ref().map_or(0, |c| c.batches),
-        scenario_toml: p.base.to_toml(),
-        seed: p.base.simulation.seed,
-        shard: p.shard,
-    }
-}
-
-/// Create the output exclusively (replacing a regular file only with --force).
-fn create_output(path: &Path, force: bool, p: &Plan) -> Result<hdf5::File> {
-    check_output_path(path, force)?;
-    if force && path.is_file() {
-        std::fs::remove_file(path).map_err(|e| {
-            Error::input(
-                "--output",
-                format!("cannot replace {}: {e}", path.display()),
-            )
-        })?;
-    }
-    let f = hdf5::File::create_excl(path).map_err(|e| {
-        Error::input(
-            "--output",
-            format!("cannot create {} exclusively: {e}", path.display()),
-        )
-    })?;
-    let prov = Provenance::now(&p.base, header(p).trials, rayon::current_num_threads());
-    let made =
-        write_provenance(&f, &prov, "sweep").and_then(|_| create_sweep(&f, &header(p)).map(|_| ()));
-    if let Err(e) = made {
-        drop(f);
-        let _ = std::fs::remove_file(path);
-        return Err(e);
-    }
-    f.flush()
-        .map_err(|e| Error::internal(format!("HDF5 flush: {e}")))?;
-    Ok(f)
-}
-
-/// Reopen a killed sweep's file; it must be the same sweep and shard.
-fn reopen_output(path: &Path, p: &Plan) -> Result<hdf5::File> {
-    let field = format!("--resume {}", path.display());
-    {
-        let (_f, g) = open_sweep(path)?;
-        let probe = tempfile_header(p)?;
-        let (_pf, pg) = open_sweep(probe.path())?;
-        let mut names: Vec<&str> = crate::io::sweep_file::IDENTITY_ATTRS.to_vec();
-        names.extend(["seed", "shard"]);
-        for n in names {
-            if attr_text(&g, n)? != attr_text(&pg, n)? {
-                return Err(Error::input(
-                    field,
-                    format!("the file is a different sweep: `{n}` differs from these arguments"),
-                ));
-            }
-        }
-        if let Some(d) = crate::io::sweep_merge::identity_difference(&g, &pg)? {
-            return Err(Error::input(
-                field,
-                format!("the file is a different sweep: {d} differ"),
-            ));
-        }
-    }
-    hdf5::File::open_rw(path).map_err(|e| Error::input(field, format!("cannot reopen: {e}")))
-}
-
-/// A throw-away file with this sweep's header, to compare against on --resume.
-fn tempfile_header(p: &Plan) -> Result<TempFile> {
-    let path = std::env::temp_dir().join(format!("uavsec-resume-probe-{}.h5", std::process::id()));
-    let _ = std::fs::remove_file(&path);
-    let f =
-        hdf5::File::create_excl(&path).map_err(|e| Error::internal(format!("probe file: {e}")))?;
-    let t = TempFile(path);
-    create_sweep(
-        &f,
-        &SweepHeader {
-            grid: &Grid {
-                axes: p
-                    .grid
-                    .axes
-                    .iter()
-                    .map(|a| Axis {
-                        values: a.values.clone(),
-                        ..a.clone()
-                    })
-                    .collect(),
-                schemes: p.grid.schemes.clone(),
-            },
-            ..header(p)
-        },
-    )?;
-    Ok(t)
-}
-
-struct TempFile(std::path::PathBuf);
-impl TempFile {
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-impl Drop for TempFile {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.0);
-    }
-}
-
-fn sweep(a: &SweepArgs, p: &Plan) -> Result<i32> {
-    let path = a.output.output.as_deref().unwrap_or(Path::new(""));
+fn sweep(a: &SweepArgs, path: &Path, p: &SweepPlan) -> Result<i32> {
     let f = if a.resume {
-        reopen_output(path, p)?
+        reopen_sweep_output(path, p)?
     } else {
-        create_output(path, a.output.force, p)?
+        create_sweep_output(path, a.output.force, p)?
     };
     let done = read_done(
         &f.group("sweep")
             .map_err(|e| Error::internal(format!("HDF5 sweep: {e}")))?,
     )?;
-    let pending: Vec<usize> = shard_points(p)
-        .into_iter()
-        .filter(|&k| done[k] == 0)
-        .collect();
-    let table = scenario_table(&p.base)?;
+    let mine = p.shard_points();
+    let pending: Vec<usize> = mine.iter().copied().filter(|&k| done[k] == 0).collect();
     let bar = progress_bar(pending.len() as u64, "grid points", a.quiet);
-    let h = header(p);
+    let h = sweep_header(p);
     let (mut finished, mut skipped) = (0usize, 0usize);
-    // The solve cache: one solve per distinct design among this shard's points.
-    let groups = design_groups(&p.grid, &pending, true);
-    run_points(&table, &p.grid, &groups, p.mc.as_ref(), |r| {
+    p.run(&pending, |r| {
         write_point(&f, &h, &r)?;
         finished += 1;
         skipped += usize::from(matches!(r.outcome, Outcome::Skipped(_)));
@@ -375,7 +166,7 @@ fn sweep(a: &SweepArgs, p: &Plan) -> Result<i32> {
         p.shard.1,
         finished,
         skipped,
-        shard_points(p).len() - pending.len()
+        mine.len() - pending.len()
     ))?;
     eprintln!("wrote {}", path.display());
     Ok(0)

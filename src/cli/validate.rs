@@ -1,13 +1,12 @@
 //! `uavsec validate`: the verdict on the closed forms of gamma_B and gamma_E.
 
 use super::args::ValidateArgs;
-use super::montecarlo::{jobs, sim_config};
+use super::montecarlo::{designs, sim_config};
 use super::{EXIT_FAIL, emit, print_json, progress_bar};
 use crate::error::Result;
 use crate::io::finite::ensure_finite_value;
-use crate::sim::{
-    ClosedForms, Criteria, EveMode, SimConfig, Validation, simulate_schedule, validate_report,
-};
+use crate::sim::Validation;
+use crate::study::{PerSlotTest, ValidateStudy, validate::validation_config, validate_designs};
 use serde_json::json;
 use std::fmt::Write;
 
@@ -18,79 +17,57 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
         .scenario_with_schedule(a.mc.schedule.as_deref())?;
     let sc = a.mc.impairments.apply(sc)?;
     let sys = sc.system()?;
-    let cfg = SimConfig {
-        eve: EveMode::Baseline,
-        ..sim_config(&sc, &a.mc)?
-    };
-    cfg.check()?;
-    crate::sim::validate::check_fading_batches(&cfg)?;
-    let jobs = jobs(&sc, &a.mc, &a.scheme)?;
-    let total = cfg.trials * sys.slots as u64 * jobs.len() as u64;
+    // Checked before any solve: the fading and LS rules on blocks per batch.
+    let cfg = validation_config(&sim_config(&sc, &a.mc)?)?;
+    let ds = designs(&sc, &a.mc, &a.scheme.schemes)?;
+    let total = cfg.trials * sys.slots as u64 * ds.len() as u64;
     let bar = progress_bar(total, "symbols", a.mc.quiet || total < 20_000_000);
-    // The run's false-alarm budget 1e-3 is split evenly over the schemes checked.
-    let run_alpha = Criteria::default().family_alpha;
-    let criteria = Criteria {
-        family_alpha: run_alpha / jobs.len().max(1) as f64,
-    };
-    let mut results = Vec::new();
-    for job in &jobs {
-        let c = SimConfig {
-            stream: crate::sim::rng::scheme_stream(job.scheme.name()),
-            ..cfg.clone()
-        };
-        let inc = |n: u64| bar.inc(n);
-        let s = job.scheme.system(&sys);
-        let report = simulate_schedule(&s, &job.schedule, &c, Some(&inc))?;
-        let v = validate_report(
-            &s,
-            &job.schedule,
-            &report,
-            &ClosedForms::default(),
-            criteria,
-        )?;
-        results.push((job.scheme, v));
-    }
+    let inc = |n: u64| bar.inc(n);
+    let study = validate_designs(&sys, &ds, &cfg, Some(&inc))?;
     bar.finish_and_clear();
-    let verdicts: Vec<&Validation> = results.iter().map(|(_, v)| v).collect();
+    let verdicts: Vec<&Validation> = study.results.iter().map(|(_, v)| v).collect();
     ensure_finite_value("validate results", &verdicts)?;
-    let pass = results.iter().all(|(_, v)| v.pass);
-    let z_scores: usize = results.iter().map(|(_, v)| v.rule.tests).sum();
     if a.mc.json {
-        let schemes: Vec<_> = results
-            .iter()
-            .map(|(s, v)| json!({"name": s.name(), "validation": v}))
-            .collect();
-        print_json(&json!({
-            "pass": pass, "trials": cfg.trials, "batches": cfg.batches, "seed": cfg.seed,
-            "decision_rule": {
-                "family_false_alarm_probability": run_alpha,
-                "per_scheme_false_alarm_probability": criteria.family_alpha,
-                "tests": z_scores,
-                "per_slot_test": if cfg.impairments.rician_k.is_some() {
-                    format!("Rician fading: batch-means z of E gamma_B, E gamma_E, E log2(1+gamma_B), E log2(1+gamma_E), Student t with {} degrees of freedom", cfg.batches - 1)
-                } else if cfg.impairments.ls_block().is_some() {
-                    "gamma_B: jackknife batch-means z against gamma_LS, Student t with batches - 1 degrees of freedom (LS-estimated cancellation); gamma_E: exact, slot-pooled least-squares statistic, noncentral F(2, 2(M-1); 2 gamma S_ss) given the symbols".to_string()
-                } else {
-                    "exact: slot-pooled least-squares statistic, noncentral F(2, 2(M-1); 2 gamma S_ss) given the symbols".to_string()
-                },
-                "pooled_test": format!("z of the sum over slots, Student t with {} degrees of freedom (conservative)", cfg.batches - 1),
-                "method": "Bonferroni: every p-value >= alpha_scheme / K, K = tests of the scheme, alpha_scheme = alpha / schemes; silent slot quantities checked exactly",
-            },
-            "schemes": schemes,
-        }))?;
+        print_json(&json_report(&study))?;
     } else {
-        emit(&text_report(&cfg, run_alpha, z_scores, &results))?;
+        emit(&text_report(&study))?;
     }
-    Ok(if pass { 0 } else { EXIT_FAIL })
+    Ok(if study.pass { 0 } else { EXIT_FAIL })
+}
+
+/// The verdict as JSON, with the decision rule it was reached under.
+fn json_report(st: &ValidateStudy) -> serde_json::Value {
+    let cfg = &st.cfg;
+    let per_slot_test = match st.per_slot_test {
+        PerSlotTest::FadingBatchMeans => format!(
+            "Rician fading: batch-means z of E gamma_B, E gamma_E, E log2(1+gamma_B), E log2(1+gamma_E), Student t with {} degrees of freedom",
+            cfg.batches - 1
+        ),
+        PerSlotTest::LsJackknife => "gamma_B: jackknife batch-means z against gamma_LS, Student t with batches - 1 degrees of freedom (LS-estimated cancellation); gamma_E: exact, slot-pooled least-squares statistic, noncentral F(2, 2(M-1); 2 gamma S_ss) given the symbols".to_string(),
+        PerSlotTest::ExactF => "exact: slot-pooled least-squares statistic, noncentral F(2, 2(M-1); 2 gamma S_ss) given the symbols".to_string(),
+    };
+    let schemes: Vec<_> = st
+        .results
+        .iter()
+        .map(|(s, v)| json!({"name": s.name(), "validation": v}))
+        .collect();
+    json!({
+        "pass": st.pass, "trials": cfg.trials, "batches": cfg.batches, "seed": cfg.seed,
+        "decision_rule": {
+            "family_false_alarm_probability": st.run_alpha,
+            "per_scheme_false_alarm_probability": st.criteria.family_alpha,
+            "tests": st.tests,
+            "per_slot_test": per_slot_test,
+            "pooled_test": format!("z of the sum over slots, Student t with {} degrees of freedom (conservative)", cfg.batches - 1),
+            "method": "Bonferroni: every p-value >= alpha_scheme / K, K = tests of the scheme, alpha_scheme = alpha / schemes; silent slot quantities checked exactly",
+        },
+        "schemes": schemes,
+    })
 }
 
 /// The human-readable verdict.
-fn text_report(
-    cfg: &SimConfig,
-    run_alpha: f64,
-    z_scores: usize,
-    results: &[(crate::solver::Scheme, Validation)],
-) -> String {
+fn text_report(st: &ValidateStudy) -> String {
+    let (cfg, run_alpha, z_scores, results) = (&st.cfg, st.run_alpha, st.tests, &st.results);
     let mut o = String::new();
     writeln!(
         o,
@@ -106,19 +83,18 @@ fn text_report(
         )
         .ok();
     }
-    let per_slot = if cfg.impairments.rician_k.is_some() {
-        "batch-means Student t per slot"
-    } else if cfg.impairments.ls_block().is_some() {
-        "per slot: jackknife z of gamma_B (LS-estimated cancellation, Student t) and exact F test of gamma_E"
-    } else {
-        "exact F test per slot"
+    let per_slot = match st.per_slot_test {
+        PerSlotTest::FadingBatchMeans => "batch-means Student t per slot",
+        PerSlotTest::LsJackknife => {
+            "per slot: jackknife z of gamma_B (LS-estimated cancellation, Student t) and exact F test of gamma_E"
+        }
+        PerSlotTest::ExactF => "exact F test per slot",
     };
     writeln!(
         o,
         "decision rule: {z_scores} tests ({per_slot}, pooled z over slots), Bonferroni: every p >= alpha / K; P(a correct closed form fails this run) <= {run_alpha:e}"
     )
     .ok();
-    let pass = results.iter().all(|(_, v)| v.pass);
     for (s, v) in results {
         writeln!(
             o,
@@ -149,6 +125,6 @@ fn text_report(
             writeln!(o, "         {f}").ok();
         }
     }
-    writeln!(o, "verdict: {}", if pass { "PASS" } else { "FAIL" }).ok();
+    writeln!(o, "verdict: {}", if st.pass { "PASS" } else { "FAIL" }).ok();
     o
 }

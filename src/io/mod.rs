@@ -10,6 +10,7 @@ pub mod results;
 pub mod scenario_file;
 pub mod sweep_file;
 pub mod sweep_merge;
+pub mod sweep_output;
 
 pub use provenance::Provenance;
 pub use scenario_file::{Overrides, PAPER_TOML, load_scenario, parse_scenario};

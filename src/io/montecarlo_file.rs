@@ -9,6 +9,7 @@ use crate::error::Result;
 use crate::scenario::Impairments;
 use crate::sim::SimReport;
 use crate::sim::metrics::{REPORT_METRICS, slot_columns};
+use crate::study::JointEveCurve;
 use hdf5::Group;
 
 /// Write a per-slot column if every slot has it (no NaN is ever written).
@@ -95,18 +96,6 @@ pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
         put_column(&mc, name, v, units)?;
     }
     Ok(())
-}
-
-/// The joint Eve's analytic secrecy loss (baseline ASR - joint-Eve ASR) on an
-/// eta grid, one column per scheme, and the Monte-Carlo loss at the scenario's eta.
-pub struct JointEveCurve<'a> {
-    pub eta: Vec<f64>,
-    pub schemes: Vec<&'a str>,
-    /// Row-major [eta][scheme].
-    pub loss: Vec<f64>,
-    pub eta_mc: f64,
-    /// Per scheme: (loss, stderr) from the Monte Carlo, when both Eves were simulated.
-    pub loss_mc: Option<Vec<(f64, f64)>>,
 }
 
 /// Write `/joint_eve_vs_eta`.

@@ -22,8 +22,11 @@ use std::time::Instant;
 /// measured against its standard error, docs/statistics.md).
 pub const MIN_LS_BATCHES: u32 = 50;
 
-/// Largest accepted worker-thread count.
+/// Largest accepted worker-thread count (`--threads` of every command).
 pub const MAX_THREADS: usize = 1024;
+
+/// Largest accepted symbols per slot (`--trials`).
+pub const MAX_TRIALS: u64 = 1_000_000_000_000;
 
 /// Which eavesdroppers to simulate.
 /// Written to files with the CLI's spelling (`--eve`): [`EveMode::cli_name`].
@@ -118,12 +121,29 @@ impl SimConfig {
     /// Check the settings (exit 2 naming the field) before any simulation.
     pub(crate) fn check(&self) -> Result<()> {
         if self.batches < 2 {
-            return Err(Error::input("batches", "must be >= 2"));
+            return Err(Error::input(
+                "--batches",
+                format!("{} is out of range; allowed: >= 2", self.batches),
+            ));
+        }
+        if !(1..=MAX_TRIALS).contains(&self.trials) {
+            return Err(Error::input(
+                "--trials",
+                format!(
+                    "{} is out of range; allowed: 1..={MAX_TRIALS:e}",
+                    self.trials
+                ),
+            ));
         }
         if self.trials < 3 * self.batches as u64 {
             return Err(Error::input(
-                "trials",
-                format!("must be >= 3 * batches = {}", 3 * self.batches),
+                "--trials",
+                format!(
+                    "{} is too few for {} batches; allowed: >= 3 x --batches = {}",
+                    self.trials,
+                    self.batches,
+                    3 * self.batches as u64
+                ),
             ));
         }
         if self.coherence_symbols == 0 {
@@ -166,9 +186,9 @@ impl SimConfig {
         }
         if !imp.an_cancellation.is_perfect() && self.batches < MIN_LS_BATCHES {
             return Err(Error::input(
-                "batches",
+                "--batches",
                 format!(
-                    "{} batches (--batches) with bob.an_cancellation = \"estimated\"; allowed: >= {MIN_LS_BATCHES} (the bias of Bob's jackknifed SINR estimate, measured below 0.05 of its standard error at {MIN_LS_BATCHES} batches, reaches 0.2 at 2 batches; docs/statistics.md)",
+                    "{} batches with bob.an_cancellation = \"estimated\"; allowed: >= {MIN_LS_BATCHES} (the bias of Bob's jackknifed SINR estimate, measured below 0.05 of its standard error at {MIN_LS_BATCHES} batches, reaches 0.2 at 2 batches; docs/statistics.md)",
                     self.batches
                 ),
             ));
@@ -180,7 +200,7 @@ impl SimConfig {
             && !(1..=MAX_THREADS).contains(&t)
         {
             return Err(Error::input(
-                "threads",
+                "--threads",
                 format!("{t} is out of range; allowed: 1..={MAX_THREADS}"),
             ));
         }

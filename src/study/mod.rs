@@ -1,0 +1,24 @@
+//! Studies: what a command does, as library calls. Each study takes checked
+//! inputs (a scenario, typed schemes, a simulator configuration, schedules
+//! already read from a file), runs on the caller's rayon pool and returns
+//! values; it prints nothing and touches no file. `cli` parses, calls a study,
+//! prints, and hands the values to `io` to write (docs/architecture.md).
+//!
+//! The sweep study is [`crate::sweep`] (grids, points, the solve cache) with
+//! its plan in [`sweep_plan`].
+
+pub mod designs;
+pub mod eta_curve;
+pub mod pool;
+pub mod simulate;
+pub mod sweep_plan;
+pub mod validate;
+
+pub use designs::{
+    Design, GivenSchedules, budget_notes, designs_from_schedules, solve_all, solve_designs,
+};
+pub use eta_curve::{JointEveCurve, eta_grid, joint_eve_curve};
+pub use pool::with_pool;
+pub use simulate::{SlotAveragedBer, simulate_designs, slot_averaged_ber};
+pub use sweep_plan::{DryRunEstimate, SweepPlan};
+pub use validate::{PerSlotTest, ValidateStudy, validate_designs};
