@@ -2,7 +2,8 @@
 //! inputs (a scenario, typed schemes, a simulator configuration, schedules
 //! already read from a file), runs on the caller's rayon pool and returns
 //! values; it prints nothing and touches no file. `cli` parses, calls a study,
-//! prints, and hands the values to `io` to write (docs/architecture.md).
+//! prints, and hands the values to `io` to write (docs/extending.md, "A new
+//! study").
 //!
 //! The sweep study is [`crate::sweep`] (grids, points, the solve cache) with
 //! its plan in [`sweep_plan`].
