@@ -179,3 +179,19 @@ fn every_command_parses_scheme_and_threads_once_before_work() {
         );
     }
 }
+
+#[test]
+fn the_simulator_defaults_are_the_built_in_scenario_s() {
+    let d = SimConfig::default();
+    let sc = Scenario::default();
+    assert_eq!(d, SimConfig::from_scenario(&sc));
+    // The ideal world (its LS block length is the scenario's coherence block,
+    // used only with LS-estimated cancellation).
+    assert!(d.impairments.is_ideal() && d.impairments.ls_block().is_none());
+    assert_eq!(
+        (d.seed, d.coherence_symbols),
+        (sc.simulation.seed, sc.simulation.coherence_symbols)
+    );
+    assert_eq!(d.carrier_hz, sc.channel.carrier_hz);
+    assert_eq!((d.trials, d.batches), (100_000, 50));
+}

@@ -283,13 +283,13 @@ pub struct MonteCarloArgs {
     /// Symbols per slot: an integer >= 1 (1e5, 100000 and 1_000_000 are accepted).
     #[arg(
         long,
-        default_value = "1e5",
+        default_value_t = crate::sim::runner::DEFAULT_TRIALS.to_string(),
         value_name = "K",
         allow_hyphen_values = true
     )]
     pub trials: String,
     /// Batches per slot for the batch-means standard errors (>= 2).
-    #[arg(long, default_value_t = 50, value_name = "B")]
+    #[arg(long, default_value_t = crate::sim::runner::DEFAULT_BATCHES, value_name = "B")]
     pub batches: u32,
     /// Worker threads, 1..=1024 (default: all cores); results do not depend on it.
     #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = thread_count)]

@@ -10,7 +10,7 @@ use crate::io::sweep_output::{create_sweep_output, reopen_sweep_output, sweep_he
 use crate::scenario::Scenario;
 use crate::sim::SimConfig;
 use crate::study::{DryRunEstimate, SweepPlan};
-use crate::sweep::{Axis, Grid, Outcome, parse_axis};
+use crate::sweep::{Axis, Grid, MAX_SHARDS, Outcome, parse_axis};
 use std::path::Path;
 
 /// The grid: the shorthands (in the order duration, P_ave, lambda), then every --axis.
@@ -63,7 +63,7 @@ fn shard(a: &SweepArgs) -> Result<(u64, u64)> {
     let bad = || {
         Error::input(
             "--shard",
-            format!("{s:?}; allowed: K/N with integers 0 <= K < N <= 100000"),
+            format!("{s:?}; allowed: K/N with integers 0 <= K < N <= {MAX_SHARDS}"),
         )
     };
     let (k, n) = s.split_once('/').ok_or_else(bad)?;
@@ -71,7 +71,7 @@ fn shard(a: &SweepArgs) -> Result<(u64, u64)> {
         k.trim().parse().map_err(|_| bad())?,
         n.trim().parse().map_err(|_| bad())?,
     );
-    if n == 0 || k >= n || n > 100_000 {
+    if n == 0 || k >= n || n > MAX_SHARDS {
         return Err(bad());
     }
     Ok((k, n))

@@ -87,34 +87,36 @@ pub struct SimConfig {
     pub impairments: Impairments,
 }
 
+/// Default symbols per slot (`--trials`).
+pub const DEFAULT_TRIALS: u64 = 100_000;
+/// Default batches per slot (`--batches`).
+pub const DEFAULT_BATCHES: u32 = 50;
+
+/// The built-in Table-1 scenario's settings ([`SimConfig::from_scenario`]).
 impl Default for SimConfig {
     fn default() -> Self {
-        SimConfig {
-            trials: 100_000,
-            batches: 50,
-            seed: 20_210_601,
-            stream: 0,
-            modulation: Modulation::Gaussian,
-            coherence_symbols: 100,
-            carrier_hz: 2.4e9,
-            eve: EveMode::Both,
-            threads: None,
-            g2g_scale: 1.0,
-            mi_symbols_per_batch: 1000,
-            impairments: Impairments::default(),
-        }
+        SimConfig::from_scenario(&Scenario::default())
     }
 }
 
 impl SimConfig {
-    /// Defaults with the scenario's seed, coherence block and carrier.
+    /// The defaults: the scenario's seed, coherence block, carrier and
+    /// impairments; [`DEFAULT_TRIALS`], [`DEFAULT_BATCHES`], both Eves,
+    /// Gaussian symbols, the model's G2G gain, rayon's pool.
     pub fn from_scenario(sc: &Scenario) -> Self {
         SimConfig {
+            trials: DEFAULT_TRIALS,
+            batches: DEFAULT_BATCHES,
             seed: sc.simulation.seed,
+            stream: 0,
+            modulation: Modulation::Gaussian,
             coherence_symbols: sc.simulation.coherence_symbols,
             carrier_hz: sc.channel.carrier_hz,
+            eve: EveMode::Both,
+            threads: None,
+            g2g_scale: 1.0,
+            mi_symbols_per_batch: 1000,
             impairments: sc.impairments(),
-            ..Default::default()
         }
     }
 

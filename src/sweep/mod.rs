@@ -20,6 +20,8 @@ use crate::error::{Error, Result};
 use crate::scenario::Scenario;
 use crate::solver::Scheme;
 
+/// Largest number of shards N of `--shard K/N`.
+pub const MAX_SHARDS: u64 = 100_000;
 /// Largest number of grid points of one sweep.
 pub const MAX_POINTS: u64 = 1_000_000;
 /// Largest number of solves (points x schemes) of one sweep.
