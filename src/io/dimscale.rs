@@ -22,7 +22,7 @@ struct DimRef {
 }
 
 /// Make the 1-D dataset `name` of `g` a dimension scale named `name`.
-pub fn make_scale(g: &Group, name: &str) -> Result<()> {
+pub(crate) fn make_scale(g: &Group, name: &str) -> Result<()> {
     let ds = g.dataset(name).map_err(h5err(name))?;
     let class = FixedAscii::<16>::from_ascii("DIMENSION_SCALE")
         .map_err(|e| Error::internal(e.to_string()))?;
@@ -39,7 +39,7 @@ pub fn make_scale(g: &Group, name: &str) -> Result<()> {
 }
 
 /// Attach the scales `dims` (dataset names in `g`, one per axis) to dataset `var`.
-pub fn attach_scales(g: &Group, var: &str, dims: &[String]) -> Result<()> {
+pub(crate) fn attach_scales(g: &Group, var: &str, dims: &[String]) -> Result<()> {
     let ds: Dataset = g.dataset(var).map_err(h5err(var))?;
     let refs = dims
         .iter()
@@ -57,7 +57,7 @@ pub fn attach_scales(g: &Group, var: &str, dims: &[String]) -> Result<()> {
 }
 
 /// Write each scale's REFERENCE_LIST: every (dataset, axis) it is attached to.
-pub fn write_reference_lists(g: &Group, uses: &[(String, Vec<String>)]) -> Result<()> {
+pub(crate) fn write_reference_lists(g: &Group, uses: &[(String, Vec<String>)]) -> Result<()> {
     let mut scales: Vec<String> = uses.iter().flat_map(|(_, d)| d.iter().cloned()).collect();
     scales.sort();
     scales.dedup();

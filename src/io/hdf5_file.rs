@@ -1,7 +1,7 @@
 //! HDF5 output (layout in `docs/hdf5-layout.md`): atomic writes, units and
 //! provenance as attributes, strings as variable-length unicode.
 
-pub use super::output_path::check_output_path;
+pub(crate) use super::output_path::check_output_path;
 use super::output_path::{publish, sync_file, temp_path};
 use super::provenance::Provenance;
 use crate::error::{Error, Result};
@@ -19,7 +19,7 @@ fn unicode(s: &str) -> VarLenUnicode {
 }
 
 /// Write a variable-length unicode string attribute.
-pub fn put_str_attr(loc: &Location, name: &str, value: &str) -> Result<()> {
+pub(crate) fn put_str_attr(loc: &Location, name: &str, value: &str) -> Result<()> {
     loc.new_attr::<VarLenUnicode>()
         .create(name)
         .and_then(|a| a.write_scalar(&unicode(value)))
@@ -28,7 +28,7 @@ pub fn put_str_attr(loc: &Location, name: &str, value: &str) -> Result<()> {
 
 /// The last guard before a number reaches a file: a non-finite value is an
 /// internal error naming the quantity (never written).
-pub fn ensure_finite(loc: &Location, name: &str, data: &[f64]) -> Result<()> {
+pub(crate) fn ensure_finite(loc: &Location, name: &str, data: &[f64]) -> Result<()> {
     match data.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(i) => Err(Error::internal(format!(
@@ -49,7 +49,7 @@ pub fn put_f64_attr(loc: &Location, name: &str, value: f64) -> Result<()> {
 }
 
 /// Write a scalar u64 attribute.
-pub fn put_u64_attr(loc: &Location, name: &str, value: u64) -> Result<()> {
+pub(crate) fn put_u64_attr(loc: &Location, name: &str, value: u64) -> Result<()> {
     loc.new_attr::<u64>()
         .create(name)
         .and_then(|a| a.write_scalar(&value))
@@ -68,7 +68,7 @@ pub fn put_f64_dataset(g: &Group, name: &str, data: &[f64], units: &str) -> Resu
 }
 
 /// Write an n-D f64 dataset (row-major `shape`) with `units` and the names of its axes.
-pub fn put_f64_array(
+pub(crate) fn put_f64_array(
     g: &Group,
     name: &str,
     data: &[f64],
@@ -89,7 +89,7 @@ pub fn put_f64_array(
 }
 
 /// Write a 1-D dataset of unicode strings.
-pub fn put_str_dataset(g: &Group, name: &str, data: &[&str]) -> Result<()> {
+pub(crate) fn put_str_dataset(g: &Group, name: &str, data: &[&str]) -> Result<()> {
     let v: Vec<VarLenUnicode> = data.iter().map(|s| unicode(s)).collect();
     g.new_dataset_builder()
         .with_data(&v)
@@ -105,7 +105,7 @@ pub fn group(parent: &Group, name: &str) -> Result<Group> {
 
 /// Provenance as root attributes, the scenario as attributes of `/scenario`
 /// (one per field, dotted names) and as its TOML text.
-pub fn write_provenance(f: &File, p: &Provenance, kind: &str) -> Result<()> {
+pub(crate) fn write_provenance(f: &File, p: &Provenance, kind: &str) -> Result<()> {
     put_str_attr(f, "kind", kind)?;
     put_str_attr(f, "uavsec_version", &p.version)?;
     put_str_attr(f, "git_commit", &p.git_commit)?;
@@ -177,15 +177,8 @@ pub fn write_atomic(
 }
 
 /// Read a unicode string attribute.
-pub fn get_str_attr(loc: &Location, name: &str) -> Result<String> {
+pub(crate) fn get_str_attr(loc: &Location, name: &str) -> Result<String> {
     let a = loc.attr(name).map_err(h5err(name))?;
     let s: VarLenUnicode = a.read_scalar().map_err(h5err(name))?;
     Ok(s.as_str().to_string())
-}
-
-/// Read a 1-D f64 dataset.
-pub fn get_f64_dataset(g: &Group, name: &str) -> Result<Vec<f64>> {
-    g.dataset(name)
-        .and_then(|d| d.read_raw::<f64>())
-        .map_err(h5err(name))
 }

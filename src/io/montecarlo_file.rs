@@ -56,7 +56,7 @@ fn write_impairments(mc: &Group, imp: &Impairments) -> Result<()> {
 }
 
 /// Said in every output: the impairments change the simulation, not the design.
-pub const DESIGN_NOTE: &str = "the solver designs on the paper's ideal model (pure LoS without small-scale fading, perfect AN cancellation, Eve at geometry.eve_xy_m); the impairments change only what is simulated and evaluated: asr_ideal is the design's promise, asr_analytic and the estimates are in the simulated world";
+pub(crate) const DESIGN_NOTE: &str = "the solver designs on the paper's ideal model (pure LoS without small-scale fading, perfect AN cancellation, Eve at geometry.eve_xy_m); the impairments change only what is simulated and evaluated: asr_ideal is the design's promise, asr_analytic and the estimates are in the simulated world";
 
 /// Write one scheme's Monte-Carlo report into `<g>/montecarlo`.
 pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
@@ -99,7 +99,7 @@ pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
 }
 
 /// Write `/joint_eve_vs_eta`.
-pub fn write_joint_eve_curve(f: &hdf5::File, c: &JointEveCurve) -> Result<()> {
+pub(crate) fn write_joint_eve_curve(f: &hdf5::File, c: &JointEveCurve) -> Result<()> {
     let g = group(f, "joint_eve_vs_eta")?;
     put_f64_dataset(&g, "eta", &c.eta, "1")?;
     put_str_dataset(&g, "scheme", &c.schemes)?;

@@ -11,17 +11,17 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Longest file name most file systems accept (bytes, NAME_MAX).
-pub const NAME_MAX: usize = 255;
+pub(crate) const NAME_MAX: usize = 255;
 /// Bytes the temporary name adds to the target's name: `.` + `.tmp-` + pid
 /// (<= 10 digits) + `-` + a counter (<= 20 digits).
-pub const TEMP_NAME_EXTRA: usize = 1 + 5 + 10 + 1 + 20;
+pub(crate) const TEMP_NAME_EXTRA: usize = 1 + 5 + 10 + 1 + 20;
 
 fn bad(path: &Path, why: impl std::fmt::Display) -> Error {
     Error::input("--output", format!("{}: {why}", path.display()))
 }
 
 /// The directory that will hold `path` ("." for a bare name).
-pub fn output_dir(path: &Path) -> &Path {
+pub(crate) fn output_dir(path: &Path) -> &Path {
     path.parent()
         .filter(|d| !d.as_os_str().is_empty())
         .unwrap_or(Path::new("."))
@@ -30,7 +30,7 @@ pub fn output_dir(path: &Path) -> &Path {
 /// Check `path` can receive the output: a file name (no trailing slash) short
 /// enough for its temporary twin, in an existing directory, and either absent
 /// or (with `force`) a regular file. Symbolic links are refused.
-pub fn check_output_path(path: &Path, force: bool) -> Result<()> {
+pub(crate) fn check_output_path(path: &Path, force: bool) -> Result<()> {
     let raw = path.as_os_str().as_bytes();
     if raw.is_empty() {
         return Err(Error::input("--output", "is empty; allowed: a file name"));
@@ -94,7 +94,7 @@ fn check_target(path: &Path, force: bool) -> Result<()> {
 }
 
 /// A fresh temporary name next to `path`, unique within this process.
-pub fn temp_path(path: &Path) -> PathBuf {
+pub(crate) fn temp_path(path: &Path) -> PathBuf {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let k = COUNTER.fetch_add(1, Ordering::Relaxed);
     let name = path.file_name().unwrap_or(OsStr::new("out.h5"));
@@ -105,7 +105,7 @@ pub fn temp_path(path: &Path) -> PathBuf {
 }
 
 /// fsync a file (its data and metadata) by path.
-pub fn sync_file(path: &Path) -> Result<()> {
+pub(crate) fn sync_file(path: &Path) -> Result<()> {
     std::fs::File::open(path)
         .and_then(|f| f.sync_all())
         .map_err(|e| Error::internal(format!("cannot fsync {}: {e}", path.display())))
@@ -114,7 +114,7 @@ pub fn sync_file(path: &Path) -> Result<()> {
 /// Move the finished, fsynced `tmp` to `path`: exclusively (`link(2)`, which
 /// fails if `path` exists) unless `force`, then with `rename(2)` only over a
 /// regular file. `tmp` is removed in every case; the directory is fsynced.
-pub fn publish(tmp: &Path, path: &Path, force: bool) -> Result<()> {
+pub(crate) fn publish(tmp: &Path, path: &Path, force: bool) -> Result<()> {
     let result = if force {
         check_target(path, true).and_then(|()| {
             std::fs::rename(tmp, path).map_err(|e| bad(path, format!("cannot replace it: {e}")))

@@ -37,7 +37,7 @@ impl Provenance {
 }
 
 /// The current UTC time as `YYYY-MM-DDTHH:MM:SSZ`.
-pub fn utc_now_rfc3339() -> String {
+pub(crate) fn utc_now_rfc3339() -> String {
     let secs = SystemTime::now()
         .duration_since(UNIX_EPOCH)
         .map(|d| d.as_secs())
@@ -46,7 +46,7 @@ pub fn utc_now_rfc3339() -> String {
 }
 
 /// Format Unix seconds as RFC 3339 UTC (proleptic Gregorian, days-from-civil inverse).
-pub fn rfc3339_from_unix(secs: u64) -> String {
+pub(crate) fn rfc3339_from_unix(secs: u64) -> String {
     let days = (secs / 86_400) as i64;
     let rem = secs % 86_400;
     let z = days + 719_468;

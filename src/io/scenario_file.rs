@@ -65,7 +65,7 @@ pub struct Overrides {
 impl Overrides {
     /// Apply the overrides, validate, and name the CLI flag in any error about
     /// a field it set.
-    pub fn apply(&self, mut s: Scenario) -> Result<Scenario> {
+    pub(crate) fn apply(&self, mut s: Scenario) -> Result<Scenario> {
         let mut set: Vec<(&str, &str)> = Vec::new();
         if let Some(v) = self.duration_s {
             s.mobility.duration_s = v;

@@ -18,10 +18,10 @@ mod values;
 use values::{count_values, history_values, scheme_values, slot_values};
 
 /// Version of this layout (root attribute `sweep_layout_version` and `/sweep` attribute).
-pub const LAYOUT_VERSION: u64 = 3;
+pub(crate) const LAYOUT_VERSION: u64 = 3;
 /// Bytes of a stop reason and of a skip reason (longer text is cut).
-pub type StopText = FixedAscii<64>;
-pub type SkipText = FixedAscii<200>;
+pub(crate) type StopText = FixedAscii<64>;
+pub(crate) type SkipText = FixedAscii<200>;
 
 /// The trailing dimensions of an array beyond the grid's axes.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,7 +35,7 @@ pub enum Per {
 
 /// Element type of an array.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Kind {
+pub(crate) enum Kind {
     F64,
     U64,
     U8,
@@ -44,7 +44,7 @@ pub enum Kind {
 }
 
 /// One data array of `/sweep`.
-pub struct Var {
+pub(crate) struct Var {
     pub name: &'static str,
     pub kind: Kind,
     pub per: Per,
@@ -61,7 +61,7 @@ const fn v(name: &'static str, kind: Kind, per: Per, units: &'static str) -> Var
 }
 
 /// The solver's arrays, then the Monte Carlo's (with `--trials`).
-pub const SOLVE_VARS: [Var; 19] = [
+pub(crate) const SOLVE_VARS: [Var; 19] = [
     v("done", Kind::U8, Per::Point, "1"),
     v("skipped", Kind::U8, Per::Point, "1"),
     v("skip_reason", Kind::Skip, Per::Point, ""),
@@ -82,7 +82,7 @@ pub const SOLVE_VARS: [Var; 19] = [
     v("alpha", Kind::F64, Per::Slot, "1"),
     v("history", Kind::F64, Per::Iteration, "bit/s/Hz"),
 ];
-pub const MC_VARS: [Var; 8] = [
+pub(crate) const MC_VARS: [Var; 8] = [
     v("asr_signed_analytic", Kind::F64, Per::Scheme, "bit/s/Hz"),
     v("asr_signed_empirical", Kind::F64, Per::Scheme, "bit/s/Hz"),
     v("asr_signed_stderr", Kind::F64, Per::Scheme, "bit/s/Hz"),
@@ -108,10 +108,10 @@ pub const MC_VARS: [Var; 8] = [
     v("max_abs_z", Kind::F64, Per::Scheme, "1"),
 ];
 /// Arrays whose values are wall-clock times: not compared, not part of the result.
-pub const TIMING_VARS: [&str; 1] = ["solve_seconds"];
+pub(crate) const TIMING_VARS: [&str; 1] = ["solve_seconds"];
 
 /// The arrays of a sweep with or without the Monte Carlo.
-pub fn vars(mc: bool) -> impl Iterator<Item = &'static Var> {
+pub(crate) fn vars(mc: bool) -> impl Iterator<Item = &'static Var> {
     SOLVE_VARS.iter().chain(MC_VARS.iter().filter(move |_| mc))
 }
 
@@ -156,7 +156,7 @@ fn put_axis(g: &Group, a: &crate::sweep::Axis) -> Result<()> {
 
 /// Shape and dimension names of `var` in a sweep over `grid` with `slots`
 /// slots and convergence histories of `iterations` entries.
-pub fn var_dims(
+pub(crate) fn var_dims(
     grid: &Grid,
     per: Per,
     slots: usize,
@@ -188,7 +188,7 @@ fn create_var<T: H5Type>(g: &Group, name: &str, shape: &[usize]) -> Result<Datas
 }
 
 /// What identifies a sweep: the attributes `merge` and `--resume` compare.
-pub const IDENTITY_ATTRS: [&str; 8] = [
+pub(crate) const IDENTITY_ATTRS: [&str; 8] = [
     "uavsec_version",
     "axes",
     "schemes",
@@ -200,7 +200,7 @@ pub const IDENTITY_ATTRS: [&str; 8] = [
 ];
 
 /// The sweep's identity and shard, written as `/sweep` attributes.
-pub struct SweepHeader<'a> {
+pub(crate) struct SweepHeader<'a> {
     pub grid: &'a Grid,
     pub slots: usize,
     /// Entries of each convergence history (max_iterations + 1).
@@ -214,7 +214,7 @@ pub struct SweepHeader<'a> {
 }
 
 /// Create the `/sweep` group: axes as coordinate datasets, every array allocated.
-pub fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
+pub(crate) fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
     let g = f.create_group("sweep").map_err(h5err("sweep"))?;
     put_u64_attr(&g, "layout_version", LAYOUT_VERSION)?;
     put_str_attr(&g, "uavsec_version", env!("CARGO_PKG_VERSION"))?;
@@ -302,7 +302,7 @@ fn put<T: H5Type>(
 }
 
 /// Write one finished point, then its `done` flag, then flush the file.
-pub fn write_point(f: &File, h: &SweepHeader, r: &PointResult) -> Result<()> {
+pub(crate) fn write_point(f: &File, h: &SweepHeader, r: &PointResult) -> Result<()> {
     let (grid, slots, mc) = (h.grid, h.slots, h.trials > 0);
     let g = f.group("sweep").map_err(h5err("sweep"))?;
     let idx = grid.multi_index(r.index);
@@ -352,7 +352,7 @@ pub fn write_point(f: &File, h: &SweepHeader, r: &PointResult) -> Result<()> {
 }
 
 /// The `done` flags of a sweep file, flattened (point k at index k).
-pub fn read_done(g: &Group) -> Result<Vec<u8>> {
+pub(crate) fn read_done(g: &Group) -> Result<Vec<u8>> {
     g.dataset("done")
         .and_then(|d| d.read_raw::<u8>())
         .map_err(h5err("done"))

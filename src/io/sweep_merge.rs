@@ -20,7 +20,7 @@ fn h5err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
 }
 
 /// Open the `/sweep` group of `path`; a file that is not a sweep is bad input.
-pub fn open_sweep(path: &Path) -> Result<(File, Group)> {
+pub(crate) fn open_sweep(path: &Path) -> Result<(File, Group)> {
     let bad = |m: String| Error::input(path.display().to_string(), m);
     let f = File::open(path).map_err(|e| bad(format!("cannot open as HDF5: {e}")))?;
     let g = f
@@ -42,7 +42,7 @@ pub fn open_sweep(path: &Path) -> Result<(File, Group)> {
 }
 
 /// An attribute as text (strings as they are, integers in decimal).
-pub fn attr_text(g: &Group, name: &str) -> Result<String> {
+pub(crate) fn attr_text(g: &Group, name: &str) -> Result<String> {
     if let Ok(s) = get_str_attr(g, name) {
         return Ok(s);
     }
@@ -53,7 +53,7 @@ pub fn attr_text(g: &Group, name: &str) -> Result<String> {
 }
 
 /// The grid a sweep file was made with.
-pub fn read_grid(g: &Group) -> Result<Grid> {
+pub(crate) fn read_grid(g: &Group) -> Result<Grid> {
     let axes = attr_text(g, "axes")?;
     let axes = axes
         .split(',')
@@ -77,7 +77,7 @@ pub fn read_grid(g: &Group) -> Result<Grid> {
 }
 
 /// The first identity attribute or axis coordinate in which two sweeps differ.
-pub fn identity_difference(a: &Group, b: &Group) -> Result<Option<String>> {
+pub(crate) fn identity_difference(a: &Group, b: &Group) -> Result<Option<String>> {
     for name in IDENTITY_ATTRS {
         let (x, y) = (attr_text(a, name)?, attr_text(b, name)?);
         if x != y {
@@ -193,7 +193,7 @@ fn owners(paths: &[PathBuf], groups: &[Group]) -> Result<Vec<usize>> {
 }
 
 /// Merge the shard files `paths` into `out` (created exclusively, atomically).
-pub fn merge_shards(out: &Path, force: bool, paths: &[PathBuf]) -> Result<usize> {
+pub(crate) fn merge_shards(out: &Path, force: bool, paths: &[PathBuf]) -> Result<usize> {
     if paths.is_empty() {
         return Err(Error::input(
             "SHARD.h5",
@@ -273,7 +273,7 @@ fn f64_bits(ds: &Dataset) -> Result<Option<Vec<u64>>> {
 }
 
 /// The first difference between the data arrays of two sweep files (None: identical).
-pub fn first_difference(a: &Path, b: &Path) -> Result<Option<String>> {
+pub(crate) fn first_difference(a: &Path, b: &Path) -> Result<Option<String>> {
     let ((_fa, ga), (_fb, gb)) = (open_sweep(a)?, open_sweep(b)?);
     let mut names = ga.member_names().map_err(h5err("members"))?;
     let names_b = gb.member_names().map_err(h5err("members"))?;

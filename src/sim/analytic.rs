@@ -3,7 +3,7 @@
 //! columns), `validate` and `sweep` (solver-only `asr_analytic`) all use
 //! (docs/impairments.md sections 3 and 5).
 
-use super::chain::receiver::Bob;
+use super::chain::receiver::{Bob, PaperEve};
 use super::ls_estimate::{ls_cancels, sinr_bob_ls_mean_block};
 pub use super::outage::slot_outage_analytic;
 use crate::model::joint_eve_fading::{ergodic_joint_eve_rate, ergodic_joint_eve_sinr};
@@ -58,7 +58,7 @@ pub fn mean_sinrs(rule: &RicianRule, l: &SlotLink, rho: f64) -> (f64, f64) {
 /// (injectable, so that `validate` can show that a perturbed formula fails).
 /// `mean_block`: the simulated LS blocks' mean length (eq. (I8); used only with
 /// LS-estimated cancellation, which is refused under fading).
-pub fn slot_analytic_with(
+pub(crate) fn slot_analytic_with(
     link: &SlotLink,
     imp: &Impairments,
     rule: Option<&RicianRule>,
@@ -68,7 +68,10 @@ pub fn slot_analytic_with(
 ) -> SlotAnalytic {
     let rho = imp.an_residual;
     let Some(rule) = rule else {
-        let (gb, ge) = (bob_sinr_analytic(link, imp, mean_block), link.sinr_eve());
+        let (gb, ge) = (
+            bob_sinr_analytic(link, imp, mean_block),
+            PaperEve::analytic_sinr(link),
+        );
         let (rb, re) = (log2_1p(gb), log2_1p(ge));
         let rsec = if rho > 0.0 || ls_cancels(imp, link) {
             secrecy_rate_from_sinr(gb, ge)
@@ -109,7 +112,7 @@ pub fn slot_analytic(
 
 /// [`slot_analytic`] with LS blocks of mean length `mean_block` (the simulated
 /// blocks, docs/impairments.md (I8); unused without LS cancellation).
-pub fn slot_analytic_at_block(
+pub(crate) fn slot_analytic_at_block(
     link: &SlotLink,
     imp: &Impairments,
     rule: Option<&RicianRule>,
@@ -120,7 +123,7 @@ pub fn slot_analytic_at_block(
 
 /// Bob's analytic SINR on the LoS channel, the counterpart of his regression
 /// estimate: gamma_B, gamma_B(rho) (I1), or gamma_LS (I6) at mean block `mean_block`.
-pub fn bob_sinr_analytic(link: &SlotLink, imp: &Impairments, mean_block: f64) -> f64 {
+pub(crate) fn bob_sinr_analytic(link: &SlotLink, imp: &Impairments, mean_block: f64) -> f64 {
     if ls_cancels(imp, link) {
         sinr_bob_ls_mean_block(link, mean_block)
     } else {
@@ -130,7 +133,7 @@ pub fn bob_sinr_analytic(link: &SlotLink, imp: &Impairments, mean_block: f64) ->
 
 /// Slot secrecy rate of `link` (already at Eve's simulated position) in the
 /// simulated world: `0.5 [.]^+` of eq. (11), (I1) or (R5).
-pub fn slot_secrecy_rate_analytic(
+pub(crate) fn slot_secrecy_rate_analytic(
     link: &SlotLink,
     imp: &Impairments,
     rule: Option<&RicianRule>,
@@ -145,18 +148,31 @@ pub fn slot_secrecy_rate_analytic(
 
 /// The joint Eve's E log2(1 + gamma_J) under Rician fading (docs/impairments.md
 /// eq. (R7)); `Option` so that a model without it can report it absent.
-pub fn joint_eve_rate_fading(rule: &RicianRule, link: &SlotLink, mean_g: f64) -> Option<f64> {
+pub(crate) fn joint_eve_rate_fading(
+    rule: &RicianRule,
+    link: &SlotLink,
+    mean_g: f64,
+) -> Option<f64> {
     Some(ergodic_joint_eve_rate(rule, link, mean_g))
 }
 
 /// The joint Eve's E gamma_J under Rician fading (docs/impairments.md eq. (R7)).
-pub fn joint_eve_sinr_fading(rule: &RicianRule, link: &SlotLink, mean_g: f64) -> Option<f64> {
+pub(crate) fn joint_eve_sinr_fading(
+    rule: &RicianRule,
+    link: &SlotLink,
+    mean_g: f64,
+) -> Option<f64> {
     Some(ergodic_joint_eve_sinr(rule, link, mean_g))
 }
 
 /// The link of slot `n` in the simulated world: Eve at her true (or per-slot
 /// worst) position, the schedule as designed.
-pub fn simulated_link(design: &System, sched: &Schedule, imp: &Impairments, n: usize) -> SlotLink {
+pub(crate) fn simulated_link(
+    design: &System,
+    sched: &Schedule,
+    imp: &Impairments,
+    n: usize,
+) -> SlotLink {
     sched.link(&imp.simulated_system_at(design, sched.position(n)), n)
 }
 

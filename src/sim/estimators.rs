@@ -51,7 +51,7 @@ pub struct RegressionAcc {
 
 impl RegressionAcc {
     /// Empty sums centred at the reference coefficient `c`.
-    pub fn centred(c: Complex64) -> Self {
+    pub(crate) fn centred(c: Complex64) -> Self {
         RegressionAcc {
             c,
             ..Default::default()
@@ -102,7 +102,7 @@ impl RegressionAcc {
     }
 
     /// The least-squares statistic of these sums (finite; 0 without data).
-    pub fn lsq_stat(&self) -> LsqStat {
+    pub(crate) fn lsq_stat(&self) -> LsqStat {
         if self.n < 3 || self.sss <= 0.0 {
             return LsqStat::default();
         }
@@ -118,7 +118,7 @@ impl RegressionAcc {
 }
 
 /// Digamma psi(x) for x > 0 (recurrence to x >= 8, then the asymptotic series).
-pub fn digamma(mut x: f64) -> f64 {
+pub(crate) fn digamma(mut x: f64) -> f64 {
     let mut acc = 0.0;
     while x < 8.0 {
         acc -= 1.0 / x;

@@ -13,7 +13,7 @@ use crate::scenario::Impairments;
 /// cancellation, when the schedule puts AN on his link (|c|^2 > 0: Pb > 0 and
 /// alpha < 1); otherwise there is nothing to cancel and his sample is the
 /// paper's (docs/impairments.md section 5).
-pub fn ls_cancels(imp: &Impairments, l: &SlotLink) -> bool {
+pub(crate) fn ls_cancels(imp: &Impairments, l: &SlotLink) -> bool {
     imp.ls_block().is_some() && BobSamplePowers::of(l).an > 0.0
 }
 
@@ -37,7 +37,7 @@ pub fn item_blocks(symbols: u64, coherence: u64) -> u64 {
 
 /// The slot's mean simulated block length, symbols / blocks over its work items
 /// (`trials` split over `batches` as the runner splits them; docs/impairments.md (I8)).
-pub fn slot_mean_block(cfg: &SimConfig) -> f64 {
+pub(crate) fn slot_mean_block(cfg: &SimConfig) -> f64 {
     let nb = u64::from(cfg.batches.max(1));
     let (per, extra) = (cfg.trials / nb, cfg.trials % nb);
     let l = cfg.coherence_symbols;

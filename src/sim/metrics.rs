@@ -214,7 +214,7 @@ pub struct CustomValue {
 }
 
 /// Every column of slot `s`: the declared ones, then the custom metrics'.
-pub fn slot_columns(s: &SlotResult) -> Vec<(String, &'static str, Role, Option<f64>)> {
+pub(crate) fn slot_columns(s: &SlotResult) -> Vec<(String, &'static str, Role, Option<f64>)> {
     let mut v: Vec<_> = SLOT_METRICS
         .iter()
         .map(|m| (m.name.to_string(), m.unit, m.role, (m.get)(s)))

@@ -25,7 +25,7 @@ pub enum Modulation {
 
 impl Modulation {
     /// The `--modulation` value of this alphabet (the name every output uses).
-    pub fn cli_name(self) -> &'static str {
+    pub(crate) fn cli_name(self) -> &'static str {
         match self {
             Modulation::Gaussian => "gaussian",
             Modulation::Qpsk => "qpsk",
@@ -78,7 +78,7 @@ impl Modulation {
 
     /// Hard decision on an unbiased estimate r = s + noise: the decided bits.
     #[inline]
-    pub fn decide(self, r: Complex64) -> u64 {
+    pub(crate) fn decide(self, r: Complex64) -> u64 {
         match self {
             Modulation::Gaussian => 0,
             Modulation::Qpsk => (r.re > 0.0) as u64 | ((r.im > 0.0) as u64) << 1,
@@ -118,7 +118,7 @@ impl Modulation {
     /// Theoretical bit-error rate at SINR `gamma` with Gaussian interference:
     /// QPSK Q(sqrt(gamma)); Gray 16-QAM exactly (3Q(x) + 2Q(3x) - Q(5x)) / 4,
     /// x = sqrt(gamma / 5) (per-dimension Gray 4-PAM, half-distance 1/sqrt(10)).
-    pub fn ber_theory(self, gamma: f64) -> Option<f64> {
+    pub(crate) fn ber_theory(self, gamma: f64) -> Option<f64> {
         let g = gamma.max(0.0);
         match self {
             Modulation::Gaussian => None,
@@ -132,7 +132,7 @@ impl Modulation {
 }
 
 /// Gaussian tail Q(x) = erfc(x / sqrt 2) / 2.
-pub fn q_function(x: f64) -> f64 {
+pub(crate) fn q_function(x: f64) -> f64 {
     0.5 * libm::erfc(x * FRAC_1_SQRT_2)
 }
 
@@ -141,7 +141,7 @@ pub fn q_function(x: f64) -> f64 {
 /// unbiased estimate `r = s + n` of the sent point `s`:
 /// `log2 M - log2 sum_x' exp(-(|r - x'|^2 - |r - s|^2) / sigma2)`.
 /// Its mean over symbols is I(X; Y) (with the true sigma2). `sigma2 = inf` gives 0.
-pub fn mi_sample(points: &[Complex64], s: Complex64, r: Complex64, sigma2: f64) -> f64 {
+pub(crate) fn mi_sample(points: &[Complex64], s: Complex64, r: Complex64, sigma2: f64) -> f64 {
     if points.is_empty() || sigma2.is_nan() || sigma2 == f64::INFINITY {
         return 0.0;
     }

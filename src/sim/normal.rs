@@ -177,7 +177,7 @@ fn open01<R: Rng + ?Sized>(rng: &mut R) -> f64 {
 /// the ziggurat's fast path (about 99 % of draws) inline, the rest in
 /// [`slow_path`].
 #[inline(always)]
-pub fn standard_normal<R: Rng + ?Sized>(rng: &mut R) -> f64 {
+pub(crate) fn standard_normal<R: Rng + ?Sized>(rng: &mut R) -> f64 {
     let bits = rng.next_u64();
     let i = bits as usize & 0xff;
     let u = with_exponent(bits >> 12, 1) - 3.0;

@@ -32,14 +32,14 @@ fn ratio(num: f64, den: f64) -> f64 {
 /// True when the receiver's information-symbol coefficient sqrt(Pa h) sqrt(alpha)
 /// is exactly 0: its received samples do not depend on s, so its SINR is exactly 0
 /// (docs/statistics.md "Silent slots").
-pub fn is_silent(pa: f64, h: f64, alpha: f64) -> bool {
+pub(crate) fn is_silent(pa: f64, h: f64, alpha: f64) -> bool {
     (pa * h).sqrt() * alpha.clamp(0.0, 1.0).sqrt() == 0.0
 }
 
 /// Second-order (delta-method) estimate of log2(1 + g) from an unbiased estimate
 /// `m` of g with standard error `se`: log2(1 + m) + se^2 / (2 (1 + m)^2 ln 2).
 /// Its bias is O(se^3), against O(se^2) for the plug-in (docs/statistics.md).
-pub fn log2_1p_debiased(m: MeanSe) -> f64 {
+pub(crate) fn log2_1p_debiased(m: MeanSe) -> f64 {
     let one = (1.0 + m.mean).max(1e-300);
     log2_1p(m.mean) + m.stderr * m.stderr / (2.0 * one * one * LN_2)
 }
@@ -141,7 +141,7 @@ fn bob_batch_values(it: &[ItemOut], silent_b: bool, ls: bool, fading: bool) -> V
 }
 
 /// What the reduction of one slot needs besides its items.
-pub struct SlotContext<'a> {
+pub(crate) struct SlotContext<'a> {
     pub link: &'a SlotLink,
     /// E|g_be|^2 of the slot.
     pub mean_g: f64,
@@ -167,7 +167,12 @@ fn joint_analytic(ctx: &SlotContext) -> (Option<f64>, Option<f64>) {
 }
 
 /// The slot's result from its batches `it` (index order).
-pub fn reduce_slot(slot: usize, ctx: &SlotContext, cfg: &SimConfig, it: &[ItemOut]) -> SlotResult {
+pub(crate) fn reduce_slot(
+    slot: usize,
+    ctx: &SlotContext,
+    cfg: &SimConfig,
+    it: &[ItemOut],
+) -> SlotResult {
     let link = ctx.link;
     let (bl, jt) = (cfg.eve.baseline(), cfg.eve.joint());
     let fading = ctx.rule.is_some();
@@ -340,7 +345,11 @@ fn fill_finite_alphabet(
 }
 
 /// The custom metrics of one slot: batch means, batch-means stderr, z where analytic.
-pub fn reduce_custom(custom: &[CustomMetric], link: &SlotLink, it: &[ItemOut]) -> Vec<CustomValue> {
+pub(crate) fn reduce_custom(
+    custom: &[CustomMetric],
+    link: &SlotLink,
+    it: &[ItemOut],
+) -> Vec<CustomValue> {
     custom
         .iter()
         .enumerate()

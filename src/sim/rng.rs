@@ -10,7 +10,7 @@ use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// One step of SplitMix64 (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
-pub fn splitmix64(x: u64) -> u64 {
+pub(crate) fn splitmix64(x: u64) -> u64 {
     let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
@@ -18,7 +18,7 @@ pub fn splitmix64(x: u64) -> u64 {
 }
 
 /// The 64-bit seed of work item (slot, batch) of stream `stream` under master `seed`.
-pub fn item_seed(seed: u64, stream: u64, slot: u64, batch: u64) -> u64 {
+pub(crate) fn item_seed(seed: u64, stream: u64, slot: u64, batch: u64) -> u64 {
     let mut h = splitmix64(seed ^ 0x5EC0_0A11_D5EE_D000);
     for (k, v) in [stream, slot, batch].into_iter().enumerate() {
         h = splitmix64(h ^ splitmix64(v.wrapping_add((k as u64 + 1) << 56)));
@@ -33,7 +33,7 @@ pub use crate::model::stable_hash::fnv1a64;
 /// The stream id of (global grid point, scheme name) in a sweep: a SplitMix64
 /// chain of the point index and the FNV-1a hash of the name (docs/hdf5-layout.md,
 /// "Random streams"). Independent of the shard and of the thread count.
-pub fn sweep_stream(point: u64, scheme: &str) -> u64 {
+pub(crate) fn sweep_stream(point: u64, scheme: &str) -> u64 {
     splitmix64(splitmix64(point ^ 0x5EE9_0000_0000_0001) ^ fnv1a64(scheme))
 }
 

@@ -10,7 +10,7 @@
 use serde::Serialize;
 
 /// ln Gamma(x) for x > 0 (Lanczos, g = 7, n = 9; relative error < 1e-14).
-pub fn ln_gamma(x: f64) -> f64 {
+pub(crate) fn ln_gamma(x: f64) -> f64 {
     const C: [f64; 9] = [
         0.999_999_999_999_809_9,
         676.520_368_121_885_1,
@@ -72,7 +72,7 @@ fn beta_cf(a: f64, b: f64, x: f64) -> f64 {
 }
 
 /// Regularized incomplete beta I_x(a, b) for a, b > 0, x in [0, 1].
-pub fn incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
+pub(crate) fn incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
     if x <= 0.0 {
         return 0.0;
     }
@@ -88,13 +88,13 @@ pub fn incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
 }
 
 /// Two-sided Student-t tail P(|T_df| > t) = I_{df/(df+t^2)}(df/2, 1/2).
-pub fn t_two_sided_tail(t: f64, df: f64) -> f64 {
+pub(crate) fn t_two_sided_tail(t: f64, df: f64) -> f64 {
     let t = t.abs();
     incomplete_beta(0.5 * df, 0.5, df / (df + t * t))
 }
 
 /// The threshold t with P(|T_df| > t) = p (bisection; p in (0, 1)).
-pub fn t_critical(p: f64, df: f64) -> f64 {
+pub(crate) fn t_critical(p: f64, df: f64) -> f64 {
     let (mut lo, mut hi) = (0.0f64, 1.0f64);
     while t_two_sided_tail(hi, df) > p && hi < 1e12 {
         hi *= 2.0;
@@ -114,7 +114,7 @@ pub fn t_critical(p: f64, df: f64) -> f64 {
 }
 
 /// erfc(x), relative error < 1.2e-7 everywhere (Chebyshev fit, Numerical Recipes `erfcc`).
-pub fn erfc(x: f64) -> f64 {
+pub(crate) fn erfc(x: f64) -> f64 {
     let z = x.abs();
     let t = 1.0 / (1.0 + 0.5 * z);
     let poly = -z * z - 1.265_512_23
@@ -210,7 +210,7 @@ fn noncentral_f2_normal_numerator(x: f64, b: f64, mu: f64) -> (f64, f64) {
 /// Two-sided p-value of the least-squares statistic T = |h^|^2 S_ss (M - 1) / RSS of
 /// a receiver with `m` symbols, under gamma = `gamma`: T is noncentral F(2, 2(M-1);
 /// 2 gamma S_ss) given the symbols (docs/statistics.md "The exact per-slot test").
-pub fn lsq_p_value(t: f64, m: u64, sss: f64, gamma: f64) -> f64 {
+pub(crate) fn lsq_p_value(t: f64, m: u64, sss: f64, gamma: f64) -> f64 {
     if m < 3 || !(t.is_finite() && t >= 0.0 && gamma.is_finite() && gamma >= 0.0) {
         return if t.is_nan() || gamma.is_nan() {
             0.0
@@ -246,7 +246,7 @@ pub struct FamilyRule {
 
 impl FamilyRule {
     /// The Bonferroni rule for `k` tests at family level `alpha` (`df` for the z-scores).
-    pub fn bonferroni(alpha: f64, k: usize, df: f64) -> Self {
+    pub(crate) fn bonferroni(alpha: f64, k: usize, df: f64) -> Self {
         let per = alpha / k.max(1) as f64;
         FamilyRule {
             family_alpha: alpha,

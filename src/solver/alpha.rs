@@ -8,7 +8,7 @@
 //!   inner = (1+g2)(1+g1+g2)(g3(1+g2) - g1) / (g2 g3),
 //!   a* = 1 if inner <= 0, else clip((1+g1+g2)/g1 - sqrt(inner)/g1, 0, 1).
 
-use crate::model::eve::{EveModel, Nominal};
+use crate::model::eve::EveModel;
 use crate::model::{Schedule, SlotLink, System};
 
 /// The optimal split of one slot (corrected eq. (24)); `None` when alpha has
@@ -48,19 +48,18 @@ pub fn rate_in_alpha(g1: f64, g2: f64, g3: f64, a: f64) -> f64 {
     l.one_plus_sinr_bob().ln() - l.one_plus_sinr_eve().ln()
 }
 
-/// Solve (P4): the optimal alpha of every slot.
+/// Solve (P4) with Eve's gains from `eve`: the optimal alpha of every slot.
 ///
 /// Two ties are broken so that no slot is shut for good (alpha = 0 makes
 /// Alice's power worthless to P2, and Pa = 0 makes alpha worthless to P4):
 /// where Pa = 0, alpha has no effect and is chosen optimal for the average
 /// power Pa_bar; where the optimum is alpha = 0 (no split gives a positive
 /// rate, so the true rate is 0 for every alpha), alpha = 1 is used instead.
-pub fn optimize_alpha(sys: &System, sched: &Schedule) -> Vec<f64> {
-    optimize_alpha_against(sys, &Nominal, sched)
-}
-
-/// Solve (P4) with Eve's gains from `eve` (ties broken as in [`optimize_alpha`]).
-pub fn optimize_alpha_against(sys: &System, eve: &dyn EveModel, sched: &Schedule) -> Vec<f64> {
+pub(crate) fn optimize_alpha_against(
+    sys: &System,
+    eve: &dyn EveModel,
+    sched: &Schedule,
+) -> Vec<f64> {
     (0..sched.len())
         .map(|n| {
             let l = eve.slot_link(sched, sys, n);

@@ -51,7 +51,7 @@ pub fn optimize_alice_power(sys: &System, sched: &Schedule) -> Result<Allocation
 }
 
 /// Solve (P2) at the schedule's current Pa with Eve's gains from `eve`.
-pub fn optimize_alice_power_against(
+pub(crate) fn optimize_alice_power_against(
     sys: &System,
     eve: &dyn EveModel,
     sched: &Schedule,

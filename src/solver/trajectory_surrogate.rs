@@ -152,7 +152,7 @@ impl SlotSurrogate {
     }
 
     /// The Bob part `G(s) = sum ln(s + c_i) - [convex_at_s0 + K (s - s0)]`.
-    pub fn bob_at(&self, s: f64) -> f64 {
+    pub(crate) fn bob_at(&self, s: f64) -> f64 {
         let kept: f64 = self.concave.iter().map(|c| (s + c).ln()).sum();
         kept - self.convex_at_s0 - self.slope * (s - self.s0)
     }
@@ -162,7 +162,7 @@ impl SlotSurrogate {
     }
 
     /// `max_{s >= s_min} G(s)` (G is concave; its maximiser is below `s0`).
-    pub fn bob_best(&self, s_min: f64) -> f64 {
+    pub(crate) fn bob_best(&self, s_min: f64) -> f64 {
         if self.bob_slope(s_min) <= 0.0 {
             return self.bob_at(s_min);
         }
@@ -188,14 +188,14 @@ impl SlotSurrogate {
     }
 
     /// Tangent of `v` at `w0`, evaluated at the scaled point `ws`.
-    pub fn v_tangent(&self, ws: Point) -> f64 {
+    pub(crate) fn v_tangent(&self, ws: Point) -> f64 {
         self.v0 + self.grad_v[0] * (ws[0] - self.w0[0]) + self.grad_v[1] * (ws[1] - self.w0[1])
     }
 
     /// Eve part at the tangent value `v`: `ln(1 - c2 / (v + c2 + c3))` (exact
     /// form) or `ln(v + c3) - ln(u0) - (v - v0) / u0` (linearised form);
     /// `-inf` where `v + c3 <= 0`.
-    pub fn eve_at(&self, v: f64) -> f64 {
+    pub(crate) fn eve_at(&self, v: f64) -> f64 {
         if self.c2 == 0.0 {
             return 0.0;
         }
@@ -213,7 +213,7 @@ impl SlotSurrogate {
     }
 
     /// The surrogate (nats) at the scaled position `ws`.
-    pub fn value_scaled(&self, ws: Point, bob: Point) -> f64 {
+    pub(crate) fn value_scaled(&self, ws: Point, bob: Point) -> f64 {
         if !self.active {
             return 0.0;
         }

@@ -50,7 +50,7 @@ pub const OPTIONAL_FIELDS: &[OptionalField] = &[
 /// Scenario fields (or whole `[sections]`) the solver never reads: they change
 /// only what is simulated and evaluated, so points differing only in them share
 /// one design (the solve cache, docs/hdf5-layout.md "Solve cache").
-pub const SIMULATION_ONLY: &[&str] = &[
+pub(crate) const SIMULATION_ONLY: &[&str] = &[
     "bob",
     "simulation",
     "geometry.eve_true_xy_m",
@@ -60,7 +60,7 @@ pub const SIMULATION_ONLY: &[&str] = &[
 ];
 
 /// Whether `field` (dotted, pair components included) is simulation-only.
-pub fn is_simulation_only(field: &str) -> bool {
+pub(crate) fn is_simulation_only(field: &str) -> bool {
     SIMULATION_ONLY
         .iter()
         .any(|s| field == *s || field.starts_with(&format!("{s}.")))
@@ -76,7 +76,7 @@ fn optional(field: &str) -> Option<&'static OptionalField> {
 }
 
 /// Whether `field` is one of [`OPTIONAL_FIELDS`] (or a component of a pair there).
-pub fn is_optional(field: &str) -> bool {
+pub(crate) fn is_optional(field: &str) -> bool {
     optional(field).is_some()
 }
 
@@ -113,7 +113,7 @@ fn insert_absent(t: &mut toml::Table, field: &str) -> Result<()> {
 
 /// The design-relevant part of a scenario table as text: the table with every
 /// [`SIMULATION_ONLY`] field removed, serialised (the solve cache's key).
-pub fn design_key(t: &toml::Table) -> Result<String> {
+pub(crate) fn design_key(t: &toml::Table) -> Result<String> {
     let mut d = t.clone();
     for f in SIMULATION_ONLY {
         match f.split_once('.') {
@@ -137,7 +137,7 @@ pub fn scenario_table(s: &Scenario) -> Result<toml::Table> {
 }
 
 /// Every sweepable dotted name of the scenario (pairs as `.x`, `.y`).
-pub fn numeric_fields(t: &toml::Table) -> Vec<String> {
+pub(crate) fn numeric_fields(t: &toml::Table) -> Vec<String> {
     let mut out = Vec::new();
     for (section, v) in t {
         let Some(sec) = v.as_table() else { continue };
@@ -210,12 +210,12 @@ fn slot<'a>(t: &'a mut toml::Table, field: &str) -> Result<&'a mut toml::Value> 
 }
 
 /// Check that `field` names a numeric scenario field.
-pub fn check_field(base: &Scenario, field: &str) -> Result<()> {
+pub(crate) fn check_field(base: &Scenario, field: &str) -> Result<()> {
     slot(&mut scenario_table(base)?, field).map(|_| ())
 }
 
 /// Set `field` to `value` in `t` (integer fields take integral values only).
-pub fn set_field(t: &mut toml::Table, field: &str, value: f64) -> Result<()> {
+pub(crate) fn set_field(t: &mut toml::Table, field: &str, value: f64) -> Result<()> {
     let v = slot(t, field)?;
     *v = match v {
         toml::Value::Integer(_) => {
@@ -233,7 +233,7 @@ pub fn set_field(t: &mut toml::Table, field: &str, value: f64) -> Result<()> {
 }
 
 /// The scenario `t` describes, validated.
-pub fn scenario_from_table(t: toml::Table) -> Result<Scenario> {
+pub(crate) fn scenario_from_table(t: toml::Table) -> Result<Scenario> {
     let s: Scenario = toml::Value::Table(t)
         .try_into()
         .map_err(|e| Error::internal(format!("scenario from TOML: {e}")))?;

@@ -7,14 +7,11 @@ mod field;
 mod range;
 mod run;
 
-pub use field::{
-    OPTIONAL_FIELDS, SIMULATION_ONLY, check_field, design_key, is_simulation_only, numeric_fields,
-    scenario_table,
-};
-pub use range::{MAX_AXIS_POINTS, parse_axis, range_count};
-pub use run::{
-    Outcome, PointResult, SweepMc, compute_group, compute_point, design_groups, run_points,
-};
+pub(crate) use field::check_field;
+pub use field::{OPTIONAL_FIELDS, OptionalField, scenario_table};
+pub(crate) use range::parse_axis;
+pub(crate) use run::SweepMc;
+pub use run::{Outcome, PointResult, compute_point, design_groups, run_points};
 
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;

@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 
 /// Largest number of values one sweep axis may have.
-pub const MAX_AXIS_POINTS: usize = 10_000;
+pub(crate) const MAX_AXIS_POINTS: usize = 10_000;
 
 /// Relative tolerance within which (stop - start) / step counts as an integer.
 const COUNT_TOL: f64 = 1e-9;
@@ -34,7 +34,7 @@ fn number(field: &str, s: &str) -> Result<f64> {
 /// Number of values of `start:stop:step`: round(q) + 1 when q = (stop - start)/step
 /// is within a relative 1e-9 of an integer (then `true`: the range ends at
 /// stop), else floor(q) + 1.
-pub fn range_count(start: f64, stop: f64, step: f64) -> (f64, bool) {
+pub(crate) fn range_count(start: f64, stop: f64, step: f64) -> (f64, bool) {
     let q = (stop - start) / step;
     let r = q.round();
     // Relative 1e-9, plus the rounding of start and stop themselves (a few ulps
@@ -96,7 +96,7 @@ fn parse_range(field: &str, text: &str) -> Result<Vec<f64>> {
 
 /// Parse a comma list whose items are numbers, `inf`, `-inf` or ranges
 /// `start:stop:step` (docs/hdf5-layout.md, "Axis values"): `-inf,-60:0:10`.
-pub fn parse_axis(field: &str, text: &str) -> Result<Vec<f64>> {
+pub(crate) fn parse_axis(field: &str, text: &str) -> Result<Vec<f64>> {
     let too_many = || {
         Error::input(
             field,

@@ -230,7 +230,7 @@ pub fn design_groups(grid: &Grid, pending: &[usize], cached: bool) -> Vec<Vec<us
 /// group's first valid point, and reused at every point whose design key is
 /// the same text (a point with another key, which the grouping never makes,
 /// would be solved itself). The points after the first run in parallel.
-pub fn compute_group(
+pub(crate) fn compute_group(
     base: &toml::Table,
     grid: &Grid,
     pts: &[usize],

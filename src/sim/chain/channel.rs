@@ -17,10 +17,10 @@ use rand::Rng;
 use std::f64::consts::{FRAC_1_SQRT_2, TAU};
 
 /// Speed of light (m/s).
-pub const SPEED_OF_LIGHT: f64 = 299_792_458.0;
+pub(crate) const SPEED_OF_LIGHT: f64 = 299_792_458.0;
 
 /// Deterministic LoS phase -2 pi f_c d / c, reduced modulo 2 pi before scaling.
-pub fn los_phase(d: f64, carrier_hz: f64) -> f64 {
+pub(crate) fn los_phase(d: f64, carrier_hz: f64) -> f64 {
     -TAU * (d * carrier_hz / SPEED_OF_LIGHT).fract()
 }
 
@@ -52,7 +52,7 @@ pub struct Block {
 impl Block {
     /// h_b fwd k_z: the AN term Bob would subtract with perfect cancellation.
     #[inline(always)]
-    pub fn bob_an(&self) -> Complex64 {
+    pub(crate) fn bob_an(&self) -> Complex64 {
         self.hb * self.fwd * self.kz
     }
 }

@@ -77,7 +77,7 @@ impl Channel for RicianChannel {
 /// |h_b fwd|^2 (1 + |(1 - keep) k_z|^2) + 1 after cancelling the share `an_keep`
 /// of his AN term (docs/impairments.md eq. (R2)).
 #[inline]
-pub fn bob_signal_noise(b: &Block, an_keep: f64) -> (Complex64, f64) {
+pub(crate) fn bob_signal_noise(b: &Block, an_keep: f64) -> (Complex64, f64) {
     let hf = (b.hb * b.fwd).norm_sqr();
     let res = (b.kz * (1.0 - an_keep)).norm_sqr();
     (b.hb * b.sa, hf * (1.0 + res) + 1.0)
@@ -86,7 +86,7 @@ pub fn bob_signal_noise(b: &Block, an_keep: f64) -> (Complex64, f64) {
 /// The paper's Eve's signal coefficient h_e sqrt(a) and her noise-plus-AN
 /// variance |h_e fwd|^2 (|k_z|^2 + 1) + 1 (docs/impairments.md eq. (R3)).
 #[inline]
-pub fn eve_signal_noise(b: &Block) -> (Complex64, f64) {
+pub(crate) fn eve_signal_noise(b: &Block) -> (Complex64, f64) {
     let hf = (b.he * b.fwd).norm_sqr();
     (b.he * b.sa, hf * (b.kz.norm_sqr() + 1.0) + 1.0)
 }

@@ -63,7 +63,7 @@ impl Run<'_> {
 
 /// The LoS channel of every slot, or with a K-factor the Rician one (the LoS
 /// path is the paper's exactly), and their work items.
-pub fn run_channels(run: &Run, systems: &[System], sched: &Schedule) -> Vec<ItemOut> {
+pub(crate) fn run_channels(run: &Run, systems: &[System], sched: &Schedule) -> Vec<ItemOut> {
     let cfg = run.cfg;
     let (fc, g2g) = (cfg.carrier_hz, cfg.g2g_scale);
     let n = sched.len();

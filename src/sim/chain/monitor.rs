@@ -34,7 +34,7 @@ impl Regression {
     }
     /// Start a block whose signal coefficient is `c` (re-centres in per-block mode).
     #[inline(always)]
-    pub fn begin_block(&mut self, c: Complex64) {
+    pub(crate) fn begin_block(&mut self, c: Complex64) {
         if self.per_block {
             self.acc = RegressionAcc::centred(c);
         }
@@ -45,7 +45,7 @@ impl Regression {
     }
     /// Close the block (per-block mode: fold its estimate into the batch's).
     #[inline]
-    pub fn end_block(&mut self) {
+    pub(crate) fn end_block(&mut self) {
         if self.per_block && self.acc.n >= 3 {
             let n = self.acc.n as f64;
             self.block_sum += n * self.acc.sinr();
@@ -86,7 +86,7 @@ pub struct BlockMse {
 
 impl BlockMse {
     #[inline(always)]
-    pub fn begin_block(&mut self) {
+    pub(crate) fn begin_block(&mut self) {
         self.err = 0.0;
     }
     #[inline(always)]
@@ -94,7 +94,7 @@ impl BlockMse {
         self.err += e2;
     }
     /// Close a block of `len` symbols whose true SINR was `gamma`.
-    pub fn end_block(&mut self, len: u64, gamma: f64) {
+    pub(crate) fn end_block(&mut self, len: u64, gamma: f64) {
         let mf = len as f64;
         let err = self.err.max(f64::MIN_POSITIVE);
         self.rate_sum += mf * (digamma(mf) - err.ln()) / LN_2;

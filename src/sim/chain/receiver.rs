@@ -115,7 +115,7 @@ pub struct Bob {
 impl Bob {
     /// Analytic SINR, the counterpart of [`Bob::sinr`]: gamma_B (eq. 9), or with
     /// a residual rho > 0 gamma_B(rho) (docs/impairments.md eq. (I1)).
-    pub fn analytic_sinr(link: &SlotLink, rho: f64) -> f64 {
+    pub(crate) fn analytic_sinr(link: &SlotLink, rho: f64) -> f64 {
         if rho > 0.0 {
             sinr_bob_residual(link, rho)
         } else {
@@ -135,7 +135,7 @@ impl Bob {
     /// Start a block; `fading`: also the LMMSE rate monitor and the MI noise
     /// variance from the block's own SINR.
     #[inline(always)]
-    pub fn begin_block(&mut self, b: &Block, keep: f64, fading: bool) {
+    pub(crate) fn begin_block(&mut self, b: &Block, keep: f64, fading: bool) {
         self.an = b.bob_an() * keep;
         self.inv = zf_inverse(b.hb * b.sa);
         self.sinr.begin_block(b.hb * b.sa);
@@ -166,7 +166,7 @@ impl Bob {
 
 /// The paper's Eve: phase II only, AN treated as noise.
 #[derive(Debug, Clone, Copy)]
-pub struct PaperEve {
+pub(crate) struct PaperEve {
     pub sinr: Regression,
     /// Under fading only (per-block mode): the LMMSE rate monitor.
     pub rate: LmmseRate,
@@ -177,7 +177,7 @@ pub struct PaperEve {
 
 impl PaperEve {
     /// Analytic SINR gamma_E (eq. 10), the counterpart of [`PaperEve::sinr`].
-    pub fn analytic_sinr(link: &SlotLink) -> f64 {
+    pub(crate) fn analytic_sinr(link: &SlotLink) -> f64 {
         link.sinr_eve()
     }
     pub fn new(first: &Block, gamma: f64, per_block: bool) -> Self {
@@ -191,7 +191,7 @@ impl PaperEve {
     }
     /// Start a block (`fading`: as [`Bob::begin_block`]).
     #[inline(always)]
-    pub fn begin_block(&mut self, b: &Block, fading: bool) {
+    pub(crate) fn begin_block(&mut self, b: &Block, fading: bool) {
         self.inv = zf_inverse(b.he * b.sa);
         self.sinr.begin_block(b.he * b.sa);
         if fading {
@@ -220,7 +220,7 @@ impl PaperEve {
 
 /// The joint Eve: LMMSE combiner of (y_e1, y_e2) per block, knowing her channels.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct JointEveRx {
+pub(crate) struct JointEveRx {
     pub mse: BlockMse,
     pub det: Detection,
     /// Sum over blocks of bits_k * BER_theory(gamma_J(u_k)).
@@ -240,7 +240,7 @@ impl JointEveRx {
         JointEve::new(link, mean_g)
     }
     #[inline(always)]
-    pub fn begin_block(&mut self, b: &Block) {
+    pub(crate) fn begin_block(&mut self, b: &Block) {
         let c_s = b.he * b.sa;
         let c_z = b.he * b.fwd * b.kz;
         let d2 = 1.0 + (b.he * b.fwd).norm_sqr();
@@ -272,7 +272,7 @@ impl JointEveRx {
         }
     }
     /// Close a block of `len` symbols with `nbits` bits per symbol.
-    pub fn end_block(&mut self, len: u64, m: Modulation) {
+    pub(crate) fn end_block(&mut self, len: u64, m: Modulation) {
         self.mse.end_block(len, self.gamma);
         let nbits = m.bits_per_symbol() as u64;
         let theory = m.ber_theory(self.gamma);
@@ -285,7 +285,7 @@ impl JointEveRx {
 
 impl Bob {
     /// Close a block of `len` symbols and `bits` bits (`fading`: the rate monitor too).
-    pub fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
+    pub(crate) fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
         if fading {
             debug_assert_eq!(self.sinr.acc.n, len);
             self.rate.end_block(&self.sinr.acc);
@@ -297,7 +297,7 @@ impl Bob {
 
 impl PaperEve {
     /// Close a block of `len` symbols and `bits` bits (`fading`: the rate monitor too).
-    pub fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
+    pub(crate) fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
         if fading {
             debug_assert_eq!(self.sinr.acc.n, len);
             self.rate.end_block(&self.sinr.acc);

@@ -15,7 +15,7 @@ use num_complex::Complex64;
 /// Sums of one block of Bob's phase-II samples, centred at the true
 /// coefficients: `u = y - c z - h s` (everything but the AN and the signal).
 #[derive(Debug, Clone, Copy, Default)]
-pub struct BobLs {
+pub(crate) struct BobLs {
     /// True AN coefficient c of the block (centring only; Bob does not use it).
     c: Complex64,
     /// True signal coefficient h = h_b sqrt(a) of the block (centring only).
@@ -32,7 +32,7 @@ pub struct BobLs {
 /// The centred sums of the cancelled samples `q_k = r_k - h s_k`,
 /// `r = y - c_hat z`, of one block (docs/impairments.md eq. (I7)).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CancelledSums {
+pub(crate) struct CancelledSums {
     pub n: u64,
     /// sum |q_k|^2.
     pub sqq: f64,
@@ -45,7 +45,7 @@ pub struct CancelledSums {
 impl BobLs {
     /// Start a block with coefficients `b` (empty sums).
     #[inline(always)]
-    pub fn begin_block(&mut self, b: &Block) {
+    pub(crate) fn begin_block(&mut self, b: &Block) {
         *self = BobLs {
             c: b.bob_an(),
             h: b.hb * b.sa,
@@ -70,7 +70,7 @@ impl BobLs {
     /// with `P = I - z z^H / S_zz`, `q = P u - h z (z^H s) / S_zz`, so
     /// `sum |q|^2 = S_uu - |S_uz|^2/S_zz + |h|^2 |S_zs|^2/S_zz` (`P u` is orthogonal
     /// to z) and `sum q s^* = S_us - S_uz S_zs / S_zz - h |S_zs|^2 / S_zz`.
-    pub fn cancelled(&self) -> CancelledSums {
+    pub(crate) fn cancelled(&self) -> CancelledSums {
         let (sqq, sqs) = if self.szz > 0.0 {
             let k = self.szs.norm_sqr() / self.szz;
             let pu = (self.suu - self.suz.norm_sqr() / self.szz).max(0.0);
@@ -94,7 +94,7 @@ impl BobLs {
 
     /// Close the block: add its cancelled sums to `into` (pooled sums centred at
     /// `into.acc.c`; re-centred from this block's h when they differ).
-    pub fn end_block(&self, into: &mut Regression) {
+    pub(crate) fn end_block(&self, into: &mut Regression) {
         let q = self.cancelled();
         let acc = &mut into.acc;
         let d = self.h - acc.c;

@@ -19,14 +19,14 @@ pub struct Emitted {
 
 /// The information source and Bob's AN generator.
 #[derive(Debug, Clone, Copy)]
-pub struct Source {
+pub(crate) struct Source {
     pub modulation: Modulation,
 }
 
 impl Source {
     /// Draw s (and its bits), then z: two to three normals per symbol.
     #[inline(always)]
-    pub fn emit<R: Rng + ?Sized>(&self, rng: &mut R) -> Emitted {
+    pub(crate) fn emit<R: Rng + ?Sized>(&self, rng: &mut R) -> Emitted {
         let (s, bits) = self.modulation.draw(rng);
         let z = cn(rng);
         Emitted { s, bits, z }
