@@ -4,7 +4,9 @@
 
 use crate::error::{Error, Result};
 use crate::model::units::{db_to_linear, dbm_to_watt};
-use crate::model::{Budget, System, distance, minimum_duration};
+use crate::model::{
+    Budget, System, SystemSpec, distance, fits_minimum_duration, minimum_duration,
+};
 use serde::{Deserialize, Serialize};
 
 pub mod impairments;
@@ -297,7 +299,7 @@ impl Scenario {
         finite("mobility.duration_s", m.duration_s)?;
         let t_min = minimum_duration(g.start_xy_m, g.end_xy_m, m.slots as usize, m.speed_mps);
         let t_max = limits::MAX_DURATION_S;
-        if m.duration_s <= 0.0 || m.duration_s < t_min * (1.0 - 1e-12) || m.duration_s > t_max {
+        if m.duration_s <= 0.0 || !fits_minimum_duration(m.duration_s, t_min) || m.duration_s > t_max {
             return Err(Error::input(
                 "mobility.duration_s",
                 format!(
@@ -352,30 +354,26 @@ impl Scenario {
         pairs.into_iter().find(|(_, x, y)| x != y)
     }
 
-    /// The validated system in linear SI units.
+    /// The validated system in linear SI units, built by [`System::new`]
+    /// (whose model-domain checks [`Scenario::validate`]'s ranges imply).
     pub fn system(&self) -> Result<System> {
         self.validate()?;
-        let p = &self.power;
+        let (g, p) = (&self.geometry, &self.power);
         let p_ave = dbm_to_watt(p.p_ave_dbm);
         let peak = p.peak_to_average * p_ave;
-        Ok(System {
-            height: self.geometry.height_m,
-            bob: self.geometry.bob_xy_m,
-            eve: self.geometry.eve_xy_m,
-            start: self.geometry.start_xy_m,
-            end: self.geometry.end_xy_m,
+        System::new(SystemSpec {
+            height: g.height_m,
+            bob: g.bob_xy_m,
+            eve: g.eve_xy_m,
+            start: g.start_xy_m,
+            end: g.end_xy_m,
             speed: self.mobility.speed_mps,
             duration: self.mobility.duration_s,
             slots: self.mobility.slots as usize,
             gamma0: db_to_linear(self.channel.gamma0_db),
             eta: self.channel.eta,
             p_ave,
-            budget: Budget {
-                pa_bar: p.lambda * p_ave,
-                pa_hat: peak,
-                pb_bar: (1.0 - p.lambda) * p_ave,
-                pb_hat: peak,
-            },
+            budget: Budget::new(p.lambda * p_ave, peak, (1.0 - p.lambda) * p_ave, peak)?,
             alpha_bar: p.alpha_bar,
         })
     }

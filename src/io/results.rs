@@ -194,7 +194,8 @@ pub fn read_stored_scenario(path: &Path) -> Result<Option<Scenario>> {
 }
 
 /// Read the schedules of an earlier `solve` (or `simulate`) output, in file
-/// order of the schemes; every dataset's shape is checked before it is read.
+/// order of the schemes; every dataset's shape is checked before it is read,
+/// and each schedule is built by [`Schedule::new`] (its error names the field).
 pub fn read_schedules(path: &Path) -> Result<Vec<(Scheme, Schedule)>> {
     let bad = |m: String| Error::input("--schedule", format!("{}: {m}", path.display()));
     let f = File::open(path).map_err(|e| bad(format!("cannot open as HDF5: {e}")))?;
@@ -226,26 +227,12 @@ pub fn read_schedules(path: &Path) -> Result<Vec<(Scheme, Schedule)>> {
         for d in SCHEDULE_DATASETS {
             v.push(read_slot_dataset(&g, &name, d, &bad)?);
         }
-        if v.iter().any(|d| d.len() != v[0].len()) {
-            let lens: Vec<usize> = v.iter().map(|d| d.len()).collect();
-            return Err(bad(format!(
-                "/schemes/{name}: x, y, pa, pb, alpha have lengths {lens:?}; allowed: all equal"
-            )));
-        }
         let [x, y, pa, pb, alpha] =
             <[Vec<f64>; 5]>::try_from(v).map_err(|_| bad("datasets".into()))?;
-        let s = Schedule {
-            x,
-            y,
-            pa,
-            pb,
-            alpha,
-        };
-        if !s.is_finite() {
-            return Err(bad(format!(
-                "/schemes/{name}: schedule has non-finite values"
-            )));
-        }
+        let s = Schedule::new(x, y, pa, pb, alpha).map_err(|e| match e {
+            Error::Input { field, message } => bad(format!("/schemes/{name}: {field}: {message}")),
+            other => other,
+        })?;
         out.push((scheme, s));
     }
     if out.is_empty() {

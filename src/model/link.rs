@@ -2,6 +2,7 @@
 //! model.md "Closed forms", in the division-free forms valid at alpha = 1).
 
 use super::system::{Point, System};
+use crate::error::{Error, Result};
 
 /// Squared 3-D distance from the UAV at `w` (height `h`) to ground point `g`.
 pub fn distance_sq(w: Point, g: Point, h: f64) -> f64 {
@@ -20,23 +21,80 @@ pub fn g2g_mean_gain(gamma0: f64, d_be: f64, eta: f64) -> f64 {
     gamma0 / d_be.powf(eta)
 }
 
-/// The per-slot link quantities that the closed forms need.
+/// The per-slot link quantities that the closed forms need. Built from
+/// outside the crate by [`SlotLink::new`] (checked) or [`SlotLink::at`]; the
+/// crate's hot paths (the solver, the simulator) build it unchecked through
+/// the `pub(crate)` fields.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SlotLink {
     /// Alice's power Pa (W).
-    pub pa: f64,
+    pub(crate) pa: f64,
     /// Bob's AN power Pb (W).
-    pub pb: f64,
+    pub(crate) pb: f64,
     /// Share of Alice's power on the information symbol.
-    pub alpha: f64,
+    pub(crate) alpha: f64,
     /// Alice-Bob gain h_ab (= h_ba by reciprocity).
-    pub h_ab: f64,
+    pub(crate) h_ab: f64,
     /// Alice-Eve gain h_ae.
-    pub h_ae: f64,
+    pub(crate) h_ae: f64,
 }
 
 impl SlotLink {
-    /// The link of slot with UAV position `w` and powers `pa`, `pb`, split `alpha`.
+    /// A link from its quantities: powers `pa`, `pb` (W) and gains `h_ab`,
+    /// `h_ae` finite and >= 0, the split `alpha` in [0, 1]; the error names
+    /// the field (`link.pa`, ...) and the allowed range.
+    pub fn new(pa: f64, pb: f64, alpha: f64, h_ab: f64, h_ae: f64) -> Result<SlotLink> {
+        let fields = [
+            ("link.pa", pa, f64::INFINITY, "finite and >= 0 W"),
+            ("link.pb", pb, f64::INFINITY, "finite and >= 0 W"),
+            ("link.alpha", alpha, 1.0, "[0, 1]"),
+            ("link.h_ab", h_ab, f64::INFINITY, "finite and >= 0"),
+            ("link.h_ae", h_ae, f64::INFINITY, "finite and >= 0"),
+        ];
+        for (field, v, hi, allowed) in fields {
+            if !(v.is_finite() && (0.0..=hi).contains(&v)) {
+                return Err(Error::input(
+                    field,
+                    format!("{v} is out of range; allowed: {allowed}"),
+                ));
+            }
+        }
+        Ok(SlotLink {
+            pa,
+            pb,
+            alpha,
+            h_ab,
+            h_ae,
+        })
+    }
+
+    /// Alice's power Pa (W).
+    pub fn pa(&self) -> f64 {
+        self.pa
+    }
+
+    /// Bob's AN power Pb (W).
+    pub fn pb(&self) -> f64 {
+        self.pb
+    }
+
+    /// Share of Alice's power on the information symbol.
+    pub fn alpha(&self) -> f64 {
+        self.alpha
+    }
+
+    /// Alice-Bob gain h_ab (= h_ba by reciprocity).
+    pub fn h_ab(&self) -> f64 {
+        self.h_ab
+    }
+
+    /// Alice-Eve gain h_ae.
+    pub fn h_ae(&self) -> f64 {
+        self.h_ae
+    }
+
+    /// The link of slot with UAV position `w` and powers `pa`, `pb`, split
+    /// `alpha` (unchecked: the gains come from `sys`, the rest as given).
     pub fn at(sys: &System, w: Point, pa: f64, pb: f64, alpha: f64) -> Self {
         SlotLink {
             pa,

@@ -13,10 +13,13 @@ pub mod rician_outage;
 pub mod schedule;
 pub mod stable_hash;
 pub mod system;
+mod system_spec;
 pub mod units;
 
 pub use baseline::{BaselineShape, baseline_shape, baseline_trajectory};
 pub use eve::{EveModel, SharedEve, eve_model};
 pub use link::SlotLink;
 pub use schedule::{Constraint, Schedule, Tolerance, Violation, check_constraints};
-pub use system::{Budget, Point, System, distance, minimum_duration};
+pub use system::{
+    Budget, Point, System, SystemSpec, distance, fits_minimum_duration, minimum_duration,
+};

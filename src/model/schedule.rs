@@ -3,22 +3,145 @@
 
 use super::link::SlotLink;
 use super::system::{Point, System, distance};
+use crate::error::Error;
 use serde::Serialize;
 use std::fmt;
 
 /// Per slot n = 0..N-1: UAV position (m), Alice's and Bob's powers (W), alpha.
+///
+/// Built from outside the crate only by [`Schedule::new`] (or
+/// [`Schedule::try_constant`], [`Schedule::with_trajectory`]), which check the
+/// schedule's own domain: five fields of one length >= 1, every value finite,
+/// Pa, Pb >= 0 and alpha in [0, 1]. Feasibility against a [`System`] (the
+/// paper's C1-C8: the trajectory's hops, the power budget, N slots) is a
+/// separate check, [`check_constraints`]. In-crate code (the solver) builds
+/// and edits schedules through the `pub(crate)` fields without these checks.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Schedule {
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-    pub pa: Vec<f64>,
-    pub pb: Vec<f64>,
-    pub alpha: Vec<f64>,
+    pub(crate) x: Vec<f64>,
+    pub(crate) y: Vec<f64>,
+    pub(crate) pa: Vec<f64>,
+    pub(crate) pb: Vec<f64>,
+    pub(crate) alpha: Vec<f64>,
 }
 
+/// The five per-slot fields as error names, with the allowed range of each
+/// (lowest, highest, the range as a message says it), in [`Schedule::new`]'s order.
+const FIELDS: [(&str, f64, f64, &str); 5] = [
+    ("schedule.x", f64::NEG_INFINITY, f64::INFINITY, "a finite number (m)"),
+    ("schedule.y", f64::NEG_INFINITY, f64::INFINITY, "a finite number (m)"),
+    ("schedule.pa", 0.0, f64::INFINITY, "finite and >= 0 W"),
+    ("schedule.pb", 0.0, f64::INFINITY, "finite and >= 0 W"),
+    ("schedule.alpha", 0.0, 1.0, "[0, 1]"),
+];
+
 impl Schedule {
-    /// A schedule on `traj` with constant powers and split.
-    pub fn constant(traj: &[Point], pa: f64, pb: f64, alpha: f64) -> Self {
+    /// A schedule from its per-slot fields: UAV position `x`, `y` (m), Alice's
+    /// and Bob's powers `pa`, `pb` (W), Alice's split `alpha`. Errors (naming
+    /// the field, e.g. `schedule.pa`, the slot and the allowed range) unless
+    /// all five have one length >= 1, every value is finite, `pa`, `pb` >= 0
+    /// and `alpha` is in [0, 1]. Feasibility for a [`System`] is not checked
+    /// here: that is [`check_constraints`].
+    pub fn new(
+        x: Vec<f64>,
+        y: Vec<f64>,
+        pa: Vec<f64>,
+        pb: Vec<f64>,
+        alpha: Vec<f64>,
+    ) -> crate::Result<Schedule> {
+        let s = Schedule {
+            x,
+            y,
+            pa,
+            pb,
+            alpha,
+        };
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The checks of [`Schedule::new`].
+    fn validate(&self) -> crate::Result<()> {
+        let columns = self.columns();
+        let lens = columns.map(<[f64]>::len);
+        if lens[0] == 0 {
+            return Err(Error::input(
+                FIELDS[0].0,
+                "has no slot; allowed: at least 1 slot",
+            ));
+        }
+        if let Some(k) = lens.iter().position(|&l| l != lens[0]) {
+            return Err(Error::input(
+                FIELDS[k].0,
+                format!(
+                    "has {} slots but schedule.x has {}; allowed: all equal \
+                     (lengths of x, y, pa, pb, alpha: {lens:?})",
+                    lens[k], lens[0]
+                ),
+            ));
+        }
+        for (column, &(field, lo, hi, allowed)) in columns.iter().zip(&FIELDS) {
+            if let Some((n, v)) = column
+                .iter()
+                .enumerate()
+                .find(|(_, v)| !(v.is_finite() && (lo..=hi).contains(*v)))
+            {
+                return Err(Error::input(
+                    field,
+                    format!("{v} at slot {n} is out of range; allowed: {allowed}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The five per-slot fields, in [`Schedule::new`]'s order.
+    fn columns(&self) -> [&[f64]; 5] {
+        [&self.x, &self.y, &self.pa, &self.pb, &self.alpha]
+    }
+
+    /// The per-slot fields `(x, y, pa, pb, alpha)`, the arguments of [`Schedule::new`].
+    pub fn into_parts(self) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+        (self.x, self.y, self.pa, self.pb, self.alpha)
+    }
+
+    /// UAV x coordinate per slot (m).
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// UAV y coordinate per slot (m).
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// Alice's power per slot Pa[n] (W).
+    pub fn pa(&self) -> &[f64] {
+        &self.pa
+    }
+
+    /// Bob's AN power per slot Pb[n] (W).
+    pub fn pb(&self) -> &[f64] {
+        &self.pb
+    }
+
+    /// Alice's power split per slot alpha[n] (share on the information symbol).
+    pub fn alpha(&self) -> &[f64] {
+        &self.alpha
+    }
+
+    /// A schedule on `traj` with constant powers and split, checked as by
+    /// [`Schedule::new`].
+    pub fn try_constant(traj: &[Point], pa: f64, pb: f64, alpha: f64) -> crate::Result<Schedule> {
+        let s = Schedule::constant(traj, pa, pb, alpha);
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// A schedule on `traj` with constant powers and split. Unchecked, so
+    /// in-crate only, for values that come from a validated [`System`]
+    /// (its budget, alpha_bar); from outside use [`Schedule::try_constant`].
+    pub(crate) fn constant(traj: &[Point], pa: f64, pb: f64, alpha: f64) -> Self {
         let n = traj.len();
         Schedule {
             x: traj.iter().map(|w| w[0]).collect(),
@@ -49,8 +172,27 @@ impl Schedule {
         (0..self.len()).map(|n| self.position(n)).collect()
     }
 
-    /// Replace the trajectory.
-    pub fn set_trajectory(&mut self, traj: &[Point]) {
+    /// This schedule on the trajectory `traj` (one finite point per slot),
+    /// checked as by [`Schedule::new`].
+    pub fn with_trajectory(&self, traj: &[Point]) -> crate::Result<Schedule> {
+        if traj.len() != self.len() {
+            return Err(Error::input(
+                FIELDS[0].0,
+                format!(
+                    "the trajectory has {} points; allowed: {} (one per slot)",
+                    traj.len(),
+                    self.len()
+                ),
+            ));
+        }
+        let mut s = self.clone();
+        s.set_trajectory(traj);
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Replace the trajectory (unchecked; in-crate only).
+    pub(crate) fn set_trajectory(&mut self, traj: &[Point]) {
         self.x = traj.iter().map(|w| w[0]).collect();
         self.y = traj.iter().map(|w| w[1]).collect();
     }
@@ -75,9 +217,10 @@ impl Schedule {
         self.secrecy_rates(sys).iter().sum::<f64>() / self.len() as f64
     }
 
-    /// True when every number in the schedule is finite.
+    /// True when every number in the schedule is finite (always, for a
+    /// schedule built by [`Schedule::new`]; the solver's may not be).
     pub fn is_finite(&self) -> bool {
-        [&self.x, &self.y, &self.pa, &self.pb, &self.alpha]
+        self.columns()
             .iter()
             .all(|v| v.iter().all(|z| z.is_finite()))
     }
