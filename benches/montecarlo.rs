@@ -33,7 +33,13 @@ fn bench(c: &mut Criterion) {
         .take(SLOTS)
         .copied()
         .collect();
-    let sched = Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, sys.alpha_bar);
+    let sched = Schedule::try_constant(
+        &traj,
+        sys.budget().pa_bar(),
+        sys.budget().pb_bar(),
+        sys.alpha_bar(),
+    )
+    .unwrap();
     let mut g = c.benchmark_group("montecarlo");
     g.throughput(Throughput::Elements(SLOTS as u64 * TRIALS));
     g.sample_size(10);

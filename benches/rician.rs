@@ -11,13 +11,7 @@ use uavsec::model::rician::{RicianRule, ergodic_secrecy_rate};
 use uavsec::model::rician_outage::{secrecy_outage, secrecy_outage_reference};
 
 fn bench(c: &mut Criterion) {
-    let link = SlotLink {
-        pa: 1e-3,
-        pb: 1e-3,
-        alpha: 0.5,
-        h_ab: 1e4,
-        h_ae: 5e3,
-    };
+    let link = SlotLink::new(1e-3, 1e-3, 0.5, 1e4, 5e3).unwrap();
     let mut g = c.benchmark_group("rician");
     g.sample_size(20);
     g.bench_function("rule_k_6db", |b| {

@@ -14,7 +14,8 @@ fn bench(c: &mut Criterion) {
         let mut sc = Scenario::paper();
         sc.mobility.slots = slots as _;
         let sys = sc.system().expect("valid scenario");
-        let sched = Schedule::constant(&baseline_trajectory(&sys), 0.5e-3, 0.5e-3, 0.5);
+        let sched =
+            Schedule::try_constant(&baseline_trajectory(&sys), 0.5e-3, 0.5e-3, 0.5).unwrap();
         group.bench_with_input(BenchmarkId::from_parameter(slots), &sched, |b, sched| {
             b.iter(|| optimize_trajectory(black_box(&sys), black_box(sched)))
         });

@@ -4,9 +4,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::units::{db_to_linear, dbm_to_watt};
-use crate::model::{
-    Budget, System, SystemSpec, distance, fits_minimum_duration, minimum_duration,
-};
+use crate::model::{Budget, System, SystemSpec, distance, fits_minimum_duration, minimum_duration};
 use serde::{Deserialize, Serialize};
 
 pub mod impairments;
@@ -299,7 +297,10 @@ impl Scenario {
         finite("mobility.duration_s", m.duration_s)?;
         let t_min = minimum_duration(g.start_xy_m, g.end_xy_m, m.slots as usize, m.speed_mps);
         let t_max = limits::MAX_DURATION_S;
-        if m.duration_s <= 0.0 || !fits_minimum_duration(m.duration_s, t_min) || m.duration_s > t_max {
+        if m.duration_s <= 0.0
+            || !fits_minimum_duration(m.duration_s, t_min)
+            || m.duration_s > t_max
+        {
             return Err(Error::input(
                 "mobility.duration_s",
                 format!(

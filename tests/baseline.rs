@@ -17,9 +17,9 @@ fn system_at(t: f64) -> uavsec::model::System {
 /// j d >= |w_i - B| and (N + 1 - j) d >= |B - w_f|.
 fn can_hover(sys: &uavsec::model::System) -> bool {
     let d = sys.max_step();
-    let d1 = distance(sys.start, sys.bob);
-    let d2 = distance(sys.bob, sys.end);
-    (1..=sys.slots).any(|j| j as f64 * d >= d1 && (sys.slots + 1 - j) as f64 * d >= d2)
+    let d1 = distance(sys.start(), sys.bob());
+    let d2 = distance(sys.bob(), sys.end());
+    (1..=sys.slots()).any(|j| j as f64 * d >= d1 && (sys.slots() + 1 - j) as f64 * d >= d2)
 }
 
 #[test]
@@ -29,8 +29,14 @@ fn baseline_satisfies_mobility_from_minimum_time_to_200s() {
     while t <= 200.0 {
         let sys = system_at(t);
         let traj = baseline_trajectory(&sys);
-        assert_eq!(traj.len(), sys.slots);
-        let s = Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, sys.alpha_bar);
+        assert_eq!(traj.len(), sys.slots());
+        let s = Schedule::try_constant(
+            &traj,
+            sys.budget().pa_bar(),
+            sys.budget().pb_bar(),
+            sys.alpha_bar(),
+        )
+        .unwrap();
         check_constraints(&sys, &s, Tolerance { rel: 1e-9 })
             .unwrap_or_else(|v| panic!("T = {t}: {v}"));
         t += 0.25;
@@ -45,7 +51,7 @@ fn reaches_point_above_bob_exactly_when_time_allows() {
     while t <= 200.0 {
         let sys = system_at(t);
         let traj = baseline_trajectory(&sys);
-        let over_bob = traj.iter().any(|w| distance(*w, sys.bob) < 1e-9);
+        let over_bob = traj.iter().any(|w| distance(*w, sys.bob()) < 1e-9);
         assert_eq!(over_bob, can_hover(&sys), "T = {t}");
         assert_eq!(
             over_bob,
@@ -82,11 +88,11 @@ fn midpoint_turn_uses_the_whole_time() {
         let sys = system_at(t);
         assert_eq!(baseline_shape(&sys), BaselineShape::MidpointTurn);
         let traj = baseline_trajectory(&sys);
-        let mut len = distance(sys.start, traj[0]) + distance(traj[sys.slots - 1], sys.end);
-        for k in 1..sys.slots {
+        let mut len = distance(sys.start(), traj[0]) + distance(traj[sys.slots() - 1], sys.end());
+        for k in 1..sys.slots() {
             len += distance(traj[k - 1], traj[k]);
         }
-        let full = (sys.slots + 1) as f64 * sys.max_step();
+        let full = (sys.slots() + 1) as f64 * sys.max_step();
         // Chords cut the corner by at most one hop's worth.
         assert!(
             len <= full * (1.0 + 1e-12) && len >= full - sys.max_step(),

@@ -19,10 +19,9 @@ impl EveModel for LoudEve {
         "loud-eve (test)"
     }
     fn link(&self, sys: &System, w: Point, pa: f64, pb: f64, alpha: f64) -> SlotLink {
-        SlotLink {
-            h_ae: 4.0 * los_gain(sys.gamma0, distance_sq(w, sys.eve, sys.height)),
-            ..SlotLink::at(sys, w, pa, pb, alpha)
-        }
+        let l = SlotLink::at(sys, w, pa, pb, alpha);
+        let h_ae = 4.0 * los_gain(sys.gamma0(), distance_sq(w, sys.eve(), sys.height()));
+        SlotLink::new(l.pa(), l.pb(), l.alpha(), l.h_ab(), h_ae).unwrap()
     }
     fn distance_sq_scaled(&self, sys: &System, ws: Point) -> (f64, Point) {
         // h_ae = 4 gamma0 / (d^2 + H^2) = gamma0 / (H^2 (f + 1)) with
@@ -36,8 +35,8 @@ impl EveModel for LoudEve {
 fn loud_asr(s: &Schedule, sys: &System) -> f64 {
     let rates: Vec<f64> = (0..s.len())
         .map(|n| {
-            let mut l = s.link(sys, n);
-            l.h_ae *= 4.0;
+            let l = s.link(sys, n);
+            let l = SlotLink::new(l.pa(), l.pb(), l.alpha(), l.h_ab(), l.h_ae() * 4.0).unwrap();
             l.secrecy_rate()
         })
         .collect();

@@ -90,20 +90,20 @@ fn solve_output_reads_back() {
         assert_eq!(str_attr(&g, "stop_reason"), sol.stop.label());
         let ds = |n: &str| g.dataset(n).unwrap().read_raw::<f64>().unwrap();
         let units = |n: &str| str_attr(&g.dataset(n).unwrap(), "units");
-        assert_eq!(ds("x"), sol.schedule.x);
-        assert_eq!(ds("y"), sol.schedule.y);
-        assert_eq!(ds("pa"), sol.schedule.pa);
-        assert_eq!(ds("pb"), sol.schedule.pb);
-        assert_eq!(ds("alpha"), sol.schedule.alpha);
+        assert_eq!(ds("x"), sol.schedule.x());
+        assert_eq!(ds("y"), sol.schedule.y());
+        assert_eq!(ds("pa"), sol.schedule.pa());
+        assert_eq!(ds("pb"), sol.schedule.pb());
+        assert_eq!(ds("alpha"), sol.schedule.alpha());
         let ssys = scheme.system(&sys);
         assert_eq!(ds("rsec"), sol.schedule.secrecy_rates(&ssys));
-        assert_eq!(ds("t").len(), sys.slots);
+        assert_eq!(ds("t").len(), sys.slots());
         assert!((ds("t")[0] - 0.5 * sys.slot_length()).abs() < 1e-12);
-        let gb: Vec<f64> = (0..sys.slots)
+        let gb: Vec<f64> = (0..sys.slots())
             .map(|n| sol.schedule.link(&ssys, n).sinr_bob())
             .collect();
         assert_eq!(ds("gamma_b"), gb);
-        assert_eq!(ds("gamma_e").len(), sys.slots);
+        assert_eq!(ds("gamma_e").len(), sys.slots());
         for (n, u) in [
             ("t", "s"),
             ("x", "m"),

@@ -128,7 +128,7 @@ fn reductions_give_the_paper_numbers_bit_for_bit() {
         },
         Impairments {
             an_residual: 0.0,
-            eve_true_xy_m: Some(sys.eve),
+            eve_true_xy_m: Some(sys.eve()),
             ..Impairments::IDEAL
         },
     ] {

@@ -81,12 +81,13 @@ fn ls_estimator_bias_over_independent_seeds() {
         let mut sc = Scenario::paper();
         sc.power.p_ave_dbm = p_ave_dbm;
         let sys = sc.system().unwrap();
-        let sched = Schedule::constant(
+        let sched = Schedule::try_constant(
             &baseline_trajectory(&sys),
-            sys.budget.pa_bar,
-            sys.budget.pb_bar,
+            sys.budget().pa_bar(),
+            sys.budget().pb_bar(),
             0.6,
-        );
+        )
+        .unwrap();
         let n = 40;
         let link = sched.link(&sys, n);
         let ch = LosChannel::new(&sys, &sched, n, 2.4e9, 1.0);

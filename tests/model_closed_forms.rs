@@ -27,12 +27,12 @@ impl Terms {
 /// x_a = sqrt(a) s + sqrt(1-a) (sqrt(Pb h_ab) z + nu_a) / sqrt(Pb h_ab + 1), sent
 /// with power Pa over gain `h_rx`; plus unit receiver noise.
 fn received(l: &SlotLink, h_rx: f64) -> Terms {
-    let amp = (l.pa * h_rx).sqrt();
-    let norm = (l.pb * l.h_ab + 1.0).sqrt();
+    let amp = (l.pa() * h_rx).sqrt();
+    let norm = (l.pb() * l.h_ab() + 1.0).sqrt();
     Terms {
-        s: amp * l.alpha.sqrt(),
-        z: amp * (1.0 - l.alpha).sqrt() * (l.pb * l.h_ab).sqrt() / norm,
-        nu_a: amp * (1.0 - l.alpha).sqrt() / norm,
+        s: amp * l.alpha().sqrt(),
+        z: amp * (1.0 - l.alpha()).sqrt() * (l.pb() * l.h_ab()).sqrt() / norm,
+        nu_a: amp * (1.0 - l.alpha()).sqrt() / norm,
         nu_rx: 1.0,
     }
 }
@@ -46,13 +46,7 @@ fn random_link(rng: &mut impl Rng) -> SlotLink {
     let mut u = || rng.random::<f64>();
     let h_ab = gamma0 / d2(&mut u);
     let h_ae = gamma0 / d2(&mut u);
-    SlotLink {
-        pa: 4e-3 * u(),
-        pb: 4e-3 * u(),
-        alpha: u(),
-        h_ab,
-        h_ae,
-    }
+    SlotLink::new(4e-3 * u(), 4e-3 * u(), u(), h_ab, h_ae).unwrap()
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -68,8 +62,8 @@ fn closed_forms_match_signal_model_at_random_points() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
     for _ in 0..5000 {
         let l = random_link(&mut rng);
-        let gb = received(&l, l.h_ab).sinr(true);
-        let ge = received(&l, l.h_ae).sinr(false);
+        let gb = received(&l, l.h_ab()).sinr(true);
+        let ge = received(&l, l.h_ae()).sinr(false);
         assert!(
             rel(l.sinr_bob(), gb) < 1e-12,
             "{l:?}: {} vs {gb}",
@@ -93,36 +87,29 @@ fn edge_cases_alpha_one_alpha_zero_pb_zero() {
     for _ in 0..1000 {
         let mut l = random_link(&mut rng);
         // alpha = 1: no AN, plain SNRs.
-        l.alpha = 1.0;
-        assert!(rel(l.sinr_bob(), l.pa * l.h_ab) < 1e-12);
-        assert!(rel(l.sinr_eve(), l.pa * l.h_ae) < 1e-12);
-        assert!(rel(l.sinr_bob(), received(&l, l.h_ab).sinr(true)) < 1e-12);
+        l = SlotLink::new(l.pa(), l.pb(), 1.0, l.h_ab(), l.h_ae()).unwrap();
+        assert!(rel(l.sinr_bob(), l.pa() * l.h_ab()) < 1e-12);
+        assert!(rel(l.sinr_eve(), l.pa() * l.h_ae()) < 1e-12);
+        assert!(rel(l.sinr_bob(), received(&l, l.h_ab()).sinr(true)) < 1e-12);
         // alpha = 0: no information at all.
-        l.alpha = 0.0;
+        l = SlotLink::new(l.pa(), l.pb(), 0.0, l.h_ab(), l.h_ae()).unwrap();
         assert_eq!(l.sinr_bob(), 0.0);
         assert_eq!(l.sinr_eve(), 0.0);
         assert_eq!(l.secrecy_rate(), 0.0);
         // Pb = 0: Alice forwards only her own noise.
-        l.alpha = rng.random::<f64>();
-        l.pb = 0.0;
-        let g1 = l.pa * l.h_ab;
-        let want = l.alpha * g1 / ((1.0 - l.alpha) * g1 + 1.0);
+        l = SlotLink::new(l.pa(), 0.0, rng.random::<f64>(), l.h_ab(), l.h_ae()).unwrap();
+        let g1 = l.pa() * l.h_ab();
+        let want = l.alpha() * g1 / ((1.0 - l.alpha()) * g1 + 1.0);
         assert!(rel(l.sinr_bob(), want) < 1e-12);
-        assert!(rel(l.sinr_bob(), received(&l, l.h_ab).sinr(true)) < 1e-12);
-        assert!(rel(l.sinr_eve(), received(&l, l.h_ae).sinr(false)) < 1e-12);
+        assert!(rel(l.sinr_bob(), received(&l, l.h_ab()).sinr(true)) < 1e-12);
+        assert!(rel(l.sinr_eve(), received(&l, l.h_ae()).sinr(false)) < 1e-12);
     }
 }
 
 #[test]
 fn secrecy_rate_is_clipped_at_zero() {
     // Eve much closer than Bob and no AN: negative difference clipped to 0.
-    let l = SlotLink {
-        pa: 1e-3,
-        pb: 0.0,
-        alpha: 1.0,
-        h_ab: 1.0,
-        h_ae: 1e4,
-    };
+    let l = SlotLink::new(1e-3, 0.0, 1.0, 1.0, 1e4).unwrap();
     assert!(l.secrecy_rate_signed() < 0.0);
     assert_eq!(l.secrecy_rate(), 0.0);
     assert_eq!(secrecy_rate_from_sinr(1.0, 3.0), 0.0);

@@ -15,13 +15,14 @@ fn paper() -> System {
 }
 
 fn random_schedule(sys: &System, rng: &mut impl Rng) -> Schedule {
-    let mut s = Schedule::constant(&baseline_trajectory(sys), 0.0, 0.0, 0.0);
-    for n in 0..s.len() {
-        s.pa[n] = sys.budget.pa_hat * rng.random::<f64>();
-        s.pb[n] = sys.budget.pb_hat * rng.random::<f64>();
-        s.alpha[n] = rng.random();
+    let s = Schedule::try_constant(&baseline_trajectory(sys), 0.0, 0.0, 0.0).unwrap();
+    let (x, y, mut pa, mut pb, mut alpha) = s.into_parts();
+    for n in 0..x.len() {
+        pa[n] = sys.budget().pa_hat() * rng.random::<f64>();
+        pb[n] = sys.budget().pb_hat() * rng.random::<f64>();
+        alpha[n] = rng.random();
     }
-    s
+    Schedule::new(x, y, pa, pb, alpha).unwrap()
 }
 
 #[test]
@@ -31,20 +32,20 @@ fn true_position_equal_to_nominal_is_todays_numbers_bit_for_bit() {
     let s = random_schedule(&sys, &mut rng);
     for n in 0..s.len() {
         let w = s.position(n);
-        let a = SlotLink::at(&sys, w, s.pa[n], s.pb[n], s.alpha[n]);
-        let b = link_with_eve_at(&sys, w, s.pa[n], s.pb[n], s.alpha[n], sys.eve);
+        let a = SlotLink::at(&sys, w, s.pa()[n], s.pb()[n], s.alpha()[n]);
+        let b = link_with_eve_at(&sys, w, s.pa()[n], s.pb()[n], s.alpha()[n], sys.eve());
         assert_eq!(a, b);
         assert_eq!(a.secrecy_rate().to_bits(), b.secrecy_rate().to_bits());
     }
     assert_eq!(
-        secrecy_rates_with_eve_at(&s, &sys, sys.eve),
+        secrecy_rates_with_eve_at(&s, &sys, sys.eve()),
         s.secrecy_rates(&sys)
     );
-    let g = g2g_mean_gain(sys.gamma0, distance(sys.bob, sys.eve), sys.eta);
-    assert_eq!(g2g_mean_gain_at(&sys, sys.eve).to_bits(), g.to_bits());
+    let g = g2g_mean_gain(sys.gamma0(), distance(sys.bob(), sys.eve()), sys.eta());
+    assert_eq!(g2g_mean_gain_at(&sys, sys.eve()).to_bits(), g.to_bits());
     // Eve moved nearer the trajectory's hover point (Bob) hears more.
     let near = link_with_eve_at(&sys, [0.0, 0.0], 1e-3, 1e-3, 0.5, [10.0, 0.0]);
-    assert!(near.h_ae > SlotLink::at(&sys, [0.0, 0.0], 1e-3, 1e-3, 0.5).h_ae);
+    assert!(near.h_ae() > SlotLink::at(&sys, [0.0, 0.0], 1e-3, 1e-3, 0.5).h_ae());
 }
 
 #[test]
@@ -62,7 +63,7 @@ fn radius_zero_reduces_bit_for_bit() {
     );
     for n in 0..s.len() {
         let w = s.position(n);
-        let e = sys.eve;
+        let e = sys.eve();
         let d2 = (w[0] - e[0]) * (w[0] - e[0]) + (w[1] - e[1]) * (w[1] - e[1]);
         assert_eq!(disk_distance_sq(w, e, 0.0).to_bits(), d2.to_bits());
     }
@@ -158,7 +159,7 @@ fn worst_case_is_the_minimum_over_the_disk() {
                     r * i as f64 / 200.0,
                     std::f64::consts::TAU * j as f64 / 720.0,
                 );
-                let v = at([sys.eve[0] + rad * th.cos(), sys.eve[1] + rad * th.sin()]);
+                let v = at([sys.eve()[0] + rad * th.cos(), sys.eve()[1] + rad * th.sin()]);
                 assert!(
                     wc <= v + 1e-12,
                     "worst case {wc} above a disk point's rate {v}"
@@ -166,8 +167,8 @@ fn worst_case_is_the_minimum_over_the_disk() {
                 grid_min = grid_min.min(v);
             }
         }
-        let p = worst_case_eve_position(w, sys.eve, r);
-        assert!(distance(p, sys.eve) <= r * (1.0 + 1e-12));
+        let p = worst_case_eve_position(w, sys.eve(), r);
+        assert!(distance(p, sys.eve()) <= r * (1.0 + 1e-12));
         assert!((at(p) - wc).abs() <= 1e-12 * (1.0 + wc));
         assert!(
             grid_min - wc <= 2e-3 * (wc + 1e-3),
@@ -187,9 +188,9 @@ fn huge_disk_gives_eve_under_the_uav() {
     assert!(wc.is_finite() && wc >= 0.0 && wc <= s.asr(&sys));
     for n in 0..s.len() {
         let g = worst_case_eve_gain(&sys, s.position(n), 1e6);
-        assert_eq!(g, sys.gamma0 / (sys.height * sys.height));
+        assert_eq!(g, sys.gamma0() / (sys.height() * sys.height()));
         assert_eq!(
-            worst_case_eve_position(s.position(n), sys.eve, 1e6),
+            worst_case_eve_position(s.position(n), sys.eve(), 1e6),
             s.position(n)
         );
     }

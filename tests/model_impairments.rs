@@ -22,13 +22,7 @@ fn random_link(rng: &mut impl Rng) -> SlotLink {
     let mut lu = |lo: f64, hi: f64| 10f64.powf(lo + (hi - lo) * rng.random::<f64>());
     let h_ab = lu(-12.0, 15.0);
     let h_ae = lu(-12.0, 15.0);
-    SlotLink {
-        pa: 1.0,
-        pb: lu(-6.0, 0.0),
-        alpha: rng.random(),
-        h_ab,
-        h_ae,
-    }
+    SlotLink::new(1.0, lu(-6.0, 0.0), rng.random(), h_ab, h_ae).unwrap()
 }
 
 #[test]
@@ -36,8 +30,8 @@ fn residual_zero_is_the_paper_and_one_is_no_cancellation() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
     for _ in 0..10_000 {
         let l = random_link(&mut rng);
-        let g1 = l.pa * l.h_ab;
-        let a = l.alpha;
+        let g1 = l.pa() * l.h_ab();
+        let a = l.alpha();
         assert!(rel(sinr_bob_residual(&l, 0.0), l.sinr_bob()) < 1e-12);
         assert!(rel(one_plus_sinr_bob_residual(&l, 0.0), l.one_plus_sinr_bob()) < 1e-12);
         assert!(rel(sinr_bob_residual(&l, 1.0), a * g1 / ((1.0 - a) * g1 + 1.0)) < 1e-12);
@@ -126,13 +120,7 @@ fn z_score(xs: &[f64], mean: f64) -> f64 {
 #[test]
 fn ls_cancellation_matches_the_signal_model() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(20261214);
-    let link = SlotLink {
-        pa: 1e-3,
-        pb: 2e-3,
-        alpha: 0.6,
-        h_ab: 5e3,
-        h_ae: 1e3,
-    };
+    let link = SlotLink::new(1e-3, 2e-3, 0.6, 5e3, 1e3).unwrap();
     let p = BobSamplePowers::of(&link);
     for &n in &[2usize, 3, 8, 64] {
         let blk = LsBlock::new(n as u64).unwrap();
@@ -179,13 +167,7 @@ fn corners_of_the_box_give_finite_numbers() {
             for &h_ae in &gains {
                 for alpha in [0.0, 0.5, 1.0] {
                     let pb = if h_ab > 0.0 { g2 / h_ab } else { g2 };
-                    let l = SlotLink {
-                        pa: 1.0,
-                        pb,
-                        alpha,
-                        h_ab,
-                        h_ae,
-                    };
+                    let l = SlotLink::new(1.0, pb, alpha, h_ab, h_ae).unwrap();
                     for rho in [0.0, 1e-6, 1.0] {
                         let v = [
                             sinr_bob_residual(&l, rho),

@@ -38,27 +38,9 @@ fn rician_coefficient(rng: &mut impl Rng, k: f64) -> Complex64 {
 
 fn links() -> [SlotLink; 3] {
     [
-        SlotLink {
-            pa: 1e-3,
-            pb: 5e-4,
-            alpha: 0.6,
-            h_ab: 1e4,
-            h_ae: 2e3,
-        },
-        SlotLink {
-            pa: 4e-3,
-            pb: 1e-4,
-            alpha: 0.3,
-            h_ab: 1e6,
-            h_ae: 1e7,
-        },
-        SlotLink {
-            pa: 1.0,
-            pb: 1.0,
-            alpha: 0.9,
-            h_ab: 1e2,
-            h_ae: 1e-1,
-        },
+        SlotLink::new(1e-3, 5e-4, 0.6, 1e4, 2e3).unwrap(),
+        SlotLink::new(4e-3, 1e-4, 0.3, 1e6, 1e7).unwrap(),
+        SlotLink::new(1.0, 1.0, 0.9, 1e2, 1e-1).unwrap(),
     ]
 }
 
@@ -102,18 +84,18 @@ fn block_constants_are_the_lmmse_sinr_of_the_signal_model() {
     for i in 0..20_000 {
         let l = links()[i % 3];
         let k = [0.0, db(6.0), db(15.0)][i % 3];
-        let g2 = l.pb * l.h_ab;
+        let g2 = l.pb() * l.h_ab();
         let (h1, h3) = (
             rician_coefficient(&mut rng, k),
             rician_coefficient(&mut rng, k),
         );
         let kz = h1 * g2.sqrt();
-        let he = h3 * (l.pa * l.h_ae).sqrt();
-        let fwd = (1.0 - l.alpha).sqrt() / (g2 + 1.0).sqrt();
+        let he = h3 * (l.pa() * l.h_ae()).sqrt();
+        let fwd = (1.0 - l.alpha()).sqrt() / (g2 + 1.0).sqrt();
         let mean_g: f64 = 0.3;
-        let v1 = cn(&mut rng) * (l.pb * mean_g).sqrt();
+        let v1 = cn(&mut rng) * (l.pb() * mean_g).sqrt();
         let explicit = lmmse_sinr_explicit(
-            he * l.alpha.sqrt(),
+            he * l.alpha().sqrt(),
             he * fwd * kz,
             1.0 + (he * fwd).norm_sqr(),
             v1,
@@ -179,7 +161,7 @@ fn quadrature_matches_brute_force_draws() {
                     let x1 = rician_coefficient(&mut rng, rule.k()).norm_sqr();
                     let x3 = rician_coefficient(&mut rng, rule.k()).norm_sqr();
                     let e: f64 = rng.sample(Exp1);
-                    let u = l.pb * mean_g * e;
+                    let u = l.pb() * mean_g * e;
                     let y = JointEve::with_fading(&l, mean_g, x1, x3).sinr(u).ln_1p() / 2f64.ln();
                     s1 += y;
                     s2 += y * y;
@@ -237,13 +219,7 @@ fn corners_of_the_box_give_finite_numbers() {
                     for a in [0.0, 1.0] {
                         for &mu in &gains {
                             let pb = g2 / g1.max(1e-12);
-                            let l = SlotLink {
-                                pa: 1.0,
-                                pb,
-                                alpha: a,
-                                h_ab: g1,
-                                h_ae: g3,
-                            };
+                            let l = SlotLink::new(1.0, pb, a, g1, g3).unwrap();
                             let mean_g = if pb > 0.0 { mu / pb } else { 0.0 };
                             let r = ergodic_joint_eve_rate(&rule, &l, mean_g);
                             let s = ergodic_joint_eve_sinr(&rule, &l, mean_g);

@@ -43,8 +43,8 @@ fn rician_coefficient(rng: &mut impl Rng, k: f64) -> Complex64 {
 
 /// One coherence block of the pinned model and its normalised gains (x1, x2, x3).
 fn draw_block(rng: &mut impl Rng, k: f64, l: &SlotLink) -> (Block, [f64; 3]) {
-    let g2 = l.pb * l.h_ab;
-    let a = l.alpha;
+    let g2 = l.pb() * l.h_ab();
+    let a = l.alpha();
     let (h1, h2, h3) = (
         rician_coefficient(rng, k),
         rician_coefficient(rng, k),
@@ -54,8 +54,8 @@ fn draw_block(rng: &mut impl Rng, k: f64, l: &SlotLink) -> (Block, [f64; 3]) {
         kz: h1 * g2.sqrt(),
         sa: a.sqrt(),
         fwd: (1.0 - a).sqrt() / (g2 + 1.0).sqrt(),
-        hb: h2 * (l.pa * l.h_ab).sqrt(),
-        he: h3 * (l.pa * l.h_ae).sqrt(),
+        hb: h2 * (l.pa() * l.h_ab()).sqrt(),
+        he: h3 * (l.pa() * l.h_ae()).sqrt(),
         v1: Complex64::new(0.0, 0.0),
     };
     (b, [h1.norm_sqr(), h2.norm_sqr(), h3.norm_sqr()])
@@ -64,13 +64,7 @@ fn draw_block(rng: &mut impl Rng, k: f64, l: &SlotLink) -> (Block, [f64; 3]) {
 fn random_link(rng: &mut impl Rng) -> SlotLink {
     let mut lu = |lo: f64, hi: f64| 10f64.powf(lo + (hi - lo) * rng.random::<f64>());
     let (h_ab, h_ae) = (lu(-12.0, 15.0), lu(-12.0, 15.0));
-    SlotLink {
-        pa: 1.0,
-        pb: lu(-27.0, 0.0),
-        alpha: rng.random(),
-        h_ab,
-        h_ae,
-    }
+    SlotLink::new(1.0, lu(-27.0, 0.0), rng.random(), h_ab, h_ae).unwrap()
 }
 
 #[test]
@@ -108,20 +102,8 @@ fn bernstein_half_width(n: f64, p: f64, delta: f64) -> f64 {
 #[test]
 fn fraction_of_blocks_in_outage_matches_the_analytic_probability() {
     let links = [
-        SlotLink {
-            pa: 1e-3,
-            pb: 2e-3,
-            alpha: 0.6,
-            h_ab: 1e4,
-            h_ae: 2e3,
-        },
-        SlotLink {
-            pa: 4e-3,
-            pb: 1e-4,
-            alpha: 0.3,
-            h_ab: 1e6,
-            h_ae: 1e6,
-        },
+        SlotLink::new(1e-3, 2e-3, 0.6, 1e4, 2e3).unwrap(),
+        SlotLink::new(4e-3, 1e-4, 0.3, 1e6, 1e6).unwrap(),
     ];
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(102);
     let n = 100_000;
@@ -191,27 +173,9 @@ fn los_outage_is_the_indicator_of_the_closed_forms() {
 #[test]
 fn fast_outage_agrees_with_the_reference_route_on_the_fine_rule() {
     let mut cases: Vec<(f64, f64, SlotLink, f64)> = vec![];
-    let l_a = SlotLink {
-        pa: 4e-3,
-        pb: 1e-4,
-        alpha: 0.3,
-        h_ab: 1e6,
-        h_ae: 1e7,
-    };
-    let l_b = SlotLink {
-        pa: 1e-3,
-        pb: 2e-3,
-        alpha: 0.6,
-        h_ab: 1e4,
-        h_ae: 2e3,
-    };
-    let bench = SlotLink {
-        pa: 1e-3,
-        pb: 1e-3,
-        alpha: 0.5,
-        h_ab: 1e4,
-        h_ae: 5e3,
-    };
+    let l_a = SlotLink::new(4e-3, 1e-4, 0.3, 1e6, 1e7).unwrap();
+    let l_b = SlotLink::new(1e-3, 2e-3, 0.6, 1e4, 2e3).unwrap();
+    let bench = SlotLink::new(1e-3, 1e-3, 0.5, 1e4, 5e3).unwrap();
     cases.extend([
         (-20.0, 1e-2, l_a, 1.75),
         (6.0, 0.0, l_b, 0.5),
@@ -228,9 +192,10 @@ fn fast_outage_agrees_with_the_reference_route_on_the_fine_rule() {
     for i in 0..24 {
         let mut l = random_link(&mut rng);
         if i % 2 == 0 {
-            l.h_ab = corner[rng.random_range(0..5)];
-            l.pb = corner[rng.random_range(0..5)] / l.h_ab;
-            l.h_ae = corner[rng.random_range(0..5)];
+            let h_ab = corner[rng.random_range(0..5)];
+            let pb = corner[rng.random_range(0..5)] / h_ab;
+            let h_ae = corner[rng.random_range(0..5)];
+            l = SlotLink::new(l.pa(), pb, l.alpha(), h_ab, h_ae).unwrap();
         }
         let kdb = [-20.0, 0.0, 6.0, 15.0, 30.0, 60.0][i % 6];
         let rho = [0.0, 1e-3, 1.0][i % 3];
@@ -311,13 +276,7 @@ fn corners_of_the_box_give_finite_outages() {
                     }
                     for kdb in [-20.0, 60.0, f64::INFINITY] {
                         let rule = RicianRule::from_db(kdb).unwrap();
-                        let l = SlotLink {
-                            pa: 1.0,
-                            pb: g2 / g1.max(1e-12),
-                            alpha: a,
-                            h_ab: g1,
-                            h_ae: g3,
-                        };
+                        let l = SlotLink::new(1.0, g2 / g1.max(1e-12), a, g1, g3).unwrap();
                         for rho in [0.0, 1.0] {
                             for target in [0.0, 1.0, 25.0] {
                                 let p = slot_outage_analytic(&rule, &l, rho, target);

@@ -92,13 +92,7 @@ fn rule_reproduces_the_moments_and_the_rayleigh_cdf() {
 fn random_link(rng: &mut impl Rng) -> SlotLink {
     let mut lu = |lo: f64, hi: f64| 10f64.powf(lo + (hi - lo) * rng.random::<f64>());
     let (h_ab, h_ae) = (lu(-12.0, 15.0), lu(-12.0, 15.0));
-    SlotLink {
-        pa: 1.0,
-        pb: lu(-27.0, 0.0),
-        alpha: rng.random(),
-        h_ab,
-        h_ae,
-    }
+    SlotLink::new(1.0, lu(-27.0, 0.0), rng.random(), h_ab, h_ae).unwrap()
 }
 
 #[test]
@@ -152,15 +146,11 @@ fn default_rule_agrees_with_a_much_finer_rule_over_the_box() {
             let mut l = random_link(&mut rng);
             if case < 20 {
                 // Corners: every gain at an end or an interior decade of the box.
-                l = SlotLink {
-                    pa: 1.0,
-                    pb: 1.0,
-                    alpha: [0.02, 0.5, 0.98, 1.0][case % 4],
-                    ..l
-                };
-                l.h_ab = gains[rng.random_range(0..5)];
-                l.pb = gains[rng.random_range(0..5)] / l.h_ab;
-                l.h_ae = gains[rng.random_range(0..5)];
+                let alpha = [0.02, 0.5, 0.98, 1.0][case % 4];
+                let h_ab = gains[rng.random_range(0..5)];
+                let pb = gains[rng.random_range(0..5)] / h_ab;
+                let h_ae = gains[rng.random_range(0..5)];
+                l = SlotLink::new(1.0, pb, alpha, h_ab, h_ae).unwrap();
             }
             let rho = [0.0, 1e-3, 1.0][case % 3];
             let (a, b) = (ergodic_rates(&def, &l, rho), ergodic_rates(&fine, &l, rho));
@@ -196,27 +186,9 @@ fn z_score(sum: f64, sum_sq: f64, n: f64, mean: f64) -> f64 {
 #[test]
 fn quadrature_matches_brute_force_channel_draws() {
     let links = [
-        SlotLink {
-            pa: 1e-3,
-            pb: 2e-3,
-            alpha: 0.6,
-            h_ab: 1e4,
-            h_ae: 2e3,
-        },
-        SlotLink {
-            pa: 4e-3,
-            pb: 1e-4,
-            alpha: 0.3,
-            h_ab: 1e6,
-            h_ae: 1e7,
-        },
-        SlotLink {
-            pa: 1.0,
-            pb: 1.0,
-            alpha: 0.9,
-            h_ab: 1e2,
-            h_ae: 1e-1,
-        },
+        SlotLink::new(1e-3, 2e-3, 0.6, 1e4, 2e3).unwrap(),
+        SlotLink::new(4e-3, 1e-4, 0.3, 1e6, 1e7).unwrap(),
+        SlotLink::new(1.0, 1.0, 0.9, 1e2, 1e-1).unwrap(),
     ];
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(20261214);
     let n = 200_000;
@@ -263,20 +235,8 @@ fn quadrature_matches_brute_force_channel_draws() {
 #[test]
 fn outage_agrees_with_a_much_finer_rule() {
     let links = [
-        SlotLink {
-            pa: 4e-3,
-            pb: 1e-4,
-            alpha: 0.3,
-            h_ab: 1e6,
-            h_ae: 1e7,
-        },
-        SlotLink {
-            pa: 1e-3,
-            pb: 2e-3,
-            alpha: 0.6,
-            h_ab: 1e4,
-            h_ae: 2e3,
-        },
+        SlotLink::new(4e-3, 1e-4, 0.3, 1e6, 1e7).unwrap(),
+        SlotLink::new(1e-3, 2e-3, 0.6, 1e4, 2e3).unwrap(),
     ];
     let mut worst: f64 = 0.0;
     for (kdb, rho, li, target) in [
@@ -313,13 +273,7 @@ fn corners_of_the_box_give_finite_numbers() {
                 for (m, &g3) in gains.iter().enumerate() {
                     for a in [0.0, 1.0] {
                         for rho in [0.0, 1.0] {
-                            let l = SlotLink {
-                                pa: 1.0,
-                                pb: g2 / g1.max(1e-12),
-                                alpha: a,
-                                h_ab: g1,
-                                h_ae: g3,
-                            };
+                            let l = SlotLink::new(1.0, g2 / g1.max(1e-12), a, g1, g3).unwrap();
                             let e = ergodic_rates(&rule, &l, rho);
                             let r = ergodic_secrecy_rate(&rule, &l, rho);
                             assert!(
@@ -344,13 +298,7 @@ fn corners_of_the_box_give_finite_numbers() {
     }
     assert!(n_outage > 0);
     // No Bob signal and no Eve signal: gamma_B = gamma_E = 0, never an outage at R_s = 0.
-    let l = SlotLink {
-        pa: 0.0,
-        pb: 1.0,
-        alpha: 0.5,
-        h_ab: 1.0,
-        h_ae: 1.0,
-    };
+    let l = SlotLink::new(0.0, 1.0, 0.5, 1.0, 1.0).unwrap();
     assert_eq!(
         secrecy_outage(&RicianRule::from_db(0.0).unwrap(), &l, 0.0, 0.0),
         0.0
@@ -369,7 +317,13 @@ fn huge_k_factors_are_the_los_point_mass() {
     use uavsec::model::rician::{RicianRule, ergodic_secrecy_rate};
     let sys = uavsec::scenario::Scenario::paper().system().unwrap();
     let traj = uavsec::model::baseline_trajectory(&sys);
-    let sched = uavsec::model::Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, 0.6);
+    let sched = uavsec::model::Schedule::try_constant(
+        &traj,
+        sys.budget().pa_bar(),
+        sys.budget().pb_bar(),
+        0.6,
+    )
+    .unwrap();
     let los = RicianRule::new(f64::INFINITY).unwrap();
     for k_db in [330.0, 400.0, 1000.0, 1e300] {
         let rule = RicianRule::from_db(k_db).unwrap();

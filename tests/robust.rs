@@ -25,7 +25,7 @@ fn system(duration: f64) -> System {
 /// True worst-case per-slot objective (nats) and its scale, by placing Eve at
 /// the disk's nearest point to the UAV (not through `worst_case_eve_gain`).
 fn true_worst_slot(sys: &System, w: Point, p: (f64, f64, f64), r: f64) -> (f64, f64) {
-    let e = worst_case_eve_position(w, sys.eve, r);
+    let e = worst_case_eve_position(w, sys.eve(), r);
     let link = link_with_eve_at(sys, w, p.0, p.1, p.2, e);
     let bob = link.one_plus_sinr_bob().ln();
     let eve = link.one_plus_sinr_eve().ln();
@@ -50,9 +50,9 @@ fn worst_case_surrogate_is_a_tight_global_lower_bound() {
         let w0 = match i % 5 {
             0 => {
                 let phi: f64 = rng.random_range(0.0..std::f64::consts::TAU);
-                [sys.eve[0] + r * phi.cos(), sys.eve[1] + r * phi.sin()]
+                [sys.eve()[0] + r * phi.cos(), sys.eve()[1] + r * phi.sin()]
             }
-            1 => [sys.eve[0] + 0.3 * r, sys.eve[1]],
+            1 => [sys.eve()[0] + 0.3 * r, sys.eve()[1]],
             _ => pt(&mut rng),
         };
         let w = if i % 3 == 0 {

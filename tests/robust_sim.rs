@@ -41,7 +41,7 @@ fn config(imp: Impairments) -> SimConfig {
 fn empirical_asr_is_above_the_worst_case_on_and_inside_the_disk() {
     let (sys, sched) = rjtdora();
     let wc = worst_case_asr(&sched, &sys, R);
-    let e = sys.eve;
+    let e = sys.eve();
     let s = R / 2f64.sqrt();
     // The centre, four points on the circle, two on the diagonal circle, two inside.
     let points = [

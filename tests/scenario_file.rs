@@ -20,16 +20,19 @@ fn built_in_equals_paper_file() {
 #[test]
 fn table_one_in_si_units() {
     let sys = Scenario::paper().system().unwrap();
-    assert_eq!(sys.height, 100.0);
-    assert_eq!((sys.bob, sys.eve), ([0.0, 0.0], [100.0, 0.0]));
-    assert_eq!((sys.start, sys.end), ([50.0, 200.0], [50.0, -200.0]));
-    assert!((sys.gamma0 - 1e8).abs() < 1e-6);
-    assert!((sys.p_ave - 1e-3).abs() < 1e-18);
-    assert!((sys.budget.pa_bar - 0.5e-3).abs() < 1e-18);
-    assert!((sys.budget.pb_bar - 0.5e-3).abs() < 1e-18);
-    assert!((sys.budget.pa_hat - 4e-3).abs() < 1e-18);
-    assert!((sys.budget.pb_hat - 4e-3).abs() < 1e-18);
-    assert_eq!((sys.speed, sys.slots, sys.duration), (4.0, 100, 120.0));
+    assert_eq!(sys.height(), 100.0);
+    assert_eq!((sys.bob(), sys.eve()), ([0.0, 0.0], [100.0, 0.0]));
+    assert_eq!((sys.start(), sys.end()), ([50.0, 200.0], [50.0, -200.0]));
+    assert!((sys.gamma0() - 1e8).abs() < 1e-6);
+    assert!((sys.p_ave() - 1e-3).abs() < 1e-18);
+    assert!((sys.budget().pa_bar() - 0.5e-3).abs() < 1e-18);
+    assert!((sys.budget().pb_bar() - 0.5e-3).abs() < 1e-18);
+    assert!((sys.budget().pa_hat() - 4e-3).abs() < 1e-18);
+    assert!((sys.budget().pb_hat() - 4e-3).abs() < 1e-18);
+    assert_eq!(
+        (sys.speed(), sys.slots(), sys.duration()),
+        (4.0, 100, 120.0)
+    );
     assert!((sys.max_step() - 4.8).abs() < 1e-12);
 }
 

@@ -89,13 +89,7 @@ fn exp_e1_limits_never_panic() {
         assert!((f * x - 1.0).abs() < 1e-9, "{x}: {f}");
     }
     // The joint Eve's averages stay finite as mu -> oo and match the limit.
-    let link = SlotLink {
-        pa: 1e-3,
-        pb: 1e-3,
-        alpha: 0.5,
-        h_ab: 1e4,
-        h_ae: 1e4,
-    };
+    let link = SlotLink::new(1e-3, 1e-3, 0.5, 1e4, 1e4).unwrap();
     let mut je = JointEve::new(&link, 1.0);
     je.mu = f64::INFINITY;
     let (r_inf, s_inf) = (je.ergodic_rate(), je.ergodic_sinr());

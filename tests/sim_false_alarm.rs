@@ -76,10 +76,11 @@ fn near_silent_slots_keep_the_false_alarm_rate() {
     // Pa so small that gamma x (symbols per batch) ~ 1e-6: the batch estimates are
     // pure noise, skewed like Exp(1) - 1. Same bound as above.
     let sys = paper_system();
-    let mut s = truncate(&anera(&sys), 40);
-    for p in s.pa.iter_mut() {
+    let (x, y, mut pa, pb, alpha) = truncate(&anera(&sys), 40).into_parts();
+    for p in pa.iter_mut() {
         *p = 1e-13;
     }
+    let s = Schedule::new(x, y, pa, pb, alpha).unwrap();
     let (fails, z4) = false_alarms(&s, 1000, 0.05, 400);
     println!("near-silent: {fails} of 400 runs failed at alpha = 0.05; {z4} |z| > 4 of 32000");
     assert!((fails as f64) <= binomial_upper(400, 0.05), "{fails}");

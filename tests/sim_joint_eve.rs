@@ -14,7 +14,7 @@ use uavsec::sim::{EveMode, simulate_schedule};
 /// h^H R^{-1} h from the explicit mixing of (z, nu_a, nu_e1, nu_e2) into (y1, y2).
 /// `p1`, `p2`: the LoS phases of Alice-Eve and Alice-Bob.
 fn brute_force(l: &SlotLink, g: Complex64, p1: f64, p2: f64) -> f64 {
-    let (pa, pb, a, h_ab, h_ae) = (l.pa, l.pb, l.alpha, l.h_ab, l.h_ae);
+    let (pa, pb, a, h_ab, h_ae) = (l.pa(), l.pb(), l.alpha(), l.h_ab(), l.h_ae());
     let he = Complex64::from_polar((pa * h_ae).sqrt(), p1);
     let kz = Complex64::from_polar((pb * h_ab).sqrt(), p2);
     let fwd = (1.0 - a).sqrt() / (pb * h_ab + 1.0).sqrt();
@@ -47,25 +47,8 @@ fn closed_form_matches_brute_force_lmmse() {
         let h_ae = 10f64.powf(rng.random_range(2.0..5.0));
         let g = Complex64::new(rng.random_range(-3.0..3.0), rng.random_range(-3.0..3.0));
         let (p1, p2) = (rng.random_range(-3.0..3.0), rng.random_range(-3.0..3.0));
-        let bf = brute_force(
-            &SlotLink {
-                pa,
-                pb,
-                alpha: a,
-                h_ab,
-                h_ae,
-            },
-            g,
-            p1,
-            p2,
-        );
-        let link = SlotLink {
-            pa,
-            pb,
-            alpha: a,
-            h_ab,
-            h_ae,
-        };
+        let bf = brute_force(&SlotLink::new(pa, pb, a, h_ab, h_ae).unwrap(), g, p1, p2);
+        let link = SlotLink::new(pa, pb, a, h_ab, h_ae).unwrap();
         let je = JointEve::new(&link, 1.0);
         let cf = je.sinr(pb * g.norm_sqr());
         assert!(
@@ -113,13 +96,14 @@ fn ergodic_averages_match_quadrature() {
     }
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
     for _ in 0..50 {
-        let link = SlotLink {
-            pa: rng.random_range(1e-4..2e-3),
-            pb: rng.random_range(1e-4..2e-3),
-            alpha: rng.random_range(0.0..1.0),
-            h_ab: 10f64.powf(rng.random_range(3.0..4.5)),
-            h_ae: 10f64.powf(rng.random_range(3.0..4.5)),
-        };
+        let link = SlotLink::new(
+            rng.random_range(1e-4..2e-3),
+            rng.random_range(1e-4..2e-3),
+            rng.random_range(0.0..1.0),
+            10f64.powf(rng.random_range(3.0..4.5)),
+            10f64.powf(rng.random_range(3.0..4.5)),
+        )
+        .unwrap();
         let je = JointEve::new(&link, 10f64.powf(rng.random_range(-3.0..4.0)));
         let qr = expect_exp(je.mu, |u| je.sinr(u).ln_1p() / std::f64::consts::LN_2);
         let qs = expect_exp(je.mu, |u| je.sinr(u));
@@ -138,14 +122,15 @@ fn ergodic_averages_match_quadrature() {
 fn sampled_anera(sys: &uavsec::model::System) -> Schedule {
     let s = anera(sys);
     let idx: Vec<usize> = (0..s.len()).step_by(5).collect();
-    let pick = |v: &Vec<f64>| idx.iter().map(|&k| v[k]).collect();
-    Schedule {
-        x: pick(&s.x),
-        y: pick(&s.y),
-        pa: pick(&s.pa),
-        pb: pick(&s.pb),
-        alpha: pick(&s.alpha),
-    }
+    let pick = |v: &[f64]| idx.iter().map(|&k| v[k]).collect();
+    Schedule::new(
+        pick(s.x()),
+        pick(s.y()),
+        pick(s.pa()),
+        pick(s.pb()),
+        pick(s.alpha()),
+    )
+    .unwrap()
 }
 
 fn check_joint(eta: f64, g2g_scale: f64) {

@@ -35,7 +35,7 @@ fn eve_power() -> CustomMetric {
         name: "test_eve_power",
         unit: "1",
         meaning: "E|y_e2|^2",
-        analytic: Some(|l: &SlotLink| l.pa * l.h_ae + 1.0),
+        analytic: Some(|l: &SlotLink| l.pa() * l.h_ae() + 1.0),
         monitor: || Box::new(EvePower { sum: 0.0, n: 0 }),
     }
 }

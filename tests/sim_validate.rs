@@ -2,7 +2,7 @@
 
 mod common;
 use common::*;
-use uavsec::model::SlotLink;
+use uavsec::model::{Schedule, SlotLink};
 use uavsec::sim::{ClosedForms, Criteria, EveMode, validate_closed_forms, validate_report};
 
 fn gamma_e_perturbed(l: &SlotLink) -> f64 {
@@ -74,9 +74,10 @@ fn varied_schedule_passes_and_perturbed_forms_fail() {
 #[test]
 fn zero_power_slot_has_zero_sinr_and_no_nan() {
     let sys = paper_system();
-    let mut s = truncate(&anera(&sys), 4);
-    s.pa[1] = 0.0;
-    s.alpha[2] = 0.0;
+    let (x, y, mut pa, pb, mut alpha) = truncate(&anera(&sys), 4).into_parts();
+    pa[1] = 0.0;
+    alpha[2] = 0.0;
+    let s = Schedule::new(x, y, pa, pb, alpha).unwrap();
     let rep = uavsec::sim::simulate_schedule(&sys, &s, &config(20_000), None).unwrap();
     // serde_json writes NaN as null: the only nulls allowed are the BER / MI
     // fields, which are None for Gaussian symbols, and the fading-only columns.
@@ -112,8 +113,9 @@ fn silent_slot_with_a_nonzero_closed_form_fails_exactly() {
         l.sinr_bob() + 1e-9
     }
     let sys = paper_system();
-    let mut s = truncate(&anera(&sys), 4);
-    s.pa[1] = 0.0;
+    let (x, y, mut pa, pb, alpha) = truncate(&anera(&sys), 4).into_parts();
+    pa[1] = 0.0;
+    let s = Schedule::new(x, y, pa, pb, alpha).unwrap();
     let mut cfg = config(3000);
     cfg.eve = EveMode::Baseline;
     let rep = uavsec::sim::simulate_schedule(&sys, &s, &cfg, None).unwrap();

@@ -44,8 +44,9 @@ fn asrs(pt: Point, epsilon: Option<f64>) -> [f64; 6] {
         assert!(sol.stop.is_converged(), "{s} {pt:?}: {}", sol.stop.label());
         out[i] = sol.asr;
     }
-    let mut lam = sys.clone();
-    lam.p_ave = pt.lambda * sys.p_ave;
+    let mut lam = sys.spec();
+    lam.p_ave = pt.lambda * sys.p_ave();
+    let lam = System::new(lam).unwrap();
     out[5] = solve_scheme(&lam, Scheme::Tdpc, set).asr;
     out
 }

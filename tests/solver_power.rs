@@ -8,7 +8,7 @@ use clarabel::solver::{
 };
 use rand::prelude::*;
 use rand_xoshiro::Xoshiro256PlusPlus;
-use uavsec::model::{Schedule, SlotLink, System, baseline_trajectory};
+use uavsec::model::{Budget, Schedule, SlotLink, System, baseline_trajectory};
 use uavsec::scenario::Scenario;
 use uavsec::solver::power_alice::{
     alice_power_coefficients, alice_power_surrogate, eve_term_slope, optimize_alice_power,
@@ -21,29 +21,38 @@ fn system(t: f64) -> System {
     s.system().unwrap()
 }
 
+/// `sys` with the average powers Pa_bar, Pb_bar (W) replaced.
+fn with_averages(sys: &System, pa_bar: f64, pb_bar: f64) -> System {
+    let b = sys.budget();
+    let mut spec = sys.spec();
+    spec.budget = Budget::new(pa_bar, b.pa_hat(), pb_bar, b.pb_hat()).unwrap();
+    System::new(spec).unwrap()
+}
+
 /// A schedule on the baseline with random powers and splits inside the box.
 fn random_schedule(sys: &System, rng: &mut impl Rng) -> Schedule {
     let traj = baseline_trajectory(sys);
-    let mut s = Schedule::constant(&traj, 0.0, 0.0, 0.5);
-    let b = sys.budget;
-    for n in 0..s.len() {
-        s.pa[n] = rng.random::<f64>() * b.pa_hat;
-        s.pb[n] = rng.random::<f64>() * b.pb_hat;
+    let s = Schedule::try_constant(&traj, 0.0, 0.0, 0.5).unwrap();
+    let b = sys.budget();
+    let (x, y, mut pa, mut pb, mut alpha) = s.into_parts();
+    for n in 0..x.len() {
+        pa[n] = rng.random::<f64>() * b.pa_hat();
+        pb[n] = rng.random::<f64>() * b.pb_hat();
         // One slot in five without AN (alpha = 1: the linear KKT branch).
-        s.alpha[n] = if n % 5 == 0 {
+        alpha[n] = if n % 5 == 0 {
             1.0
         } else {
             rng.random_range(0.05..0.95)
         };
     }
-    s
+    Schedule::new(x, y, pa, pb, alpha).unwrap()
 }
 
 /// (P2) as a conic program: max sum_n ln((A + B x)/(A + D x)) - A_n x over the box and C5,
 /// with x = Pa_hat * xi, (A + Bx)/(A + Dx) = B/D - A (B - D) / (D (A + D x)).
 fn p2_by_clarabel(sys: &System, s: &Schedule) -> (Vec<f64>, SolverStatus) {
     let n = s.len();
-    let hat = sys.budget.pa_hat;
+    let hat = sys.budget().pa_hat();
     // Variables: xi (n), t (n), q (n).
     let (xi, t, q) = (|k: usize| k, |k: usize| n + k, |k: usize| 2 * n + k);
     let mut obj = vec![0.0; 3 * n];
@@ -72,15 +81,15 @@ fn p2_by_clarabel(sys: &System, s: &Schedule) -> (Vec<f64>, SolverStatus) {
     for k in 0..n {
         put(row, xi(k), 1.0, &mut ri, &mut ci, &mut vi);
     }
-    b.push(n as f64 * sys.budget.pa_bar / hat);
+    b.push(n as f64 * sys.budget().pa_bar() / hat);
     row += 1;
     cones.push(NonnegativeConeT(2 * n + 1));
     for k in 0..n {
         let l = s.link(sys, k);
-        let [a, bb, d] = alice_power_coefficients(l.pb, l.alpha, l.h_ab);
+        let [a, bb, d] = alice_power_coefficients(l.pb(), l.alpha(), l.h_ab());
         let (bb, d) = (bb * hat, d * hat);
         obj[t(k)] = -1.0;
-        obj[xi(k)] = eve_term_slope(l.pa, l.alpha, l.h_ae) * hat;
+        obj[xi(k)] = eve_term_slope(l.pa(), l.alpha(), l.h_ae()) * hat;
         // SOC: (q + A + D xi, 2, q - A - D xi), i.e. q (A + D xi) >= 1.
         put(row, q(k), -1.0, &mut ri, &mut ci, &mut vi);
         put(row, xi(k), -d, &mut ri, &mut ci, &mut vi);
@@ -123,7 +132,7 @@ fn p2_by_clarabel(sys: &System, s: &Schedule) -> (Vec<f64>, SolverStatus) {
 
 fn p2_objective(sys: &System, s: &Schedule, pa: &[f64]) -> f64 {
     (0..s.len())
-        .map(|k| alice_power_surrogate(&s.link(sys, k), s.pa[k], pa[k]))
+        .map(|k| alice_power_surrogate(&s.link(sys, k), s.pa()[k], pa[k]))
         .sum()
 }
 
@@ -153,12 +162,12 @@ fn alice_power_matches_clarabel() {
                 (fo - fc).abs() <= 1e-6 * fc.abs().max(1.0),
                 "ours {fo} clarabel {fc}"
             );
-            let hat = sys.budget.pa_hat;
+            let hat = sys.budget().pa_hat();
             for (k, (o, c)) in ours.power.iter().zip(&cl).enumerate() {
                 assert!((o - c).abs() < 1e-4 * hat, "slot {k}: {o} vs {c}");
             }
             let mean = ours.power.iter().sum::<f64>() / s.len() as f64;
-            assert!(mean <= sys.budget.pa_bar * (1.0 + 1e-12));
+            assert!(mean <= sys.budget().pa_bar() * (1.0 + 1e-12));
         }
     }
 }
@@ -168,20 +177,21 @@ fn alice_surrogate_is_a_tight_global_lower_bound() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(22);
     for _ in 0..5000 {
         let h = |r: &mut Xoshiro256PlusPlus| 1e8 / (1e4 + r.random::<f64>() * 2e5);
-        let link = SlotLink {
-            pa: 0.0,
-            pb: rng.random::<f64>() * 4e-3,
-            alpha: if rng.random::<f64>() < 0.1 {
+        let link = SlotLink::new(
+            0.0,
+            rng.random::<f64>() * 4e-3,
+            if rng.random::<f64>() < 0.1 {
                 1.0
             } else {
                 rng.random()
             },
-            h_ab: h(&mut rng),
-            h_ae: h(&mut rng),
-        };
+            h(&mut rng),
+            h(&mut rng),
+        )
+        .unwrap();
         let (pa0, pa) = (rng.random::<f64>() * 4e-3, rng.random::<f64>() * 4e-3);
         let truth = |p: f64| {
-            let l = SlotLink { pa: p, ..link };
+            let l = SlotLink::new(p, link.pb(), link.alpha(), link.h_ab(), link.h_ae()).unwrap();
             l.one_plus_sinr_bob().ln() - l.one_plus_sinr_eve().ln()
         };
         let sur = alice_power_surrogate(&link, pa0, pa);
@@ -201,19 +211,19 @@ fn bob_power_satisfies_kkt() {
         for _ in 0..3 {
             let s = random_schedule(&sys, &mut rng);
             let alloc = optimize_bob_power(&sys, &s).expect("multiplier bracketed");
-            let (mu, hat) = (alloc.multiplier, sys.budget.pb_hat);
+            let (mu, hat) = (alloc.multiplier, sys.budget().pb_hat());
             let n = s.len();
             let mean = alloc.power.iter().sum::<f64>() / n as f64;
-            assert!(mean <= sys.budget.pb_bar * (1.0 + 1e-12));
+            assert!(mean <= sys.budget().pb_bar() * (1.0 + 1e-12));
             if mu > 0.0 {
                 assert!(
-                    (mean - sys.budget.pb_bar).abs() <= 1e-9 * sys.budget.pb_bar,
+                    (mean - sys.budget().pb_bar()).abs() <= 1e-9 * sys.budget().pb_bar(),
                     "C7 not tight with mu > 0"
                 );
             }
             for k in 0..n {
                 let l = s.link(&sys, k);
-                let c = bob_power_coefficients(l.pa, l.alpha, l.h_ab);
+                let c = bob_power_coefficients(l.pa(), l.alpha(), l.h_ab());
                 let x = alloc.power[k];
                 let g = bob_marginal_rate(c, x);
                 assert!((0.0..=hat).contains(&x));
@@ -238,8 +248,9 @@ fn bob_power_satisfies_kkt() {
             let rate = |pb: &[f64]| -> f64 {
                 (0..n)
                     .map(|k| {
-                        let mut l = s.link(&sys, k);
-                        l.pb = pb[k];
+                        let l = s.link(&sys, k);
+                        let l =
+                            SlotLink::new(l.pa(), pb[k], l.alpha(), l.h_ab(), l.h_ae()).unwrap();
                         l.one_plus_sinr_bob().ln()
                     })
                     .sum()
@@ -261,25 +272,34 @@ fn bob_power_satisfies_kkt() {
 fn degenerate_budgets_and_splits() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(24);
     let mut sys = system(120.0);
-    let mut s = random_schedule(&sys, &mut rng);
+    let (x, y, pa0, pb0, mut alpha) = random_schedule(&sys, &mut rng).into_parts();
     // alpha = 0 in a slot: Alice's power buys nothing there, so P2 gives it none.
-    s.alpha[3] = 0.0;
-    s.alpha[50] = 0.0;
+    alpha[3] = 0.0;
+    alpha[50] = 0.0;
+    let s = Schedule::new(
+        x.clone(),
+        y.clone(),
+        pa0.clone(),
+        pb0.clone(),
+        alpha.clone(),
+    )
+    .unwrap();
     let pa = optimize_alice_power(&sys, &s)
         .expect("multiplier bracketed")
         .power;
     assert_eq!((pa[3], pa[50]), (0.0, 0.0));
     assert!(pa.iter().all(|p| p.is_finite() && *p >= 0.0));
     // alpha in {0, 1} in a slot: Pb has no effect there (K = 0), so P3 gives it none.
-    s.alpha[7] = 1.0;
+    alpha[7] = 1.0;
+    let s = Schedule::new(x, y, pa0, pb0, alpha).unwrap();
     let pb = optimize_bob_power(&sys, &s).expect("multiplier bracketed");
     assert_eq!((pb.power[3], pb.power[7], pb.power[50]), (0.0, 0.0, 0.0));
     // No AN budget at all: every Pb is exactly 0.
-    sys.budget.pb_bar = 0.0;
+    sys = with_averages(&sys, sys.budget().pa_bar(), 0.0);
     let pb = optimize_bob_power(&sys, &s).expect("multiplier bracketed");
     assert!(pb.power.iter().all(|&p| p == 0.0));
     // No power for Alice: every Pa is exactly 0.
-    sys.budget.pa_bar = 0.0;
+    sys = with_averages(&sys, 0.0, sys.budget().pb_bar());
     assert!(
         optimize_alice_power(&sys, &s)
             .expect("multiplier bracketed")

@@ -47,11 +47,11 @@ fn all_schemes_feasible_monotone_and_ordered() {
                 sol.stop
             );
             if scheme == Scheme::Tdpc {
-                assert!(sol.schedule.alpha.iter().all(|&a| a == 1.0));
-                assert!(sol.schedule.pb.iter().all(|&p| p == 0.0));
+                assert!(sol.schedule.alpha().iter().all(|&a| a == 1.0));
+                assert!(sol.schedule.pb().iter().all(|&p| p == 0.0));
             }
             if matches!(scheme, Scheme::Anopc | Scheme::Antd | Scheme::Anera) {
-                assert!(sol.schedule.alpha.iter().all(|&a| a == sys.alpha_bar));
+                assert!(sol.schedule.alpha().iter().all(|&a| a == sys.alpha_bar()));
             }
             asr.insert(scheme, sol.asr);
         }
@@ -78,15 +78,15 @@ fn jtdora_improves_on_its_start_and_optimises_every_block() {
         sol.history[0]
     );
     let start = Scheme::Jtdora.initial_schedule(&sys);
-    assert_ne!(sol.schedule.pa, start.pa);
-    assert_ne!(sol.schedule.pb, start.pb);
-    assert_ne!(sol.schedule.alpha, start.alpha);
+    assert_ne!(sol.schedule.pa(), start.pa());
+    assert_ne!(sol.schedule.pb(), start.pb());
+    assert_ne!(sol.schedule.alpha(), start.alpha());
     assert_eq!(
         sol.stats.trajectory_failures, 0,
         "{:?}",
         sol.stats.last_failure
     );
-    assert_ne!(sol.schedule.x, start.x);
+    assert_ne!(sol.schedule.x(), start.x());
 }
 
 #[test]
@@ -146,7 +146,7 @@ fn degenerate_inputs_end_with_a_reason_not_a_panic() {
         let sol = solve_scheme(&sys, scheme, (&sc.solver).into());
         let ssys = scheme.system(&sys);
         check_constraints(&ssys, &sol.schedule, Tolerance::default()).unwrap();
-        assert!(sol.schedule.pb.iter().all(|&p| p == 0.0));
+        assert!(sol.schedule.pb().iter().all(|&p| p == 0.0));
         assert!(sol.asr.is_finite() && sol.asr >= 0.0);
     }
 }

@@ -5,8 +5,8 @@
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::{
-    Point, Schedule, SlotLink, System, Tolerance, baseline_trajectory, check_constraints, distance,
-    minimum_duration,
+    Budget, Point, Schedule, SlotLink, System, Tolerance, baseline_trajectory, check_constraints,
+    distance, minimum_duration,
 };
 use uavsec::scenario::Scenario;
 use uavsec::solver::trajectory::{
@@ -31,7 +31,7 @@ fn true_slot(sys: &System, w: Point, pa: f64, pb: f64, alpha: f64) -> (f64, f64)
 fn true_sum(sys: &System, sched: &Schedule, traj: &[Point]) -> f64 {
     traj.iter()
         .enumerate()
-        .map(|(k, &w)| true_slot(sys, w, sched.pa[k], sched.pb[k], sched.alpha[k]).0)
+        .map(|(k, &w)| true_slot(sys, w, sched.pa()[k], sched.pb()[k], sched.alpha()[k]).0)
         .sum()
 }
 
@@ -126,17 +126,16 @@ fn solve_and_check(
     pb: f64,
     alpha: f64,
 ) -> (TrajectoryStep, f64, f64) {
-    let sched = Schedule::constant(traj, pa, pb, alpha);
+    let sched = Schedule::try_constant(traj, pa, pb, alpha).unwrap();
     let step = optimize_trajectory(sys, &sched);
-    assert_eq!(step.trajectory.len(), sys.slots);
+    assert_eq!(step.trajectory.len(), sys.slots());
     assert!(
         step.trajectory
             .iter()
             .all(|w| w[0].is_finite() && w[1].is_finite())
     );
     assert!(!step.surrogate_value.is_nan());
-    let mut new = sched.clone();
-    new.set_trajectory(&step.trajectory);
+    let new = sched.with_trajectory(&step.trajectory).unwrap();
     check_constraints(sys, &new, Tolerance::default()).expect("feasible trajectory");
     let before = true_sum(sys, &sched, traj);
     let after = true_sum(sys, &sched, &step.trajectory);
@@ -184,10 +183,17 @@ fn repeated_steps_are_monotone() {
 
 #[test]
 fn other_durations_and_tdpc_inputs() {
+    /// `sys` with Alice's average power Pa_bar raised to P_ave.
+    fn with_pa_bar_p_ave(sys: &System) -> System {
+        let b = sys.budget();
+        let mut spec = sys.spec();
+        spec.budget = Budget::new(sys.p_ave(), b.pa_hat(), b.pb_bar(), b.pb_hat()).unwrap();
+        System::new(spec).unwrap()
+    }
+
     for t in [100.0, 103.0, 110.0, 140.0, 160.0] {
-        let mut sys = system(t);
         // TDPC: Alice may spend the whole average power (model.md, "Benchmarks").
-        sys.budget.pa_bar = sys.p_ave;
+        let sys = with_pa_bar_p_ave(&system(t));
         let w0 = baseline_trajectory(&sys);
         for (pa, pb, alpha) in [(0.5e-3, 0.5e-3, 0.5), (1e-3, 0.0, 1.0)] {
             let (step, before, after) = solve_and_check(&sys, &w0, pa, pb, alpha);
@@ -202,15 +208,14 @@ fn other_durations_and_tdpc_inputs() {
             );
         }
     }
-    let mut sys = system(120.0);
-    sys.budget.pa_bar = sys.p_ave;
+    let sys = with_pa_bar_p_ave(&system(120.0));
     let w0 = baseline_trajectory(&sys);
     let (step, _, _) = solve_and_check(&sys, &w0, 1e-3, 0.0, 1.0);
     assert_eq!(step.status, TrajectoryStatus::Solved);
 }
 
 fn off_line(sys: &System, w: Point) -> f64 {
-    let (a, b) = (sys.start, sys.end);
+    let (a, b) = (sys.start(), sys.end());
     let l = distance(a, b);
     ((b[0] - a[0]) * (w[1] - a[1]) - (b[1] - a[1]) * (w[0] - a[0])).abs() / l
 }
@@ -218,7 +223,7 @@ fn off_line(sys: &System, w: Point) -> f64 {
 #[test]
 fn minimum_time_stays_on_the_line() {
     let base = system(120.0);
-    let t_min = minimum_duration(base.start, base.end, base.slots, base.speed);
+    let t_min = minimum_duration(base.start(), base.end(), base.slots(), base.speed());
     assert!((t_min - 99.0099).abs() < 1e-4);
     // At T_min the feasible set is the line (up to tolerance); just above it
     // the set has an interior and a real (tiny) solve runs.
@@ -244,7 +249,7 @@ fn minimum_time_stays_on_the_line() {
 fn zero_alice_power_is_a_no_op() {
     let sys = system(120.0);
     let w0 = baseline_trajectory(&sys);
-    let sched = Schedule::constant(&w0, 0.0, 1e-3, 0.5);
+    let sched = Schedule::try_constant(&w0, 0.0, 1e-3, 0.5).unwrap();
     let step = optimize_trajectory(&sys, &sched);
     assert!(matches!(
         step.status,
@@ -254,17 +259,8 @@ fn zero_alice_power_is_a_no_op() {
     assert_eq!(step.surrogate_value, 0.0);
 }
 
-#[test]
-fn invalid_input_fails_with_w0() {
-    let sys = system(120.0);
-    let w0 = baseline_trajectory(&sys);
-    let mut sched = Schedule::constant(&w0, 1e-3, 1e-3, 0.5);
-    sched.alpha[3] = f64::NAN;
-    let step = optimize_trajectory(&sys, &sched);
-    assert!(matches!(step.status, TrajectoryStatus::Failed(_)));
-    assert_eq!(step.trajectory, w0);
-    assert!(!step.surrogate_value.is_nan());
-}
+// A NaN in the schedule cannot pass `Schedule::new`: the invalid-input case
+// of `optimize_trajectory` is a unit test in src/solver/trajectory.rs.
 
 #[test]
 fn surrogate_is_a_tight_global_lower_bound_at_high_snr() {

@@ -57,7 +57,7 @@ fn run(grid: &Grid, cached: bool, mc: Option<&SimConfig>) -> Vec<PointResult> {
 
 fn sol_bits(s: &Solution) -> Vec<u64> {
     let sc = &s.schedule;
-    [&sc.x, &sc.y, &sc.pa, &sc.pb, &sc.alpha, &s.history]
+    [sc.x(), sc.y(), sc.pa(), sc.pb(), sc.alpha(), &s.history]
         .iter()
         .flat_map(|v| v.iter().map(|x| x.to_bits()))
         .chain([s.asr, s.asr_nominal, s.asr_worst_case].map(f64::to_bits))

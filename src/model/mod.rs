@@ -19,7 +19,7 @@ pub mod units;
 pub use baseline::{BaselineShape, baseline_shape, baseline_trajectory};
 pub use eve::{EveModel, SharedEve, eve_model};
 pub use link::SlotLink;
-pub use schedule::{Constraint, Schedule, Tolerance, Violation, check_constraints};
+pub use schedule::{Constraint, Schedule, ScheduleParts, Tolerance, Violation, check_constraints};
 pub use system::{
     Budget, Point, System, SystemSpec, distance, fits_minimum_duration, minimum_duration,
 };

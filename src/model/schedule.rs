@@ -25,11 +25,24 @@ pub struct Schedule {
     pub(crate) alpha: Vec<f64>,
 }
 
+/// A schedule's per-slot fields `(x, y, pa, pb, alpha)` ([`Schedule::into_parts`]).
+pub type ScheduleParts = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// The five per-slot fields as error names, with the allowed range of each
 /// (lowest, highest, the range as a message says it), in [`Schedule::new`]'s order.
 const FIELDS: [(&str, f64, f64, &str); 5] = [
-    ("schedule.x", f64::NEG_INFINITY, f64::INFINITY, "a finite number (m)"),
-    ("schedule.y", f64::NEG_INFINITY, f64::INFINITY, "a finite number (m)"),
+    (
+        "schedule.x",
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        "a finite number (m)",
+    ),
+    (
+        "schedule.y",
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        "a finite number (m)",
+    ),
     ("schedule.pa", 0.0, f64::INFINITY, "finite and >= 0 W"),
     ("schedule.pb", 0.0, f64::INFINITY, "finite and >= 0 W"),
     ("schedule.alpha", 0.0, 1.0, "[0, 1]"),
@@ -64,20 +77,26 @@ impl Schedule {
     fn validate(&self) -> crate::Result<()> {
         let columns = self.columns();
         let lens = columns.map(<[f64]>::len);
-        if lens[0] == 0 {
-            return Err(Error::input(
-                FIELDS[0].0,
-                "has no slot; allowed: at least 1 slot",
-            ));
-        }
-        if let Some(k) = lens.iter().position(|&l| l != lens[0]) {
+        // The length most fields have; the first field of another length is named.
+        let common = lens
+            .iter()
+            .copied()
+            .max_by_key(|&l| (lens.iter().filter(|&&m| m == l).count(), usize::MAX - l))
+            .unwrap_or(0);
+        if let Some(k) = lens.iter().position(|&l| l != common) {
             return Err(Error::input(
                 FIELDS[k].0,
                 format!(
-                    "has {} slots but schedule.x has {}; allowed: all equal \
+                    "has {} slots where most fields have {common}; allowed: all equal \
                      (lengths of x, y, pa, pb, alpha: {lens:?})",
-                    lens[k], lens[0]
+                    lens[k]
                 ),
+            ));
+        }
+        if common == 0 {
+            return Err(Error::input(
+                FIELDS[0].0,
+                "has no slot; allowed: at least 1 slot",
             ));
         }
         for (column, &(field, lo, hi, allowed)) in columns.iter().zip(&FIELDS) {
@@ -101,7 +120,7 @@ impl Schedule {
     }
 
     /// The per-slot fields `(x, y, pa, pb, alpha)`, the arguments of [`Schedule::new`].
-    pub fn into_parts(self) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+    pub fn into_parts(self) -> ScheduleParts {
         (self.x, self.y, self.pa, self.pb, self.alpha)
     }
 
@@ -351,3 +370,6 @@ pub fn check_constraints(sys: &System, s: &Schedule, tol: Tolerance) -> Result<(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests;

@@ -65,7 +65,10 @@ fn point(field: &str, p: Point) -> Result<()> {
     } else {
         Err(Error::input(
             field,
-            format!("({}, {}) m is out of range; allowed: finite coordinates (m)", p[0], p[1]),
+            format!(
+                "({}, {}) m is out of range; allowed: finite coordinates (m)",
+                p[0], p[1]
+            ),
         ))
     }
 }
@@ -80,7 +83,12 @@ impl System {
     /// and the allowed range.
     pub fn new(spec: SystemSpec) -> Result<System> {
         let s = &spec;
-        check("system.height", s.height, s.height > 0.0, "finite and > 0 m")?;
+        check(
+            "system.height",
+            s.height,
+            s.height > 0.0,
+            "finite and > 0 m",
+        )?;
         point("system.bob", s.bob)?;
         point("system.eve", s.eve)?;
         point("system.start", s.start)?;
@@ -174,14 +182,24 @@ impl Budget {
     /// The checks of [`Budget::new`] (also run by [`System::new`]).
     fn check(&self) -> Result<()> {
         let nonnegative = "finite and >= 0 W";
-        check("system.budget.pa_bar", self.pa_bar, self.pa_bar >= 0.0, nonnegative)?;
+        check(
+            "system.budget.pa_bar",
+            self.pa_bar,
+            self.pa_bar >= 0.0,
+            nonnegative,
+        )?;
         check(
             "system.budget.pa_hat",
             self.pa_hat,
             self.pa_hat >= self.pa_bar,
             &format!("finite and >= system.budget.pa_bar = {} W", self.pa_bar),
         )?;
-        check("system.budget.pb_bar", self.pb_bar, self.pb_bar >= 0.0, nonnegative)?;
+        check(
+            "system.budget.pb_bar",
+            self.pb_bar,
+            self.pb_bar >= 0.0,
+            nonnegative,
+        )?;
         check(
             "system.budget.pb_hat",
             self.pb_hat,

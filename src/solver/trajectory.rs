@@ -312,3 +312,26 @@ fn solve_program(
     }
     Ok((traj, status, secs, iters))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::baseline_trajectory;
+    use crate::scenario::Scenario;
+
+    // Moved from tests/solver_trajectory.rs (assertions unchanged): a NaN
+    // cannot pass `Schedule::new`, so only the crate can build this input.
+    #[test]
+    fn invalid_input_fails_with_w0() {
+        let mut sc = Scenario::paper();
+        sc.mobility.duration_s = 120.0;
+        let sys = sc.system().expect("valid scenario");
+        let w0 = baseline_trajectory(&sys);
+        let mut sched = Schedule::constant(&w0, 1e-3, 1e-3, 0.5);
+        sched.alpha[3] = f64::NAN;
+        let step = optimize_trajectory(&sys, &sched);
+        assert!(matches!(step.status, TrajectoryStatus::Failed(_)));
+        assert_eq!(step.trajectory, w0);
+        assert!(!step.surrogate_value.is_nan());
+    }
+}

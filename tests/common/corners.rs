@@ -1,11 +1,11 @@
 //! The corners of the pinned input box, shared by the simulator's edge tests
 //! (tests/sim_edges.rs, tests/fading_edges.rs).
 
-use uavsec::model::{Budget, Schedule, System};
+use uavsec::model::{Budget, Schedule, System, SystemSpec};
 
 /// A system with the given geometry and radio constants (powers set by the schedule).
 pub fn system(height: f64, bob: [f64; 2], eve: [f64; 2], gamma0: f64, eta: f64, p: f64) -> System {
-    System {
+    System::new(SystemSpec {
         height,
         bob,
         eve,
@@ -17,25 +17,22 @@ pub fn system(height: f64, bob: [f64; 2], eve: [f64; 2], gamma0: f64, eta: f64, 
         gamma0,
         eta,
         p_ave: p,
-        budget: Budget {
-            pa_bar: p,
-            pa_hat: p,
-            pb_bar: p,
-            pb_hat: p,
-        },
+        budget: Budget::new(p, p, p, p).unwrap(),
         alpha_bar: 0.5,
-    }
+    })
+    .unwrap()
 }
 
 /// Three slots: above Bob, above Eve, at the far corner of the box.
 pub fn schedule(sys: &System, pa: f64, pb: f64, alpha: f64) -> Schedule {
-    Schedule {
-        x: vec![sys.bob[0], sys.eve[0], 1e5],
-        y: vec![sys.bob[1], sys.eve[1], -1e5],
-        pa: vec![pa; 3],
-        pb: vec![pb; 3],
-        alpha: vec![alpha; 3],
-    }
+    Schedule::new(
+        vec![sys.bob()[0], sys.eve()[0], 1e5],
+        vec![sys.bob()[1], sys.eve()[1], -1e5],
+        vec![pa; 3],
+        vec![pb; 3],
+        vec![alpha; 3],
+    )
+    .unwrap()
 }
 
 pub fn assert_all_finite(v: &serde_json::Value, path: &str) {

@@ -21,40 +21,42 @@ pub fn system_with_eta(eta: f64) -> System {
 
 /// The ANERA schedule: baseline trajectory, average powers, alpha_bar.
 pub fn anera(sys: &System) -> Schedule {
-    Schedule::constant(
+    Schedule::try_constant(
         &baseline_trajectory(sys),
-        sys.budget.pa_bar,
-        sys.budget.pb_bar,
-        sys.alpha_bar,
+        sys.budget().pa_bar(),
+        sys.budget().pb_bar(),
+        sys.alpha_bar(),
     )
+    .unwrap()
 }
 
 /// ANERA's trajectory with powers and alpha varied per slot (kept in range),
 /// including a slot with Pa = 0, one with Pb = 0 and one with alpha = 1.
 pub fn varied(sys: &System) -> Schedule {
-    let mut s = anera(sys);
-    let n = s.len();
+    let (x, y, mut pa, mut pb, mut alpha) = anera(sys).into_parts();
+    let n = x.len();
     for k in 0..n {
         let t = k as f64 / n as f64;
-        s.pa[k] = sys.budget.pa_hat * (0.1 + 0.8 * (0.5 + 0.5 * (7.0 * t).sin()));
-        s.pb[k] = sys.budget.pb_hat * (0.05 + 0.9 * (0.5 + 0.5 * (5.0 * t + 1.0).cos()));
-        s.alpha[k] = 0.1 + 0.85 * (0.5 + 0.5 * (3.0 * t + 0.3).sin());
+        pa[k] = sys.budget().pa_hat() * (0.1 + 0.8 * (0.5 + 0.5 * (7.0 * t).sin()));
+        pb[k] = sys.budget().pb_hat() * (0.05 + 0.9 * (0.5 + 0.5 * (5.0 * t + 1.0).cos()));
+        alpha[k] = 0.1 + 0.85 * (0.5 + 0.5 * (3.0 * t + 0.3).sin());
     }
-    s.pa[3] = 0.0;
-    s.pb[10] = 0.0;
-    s.alpha[20] = 1.0;
-    s
+    pa[3] = 0.0;
+    pb[10] = 0.0;
+    alpha[20] = 1.0;
+    Schedule::new(x, y, pa, pb, alpha).unwrap()
 }
 
 /// Keep only the first `n` slots.
 pub fn truncate(s: &Schedule, n: usize) -> Schedule {
-    Schedule {
-        x: s.x[..n].to_vec(),
-        y: s.y[..n].to_vec(),
-        pa: s.pa[..n].to_vec(),
-        pb: s.pb[..n].to_vec(),
-        alpha: s.alpha[..n].to_vec(),
-    }
+    Schedule::new(
+        s.x()[..n].to_vec(),
+        s.y()[..n].to_vec(),
+        s.pa()[..n].to_vec(),
+        s.pb()[..n].to_vec(),
+        s.alpha()[..n].to_vec(),
+    )
+    .unwrap()
 }
 
 pub fn config(trials: u64) -> SimConfig {
