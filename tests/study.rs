@@ -89,7 +89,13 @@ fn given_schedules_are_checked_against_the_scenario() {
     let sc = Scenario::paper();
     let sys = sc.system().unwrap();
     let traj = baseline_trajectory(&sys);
-    let ok = Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, sys.alpha_bar);
+    let ok = Schedule::try_constant(
+        &traj,
+        sys.budget().pa_bar(),
+        sys.budget().pb_bar(),
+        sys.alpha_bar(),
+    )
+    .unwrap();
     let given = |schedules| GivenSchedules {
         field: "--schedule".into(),
         origin: "test.h5".into(),
@@ -104,10 +110,22 @@ fn given_schedules_are_checked_against_the_scenario() {
     // Missing, too short, and over the peak power (C6): each names the field.
     let missing = designs_from_schedules(&sc, &[Scheme::Jtdora], &given(vec![(Scheme::Anera, ok)]));
     assert_eq!(field_of(missing.unwrap_err()), "--schedule");
-    let short = Schedule::constant(&traj[..10], sys.budget.pa_bar, sys.budget.pb_bar, 0.5);
+    let short = Schedule::try_constant(
+        &traj[..10],
+        sys.budget().pa_bar(),
+        sys.budget().pb_bar(),
+        0.5,
+    )
+    .unwrap();
     let e = designs_from_schedules(&sc, &[Scheme::Anera], &given(vec![(Scheme::Anera, short)]));
     assert_eq!(field_of(e.unwrap_err()), "--schedule");
-    let hot = Schedule::constant(&traj, 10.0 * sys.budget.pa_hat, sys.budget.pb_bar, 0.5);
+    let hot = Schedule::try_constant(
+        &traj,
+        10.0 * sys.budget().pa_hat(),
+        sys.budget().pb_bar(),
+        0.5,
+    )
+    .unwrap();
     let e = designs_from_schedules(&sc, &[Scheme::Anera], &given(vec![(Scheme::Anera, hot)]));
     let Error::Input { field, message } = e.unwrap_err() else {
         panic!()
