@@ -73,8 +73,9 @@ impl Schedule {
         Ok(s)
     }
 
-    /// The checks of [`Schedule::new`].
-    fn validate(&self) -> crate::Result<()> {
+    /// The checks of [`Schedule::new`] (their one home; the simulator runs
+    /// them too, on schedules the crate built itself).
+    pub(crate) fn validate(&self) -> crate::Result<()> {
         let columns = self.columns();
         let lens = columns.map(<[f64]>::len);
         // The length most fields have; the first field of another length is named.

@@ -257,36 +257,6 @@ fn check_link_snrs(
     Ok(())
 }
 
-fn check_schedule(sched: &Schedule) -> Result<()> {
-    let n = sched.len();
-    if n == 0 {
-        return Err(Error::input("schedule", "has no slot"));
-    }
-    if [
-        sched.y.len(),
-        sched.pa.len(),
-        sched.pb.len(),
-        sched.alpha.len(),
-    ]
-    .iter()
-    .any(|&l| l != n)
-    {
-        return Err(Error::input("schedule", "fields have different lengths"));
-    }
-    if !sched.is_finite() {
-        return Err(Error::input("schedule", "contains a non-finite number"));
-    }
-    for k in 0..n {
-        if sched.pa[k] < 0.0 || sched.pb[k] < 0.0 || !(0.0..=1.0).contains(&sched.alpha[k]) {
-            return Err(Error::input(
-                "schedule",
-                format!("slot {k}: powers must be >= 0, alpha in [0, 1]"),
-            ));
-        }
-    }
-    Ok(())
-}
-
 /// Simulate every slot of `sched` (designed for `sys`; simulated in
 /// `cfg.impairments.simulated_system(sys)`). `progress`, if given, is called from the
 /// workers with the number of symbols each finished work item added (an increment).
@@ -308,7 +278,7 @@ pub fn simulate_schedule_with(
     custom: &[CustomMetric],
 ) -> Result<SimReport> {
     cfg.check()?;
-    check_schedule(sched)?;
+    sched.validate()?;
     let design = sys;
     let imp = &cfg.impairments;
     let systems: Vec<System> = (0..sched.len())
