@@ -33,13 +33,7 @@ fn bench(c: &mut Criterion) {
         .take(SLOTS)
         .copied()
         .collect();
-    let sched = Schedule::try_constant(
-        &traj,
-        sys.budget().pa_bar(),
-        sys.budget().pb_bar(),
-        sys.alpha_bar(),
-    )
-    .unwrap();
+    let sched = Schedule::average_powers_on(&sys, &traj).unwrap();
     let mut g = c.benchmark_group("montecarlo");
     g.throughput(Throughput::Elements(SLOTS as u64 * TRIALS));
     g.sample_size(10);

@@ -30,13 +30,7 @@ fn baseline_satisfies_mobility_from_minimum_time_to_200s() {
         let sys = system_at(t);
         let traj = baseline_trajectory(&sys);
         assert_eq!(traj.len(), sys.slots());
-        let s = Schedule::try_constant(
-            &traj,
-            sys.budget().pa_bar(),
-            sys.budget().pb_bar(),
-            sys.alpha_bar(),
-        )
-        .unwrap();
+        let s = Schedule::average_powers_on(&sys, &traj).unwrap();
         check_constraints(&sys, &s, Tolerance { rel: 1e-9 })
             .unwrap_or_else(|v| panic!("T = {t}: {v}"));
         t += 0.25;

@@ -10,13 +10,7 @@ use uavsec::scenario::Scenario;
 fn feasible() -> (uavsec::model::System, Schedule) {
     let sys = Scenario::paper().system().unwrap();
     let traj = baseline_trajectory(&sys);
-    let s = Schedule::try_constant(
-        &traj,
-        sys.budget().pa_bar(),
-        sys.budget().pb_bar(),
-        sys.alpha_bar(),
-    )
-    .unwrap();
+    let s = Schedule::average_powers_on(&sys, &traj).unwrap();
     (sys, s)
 }
 

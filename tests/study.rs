@@ -89,13 +89,7 @@ fn given_schedules_are_checked_against_the_scenario() {
     let sc = Scenario::paper();
     let sys = sc.system().unwrap();
     let traj = baseline_trajectory(&sys);
-    let ok = Schedule::try_constant(
-        &traj,
-        sys.budget().pa_bar(),
-        sys.budget().pb_bar(),
-        sys.alpha_bar(),
-    )
-    .unwrap();
+    let ok = Schedule::average_powers_on(&sys, &traj).unwrap();
     let given = |schedules| GivenSchedules {
         field: "--schedule".into(),
         origin: "test.h5".into(),

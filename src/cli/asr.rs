@@ -13,7 +13,7 @@ pub fn run(a: &AsrArgs) -> Result<i32> {
     let scenario = a.scenario.scenario()?;
     let sys = scenario.system()?;
     let traj = baseline_trajectory(&sys);
-    let s = Schedule::constant(&traj, sys.budget.pa_bar, sys.budget.pb_bar, sys.alpha_bar);
+    let s = Schedule::average_powers_on(&sys, &traj)?;
     let rates = s.secrecy_rates(&sys);
     let asr = s.asr(&sys);
     ensure_finite_value("ANERA ASR", &(asr, &rates))?;

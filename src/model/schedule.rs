@@ -150,6 +150,13 @@ impl Schedule {
         &self.alpha
     }
 
+    /// The average-power schedule on `traj`: Pa_bar, Pb_bar and alpha_bar in
+    /// every slot (on the baseline trajectory, the ANERA point), checked.
+    pub fn average_powers_on(sys: &System, traj: &[Point]) -> crate::Result<Schedule> {
+        let b = &sys.budget;
+        Schedule::try_constant(traj, b.pa_bar, b.pb_bar, sys.alpha_bar)
+    }
+
     /// A schedule on `traj` with constant powers and split, checked as by
     /// [`Schedule::new`].
     pub fn try_constant(traj: &[Point], pa: f64, pb: f64, alpha: f64) -> crate::Result<Schedule> {

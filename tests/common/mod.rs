@@ -21,13 +21,7 @@ pub fn system_with_eta(eta: f64) -> System {
 
 /// The ANERA schedule: baseline trajectory, average powers, alpha_bar.
 pub fn anera(sys: &System) -> Schedule {
-    Schedule::try_constant(
-        &baseline_trajectory(sys),
-        sys.budget().pa_bar(),
-        sys.budget().pb_bar(),
-        sys.alpha_bar(),
-    )
-    .unwrap()
+    Schedule::average_powers_on(sys, &baseline_trajectory(sys)).unwrap()
 }
 
 /// ANERA's trajectory with powers and alpha varied per slot (kept in range),
