@@ -132,7 +132,7 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
         }
         if plan.ls {
             // No hard decisions with LS cancellation (receiver_ls module docs).
-            r.bob_ls.end_block(&mut r.bob.sinr);
+            r.bob_ls.end_block(&mut r.bob.rx.sinr);
             r.bob.end_block(len, 0, fading);
         } else {
             r.bob.end_block(len, nbits * len, fading);
@@ -147,21 +147,25 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     }
     ItemOut {
         symbols: plan.symbols,
-        bob: r.bob.sinr,
-        eve: r.eve.sinr,
+        bob: r.bob.rx.sinr,
+        eve: r.eve.rx.sinr,
         joint: r.joint.mse,
-        bob_rate: r.bob.rate.mse,
-        eve_rate: r.eve.rate.mse,
+        bob_rate: r.bob.rx.rate.mse,
+        eve_rate: r.eve.rx.rate.mse,
         outage_symbols,
         bit_errors: [
-            r.bob.det.bit_errors,
-            r.eve.det.bit_errors,
+            r.bob.rx.det.bit_errors,
+            r.eve.rx.det.bit_errors,
             r.joint.det.bit_errors,
         ],
-        bits: [r.bob.det.bits, r.eve.det.bits, r.joint.det.bits],
+        bits: [r.bob.rx.det.bits, r.eve.rx.det.bits, r.joint.det.bits],
         joint_ber_theory_sum: r.joint.ber_theory_sum,
-        mi_sum: [r.bob.det.mi_sum, r.eve.det.mi_sum, r.joint.det.mi_sum],
-        mi_count: [r.bob.det.mi_count, r.eve.det.mi_count, r.joint.det.mi_count],
+        mi_sum: [r.bob.rx.det.mi_sum, r.eve.rx.det.mi_sum, r.joint.det.mi_sum],
+        mi_count: [
+            r.bob.rx.det.mi_count,
+            r.eve.rx.det.mi_count,
+            r.joint.det.mi_count,
+        ],
         custom: if CUSTOM {
             monitors.iter().map(|m| m.batch_value()).collect()
         } else {

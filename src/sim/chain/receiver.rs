@@ -99,22 +99,76 @@ impl Detection {
     }
 }
 
-/// Bob: subtracts the share `keep` of his AN term (1: perfect cancellation; a
-/// residual fraction rho of the AN power is keep = 1 - sqrt(rho)) and regresses on s.
+/// A one-tap receiver of y = c s + noise: the regression estimate of its SINR,
+/// under fading the per-block LMMSE rate monitor, and detection with the
+/// zero-forcing equaliser 1 / c. Bob (after removing his AN) and the paper's
+/// Eve (phase II) are this receiver on their own observation.
 #[derive(Debug, Clone, Copy)]
-pub struct Bob {
+pub struct OneTapRx {
     pub sinr: Regression,
     /// Under fading only (per-block mode): the LMMSE rate monitor.
     pub rate: LmmseRate,
     pub det: Detection,
-    an: Complex64,
     inv: Complex64,
     sig2: f64,
 }
 
+impl OneTapRx {
+    fn new(c: Complex64, gamma: f64, per_block: bool) -> Self {
+        OneTapRx {
+            sinr: Regression::new(c, per_block),
+            rate: LmmseRate::default(),
+            det: Detection::default(),
+            inv: zf_inverse(c),
+            sig2: sig2(gamma),
+        }
+    }
+    /// Start a block of signal coefficient `c`; under fading (`signal_noise`
+    /// given) also the LMMSE rate monitor and the MI noise variance from the
+    /// block's own SINR.
+    #[inline(always)]
+    fn begin_block(&mut self, c: Complex64, signal_noise: Option<(Complex64, f64)>) {
+        self.inv = zf_inverse(c);
+        self.sinr.begin_block(c);
+        if let Some((c, n)) = signal_noise {
+            self.rate.begin_block(c, n);
+            self.sig2 = sig2(self.rate.gamma);
+        }
+    }
+    #[inline(always)]
+    fn observe(&mut self, y: Complex64, e: &Emitted, fa: Option<(Modulation, &[Complex64], bool)>) {
+        self.sinr.push(y, e.s);
+        if let Some((m, points, mi)) = fa {
+            let r = y * self.inv;
+            self.det.decide(m, r, e.bits);
+            if mi {
+                self.det.mi(points, e.s, r, self.sig2);
+            }
+        }
+    }
+    /// Close a block of `len` symbols and `bits` bits (`fading`: the rate monitor too).
+    fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
+        if fading {
+            debug_assert_eq!(self.sinr.acc.n, len);
+            self.rate.end_block(&self.sinr.acc);
+        }
+        self.sinr.end_block();
+        self.det.end_block(bits, bits > 0);
+    }
+}
+
+/// Bob: subtracts the share `keep` of his AN term (1: perfect cancellation; a
+/// residual fraction rho of the AN power is keep = 1 - sqrt(rho)), then a
+/// one-tap receiver on s.
+#[derive(Debug, Clone, Copy)]
+pub struct Bob {
+    pub rx: OneTapRx,
+    an: Complex64,
+}
+
 impl Bob {
-    /// Analytic SINR, the counterpart of [`Bob::sinr`]: gamma_B (eq. 9), or with
-    /// a residual rho > 0 gamma_B(rho) (docs/impairments.md eq. (I1)).
+    /// Analytic SINR, the counterpart of Bob's regression estimate: gamma_B
+    /// (eq. 9), or with a residual rho > 0 gamma_B(rho) (docs/impairments.md eq. (I1)).
     pub(crate) fn analytic_sinr(link: &SlotLink, rho: f64) -> f64 {
         if rho > 0.0 {
             sinr_bob_residual(link, rho)
@@ -124,26 +178,16 @@ impl Bob {
     }
     pub fn new(first: &Block, gamma: f64, keep: f64, per_block: bool) -> Self {
         Bob {
-            sinr: Regression::new(first.hb * first.sa, per_block),
-            rate: LmmseRate::default(),
-            det: Detection::default(),
+            rx: OneTapRx::new(first.hb * first.sa, gamma, per_block),
             an: first.bob_an() * keep,
-            inv: zf_inverse(first.hb * first.sa),
-            sig2: sig2(gamma),
         }
     }
-    /// Start a block; `fading`: also the LMMSE rate monitor and the MI noise
-    /// variance from the block's own SINR.
+    /// Start a block; `fading`: also the LMMSE rate monitor.
     #[inline(always)]
     pub(crate) fn begin_block(&mut self, b: &Block, keep: f64, fading: bool) {
         self.an = b.bob_an() * keep;
-        self.inv = zf_inverse(b.hb * b.sa);
-        self.sinr.begin_block(b.hb * b.sa);
-        if fading {
-            let (c, n) = bob_signal_noise(b, keep);
-            self.rate.begin_block(c, n);
-            self.sig2 = sig2(self.rate.gamma);
-        }
+        let sn = fading.then(|| bob_signal_noise(b, keep));
+        self.rx.begin_block(b.hb * b.sa, sn);
     }
     #[inline(always)]
     pub fn observe(
@@ -152,53 +196,35 @@ impl Bob {
         r: &Received,
         fa: Option<(Modulation, &[Complex64], bool)>,
     ) {
-        let yb = r.yb - self.an * e.z;
-        self.sinr.push(yb, e.s);
-        if let Some((m, points, mi)) = fa {
-            let rb = yb * self.inv;
-            self.det.decide(m, rb, e.bits);
-            if mi {
-                self.det.mi(points, e.s, rb, self.sig2);
-            }
-        }
+        self.rx.observe(r.yb - self.an * e.z, e, fa);
+    }
+    /// Close a block of `len` symbols and `bits` bits (`fading`: the rate monitor too).
+    pub(crate) fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
+        self.rx.end_block(len, bits, fading);
     }
 }
 
-/// The paper's Eve: phase II only, AN treated as noise.
+/// The paper's Eve: phase II only, AN treated as noise; a one-tap receiver.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct PaperEve {
-    pub sinr: Regression,
-    /// Under fading only (per-block mode): the LMMSE rate monitor.
-    pub rate: LmmseRate,
-    pub det: Detection,
-    inv: Complex64,
-    sig2: f64,
+    pub rx: OneTapRx,
 }
 
 impl PaperEve {
-    /// Analytic SINR gamma_E (eq. 10), the counterpart of [`PaperEve::sinr`].
+    /// Analytic SINR gamma_E (eq. 10), the counterpart of her regression estimate.
     pub(crate) fn analytic_sinr(link: &SlotLink) -> f64 {
         link.sinr_eve()
     }
     pub fn new(first: &Block, gamma: f64, per_block: bool) -> Self {
         PaperEve {
-            sinr: Regression::new(first.he * first.sa, per_block),
-            rate: LmmseRate::default(),
-            det: Detection::default(),
-            inv: zf_inverse(first.he * first.sa),
-            sig2: sig2(gamma),
+            rx: OneTapRx::new(first.he * first.sa, gamma, per_block),
         }
     }
     /// Start a block (`fading`: as [`Bob::begin_block`]).
     #[inline(always)]
     pub(crate) fn begin_block(&mut self, b: &Block, fading: bool) {
-        self.inv = zf_inverse(b.he * b.sa);
-        self.sinr.begin_block(b.he * b.sa);
-        if fading {
-            let (c, n) = eve_signal_noise(b);
-            self.rate.begin_block(c, n);
-            self.sig2 = sig2(self.rate.gamma);
-        }
+        let sn = fading.then(|| eve_signal_noise(b));
+        self.rx.begin_block(b.he * b.sa, sn);
     }
     #[inline(always)]
     pub fn observe(
@@ -207,14 +233,11 @@ impl PaperEve {
         r: &Received,
         fa: Option<(Modulation, &[Complex64], bool)>,
     ) {
-        self.sinr.push(r.ye2, e.s);
-        if let Some((m, points, mi)) = fa {
-            let re = r.ye2 * self.inv;
-            self.det.decide(m, re, e.bits);
-            if mi {
-                self.det.mi(points, e.s, re, self.sig2);
-            }
-        }
+        self.rx.observe(r.ye2, e, fa);
+    }
+    /// Close a block of `len` symbols and `bits` bits (`fading`: the rate monitor too).
+    pub(crate) fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
+        self.rx.end_block(len, bits, fading);
     }
 }
 
@@ -280,29 +303,5 @@ impl JointEveRx {
         if let Some(p) = theory {
             self.ber_theory_sum += p * (nbits * len) as f64;
         }
-    }
-}
-
-impl Bob {
-    /// Close a block of `len` symbols and `bits` bits (`fading`: the rate monitor too).
-    pub(crate) fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
-        if fading {
-            debug_assert_eq!(self.sinr.acc.n, len);
-            self.rate.end_block(&self.sinr.acc);
-        }
-        self.sinr.end_block();
-        self.det.end_block(bits, bits > 0);
-    }
-}
-
-impl PaperEve {
-    /// Close a block of `len` symbols and `bits` bits (`fading`: the rate monitor too).
-    pub(crate) fn end_block(&mut self, len: u64, bits: u64, fading: bool) {
-        if fading {
-            debug_assert_eq!(self.sinr.acc.n, len);
-            self.rate.end_block(&self.sinr.acc);
-        }
-        self.sinr.end_block();
-        self.det.end_block(bits, bits > 0);
     }
 }
