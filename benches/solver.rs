@@ -14,7 +14,7 @@ fn jtdora(c: &mut Criterion) {
         let mut sc = Scenario::paper();
         sc.mobility.slots = n;
         let sys = sc.system().unwrap();
-        let settings = (&sc.solver).into();
+        let settings = (&sc.solver).try_into().unwrap();
         let sol = solve_scheme(&sys, Scheme::Jtdora, settings);
         eprintln!(
             "N = {n}: ASR {:.6}, {} iterations, {:.1} ms total, {:.1} ms in clarabel ({:.0} %)",
@@ -36,7 +36,7 @@ fn rjtdora(c: &mut Criterion) {
     g.sample_size(10);
     let sc = Scenario::paper();
     let sys = sc.system().unwrap();
-    let settings = (&sc.solver).into();
+    let settings = (&sc.solver).try_into().unwrap();
     for (name, scheme, r) in [
         ("JTDORA", Scheme::Jtdora, 0.0),
         ("RJTDORA_r25", Scheme::Rjtdora, 25.0),

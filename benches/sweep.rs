@@ -55,7 +55,7 @@ fn bench(c: &mut Criterion) {
     let sys = base.system().unwrap();
     let sols: Vec<_> = Scheme::ALL
         .iter()
-        .map(|&s| solve_scheme(&sys, s, (&base.solver).into()))
+        .map(|&s| solve_scheme(&sys, s, (&base.solver).try_into().unwrap()))
         .collect();
     let symbols = 5 * base.mobility.slots * TRIALS;
     let mut g = c.benchmark_group("sweep_montecarlo");

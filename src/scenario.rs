@@ -10,11 +10,13 @@ use serde::{Deserialize, Serialize};
 pub mod impairments;
 pub mod limits;
 mod seed_repr;
+mod solver_settings;
 
 pub use impairments::{BobSettings, Impairments};
 
 pub use limits::MAX_SLOTS;
 use limits::{closed, count, finite, open_closed, position};
+pub use solver_settings::SolverSettings;
 
 /// A complete scenario (TOML layout of `scenarios/paper.toml`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
@@ -151,30 +153,6 @@ impl Default for Channel {
     }
 }
 
-/// BCD stopping rule.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SolverSettings {
-    /// Stop when the fractional increase of the true ASR is below epsilon, > 0. Table 1: 1e-4.
-    pub epsilon: f64,
-    /// Iteration cap of the BCD loop, 1..=10000. Default 100.
-    pub max_iterations: u64,
-    /// Passes of the cheap exact blocks (Alice's power, Bob's power, alpha)
-    /// per BCD iteration before the trajectory step, while they still gain;
-    /// 1..=1000, 1 = the paper's Algorithm 1 exactly. Default 20.
-    pub inner_passes: u64,
-}
-
-impl Default for SolverSettings {
-    fn default() -> Self {
-        SolverSettings {
-            epsilon: 1e-4,
-            max_iterations: 100,
-            inner_passes: 20,
-        }
-    }
-}
-
 /// Monte-Carlo settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -231,26 +209,7 @@ impl Scenario {
             limits::CARRIER_HZ,
             " Hz",
         )?;
-        let s = &self.solver;
-        finite("solver.epsilon", s.epsilon)?;
-        if !(s.epsilon > 0.0 && s.epsilon < 1.0) {
-            return Err(Error::input(
-                "solver.epsilon",
-                format!("{} is out of range; allowed: (0, 1)", s.epsilon),
-            ));
-        }
-        count(
-            "solver.max_iterations",
-            s.max_iterations,
-            1,
-            limits::MAX_ITERATIONS,
-        )?;
-        count(
-            "solver.inner_passes",
-            s.inner_passes,
-            1,
-            limits::MAX_INNER_PASSES,
-        )?;
+        self.solver.check()?;
         count(
             "simulation.coherence_symbols",
             self.simulation.coherence_symbols,

@@ -47,7 +47,7 @@ fn loud_asr(s: &Schedule, sys: &System) -> f64 {
 fn a_test_only_eve_model_runs_through_the_solver_and_reaches_the_json() {
     let sc = Scenario::paper();
     let sys = sc.system().unwrap();
-    let set = (&sc.solver).into();
+    let set = (&sc.solver).try_into().unwrap();
     let sol = solve_scheme_against(&sys, Scheme::Jtdora, set, Arc::new(LoudEve));
     assert_eq!(sol.eve_model, "loud-eve (test)");
     assert!(sol.stop.is_converged(), "{}", sol.stop.label());

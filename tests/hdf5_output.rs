@@ -80,7 +80,7 @@ fn solve_output_reads_back() {
 
     let sys = want.system().unwrap();
     for scheme in Scheme::ALL {
-        let sol = solve_scheme(&sys, scheme, (&want.solver).into());
+        let sol = solve_scheme(&sys, scheme, (&want.solver).try_into().unwrap());
         let g = f.group(&format!("schemes/{}", scheme.name())).unwrap();
         assert_eq!(str_attr(&g, "scheme"), scheme.name());
         assert_eq!(
@@ -126,7 +126,7 @@ fn solve_output_reads_back() {
     for (scheme, s) in back {
         assert_eq!(
             s,
-            solve_scheme(&sys, scheme, (&want.solver).into()).schedule
+            solve_scheme(&sys, scheme, (&want.solver).try_into().unwrap()).schedule
         );
     }
 }

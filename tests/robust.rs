@@ -106,7 +106,7 @@ fn rjtdora_beats_jtdora_in_the_worst_case_and_is_feasible_and_monotone() {
     for t in [110.0, 120.0, 140.0] {
         let sc = scenario(t);
         let sys = sc.system().unwrap();
-        let set = (&sc.solver).into();
+        let set = (&sc.solver).try_into().unwrap();
         let jt = solve_scheme(&sys, Scheme::Jtdora, set);
         for r in [10.0, 25.0, 50.0] {
             let rj = solve_scheme_at(&sys, Scheme::Rjtdora, set, r);
@@ -142,7 +142,7 @@ fn rjtdora_beats_jtdora_in_the_worst_case_and_is_feasible_and_monotone() {
 fn rjtdora_at_r0_is_jtdora_bit_for_bit() {
     let sc = scenario(120.0);
     let sys = sc.system().unwrap();
-    let set = (&sc.solver).into();
+    let set = (&sc.solver).try_into().unwrap();
     let jt = solve_scheme(&sys, Scheme::Jtdora, set);
     let rj = solve_scheme_at(&sys, Scheme::Rjtdora, set, 0.0);
     assert_eq!(jt.asr.to_bits(), rj.asr.to_bits());
@@ -158,7 +158,7 @@ fn rjtdora_at_r0_is_jtdora_bit_for_bit() {
 fn a_disk_larger_than_the_flight_region_gives_a_typed_stop_and_a_finite_answer() {
     let sc = scenario(120.0);
     let sys = sc.system().unwrap();
-    let set = (&sc.solver).into();
+    let set = (&sc.solver).try_into().unwrap();
     for scheme in Scheme::ROBUST {
         // Eve may be under the UAV at every slot: the disk covers [-1e6, 1e6]^2.
         let sol = solve_scheme_at(&sys, scheme, set, 1e6);

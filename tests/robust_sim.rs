@@ -22,7 +22,7 @@ const R: f64 = 25.0;
 fn rjtdora() -> (System, uavsec::model::Schedule) {
     let sc = Scenario::paper();
     let sys = sc.system().unwrap();
-    let sol = solve_scheme_at(&sys, Scheme::Rjtdora, (&sc.solver).into(), R);
+    let sol = solve_scheme_at(&sys, Scheme::Rjtdora, (&sc.solver).try_into().unwrap(), R);
     (sys, sol.schedule)
 }
 

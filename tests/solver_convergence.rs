@@ -27,17 +27,17 @@ fn system(pt: Point) -> (System, BcdSettings) {
     sc.mobility.duration_s = pt.t;
     sc.power.p_ave_dbm = pt.p;
     sc.power.lambda = pt.lambda;
-    (sc.system().unwrap(), (&sc.solver).into())
+    (sc.system().unwrap(), (&sc.solver).try_into().unwrap())
 }
 
 /// ASRs of JTDORA, ANOPC, ANTD, ANERA, TDPC and TDPC with Alice's budget
 /// lambda P_ave (JTDORA's no-AN special case), at `epsilon`.
 fn asrs(pt: Point, epsilon: Option<f64>) -> [f64; 6] {
-    let (sys, mut set) = system(pt);
-    if let Some(e) = epsilon {
-        set.epsilon = e;
-        set.max_iterations = 10_000;
-    }
+    let (sys, set) = system(pt);
+    let set = match epsilon {
+        Some(e) => BcdSettings::new(e, 10_000, set.inner_passes() as u64).unwrap(),
+        None => set,
+    };
     let mut out = [0.0; 6];
     for (i, s) in Scheme::ALL.iter().enumerate() {
         let sol = solve_scheme(&sys, *s, set);
@@ -155,10 +155,7 @@ fn inner_passes_effect_on_the_full_grid() {
         .par_iter()
         .map(|&pt| {
             let (sys, set) = system(pt);
-            let one = BcdSettings {
-                inner_passes: 1,
-                ..set
-            };
+            let one = set.with_inner_passes(1).unwrap();
             let v = [Scheme::Jtdora, Scheme::Anopc, Scheme::Tdpc]
                 .iter()
                 .map(|&s| {

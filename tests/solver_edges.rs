@@ -9,7 +9,7 @@ use uavsec::solver::{Scheme, Solution, StopReason, solve_scheme, solve_scheme_at
 
 fn solve(sc: &Scenario, scheme: Scheme) -> (uavsec::model::System, Solution) {
     let sys = sc.system().unwrap();
-    let sol = solve_scheme(&sys, scheme, (&sc.solver).into());
+    let sol = solve_scheme(&sys, scheme, (&sc.solver).try_into().unwrap());
     (sys, sol)
 }
 
@@ -161,7 +161,7 @@ fn robust_schemes_sound_at_the_corners_of_the_pinned_box() {
         let sys = sc.system().unwrap();
         for r in [1.0, 50.0, 1e6] {
             for scheme in Scheme::ROBUST {
-                let sol = solve_scheme_at(&sys, scheme, (&sc.solver).into(), r);
+                let sol = solve_scheme_at(&sys, scheme, (&sc.solver).try_into().unwrap(), r);
                 assert_sound_at(&format!("{scheme}, r = {r} m, {what}"), &sys, &sol, r);
             }
         }
@@ -189,7 +189,7 @@ fn tiny_height_does_not_hang() {
         sc.mobility.slots = 20;
         let Ok(sys) = sc.system() else { continue };
         for scheme in Scheme::ALL {
-            let sol = solve_scheme(&sys, scheme, (&sc.solver).into());
+            let sol = solve_scheme(&sys, scheme, (&sc.solver).try_into().unwrap());
             assert!(sol.schedule.is_finite(), "{scheme} at H = {h}");
         }
     }

@@ -12,7 +12,7 @@ fn solve_at(t: f64, scheme: Scheme) -> (uavsec::model::System, Solution) {
     let mut sc = Scenario::paper();
     sc.mobility.duration_s = t;
     let sys = sc.system().unwrap();
-    let sol = solve_scheme(&sys, scheme, (&sc.solver).into());
+    let sol = solve_scheme(&sys, scheme, (&sc.solver).try_into().unwrap());
     (sys, sol)
 }
 
@@ -96,7 +96,7 @@ fn degenerate_inputs_end_with_a_reason_not_a_panic() {
     sc.power.lambda = 0.0;
     let sys = sc.system().unwrap();
     for scheme in [Scheme::Jtdora, Scheme::Anopc, Scheme::Antd] {
-        let sol = solve_scheme(&sys, scheme, (&sc.solver).into());
+        let sol = solve_scheme(&sys, scheme, (&sc.solver).try_into().unwrap());
         assert!(
             matches!(sol.stop, StopReason::Degenerate(_)),
             "{scheme}: {:?}",
@@ -111,7 +111,7 @@ fn degenerate_inputs_end_with_a_reason_not_a_panic() {
     let mut sc0 = Scenario::paper();
     sc0.power.alpha_bar = 0.0;
     let sys0 = sc0.system().unwrap();
-    let sol = solve_scheme(&sys0, Scheme::Jtdora, (&sc0.solver).into());
+    let sol = solve_scheme(&sys0, Scheme::Jtdora, (&sc0.solver).try_into().unwrap());
     assert_eq!(sol.history[0], 0.0);
     let anera = Scheme::Anera.initial_schedule(&Scenario::paper().system().unwrap());
     let anera_asr = anera.asr(&Scenario::paper().system().unwrap());
@@ -120,7 +120,7 @@ fn degenerate_inputs_end_with_a_reason_not_a_panic() {
         "JTDORA from alpha = 0 reached only {} (ANERA {anera_asr})",
         sol.asr
     );
-    let sol = solve_scheme(&sys0, Scheme::Anopc, (&sc0.solver).into());
+    let sol = solve_scheme(&sys0, Scheme::Anopc, (&sc0.solver).try_into().unwrap());
     assert!(
         matches!(sol.stop, StopReason::Degenerate(_)),
         "ANOPC fixes alpha = 0: {:?}",
@@ -143,7 +143,7 @@ fn degenerate_inputs_end_with_a_reason_not_a_panic() {
             .is_none()
     );
     for scheme in Scheme::ALL {
-        let sol = solve_scheme(&sys, scheme, (&sc.solver).into());
+        let sol = solve_scheme(&sys, scheme, (&sc.solver).try_into().unwrap());
         let ssys = scheme.system(&sys);
         check_constraints(&ssys, &sol.schedule, Tolerance::default()).unwrap();
         assert!(sol.schedule.pb().iter().all(|&p| p == 0.0));

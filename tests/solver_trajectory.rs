@@ -318,7 +318,7 @@ fn reused_clarabel_setup_gives_the_same_iterates_as_a_new_solver() {
         sc.geometry.eve_xy_m = eve;
         sc.mobility.duration_s = t;
         let sys = sc.system().expect("valid scenario");
-        let settings: BcdSettings = (&sc.solver).into();
+        let settings: BcdSettings = (&sc.solver).try_into().unwrap();
         for scheme in [Scheme::Jtdora, Scheme::Tdpc, Scheme::Antd] {
             let mut cached = Bcd::init(&sys, scheme, settings, scheme.eve_model(0.0));
             for k in 0..8 {

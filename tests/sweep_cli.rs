@@ -179,7 +179,7 @@ fn values_match_direct_solves_and_invalid_points_are_skipped() {
             Ok(()) => {
                 assert_eq!(s, 0, "point {k}");
                 let sys = sc.system().unwrap();
-                let sol = solve_scheme(&sys, Scheme::Tdpc, (&sc.solver).into());
+                let sol = solve_scheme(&sys, Scheme::Tdpc, (&sc.solver).try_into().unwrap());
                 assert_eq!(a[k * 2 + 1], sol.asr, "point {k}");
             }
         }

@@ -351,3 +351,38 @@ fn schedule_file_with_an_invalid_value_is_bad_input_naming_the_field() {
     }
     assert!(!err.contains("internal error"), "{err}");
 }
+
+#[test]
+fn bcd_settings_are_checked_when_made() {
+    use uavsec::scenario::SolverSettings;
+    use uavsec::solver::BcdSettings;
+    let d = BcdSettings::default();
+    let s = SolverSettings::default();
+    assert_eq!(BcdSettings::try_from(&s).unwrap(), d);
+    assert_eq!(
+        (
+            d.epsilon(),
+            d.max_iterations() as u64,
+            d.inner_passes() as u64
+        ),
+        (s.epsilon, s.max_iterations, s.inner_passes)
+    );
+    assert_eq!(BcdSettings::new(1e-6, 50, 1).unwrap().inner_passes(), 1);
+    for (eps, it, inner, field) in [
+        (f64::NAN, 100, 20, "solver.epsilon"),
+        (0.0, 100, 20, "solver.epsilon"),
+        (1.0, 100, 20, "solver.epsilon"),
+        (-1e-4, 100, 20, "solver.epsilon"),
+        (1e-4, 0, 20, "solver.max_iterations"),
+        (1e-4, 10_001, 20, "solver.max_iterations"),
+        (1e-4, 100, 0, "solver.inner_passes"),
+        (1e-4, 100, 1001, "solver.inner_passes"),
+    ] {
+        assert_eq!(
+            field_of(BcdSettings::new(eps, it, inner)),
+            field,
+            "{eps} {it} {inner}"
+        );
+    }
+    assert_eq!(field_of(d.with_inner_passes(0)), "solver.inner_passes");
+}

@@ -26,7 +26,7 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
     for note in budget_notes(&sys, &a.scheme.schemes) {
         eprintln!("uavsec: note: {note}");
     }
-    let sols = solve_all(&sys, &a.scheme.schemes, (&scenario.solver).into(), r);
+    let sols = solve_all(&sys, &a.scheme.schemes, (&scenario.solver).try_into()?, r);
     for s in &sols {
         ensure_finite_solution(s)?;
     }

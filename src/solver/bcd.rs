@@ -11,33 +11,10 @@ use super::extrapolate::extrapolate;
 use super::power_alice::optimize_alice_power_against;
 use super::power_bob::optimize_bob_power;
 use super::schemes::{Block, Scheme};
+pub use super::settings::BcdSettings;
 use super::trajectory::{TrajectoryStatus, optimize_trajectory_reusing};
 use crate::model::{Schedule, SharedEve, System};
 use serde::Serialize;
-
-/// Stopping rule (scenario `[solver]`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BcdSettings {
-    /// Stop when the estimated relative ASR still to gain (the geometric tail
-    /// of the last gains, [`Bcd::terminate`]) is below epsilon.
-    pub epsilon: f64,
-    /// Iteration cap.
-    pub max_iterations: usize,
-    /// Passes of the exact, cheap blocks (P2, P3, P4) per iteration before the
-    /// trajectory step, repeated while a pass raises the ASR by more than
-    /// epsilon / 10 (relative); 1 is the paper's Algorithm 1 exactly.
-    pub inner_passes: usize,
-}
-
-impl From<&crate::scenario::SolverSettings> for BcdSettings {
-    fn from(s: &crate::scenario::SolverSettings) -> Self {
-        BcdSettings {
-            epsilon: s.epsilon,
-            max_iterations: s.max_iterations as usize,
-            inner_passes: s.inner_passes as usize,
-        }
-    }
-}
 
 /// Why the BCD loop stopped.
 #[derive(Debug, Clone, PartialEq, Serialize)]

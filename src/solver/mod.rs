@@ -12,6 +12,7 @@ pub mod multiplier;
 pub mod power_alice;
 pub mod power_bob;
 pub mod schemes;
+mod settings;
 pub mod solve;
 pub mod trajectory;
 mod trajectory_program;

@@ -35,7 +35,7 @@ pub fn solve_all(sys: &System, schemes: &[Scheme], settings: BcdSettings, r: f64
 pub fn solve_designs(sc: &Scenario, schemes: &[Scheme]) -> Result<Vec<Design>> {
     let sys = sc.system()?;
     let r = sc.geometry.eve_uncertainty_m;
-    Ok(solve_all(&sys, schemes, (&sc.solver).into(), r)
+    Ok(solve_all(&sys, schemes, (&sc.solver).try_into()?, r)
         .into_iter()
         .map(|sol| Design {
             scheme: sol.scheme,

@@ -129,13 +129,14 @@ fn setup(
 }
 
 /// Solve every scheme of the grid at `p` (the design: the ideal model).
-fn solve_design(p: &Point, grid: &Grid) -> Vec<Solution> {
-    let settings = (&p.sc.solver).into();
+fn solve_design(p: &Point, grid: &Grid) -> Result<Vec<Solution>> {
+    let settings = (&p.sc.solver).try_into()?;
     let r = p.sc.geometry.eve_uncertainty_m;
-    grid.schemes
+    Ok(grid
+        .schemes
         .iter()
         .map(|&s| solve_scheme_at(&p.sys, s, settings, r))
-        .collect()
+        .collect())
 }
 
 /// The point's result from its design `sols`: `asr_analytic` per scheme in the
@@ -190,7 +191,7 @@ pub fn compute_point(
     match setup(base, grid, k)? {
         Err(skip) => Ok(skip),
         Ok(p) => {
-            let sols = solve_design(&p, grid);
+            let sols = solve_design(&p, grid)?;
             finish(&p, sols, mc)
         }
     }
@@ -249,7 +250,7 @@ pub(crate) fn compute_group(
         match setup(base, grid, k)? {
             Err(skip) => send(tx, skip)?,
             Ok(p) => {
-                let sols = solve_design(&p, grid);
+                let sols = solve_design(&p, grid)?;
                 send(tx, finish(&p, sols.clone(), mc)?)?;
                 design = Some((p.key, sols));
             }
@@ -262,7 +263,7 @@ pub(crate) fn compute_group(
                 Err(skip) => skip,
                 Ok(p) => match &design {
                     Some((key, sols)) if *key == p.key => finish(&p, sols.clone(), mc)?,
-                    _ => finish(&p, solve_design(&p, grid), mc)?,
+                    _ => finish(&p, solve_design(&p, grid)?, mc)?,
                 },
             };
             send(tx, r)

@@ -1,0 +1,77 @@
+//! The BCD's stopping rule, checked when it is made.
+
+use crate::error::Result;
+use crate::scenario::SolverSettings;
+
+/// Stopping rule (scenario `[solver]`). Made only through
+/// [`BcdSettings::new`] or from a scenario's settings, both checked against
+/// the ranges of `scenario::SolverSettings::check`, so a solve never starts
+/// with a NaN tolerance or an unbounded loop. Default: Table 1's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BcdSettings {
+    /// Stop when the estimated relative ASR still to gain (the geometric tail
+    /// of the last gains, [`super::Bcd::terminate`]) is below epsilon.
+    pub(crate) epsilon: f64,
+    /// Iteration cap.
+    pub(crate) max_iterations: usize,
+    /// Passes of the exact, cheap blocks (P2, P3, P4) per iteration before the
+    /// trajectory step, repeated while a pass raises the ASR by more than
+    /// epsilon / 10 (relative); 1 is the paper's Algorithm 1 exactly.
+    pub(crate) inner_passes: usize,
+}
+
+impl BcdSettings {
+    /// The rule of `epsilon` in (0, 1), `max_iterations` in 1..=1e4 and
+    /// `inner_passes` in 1..=1000; the error names the `solver.` field.
+    pub fn new(epsilon: f64, max_iterations: u64, inner_passes: u64) -> Result<Self> {
+        BcdSettings::try_from(&SolverSettings {
+            epsilon,
+            max_iterations,
+            inner_passes,
+        })
+    }
+
+    /// The tolerance epsilon.
+    pub fn epsilon(&self) -> f64 {
+        self.epsilon
+    }
+
+    /// The iteration cap.
+    pub fn max_iterations(&self) -> usize {
+        self.max_iterations
+    }
+
+    /// The passes of the cheap blocks per iteration.
+    pub fn inner_passes(&self) -> usize {
+        self.inner_passes
+    }
+
+    /// The same rule with `n` inner passes, checked.
+    pub fn with_inner_passes(self, n: u64) -> Result<Self> {
+        BcdSettings::new(self.epsilon, self.max_iterations as u64, n)
+    }
+}
+
+impl TryFrom<&SolverSettings> for BcdSettings {
+    type Error = crate::Error;
+
+    fn try_from(s: &SolverSettings) -> Result<Self> {
+        s.check()?;
+        Ok(BcdSettings {
+            epsilon: s.epsilon,
+            max_iterations: s.max_iterations as usize,
+            inner_passes: s.inner_passes as usize,
+        })
+    }
+}
+
+impl Default for BcdSettings {
+    fn default() -> Self {
+        let d = SolverSettings::default();
+        BcdSettings {
+            epsilon: d.epsilon,
+            max_iterations: d.max_iterations as usize,
+            inner_passes: d.inner_passes as usize,
+        }
+    }
+}
