@@ -3,6 +3,7 @@
 mod args;
 mod asr;
 mod compare;
+mod impairment_args;
 mod merge;
 mod montecarlo;
 mod simulate;
