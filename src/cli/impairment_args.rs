@@ -92,4 +92,3 @@ impl ImpairmentArgs {
         Ok(sc)
     }
 }
-
