@@ -3,6 +3,8 @@
 //! unit-power terms s, z, nu_a, nu_b / nu_e, and the SINR is read off the
 //! coefficients, without any of the closed forms' algebra.
 
+mod common;
+use common::draws::rel;
 use rand::prelude::*;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::SlotLink;
@@ -47,14 +49,6 @@ fn random_link(rng: &mut impl Rng) -> SlotLink {
     let h_ab = gamma0 / d2(&mut u);
     let h_ae = gamma0 / d2(&mut u);
     SlotLink::new(4e-3 * u(), 4e-3 * u(), u(), h_ab, h_ae).unwrap()
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    if a == b {
-        0.0
-    } else {
-        (a - b).abs() / a.abs().max(b.abs())
-    }
 }
 
 #[test]

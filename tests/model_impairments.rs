@@ -2,6 +2,8 @@
 //! reductions and the signal model's coefficients, and the LS-estimated
 //! cancellation against a brute-force Monte Carlo of the signal model.
 
+mod common;
+use common::draws::{random_link, rel};
 use num_complex::Complex64;
 use rand::prelude::*;
 use rand_distr::StandardNormal;
@@ -9,27 +11,11 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::SlotLink;
 use uavsec::model::impairments::*;
 
-fn rel(a: f64, b: f64) -> f64 {
-    if a == b {
-        0.0
-    } else {
-        (a - b).abs() / a.abs().max(b.abs())
-    }
-}
-
-/// Random link with gains log-uniform over the pinned box [1e-12, 1e15].
-fn random_link(rng: &mut impl Rng) -> SlotLink {
-    let mut lu = |lo: f64, hi: f64| 10f64.powf(lo + (hi - lo) * rng.random::<f64>());
-    let h_ab = lu(-12.0, 15.0);
-    let h_ae = lu(-12.0, 15.0);
-    SlotLink::new(1.0, lu(-6.0, 0.0), rng.random(), h_ab, h_ae).unwrap()
-}
-
 #[test]
 fn residual_zero_is_the_paper_and_one_is_no_cancellation() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
     for _ in 0..10_000 {
-        let l = random_link(&mut rng);
+        let l = random_link(&mut rng, -6.0);
         let g1 = l.pa() * l.h_ab();
         let a = l.alpha();
         assert!(rel(sinr_bob_residual(&l, 0.0), l.sinr_bob()) < 1e-12);
@@ -56,7 +42,7 @@ fn ls_block_needs_two_symbols() {
 fn ls_sinr_forms_agree_and_tend_to_perfect() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(8);
     for _ in 0..10_000 {
-        let l = random_link(&mut rng);
+        let l = random_link(&mut rng, -6.0);
         let gb = l.sinr_bob();
         for &n in &[2u64, 3, 10, 1000] {
             let b = LsBlock::new(n).unwrap();

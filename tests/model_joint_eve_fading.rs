@@ -3,38 +3,17 @@
 //! explicit 2x2 signal model, the quadrature agrees with a much finer rule and
 //! with brute-force draws of (x1, x3, g_be).
 
+mod common;
+use common::draws::{cn, db, default_and_fine, rel, rician_coefficient};
 use num_complex::Complex64;
 use rand::prelude::*;
-use rand_distr::{Exp1, StandardNormal};
+use rand_distr::Exp1;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::SlotLink;
 use uavsec::model::joint_eve_fading::{
     JointEve, ergodic_joint_eve_rate, ergodic_joint_eve_sinr, exp_e1, exp_e1_fast,
 };
-use uavsec::model::rician::{RicianRule, RuleLayout};
-
-fn rel(a: f64, b: f64) -> f64 {
-    if a == b {
-        0.0
-    } else {
-        (a - b).abs() / a.abs().max(b.abs())
-    }
-}
-
-fn db(x: f64) -> f64 {
-    10f64.powf(x / 10.0)
-}
-
-fn cn(rng: &mut impl Rng) -> Complex64 {
-    let (re, im): (f64, f64) = (rng.sample(StandardNormal), rng.sample(StandardNormal));
-    Complex64::new(re, im) * std::f64::consts::FRAC_1_SQRT_2
-}
-
-/// h / sqrt(gain) of the pinned Rician model (docs/impairments.md section 3).
-fn rician_coefficient(rng: &mut impl Rng, k: f64) -> Complex64 {
-    let los = Complex64::from_polar(1.0, std::f64::consts::TAU * rng.random::<f64>());
-    los * (k / (k + 1.0)).sqrt() + cn(rng) * (1.0 / (k + 1.0)).sqrt()
-}
+use uavsec::model::rician::RicianRule;
 
 fn links() -> [SlotLink; 3] {
     [
@@ -117,10 +96,7 @@ fn default_rule_agrees_with_a_much_finer_rule() {
     let mut worst: f64 = 0.0;
     for i in 0..=16 {
         let k = db(-20.0 + 5.0 * i as f64);
-        let (def, fine) = (
-            RicianRule::new(k).unwrap(),
-            RicianRule::with_layout(k, RuleLayout::FINE).unwrap(),
-        );
+        let (def, fine) = default_and_fine(k);
         for l in links() {
             for mean_g in [0.0, 1e-2, 1.0, 1e3] {
                 let (a, b) = (

@@ -3,43 +3,16 @@
 //! docs/impairments.md section 3) against the analytic probability, the LoS
 //! indicator and its tie rule, and the default rule against the FINE rule.
 
+mod common;
+use common::draws::{db, default_and_fine, random_link, rel, rician_coefficient};
 use num_complex::Complex64;
 use rand::prelude::*;
-use rand_distr::StandardNormal;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::SlotLink;
 use uavsec::model::rician::{RicianRule, RuleLayout, sinr_bob_fading, sinr_eve_fading};
 use uavsec::model::rician_outage::{secrecy_outage, secrecy_outage_reference};
 use uavsec::sim::chain::channel::Block;
 use uavsec::sim::outage::{block_in_outage, block_sinrs, slot_outage_analytic};
-
-fn rel(a: f64, b: f64) -> f64 {
-    if a == b {
-        0.0
-    } else {
-        (a - b).abs() / a.abs().max(b.abs())
-    }
-}
-
-fn db(x: f64) -> f64 {
-    10f64.powf(x / 10.0)
-}
-
-/// One CN(0, 1) draw.
-fn cn(rng: &mut impl Rng) -> Complex64 {
-    let (re, im): (f64, f64) = (rng.sample(StandardNormal), rng.sample(StandardNormal));
-    Complex64::new(re, im) * std::f64::consts::FRAC_1_SQRT_2
-}
-
-/// h / sqrt(gain) = sqrt(K/(K+1)) e^{j theta} + sqrt(1/(K+1)) w, theta uniform
-/// (docs/impairments.md section 3; K = +inf is the unit phasor).
-fn rician_coefficient(rng: &mut impl Rng, k: f64) -> Complex64 {
-    let los = Complex64::from_polar(1.0, std::f64::consts::TAU * rng.random::<f64>());
-    if k == f64::INFINITY {
-        return los;
-    }
-    los * (k / (k + 1.0)).sqrt() + cn(rng) * (1.0 / (k + 1.0)).sqrt()
-}
 
 /// One coherence block of the pinned model and its normalised gains (x1, x2, x3).
 fn draw_block(rng: &mut impl Rng, k: f64, l: &SlotLink) -> (Block, [f64; 3]) {
@@ -61,17 +34,11 @@ fn draw_block(rng: &mut impl Rng, k: f64, l: &SlotLink) -> (Block, [f64; 3]) {
     (b, [h1.norm_sqr(), h2.norm_sqr(), h3.norm_sqr()])
 }
 
-fn random_link(rng: &mut impl Rng) -> SlotLink {
-    let mut lu = |lo: f64, hi: f64| 10f64.powf(lo + (hi - lo) * rng.random::<f64>());
-    let (h_ab, h_ae) = (lu(-12.0, 15.0), lu(-12.0, 15.0));
-    SlotLink::new(1.0, lu(-27.0, 0.0), rng.random(), h_ab, h_ae).unwrap()
-}
-
 #[test]
 fn block_sinrs_are_eqs_r1_to_r3() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(101);
     for i in 0..20_000 {
-        let l = random_link(&mut rng);
+        let l = random_link(&mut rng, -27.0);
         let k = [0.0, db(6.0), db(15.0), db(-20.0)][i % 4];
         let rho = [0.0, 1e-3, 1.0][i % 3];
         let (b, [x1, x2, x3]) = draw_block(&mut rng, k, &l);
@@ -147,7 +114,7 @@ fn los_outage_is_the_indicator_of_the_closed_forms() {
     assert!(los.is_los());
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(103);
     for i in 0..5000 {
-        let l = random_link(&mut rng);
+        let l = random_link(&mut rng, -27.0);
         let rho = [0.0, 1e-3, 1.0][i % 3];
         let rate = uavsec::model::impairments::secrecy_rate_residual(&l, rho);
         let signed = 0.5
@@ -190,7 +157,7 @@ fn fast_outage_agrees_with_the_reference_route_on_the_fine_rule() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(104);
     let corner = [1e-12, 1e-3, 1.0, 1e4, 1e15];
     for i in 0..24 {
-        let mut l = random_link(&mut rng);
+        let mut l = random_link(&mut rng, -27.0);
         if i % 2 == 0 {
             let h_ab = corner[rng.random_range(0..5)];
             let pb = corner[rng.random_range(0..5)] / h_ab;
@@ -208,10 +175,7 @@ fn fast_outage_agrees_with_the_reference_route_on_the_fine_rule() {
     let mut worst: f64 = 0.0;
     for (kdb, rho, l, target) in cases {
         let k = db(kdb);
-        let (def, fine) = (
-            RicianRule::new(k).unwrap(),
-            RicianRule::with_layout(k, RuleLayout::FINE).unwrap(),
-        );
+        let (def, fine) = default_and_fine(k);
         let fast = secrecy_outage(&def, &l, rho, target);
         let reference = secrecy_outage_reference(&fine, &l, rho, target);
         println!("K {kdb} rho {rho} target {target:.4}: {fast:.12} vs {reference:.12}");

@@ -3,6 +3,8 @@
 //! brute-force channel draws, the K = +inf reduction to the LoS closed forms,
 //! and the secrecy outage against brute force.
 
+mod common;
+use common::draws::{db, default_and_fine, random_link, rel};
 use rand::prelude::*;
 use rand_distr::StandardNormal;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -11,18 +13,6 @@ use uavsec::model::impairments::sinr_bob_residual;
 use uavsec::model::quadrature::{bessel_i0_scaled, gauss_legendre};
 use uavsec::model::rician::*;
 use uavsec::model::rician_outage::secrecy_outage;
-
-fn rel(a: f64, b: f64) -> f64 {
-    if a == b {
-        0.0
-    } else {
-        (a - b).abs() / a.abs().max(b.abs())
-    }
-}
-
-fn db(x: f64) -> f64 {
-    10f64.powf(x / 10.0)
-}
 
 #[test]
 fn gauss_legendre_is_exact_for_polynomials() {
@@ -89,19 +79,13 @@ fn rule_reproduces_the_moments_and_the_rayleigh_cdf() {
     assert!(RicianRule::new(f64::NAN).is_none() && RicianRule::new(-1.0).is_none());
 }
 
-fn random_link(rng: &mut impl Rng) -> SlotLink {
-    let mut lu = |lo: f64, hi: f64| 10f64.powf(lo + (hi - lo) * rng.random::<f64>());
-    let (h_ab, h_ae) = (lu(-12.0, 15.0), lu(-12.0, 15.0));
-    SlotLink::new(1.0, lu(-27.0, 0.0), rng.random(), h_ab, h_ae).unwrap()
-}
-
 #[test]
 fn infinite_k_gives_the_los_closed_forms() {
     let los = RicianRule::from_db(f64::INFINITY).unwrap();
     let near = RicianRule::new(1e9).unwrap();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
     for _ in 0..2000 {
-        let l = random_link(&mut rng);
+        let l = random_link(&mut rng, -27.0);
         let rho = [0.0, 1e-3, 1.0][rng.random_range(0..3)];
         let r = ergodic_secrecy_rate(&los, &l, rho);
         if rho == 0.0 {
@@ -138,12 +122,9 @@ fn default_rule_agrees_with_a_much_finer_rule_over_the_box() {
     let mut worst: f64 = 0.0;
     for i in 0..=16 {
         let k = db(-20.0 + 5.0 * i as f64);
-        let (def, fine) = (
-            RicianRule::new(k).unwrap(),
-            RicianRule::with_layout(k, RuleLayout::FINE).unwrap(),
-        );
+        let (def, fine) = default_and_fine(k);
         for case in 0..30 {
-            let mut l = random_link(&mut rng);
+            let mut l = random_link(&mut rng, -27.0);
             if case < 20 {
                 // Corners: every gain at an end or an interior decade of the box.
                 let alpha = [0.02, 0.5, 0.98, 1.0][case % 4];
@@ -246,10 +227,7 @@ fn outage_agrees_with_a_much_finer_rule() {
         (15.0, 1.0, 0, 0.2),
     ] {
         let k = db(kdb);
-        let (def, fine) = (
-            RicianRule::new(k).unwrap(),
-            RicianRule::with_layout(k, RuleLayout::FINE).unwrap(),
-        );
+        let (def, fine) = default_and_fine(k);
         let (a, b) = (
             secrecy_outage(&def, &links[li], rho, target),
             secrecy_outage(&fine, &links[li], rho, target),

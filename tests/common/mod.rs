@@ -2,6 +2,7 @@
 //! Shared fixtures of the simulator tests.
 
 pub mod corners;
+pub mod draws;
 
 use uavsec::model::{Schedule, System, baseline_trajectory};
 use uavsec::scenario::Scenario;
