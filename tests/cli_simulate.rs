@@ -3,25 +3,8 @@
 //! `--schedule` round trip through an HDF5 file from `solve`.
 
 mod cli_common;
+use cli_common::{assert_ok, json_of, uavsec};
 use serde_json::Value;
-use std::process::{Command, Output};
-
-fn uavsec(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavsec"))
-        .args(args)
-        .output()
-        .expect("run uavsec")
-}
-
-fn json_of(out: &Output) -> Value {
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is JSON and nothing else")
-}
 
 /// The JSON without the fields that measure time.
 fn without_timing(mut v: Value) -> Value {
@@ -264,12 +247,7 @@ fn finite_alphabets_report_ber_and_mi() {
             m,
             "--quiet",
         ]);
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert_ok(&out);
         let text = String::from_utf8_lossy(&out.stdout);
         assert!(
             text.contains("BER Bob") && text.contains("R_sec(MI)"),

@@ -4,7 +4,7 @@
 //! HDF5 outputs carry the designed and realised ASRs and the outage.
 
 mod cli_common;
-use cli_common::{assert_bad, bad_file, paper_with, uavsec};
+use cli_common::{assert_bad, bad_file, json, paper_with, uavsec};
 
 #[test]
 fn bad_k_and_target_exit_2_naming_the_field() {
@@ -54,17 +54,6 @@ fn bad_k_and_target_exit_2_naming_the_field() {
     bad_file(&k("-30"), &["channel.rician_k_db", "-20"]);
     bad_file(&k("nan"), &["channel.rician_k_db"]);
     bad_file(&k("-inf"), &["channel.rician_k_db"]);
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = uavsec(args);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
 }
 
 /// The LoS path is the pre-fading code's: the values were printed by the binary

@@ -2,27 +2,14 @@
 //! no file left behind after a failure, schedules read back exactly.
 
 mod cli_common;
+use cli_common::{assert_ok, uavsec};
 use hdf5::types::VarLenUnicode;
-use std::process::Command;
 use uavsec::Error;
 use uavsec::io::hdf5_file::{put_f64_dataset, write_atomic};
 use uavsec::io::parse_scenario;
 use uavsec::io::results::read_schedules;
 use uavsec::scenario::Scenario;
 use uavsec::solver::{Scheme, solve_scheme};
-
-fn uavsec(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_uavsec"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-/// The command exited 0; otherwise fail with its stderr.
-fn assert_success(out: &std::process::Output) {
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(0), "{err}");
-}
 
 fn str_attr(loc: &hdf5::Location, name: &str) -> String {
     let v: VarLenUnicode = loc.attr(name).unwrap().read_scalar().unwrap();
@@ -43,7 +30,7 @@ fn solve_output_reads_back() {
     let path = dir.path().join("run.h5");
     let p = path.to_str().unwrap();
     let out = uavsec(&["solve", "--duration", "110", "--seed", "5", "--output", p]);
-    assert_success(&out);
+    assert_ok(&out);
 
     let f = hdf5::File::open(&path).unwrap();
     assert_eq!(str_attr(&f, "kind"), "solve");

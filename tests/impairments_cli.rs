@@ -3,14 +3,7 @@
 //! simulated world differs from the designed one.
 
 mod cli_common;
-use std::process::{Command, Output};
-
-fn uavsec(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavsec"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use cli_common::{assert_ok, uavsec};
 
 #[test]
 fn bad_impairments_exit_2_naming_the_field() {
@@ -34,17 +27,7 @@ fn bad_impairments_exit_2_naming_the_field() {
             vec!["--eve-true-xy", "geometry.eve_true_xy_m"],
         ),
     ] {
-        for cmd in ["simulate", "validate"] {
-            let mut a = vec![cmd, "--trials", "300", "--quiet"];
-            a.extend(&args);
-            let out = uavsec(&a);
-            let err = String::from_utf8_lossy(&out.stderr);
-            assert_eq!(out.status.code(), Some(2), "{a:?}: {err}");
-            assert!(out.stdout.is_empty(), "{a:?}");
-            for n in &needles {
-                assert!(err.contains(n), "{a:?}: stderr lacks {n:?}: {err}");
-            }
-        }
+        cli_common::simulate_and_validate_refuse(&args, &needles);
     }
 }
 
@@ -102,12 +85,7 @@ fn the_hdf5_file_carries_the_impairments_and_the_design() {
         "--output",
         p,
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let f = hdf5::File::open(&path).unwrap();
     let mc = f.group("schemes/JTDORA/montecarlo").unwrap();
     let s = |n: &str| -> String {

@@ -6,14 +6,7 @@
 //! probability <= 1e-3 (docs/statistics.md; fixed seed, so reproducible).
 
 mod cli_common;
-use std::process::{Command, Output};
-
-fn uavsec(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavsec"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use cli_common::{assert_ok, uavsec};
 
 fn scenario_file(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("uavsec-ls-cli-{}", std::process::id()));
@@ -74,17 +67,7 @@ fn bad_an_cancellation_exits_2_naming_the_fields() {
             vec!["--batches", ">= 50"],
         ),
     ] {
-        for cmd in ["simulate", "validate"] {
-            let mut a = vec![cmd, "--trials", "300", "--quiet"];
-            a.extend(&args);
-            let out = uavsec(&a);
-            let err = String::from_utf8_lossy(&out.stderr);
-            assert_eq!(out.status.code(), Some(2), "{a:?}: {err}");
-            assert!(out.stdout.is_empty(), "{a:?}");
-            for n in &needles {
-                assert!(err.contains(n), "{a:?}: stderr lacks {n:?}: {err}");
-            }
-        }
+        cli_common::simulate_and_validate_refuse(&args, &needles);
     }
 }
 
@@ -100,12 +83,7 @@ fn estimated_cancellation_is_named_and_validates_on_table_1() {
         "estimated",
     ]);
     let text = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     assert!(
         text.contains("LS-estimated per block of 100 symbols"),
         "{text}"

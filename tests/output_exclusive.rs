@@ -4,18 +4,12 @@
 //! never reaches a file.
 
 mod cli_common;
+use cli_common::{assert_ok, uavsec};
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use uavsec::Error;
 use uavsec::io::hdf5_file::{put_f64_attr, put_f64_dataset, write_atomic};
 use uavsec::io::parse_scenario;
-
-fn uavsec(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavsec"))
-        .args(args)
-        .output()
-        .unwrap()
-}
 
 fn names(d: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(d)
@@ -127,12 +121,7 @@ fn fifos_and_symbolic_links_are_refused_even_with_force() {
     std::fs::write(&reg, b"old").unwrap();
     let r = reg.to_str().unwrap();
     let out = uavsec(&["solve", "--scheme", "ANERA", "--output", r, "--force"]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     assert!(hdf5::File::open(&reg).is_ok());
 }
 
@@ -162,12 +151,7 @@ fn seeds_are_stored_exactly_above_two_to_the_63() {
             "--output",
             path.to_str().unwrap(),
         ]);
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert_ok(&out);
         let f = hdf5::File::open(&path).unwrap();
         assert_eq!(f.attr("seed").unwrap().read_scalar::<u64>().unwrap(), seed);
         let g = f.group("scenario").unwrap();

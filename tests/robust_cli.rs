@@ -3,30 +3,7 @@
 //! and touches no file.
 
 mod cli_common;
-use std::process::{Command, Output};
-
-fn uavsec(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavsec"))
-        .args(args)
-        .output()
-        .expect("run uavsec")
-}
-
-/// The run succeeded (its stderr shown otherwise).
-fn assert_ok(out: &Output) {
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = uavsec(args);
-    assert_ok(&out);
-    serde_json::from_slice(&out.stdout).expect("JSON")
-}
+use cli_common::{assert_ok, json, uavsec};
 
 #[test]
 fn solve_reports_the_worst_case_next_to_the_design_asr() {

@@ -3,15 +3,9 @@
 //! scenario is the default that overrides may not contradict.
 
 mod cli_common;
+use cli_common::{assert_ok, uavsec};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn uavsec(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavsec"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use std::process::Output;
 
 fn assert_bad(out: &Output, needles: &[&str]) {
     let err = String::from_utf8_lossy(&out.stderr);
@@ -118,12 +112,7 @@ fn the_stored_scenario_is_the_default_and_may_not_be_contradicted() {
         "--output",
         p,
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     // No scenario given: the file's (T = 140 s) is used.
     let out = uavsec(&[
         "simulate",
@@ -135,12 +124,7 @@ fn the_stored_scenario_is_the_default_and_may_not_be_contradicted() {
         "150",
         "--json",
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["duration_s"].as_f64(), Some(140.0));
     // An override or a scenario file that changes the mission is named, not "C1 violated".
@@ -198,10 +182,5 @@ fn the_stored_scenario_is_the_default_and_may_not_be_contradicted() {
         "--seed",
         "7",
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
 }

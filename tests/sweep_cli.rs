@@ -2,18 +2,12 @@
 //! axes, shards, resume, and the values against direct solves.
 
 mod cli_common;
+use cli_common::uavsec;
 use hdf5::types::FixedAscii;
 use std::path::Path;
 use std::process::{Command, Output};
 use uavsec::scenario::Scenario;
 use uavsec::solver::{Scheme, solve_scheme};
-
-fn uavsec(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavsec"))
-        .args(args)
-        .output()
-        .unwrap()
-}
 
 fn ok(out: &Output) {
     assert_eq!(

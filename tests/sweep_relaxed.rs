@@ -3,23 +3,7 @@
 //! cached mismatch sweep split in 3 shards merging to the unsharded data.
 
 mod cli_common;
-use std::process::{Command, Output};
-
-fn uavsec(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavsec"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn ok(out: &Output) {
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
+use cli_common::{assert_ok, uavsec};
 
 #[test]
 fn out_of_range_optional_axes_are_refused_naming_the_field() {
@@ -100,7 +84,8 @@ fn a_cached_mismatch_sweep_in_three_shards_merges_to_the_unsharded_data() {
         a.extend(extra.iter().map(|s| s.to_string()));
         a
     };
-    let run = |a: Vec<String>| ok(&uavsec(&a.iter().map(|s| s.as_str()).collect::<Vec<_>>()));
+    let run =
+        |a: Vec<String>| assert_ok(&uavsec(&a.iter().map(|s| s.as_str()).collect::<Vec<_>>()));
     let one = path("one.h5");
     run(args(&one, &[]));
     let shards: Vec<String> = (0..3).map(|k| path(&format!("s{k}.h5"))).collect();
@@ -110,8 +95,8 @@ fn a_cached_mismatch_sweep_in_three_shards_merges_to_the_unsharded_data() {
     let merged = path("m.h5");
     let mut m = vec!["merge", merged.as_str()];
     m.extend(shards.iter().map(|s| s.as_str()));
-    ok(&uavsec(&m));
-    ok(&uavsec(&["compare", &one, &merged]));
+    assert_ok(&uavsec(&m));
+    assert_ok(&uavsec(&["compare", &one, &merged]));
     // The residual axis keeps its -inf; at -inf with Eve where designed,
     // asr_analytic = asr_ideal = asr; a 0 dB residual costs JTDORA, not TDPC.
     let f = hdf5::File::open(&one).unwrap();
@@ -139,7 +124,7 @@ fn files_of_another_layout_version_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("old.h5");
     let old = p.to_str().unwrap();
-    ok(&uavsec(&[
+    assert_ok(&uavsec(&[
         "sweep", "--lambda", "0.5", "--slots", "10", "--quiet", "--output", old,
     ]));
     {

@@ -1,6 +1,7 @@
 #![allow(dead_code)]
-//! Shared helpers of the tests that run the binary on bad input: run it, build
-//! a scenario from scenarios/paper.toml, and assert an exit-2 refusal.
+//! Shared helpers of the tests that run the binary: run it, read its JSON,
+//! build a scenario from scenarios/paper.toml, and assert a success or an
+//! exit-2 refusal.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -11,6 +12,43 @@ pub fn uavsec(args: &[&str]) -> Output {
         .args(args)
         .output()
         .expect("run uavsec")
+}
+
+/// The run exited 0 (its stderr shown otherwise).
+pub fn assert_ok(out: &Output) {
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// The JSON on stdout of a run that exited 0.
+pub fn json_of(out: &Output) -> serde_json::Value {
+    assert_ok(out);
+    serde_json::from_slice(&out.stdout).expect("stdout is JSON and nothing else")
+}
+
+/// Run the binary with `args` and read the JSON on its stdout (exit 0).
+pub fn json(args: &[&str]) -> serde_json::Value {
+    json_of(&uavsec(args))
+}
+
+/// `simulate` and then `validate` (300 trials, quiet) with the extra `args`
+/// both exit 2 with an empty stdout and a stderr that holds every needle.
+pub fn simulate_and_validate_refuse(args: &[&str], needles: &[&str]) {
+    for cmd in ["simulate", "validate"] {
+        let mut a = vec![cmd, "--trials", "300", "--quiet"];
+        a.extend(args);
+        let out = uavsec(&a);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{a:?}: {err}");
+        assert!(out.stdout.is_empty(), "{a:?}");
+        for n in needles {
+            assert!(err.contains(n), "{a:?}: stderr lacks {n:?}: {err}");
+        }
+    }
 }
 
 pub fn paper_with(edit: impl Fn(String) -> String) -> String {
