@@ -4,10 +4,10 @@
 
 use uavsec::model::{Schedule, System};
 use uavsec::scenario::Impairments;
-use uavsec::sim::{EveMode, Modulation, SimConfig, simulate_schedule};
+use uavsec::sim::{EveMode, Modulation, SimConfig};
 
 mod common;
-use common::corners::{assert_all_finite, for_each_corner};
+use common::corners::{finite_report, for_each_corner};
 
 #[test]
 fn fading_at_the_corners_of_the_pinned_box_gives_finite_results() {
@@ -35,12 +35,8 @@ fn check_corner(sys: &System, sched: &Schedule) {
             },
             ..SimConfig::default()
         };
-        let rep = simulate_schedule(sys, sched, &cfg, None)
-            .unwrap_or_else(|e| panic!("{sys:?} {sched:?}: {e}"));
-        let json = serde_json::to_value(&rep).unwrap();
-        assert_all_finite(&json, "report");
+        let rep = finite_report(sys, sched, &cfg);
         for r in &rep.per_slot {
-            assert!(r.gamma_b_empirical.is_finite() && r.rsec_signed_analytic.is_finite());
             let p = r.secrecy_outage_analytic.unwrap();
             assert!((0.0..=1.0).contains(&p), "outage {p}");
         }

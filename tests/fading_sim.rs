@@ -49,14 +49,7 @@ fn validate_passes_under_fading_at_k_0_6_15() {
     for (k_db, seed) in [(0.0, 1), (0.0, 2), (6.0, 3), (6.0, 4), (15.0, 5), (15.0, 6)] {
         let c = cfg(fading(k_db), 100_000, seed);
         let r = simulate_schedule(&sys, &sched, &c, None).unwrap();
-        let v = validate_report(
-            &sys,
-            &sched,
-            &r,
-            &ClosedForms::default(),
-            Criteria::default(),
-        )
-        .unwrap();
+        let v = validate_default(&sys, &sched, &r);
         assert!(v.pass, "K = {k_db} dB, seed {seed}: {:?}", v.failures);
         // Four t tests per non-silent slot, plus the two pooled ones.
         assert!(v.rule.tests > 2 * sched.len(), "{}", v.rule.tests);

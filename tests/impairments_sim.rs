@@ -55,14 +55,7 @@ fn residual_and_moved_eve_pass_validate_and_perturbed_forms_fail() {
     };
     for imp in [RESIDUAL, MOVED, both] {
         let r = simulate_schedule(&sys, &sched, &cfg_with(imp), None).unwrap();
-        let v = validate_report(
-            &sys,
-            &sched,
-            &r,
-            &ClosedForms::default(),
-            Criteria::default(),
-        )
-        .unwrap();
+        let v = validate_default(&sys, &sched, &r);
         assert!(v.pass, "{imp:?}: {:?}", v.failures);
         assert!((r.asr_ideal - sched.asr(&sys)).abs() < 1e-12);
         assert_ne!(r.asr_ideal, r.asr_analytic, "{imp:?}");
@@ -76,14 +69,7 @@ fn residual_and_moved_eve_pass_validate_and_perturbed_forms_fail() {
         ..Impairments::IDEAL
     };
     let r = simulate_schedule(&sys, &sched, &cfg_with(strong), None).unwrap();
-    let v = validate_report(
-        &sys,
-        &sched,
-        &r,
-        &ClosedForms::default(),
-        Criteria::default(),
-    )
-    .unwrap();
+    let v = validate_default(&sys, &sched, &r);
     assert!(v.pass, "rho = 0.3: {:?}", v.failures);
     let forms = ClosedForms {
         gamma_b_residual: perturbed_residual,
@@ -102,14 +88,7 @@ fn residual_and_moved_eve_pass_validate_and_perturbed_forms_fail() {
     };
     let mut r = simulate_schedule(&sys, &sched, &cfg_with(far), None).unwrap();
     r.config.impairments = Impairments::default();
-    let v = validate_report(
-        &sys,
-        &sched,
-        &r,
-        &ClosedForms::default(),
-        Criteria::default(),
-    )
-    .unwrap();
+    let v = validate_default(&sys, &sched, &r);
     assert!(!v.pass, "Eve's move was not detected");
 }
 

@@ -11,10 +11,12 @@
 //! family-wise false-alarm probability is <= 10 x 5.7e-7 < 6e-6.
 //! `validate_report` spends its own family-wise budget of 1e-3 per run.
 
+mod common;
+use common::validate_default;
 use uavsec::model::System;
 use uavsec::model::eve_region::{secrecy_rates_with_eve_at, worst_case_asr};
 use uavsec::scenario::{Impairments, Scenario};
-use uavsec::sim::{ClosedForms, Criteria, EveMode, SimConfig, simulate_schedule, validate_report};
+use uavsec::sim::{EveMode, SimConfig, simulate_schedule};
 use uavsec::solver::{Scheme, solve_scheme_at};
 
 const R: f64 = 25.0;
@@ -120,14 +122,7 @@ fn at_the_per_slot_worst_point_the_empirical_asr_is_the_worst_case() {
         r.asr_signed_empirical
     );
     // The per-slot closed forms pass validate (family-wise false alarm <= 1e-3).
-    let v = validate_report(
-        &sys,
-        &sched,
-        &r,
-        &ClosedForms::default(),
-        Criteria::default(),
-    )
-    .unwrap();
+    let v = validate_default(&sys, &sched, &r);
     assert!(v.pass, "{:?}", v.failures);
 }
 

@@ -10,7 +10,7 @@ use uavsec::sim::{
 };
 
 mod common;
-use common::corners::{assert_all_finite, for_each_corner, schedule, system};
+use common::corners::{finite_report, for_each_corner, schedule, system};
 
 #[test]
 fn corners_of_the_pinned_box_give_finite_results_and_pass_validation() {
@@ -28,13 +28,7 @@ fn check_corner(sys: &System, sched: &Schedule) {
             mi_symbols_per_batch: 20,
             ..SimConfig::default()
         };
-        let rep = simulate_schedule(sys, sched, &cfg, None)
-            .unwrap_or_else(|e| panic!("{sys:?} {sched:?}: {e}"));
-        let json = serde_json::to_value(&rep).unwrap();
-        assert_all_finite(&json, "report");
-        for r in &rep.per_slot {
-            assert!(r.gamma_b_empirical.is_finite() && r.rsec_signed_analytic.is_finite());
-        }
+        let rep = finite_report(sys, sched, &cfg);
         if m == Modulation::Gaussian {
             // The verdict at each of the 96 corners at level 1e-5: over the whole test
             // P(any false failure) <= 96 x 1e-5 ~ 1e-3 (Bonferroni).

@@ -2,6 +2,7 @@
 //! (tests/sim_edges.rs, tests/fading_edges.rs).
 
 use uavsec::model::{Budget, Schedule, System, SystemSpec};
+use uavsec::sim::{SimConfig, SimReport, simulate_schedule};
 
 /// A system with the given geometry and radio constants (powers set by the schedule).
 pub fn system(height: f64, bob: [f64; 2], eve: [f64; 2], gamma0: f64, eta: f64, p: f64) -> System {
@@ -33,6 +34,20 @@ pub fn schedule(sys: &System, pa: f64, pb: f64, alpha: f64) -> Schedule {
         vec![alpha; 3],
     )
     .unwrap()
+}
+
+/// Simulate one corner: Ok (a panic naming the corner otherwise), every
+/// number of the report finite, and each slot's gamma_B and signed analytic
+/// rate finite.
+pub fn finite_report(sys: &System, sched: &Schedule, cfg: &SimConfig) -> SimReport {
+    let rep = simulate_schedule(sys, sched, cfg, None)
+        .unwrap_or_else(|e| panic!("{sys:?} {sched:?}: {e}"));
+    let json = serde_json::to_value(&rep).unwrap();
+    assert_all_finite(&json, "report");
+    for r in &rep.per_slot {
+        assert!(r.gamma_b_empirical.is_finite() && r.rsec_signed_analytic.is_finite());
+    }
+    rep
 }
 
 pub fn assert_all_finite(v: &serde_json::Value, path: &str) {

@@ -6,7 +6,7 @@ pub mod draws;
 
 use uavsec::model::{Schedule, System, baseline_trajectory};
 use uavsec::scenario::Scenario;
-use uavsec::sim::SimConfig;
+use uavsec::sim::{ClosedForms, Criteria, SimConfig, SimReport, Validation, validate_report};
 
 /// Table 1 at T = 120 s.
 pub fn paper_system() -> System {
@@ -52,6 +52,12 @@ pub fn truncate(s: &Schedule, n: usize) -> Schedule {
         s.alpha()[..n].to_vec(),
     )
     .unwrap()
+}
+
+/// `validate_report` with the closed forms of the model and the default
+/// criteria (family-wise false-alarm probability <= 1e-3).
+pub fn validate_default(sys: &System, sched: &Schedule, r: &SimReport) -> Validation {
+    validate_report(sys, sched, r, &ClosedForms::default(), Criteria::default()).unwrap()
 }
 
 pub fn config(trials: u64) -> SimConfig {
