@@ -35,6 +35,27 @@ fn true_sum(sys: &System, sched: &Schedule, traj: &[Point]) -> f64 {
         .sum()
 }
 
+/// The surrogate of `params` around `w0` at `w`: not NaN, at most the true
+/// rate at `w`, and the true rate at `w0` itself. Returns (surrogate, truth,
+/// scale) at `w`.
+fn check_surrogate(sys: &System, params: (f64, f64, f64), w0: Point, w: Point) -> (f64, f64, f64) {
+    let (pa, pb, alpha) = params;
+    let (truth, scale) = true_slot(sys, w, pa, pb, alpha);
+    let surr = trajectory_surrogate(sys, params, w0, w);
+    assert!(!surr.is_nan(), "NaN surrogate at {params:?} {w0:?} {w:?}");
+    assert!(
+        surr <= truth + 1e-12 * scale + 1e-15,
+        "surrogate {surr} above truth {truth} at {params:?}, w0 {w0:?}, w {w:?}"
+    );
+    let (truth0, scale0) = true_slot(sys, w0, pa, pb, alpha);
+    let at0 = trajectory_surrogate(sys, params, w0, w0);
+    assert!(
+        (at0 - truth0).abs() <= 1e-9 * scale0 + 1e-15,
+        "not tight at w0: {at0} vs {truth0} at {params:?}, w0 {w0:?}"
+    );
+    (surr, truth, scale)
+}
+
 #[test]
 fn surrogate_is_a_tight_global_lower_bound() {
     let sys = system(120.0);
@@ -71,26 +92,13 @@ fn surrogate_is_a_tight_global_lower_bound() {
             5 => pb = pa,
             _ => {}
         }
-        let params = (pa, pb, alpha);
-        let (truth, scale) = true_slot(&sys, w, pa, pb, alpha);
-        let surr = trajectory_surrogate(&sys, params, w0, w);
-        assert!(!surr.is_nan(), "NaN surrogate at {params:?} {w0:?} {w:?}");
-        assert!(
-            surr <= truth + 1e-12 * scale + 1e-15,
-            "surrogate {surr} above truth {truth} at {params:?}, w0 {w0:?}, w {w:?}"
-        );
+        let (surr, truth, scale) = check_surrogate(&sys, (pa, pb, alpha), w0, w);
         if surr.is_finite() {
             finite += 1;
             if surr < truth - 1e-6 * scale {
                 strict += 1;
             }
         }
-        let (truth0, scale0) = true_slot(&sys, w0, pa, pb, alpha);
-        let at0 = trajectory_surrogate(&sys, params, w0, w0);
-        assert!(
-            (at0 - truth0).abs() <= 1e-9 * scale0 + 1e-15,
-            "not tight at w0: {at0} vs {truth0} at {params:?}, w0 {w0:?}"
-        );
     }
     // The bound is informative: finite for most points, and not trivially equal.
     assert!(finite > samples * 2 / 3, "only {finite} finite surrogates");
@@ -289,20 +297,7 @@ fn surrogate_is_a_tight_global_lower_bound_at_high_snr() {
         } else {
             rng.random_range(0.0..=1.0)
         };
-        let params = (pa, pb, alpha);
-        let (truth, scale) = true_slot(&sys, w, pa, pb, alpha);
-        let surr = trajectory_surrogate(&sys, params, w0, w);
-        assert!(!surr.is_nan(), "NaN surrogate at {params:?} {w0:?} {w:?}");
-        assert!(
-            surr <= truth + 1e-12 * scale + 1e-15,
-            "surrogate {surr} above truth {truth} at {params:?}, w0 {w0:?}, w {w:?}"
-        );
-        let (truth0, scale0) = true_slot(&sys, w0, pa, pb, alpha);
-        let at0 = trajectory_surrogate(&sys, params, w0, w0);
-        assert!(
-            (at0 - truth0).abs() <= 1e-9 * scale0 + 1e-15,
-            "not tight at w0: {at0} vs {truth0} at {params:?}, w0 {w0:?}"
-        );
+        check_surrogate(&sys, (pa, pb, alpha), w0, w);
     }
 }
 
