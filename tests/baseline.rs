@@ -1,17 +1,13 @@
 //! The baseline trajectory: C1-C3 from the minimum time to 200 s, the point
 //! above Bob reached exactly when the time allows, the straight line at T_min.
 
+mod common;
+use common::system_at;
 use uavsec::model::{
     BaselineShape, Schedule, Tolerance, baseline_shape, baseline_trajectory, check_constraints,
     distance,
 };
 use uavsec::scenario::Scenario;
-
-fn system_at(t: f64) -> uavsec::model::System {
-    let mut s = Scenario::paper();
-    s.mobility.duration_s = t;
-    s.system().unwrap()
-}
 
 /// Independent reachability test: an integer j (hops to reach Bob) with
 /// j d >= |w_i - B| and (N + 1 - j) d >= |B - w_f|.

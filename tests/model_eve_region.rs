@@ -3,16 +3,13 @@
 //! minimum over disk points; the tangent of max(||w-e|| - r, 0)^2 is a global
 //! under-estimator.
 
+mod common;
+use common::paper_system;
 use rand::prelude::*;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::eve_region::*;
 use uavsec::model::link::g2g_mean_gain;
 use uavsec::model::{Point, Schedule, SlotLink, System, baseline_trajectory, distance};
-use uavsec::scenario::Scenario;
-
-fn paper() -> System {
-    Scenario::paper().system().unwrap()
-}
 
 fn random_schedule(sys: &System, rng: &mut impl Rng) -> Schedule {
     let s = Schedule::try_constant(&baseline_trajectory(sys), 0.0, 0.0, 0.0).unwrap();
@@ -27,7 +24,7 @@ fn random_schedule(sys: &System, rng: &mut impl Rng) -> Schedule {
 
 #[test]
 fn true_position_equal_to_nominal_is_todays_numbers_bit_for_bit() {
-    let sys = paper();
+    let sys = paper_system();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
     let s = random_schedule(&sys, &mut rng);
     for n in 0..s.len() {
@@ -50,7 +47,7 @@ fn true_position_equal_to_nominal_is_todays_numbers_bit_for_bit() {
 
 #[test]
 fn radius_zero_reduces_bit_for_bit() {
-    let sys = paper();
+    let sys = paper_system();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(2);
     let s = random_schedule(&sys, &mut rng);
     assert_eq!(
@@ -137,7 +134,7 @@ fn gradient_matches_finite_differences() {
 /// grid's resolution of it.
 #[test]
 fn worst_case_is_the_minimum_over_the_disk() {
-    let sys = paper();
+    let sys = paper_system();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
     for _ in 0..60 {
         let r = [5.0, 25.0, 50.0, 150.0][rng.random_range(0..4)];
@@ -181,7 +178,7 @@ fn worst_case_is_the_minimum_over_the_disk() {
 /// every slot; the worst case is finite and the gain is gamma0 / H^2.
 #[test]
 fn huge_disk_gives_eve_under_the_uav() {
-    let sys = paper();
+    let sys = paper_system();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(6);
     let s = random_schedule(&sys, &mut rng);
     let wc = worst_case_asr(&s, &sys, 1e6);

@@ -3,24 +3,15 @@
 //! feasible, monotone and never worse than JTDORA in the worst case, and it
 //! reduces to JTDORA bit for bit at r = 0.
 
+mod common;
+use common::{paper_at, system_at};
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::eve::WorstCaseDisk;
 use uavsec::model::eve_region::{link_with_eve_at, worst_case_asr, worst_case_eve_position};
 use uavsec::model::{Point, System, Tolerance, check_constraints};
-use uavsec::scenario::Scenario;
 use uavsec::solver::trajectory::trajectory_surrogate_against;
 use uavsec::solver::{Scheme, StopReason, solve_scheme, solve_scheme_at};
-
-fn scenario(duration: f64) -> Scenario {
-    let mut sc = Scenario::paper();
-    sc.mobility.duration_s = duration;
-    sc
-}
-
-fn system(duration: f64) -> System {
-    scenario(duration).system().expect("valid scenario")
-}
 
 /// True worst-case per-slot objective (nats) and its scale, by placing Eve at
 /// the disk's nearest point to the UAV (not through `worst_case_eve_gain`).
@@ -34,7 +25,7 @@ fn true_worst_slot(sys: &System, w: Point, p: (f64, f64, f64), r: f64) -> (f64, 
 
 #[test]
 fn worst_case_surrogate_is_a_tight_global_lower_bound() {
-    let sys = system(120.0);
+    let sys = system_at(120.0);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(20261214);
     let (mut finite, mut strict, samples) = (0, 0, 4000);
     for i in 0..samples {
@@ -104,7 +95,7 @@ fn worst_case_surrogate_is_a_tight_global_lower_bound() {
 #[test]
 fn rjtdora_beats_jtdora_in_the_worst_case_and_is_feasible_and_monotone() {
     for t in [110.0, 120.0, 140.0] {
-        let sc = scenario(t);
+        let sc = paper_at(t);
         let sys = sc.system().unwrap();
         let set = (&sc.solver).try_into().unwrap();
         let jt = solve_scheme(&sys, Scheme::Jtdora, set);
@@ -140,7 +131,7 @@ fn rjtdora_beats_jtdora_in_the_worst_case_and_is_feasible_and_monotone() {
 
 #[test]
 fn rjtdora_at_r0_is_jtdora_bit_for_bit() {
-    let sc = scenario(120.0);
+    let sc = paper_at(120.0);
     let sys = sc.system().unwrap();
     let set = (&sc.solver).try_into().unwrap();
     let jt = solve_scheme(&sys, Scheme::Jtdora, set);
@@ -156,7 +147,7 @@ fn rjtdora_at_r0_is_jtdora_bit_for_bit() {
 
 #[test]
 fn a_disk_larger_than_the_flight_region_gives_a_typed_stop_and_a_finite_answer() {
-    let sc = scenario(120.0);
+    let sc = paper_at(120.0);
     let sys = sc.system().unwrap();
     let set = (&sc.solver).try_into().unwrap();
     for scheme in Scheme::ROBUST {

@@ -2,16 +2,12 @@
 //! pinned input box, a typed stop reason when a step fails, and no hang in the
 //! multiplier search whatever the gains.
 
+mod common;
+use common::solve;
 use uavsec::model::{Tolerance, check_constraints};
 use uavsec::scenario::Scenario;
 use uavsec::solver::multiplier::allocate_average_power;
 use uavsec::solver::{Scheme, Solution, StopReason, solve_scheme, solve_scheme_at};
-
-fn solve(sc: &Scenario, scheme: Scheme) -> (uavsec::model::System, Solution) {
-    let sys = sc.system().unwrap();
-    let sol = solve_scheme(&sys, scheme, (&sc.solver).try_into().unwrap());
-    (sys, sol)
-}
 
 /// The checks every returned solution must pass: finite, C1-C8, true ASR,
 /// non-decreasing history, and a stop reason that vouches for the point.

@@ -1,25 +1,20 @@
 //! (P2) against a clarabel solve of the same convex program, its surrogate
 //! against the true rate; (P3) against its KKT conditions.
 
+mod common;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
     SupportedConeT::{ExponentialConeT, NonnegativeConeT, SecondOrderConeT},
 };
+use common::system_at;
 use rand::prelude::*;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::{Budget, Schedule, SlotLink, System, baseline_trajectory};
-use uavsec::scenario::Scenario;
 use uavsec::solver::power_alice::{
     alice_power_coefficients, alice_power_surrogate, eve_term_slope, optimize_alice_power,
 };
 use uavsec::solver::power_bob::{bob_marginal_rate, bob_power_coefficients, optimize_bob_power};
-
-fn system(t: f64) -> System {
-    let mut s = Scenario::paper();
-    s.mobility.duration_s = t;
-    s.system().unwrap()
-}
 
 /// `sys` with the average powers Pa_bar, Pb_bar (W) replaced.
 fn with_averages(sys: &System, pa_bar: f64, pb_bar: f64) -> System {
@@ -140,7 +135,7 @@ fn p2_objective(sys: &System, s: &Schedule, pa: &[f64]) -> f64 {
 fn alice_power_matches_clarabel() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(21);
     for (t, reps) in [(100.0, 2), (120.0, 3), (160.0, 2)] {
-        let sys = system(t);
+        let sys = system_at(t);
         for _ in 0..reps {
             let s = random_schedule(&sys, &mut rng);
             let ours = optimize_alice_power(&sys, &s).expect("multiplier bracketed");
@@ -207,7 +202,7 @@ fn alice_surrogate_is_a_tight_global_lower_bound() {
 fn bob_power_satisfies_kkt() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(23);
     for t in [100.0, 120.0, 140.0] {
-        let sys = system(t);
+        let sys = system_at(t);
         for _ in 0..3 {
             let s = random_schedule(&sys, &mut rng);
             let alloc = optimize_bob_power(&sys, &s).expect("multiplier bracketed");
@@ -271,7 +266,7 @@ fn bob_power_satisfies_kkt() {
 #[test]
 fn degenerate_budgets_and_splits() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(24);
-    let mut sys = system(120.0);
+    let mut sys = system_at(120.0);
     let (x, y, pa0, pb0, mut alpha) = random_schedule(&sys, &mut rng).into_parts();
     // alpha = 0 in a slot: Alice's power buys nothing there, so P2 gives it none.
     alpha[3] = 0.0;

@@ -2,26 +2,20 @@
 //! C1-C8 checker, the true ASR never decreases over iterations, JTDORA is the
 //! best AN scheme and never below its own start (ANERA).
 
+mod common;
+use common::{paper_at, solve};
 use uavsec::model::{Tolerance, check_constraints};
 use uavsec::scenario::Scenario;
-use uavsec::solver::{Scheme, Solution, StopReason, solve_scheme};
+use uavsec::solver::{Scheme, StopReason, solve_scheme};
 
 const DURATIONS: [f64; 6] = [100.0, 103.0, 110.0, 120.0, 140.0, 160.0];
-
-fn solve_at(t: f64, scheme: Scheme) -> (uavsec::model::System, Solution) {
-    let mut sc = Scenario::paper();
-    sc.mobility.duration_s = t;
-    let sys = sc.system().unwrap();
-    let sol = solve_scheme(&sys, scheme, (&sc.solver).try_into().unwrap());
-    (sys, sol)
-}
 
 #[test]
 fn all_schemes_feasible_monotone_and_ordered() {
     for t in DURATIONS {
         let mut asr = std::collections::HashMap::new();
         for scheme in Scheme::ALL {
-            let (sys, sol) = solve_at(t, scheme);
+            let (sys, sol) = solve(&paper_at(t), scheme);
             let ssys = scheme.system(&sys);
             assert!(sol.schedule.is_finite(), "{scheme} T={t}: NaN in schedule");
             check_constraints(&ssys, &sol.schedule, Tolerance::default())
@@ -70,7 +64,7 @@ fn all_schemes_feasible_monotone_and_ordered() {
 
 #[test]
 fn jtdora_improves_on_its_start_and_optimises_every_block() {
-    let (sys, sol) = solve_at(120.0, Scheme::Jtdora);
+    let (sys, sol) = solve(&paper_at(120.0), Scheme::Jtdora);
     assert!(
         sol.asr > sol.history[0] * 1.2,
         "{} vs start {}",

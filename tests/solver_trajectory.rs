@@ -2,6 +2,8 @@
 //! the true per-slot rate (computed independently from `SlotLink`), tight at
 //! the expansion point; a solve is feasible and never lowers the true rate sum.
 
+mod common;
+use common::system_at;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::{
@@ -12,12 +14,6 @@ use uavsec::scenario::Scenario;
 use uavsec::solver::trajectory::{
     TrajectoryStatus, TrajectoryStep, optimize_trajectory, trajectory_surrogate,
 };
-
-fn system(duration: f64) -> System {
-    let mut sc = Scenario::paper();
-    sc.mobility.duration_s = duration;
-    sc.system().expect("valid scenario")
-}
 
 /// The true per-slot objective ln(1+gamma_B) - ln(1+gamma_E) (nats) and its scale
 /// |ln(1+gamma_B)| + |ln(1+gamma_E)|, from the model's closed forms.
@@ -58,7 +54,7 @@ fn check_surrogate(sys: &System, params: (f64, f64, f64), w0: Point, w: Point) -
 
 #[test]
 fn surrogate_is_a_tight_global_lower_bound() {
-    let sys = system(120.0);
+    let sys = system_at(120.0);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(20240611);
     let box_point = |rng: &mut Xoshiro256PlusPlus| -> Point {
         [
@@ -108,7 +104,7 @@ fn surrogate_is_a_tight_global_lower_bound() {
 #[test]
 fn surrogate_matches_the_truth_to_first_order() {
     // Tangency: the gap is O(|w - w0|^2).
-    let sys = system(120.0);
+    let sys = system_at(120.0);
     let w0 = [40.0, 60.0];
     let params = (1e-3, 0.7e-3, 0.6);
     let gap = |h: f64| {
@@ -164,7 +160,7 @@ fn solve_and_check(
 
 #[test]
 fn table1_anera_step_improves() {
-    let sys = system(120.0);
+    let sys = system_at(120.0);
     let w0 = baseline_trajectory(&sys);
     let (step, before, after) = solve_and_check(&sys, &w0, 0.5e-3, 0.5e-3, 0.5);
     assert_eq!(step.status, TrajectoryStatus::Solved);
@@ -177,7 +173,7 @@ fn table1_anera_step_improves() {
 
 #[test]
 fn repeated_steps_are_monotone() {
-    let sys = system(120.0);
+    let sys = system_at(120.0);
     let mut traj = baseline_trajectory(&sys);
     let mut last = f64::NEG_INFINITY;
     for _ in 0..6 {
@@ -201,7 +197,7 @@ fn other_durations_and_tdpc_inputs() {
 
     for t in [100.0, 103.0, 110.0, 140.0, 160.0] {
         // TDPC: Alice may spend the whole average power (model.md, "Benchmarks").
-        let sys = with_pa_bar_p_ave(&system(t));
+        let sys = with_pa_bar_p_ave(&system_at(t));
         let w0 = baseline_trajectory(&sys);
         for (pa, pb, alpha) in [(0.5e-3, 0.5e-3, 0.5), (1e-3, 0.0, 1.0)] {
             let (step, before, after) = solve_and_check(&sys, &w0, pa, pb, alpha);
@@ -216,7 +212,7 @@ fn other_durations_and_tdpc_inputs() {
             );
         }
     }
-    let sys = with_pa_bar_p_ave(&system(120.0));
+    let sys = with_pa_bar_p_ave(&system_at(120.0));
     let w0 = baseline_trajectory(&sys);
     let (step, _, _) = solve_and_check(&sys, &w0, 1e-3, 0.0, 1.0);
     assert_eq!(step.status, TrajectoryStatus::Solved);
@@ -230,13 +226,13 @@ fn off_line(sys: &System, w: Point) -> f64 {
 
 #[test]
 fn minimum_time_stays_on_the_line() {
-    let base = system(120.0);
+    let base = system_at(120.0);
     let t_min = minimum_duration(base.start(), base.end(), base.slots(), base.speed());
     assert!((t_min - 99.0099).abs() < 1e-4);
     // At T_min the feasible set is the line (up to tolerance); just above it
     // the set has an interior and a real (tiny) solve runs.
     for (t, max_dev) in [(t_min, 1e-3), (t_min * (1.0 + 1e-6), 1.0)] {
-        let sys = system(t);
+        let sys = system_at(t);
         let w0 = baseline_trajectory(&sys);
         let (step, _, _) = solve_and_check(&sys, &w0, 0.5e-3, 0.5e-3, 0.5);
         assert!(
@@ -255,7 +251,7 @@ fn minimum_time_stays_on_the_line() {
 
 #[test]
 fn zero_alice_power_is_a_no_op() {
-    let sys = system(120.0);
+    let sys = system_at(120.0);
     let w0 = baseline_trajectory(&sys);
     let sched = Schedule::try_constant(&w0, 0.0, 1e-3, 0.5).unwrap();
     let step = optimize_trajectory(&sys, &sched);

@@ -7,10 +7,30 @@ pub mod draws;
 use uavsec::model::{Schedule, System, baseline_trajectory};
 use uavsec::scenario::Scenario;
 use uavsec::sim::{ClosedForms, Criteria, SimConfig, SimReport, Validation, validate_report};
+use uavsec::solver::{Scheme, Solution, solve_scheme};
 
 /// Table 1 at T = 120 s.
 pub fn paper_system() -> System {
     Scenario::paper().system().unwrap()
+}
+
+/// Table 1 with a mission duration of `duration` s.
+pub fn paper_at(duration: f64) -> Scenario {
+    let mut sc = Scenario::paper();
+    sc.mobility.duration_s = duration;
+    sc
+}
+
+/// Table 1's system with a mission duration of `duration` s.
+pub fn system_at(duration: f64) -> System {
+    paper_at(duration).system().unwrap()
+}
+
+/// The system of `sc` and `scheme` solved on it with `sc`'s solver settings.
+pub fn solve(sc: &Scenario, scheme: Scheme) -> (System, Solution) {
+    let sys = sc.system().unwrap();
+    let sol = solve_scheme(&sys, scheme, (&sc.solver).try_into().unwrap());
+    (sys, sol)
 }
 
 /// Table 1 with a given G2G exponent eta.
