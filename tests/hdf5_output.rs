@@ -2,7 +2,7 @@
 //! no file left behind after a failure, schedules read back exactly.
 
 mod cli_common;
-use cli_common::{assert_ok, uavsec};
+use cli_common::{assert_ok, dir_names, uavsec};
 use hdf5::types::VarLenUnicode;
 use uavsec::Error;
 use uavsec::io::hdf5_file::{put_f64_dataset, write_atomic};
@@ -14,13 +14,6 @@ use uavsec::solver::{Scheme, solve_scheme};
 fn str_attr(loc: &hdf5::Location, name: &str) -> String {
     let v: VarLenUnicode = loc.attr(name).unwrap().read_scalar().unwrap();
     v.as_str().to_string()
-}
-
-fn dir_entries(dir: &std::path::Path) -> Vec<String> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect()
 }
 
 #[test]
@@ -156,7 +149,7 @@ fn existing_file_is_refused_unless_forced() {
     assert_eq!(out.status.code(), Some(0));
     let f = hdf5::File::open(&path).unwrap();
     assert!(str_attr(&f, "command_line").contains("130"));
-    assert_eq!(dir_entries(dir.path()), vec!["run.h5".to_string()]);
+    assert_eq!(dir_names(dir.path()), vec!["run.h5".to_string()]);
 }
 
 #[test]
@@ -172,9 +165,9 @@ fn no_file_left_after_a_failure() {
     });
     assert!(r.is_err());
     assert!(
-        dir_entries(dir.path()).is_empty(),
+        dir_names(dir.path()).is_empty(),
         "{:?}",
-        dir_entries(dir.path())
+        dir_names(dir.path())
     );
     // Bad input with --output: exit 2 and nothing written.
     let p = path.to_str().unwrap();
@@ -190,7 +183,7 @@ fn no_file_left_after_a_failure() {
             .code(),
         Some(2)
     );
-    assert!(dir_entries(dir.path()).is_empty());
+    assert!(dir_names(dir.path()).is_empty());
     // A directory that does not exist.
     let out = uavsec(&["solve", "--output", "/nonexistent-dir/x.h5"]);
     assert_eq!(out.status.code(), Some(2));

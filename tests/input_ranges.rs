@@ -1,7 +1,6 @@
 //! The pinned input ranges at both ends, the derived peak-SNR checks, and the
 //! old reproducers of overflow (now exit 2 before any computation).
 
-use std::path::Path;
 mod cli_common;
 use cli_common::*;
 
@@ -262,13 +261,4 @@ fn duplicate_schemes_and_bad_output_paths_fail_before_computing() {
         assert_bad(uavsec(args), needles);
     }
     assert_eq!(dir_names(d), vec!["sub".to_string()]);
-}
-
-fn dir_names(d: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(d)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }

@@ -4,21 +4,11 @@
 //! never reaches a file.
 
 mod cli_common;
-use cli_common::{assert_ok, uavsec};
-use std::path::Path;
+use cli_common::{assert_ok, dir_names, uavsec};
 use std::process::{Command, Stdio};
 use uavsec::Error;
 use uavsec::io::hdf5_file::{put_f64_attr, put_f64_dataset, write_atomic};
 use uavsec::io::parse_scenario;
-
-fn names(d: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(d)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
 
 #[test]
 fn of_two_concurrent_runs_exactly_one_writes_and_the_other_exits_2_with_its_results() {
@@ -65,7 +55,7 @@ fn of_two_concurrent_runs_exactly_one_writes_and_the_other_exits_2_with_its_resu
         v
     };
     assert_eq!(
-        names(dir.path()),
+        dir_names(dir.path()),
         expected,
         "exactly one file per pair, no temp left"
     );
@@ -115,7 +105,7 @@ fn fifos_and_symbolic_links_are_refused_even_with_force() {
             .is_symlink()
     );
     assert!(!dir.path().join("nowhere.h5").exists());
-    assert_eq!(names(dir.path()), vec!["dangling.h5", "fifo"]);
+    assert_eq!(dir_names(dir.path()), vec!["dangling.h5", "fifo"]);
     // --force replaces a regular file with a regular file.
     let reg = dir.path().join("old.h5");
     std::fs::write(&reg, b"old").unwrap();
@@ -194,5 +184,9 @@ fn a_non_finite_number_is_an_internal_error_naming_it_and_no_file_is_left() {
     }
     let r = write_atomic(&path, false, |f| put_f64_attr(f, "asr", f64::INFINITY));
     assert!(matches!(r, Err(Error::Internal(m)) if m.contains("asr") && m.contains("inf")));
-    assert!(names(dir.path()).is_empty(), "{:?}", names(dir.path()));
+    assert!(
+        dir_names(dir.path()).is_empty(),
+        "{:?}",
+        dir_names(dir.path())
+    );
 }

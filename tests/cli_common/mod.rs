@@ -51,6 +51,16 @@ pub fn simulate_and_validate_refuse(args: &[&str], needles: &[&str]) {
     }
 }
 
+/// The names in folder `d`, sorted: what a run left behind.
+pub fn dir_names(d: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
 pub fn paper_with(edit: impl Fn(String) -> String) -> String {
     edit(
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml"))
