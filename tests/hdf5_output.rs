@@ -2,8 +2,8 @@
 //! no file left behind after a failure, schedules read back exactly.
 
 mod cli_common;
+use cli_common::{assert_ok, dir_names, uavsec};
 use hdf5::types::VarLenUnicode;
-use std::process::Command;
 use uavsec::Error;
 use uavsec::io::hdf5_file::{put_f64_dataset, write_atomic};
 use uavsec::io::parse_scenario;
@@ -11,29 +11,9 @@ use uavsec::io::results::read_schedules;
 use uavsec::scenario::Scenario;
 use uavsec::solver::{Scheme, solve_scheme};
 
-fn uavsec(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_uavsec"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-/// The command exited 0; otherwise fail with its stderr.
-fn assert_success(out: &std::process::Output) {
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(0), "{err}");
-}
-
 fn str_attr(loc: &hdf5::Location, name: &str) -> String {
     let v: VarLenUnicode = loc.attr(name).unwrap().read_scalar().unwrap();
     v.as_str().to_string()
-}
-
-fn dir_entries(dir: &std::path::Path) -> Vec<String> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect()
 }
 
 #[test]
@@ -43,7 +23,7 @@ fn solve_output_reads_back() {
     let path = dir.path().join("run.h5");
     let p = path.to_str().unwrap();
     let out = uavsec(&["solve", "--duration", "110", "--seed", "5", "--output", p]);
-    assert_success(&out);
+    assert_ok(&out);
 
     let f = hdf5::File::open(&path).unwrap();
     assert_eq!(str_attr(&f, "kind"), "solve");
@@ -169,7 +149,7 @@ fn existing_file_is_refused_unless_forced() {
     assert_eq!(out.status.code(), Some(0));
     let f = hdf5::File::open(&path).unwrap();
     assert!(str_attr(&f, "command_line").contains("130"));
-    assert_eq!(dir_entries(dir.path()), vec!["run.h5".to_string()]);
+    assert_eq!(dir_names(dir.path()), vec!["run.h5".to_string()]);
 }
 
 #[test]
@@ -185,9 +165,9 @@ fn no_file_left_after_a_failure() {
     });
     assert!(r.is_err());
     assert!(
-        dir_entries(dir.path()).is_empty(),
+        dir_names(dir.path()).is_empty(),
         "{:?}",
-        dir_entries(dir.path())
+        dir_names(dir.path())
     );
     // Bad input with --output: exit 2 and nothing written.
     let p = path.to_str().unwrap();
@@ -203,7 +183,7 @@ fn no_file_left_after_a_failure() {
             .code(),
         Some(2)
     );
-    assert!(dir_entries(dir.path()).is_empty());
+    assert!(dir_names(dir.path()).is_empty());
     // A directory that does not exist.
     let out = uavsec(&["solve", "--output", "/nonexistent-dir/x.h5"]);
     assert_eq!(out.status.code(), Some(2));

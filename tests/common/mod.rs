@@ -2,14 +2,35 @@
 //! Shared fixtures of the simulator tests.
 
 pub mod corners;
+pub mod draws;
 
 use uavsec::model::{Schedule, System, baseline_trajectory};
 use uavsec::scenario::Scenario;
-use uavsec::sim::SimConfig;
+use uavsec::sim::{ClosedForms, Criteria, SimConfig, SimReport, Validation, validate_report};
+use uavsec::solver::{Scheme, Solution, solve_scheme};
 
 /// Table 1 at T = 120 s.
 pub fn paper_system() -> System {
     Scenario::paper().system().unwrap()
+}
+
+/// Table 1 with a mission duration of `duration` s.
+pub fn paper_at(duration: f64) -> Scenario {
+    let mut sc = Scenario::paper();
+    sc.mobility.duration_s = duration;
+    sc
+}
+
+/// Table 1's system with a mission duration of `duration` s.
+pub fn system_at(duration: f64) -> System {
+    paper_at(duration).system().unwrap()
+}
+
+/// The system of `sc` and `scheme` solved on it with `sc`'s solver settings.
+pub fn solve(sc: &Scenario, scheme: Scheme) -> (System, Solution) {
+    let sys = sc.system().unwrap();
+    let sol = solve_scheme(&sys, scheme, (&sc.solver).try_into().unwrap());
+    (sys, sol)
 }
 
 /// Table 1 with a given G2G exponent eta.
@@ -51,6 +72,12 @@ pub fn truncate(s: &Schedule, n: usize) -> Schedule {
         s.alpha()[..n].to_vec(),
     )
     .unwrap()
+}
+
+/// `validate_report` with the closed forms of the model and the default
+/// criteria (family-wise false-alarm probability <= 1e-3).
+pub fn validate_default(sys: &System, sched: &Schedule, r: &SimReport) -> Validation {
+    validate_report(sys, sched, r, &ClosedForms::default(), Criteria::default()).unwrap()
 }
 
 pub fn config(trials: u64) -> SimConfig {
