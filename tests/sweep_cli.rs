@@ -2,29 +2,12 @@
 //! axes, shards, resume, and the values against direct solves.
 
 mod cli_common;
-use cli_common::uavsec;
+use cli_common::{assert_ok, refused, uavsec};
 use hdf5::types::FixedAscii;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 use uavsec::scenario::Scenario;
 use uavsec::solver::{Scheme, solve_scheme};
-
-fn ok(out: &Output) {
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "stdout: {}\nstderr: {}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
-fn refused(args: &[&str], field: &str) {
-    let out = uavsec(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(err.contains(field), "{args:?}: {err}");
-}
 
 /// A small 2-D Eve-position sweep with the Monte Carlo.
 const EVE_GRID: [&str; 10] = [
@@ -49,14 +32,14 @@ fn eve_sweep(dir: &Path, name: &str, extra: &[&str]) -> String {
     args.extend_from_slice(extra);
     args.extend(["--output", &p]);
     let out = uavsec(&args);
-    ok(&out);
+    assert_ok(&out);
     assert!(!String::from_utf8_lossy(&out.stdout).contains("wrote"));
     p
 }
 
 fn same(a: &str, b: &str) {
     let out = uavsec(&["compare", a, b]);
-    ok(&out);
+    assert_ok(&out);
 }
 
 #[test]
@@ -79,7 +62,7 @@ fn shards_and_threads_merge_to_the_unsharded_data() {
         let m = merged.to_str().unwrap();
         let mut args = vec!["merge", m];
         args.extend(shards.iter().map(|s| s.as_str()));
-        ok(&uavsec(&args));
+        assert_ok(&uavsec(&args));
         same(&one, m);
         // A shard alone is not the sweep; a missing shard or a repeated one is refused.
         assert_eq!(
@@ -142,7 +125,7 @@ fn values_match_direct_solves_and_invalid_points_are_skipped() {
         "--output",
         p,
     ]);
-    ok(&out);
+    assert_ok(&out);
     let f = hdf5::File::open(&path).unwrap();
     let g = f.group("sweep").unwrap();
     let asr = g.dataset("asr").unwrap();
@@ -179,159 +162,6 @@ fn values_match_direct_solves_and_invalid_points_are_skipped() {
         }
     }
     assert!(skipped.contains(&1) && skipped.contains(&0));
-}
-
-#[test]
-fn bad_grids_are_refused_before_any_work() {
-    let _serial = cli_common::hdf5_serial();
-    let dir = tempfile::tempdir().unwrap();
-    let p = dir.path().join("x.h5");
-    let p = p.to_str().unwrap();
-    let huge = [
-        "sweep",
-        "--duration",
-        "100:10099:1",
-        "--p-ave-dbm",
-        "-200:99.97:0.03",
-        "--lambda",
-        "0:0.9999:0.0001",
-        "--output",
-        p,
-    ];
-    let t = std::time::Instant::now();
-    refused(&huge, "at most 1e6 grid points");
-    assert!(t.elapsed().as_secs_f64() < 5.0);
-    refused(
-        &["sweep", "--duration", "100:160", "--output", p],
-        "--duration",
-    );
-    refused(
-        &["sweep", "--duration", "90:100:5", "--output", p],
-        "--duration",
-    );
-    refused(
-        &["sweep", "--axis", "power.nope=1", "--output", p],
-        "power.nope",
-    );
-    refused(
-        &["sweep", "--axis", "geometry.eve_xy_m=1", "--output", p],
-        "geometry.eve_xy_m",
-    );
-    refused(
-        &["sweep", "--axis", "mobility.slots=10,20", "--output", p],
-        "mobility.slots",
-    );
-    refused(
-        &["sweep", "--axis", "geometry.height_m=0,100", "--output", p],
-        "geometry.height_m",
-    );
-    refused(
-        &[
-            "sweep",
-            "--axis",
-            "power.lambda=0.5",
-            "--lambda",
-            "0.1",
-            "--output",
-            p,
-        ],
-        "twice",
-    );
-    refused(
-        &["sweep", "--axis", "power.lambda", "--output", p],
-        "--axis",
-    );
-    refused(&["sweep", "--threads", "100000", "--output", p], "1..=1024");
-    refused(&["sweep", "--threads", "0", "--output", p], "--threads");
-    refused(&["sweep", "--shard", "3/3", "--output", p], "--shard");
-    refused(&["sweep", "--trials", "10", "--output", p], "--trials");
-    assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
-}
-
-#[test]
-fn seeds_above_two_to_the_63_sweep_and_are_stored_exactly() {
-    let _serial = cli_common::hdf5_serial();
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("seed.h5");
-    let p = path.to_str().unwrap();
-    let seed = u64::MAX;
-    let seed_text = seed.to_string();
-    ok(&uavsec(&[
-        "sweep",
-        "--seed",
-        &seed_text,
-        "--duration",
-        "120",
-        "--scheme",
-        "ANERA",
-        "--quiet",
-        "--output",
-        p,
-    ]));
-    let f = hdf5::File::open(&path).unwrap();
-    assert_eq!(f.attr("seed").unwrap().read_scalar::<u64>().unwrap(), seed);
-}
-
-#[test]
-fn float_ranges_keep_their_stop() {
-    let _serial = cli_common::hdf5_serial();
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("l.h5");
-    let p = path.to_str().unwrap();
-    ok(&uavsec(&[
-        "sweep",
-        "--lambda",
-        "0.09:1:0.07",
-        "--scheme",
-        "ANERA",
-        "--quiet",
-        "--output",
-        p,
-    ]));
-    let f = hdf5::File::open(&path).unwrap();
-    let l = f
-        .group("sweep")
-        .unwrap()
-        .dataset("power.lambda")
-        .unwrap()
-        .read_raw::<f64>()
-        .unwrap();
-    assert_eq!(l.len(), 14);
-    assert_eq!(*l.last().unwrap(), 1.0);
-    let out = uavsec(&[
-        "sweep",
-        "--duration",
-        "120:120.0000001:1e-8",
-        "--scheme",
-        "ANERA",
-        "--dry-run",
-    ]);
-    ok(&out);
-    let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        text.contains("points 11\n") && text.contains("solves 11\n"),
-        "{text}"
-    );
-    assert!(text.contains("estimated_seconds "), "{text}");
-    // A dry run touches no file, even with --output.
-    let q = dir.path().join("dry.h5");
-    let out = uavsec(&[
-        "sweep",
-        "--trials",
-        "1e4",
-        "--shard",
-        "1/4",
-        "--dry-run",
-        "--output",
-        q.to_str().unwrap(),
-    ]);
-    ok(&out);
-    let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        text.contains("simulated_symbols 5.000000e6\n") && text.contains("shard_points 0\n"),
-        "{text}"
-    );
-    assert!(!q.exists());
 }
 
 #[test]
@@ -383,7 +213,7 @@ fn a_killed_sweep_resumes_to_the_same_data() {
     let mut resume = args.clone();
     resume.push("--resume");
     let out = uavsec(&resume);
-    ok(&out);
+    assert_ok(&out);
     same(&full, p);
 }
 
@@ -397,7 +227,7 @@ fn simulate_streams_are_keyed_by_scheme_name_and_match_a_one_point_sweep() {
         let out = uavsec(&[
             "simulate", "--scheme", schemes, "--trials", "2000", "--json", "--quiet",
         ]);
-        ok(&out);
+        assert_ok(&out);
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         v["schemes"]
             .as_array()
@@ -415,7 +245,7 @@ fn simulate_streams_are_keyed_by_scheme_name_and_match_a_one_point_sweep() {
     assert_eq!(with_others[0].1.to_bits(), signed("TDPC")[0].1.to_bits());
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("one.h5");
-    ok(&uavsec(&[
+    assert_ok(&uavsec(&[
         "sweep",
         "--scheme",
         "JTDORA",

@@ -19,7 +19,8 @@ pub fn assert_ok(out: &Output) {
     assert_eq!(
         out.status.code(),
         Some(0),
-        "{}",
+        "stdout: {}\nstderr: {}",
+        String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
 }
@@ -66,6 +67,14 @@ pub fn paper_with(edit: impl Fn(String) -> String) -> String {
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml"))
             .unwrap(),
     )
+}
+
+/// The run of `args` exits 2 with `field` in its stderr.
+pub fn refused(args: &[&str], field: &str) {
+    let out = uavsec(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(err.contains(field), "{args:?}: {err}");
 }
 
 pub fn assert_bad(out: Output, needles: &[&str]) {
