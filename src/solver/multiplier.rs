@@ -67,7 +67,6 @@ pub fn allocate_average_power(
             .collect()
     };
     let budget = average * slots as f64;
-    let sum = |v: &[f64]| v.iter().sum::<f64>();
     // The same sum as `sum(&at(mu))`, without the vector.
     let spent_at = |mu: f64| -> f64 {
         (0..slots)
@@ -85,8 +84,35 @@ pub fn allocate_average_power(
         });
     }
     // Bracket [lo, hi]: sum(lo) > budget >= sum(hi); log-space bisection while
-    // hi / lo > 4, then the secant steps below.
+    // hi / lo > 4, then the secant steps in `illinois`.
     // Every loop is capped: no input can make this search hang.
+    let hi = bracket_above(mu_max, budget, &spent_at)?;
+    let excess = |mu: f64| spent_at(mu) - budget;
+    let mut lo = hi;
+    while excess(lo) <= 0.0 && lo > 1e-300 {
+        lo *= 0.5;
+    }
+    let hi = illinois(lo, hi, budget, &excess);
+    let mut power = at(hi);
+    use_slack(&mut power, budget, peak);
+    Ok(Allocation {
+        power,
+        multiplier: hi,
+    })
+}
+
+/// Sum of the slots' powers, in slot order.
+fn sum(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>()
+}
+
+/// The upper end of the bracket: a multiplier from `mu_max` on, doubled until the
+/// spending `spent_at` is at most `budget` (at most [`MAX_DOUBLINGS`] times).
+fn bracket_above(
+    mu_max: f64,
+    budget: f64,
+    spent_at: &impl Fn(f64) -> f64,
+) -> Result<f64, BracketFailure> {
     let mut hi = mu_max.max(f64::MIN_POSITIVE);
     if !hi.is_finite() {
         hi = f64::MAX;
@@ -105,11 +131,12 @@ pub fn allocate_average_power(
         spent = spent_at(hi);
         doublings += 1;
     }
-    let excess = |mu: f64| spent_at(mu) - budget;
-    let mut lo = hi;
-    while excess(lo) <= 0.0 && lo > 1e-300 {
-        lo *= 0.5;
-    }
+    Ok(hi)
+}
+
+/// Shrink the bracket [lo, hi] of the multiplier (at most 200 steps); returns its
+/// feasible end hi.
+fn illinois(mut lo: f64, mut hi: f64, budget: f64, excess: &impl Fn(f64) -> f64) -> f64 {
     // Safeguarded Illinois (regula falsi) on excess(mu), continuous and
     // non-increasing, with the bracket invariant excess(lo) > 0 >= excess(hi);
     // `w_lo`, `w_hi` are the (Illinois-halved) weights of the secant. When two
@@ -149,10 +176,13 @@ pub fn allocate_average_power(
             last_side = 1;
         }
     }
-    let mut power = at(hi);
-    // Use the slack of the feasible side: scale up the interior slots to meet
-    // the budget to rounding (never above it).
-    let s = sum(&power);
+    hi
+}
+
+/// Use the slack of the feasible side: scale up the interior slots to meet
+/// the budget to rounding (never above it).
+fn use_slack(power: &mut [f64], budget: f64, peak: f64) {
+    let s = sum(power);
     if s > 0.0 && s < budget {
         let f = budget / s;
         for p in power.iter_mut() {
@@ -160,14 +190,10 @@ pub fn allocate_average_power(
                 *p = (*p * f).min(peak);
             }
         }
-        let s2 = sum(&power);
+        let s2 = sum(power);
         if s2 > budget {
             let g = budget / s2;
             power.iter_mut().for_each(|p| *p *= g);
         }
     }
-    Ok(Allocation {
-        power,
-        multiplier: hi,
-    })
 }
