@@ -25,7 +25,12 @@ use super::stats::{FamilyRule, lsq_p_value, t_two_sided_tail};
 use crate::error::{Error, Result};
 use crate::model::rician::{ErgodicRates, RicianRule, ergodic_rates};
 use crate::model::{Schedule, SlotLink, System};
+use crate::scenario::Impairments;
 use serde::Serialize;
+
+#[path = "validate_tally.rs"]
+mod tally;
+use tally::Tally;
 
 /// The closed forms under test.
 #[derive(Clone, Copy)]
@@ -99,32 +104,6 @@ pub struct Validation {
     pub silent_excluded: usize,
     /// Human-readable reasons of a failure (empty on pass).
     pub failures: Vec<String>,
-}
-
-/// Sums of the pooled test: (sum of differences, sum of variances, sum of analytic values).
-#[derive(Default)]
-struct Pool {
-    d: f64,
-    v: f64,
-    s: f64,
-}
-
-impl Pool {
-    fn add(&mut self, emp: f64, ana: f64, se: f64) {
-        self.d += emp - ana;
-        self.v += se * se;
-        self.s += ana;
-    }
-    fn z(&self) -> f64 {
-        z_score(self.d, 0.0, self.v.sqrt())
-    }
-    fn rel(&self) -> f64 {
-        if self.s > 0.0 {
-            (self.d / self.s).abs()
-        } else {
-            self.d.abs()
-        }
-    }
 }
 
 /// One test of the family: (p-value, slot, quantity).
@@ -228,12 +207,7 @@ pub fn validate_report(
     }
     check_fading_batches(&report.config)?;
     let df = f64::from(report.config.batches) - 1.0;
-    let mut tests: Vec<Test> = Vec::new();
-    let mut failures = Vec::new();
-    let (mut pool_b, mut pool_e) = (Pool::default(), Pool::default());
-    let (mut pool_rb, mut pool_re) = (Pool::default(), Pool::default());
-    let mut rates_pooled = false;
-    let (mut silent, mut max_z) = (0, (0.0f64, 0usize, "gamma_b"));
+    let mut t = Tally::default();
     // The closed forms of the simulated world: Eve at her true position, Bob's
     // residual, Rician fading (then the exact F test, which needs a channel
     // constant over the slot, gives way to the batch-means t tests).
@@ -242,104 +216,51 @@ pub fn validate_report(
     let lbar = slot_mean_block(&report.config);
     for (n, r) in report.per_slot.iter().enumerate() {
         let link = sched.link(&imp.simulated_system_at(sys, sched.position(n)), n);
-        let fading = rule.as_ref().map(|rule| {
-            let (gamma_b, gamma_e) = (forms.mean_sinrs)(rule, &link, imp.an_residual);
-            let rates = (forms.ergodic_rates)(rule, &link, imp.an_residual);
-            FadingForms {
-                gamma_b,
-                gamma_e,
-                rates,
-            }
-        });
-        let (gb, ge) = match &fading {
-            Some(f) => (f.gamma_b, f.gamma_e),
-            None if ls_cancels(&imp, &link) => {
-                ((forms.gamma_b_ls)(&link, lbar), (forms.gamma_e)(&link))
-            }
-            None if imp.an_residual > 0.0 => (
-                (forms.gamma_b_residual)(&link, imp.an_residual),
-                (forms.gamma_e)(&link),
-            ),
-            None => ((forms.gamma_b)(&link), (forms.gamma_e)(&link)),
-        };
+        let (fading, gb, ge) = slot_forms(forms, &imp, rule.as_ref(), lbar, &link);
         let (Some(ge_emp), Some(ge_se)) = (r.gamma_e_empirical, r.gamma_e_stderr) else {
             return Err(Error::input(
                 "eve",
                 "validate needs the baseline Eve (EveMode::Baseline or Both)",
             ));
         };
-        silent += silent_checks(r, gb, ge, n, &mut failures);
-        if !r.silent_bob {
-            pool_b.add(r.gamma_b_empirical, gb, r.gamma_b_stderr);
-            let z = z_score(r.gamma_b_empirical, gb, r.gamma_b_stderr).abs();
-            if z > max_z.0 {
-                max_z = (z, n, "gamma_b");
-            }
-        }
-        if !r.silent_eve {
-            pool_e.add(ge_emp, ge, ge_se);
-            let z = z_score(ge_emp, ge, ge_se).abs();
-            if z > max_z.0 {
-                max_z = (z, n, "gamma_e");
-            }
-        }
-        if let Some(f) = &fading {
-            if let (Some(eb), Some(sb), false) = (r.rate_b_empirical, r.rate_b_stderr, r.silent_bob)
-            {
-                pool_rb.add(eb, f.rates.bob, sb);
-                rates_pooled = true;
-            }
-            if let (Some(ee), Some(se), false) = (r.rate_e_empirical, r.rate_e_stderr, r.silent_eve)
-            {
-                pool_re.add(ee, f.rates.eve, se);
-            }
-        }
+        t.silent += silent_checks(r, gb, ge, n, &mut t.failures);
+        t.add_slot(r, n, gb, (ge, ge_emp, ge_se), fading.as_ref());
         match &fading {
-            Some(f) => fading_tests(r, f, df, n, &mut tests),
-            None => slot_tests(r, gb, ge, df, ls_cancels(&imp, &link), n, &mut tests),
+            Some(f) => fading_tests(r, f, df, n, &mut t.tests),
+            None => slot_tests(r, gb, ge, df, ls_cancels(&imp, &link), n, &mut t.tests),
         }
     }
-    let n = sched.len();
-    let (zb, ze) = (pool_b.z(), pool_e.z());
-    let (zrb, zre) = (pool_rb.z(), pool_re.z());
-    if rates_pooled {
-        tests.push((t_two_sided_tail(zrb, df), n, "rate_b_pooled"));
-        tests.push((t_two_sided_tail(zre, df), n, "rate_e_pooled"));
-    }
-    tests.push((t_two_sided_tail(zb, df), n, "gamma_b_pooled"));
-    tests.push((t_two_sided_tail(ze, df), n, "gamma_e_pooled"));
-    let rule = FamilyRule::bonferroni(criteria.family_alpha, tests.len(), df);
-    let worst = tests
-        .iter()
-        .copied()
-        .fold((1.0, 0, "gamma_b"), |a, t| if t.0 < a.0 { t } else { a });
-    // A NaN p-value counts as a rejection.
-    let rejected = |p: f64| p.is_nan() || p < rule.per_test_alpha;
-    for &(p, slot, name) in tests.iter().filter(|t| rejected(t.0)) {
-        failures.push(format!(
-            "p = {p:.2e} for {name} at slot {slot} (level alpha / K = {:.2e})",
-            rule.per_test_alpha
-        ));
-    }
-    Ok(Validation {
-        pass: failures.is_empty(),
-        criteria,
-        rule,
-        min_p_value: worst.0,
-        worst_slot: worst.1,
-        worst_quantity: worst.2.to_string(),
-        max_abs_z: max_z.0,
-        max_abs_z_slot: max_z.1,
-        max_abs_z_quantity: max_z.2.to_string(),
-        pooled_z_gamma_b: zb,
-        pooled_z_gamma_e: ze,
-        pooled_z_rate_b: rates_pooled.then_some(zrb),
-        pooled_z_rate_e: rates_pooled.then_some(zre),
-        rel_err_gamma_b: pool_b.rel(),
-        rel_err_gamma_e: pool_e.rel(),
-        silent_excluded: silent,
-        failures,
-    })
+    Ok(t.verdict(sched.len(), df, criteria))
+}
+
+/// One slot's closed forms: under fading its [`FadingForms`], and the (E) gamma_B,
+/// gamma_E the slot's SINR estimates are tested against.
+fn slot_forms(
+    forms: &ClosedForms,
+    imp: &Impairments,
+    rule: Option<&RicianRule>,
+    lbar: f64,
+    link: &SlotLink,
+) -> (Option<FadingForms>, f64, f64) {
+    let fading = rule.map(|rule| {
+        let (gamma_b, gamma_e) = (forms.mean_sinrs)(rule, link, imp.an_residual);
+        let rates = (forms.ergodic_rates)(rule, link, imp.an_residual);
+        FadingForms {
+            gamma_b,
+            gamma_e,
+            rates,
+        }
+    });
+    let (gb, ge) = match &fading {
+        Some(f) => (f.gamma_b, f.gamma_e),
+        None if ls_cancels(imp, link) => ((forms.gamma_b_ls)(link, lbar), (forms.gamma_e)(link)),
+        None if imp.an_residual > 0.0 => (
+            (forms.gamma_b_residual)(link, imp.an_residual),
+            (forms.gamma_e)(link),
+        ),
+        None => ((forms.gamma_b)(link), (forms.gamma_e)(link)),
+    };
+    (fading, gb, ge)
 }
 
 /// Fewest coherence blocks per batch `validate` accepts under fading: each batch
