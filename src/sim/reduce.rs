@@ -3,7 +3,6 @@
 
 use super::analytic::{
     SlotAnalytic, joint_eve_rate_fading, joint_eve_sinr_fading, log2_1p, slot_analytic_at_block,
-    slot_outage_analytic,
 };
 use super::chain::monitor::{BlockMse, ItemOut, Regression};
 use super::chain::receiver::{Bob, JointEveRx};
@@ -16,6 +15,10 @@ use super::runner::SimConfig;
 use crate::model::SlotLink;
 use crate::model::rician::RicianRule;
 use std::f64::consts::LN_2;
+
+#[path = "reduce_fields.rs"]
+mod fields;
+use fields::{Parts, fill_bob_eve, fill_joint, fill_outage};
 
 fn opt(flag: bool, v: f64) -> Option<f64> {
     flag.then_some(v)
@@ -181,8 +184,6 @@ pub(crate) fn reduce_slot(
     // biased, so none is reported beside its analytic value: the joint Eve's,
     // and under fading Bob's and the paper's Eve's rates (docs/statistics.md).
     let gauss = cfg.modulation == Modulation::Gaussian;
-    let jz = jt && gauss;
-    let rates_ok = gauss || !fading;
     let silent_b = is_silent(link.pa, link.h_ab, link.alpha);
     let silent_e = is_silent(link.pa, link.h_ae, link.alpha);
     let ls = ls_cancels(&cfg.impairments, link);
@@ -195,94 +196,59 @@ pub(crate) fn reduce_slot(
     // With LS cancellation: (I6) at the simulated blocks' mean length (I8).
     let a: SlotAnalytic =
         slot_analytic_at_block(link, &cfg.impairments, ctx.rule, slot_mean_block(cfg));
-    let (gj_a, rj_a) = joint_analytic(ctx);
-    // Under LoS the rates are second-order estimates from the SINR estimates; under
-    // fading the per-block estimates, exactly unbiased for E log2(1 + gamma).
-    let (rb_e, re_e, sec_signed) = if fading {
-        (st.rb.mean, st.re.mean, st.dsec.mean)
-    } else {
-        let (rb, re) = (log2_1p_debiased(st.gb), log2_1p_debiased(st.ge));
-        (rb, re, 0.5 * (rb - re))
+    let (rb_e, re_e, sec_signed) = slot_rates(&st, fading);
+    let p = Parts {
+        st: &st,
+        a: &a,
+        bl,
+        jt,
+        fading,
+        gauss,
+        jz: jt && gauss,
+        rates_ok: gauss || !fading,
+        rb_e,
     };
-    let sec_j_signed = 0.5 * (rb_e - st.rj.mean);
-    let sec_ja_signed = rj_a.map(|r| 0.5 * (a.rate_b - r));
-    let (w_sum, c_sum): (f64, f64) = it
-        .iter()
-        .map(|o| (o.joint.weight, o.joint.cond_rate_sum))
-        .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
-    // The exact least-squares statistic pools the slot (slot-constant channels only).
-    let pool = |f: fn(&ItemOut) -> &Regression| -> LsqStat {
-        let mut accs = it.iter().map(|o| f(o).pooled());
-        let Some(Some(first)) = accs.next() else {
-            return LsqStat::default();
-        };
-        accs.try_fold(*first, |acc, o| o.map(|o| acc.merged(o)))
-            .map_or_else(LsqStat::default, |a| a.lsq_stat())
-    };
-    let sz = |m: &MeanSe, v: f64| z_score(m.mean, v, m.stderr);
     let mut r = SlotResult {
         slot,
         // Bob's exact F test does not apply to LS-cancelled samples (not white).
         lsq_b: if ls {
             LsqStat::default()
         } else {
-            pool(|o| &o.bob)
+            pool(it, |o| &o.bob)
         },
-        lsq_e: opt_stat(bl, pool(|o| &o.eve)),
+        lsq_e: opt_stat(bl, pool(it, |o| &o.eve)),
         symbols: it.iter().map(|o| o.symbols).sum(),
         silent_bob: silent_b,
         silent_eve: silent_e,
-        gamma_b_analytic: a.gamma_b,
-        gamma_b_empirical: st.gb.mean,
-        gamma_b_stderr: st.gb.stderr,
-        gamma_b_z: sz(&st.gb, a.gamma_b),
-        rate_b_analytic: a.rate_b,
-        rate_b_empirical: opt(rates_ok, rb_e),
-        rate_b_stderr: opt(rates_ok, st.rb.stderr),
-        rate_b_z: opt(fading && gauss, sz(&st.rb, a.rate_b)),
-        gamma_e_analytic: a.gamma_e,
-        gamma_e_empirical: opt(bl, st.ge.mean),
-        gamma_e_stderr: opt(bl, st.ge.stderr),
-        gamma_e_z: opt(bl, sz(&st.ge, a.gamma_e)),
-        rate_e_analytic: a.rate_e,
-        rate_e_empirical: opt(bl && rates_ok, re_e),
-        rate_e_stderr: opt(bl && rates_ok, st.re.stderr),
-        rate_e_z: opt(bl && fading && gauss, sz(&st.re, a.rate_e)),
-        rsec_analytic: a.rsec,
-        rsec_empirical: opt(bl && rates_ok, sec_signed.max(0.0)),
-        rsec_stderr: opt(bl && rates_ok, st.dsec.stderr),
-        rsec_signed_analytic: a.rsec_signed,
-        rsec_signed_empirical: opt(bl && rates_ok, sec_signed),
-        rsec_z: opt(
-            bl && rates_ok,
-            z_score(sec_signed, a.rsec_signed, st.dsec.stderr),
-        ),
-        gamma_j_analytic: gj_a.filter(|_| jt),
-        gamma_j_empirical: opt(jz, st.gj.mean),
-        gamma_j_stderr: opt(jz, st.gj.stderr),
-        gamma_j_z: gj_a.filter(|_| jz).map(|g| sz(&st.gj, g)),
-        rate_j_analytic: rj_a.filter(|_| jt),
-        rate_j_empirical: opt(jz, st.rj.mean),
-        rate_j_stderr: opt(jz, st.rj.stderr),
-        rate_j_z: rj_a.filter(|_| jz).map(|g| sz(&st.rj, g)),
-        rate_j_conditional: opt(jt, ratio(c_sum, w_sum)),
-        rsec_joint_analytic: sec_ja_signed.filter(|_| jt).map(|v| v.max(0.0)),
-        rsec_joint_empirical: opt(jz, sec_j_signed.max(0.0)),
-        rsec_joint_stderr: opt(jz, st.dsec_j.stderr),
-        rsec_joint_signed_analytic: sec_ja_signed.filter(|_| jt),
-        rsec_joint_signed_empirical: opt(jz, sec_j_signed),
-        rsec_joint_z: sec_ja_signed
-            .filter(|_| jz)
-            .map(|v| z_score(sec_j_signed, v, st.dsec_j.stderr)),
-        secrecy_outage_analytic: ctx.rule.map(|rule| {
-            slot_outage_analytic(rule, link, cfg.impairments.an_residual, ctx.target_rate)
-        }),
-        secrecy_outage_empirical: opt(fading, st.outage.mean),
-        secrecy_outage_stderr: opt(fading, st.outage.stderr),
         ..SlotResult::default()
     };
+    fill_bob_eve(&mut r, &p, re_e, sec_signed);
+    fill_joint(&mut r, &p, ctx, it);
+    fill_outage(&mut r, &p, ctx, cfg);
     fill_finite_alphabet(&mut r, link, cfg, it, fading);
     r
+}
+
+/// Bob's and the paper's Eve's rate estimates and the signed secrecy rate.
+fn slot_rates(st: &Stats, fading: bool) -> (f64, f64, f64) {
+    // Under LoS the rates are second-order estimates from the SINR estimates; under
+    // fading the per-block estimates, exactly unbiased for E log2(1 + gamma).
+    if fading {
+        (st.rb.mean, st.re.mean, st.dsec.mean)
+    } else {
+        let (rb, re) = (log2_1p_debiased(st.gb), log2_1p_debiased(st.ge));
+        (rb, re, 0.5 * (rb - re))
+    }
+}
+
+/// The exact least-squares statistic pooled over the slot (slot-constant channels only).
+fn pool(it: &[ItemOut], f: fn(&ItemOut) -> &Regression) -> LsqStat {
+    let mut accs = it.iter().map(|o| f(o).pooled());
+    let Some(Some(first)) = accs.next() else {
+        return LsqStat::default();
+    };
+    accs.try_fold(*first, |acc, o| o.map(|o| acc.merged(o)))
+        .map_or_else(LsqStat::default, |a| a.lsq_stat())
 }
 
 /// BER and finite-alphabet MI fields (QPSK / 16-QAM only).
