@@ -16,7 +16,6 @@ use crate::model::SlotLink;
 use crate::model::rician::RicianRule;
 use std::f64::consts::LN_2;
 
-#[path = "reduce_fields.rs"]
 mod fields;
 use fields::{Parts, fill_bob_eve, fill_joint, fill_outage};
 

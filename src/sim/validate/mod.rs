@@ -28,7 +28,6 @@ use crate::model::{Schedule, SlotLink, System};
 use crate::scenario::Impairments;
 use serde::Serialize;
 
-#[path = "validate_tally.rs"]
 mod tally;
 use tally::Tally;
 
