@@ -154,6 +154,22 @@ impl SimConfig {
         if !(self.carrier_hz > 0.0 && self.carrier_hz.is_finite()) {
             return Err(Error::input("carrier_hz", "must be finite and > 0"));
         }
+        if !(self.g2g_scale >= 0.0 && self.g2g_scale.is_finite()) {
+            return Err(Error::input("g2g_scale", "must be finite and >= 0"));
+        }
+        if let Some(t) = self.threads
+            && !(1..=MAX_THREADS).contains(&t)
+        {
+            return Err(Error::input(
+                "--threads",
+                format!("{t} is out of range; allowed: 1..={MAX_THREADS}"),
+            ));
+        }
+        self.check_impairments()
+    }
+
+    /// The impairments part of [`SimConfig::check`].
+    fn check_impairments(&self) -> Result<()> {
         let rho = self.impairments.an_residual;
         if !(0.0..=1.0).contains(&rho) {
             return Err(Error::input("bob.an_residual_db", "must be <= 0 dB"));
@@ -193,17 +209,6 @@ impl SimConfig {
                     "{} batches with bob.an_cancellation = \"estimated\"; allowed: >= {MIN_LS_BATCHES} (the bias of Bob's jackknifed SINR estimate, measured below 0.05 of its standard error at {MIN_LS_BATCHES} batches, reaches 0.2 at 2 batches; docs/statistics.md)",
                     self.batches
                 ),
-            ));
-        }
-        if !(self.g2g_scale >= 0.0 && self.g2g_scale.is_finite()) {
-            return Err(Error::input("g2g_scale", "must be finite and >= 0"));
-        }
-        if let Some(t) = self.threads
-            && !(1..=MAX_THREADS).contains(&t)
-        {
-            return Err(Error::input(
-                "--threads",
-                format!("{t} is out of range; allowed: 1..={MAX_THREADS}"),
             ));
         }
         Ok(())
@@ -257,6 +262,20 @@ fn check_link_snrs(
     Ok(())
 }
 
+/// One rayon pool per process: the CLI builds it once, sized by --threads,
+/// so `cfg.threads` equals the current pool and the items run on it. Only a
+/// library caller asking for another size gets a pool for its call.
+fn own_pool(cfg: &SimConfig) -> Result<Option<rayon::ThreadPool>> {
+    match cfg.threads {
+        Some(n) if n != rayon::current_num_threads() => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map(Some)
+            .map_err(|e| Error::internal(format!("thread pool: {e}"))),
+        _ => Ok(None),
+    }
+}
+
 /// Simulate every slot of `sched` (designed for `sys`; simulated in
 /// `cfg.impairments.simulated_system(sys)`). `progress`, if given, is called from the
 /// workers with the number of symbols each finished work item added (an increment).
@@ -308,18 +327,7 @@ pub fn simulate_schedule_with(
     };
     // The fading rule, built once per run (docs/impairments.md section 4).
     let rule = fading_rule(imp);
-    // One rayon pool per process: the CLI builds it once, sized by --threads,
-    // so `cfg.threads` equals the current pool and the items run on it. Only a
-    // library caller asking for another size gets a pool for this call.
-    let own_pool = match cfg.threads {
-        Some(n) if n != rayon::current_num_threads() => Some(
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .map_err(|e| Error::internal(format!("thread pool: {e}")))?,
-        ),
-        _ => None,
-    };
+    let own_pool = own_pool(cfg)?;
     let threads = own_pool
         .as_ref()
         .map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
