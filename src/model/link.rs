@@ -2,7 +2,8 @@
 //! model.md "Closed forms", in the division-free forms valid at alpha = 1).
 
 use super::system::{Point, System};
-use crate::error::{Error, Result};
+use super::system_spec::check;
+use crate::error::Result;
 
 /// Squared 3-D distance from the UAV at `w` (height `h`) to ground point `g`.
 pub fn distance_sq(w: Point, g: Point, h: f64) -> f64 {
@@ -52,12 +53,7 @@ impl SlotLink {
             ("link.h_ae", h_ae, f64::INFINITY, "finite and >= 0"),
         ];
         for (field, v, hi, allowed) in fields {
-            if !(v.is_finite() && (0.0..=hi).contains(&v)) {
-                return Err(Error::input(
-                    field,
-                    format!("{v} is out of range; allowed: {allowed}"),
-                ));
-            }
+            check(field, v, (0.0..=hi).contains(&v), allowed)?;
         }
         Ok(SlotLink {
             pa,

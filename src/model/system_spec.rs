@@ -46,8 +46,10 @@ pub struct SystemSpec {
     pub alpha_bar: f64,
 }
 
-/// `v` finite and `ok`, or an input error naming `field` and the allowed range.
-fn check(field: &str, v: f64, ok: bool, allowed: &str) -> Result<()> {
+/// `v` finite and `ok`, or an input error naming `field` and the allowed range
+/// (the model constructors' one check: [`System::new`], [`Budget::new`],
+/// [`super::SlotLink::new`]).
+pub(super) fn check(field: &str, v: f64, ok: bool, allowed: &str) -> Result<()> {
     if v.is_finite() && ok {
         Ok(())
     } else {

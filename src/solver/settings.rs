@@ -46,6 +46,15 @@ impl BcdSettings {
         self.inner_passes
     }
 
+    /// The rule of settings `s` that passed [`SolverSettings::check`].
+    fn of_checked(s: &SolverSettings) -> Self {
+        BcdSettings {
+            epsilon: s.epsilon,
+            max_iterations: s.max_iterations as usize,
+            inner_passes: s.inner_passes as usize,
+        }
+    }
+
     /// The same rule with `n` inner passes, checked.
     pub fn with_inner_passes(self, n: u64) -> Result<Self> {
         BcdSettings::new(self.epsilon, self.max_iterations as u64, n)
@@ -57,21 +66,12 @@ impl TryFrom<&SolverSettings> for BcdSettings {
 
     fn try_from(s: &SolverSettings) -> Result<Self> {
         s.check()?;
-        Ok(BcdSettings {
-            epsilon: s.epsilon,
-            max_iterations: s.max_iterations as usize,
-            inner_passes: s.inner_passes as usize,
-        })
+        Ok(BcdSettings::of_checked(s))
     }
 }
 
 impl Default for BcdSettings {
     fn default() -> Self {
-        let d = SolverSettings::default();
-        BcdSettings {
-            epsilon: d.epsilon,
-            max_iterations: d.max_iterations as usize,
-            inner_passes: d.inner_passes as usize,
-        }
+        BcdSettings::of_checked(&SolverSettings::default())
     }
 }
