@@ -319,7 +319,7 @@ mod tests {
     use crate::model::baseline_trajectory;
     use crate::scenario::Scenario;
 
-    // Moved from tests/solver_trajectory.rs (assertions unchanged): a NaN
+    // Moved from tests/suite/solver_trajectory.rs (assertions unchanged): a NaN
     // cannot pass `Schedule::new`, so only the crate can build this input.
     #[test]
     fn invalid_input_fails_with_w0() {

@@ -1,5 +1,5 @@
 //! The C1-C8 checker on what `Schedule::new` refuses and so only the crate
-//! can build (moved from tests/constraints.rs, assertions unchanged): alpha
+//! can build (moved from tests/suite/constraints.rs, assertions unchanged): alpha
 //! outside [0, 1] (C4), negative powers (C6, C8), NaN, and the message.
 
 use super::*;

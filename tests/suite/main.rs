@@ -1,0 +1,54 @@
+//! The one test binary: every suite is a module (a change rebuilds and links one binary, not fifty).
+#![allow(dead_code)]
+
+mod cli_common;
+mod common;
+
+mod baseline;
+mod cli_bad_input;
+mod cli_simulate;
+mod constraints;
+mod eve_model;
+mod fading_cli;
+mod fading_edges;
+mod fading_sim;
+mod hdf5_output;
+mod hdf5_smoke;
+mod impairments_cli;
+mod impairments_sim;
+mod input_ranges;
+mod ls_cancellation;
+mod ls_cancellation_bias;
+mod ls_cancellation_cli;
+mod ls_cancellation_golden;
+mod model_closed_forms;
+mod model_eve_region;
+mod model_impairments;
+mod model_joint_eve_fading;
+mod model_outage;
+mod model_rician;
+mod output_exclusive;
+mod robust;
+mod robust_cli;
+mod robust_sim;
+mod scenario_file;
+mod schedule_input;
+mod sim_ber;
+mod sim_determinism;
+mod sim_edges;
+mod sim_false_alarm;
+mod sim_joint_eve;
+mod sim_metrics;
+mod sim_validate;
+mod solver_alpha;
+mod solver_convergence;
+mod solver_edges;
+mod solver_power;
+mod solver_schemes;
+mod solver_trajectory;
+mod study;
+mod sweep_cache;
+mod sweep_cli;
+mod sweep_inputs;
+mod sweep_relaxed;
+mod validated_types;

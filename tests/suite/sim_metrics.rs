@@ -1,0 +1,152 @@
+//! Metrics declared once: the docs tables, the JSON keys and the HDF5 names are
+//! the metric table's; a metric defined here alone runs through the simulator.
+
+use crate::common;
+use common::*;
+use std::collections::BTreeSet;
+use uavsec::model::SlotLink;
+use uavsec::sim::chain::channel::{Block, Received};
+use uavsec::sim::chain::source::Emitted;
+use uavsec::sim::metrics::{
+    CustomMetric, REPORT_METRICS, SLOT_METRICS, SymbolMonitor, report_metrics_table,
+    slot_metrics_table,
+};
+use uavsec::sim::{Modulation, SimReport, simulate_schedule_with};
+
+/// Test-only metric: Eve's received power in phase II, E|y_e2|^2 = Pa h_ae + 1
+/// (E|x_a|^2 = alpha + (1 - alpha) = 1 and unit noise).
+struct EvePower {
+    sum: f64,
+    n: u64,
+}
+
+impl SymbolMonitor for EvePower {
+    fn observe(&mut self, _e: &Emitted, _b: &Block, y: &Received) {
+        self.sum += y.ye2.norm_sqr();
+        self.n += 1;
+    }
+    fn batch_value(&self) -> f64 {
+        self.sum / self.n.max(1) as f64
+    }
+}
+
+fn eve_power() -> CustomMetric {
+    CustomMetric {
+        name: "test_eve_power",
+        unit: "1",
+        meaning: "E|y_e2|^2",
+        analytic: Some(|l: &SlotLink| l.pa() * l.h_ae() + 1.0),
+        monitor: || Box::new(EvePower { sum: 0.0, n: 0 }),
+    }
+}
+
+fn run(m: Modulation) -> SimReport {
+    run_with(m, None)
+}
+
+/// `rician_k`: the linear K-factor of the fading columns (None = LoS).
+fn run_with(m: Modulation, rician_k: Option<f64>) -> SimReport {
+    let sys = paper_system();
+    let sched = truncate(&varied(&sys), 6);
+    let mut cfg = config(20_000);
+    cfg.batches = 20;
+    cfg.modulation = m;
+    cfg.impairments.rician_k = rician_k;
+    simulate_schedule_with(&sys, &sched, &cfg, None, &[eve_power()]).unwrap()
+}
+
+/// The lines of docs/hdf5-layout.md between `<!-- NAME:begin -->` and `<!-- NAME:end -->`.
+fn docs_block(name: &str) -> String {
+    let d = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/hdf5-layout.md"))
+        .unwrap();
+    let (b, e) = (
+        format!("<!-- {name}:begin -->\n"),
+        format!("<!-- {name}:end -->"),
+    );
+    let i = d.find(&b).unwrap_or_else(|| panic!("no {b} in docs")) + b.len();
+    let j = d[i..].find(&e).unwrap() + i;
+    d[i..j].to_string()
+}
+
+#[test]
+fn docs_tables_are_the_metric_tables() {
+    assert_eq!(docs_block("slot-metrics"), slot_metrics_table());
+    assert_eq!(docs_block("report-metrics"), report_metrics_table());
+}
+
+fn custom_columns() -> BTreeSet<String> {
+    ["analytic", "empirical", "stderr", "z"]
+        .iter()
+        .map(|s| format!("test_eve_power_{s}"))
+        .collect()
+}
+
+#[test]
+fn json_keys_and_hdf5_datasets_are_the_metric_names() {
+    let declared: BTreeSet<String> = SLOT_METRICS.iter().map(|m| m.name.to_string()).collect();
+    let mut expect = declared.clone();
+    expect.extend(custom_columns());
+    let dir = tempfile::tempdir().unwrap();
+    let mut in_hdf5 = BTreeSet::new();
+    for (k, (m, rician_k)) in [
+        (Modulation::Gaussian, None),
+        (Modulation::Qpsk, None),
+        (Modulation::Gaussian, Some(4.0)),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let r = run_with(m, rician_k);
+        let v = serde_json::to_value(&r.per_slot[0]).unwrap();
+        let keys: BTreeSet<String> = v
+            .as_object()
+            .unwrap()
+            .keys()
+            .filter(|k| !["slot", "lsq_b", "lsq_e"].contains(&k.as_str()))
+            .cloned()
+            .collect();
+        assert_eq!(keys, expect, "JSON keys");
+        let path = dir.path().join(format!("m{k}.h5"));
+        let f = hdf5::File::create(&path).unwrap();
+        uavsec::io::montecarlo_file::write_report(&f, &r).unwrap();
+        let mc = f.group("montecarlo").unwrap();
+        let names = mc.member_names().unwrap();
+        for n in &names {
+            assert!(
+                expect.contains(n),
+                "HDF5 dataset {n} is not a declared metric"
+            );
+        }
+        in_hdf5.extend(names);
+        for m in REPORT_METRICS {
+            if (m.get)(&r).is_some() {
+                assert!(mc.attr(m.name).is_ok(), "attribute {}", m.name);
+            }
+        }
+    }
+    // Every declared column is written by one of the three runs (QPSK: BER and
+    // MI; Gaussian: the joint Eve's estimates; fading: the rate z and outage).
+    assert_eq!(in_hdf5, expect, "HDF5 datasets");
+}
+
+#[test]
+fn a_test_only_metric_runs_through_the_simulator_and_appears_in_the_json() {
+    let r = run(Modulation::Gaussian);
+    for s in &r.per_slot {
+        let v = serde_json::to_value(s).unwrap();
+        let (e, a, se) = (
+            v["test_eve_power_empirical"].as_f64().unwrap(),
+            v["test_eve_power_analytic"].as_f64().unwrap(),
+            v["test_eve_power_stderr"].as_f64().unwrap(),
+        );
+        let z = v["test_eve_power_z"].as_f64().unwrap();
+        assert!(e > 0.0 && se > 0.0, "slot {}", s.slot);
+        // Batch means of 1000 symbols each over 20 batches: the t(19) tail at 5 is
+        // ~7e-5 per slot, so the family-wise false-alarm rate over 6 slots is < 5e-4.
+        assert!(
+            z.abs() < 5.0,
+            "slot {}: {e} vs {a} (se {se}, z {z})",
+            s.slot
+        );
+    }
+}
