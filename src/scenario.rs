@@ -7,11 +7,13 @@ use crate::model::units::{db_to_linear, dbm_to_watt};
 use crate::model::{Budget, System, SystemSpec, distance, fits_minimum_duration, minimum_duration};
 use serde::{Deserialize, Serialize};
 
+pub mod fbl;
 pub mod impairments;
 pub mod limits;
 mod seed_repr;
 mod solver_settings;
 
+pub use fbl::FblSettings;
 pub use impairments::{BobSettings, Impairments};
 
 pub use limits::MAX_SLOTS;
@@ -30,6 +32,9 @@ pub struct Scenario {
     pub simulation: Simulation,
     /// Bob's receiver in the simulation (issue 10; absent = the paper's).
     pub bob: BobSettings,
+    /// Short packets (issue 19, docs/fbl.md; absent = infinitely long codewords).
+    #[serde(skip_serializing_if = "FblSettings::is_default")]
+    pub fbl: FblSettings,
 }
 
 /// Node positions (m). Ground nodes at z = 0, the UAV at z = height_m.
@@ -210,6 +215,7 @@ impl Scenario {
             " Hz",
         )?;
         self.solver.check()?;
+        self.fbl.check()?;
         count(
             "simulation.coherence_symbols",
             self.simulation.coherence_symbols,

@@ -4,6 +4,7 @@
 pub mod baseline;
 pub mod eve;
 pub mod eve_region;
+pub mod fbl;
 pub mod impairments;
 pub mod joint_eve_fading;
 pub mod link;
