@@ -9,7 +9,7 @@ use crate::io::hdf5_file::{check_output_path, write_atomic, write_provenance};
 use crate::io::results::{evaluated_asr, solution_json, write_solutions};
 use crate::model::System;
 use crate::scenario::Scenario;
-use crate::solver::Solution;
+use crate::solver::{BcdSettings, Solution, check_schemes_runnable};
 use crate::study::{budget_notes, solve_all};
 use serde_json::json;
 use std::collections::BTreeMap;
@@ -26,7 +26,9 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
     for note in budget_notes(&sys, &a.scheme.schemes) {
         eprintln!("uavsec: note: {note}");
     }
-    let sols = solve_all(&sys, &a.scheme.schemes, (&scenario.solver).try_into()?, r);
+    let settings = BcdSettings::of_scenario(&scenario)?;
+    check_schemes_runnable(&a.scheme.schemes, settings.fbl())?;
+    let sols = solve_all(&sys, &a.scheme.schemes, settings, r);
     for s in &sols {
         ensure_finite_solution(s)?;
     }

@@ -8,6 +8,8 @@
 use super::alpha::optimize_alpha_against;
 use super::clarabel_reuse::SolverCache;
 use super::extrapolate::extrapolate;
+use super::fbl_blocks::ast_block;
+use super::objective::Objective;
 use super::power_alice::optimize_alice_power_against;
 use super::power_bob::optimize_bob_power;
 use super::schemes::{Block, Scheme};
@@ -88,10 +90,13 @@ pub struct Bcd {
     pub(crate) settings: BcdSettings,
     /// The Eve model every block and the acceptance test use.
     pub(crate) eve: SharedEve,
+    /// What the blocks and the acceptance test maximise (the ASR, or
+    /// FJTDORA's design-world AST).
+    pub(crate) objective: Objective,
     pub(crate) schedule: Schedule,
-    /// True ASR against `eve`.
+    /// True objective (ASR, or AST for FJTDORA) against `eve`.
     pub(crate) asr: f64,
-    /// True ASR at the start (index 0) and after every iteration.
+    /// True objective at the start (index 0) and after every iteration.
     pub(crate) history: Vec<f64>,
     pub(crate) stats: BcdStats,
     /// Whether the last iteration accepted any change to the schedule.
@@ -137,6 +142,13 @@ pub struct Solution {
     /// Extra starts tried (JTDORA's corner escape, `solve`); the solution is
     /// the best converged run, `history` that run's.
     pub restarts: usize,
+    /// The schedule's design-world AST (`model::fbl::design_ast`, the paper's
+    /// Eve) when the settings carry short-packet targets; FJTDORA's `history`
+    /// is this objective's (docs/fjtdora.md).
+    pub design_ast: Option<f64>,
+    /// The schedule's slots that send no secret packet in the design world
+    /// (R_s <= 0), when the settings carry short-packet targets.
+    pub silent_slots: Option<usize>,
 }
 
 impl Bcd {
@@ -154,12 +166,16 @@ impl Bcd {
         schedule: Schedule,
     ) -> Self {
         let system = scheme.system(sys);
-        let asr = eve.asr(&schedule, &system);
+        // A scheme whose targets are missing runs as its ASR twin; `solve`
+        // refuses it before (`check_schemes_runnable`).
+        let objective = Objective::of(scheme, settings.fbl).unwrap_or(Objective::Asr);
+        let asr = objective.value(&*eve, &schedule, &system);
         Bcd {
             scheme,
             system,
             settings,
             eve,
+            objective,
             schedule,
             asr,
             history: vec![asr],
@@ -187,7 +203,7 @@ impl Bcd {
             self.stats.rejected_steps += 1;
             return;
         }
-        let asr = self.eve.asr(&candidate, &self.system);
+        let asr = self.objective.value(&*self.eve, &candidate, &self.system);
         if asr >= self.asr {
             self.changed |= candidate != self.schedule;
             self.schedule = candidate;
@@ -200,6 +216,23 @@ impl Bcd {
     fn update(&mut self, block: Block) {
         let mut c = self.schedule.clone();
         let eve = &*self.eve;
+        let fbl = match self.objective {
+            Objective::Ast(t) => Some(t),
+            Objective::Asr => None,
+        };
+        if let Some(t) = &fbl
+            && let Some(step) = ast_block(block, &self.system, eve, &self.schedule, t)
+        {
+            match step {
+                Ok(c) => self.offer(c),
+                Err(e) => {
+                    self.stats.power_failures += 1;
+                    self.stats.last_failure = Some(e.to_string());
+                    self.failure = Some((block, e.to_string()));
+                }
+            }
+            return;
+        }
         let power = match block {
             Block::AlicePower => optimize_alice_power_against(&self.system, eve, &self.schedule)
                 .map(|a| c.pa = a.power),
@@ -212,7 +245,13 @@ impl Bcd {
             }
             Block::Trajectory => {
                 let cache = &mut self.solver_cache;
-                let step = optimize_trajectory_reusing(&self.system, eve, &self.schedule, cache);
+                let step = optimize_trajectory_reusing(
+                    &self.system,
+                    eve,
+                    &self.schedule,
+                    cache,
+                    fbl.as_ref(),
+                );
                 self.stats.clarabel_seconds += step.clarabel_seconds;
                 if step.attempts > 1 {
                     self.stats.trajectory_fallbacks += 1;
@@ -274,8 +313,9 @@ impl Bcd {
         if blocks.contains(&Block::Trajectory) {
             self.update(Block::Trajectory);
         }
-        let (sys, eve) = (&self.system, &*self.eve);
-        if let Some((c, _)) = extrapolate(sys, eve, blocks, &self.schedule, &start, self.asr) {
+        let (sys, eve, obj) = (&self.system, &*self.eve, self.objective);
+        let value = |s: &Schedule| obj.value(eve, s, sys);
+        if let Some((c, _)) = extrapolate(sys, &value, blocks, &self.schedule, &start, self.asr) {
             self.stats.extrapolations += 1;
             self.offer(c);
         }

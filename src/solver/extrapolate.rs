@@ -7,7 +7,7 @@
 //! alpha clipped to [0, 1], while the true ASR keeps rising.
 
 use super::schemes::Block;
-use crate::model::{EveModel, Schedule, System};
+use crate::model::{Schedule, System};
 
 /// Largest number of doublings of beta tried per iteration.
 const MAX_DOUBLINGS: usize = 16;
@@ -46,11 +46,11 @@ fn extended(sys: &System, blocks: &[Block], x: &Schedule, prev: &Schedule, beta:
     c
 }
 
-/// The best extrapolation of `x` away from `prev` whose true ASR exceeds
-/// `asr` (against `eve`), or None. The trajectory is `x`'s.
+/// The best extrapolation of `x` away from `prev` whose true objective
+/// `value` (the run's ASR or AST) exceeds `asr`, or None. The trajectory is `x`'s.
 pub(crate) fn extrapolate(
     sys: &System,
-    eve: &dyn EveModel,
+    value: &dyn Fn(&Schedule) -> f64,
     blocks: &[Block],
     x: &Schedule,
     prev: &Schedule,
@@ -64,7 +64,7 @@ pub(crate) fn extrapolate(
     let mut beta = 1.0;
     for _ in 0..MAX_DOUBLINGS {
         let c = extended(sys, blocks, x, prev, beta);
-        let a = eve.asr(&c, sys);
+        let a = value(&c);
         let bar = best.as_ref().map_or(asr, |b| b.1);
         if !(c.is_finite() && a > bar) {
             break;

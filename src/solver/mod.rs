@@ -8,7 +8,10 @@ pub mod alpha;
 pub mod bcd;
 mod clarabel_reuse;
 mod extrapolate;
+mod fbl_blocks;
+pub mod fbl_surrogate;
 pub mod multiplier;
+pub mod objective;
 pub mod power_alice;
 pub mod power_bob;
 pub mod schemes;
@@ -19,5 +22,8 @@ mod trajectory_program;
 mod trajectory_surrogate;
 
 pub use bcd::{Bcd, BcdSettings, Solution, StopReason};
-pub use schemes::{Block, Scheme, SchemeDef, parse_schemes, scheme_names};
+pub use objective::{schedule_design_ast, silent_slots};
+pub use schemes::{
+    Block, Goal, Scheme, SchemeDef, check_schemes_runnable, parse_schemes, scheme_names,
+};
 pub use solve::{solve_scheme, solve_scheme_against, solve_scheme_at};

@@ -3,6 +3,7 @@
 //! the Eve model), and [`Scheme`], the typed handle `--scheme` parses into.
 
 use crate::error::{Error, Result};
+use crate::model::fbl::FblTargets;
 use crate::model::stable_hash::fnv1a64;
 use crate::model::{Schedule, SharedEve, System, baseline_trajectory, eve_model};
 use serde::Serialize;
@@ -31,6 +32,16 @@ pub enum PowerRule {
     AliceOnly,
 }
 
+/// What a scheme maximises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Goal {
+    /// The average secrecy rate (problem (P)).
+    Asr,
+    /// The design-world average secrecy throughput of short packets
+    /// (`model::fbl::design_ast`; docs/fjtdora.md), which needs `fbl.blocklength`.
+    DesignAst,
+}
+
 /// One scheme's definition.
 #[derive(Debug)]
 pub struct SchemeDef {
@@ -43,6 +54,8 @@ pub struct SchemeDef {
     pub eve: &'static str,
     /// Whether a run ending in the no-AN corner is restarted (`solve`).
     pub corner_escape: bool,
+    /// The objective every block and the acceptance test use.
+    pub goal: Goal,
 }
 
 const ALL_BLOCKS: &[Block] = &[
@@ -55,7 +68,7 @@ const NO_AN_BLOCKS: &[Block] = &[Block::AlicePower, Block::Trajectory];
 
 /// Every scheme; the position is `Scheme`'s discriminant. All start from the
 /// baseline trajectory with average powers and the fixed split.
-pub const REGISTRY: [SchemeDef; 7] = [
+pub const REGISTRY: [SchemeDef; 8] = [
     def("JTDORA", ALL_BLOCKS, PowerRule::Split, "nominal", true),
     def(
         "ANOPC",
@@ -87,6 +100,10 @@ pub const REGISTRY: [SchemeDef; 7] = [
         "worst-case-disk",
         false,
     ),
+    SchemeDef {
+        goal: Goal::DesignAst,
+        ..def("FJTDORA", ALL_BLOCKS, PowerRule::Split, "nominal", false)
+    },
 ];
 
 const fn def(
@@ -102,6 +119,7 @@ const fn def(
         power,
         eve,
         corner_escape,
+        goal: Goal::Asr,
     }
 }
 
@@ -122,6 +140,8 @@ pub enum Scheme {
     Rjtdora,
     /// TDPC's blocks against the worst-case Eve of the uncertainty disk.
     Rtdpc,
+    /// JTDORA's variables and start, maximising the short-packet AST (docs/fjtdora.md).
+    Fjtdora,
 }
 
 impl Scheme {
@@ -138,7 +158,7 @@ impl Scheme {
     pub const ROBUST: [Scheme; 2] = [Scheme::Rjtdora, Scheme::Rtdpc];
 
     /// Every registered scheme, in registry order.
-    pub const REGISTERED: [Scheme; 7] = [
+    pub const REGISTERED: [Scheme; 8] = [
         Scheme::Jtdora,
         Scheme::Anopc,
         Scheme::Antd,
@@ -146,6 +166,7 @@ impl Scheme {
         Scheme::Tdpc,
         Scheme::Rjtdora,
         Scheme::Rtdpc,
+        Scheme::Fjtdora,
     ];
 
     /// The scheme's definition.
@@ -168,6 +189,11 @@ impl Scheme {
     /// adding a scheme changes no other scheme's numbers.
     pub fn stream_key(self) -> u64 {
         fnv1a64(self.name())
+    }
+
+    /// What the scheme maximises.
+    pub fn goal(self) -> Goal {
+        self.def().goal
     }
 
     /// The blocks the scheme optimises, in the order of Algorithm 1.
@@ -249,6 +275,22 @@ impl FromStr for Scheme {
                     format!("unknown scheme {s:?}; allowed: {}", scheme_names()),
                 )
             })
+    }
+}
+
+/// Exit-2 check before solving: a scheme that maximises the short-packet
+/// throughput needs `fbl.blocklength` (`fbl` = the scenario's targets).
+pub fn check_schemes_runnable(schemes: &[Scheme], fbl: Option<FblTargets>) -> Result<()> {
+    match schemes.iter().find(|s| s.goal() == Goal::DesignAst) {
+        Some(s) if fbl.is_none() => Err(Error::input(
+            "fbl.blocklength",
+            format!(
+                "{s} maximises the short-packet throughput and needs the blocklength; \
+                 allowed: 1..={} channel uses (set blocklength in the scenario's [fbl] section)",
+                crate::scenario::fbl::MAX_BLOCKLENGTH
+            ),
+        )),
+        _ => Ok(()),
     }
 }
 

@@ -1,6 +1,7 @@
 //! The BCD's stopping rule, checked when it is made.
 
 use crate::error::Result;
+use crate::model::fbl::FblTargets;
 use crate::scenario::SolverSettings;
 
 /// Stopping rule (scenario `[solver]`). Made only through
@@ -18,6 +19,9 @@ pub struct BcdSettings {
     /// trajectory step, repeated while a pass raises the ASR by more than
     /// epsilon / 10 (relative); 1 is the paper's Algorithm 1 exactly.
     pub(crate) inner_passes: usize,
+    /// The short-packet targets (scenario `[fbl]`), `None` without
+    /// `fbl.blocklength`; only FJTDORA reads them (docs/fjtdora.md).
+    pub(crate) fbl: Option<FblTargets>,
 }
 
 impl BcdSettings {
@@ -52,12 +56,32 @@ impl BcdSettings {
             epsilon: s.epsilon,
             max_iterations: s.max_iterations as usize,
             inner_passes: s.inner_passes as usize,
+            fbl: None,
         }
     }
 
     /// The same rule with `n` inner passes, checked.
     pub fn with_inner_passes(self, n: u64) -> Result<Self> {
-        BcdSettings::new(self.epsilon, self.max_iterations as u64, n)
+        let fbl = self.fbl;
+        BcdSettings::new(self.epsilon, self.max_iterations as u64, n).map(|s| s.with_fbl(fbl))
+    }
+
+    /// The same rule with the short-packet targets `fbl` (from a checked
+    /// `scenario::FblSettings::targets`), which FJTDORA maximises for.
+    pub fn with_fbl(mut self, fbl: Option<FblTargets>) -> Self {
+        self.fbl = fbl;
+        self
+    }
+
+    /// The short-packet targets, if any.
+    pub fn fbl(&self) -> Option<FblTargets> {
+        self.fbl
+    }
+
+    /// The rule of a checked scenario: its `[solver]` section and the
+    /// targets of its `[fbl]` section.
+    pub fn of_scenario(sc: &crate::scenario::Scenario) -> Result<Self> {
+        Ok(BcdSettings::try_from(&sc.solver)?.with_fbl(sc.fbl.targets()))
     }
 }
 

@@ -13,6 +13,7 @@
 
 use super::alpha::optimize_alpha_against;
 use super::bcd::{Bcd, BcdSettings, Solution};
+use super::objective::{Objective, schedule_design_ast, silent_slots};
 use super::schemes::Scheme;
 use crate::model::eve_region::worst_case_asr;
 use crate::model::{EveModel, Schedule, SharedEve, System};
@@ -26,11 +27,19 @@ fn run(mut bcd: Bcd, t0: Instant) -> Solution {
         }
         bcd.next_iter();
     };
+    // FJTDORA's acceptance objective is the AST; its `asr` is the ASR of its schedule.
+    let asr = match bcd.objective {
+        Objective::Asr => bcd.asr,
+        Objective::Ast(_) => bcd.eve.asr(&bcd.schedule, &bcd.system),
+    };
+    let fbl = bcd.settings.fbl();
     Solution {
         scheme: bcd.scheme,
         eve_model: bcd.eve.name().to_string(),
         iterations: bcd.history.len() - 1,
-        asr: bcd.asr,
+        asr,
+        design_ast: fbl.map(|t| schedule_design_ast(&bcd.system, &bcd.schedule, &t)),
+        silent_slots: fbl.map(|t| silent_slots(&bcd.system, &bcd.schedule, &t)),
         asr_nominal: bcd.schedule.asr(&bcd.system),
         asr_worst_case: bcd.schedule.asr(&bcd.system),
         history: bcd.history,

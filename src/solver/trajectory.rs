@@ -12,10 +12,13 @@
 //! reported `Failed` (trajectory kept).
 
 use super::clarabel_reuse::SolverCache;
+use super::fbl_blocks::Penalty;
+use super::fbl_surrogate::fbl_slot_surrogate;
 use super::trajectory_program::{Program, build_program};
 use super::trajectory_surrogate::{SlotSurrogate, scaled};
 pub use super::trajectory_surrogate::{trajectory_surrogate, trajectory_surrogate_against};
 use crate::model::eve::{EveModel, Nominal};
+use crate::model::fbl::FblTargets;
 use crate::model::{Constraint, Point, Schedule, System, Tolerance, check_constraints, distance};
 use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, SolverStatus};
 use std::time::Instant;
@@ -141,16 +144,26 @@ pub fn optimize_trajectory_against(
     eve: &dyn EveModel,
     sched: &Schedule,
 ) -> TrajectoryStep {
-    optimize_trajectory_reusing(sys, eve, sched, &mut SolverCache::default())
+    optimize_trajectory_reusing(sys, eve, sched, &mut SolverCache::default(), None)
+}
+
+/// FJTDORA's trajectory step: [`optimize_trajectory`] for the design-world
+/// short-packet objective with targets `t` (the paper's Eve; the surrogate of
+/// `fbl_surrogate`, docs/fjtdora.md). `surrogate_value` is in nats of
+/// `ln 2 sum_n [R_B - R_E]^+`.
+pub fn optimize_trajectory_fbl(sys: &System, sched: &Schedule, t: &FblTargets) -> TrajectoryStep {
+    optimize_trajectory_reusing(sys, &Nominal, sched, &mut SolverCache::default(), Some(t))
 }
 
 /// [`optimize_trajectory_against`], the first attempt through `cache` (the
-/// BCD run's clarabel set-up, reused while the program's pattern stays).
+/// BCD run's clarabel set-up, reused while the program's pattern stays);
+/// with `fbl`, FJTDORA's surrogate for those targets.
 pub(crate) fn optimize_trajectory_reusing(
     sys: &System,
     eve: &dyn EveModel,
     sched: &Schedule,
     cache: &mut SolverCache,
+    fbl: Option<&FblTargets>,
 ) -> TrajectoryStep {
     if let Err(reason) = validate(sys, sched) {
         let w0: Vec<Point> = (0..sched.x.len().min(sched.y.len()))
@@ -160,10 +173,14 @@ pub(crate) fn optimize_trajectory_reusing(
     }
     let w0 = sched.trajectory();
     let n = sys.slots;
+    let pen = fbl.map(Penalty::new);
     let slots: Vec<SlotSurrogate> = (0..n)
         .map(|k| {
             let params = (sched.pa[k], sched.pb[k], sched.alpha[k]);
-            SlotSurrogate::new(sys, eve, params, w0[k])
+            match pen {
+                None => SlotSurrogate::new(sys, eve, params, w0[k]),
+                Some(p) => fbl_slot_surrogate(sys, eve, p, params, w0[k]),
+            }
         })
         .collect();
     let value0 = surrogate_sum(sys, &slots, &w0);

@@ -153,6 +153,42 @@ fn eve_terms(
     }
 }
 
+/// FJTDORA's short-packet terms of one active slot (`fbl_surrogate`), each
+/// `-k / (y + d)` with `y` affine as `z >= 1 / Y`, `Y = (y + d) / (y0 + d)`:
+/// the rotated cone `z Y >= 1` (`||(2, z - Y)|| <= z + Y`), objective
+/// `-k / (y0 + d) z`. Bob's `y = s0 sigma`; Eve's `y = v_t`, `d = c3`.
+fn fbl_terms(
+    b: &mut ConeBuilder,
+    q: &mut Vec<f64>,
+    slot: &SlotSurrogate,
+    (is, ix, iy): (usize, usize, usize),
+    ell: f64,
+) {
+    let Some(t) = &slot.fbl else { return };
+    let s0 = slot.s0;
+    for &(k, d) in &t.bob {
+        let iz = q.len();
+        q.push(k / (s0 + d));
+        let (ky, y0) = (s0 / (s0 + d), d / (s0 + d));
+        b.soc(&[
+            (y0, &[(iz, 1.0), (is, ky)]),
+            (2.0, &[]),
+            (-y0, &[(iz, 1.0), (is, -ky)]),
+        ]);
+    }
+    if t.eve > 0.0 {
+        let m0 = slot.v0 + slot.c3;
+        let iz = q.len();
+        q.push(t.eve / m0);
+        let g = [slot.grad_v[0] * ell / m0, slot.grad_v[1] * ell / m0];
+        b.soc(&[
+            (1.0, &[(iz, 1.0), (ix, g[0]), (iy, g[1])]),
+            (2.0, &[]),
+            (-1.0, &[(iz, 1.0), (ix, -g[0]), (iy, -g[1])]),
+        ]);
+    }
+}
+
 /// Assemble the scaled conic program (module docs) around `w0` (m). `trust`,
 /// when given, adds `||w - w0|| <= trust * d_max` per slot (the fallback's
 /// shorter step).
@@ -216,6 +252,7 @@ pub(crate) fn build_program(
         ]);
         bob_terms(&mut b, &mut q, slot, is);
         eve_terms(&mut b, &mut q, slot, (ix, iy), ell);
+        fbl_terms(&mut b, &mut q, slot, (is, ix, iy), ell);
     }
     // C3: last hop to w_f.
     let (lx, ly) = prev.expect("at least one slot");

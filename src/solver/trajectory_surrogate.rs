@@ -36,6 +36,7 @@
 //!   The exact form would need `1 - c2 / u` to relative accuracy `sigma0`, which
 //!   an interior-point solver cannot deliver once `sigma0` is ~1e-7.
 
+use super::fbl_surrogate::FblTerms;
 use crate::model::eve::{EveModel, Nominal};
 use crate::model::{Point, System};
 
@@ -72,6 +73,8 @@ pub(crate) struct SlotSurrogate {
     pub eve_exact: bool,
     /// Gradient of `v` at `w0` (scaled; `2 (w0 - w_e) / H` for the paper's Eve).
     pub grad_v: Point,
+    /// FJTDORA's short-packet terms (`fbl_surrogate`); `None` for the ASR.
+    pub fbl: Option<FblTerms>,
 }
 
 /// Scaled copy of a point: `w / H`.
@@ -148,17 +151,26 @@ impl SlotSurrogate {
             sigma0,
             eve_exact: sigma0 >= EXACT_EVE_MIN_SIGMA,
             grad_v,
+            fbl: None,
         }
     }
 
     /// The Bob part `G(s) = sum ln(s + c_i) - [convex_at_s0 + K (s - s0)]`.
     pub(crate) fn bob_at(&self, s: f64) -> f64 {
         let kept: f64 = self.concave.iter().map(|c| (s + c).ln()).sum();
-        kept - self.convex_at_s0 - self.slope * (s - self.s0)
+        let g = kept - self.convex_at_s0 - self.slope * (s - self.s0);
+        match &self.fbl {
+            None => g,
+            Some(t) => g + t.constant + t.bob_at(s),
+        }
     }
 
     fn bob_slope(&self, s: f64) -> f64 {
-        self.concave.iter().map(|c| 1.0 / (s + c)).sum::<f64>() - self.slope
+        let g = self.concave.iter().map(|c| 1.0 / (s + c)).sum::<f64>() - self.slope;
+        match &self.fbl {
+            None => g,
+            Some(t) => g + t.bob_slope(s),
+        }
     }
 
     /// `max_{s >= s_min} G(s)` (G is concave; its maximiser is below `s0`).
@@ -218,7 +230,12 @@ impl SlotSurrogate {
             return 0.0;
         }
         let s_min = scaled_dist_sq(ws, bob);
-        self.bob_best(s_min) + self.eve_at(self.v_tangent(ws))
+        let v = self.v_tangent(ws);
+        let value = self.bob_best(s_min) + self.eve_at(v);
+        match &self.fbl {
+            None => value,
+            Some(t) => value + t.eve_at(v, self.c3),
+        }
     }
 }
 

@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::model::{Schedule, System, Tolerance, check_constraints};
 use crate::scenario::Scenario;
-use crate::solver::{BcdSettings, Scheme, Solution, solve_scheme_at};
+use crate::solver::{BcdSettings, Scheme, Solution, check_schemes_runnable, solve_scheme_at};
 use rayon::prelude::*;
 
 /// One schedule to study, with its solve when it was solved here.
@@ -35,7 +35,9 @@ pub fn solve_all(sys: &System, schemes: &[Scheme], settings: BcdSettings, r: f64
 pub fn solve_designs(sc: &Scenario, schemes: &[Scheme]) -> Result<Vec<Design>> {
     let sys = sc.system()?;
     let r = sc.geometry.eve_uncertainty_m;
-    Ok(solve_all(&sys, schemes, (&sc.solver).try_into()?, r)
+    let settings = BcdSettings::of_scenario(sc)?;
+    check_schemes_runnable(schemes, settings.fbl())?;
+    Ok(solve_all(&sys, schemes, settings, r)
         .into_iter()
         .map(|sol| Design {
             scheme: sol.scheme,

@@ -154,6 +154,10 @@ impl Grid {
                 }
             }
         }
+        // FJTDORA needs fbl.blocklength, from the base or an axis.
+        if !self.axes.iter().any(|a| a.field == "fbl.blocklength") {
+            crate::solver::check_schemes_runnable(&self.schemes, base.fbl.targets())?;
+        }
         Ok(())
     }
 

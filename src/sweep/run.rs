@@ -11,7 +11,7 @@ use crate::scenario::Scenario;
 use crate::sim::analytic::asr_analytic;
 use crate::sim::rng::sweep_stream;
 use crate::sim::{EveMode, SimConfig, simulate_schedule};
-use crate::solver::{Solution, solve_scheme_at};
+use crate::solver::{BcdSettings, Solution, solve_scheme_at};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::mpsc::{SyncSender, sync_channel};
@@ -130,7 +130,7 @@ fn setup(
 
 /// Solve every scheme of the grid at `p` (the design: the ideal model).
 fn solve_design(p: &Point, grid: &Grid) -> Result<Vec<Solution>> {
-    let settings = (&p.sc.solver).try_into()?;
+    let settings = BcdSettings::of_scenario(&p.sc)?;
     let r = p.sc.geometry.eve_uncertainty_m;
     Ok(grid
         .schemes

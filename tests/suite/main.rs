@@ -12,6 +12,7 @@ mod eve_model;
 mod fading_cli;
 mod fading_edges;
 mod fading_sim;
+mod fjtdora;
 mod hdf5_output;
 mod hdf5_smoke;
 mod impairments_cli;
