@@ -289,7 +289,13 @@ impl Bcd {
         let blocks = self.scheme.blocks();
         let cheap = || blocks.iter().filter(|&&b| b != Block::Trajectory);
         let mut last_gain = f64::INFINITY;
-        for _ in 0..self.settings.inner_passes.max(1) {
+        let passes = match self.objective {
+            Objective::Asr => self.settings.inner_passes,
+            // FJTDORA's blocks are exact maximisations: repeating them gains
+            // nothing measurable (docs/fjtdora.md, "Passes").
+            Objective::Ast(_) => 1,
+        };
+        for _ in 0..passes.max(1) {
             let before = self.asr;
             for &b in cheap() {
                 self.update(b);

@@ -50,17 +50,28 @@ fn grid(hi: f64) -> Vec<f64> {
     (0..=GRID).map(|i| hi * i as f64 / GRID as f64).collect()
 }
 
+/// The grid point maximising `h - mu x` (the smallest on ties).
+fn grid_index(xs: &[f64], hs: &[f64], mu: f64) -> usize {
+    let mut best = 0;
+    for i in 1..xs.len() {
+        if hs[i] - mu * xs[i] > hs[best] - mu * xs[best] {
+            best = i;
+        }
+    }
+    best
+}
+
+/// [`grid_index`]'s point.
+fn grid_best(xs: &[f64], hs: &[f64], mu: f64) -> f64 {
+    xs[grid_index(xs, hs, mu)]
+}
+
 /// The maximiser over `[0, xs[GRID]]` of `h(x) - mu x`, given `hs = h(xs)`
 /// on the grid: the best grid point (the smallest on ties), then golden
 /// section on its two neighbouring cells, kept only if strictly better.
 fn maximise_1d(h: &impl Fn(f64) -> f64, xs: &[f64], hs: &[f64], mu: f64) -> f64 {
     let lag = |x: f64, hx: f64| hx - mu * x;
-    let mut best = 0;
-    for i in 1..xs.len() {
-        if lag(xs[i], hs[i]) > lag(xs[best], hs[best]) {
-            best = i;
-        }
-    }
+    let best = grid_index(xs, hs, mu);
     let (mut a, mut b) = (xs[best.saturating_sub(1)], xs[(best + 1).min(xs.len() - 1)]);
     let f = |x: f64| lag(x, h(x));
     const R: f64 = 0.618_033_988_749_894_8;
@@ -111,7 +122,17 @@ fn allocate_by_slots(
     if mu_max <= 0.0 {
         return Ok(current.to_vec());
     }
-    let alloc = allocate_average_power(n, average, peak, 2.0 * mu_max, |k, mu| {
+    // First the multiplier of the grid alone (cheap: no evaluation of h),
+    // then the search with the refined responses from just above it.
+    let coarse = allocate_average_power(n, average, peak, 2.0 * mu_max, |k, mu| {
+        grid_best(&xs, &hs[k], mu)
+    })?;
+    let start = if coarse.multiplier > 0.0 {
+        1.25 * coarse.multiplier
+    } else {
+        2.0 * mu_max
+    };
+    let alloc = allocate_average_power(n, average, peak, start, |k, mu| {
         maximise_1d(&|x| h(k, x), &xs, &hs[k], mu)
     })?;
     Ok(alloc.power)

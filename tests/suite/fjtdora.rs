@@ -27,32 +27,69 @@ pub fn solve_at(scheme: Scheme, n: f64) -> Solution {
 }
 
 #[test]
-fn explore() {
+fn fjtdora_beats_jtdora_on_ast_and_is_feasible_and_monotone() {
     let sys = Scenario::paper().system().unwrap();
     for n in [50.0, 100.0, 200.0, 500.0, 1000.0, 1e4] {
+        let t = targets(n);
         let j = solve_at(Scheme::Jtdora, n);
         let f = solve_at(Scheme::Fjtdora, n);
-        let ja = schedule_design_ast(&sys, &j.schedule, &targets(n));
-        eprintln!(
-            "n {n}: JTDORA asr {:.6} ast {:.6} silent {:?} | FJTDORA asr {:.6} ast {:.6} {:?} silent {:?} it {} stop {} {:.1} ms rej {} {:?}",
-            j.asr,
-            ja,
-            j.silent_slots,
-            f.asr,
-            f.history.last().unwrap(),
-            f.design_ast,
-            f.silent_slots,
-            f.iterations,
-            f.stop.label(),
-            f.seconds * 1e3,
-            f.stats.rejected_steps,
-            f.stats.last_failure
+        // The JTDORA run is unchanged by the targets; its AST is computed here.
+        let ja = schedule_design_ast(&sys, &j.schedule, &t);
+        assert_eq!(j.design_ast, Some(ja));
+        let fa = schedule_design_ast(&sys, &f.schedule, &t);
+        assert_eq!(f.design_ast, Some(fa));
+        assert_eq!(
+            *f.history.last().unwrap(),
+            fa,
+            "n {n}: history ends at the AST"
         );
+        assert!(fa >= ja, "n {n}: FJTDORA AST {fa} < JTDORA AST {ja}");
+        assert!(f.stop.is_converged(), "n {n}: {}", f.stop.label());
+        assert_eq!(f.stats.trajectory_failures + f.stats.power_failures, 0);
         check_constraints(
             &Scheme::Fjtdora.system(&sys),
             &f.schedule,
             Tolerance::default(),
         )
-        .unwrap();
+        .unwrap_or_else(|v| panic!("n {n}: C1-C8: {v}"));
+        assert!(
+            f.history.windows(2).all(|w| w[1] >= w[0]),
+            "n {n}: AST history not monotone: {:?}",
+            f.history
+        );
+        // The history starts at the common start (ANERA's point).
+        let start = Scheme::Jtdora.initial_schedule(&sys);
+        assert_eq!(f.history[0], schedule_design_ast(&sys, &start, &t));
+        assert_eq!(f.asr, f.schedule.asr(&sys));
+        let silent = f.silent_slots.unwrap();
+        assert!(silent < sys.slots(), "n {n}: every slot silent");
+        eprintln!(
+            "n {n}: AST JTDORA {ja:.6} FJTDORA {fa:.6} (+{:.1} %), silent {} / {silent}",
+            100.0 * (fa / ja - 1.0),
+            j.silent_slots.unwrap()
+        );
+    }
+}
+
+/// As n grows the AST tends to (1 - eps) times JTDORA's ASR (the design
+/// world's Bob errs with probability eps at any n), and the gap shrinks like
+/// the penalty, 1/sqrt(n): a factor 10 per factor 100 in n.
+#[test]
+fn long_packets_tend_to_jtdora_asr_like_one_over_sqrt_n() {
+    let asr = solve_at(Scheme::Jtdora, 1e4).asr;
+    let limit = (1.0 - 1e-3) * asr;
+    let gap = |n: f64| {
+        limit
+            - solve_at(Scheme::Fjtdora, n)
+                .history
+                .last()
+                .copied()
+                .unwrap()
+    };
+    let g = [gap(1e4), gap(1e6), gap(1e8)];
+    eprintln!("gaps {g:?}, ratios {} {}", g[0] / g[1], g[1] / g[2]);
+    assert!(g.iter().all(|&x| x > 0.0), "gaps {g:?}");
+    for r in [g[0] / g[1], g[1] / g[2]] {
+        assert!((8.0..12.5).contains(&r), "gap ratio {r} (gaps {g:?})");
     }
 }
