@@ -13,6 +13,8 @@ mod fading_cli;
 mod fading_edges;
 mod fading_sim;
 mod fjtdora;
+mod fjtdora_cli;
+mod fjtdora_surrogate;
 mod hdf5_output;
 mod hdf5_smoke;
 mod impairments_cli;
