@@ -1,11 +1,14 @@
 //! JTDORA on Table 1 (T = 120 s) for N = 50 .. 1000, and the split between
 //! clarabel and the rest (printed once per N); RJTDORA (r = 25 m) against
-//! JTDORA at N = 100 (README "Robust design": within 1.5x).
+//! JTDORA at N = 100 (README "Robust design": within 1.5x); FJTDORA at
+//! blocklength n = 100 and 1000 against JTDORA at N = 100 (docs/fjtdora.md:
+//! within 2x).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use uavsec::model::fbl::FblTargets;
 use uavsec::scenario::Scenario;
-use uavsec::solver::{Scheme, solve_scheme, solve_scheme_at};
+use uavsec::solver::{BcdSettings, Scheme, solve_scheme, solve_scheme_at};
 
 fn jtdora(c: &mut Criterion) {
     let mut g = c.benchmark_group("jtdora_table1_T120");
@@ -55,5 +58,36 @@ fn rjtdora(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, jtdora, rjtdora);
+fn fjtdora(c: &mut Criterion) {
+    let mut g = c.benchmark_group("fjtdora_table1_T120_N100");
+    g.sample_size(10);
+    let sc = Scenario::paper();
+    let sys = sc.system().unwrap();
+    let base = BcdSettings::of_scenario(&sc).unwrap();
+    for (name, scheme, n) in [
+        ("JTDORA", Scheme::Jtdora, None),
+        ("FJTDORA_n100", Scheme::Fjtdora, Some(100.0)),
+        ("FJTDORA_n1000", Scheme::Fjtdora, Some(1000.0)),
+    ] {
+        let settings = base.with_fbl(n.map(|blocklength| FblTargets {
+            blocklength,
+            epsilon: 1e-3,
+            delta: 1e-3,
+        }));
+        let sol = solve_scheme(&sys, scheme, settings);
+        eprintln!(
+            "{name}: objective {:.6}, {} iterations, {:.1} ms ({:.1} ms in clarabel)",
+            sol.history.last().unwrap(),
+            sol.iterations,
+            sol.seconds * 1e3,
+            sol.stats.clarabel_seconds * 1e3
+        );
+        g.bench_function(name, |b| {
+            b.iter(|| black_box(solve_scheme(&sys, scheme, settings)))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, jtdora, rjtdora, fjtdora);
 criterion_main!(benches);

@@ -8,7 +8,7 @@
 //! multiplier `mu` of the average-power constraint found by the same bracketed
 //! search as (P2) and (P3) (`multiplier`), so C5-C8 hold exactly.
 
-use super::multiplier::{BracketFailure, allocate_average_power};
+use super::multiplier::{BracketFailure, allocate_average_power, use_slack};
 use super::schemes::Block;
 use crate::model::eve::EveModel;
 use crate::model::fbl::{FblTargets, capacity, dispersion, q_inv};
@@ -42,8 +42,8 @@ pub(crate) fn signed_secrecy(l: &SlotLink, p: Penalty) -> f64 {
 /// Grid intervals over a variable's range.
 const GRID: usize = 24;
 /// Golden-section steps in the two grid cells around the best grid point
-/// (the bracket shrinks to 0.618^30 = 5e-7 of them).
-const GOLDEN_STEPS: usize = 30;
+/// (the bracket shrinks to 0.618^20 = 7e-5 of them).
+const GOLDEN_STEPS: usize = 20;
 
 /// The grid `hi * i / GRID`, i = 0..=GRID.
 fn grid(hi: f64) -> Vec<f64> {
@@ -96,6 +96,54 @@ fn maximise_1d(h: &impl Fn(f64) -> f64, xs: &[f64], hs: &[f64], mu: f64) -> f64 
     }
 }
 
+/// Steps of the refined multiplier bisection: the bracket [mu/2, mu] shrinks
+/// to a ratio 2^(2^-12), 1.7e-4 relative.
+const REFINE_STEPS: usize = 12;
+
+/// The refined responses `at(mu)` at a multiplier (from near the coarse
+/// `mu0`) whose total meets `budget` from below, then the slack given to the
+/// slots below `peak` (`multiplier::use_slack`), so C5-C8 hold exactly.
+fn refined_allocation(budget: f64, peak: f64, mu0: f64, at: &dyn Fn(f64) -> Vec<f64>) -> Vec<f64> {
+    let total = |p: &[f64]| p.iter().sum::<f64>();
+    let free = at(0.0);
+    if total(&free) <= budget {
+        return free;
+    }
+    let mut hi = (1.25 * mu0).max(f64::MIN_POSITIVE);
+    let mut p_hi = at(hi);
+    for _ in 0..2100 {
+        if total(&p_hi) <= budget || hi >= f64::MAX {
+            break;
+        }
+        hi = (2.0 * hi).min(f64::MAX);
+        p_hi = at(hi);
+    }
+    let mut lo = 0.5 * hi;
+    for _ in 0..2100 {
+        if total(&at(lo)) > budget || lo <= 1e-300 {
+            break;
+        }
+        (hi, lo) = (lo, 0.5 * lo);
+    }
+    p_hi = at(hi);
+    for _ in 0..REFINE_STEPS {
+        let mid = (lo * hi).sqrt();
+        let p = at(mid);
+        if total(&p) > budget {
+            lo = mid;
+        } else {
+            (hi, p_hi) = (mid, p);
+        }
+    }
+    if total(&p_hi) > budget {
+        // Not bracketed (responses above the budget at every price): scale down.
+        let f = budget / total(&p_hi);
+        p_hi.iter_mut().for_each(|p| *p *= f);
+    }
+    use_slack(&mut p_hi, budget, peak);
+    p_hi
+}
+
 /// Per-slot powers maximising `sum_n h(n, x_n)` subject to `mean x <= average`,
 /// `0 <= x_n <= peak` by the multiplier search; `current` is kept when no
 /// slot can send at any power (nothing to allocate for).
@@ -123,19 +171,21 @@ fn allocate_by_slots(
         return Ok(current.to_vec());
     }
     // First the multiplier of the grid alone (cheap: no evaluation of h),
-    // then the search with the refined responses from just above it.
+    // then a bisection with the refined responses from around it.
     let coarse = allocate_average_power(n, average, peak, 2.0 * mu_max, |k, mu| {
         grid_best(&xs, &hs[k], mu)
     })?;
-    let start = if coarse.multiplier > 0.0 {
-        1.25 * coarse.multiplier
-    } else {
-        2.0 * mu_max
+    let at = |mu: f64| -> Vec<f64> {
+        (0..n)
+            .map(|k| maximise_1d(&|x| h(k, x), &xs, &hs[k], mu).clamp(0.0, peak))
+            .collect()
     };
-    let alloc = allocate_average_power(n, average, peak, start, |k, mu| {
-        maximise_1d(&|x| h(k, x), &xs, &hs[k], mu)
-    })?;
-    Ok(alloc.power)
+    Ok(refined_allocation(
+        average * n as f64,
+        peak,
+        coarse.multiplier,
+        &at,
+    ))
 }
 
 /// The candidate of one power or split block for the design-world AST with

@@ -181,7 +181,7 @@ fn illinois(mut lo: f64, mut hi: f64, budget: f64, excess: &impl Fn(f64) -> f64)
 
 /// Use the slack of the feasible side: scale up the interior slots to meet
 /// the budget to rounding (never above it).
-fn use_slack(power: &mut [f64], budget: f64, peak: f64) {
+pub(crate) fn use_slack(power: &mut [f64], budget: f64, peak: f64) {
     let s = sum(power);
     if s > 0.0 && s < budget {
         let f = budget / s;

@@ -13,7 +13,9 @@ fn fjtdora_without_blocklength_exits_2_naming_the_field() {
         vec!["solve", "--scheme", "FJTDORA"],
         vec!["solve", "--scheme", "JTDORA,fjtdora", "--json"],
         vec!["solve", "--scheme", "FJTDORA", "--output", out],
-        vec!["simulate", "--trials", "300", "--quiet", "--scheme", "FJTDORA"],
+        vec![
+            "simulate", "--trials", "300", "--quiet", "--scheme", "FJTDORA",
+        ],
         vec!["sweep", "--scheme", "FJTDORA", "--quiet", "--output", out],
     ] {
         assert_bad(uavsec(&args), &["fbl.blocklength", "1..=1000000000"]);
@@ -26,7 +28,13 @@ fn fjtdora_with_an_fbl_section_solves_beside_jtdora() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("fbl.toml");
     std::fs::write(&p, "[fbl]\nblocklength = 200\n").unwrap();
-    let v = json(&["solve", p.to_str().unwrap(), "--scheme", "JTDORA,FJTDORA", "--json"]);
+    let v = json(&[
+        "solve",
+        p.to_str().unwrap(),
+        "--scheme",
+        "JTDORA,FJTDORA",
+        "--json",
+    ]);
     let s = v["schemes"].as_array().unwrap();
     assert_eq!(s[0]["name"], "JTDORA");
     assert_eq!(s[1]["name"], "FJTDORA");
