@@ -120,6 +120,9 @@ pub(crate) const TIGHT_FACTOR: f64 = 1e-3;
 /// iterations take, only where they stop.
 pub(crate) const INNER_TOLERANCE: f64 = 1e-12;
 
+/// Passes of FJTDORA's (exact) power and split blocks per iteration, at most.
+pub(crate) const AST_PASSES: usize = 2;
+
 /// The result of a solve.
 #[derive(Debug, Clone, Serialize)]
 pub struct Solution {
@@ -291,9 +294,9 @@ impl Bcd {
         let mut last_gain = f64::INFINITY;
         let passes = match self.objective {
             Objective::Asr => self.settings.inner_passes,
-            // FJTDORA's blocks are exact maximisations: repeating them gains
-            // nothing measurable (docs/fjtdora.md, "Passes").
-            Objective::Ast(_) => 1,
+            // FJTDORA's blocks are exact maximisations: a second pass still
+            // gains, more do not (docs/fjtdora.md, "Passes").
+            Objective::Ast(_) => self.settings.inner_passes.min(AST_PASSES),
         };
         for _ in 0..passes.max(1) {
             let before = self.asr;

@@ -93,3 +93,40 @@ fn long_packets_tend_to_jtdora_asr_like_one_over_sqrt_n() {
         assert!((8.0..12.5).contains(&r), "gap ratio {r} (gaps {g:?})");
     }
 }
+
+/// The table of docs/fjtdora.md ("Numbers"), regenerated: AST (and the ASR
+/// beside it) of JTDORA, TDPC and FJTDORA on Table 1 with eps = delta = 1e-3,
+/// and the silent slots. Print with
+/// `cargo test --test suite fjtdora::documented_numbers -- --nocapture`.
+#[test]
+fn documented_numbers_are_current() {
+    let mut rows = vec![
+        "| n | JTDORA AST (ASR) | TDPC AST (ASR) | FJTDORA AST (ASR) | FJTDORA / JTDORA | silent slots J / T / F |".to_string(),
+        "|---|---|---|---|---|---|".to_string(),
+    ];
+    for n in [50.0, 100.0, 200.0, 500.0, 1000.0, 1e4] {
+        let [j, t, f] = [Scheme::Jtdora, Scheme::Tdpc, Scheme::Fjtdora].map(|s| solve_at(s, n));
+        let cell = |s: &Solution| format!("{:.4} ({:.4})", s.design_ast.unwrap(), s.asr);
+        let gain = f.design_ast.unwrap() / j.design_ast.unwrap() - 1.0;
+        rows.push(format!(
+            "| {n} | {} | {} | {} | {:+.1} % | {} / {} / {} |",
+            cell(&j),
+            cell(&t),
+            cell(&f),
+            100.0 * gain,
+            j.silent_slots.unwrap(),
+            t.silent_slots.unwrap(),
+            f.silent_slots.unwrap()
+        ));
+    }
+    let table = rows.join("\n");
+    println!("{table}");
+    let doc = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/fjtdora.md"),
+    )
+    .unwrap();
+    assert!(
+        doc.contains(&table),
+        "docs/fjtdora.md's table is out of date; it is now:\n{table}"
+    );
+}
