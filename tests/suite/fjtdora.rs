@@ -130,3 +130,62 @@ fn documented_numbers_are_current() {
         "docs/fjtdora.md's table is out of date; it is now:\n{table}"
     );
 }
+
+/// At FJTDORA's converged schedule (n = 100) no single-slot change of the
+/// split (a 501-point scan of [0, 1]) and no transfer of Alice's or Bob's
+/// power between two slots (both slots' rates recomputed; the budget kept)
+/// raises the AST by more than 1e-6 relative: a brute-force check that the
+/// blocks stopped at a point where none of them gains. The power blocks
+/// spend the average budgets exactly.
+#[test]
+fn converged_point_survives_brute_force_moves() {
+    let n = 100.0;
+    let t = targets(n);
+    let f = solve_at(Scheme::Fjtdora, n);
+    let sys = Scheme::Fjtdora.system(&Scenario::paper().system().unwrap());
+    let s = &f.schedule;
+    let ast = schedule_design_ast(&sys, s, &t);
+    let bar = ast * (1.0 + 1e-6);
+    let b = sys.budget();
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    assert!((mean(s.pa()) / b.pa_bar() - 1.0).abs() < 1e-12);
+    assert!((mean(s.pb()) / b.pb_bar() - 1.0).abs() < 1e-12);
+    let with = |pa: &[f64], pb: &[f64], alpha: &[f64]| {
+        let c = uavsec::model::Schedule::new(
+            s.x().to_vec(),
+            s.y().to_vec(),
+            pa.to_vec(),
+            pb.to_vec(),
+            alpha.to_vec(),
+        )
+        .unwrap();
+        schedule_design_ast(&sys, &c, &t)
+    };
+    for k in 0..s.len() {
+        for i in 0..=500 {
+            let mut a = s.alpha().to_vec();
+            a[k] = i as f64 / 500.0;
+            let v = with(s.pa(), s.pb(), &a);
+            assert!(v <= bar, "slot {k} alpha {}: AST {v} > {ast}", a[k]);
+        }
+    }
+    let sending: Vec<usize> = (0..s.len()).filter(|&k| s.pa()[k] > 0.0).collect();
+    for (which, peak) in [(0, b.pa_hat()), (1, b.pb_hat())] {
+        for &i in &sending {
+            for &j in &sending {
+                for frac in [0.3, 0.1, 0.01] {
+                    let (mut pa, mut pb) = (s.pa().to_vec(), s.pb().to_vec());
+                    let p = if which == 0 { &mut pa } else { &mut pb };
+                    let d = (frac * p[i]).min(peak - p[j]);
+                    if i == j || d <= 0.0 {
+                        continue;
+                    }
+                    p[i] -= d;
+                    p[j] += d;
+                    let v = with(&pa, &pb, s.alpha());
+                    assert!(v <= bar, "power {which} {i} -> {j} ({frac}): {v} > {ast}");
+                }
+            }
+        }
+    }
+}
