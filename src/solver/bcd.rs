@@ -123,37 +123,6 @@ pub(crate) const INNER_TOLERANCE: f64 = 1e-12;
 /// Passes of FJTDORA's (exact) power and split blocks per iteration, at most.
 pub(crate) const AST_PASSES: usize = 2;
 
-/// The result of a solve.
-#[derive(Debug, Clone, Serialize)]
-pub struct Solution {
-    pub scheme: Scheme,
-    /// Name of the Eve model `asr` and `history` are computed against.
-    pub eve_model: String,
-    pub schedule: Schedule,
-    /// The ASR against `eve_model` (the acceptance test's ASR).
-    pub asr: f64,
-    /// The schedule's ASR against the paper's Eve.
-    pub asr_nominal: f64,
-    /// The schedule's worst-case ASR over Eve's uncertainty disk (equal to
-    /// `asr_nominal` when the radius is 0; docs/robust-eve.md (E2)).
-    pub asr_worst_case: f64,
-    pub history: Vec<f64>,
-    pub iterations: usize,
-    pub stop: StopReason,
-    pub seconds: f64,
-    pub stats: BcdStats,
-    /// Extra starts tried (JTDORA's corner escape, `solve`); the solution is
-    /// the best converged run, `history` that run's.
-    pub restarts: usize,
-    /// The schedule's design-world AST (`model::fbl::design_ast`, the paper's
-    /// Eve) when the settings carry short-packet targets; FJTDORA's `history`
-    /// is this objective's (docs/fjtdora.md).
-    pub design_ast: Option<f64>,
-    /// The schedule's slots that send no secret packet in the design world
-    /// (R_s <= 0), when the settings carry short-packet targets.
-    pub silent_slots: Option<usize>,
-}
-
 impl Bcd {
     /// Algorithm 1, step 1: the scheme's feasible starting point.
     pub fn init(sys: &System, scheme: Scheme, settings: BcdSettings, eve: SharedEve) -> Self {

@@ -21,9 +21,9 @@ pub mod trajectory;
 mod trajectory_program;
 mod trajectory_surrogate;
 
-pub use bcd::{Bcd, BcdSettings, Solution, StopReason};
+pub use bcd::{Bcd, BcdSettings, StopReason};
 pub use objective::{schedule_design_ast, silent_slots};
 pub use schemes::{
     Block, Goal, Scheme, SchemeDef, check_schemes_runnable, parse_schemes, scheme_names,
 };
-pub use solve::{solve_scheme, solve_scheme_against, solve_scheme_at};
+pub use solve::{Solution, solve_scheme, solve_scheme_against, solve_scheme_at};

@@ -12,12 +12,44 @@
 //! the first run's end, the two histories are joined into one).
 
 use super::alpha::optimize_alpha_against;
-use super::bcd::{Bcd, BcdSettings, Solution};
+use super::bcd::{Bcd, BcdSettings, BcdStats, StopReason};
 use super::objective::{Objective, schedule_design_ast, silent_slots};
 use super::schemes::Scheme;
 use crate::model::eve_region::worst_case_asr;
 use crate::model::{EveModel, Schedule, SharedEve, System};
+use serde::Serialize;
 use std::time::Instant;
+
+/// The result of a solve.
+#[derive(Debug, Clone, Serialize)]
+pub struct Solution {
+    pub scheme: Scheme,
+    /// Name of the Eve model `asr` and `history` are computed against.
+    pub eve_model: String,
+    pub schedule: Schedule,
+    /// The ASR against `eve_model` (the acceptance test's ASR).
+    pub asr: f64,
+    /// The schedule's ASR against the paper's Eve.
+    pub asr_nominal: f64,
+    /// The schedule's worst-case ASR over Eve's uncertainty disk (equal to
+    /// `asr_nominal` when the radius is 0; docs/robust-eve.md (E2)).
+    pub asr_worst_case: f64,
+    pub history: Vec<f64>,
+    pub iterations: usize,
+    pub stop: StopReason,
+    pub seconds: f64,
+    pub stats: BcdStats,
+    /// Extra starts tried (JTDORA's corner escape, `solve`); the solution is
+    /// the best converged run, `history` that run's.
+    pub restarts: usize,
+    /// The schedule's design-world AST (`model::fbl::design_ast`, the paper's
+    /// Eve) when the settings carry short-packet targets; FJTDORA's `history`
+    /// is this objective's (docs/fjtdora.md).
+    pub design_ast: Option<f64>,
+    /// The schedule's slots that send no secret packet in the design world
+    /// (R_s <= 0), when the settings carry short-packet targets.
+    pub silent_slots: Option<usize>,
+}
 
 /// Run BCD from `bcd`'s start to termination.
 fn run(mut bcd: Bcd, t0: Instant) -> Solution {
