@@ -252,3 +252,65 @@ fn ast_alpha(sys: &System, links: &[SlotLink], current: &[f64], pen: Penalty) ->
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `maximise_1d` against a 20001-point scan of `[R_s(x)]^+ - mu x` over
+    /// Alice's power, for links across the SNR range and multipliers from 0
+    /// to beyond the steepest chord: never more than 1e-9 below the scan.
+    #[test]
+    fn one_dimensional_search_matches_a_dense_scan() {
+        let pen = Penalty::new(&FblTargets {
+            blocklength: 100.0,
+            epsilon: 1e-3,
+            delta: 1e-3,
+        });
+        let peak = 4e-3;
+        let xs = grid(peak);
+        let (mut checked, mut sending) = (0, 0);
+        for &h_ab in &[1e3, 1e4, 1e5] {
+            for &h_ae in &[1e2, 1e3, 1e4] {
+                for &(pb, alpha) in &[(1e-3, 0.8), (0.0, 1.0), (2e-3, 0.5), (1e-4, 0.95)] {
+                    let l = SlotLink {
+                        pa: 0.0,
+                        pb,
+                        alpha,
+                        h_ab,
+                        h_ae,
+                    };
+                    let h = |x: f64| signed_secrecy(&SlotLink { pa: x, ..l }, pen).max(0.0);
+                    let hs: Vec<f64> = xs.iter().map(|&x| h(x)).collect();
+                    let chord = hs
+                        .iter()
+                        .zip(&xs)
+                        .skip(1)
+                        .map(|(v, x)| v / x)
+                        .fold(0.0, f64::max);
+                    for mu in [0.0, 0.1 * chord, 0.5 * chord, 0.9 * chord, 2.0 * chord] {
+                        let x = maximise_1d(&h, &xs, &hs, mu);
+                        let got = h(x) - mu * x;
+                        let scan = (0..=20000)
+                            .map(|i| {
+                                let x = peak * i as f64 / 20000.0;
+                                h(x) - mu * x
+                            })
+                            .fold(f64::NEG_INFINITY, f64::max);
+                        assert!(
+                            got >= scan - 1e-9 * (1.0 + scan.abs()),
+                            "h_ab {h_ab} h_ae {h_ae} pb {pb} alpha {alpha} mu {mu}: {got} < {scan}"
+                        );
+                        checked += 1;
+                        sending += usize::from(x > 0.0);
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 180);
+        assert!(
+            sending >= 60,
+            "only {sending} cases with a positive maximiser"
+        );
+    }
+}
