@@ -365,9 +365,13 @@ impl Bcd {
             if self.changed && k < self.settings.max_iterations {
                 return None;
             }
-            return Some(StopReason::Degenerate(
-                "the ASR is 0 and no block raises it".into(),
-            ));
+            let what = match self.objective {
+                Objective::Asr => "ASR",
+                Objective::Ast(_) => "short-packet AST",
+            };
+            return Some(StopReason::Degenerate(format!(
+                "the {what} is 0 and no block raises it"
+            )));
         }
         if !self.changed {
             // The iteration accepted no change: every later one would repeat
