@@ -189,3 +189,39 @@ fn converged_point_survives_brute_force_moves() {
         }
     }
 }
+
+/// Off Table 1's default point (T = 103, 160 s; P_ave = -5, 10 dBm;
+/// lambda = 0.9) at n = 200: C1-C8, a non-decreasing AST history, a
+/// converged stop, and an AST at least JTDORA's.
+#[test]
+fn other_points_are_feasible_monotone_and_not_below_jtdora() {
+    let t = targets(200.0);
+    for (dur, p, lambda) in [
+        (103.0, 0.0, 0.5),
+        (160.0, 0.0, 0.5),
+        (120.0, -5.0, 0.5),
+        (120.0, 10.0, 0.5),
+        (120.0, 0.0, 0.9),
+    ] {
+        let mut sc = Scenario::paper();
+        sc.mobility.duration_s = dur;
+        sc.power.p_ave_dbm = p;
+        sc.power.lambda = lambda;
+        let sys = sc.system().unwrap();
+        let settings = BcdSettings::of_scenario(&sc).unwrap().with_fbl(Some(t));
+        let j = solve_scheme(&sys, Scheme::Jtdora, settings);
+        let f = solve_scheme(&sys, Scheme::Fjtdora, settings);
+        let at = format!("T {dur} P {p} lambda {lambda}");
+        check_constraints(
+            &Scheme::Fjtdora.system(&sys),
+            &f.schedule,
+            Tolerance::default(),
+        )
+        .unwrap_or_else(|v| panic!("{at}: C1-C8: {v}"));
+        assert!(f.history.windows(2).all(|w| w[1] >= w[0]), "{at}");
+        assert!(f.stop.is_converged(), "{at}: {}", f.stop.label());
+        let (ja, fa) = (j.design_ast.unwrap(), f.design_ast.unwrap());
+        eprintln!("{at}: AST JTDORA {ja:.6} FJTDORA {fa:.6}");
+        assert!(fa >= ja, "{at}: FJTDORA AST {fa} < JTDORA AST {ja}");
+    }
+}
