@@ -43,7 +43,9 @@ DURATION, POWER, LAMBDA = "mobility.duration_s", "power.p_ave_dbm", "power.lambd
 
 
 def _pick(g, var: str, want: dict[str, float], keep: str | None = None) -> np.ndarray:
-    """`var` with every axis but `keep` fixed at the value nearest `want` (default: the first)."""
+    """`var` with every axis but `keep` fixed at the value nearest `want` (default: the first).
+
+    Keys of `want` that are not axes of the file are ignored."""
     idx = []
     for a in _axes(g):
         if a == keep:
@@ -53,20 +55,60 @@ def _pick(g, var: str, want: dict[str, float], keep: str | None = None) -> np.nd
     return g[var][tuple(idx)]
 
 
+class Skip(Exception):
+    """A figure the file's axes do not allow (main prints a one-line note and goes on)."""
+
+
+def _need(g, axis: str, figure: str) -> None:
+    if axis not in _axes(g):
+        raise Skip(f"{figure} needs the sweep axis {axis}; the file has {', '.join(_axes(g)) or 'none'}")
+
+
+def _fixed(g, want: dict[str, float], *keep: str | None) -> str:
+    """The values the axes not in `keep` are held at, for a title ("" when none)."""
+    parts = []
+    for a in _axes(g):
+        if a not in keep:
+            v = g[a][()]
+            parts.append(f"{a} = {v[_nearest(v, want[a]) if a in want else 0]:g}")
+    return ", ".join(parts)
+
+
+WANT = {POWER: 0.0, LAMBDA: 0.5, DURATION: 120.0}
+
+
+def fig_asr_vs_axis(sweep: h5py.File, out: str, axis: str, name: str | None = None) -> str:
+    """ASR of every scheme against one sweep axis, the other axes at the Table-1 value or their first."""
+    g = sweep["sweep"]
+    _need(g, axis, "ASR vs " + axis)
+    v = g[axis][()]
+    names = _names(g["scheme"])
+    asr = _pick(g, "asr", WANT, keep=axis)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for k, n in enumerate(names):
+        ax.plot(v, asr[:, k], label=n, **SCHEME_STYLE.get(n, {}))
+    ax.set_xlabel(axis)
+    ax.set_ylabel("ASR (bit/s/Hz)")
+    fixed = _fixed(g, WANT, axis)
+    ax.set_title(f"ASR vs {axis}" + (f" ({fixed})" if fixed else ""), fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return _save(fig, out, name or f"asr_vs_{axis.replace('.', '_')}.png")
+
+
 def fig_asr_vs_duration(sweep: h5py.File, out: str) -> str:
     g = sweep["sweep"]
+    _need(g, DURATION, "asr_vs_duration.png")
     t = g[DURATION][()]
     names = _names(g["scheme"])
-    want = {POWER: 0.0, LAMBDA: 0.5}
-    asr = _pick(g, "asr", want, keep=DURATION)
+    asr = _pick(g, "asr", WANT, keep=DURATION)
     fig, ax = plt.subplots(figsize=(6, 4))
     for k, name in enumerate(names):
         ax.plot(t, asr[:, k], label=name, **SCHEME_STYLE.get(name, {}))
     ax.set_xlabel("mission time T (s)")
     ax.set_ylabel("ASR (bit/s/Hz)")
-    p = g[POWER][_nearest(g[POWER][()], 0.0)]
-    lam = g[LAMBDA][_nearest(g[LAMBDA][()], 0.5)]
-    ax.set_title(f"ASR vs mission time (P_ave = {p:g} dBm, lambda = {lam:g})")
+    fixed = _fixed(g, WANT, DURATION)
+    ax.set_title("ASR vs mission time" + (f" ({fixed})" if fixed else ""), fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend()
     return _save(fig, out, "asr_vs_duration.png")
@@ -74,49 +116,65 @@ def fig_asr_vs_duration(sweep: h5py.File, out: str) -> str:
 
 def fig_asr_vs_power(sweep: h5py.File, out: str) -> str:
     g = sweep["sweep"]
+    _need(g, POWER, "asr_vs_power.png")
     p = g[POWER][()]
-    lam = g[LAMBDA][()]
+    lam = g[LAMBDA][()] if LAMBDA in _axes(g) else [None]
     names = _names(g["scheme"])
-    t = g[DURATION][_nearest(g[DURATION][()], 120.0)]
     fig, ax = plt.subplots(figsize=(6, 4))
     for il, l in enumerate(lam):
         ls = "-" if il == 0 else "--"
-        asr = _pick(g, "asr", {DURATION: 120.0, LAMBDA: l}, keep=POWER)
+        want = dict(WANT) if l is None else {**WANT, LAMBDA: l}
+        asr = _pick(g, "asr", want, keep=POWER)
         for k, name in enumerate(names):
             if name == "TDPC" and il > 0:
                 continue  # TDPC does not depend on lambda
-            label = name if name == "TDPC" else f"{name}, lambda={l:g}"
+            label = name if name == "TDPC" or l is None else f"{name}, lambda={l:g}"
             ax.plot(p, asr[:, k], ls, label=label, **SCHEME_STYLE.get(name, {}))
     ax.set_xlabel("average network power P_ave (dBm)")
     ax.set_ylabel("ASR (bit/s/Hz)")
-    ax.set_title(f"ASR vs P_ave (T = {t:g} s)")
+    fixed = _fixed(g, WANT, POWER, LAMBDA)
+    ax.set_title("ASR vs P_ave" + (f" ({fixed})" if fixed else ""), fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
     return _save(fig, out, "asr_vs_power.png")
 
 
 def fig_trajectories(sweep: h5py.File, out: str) -> str:
+    """JTDORA's (and the baseline's) trajectory at up to four mission times, or at
+    each value of the first axis when T is not an axis."""
     g = sweep["sweep"]
-    t = g[DURATION][()]
     names = _names(g["scheme"])
     kj = names.index("JTDORA") if "JTDORA" in names else 0
     kb = names.index("ANERA") if "ANERA" in names else None
+    axes = _axes(g)
     bob = _scenario_attr(sweep, "geometry.bob_xy_m", [0.0, 0.0])
     eve = _scenario_attr(sweep, "geometry.eve_xy_m", [100.0, 0.0])
+    if DURATION in axes:
+        vary, wants = DURATION, [100.0, 110.0, 120.0, 140.0]
+    elif axes:
+        vary, wants = axes[0], list(g[axes[0]][()][:4])
+    else:
+        vary, wants = None, [None]
     fig, ax = plt.subplots(figsize=(5.5, 6))
-    for j, want in enumerate([100.0, 110.0, 120.0, 140.0]):
-        at = {DURATION: want, POWER: 0.0, LAMBDA: 0.5}
+    seen = set()
+    for j, want in enumerate(wants):
+        at = dict(WANT) if vary is None else {**WANT, vary: want}
+        i = None if vary is None else _nearest(g[vary][()], want)
+        if i in seen:
+            continue
+        seen.add(i)
         x, y = _pick(g, "x", at), _pick(g, "y", at)
-        tt = t[_nearest(t, want)]
+        tag = "" if vary is None else f", {'T' if vary == DURATION else vary}={g[vary][i]:g}"
         c = f"C{j}"
-        ax.plot(x[kj], y[kj], "-", color=c, label=f"JTDORA, T={tt:g} s")
+        ax.plot(x[kj], y[kj], "-", color=c, label=f"{names[kj]}{tag}")
         if kb is not None:
-            ax.plot(x[kb], y[kb], ":", color=c, label=f"baseline, T={tt:g} s")
+            ax.plot(x[kb], y[kb], ":", color=c, label=f"baseline{tag}")
     ax.plot(*bob, "k^", ms=10, label="Bob")
     ax.plot(*eve, "rx", ms=10, mew=2, label="Eve")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_title("Alice's trajectory")
+    fixed = _fixed(g, WANT, vary)
+    ax.set_title("Alice's trajectory" + (f" ({fixed})" if fixed else ""), fontsize=8)
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
@@ -134,21 +192,45 @@ def fig_convergence(run: h5py.File, sweep: h5py.File, out: str) -> str:
     ax1.set_title(f"all schemes, T = {t:g} s")
     sw = sweep["sweep"]
     names = _names(sw["scheme"])
-    if "history" in sw and "JTDORA" in names:
+    axes = _axes(sw)
+    vary = DURATION if DURATION in axes else (axes[0] if axes else None)
+    if "history" in sw and "JTDORA" in names and vary is not None:
         k = names.index("JTDORA")
-        for tt in sw[DURATION][()]:
-            at = {DURATION: tt, POWER: 0.0, LAMBDA: 0.5}
+        for v in sw[vary][()]:
+            at = {**WANT, vary: v}
             n = int(_pick(sw, "iterations", at)[k])
             h = _pick(sw, "history", at)[k, : n + 1]
-            ax2.plot(np.arange(n + 1), h, marker="o", ms=3, label=f"T = {tt:g} s")
-    ax2.set_title("JTDORA for several mission times")
+            label = f"T = {v:g} s" if vary == DURATION else f"{vary} = {v:g}"
+            ax2.plot(np.arange(n + 1), h, marker="o", ms=3, label=label)
+        ax2.set_title("JTDORA for several mission times" if vary == DURATION else f"JTDORA against {vary}",
+                      fontsize=9)
     for ax in (ax1, ax2):
         ax.set_xlabel("BCD iteration")
         ax.set_ylabel("true ASR (bit/s/Hz)")
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
     fig.suptitle("Convergence of the true ASR")
     return _save(fig, out, "convergence.png")
+
+
+def sweep_figures(sweep: h5py.File, run: h5py.File, out: str, note=print) -> list[str]:
+    """Every main-sweep figure the file's axes allow; `note` gets one line per figure skipped.
+
+    asr_vs_duration needs the axis mobility.duration_s, asr_vs_power power.p_ave_dbm (lines per
+    power.lambda when that is an axis too); every other axis gets its own ASR-vs-axis figure; the
+    trajectories and the convergence figure work with any axes."""
+    made = []
+    figs = [lambda: fig_asr_vs_duration(sweep, out), lambda: fig_asr_vs_power(sweep, out)]
+    figs += [(lambda a=a: fig_asr_vs_axis(sweep, out, a)) for a in _axes(sweep["sweep"])
+             if a not in (DURATION, POWER)]
+    figs += [lambda: fig_trajectories(sweep, out), lambda: fig_convergence(run, sweep, out)]
+    for f in figs:
+        try:
+            made.append(f())
+        except Skip as e:
+            note(f"skipping {e}")
+    return made
 
 
 def fig_secrecy_map(m: h5py.File, out: str) -> str:
@@ -367,8 +449,7 @@ def main(argv: list[str] | None = None) -> int:
             if "schemes" not in run:
                 print(f"{a.run}: not a uavsec solve/simulate file (no /schemes group)", file=sys.stderr)
                 return 2
-            made += [fig_asr_vs_duration(sweep, a.out), fig_asr_vs_power(sweep, a.out), fig_trajectories(sweep, a.out)]
-            made.append(fig_convergence(run, sweep, a.out))
+            made += sweep_figures(sweep, run, a.out, note=lambda m: print(f"{a.sweep}: {m}", file=sys.stderr))
             for f in (fig_montecarlo, fig_joint_eve):
                 p = f(run, a.out)
                 if p is None:

@@ -51,6 +51,10 @@ pub const MAX_AN_RESIDUAL_DB: f64 = 0.0;
 /// Smallest coherence block (symbols) for LS-estimated cancellation (docs/impairments.md (I3)).
 pub const MIN_LS_BLOCK_SYMBOLS: u64 = 2;
 
+/// Smallest coherence block (symbols) under Rician fading: the per-block SINR
+/// estimate `|h^|^2 (M-2)/RSS - 1/S` needs M >= 3 (docs/statistics.md).
+pub const MIN_FADING_BLOCK_SYMBOLS: u64 = 3;
+
 /// The impairments of the simulated world, in linear units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 pub struct Impairments {
@@ -193,6 +197,7 @@ impl Scenario {
             ));
         }
         self.validate_an_cancellation()?;
+        self.validate_fading_blocks()?;
         let g = &self.geometry;
         if g.eve_at_worst_point && g.eve_true_xy_m.is_some() {
             return Err(Error::input(
@@ -226,6 +231,28 @@ impl Scenario {
                     format!("at Eve's true position: {e}"),
                 )
             })?;
+        }
+        Ok(())
+    }
+
+    /// Rician fading needs coherence blocks of >= 3 symbols: the per-block SINR
+    /// estimate (docs/statistics.md "Block estimators under fading") divides by
+    /// `M_k - 2`, so shorter blocks have no unbiased SINR estimate to report.
+    fn validate_fading_blocks(&self) -> Result<()> {
+        let fading = self
+            .channel
+            .rician_k_db
+            .is_some_and(|k| db_to_linear(k) <= crate::model::rician::K_POINT_MASS);
+        let l = self.simulation.coherence_symbols;
+        if fading && l < MIN_FADING_BLOCK_SYMBOLS {
+            return Err(Error::input(
+                "simulation.coherence_symbols, channel.rician_k_db",
+                format!(
+                    "coherence blocks of {l} symbol(s) with Rician fading (channel.rician_k_db = {}): the per-block SINR estimate needs >= {MIN_FADING_BLOCK_SYMBOLS} symbols per block (docs/statistics.md \"Block estimators under fading\"); allowed: simulation.coherence_symbols in {MIN_FADING_BLOCK_SYMBOLS}..={} with fading, or channel.rician_k_db absent or inf (pure LoS)",
+                    limits::num(self.channel.rician_k_db.unwrap_or(f64::INFINITY)),
+                    limits::MAX_COHERENCE_SYMBOLS
+                ),
+            ));
         }
         Ok(())
     }

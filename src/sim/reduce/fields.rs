@@ -72,10 +72,14 @@ pub(super) fn fill_joint(r: &mut SlotResult, p: &Parts, ctx: &SlotContext, it: &
         .iter()
         .map(|o| (o.joint.weight, o.joint.cond_rate_sum))
         .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+    // Her SINR estimate (M-1)/S - 1 needs blocks of >= 3 symbols (finite
+    // variance); with coherence blocks of 1 or 2 symbols a batch has none, and
+    // nothing is reported (never a 0 with a 0 standard error).
+    let gz = jz && it.iter().all(|o| o.joint.sinr_weight > 0.0);
     r.gamma_j_analytic = gj_a.filter(|_| jt);
-    r.gamma_j_empirical = opt(jz, st.gj.mean);
-    r.gamma_j_stderr = opt(jz, st.gj.stderr);
-    r.gamma_j_z = gj_a.filter(|_| jz).map(|g| sz(&st.gj, g));
+    r.gamma_j_empirical = opt(gz, st.gj.mean);
+    r.gamma_j_stderr = opt(gz, st.gj.stderr);
+    r.gamma_j_z = gj_a.filter(|_| gz).map(|g| sz(&st.gj, g));
     r.rate_j_analytic = rj_a.filter(|_| jt);
     r.rate_j_empirical = opt(jz, st.rj.mean);
     r.rate_j_stderr = opt(jz, st.rj.stderr);

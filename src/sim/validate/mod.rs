@@ -173,8 +173,8 @@ struct FadingForms {
 /// The exact checks of a slot's silent quantities (the closed form must be 0 where
 /// no signal reaches the receiver); returns how many quantities were silent.
 fn silent_checks(r: &SlotResult, gb: f64, ge: f64, n: usize, failures: &mut Vec<String>) -> usize {
-    // A joint Eve adds two quantities per slot (E gamma_J, E log2(1 + gamma_J)).
-    let eve_quantities = if r.gamma_j_z.is_some() { 3 } else { 1 };
+    // A joint Eve adds up to two quantities per slot (E gamma_J, E log2(1 + gamma_J)).
+    let eve_quantities = 1 + usize::from(r.gamma_j_z.is_some()) + usize::from(r.rate_j_z.is_some());
     let mut silent = 0;
     for (is_silent, name, value, k) in [
         (r.silent_bob, "gamma_B", gb, 1),
