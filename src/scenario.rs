@@ -89,7 +89,7 @@ pub struct Mobility {
     /// Mission time T (s), in [T_min, 1e6] with T_min the minimum flight time. Not in Table 1; 120 s is
     /// the value of the paper's ASR-vs-P_ave figure.
     pub duration_s: f64,
-    /// Number of slots N, 1..=100000. Table 1: 100.
+    /// Number of slots N, 1..=20000 (`limits::MAX_SLOTS`). Table 1: 100.
     pub slots: u64,
 }
 

@@ -7,6 +7,7 @@ use crate::error::{Error, Result};
 use crate::io::results::read_schedules;
 use crate::scenario::Scenario;
 use crate::sim::SimConfig;
+use crate::sim::cost::RunEstimate;
 use crate::sim::runner::MAX_TRIALS;
 use crate::solver::Scheme;
 use crate::study::{Design, GivenSchedules, budget_notes, designs_from_schedules, solve_designs};
@@ -60,6 +61,26 @@ pub fn parse_trials(text: &str) -> Result<u64> {
 /// read from `--schedule` and checked against the scenario.
 pub fn designs(sc: &Scenario, mc: &MonteCarloArgs, schemes: &[Scheme]) -> Result<Vec<Design>> {
     for note in budget_notes(&sc.system()?, schemes) {
+        eprintln!("uavsec: note: {note}");
+    }
+    // Before long work: an a-priori estimate (issue 17 item 9).
+    let solved = if mc.schedule.is_some() {
+        0
+    } else {
+        schemes.len()
+    };
+    let fading = sc.impairments().rician_k.is_some();
+    let threads = mc.threads.unwrap_or_else(rayon::current_num_threads);
+    let trials = parse_trials(&mc.trials)?;
+    let est = RunEstimate::of(
+        sc.mobility.slots as usize,
+        solved,
+        schemes.len(),
+        trials,
+        threads,
+        fading,
+    );
+    if let Some(note) = est.long_run_note() {
         eprintln!("uavsec: note: {note}");
     }
     match &mc.schedule {

@@ -17,8 +17,11 @@ pub const EVE_UNCERTAINTY_M: (f64, f64) = (0.0, 1e6);
 pub const SPEED_MPS: (f64, f64) = (0.1, 200.0);
 /// Largest mission time T (s); the smallest is the minimum flight time.
 pub const MAX_DURATION_S: f64 = 1e6;
-/// Largest number of slots N (the solver's problems grow linearly in N).
-pub const MAX_SLOTS: u64 = 100_000;
+/// Largest number of slots N. The solver is linear in N but costs about 3 ms
+/// per slot and scheme (135-185 us per slot and BCD iteration, 14-22
+/// iterations) and 24 KB per slot: N = 20000 is about a minute and 0.5 GB per
+/// scheme; N = 50000 took 270 s and 2.1 GB in `simulate` (issue 17 item 9).
+pub const MAX_SLOTS: u64 = 20_000;
 /// Network average power P_ave (dBm).
 pub const P_AVE_DBM: (f64, f64) = (-100.0, 60.0);
 /// Peak-to-average ratio: (1, 1000].

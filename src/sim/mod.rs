@@ -22,6 +22,7 @@
 
 pub mod analytic;
 pub mod chain;
+pub mod cost;
 pub mod estimators;
 pub mod joint_eve;
 pub mod ls_estimate;

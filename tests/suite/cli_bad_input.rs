@@ -84,15 +84,11 @@ fn out_of_range_fields() {
             "speed_mps = 0.0",
             &["mobility.speed_mps", "[0.1, 200] m/s"],
         ),
-        (
-            "slots = 100",
-            "slots = 0",
-            &["mobility.slots", "1..=100000"],
-        ),
+        ("slots = 100", "slots = 0", &["mobility.slots", "1..=20000"]),
         (
             "slots = 100",
             "slots = 100001",
-            &["mobility.slots", "1..=100000"],
+            &["mobility.slots", "1..=20000"],
         ),
         (
             "duration_s = 120.0",
@@ -162,7 +158,7 @@ fn bad_overrides_name_the_flag() {
         uavsec(&["asr", "--duration", "10"]),
         &["--duration", "99.0099"],
     );
-    assert_bad(uavsec(&["asr", "--slots", "0"]), &["--slots", "1..=100000"]);
+    assert_bad(uavsec(&["asr", "--slots", "0"]), &["--slots", "1..=20000"]);
     assert_bad(uavsec(&["asr", "--lambda", "2"]), &["--lambda", "[0, 1]"]);
     assert_bad(uavsec(&["asr", "--eta", "1.5"]), &["--eta", "(2, 10]"]);
     assert_bad(

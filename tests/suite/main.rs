@@ -41,6 +41,7 @@ mod sim_false_alarm;
 mod sim_joint_eve;
 mod sim_metrics;
 mod sim_validate;
+mod slots_bound;
 mod solver_alpha;
 mod solver_convergence;
 mod solver_edges;
