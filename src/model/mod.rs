@@ -10,6 +10,7 @@ pub mod joint_eve_fading;
 pub mod link;
 pub mod quadrature;
 pub mod rician;
+pub mod rician_ls;
 pub mod rician_outage;
 pub mod schedule;
 pub mod stable_hash;

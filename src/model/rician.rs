@@ -345,7 +345,7 @@ fn ergodic_ln(rule: &RicianRule, a: f64, c: f64, b: f64, g2: f64) -> f64 {
 /// ln(1 + s / (i + 1)) = ln((i + 1 + s) / (i + 1)); ln of the ratio (cheaper)
 /// unless the SINR is below 1e-3, where ln_1p keeps the relative accuracy.
 #[inline]
-fn ln_one_plus_sinr(s: f64, i: f64) -> f64 {
+pub(crate) fn ln_one_plus_sinr(s: f64, i: f64) -> f64 {
     let den = i + 1.0;
     if s > 1e-3 * den {
         ((den + s) / den).ln()

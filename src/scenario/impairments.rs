@@ -257,7 +257,7 @@ impl Scenario {
         Ok(())
     }
 
-    /// `bob.an_cancellation = "estimated"` needs blocks of >= 2 symbols, no fixed residual and no fading.
+    /// `bob.an_cancellation = "estimated"` needs blocks of >= 2 symbols and no fixed residual.
     fn validate_an_cancellation(&self) -> Result<()> {
         if self.bob.an_cancellation.is_perfect() {
             return Ok(());
@@ -276,12 +276,6 @@ impl Scenario {
             return Err(Error::input(
                 "bob.an_cancellation",
                 "\"estimated\" cannot be combined with bob.an_residual_db (two models of the same residual); allowed: one of bob.an_cancellation = \"estimated\" and bob.an_residual_db",
-            ));
-        }
-        if self.channel.rician_k_db.is_some_and(f64::is_finite) {
-            return Err(Error::input(
-                "bob.an_cancellation",
-                "\"estimated\" is not available with Rician fading (channel.rician_k_db): the LS estimator's bias and the validate rule are established for the slot-constant LoS channel only (docs/impairments.md section 5); allowed: \"estimated\" with pure LoS (channel.rician_k_db absent or inf), or \"perfect\"",
             ));
         }
         Ok(())

@@ -11,6 +11,7 @@ use crate::model::link::secrecy_rate_from_sinr;
 use crate::model::rician::{
     ErgodicRates, RicianRule, ergodic_rates, sinr_bob_fading, sinr_eve_fading,
 };
+use crate::model::rician_ls::ergodic_bob_ls;
 use crate::model::{Schedule, SlotLink, System};
 use crate::scenario::Impairments;
 
@@ -57,7 +58,7 @@ pub fn mean_sinrs(rule: &RicianRule, l: &SlotLink, rho: f64) -> (f64, f64) {
 /// The slot's analytic values with the fading formulas `rates` and `sinrs`
 /// (injectable, so that `validate` can show that a perturbed formula fails).
 /// `mean_block`: the simulated LS blocks' mean length (eq. (I8); used only with
-/// LS-estimated cancellation, which is refused under fading).
+/// LS-estimated cancellation; under fading the blocks are whole, `mean_block` = L).
 pub(crate) fn slot_analytic_with(
     link: &SlotLink,
     imp: &Impairments,
@@ -87,8 +88,13 @@ pub(crate) fn slot_analytic_with(
             rsec,
         };
     };
-    let r = rates(rule, link, rho);
-    let (gb, ge) = sinrs(rule, link, rho);
+    let mut r = rates(rule, link, rho);
+    let (mut gb, ge) = sinrs(rule, link, rho);
+    if ls_cancels(imp, link) {
+        // LS-estimated cancellation: E over x2 of (I6) per block (eq. (I9)).
+        let e = ergodic_bob_ls(rule, link, mean_block);
+        (gb, r.bob) = (e.sinr, e.rate);
+    }
     let signed = 0.5 * (r.bob - r.eve);
     SlotAnalytic {
         gamma_b: gb,
@@ -142,7 +148,11 @@ pub(crate) fn slot_secrecy_rate_analytic(
         // Only the rate is needed: no SINR means by quadrature.
         return slot_analytic(link, imp, None).rsec;
     }
-    let r = ergodic_rates(rule.unwrap(), link, imp.an_residual);
+    let rule = rule.unwrap();
+    let mut r = ergodic_rates(rule, link, imp.an_residual);
+    if ls_cancels(imp, link) {
+        r.bob = ergodic_bob_ls(rule, link, imp.ls_block_symbols as f64).rate;
+    }
     (0.5 * (r.bob - r.eve)).max(0.0)
 }
 

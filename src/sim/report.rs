@@ -57,6 +57,12 @@ pub struct SlotResult {
     pub rsec_signed_empirical: Option<f64>,
     /// z of the signed difference.
     pub rsec_z: Option<f64>,
+    /// Under fading with LS-estimated cancellation: E 1/(1 + gamma_LS) (eq. (I10)),
+    /// Bob's mean LMMSE error on his cancelled samples, its stderr and z.
+    pub mse_b_analytic: Option<f64>,
+    pub mse_b_empirical: Option<f64>,
+    pub mse_b_stderr: Option<f64>,
+    pub mse_b_z: Option<f64>,
     /// Under Rician fading: P(block secrecy rate < target) (docs/impairments.md
     /// eq. (R6)), the symbol-weighted fraction of blocks in outage and its stderr.
     pub secrecy_outage_analytic: Option<f64>,
@@ -227,6 +233,7 @@ pub(crate) fn assemble(
                 r.rate_j_z,
                 r.rate_b_z,
                 r.rate_e_z,
+                r.mse_b_z,
             ]
         })
         .flatten()

@@ -202,6 +202,29 @@ impl SimConfig {
                 ),
             ));
         }
+        let per = self.trials / u64::from(self.batches.max(1));
+        if !imp.an_cancellation.is_perfect()
+            && imp.rician_k.is_some()
+            && (self.trials % u64::from(self.batches.max(1)) != 0
+                || per % self.coherence_symbols != 0)
+        {
+            return Err(Error::input(
+                "--trials, --batches, simulation.coherence_symbols",
+                format!(
+                    "bob.an_cancellation = \"estimated\" under Rician fading needs whole coherence blocks: --trials ({}) a multiple of --batches x simulation.coherence_symbols ({} x {} = {}), so that every block has L symbols (docs/impairments.md (I9)); allowed: e.g. --trials {}",
+                    self.trials,
+                    self.batches,
+                    self.coherence_symbols,
+                    u64::from(self.batches) * self.coherence_symbols,
+                    (self
+                        .trials
+                        .div_ceil(u64::from(self.batches) * self.coherence_symbols))
+                    .max(1)
+                        * u64::from(self.batches)
+                        * self.coherence_symbols
+                ),
+            ));
+        }
         if !imp.an_cancellation.is_perfect() && self.batches < MIN_LS_BATCHES {
             return Err(Error::input(
                 "--batches",

@@ -22,6 +22,7 @@ mod ls_cancellation;
 mod ls_cancellation_bias;
 mod ls_cancellation_cli;
 mod ls_cancellation_golden;
+mod ls_fading;
 mod model_closed_forms;
 mod model_eve_region;
 mod model_impairments;

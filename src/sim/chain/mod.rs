@@ -47,8 +47,9 @@ pub struct ItemPlan {
     pub an_residual: f64,
     /// Secrecy-outage target (bit/s/Hz) of the per-block outage count (fading only).
     pub target_rate: f64,
-    /// Bob estimates his AN coefficient per block by least squares ([`BobLs`];
-    /// slot-constant channels only: the cancelled sums are pooled over the item).
+    /// Bob estimates his AN coefficient per block by least squares ([`BobLs`]; on
+    /// slot-constant channels the cancelled sums are pooled over the item, under
+    /// fading each block gives its own values, [`receiver_ls::LsFadingSums`]).
     pub ls: bool,
 }
 
@@ -95,6 +96,7 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     // Under fading: per-block LMMSE rate monitors and the outage count.
     let fading = !C::SLOT_CONSTANT;
     let mut outage_symbols = 0u64;
+    let mut ls_fading = receiver_ls::LsFadingSums::default();
     let mut r = Receivers {
         bob: Bob::new(&b0, plan.gamma_b, plan.an_keep, !C::SLOT_CONSTANT),
         bob_ls: BobLs::default(),
@@ -130,7 +132,9 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
                 ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
             );
         }
-        if plan.ls {
+        if plan.ls && fading {
+            r.bob_ls.end_block_fading(&b, &mut ls_fading);
+        } else if plan.ls {
             // No hard decisions with LS cancellation (receiver_ls module docs).
             r.bob_ls.end_block(&mut r.bob.rx.sinr);
             r.bob.end_block(len, 0, fading);
@@ -152,6 +156,7 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
         joint: r.joint.mse,
         bob_rate: r.bob.rx.rate.mse,
         eve_rate: r.eve.rx.rate.mse,
+        bob_ls_fading: ls_fading,
         outage_symbols,
         bit_errors: [
             r.bob.rx.det.bit_errors,

@@ -120,6 +120,8 @@ pub struct ItemOut {
     /// (empty on slot-constant channels).
     pub bob_rate: BlockMse,
     pub eve_rate: BlockMse,
+    /// Under fading with LS-estimated cancellation: Bob's per-block LS sums.
+    pub bob_ls_fading: super::receiver_ls::LsFadingSums,
     /// Under fading: symbols of the blocks in secrecy outage (0 otherwise).
     pub outage_symbols: u64,
     /// Bit errors and bits at [Bob, baseline Eve, joint Eve].

@@ -29,6 +29,21 @@ pub(crate) struct BobLs {
     sss: f64,
 }
 
+/// Under Rician fading: Bob's per-block LS values (docs/statistics.md "Bob with
+/// LS-estimated cancellation under fading"), sums over the item's blocks.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LsFadingSums {
+    /// sum_k M_k gamma_LS,k, gamma_LS,k from the block's true gains (eq. (I9)).
+    pub sinr_sum: f64,
+    /// sum_k M_k log2(1 + gamma_LS,k).
+    pub rate_sum: f64,
+    /// sum_k ||e_k||^2: the squared errors of the block's LMMSE combiner
+    /// `w = h / sigma^2` on the cancelled samples (eq. (I10)).
+    pub err_sum: f64,
+    /// sum_k M_k.
+    pub weight: f64,
+}
+
 /// The centred sums of the cancelled samples `q_k = r_k - h s_k`,
 /// `r = y - c_hat z`, of one block (docs/impairments.md eq. (I7)).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -90,6 +105,28 @@ impl BobLs {
             sqs,
             sss: self.sss,
         }
+    }
+
+    /// Close a block under fading: its gamma_LS from the block's true gains
+    /// (gamma_0 = a|h_b|^2 / (|h_b fwd|^2 + 1), eq. (I9)) and the squared error
+    /// of `conj(w) r - s` with `w = h / sigma^2`, `sigma^2 = |h|^2 + sigma_m^2`:
+    /// `conj(w) r - s = conj(w) q - (sigma_m^2/sigma^2) s` (eq. (I10)).
+    pub(crate) fn end_block_fading(&self, b: &Block, into: &mut LsFadingSums) {
+        let q = self.cancelled();
+        let m = q.n as f64;
+        let h2 = self.h.norm_sqr();
+        let sm2 = (b.hb * b.fwd).norm_sqr() + 1.0;
+        let g0 = h2 / sm2;
+        // 1 + gamma_LS = M (1 + g0) / (M + g0).
+        let (num, den) = (m * (1.0 + g0), m + g0);
+        let s2 = h2 + sm2;
+        let w = self.h / s2;
+        let rm = sm2 / s2;
+        let err = w.norm_sqr() * q.sqq - 2.0 * rm * (w.conj() * q.sqs).re + rm * rm * q.sss;
+        into.sinr_sum += m * (num / den - 1.0);
+        into.rate_sum += m * (num / den).log2();
+        into.err_sum += err.max(0.0);
+        into.weight += m;
     }
 
     /// Close the block: add its cancelled sums to `into` (pooled sums centred at

@@ -117,6 +117,18 @@ fn bob_batch_values(it: &[ItemOut], silent_b: bool, ls: bool, fading: bool) -> V
     if silent_b {
         return vec![(0.0, 0.0); it.len()];
     }
+    if ls && fading {
+        // Per block from the block's true gains (eq. (I9)): i.i.d. channel
+        // draws, so the symbol-weighted means are unbiased for E gamma_LS and
+        // E log2(1 + gamma_LS) (docs/statistics.md).
+        return it
+            .iter()
+            .map(|o| {
+                let s = &o.bob_ls_fading;
+                (ratio(s.sinr_sum, s.weight), ratio(s.rate_sum, s.weight))
+            })
+            .collect();
+    }
     if !ls {
         return it
             .iter()
@@ -224,8 +236,43 @@ pub(crate) fn reduce_slot(
     fill_bob_eve(&mut r, &p, re_e, sec_signed);
     fill_joint(&mut r, &p, ctx, it);
     fill_outage(&mut r, &p, ctx, cfg);
+    if ls && fading {
+        fill_ls_fading(&mut r, ctx, cfg, it, silent_b);
+    }
     fill_finite_alphabet(&mut r, link, cfg, it, fading);
     r
+}
+
+/// With LS-estimated cancellation under fading: Bob's mean LMMSE error on his
+/// cancelled samples against E 1/(1 + gamma_LS) (eq. (I10)); the outage is not
+/// reported (its event (R6) assumes cancellation with the true coefficient).
+fn fill_ls_fading(
+    r: &mut SlotResult,
+    ctx: &SlotContext,
+    cfg: &SimConfig,
+    it: &[ItemOut],
+    silent_b: bool,
+) {
+    let Some(rule) = ctx.rule else { return };
+    let a = crate::model::rician_ls::ergodic_bob_ls(rule, ctx.link, cfg.coherence_symbols as f64);
+    let v: Vec<f64> = it
+        .iter()
+        .map(|o| {
+            if silent_b {
+                1.0
+            } else {
+                ratio(o.bob_ls_fading.err_sum, o.bob_ls_fading.weight)
+            }
+        })
+        .collect();
+    let st = mean_se(&v);
+    r.mse_b_analytic = Some(a.mse);
+    r.mse_b_empirical = Some(st.mean);
+    r.mse_b_stderr = Some(st.stderr);
+    r.mse_b_z = (!silent_b).then(|| z_score(st.mean, a.mse, st.stderr));
+    r.secrecy_outage_analytic = None;
+    r.secrecy_outage_empirical = None;
+    r.secrecy_outage_stderr = None;
 }
 
 /// Bob's and the paper's Eve's rate estimates and the signed secrecy rate.

@@ -29,6 +29,7 @@ use crate::scenario::Impairments;
 use serde::Serialize;
 
 mod tally;
+use crate::model::rician_ls::LsErgodic;
 use tally::Tally;
 
 /// The closed forms under test.
@@ -44,6 +45,9 @@ pub struct ClosedForms {
     pub mean_sinrs: fn(&RicianRule, &SlotLink, f64) -> (f64, f64),
     /// gamma_LS of LS-estimated cancellation at a mean block length (docs/impairments.md (I6), (I8)).
     pub gamma_b_ls: fn(&SlotLink, f64) -> f64,
+    /// Under fading with LS-estimated cancellation: E gamma_LS, E log2(1 + gamma_LS),
+    /// E 1/(1 + gamma_LS) at block length L (docs/impairments.md (I9), (I10)).
+    pub ergodic_bob_ls: fn(&RicianRule, &SlotLink, f64) -> LsErgodic,
 }
 
 impl Default for ClosedForms {
@@ -56,6 +60,7 @@ impl Default for ClosedForms {
             ergodic_rates,
             mean_sinrs,
             gamma_b_ls: super::ls_estimate::sinr_bob_ls_mean_block,
+            ergodic_bob_ls: crate::model::rician_ls::ergodic_bob_ls,
         }
     }
 }
@@ -150,6 +155,9 @@ fn fading_tests(r: &SlotResult, an: &FadingForms, df: f64, n: usize, out: &mut V
             "gamma_b",
         );
         t(r.rate_b_empirical, r.rate_b_stderr, an.rates.bob, "rate_b");
+        if let Some(m) = an.mse {
+            t(r.mse_b_empirical, r.mse_b_stderr, m, "mse_b");
+        }
     }
     if !r.silent_eve {
         t(r.gamma_e_empirical, r.gamma_e_stderr, an.gamma_e, "gamma_e");
@@ -168,6 +176,8 @@ struct FadingForms {
     gamma_b: f64,
     gamma_e: f64,
     rates: ErgodicRates,
+    /// With LS-estimated cancellation: E 1/(1 + gamma_LS) (eq. (I10)).
+    mse: Option<f64>,
 }
 
 /// The exact checks of a slot's silent quantities (the closed form must be 0 where
@@ -242,12 +252,19 @@ fn slot_forms(
     link: &SlotLink,
 ) -> (Option<FadingForms>, f64, f64) {
     let fading = rule.map(|rule| {
-        let (gamma_b, gamma_e) = (forms.mean_sinrs)(rule, link, imp.an_residual);
-        let rates = (forms.ergodic_rates)(rule, link, imp.an_residual);
+        let (mut gamma_b, gamma_e) = (forms.mean_sinrs)(rule, link, imp.an_residual);
+        let mut rates = (forms.ergodic_rates)(rule, link, imp.an_residual);
+        let mut mse = None;
+        if ls_cancels(imp, link) {
+            // Whole blocks of L under fading (SimConfig::check), so lbar = L.
+            let e = (forms.ergodic_bob_ls)(rule, link, lbar);
+            (gamma_b, rates.bob, mse) = (e.sinr, e.rate, Some(e.mse));
+        }
         FadingForms {
             gamma_b,
             gamma_e,
             rates,
+            mse,
         }
     });
     let (gb, ge) = match &fading {
