@@ -44,6 +44,20 @@ fn run(m: Modulation) -> SimReport {
     run_with(m, None)
 }
 
+/// Under fading with LS-estimated cancellation (the mse_b columns): whole blocks
+/// of 100 symbols, 50 batches; the first 3 slots of `varied` (Bob cancels in
+/// each: slot 3 has Pa = 0, no AN on his link, so no MSE column there).
+fn run_ls_fading() -> SimReport {
+    let sys = paper_system();
+    let sched = truncate(&varied(&sys), 3);
+    let mut cfg = config(20_000);
+    cfg.coherence_symbols = 100;
+    cfg.impairments.rician_k = Some(4.0);
+    cfg.impairments.an_cancellation = uavsec::scenario::impairments::AnCancellation::Estimated;
+    cfg.impairments.ls_block_symbols = 100;
+    simulate_schedule_with(&sys, &sched, &cfg, None, &[eve_power()]).unwrap()
+}
+
 /// `rician_k`: the linear K-factor of the fading columns (None = LoS).
 fn run_with(m: Modulation, rician_k: Option<f64>) -> SimReport {
     let sys = paper_system();
@@ -88,15 +102,20 @@ fn json_keys_and_hdf5_datasets_are_the_metric_names() {
     expect.extend(custom_columns());
     let dir = tempfile::tempdir().unwrap();
     let mut in_hdf5 = BTreeSet::new();
-    for (k, (m, rician_k)) in [
-        (Modulation::Gaussian, None),
-        (Modulation::Qpsk, None),
-        (Modulation::Gaussian, Some(4.0)),
+    for (k, (m, rician_k, ls)) in [
+        (Modulation::Gaussian, None, false),
+        (Modulation::Qpsk, None, false),
+        (Modulation::Gaussian, Some(4.0), false),
+        (Modulation::Gaussian, Some(4.0), true),
     ]
     .into_iter()
     .enumerate()
     {
-        let r = run_with(m, rician_k);
+        let r = if ls {
+            run_ls_fading()
+        } else {
+            run_with(m, rician_k)
+        };
         let v = serde_json::to_value(&r.per_slot[0]).unwrap();
         let keys: BTreeSet<String> = v
             .as_object()
@@ -124,8 +143,9 @@ fn json_keys_and_hdf5_datasets_are_the_metric_names() {
             }
         }
     }
-    // Every declared column is written by one of the three runs (QPSK: BER and
-    // MI; Gaussian: the joint Eve's estimates; fading: the rate z and outage).
+    // Every declared column is written by one of the four runs (QPSK: BER and
+    // MI; Gaussian: the joint Eve's estimates; fading: the rate z and outage;
+    // fading with LS-estimated cancellation: Bob's MSE).
     assert_eq!(in_hdf5, expect, "HDF5 datasets");
 }
 
