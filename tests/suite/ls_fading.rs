@@ -214,3 +214,21 @@ fn false_alarm_rate_under_fading_with_ls() {
         );
     }
 }
+
+/// The solver-only `asr_analytic` (what `sweep` writes) is the simulator's, bit
+/// for bit, under fading with estimated cancellation (one definition), and lies
+/// below perfect cancellation's.
+#[test]
+fn asr_analytic_is_the_simulators_with_ls_under_fading() {
+    let sys = paper_system();
+    let sched = truncate(&varied(&sys), 12);
+    let c = cfg(6.0, 100, 5000, 3);
+    let r = simulate_schedule(&sys, &sched, &c, None).unwrap();
+    let a = uavsec::sim::analytic::asr_analytic(&sys, &sched, &c.impairments);
+    assert_eq!(a.to_bits(), r.asr_analytic.to_bits());
+    let perfect = Impairments {
+        an_cancellation: AnCancellation::Perfect,
+        ..c.impairments
+    };
+    assert!(a < uavsec::sim::analytic::asr_analytic(&sys, &sched, &perfect));
+}
