@@ -64,7 +64,7 @@ fn huge_or_2d_datasets_are_refused_before_reading() {
             "--schedule",
             "/schemes/JTDORA/x",
             "200000000 elements",
-            "1..=100000",
+            "1..=20000",
         ],
     );
     let flat = dir.path().join("flat.h5");

@@ -80,7 +80,8 @@ fn zero_power_slot_has_zero_sinr_and_no_nan() {
     let s = Schedule::new(x, y, pa, pb, alpha).unwrap();
     let rep = uavsec::sim::simulate_schedule(&sys, &s, &config(20_000), None).unwrap();
     // serde_json writes NaN as null: the only nulls allowed are the BER / MI
-    // fields, which are None for Gaussian symbols, and the fading-only columns.
+    // fields, which are None for Gaussian symbols, and the fading-only columns
+    // (mse_b_: fading with LS-estimated cancellation only).
     let json = serde_json::to_value(&rep).unwrap();
     for row in json["per_slot"].as_array().unwrap() {
         for (k, v) in row.as_object().unwrap() {
@@ -88,6 +89,7 @@ fn zero_power_slot_has_zero_sinr_and_no_nan() {
                 || k.starts_with("mi_")
                 || k.starts_with("rsec_mi")
                 || k.starts_with("secrecy_outage_")
+                || k.starts_with("mse_b_")
                 || ["rate_b_z", "rate_e_z"].contains(&k.as_str());
             assert!(!v.is_null() || allowed, "slot {}: {k} is null", row["slot"]);
         }
