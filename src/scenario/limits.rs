@@ -19,8 +19,9 @@ pub const SPEED_MPS: (f64, f64) = (0.1, 200.0);
 pub const MAX_DURATION_S: f64 = 1e6;
 /// Largest number of slots N. The solver is linear in N but costs about 3 ms
 /// per slot and scheme (135-185 us per slot and BCD iteration, 14-22
-/// iterations) and 24 KB per slot: N = 20000 is about a minute and 0.5 GB per
-/// scheme; N = 50000 took 270 s and 2.1 GB in `simulate` (issue 17 item 9).
+/// iterations) and 24 KB per slot: `simulate --slots 20000 --trials 1e3` takes
+/// 37 s and 0.86 GB (release, 2 cores); N = 50000 took 270 s and 2.1 GB
+/// (issue 17 item 9).
 pub const MAX_SLOTS: u64 = 20_000;
 /// Network average power P_ave (dBm).
 pub const P_AVE_DBM: (f64, f64) = (-100.0, 60.0);
