@@ -51,6 +51,10 @@ pub const MAX_AN_RESIDUAL_DB: f64 = 0.0;
 /// Smallest coherence block (symbols) for LS-estimated cancellation (docs/impairments.md (I3)).
 pub const MIN_LS_BLOCK_SYMBOLS: u64 = 2;
 
+/// Smallest coherence block (symbols) under Rician fading: the per-block SINR
+/// estimate `|h^|^2 (M-2)/RSS - 1/S` needs M >= 3 (docs/statistics.md).
+pub const MIN_FADING_BLOCK_SYMBOLS: u64 = 3;
+
 /// The impairments of the simulated world, in linear units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 pub struct Impairments {
@@ -193,6 +197,7 @@ impl Scenario {
             ));
         }
         self.validate_an_cancellation()?;
+        self.validate_fading_blocks()?;
         let g = &self.geometry;
         if g.eve_at_worst_point && g.eve_true_xy_m.is_some() {
             return Err(Error::input(
@@ -230,7 +235,29 @@ impl Scenario {
         Ok(())
     }
 
-    /// `bob.an_cancellation = "estimated"` needs blocks of >= 2 symbols, no fixed residual and no fading.
+    /// Rician fading needs coherence blocks of >= 3 symbols: the per-block SINR
+    /// estimate (docs/statistics.md "Block estimators under fading") divides by
+    /// `M_k - 2`, so shorter blocks have no unbiased SINR estimate to report.
+    fn validate_fading_blocks(&self) -> Result<()> {
+        let fading = self
+            .channel
+            .rician_k_db
+            .is_some_and(|k| db_to_linear(k) <= crate::model::rician::K_POINT_MASS);
+        let l = self.simulation.coherence_symbols;
+        if fading && l < MIN_FADING_BLOCK_SYMBOLS {
+            return Err(Error::input(
+                "simulation.coherence_symbols, channel.rician_k_db",
+                format!(
+                    "coherence blocks of {l} symbol(s) with Rician fading (channel.rician_k_db = {}): the per-block SINR estimate needs >= {MIN_FADING_BLOCK_SYMBOLS} symbols per block (docs/statistics.md \"Block estimators under fading\"); allowed: simulation.coherence_symbols in {MIN_FADING_BLOCK_SYMBOLS}..={} with fading, or channel.rician_k_db absent or inf (pure LoS)",
+                    limits::num(self.channel.rician_k_db.unwrap_or(f64::INFINITY)),
+                    limits::MAX_COHERENCE_SYMBOLS
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// `bob.an_cancellation = "estimated"` needs blocks of >= 2 symbols and no fixed residual.
     fn validate_an_cancellation(&self) -> Result<()> {
         if self.bob.an_cancellation.is_perfect() {
             return Ok(());
@@ -249,12 +276,6 @@ impl Scenario {
             return Err(Error::input(
                 "bob.an_cancellation",
                 "\"estimated\" cannot be combined with bob.an_residual_db (two models of the same residual); allowed: one of bob.an_cancellation = \"estimated\" and bob.an_residual_db",
-            ));
-        }
-        if self.channel.rician_k_db.is_some_and(f64::is_finite) {
-            return Err(Error::input(
-                "bob.an_cancellation",
-                "\"estimated\" is not available with Rician fading (channel.rician_k_db): the LS estimator's bias and the validate rule are established for the slot-constant LoS channel only (docs/impairments.md section 5); allowed: \"estimated\" with pure LoS (channel.rician_k_db absent or inf), or \"perfect\"",
             ));
         }
         Ok(())
