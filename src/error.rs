@@ -2,6 +2,10 @@
 
 use std::fmt;
 
+/// Exit status of a run stopped by its environment: an output that could not
+/// be written (disk full, I/O error).
+pub const EXIT_ENVIRONMENT: i32 = 4;
+
 /// Everything that can go wrong, by whose fault it is.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
@@ -10,6 +14,9 @@ pub enum Error {
     Input { field: String, message: String },
     /// A numerical or internal failure that is not the user's fault.
     Internal(String),
+    /// The environment failed: a write error (disk full, I/O error, quota)
+    /// on an output file. Not the input's fault and not a bug (README, exit 4).
+    Environment(String),
 }
 
 impl Error {
@@ -26,11 +33,18 @@ impl Error {
         Error::Internal(message.into())
     }
 
-    /// Process exit status: 2 for bad input or usage, 1 for internal errors.
+    /// An environment (write) error.
+    pub fn environment(message: impl Into<String>) -> Self {
+        Error::Environment(message.into())
+    }
+
+    /// Process exit status: 2 for bad input or usage, 1 for internal errors,
+    /// 4 for a failed write (the README's exit-status table).
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Input { .. } => 2,
             Error::Internal(_) => 1,
+            Error::Environment(_) => EXIT_ENVIRONMENT,
         }
     }
 }
@@ -40,6 +54,9 @@ impl fmt::Display for Error {
         match self {
             Error::Input { field, message } => write!(f, "invalid `{field}`: {message}"),
             Error::Internal(m) => write!(f, "internal error: {m}"),
+            Error::Environment(m) => {
+                write!(f, "write failed (the environment, not the input): {m}")
+            }
         }
     }
 }

@@ -5,7 +5,7 @@ use super::montecarlo::parse_trials;
 use super::{emit, progress_bar};
 use crate::error::{Error, Result};
 use crate::io::load_scenario;
-use crate::io::sweep_file::{read_done, write_point};
+use crate::io::sweep_file::{SweepWriter, read_done};
 use crate::io::sweep_output::{create_sweep_output, reopen_sweep_output, sweep_header};
 use crate::scenario::Scenario;
 use crate::sim::SimConfig;
@@ -135,10 +135,12 @@ fn dry_run(p: &SweepPlan) -> Result<i32> {
 }
 
 fn sweep(a: &SweepArgs, path: &Path, p: &SweepPlan) -> Result<i32> {
-    let f = if a.resume {
-        reopen_sweep_output(path, p)?
+    // With --force the replaced file's lock is held until the run ends.
+    let (f, _replaced) = if a.resume {
+        (reopen_sweep_output(path, p)?, None)
     } else {
-        create_sweep_output(path, a.output.force, p)?
+        let t = create_sweep_output(path, a.output.force, p)?;
+        (t.file, Some(t.replaced))
     };
     let done = read_done(
         &f.group("sweep")
@@ -148,17 +150,17 @@ fn sweep(a: &SweepArgs, path: &Path, p: &SweepPlan) -> Result<i32> {
     let pending: Vec<usize> = mine.iter().copied().filter(|&k| done[k] == 0).collect();
     let bar = progress_bar(pending.len() as u64, "grid points", a.quiet);
     let h = sweep_header(p);
+    let mut writer = SweepWriter::new(f, path, &h)?;
     let (mut finished, mut skipped) = (0usize, 0usize);
     p.run(&pending, |r| {
-        write_point(&f, &h, &r)?;
+        writer.write_point(&r)?;
         finished += 1;
         skipped += usize::from(matches!(r.outcome, Outcome::Skipped(_)));
         bar.inc(1);
         Ok(())
     })?;
     bar.finish_and_clear();
-    f.close()
-        .map_err(|e| Error::internal(format!("HDF5 close: {e}")))?;
+    writer.finish()?;
     emit(&format!(
         "points {} (shard {}/{}: {} computed now, {} skipped as invalid, {} already done)\n",
         p.counts.points,

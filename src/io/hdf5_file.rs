@@ -9,8 +9,19 @@ use hdf5::types::VarLenUnicode;
 use hdf5::{File, Group, Location};
 use std::path::Path;
 
-fn h5err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
-    move |e| Error::internal(format!("HDF5 {what}: {e}"))
+/// A failed HDF5 call while writing an output: the environment's failure
+/// (disk full, I/O error), exit 4; nothing is reported as written.
+pub(crate) fn h5err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
+    move |e| Error::environment(format!("HDF5 {what}: {e}"))
+}
+
+/// Create `path` exclusively as an HDF5 file in the 1.10 format, whose
+/// metadata (superblock, object headers, chunk indices) all carry checksums
+/// (docs/hdf5-layout.md, "Integrity").
+pub(crate) fn create_file(path: &Path) -> hdf5::Result<File> {
+    File::with_options()
+        .with_fapl(|p| p.libver_v110())
+        .create_excl(path)
 }
 
 /// A unicode string for HDF5 (NUL bytes, which HDF5 strings cannot hold, become U+FFFD).
@@ -42,6 +53,19 @@ pub(crate) fn ensure_finite(loc: &Location, name: &str, data: &[f64]) -> Result<
 /// Write a scalar f64 attribute (finite).
 pub fn put_f64_attr(loc: &Location, name: &str, value: f64) -> Result<()> {
     ensure_finite(loc, name, &[value])?;
+    put_input_f64_attr(loc, name, value)
+}
+
+/// Write a scalar f64 attribute holding an input that may be documented as
+/// infinite (`bob.an_residual_db = -inf`, `channel.rician_k_db = inf`): stored
+/// as the IEEE infinity, read back as such; NaN is never written.
+pub(crate) fn put_input_f64_attr(loc: &Location, name: &str, value: f64) -> Result<()> {
+    if value.is_nan() {
+        return Err(Error::internal(format!(
+            "{}/{name} is NaN; nothing was written",
+            loc.name().trim_end_matches('/')
+        )));
+    }
     loc.new_attr::<f64>()
         .create(name)
         .and_then(|a| a.write_scalar(&value))
@@ -61,10 +85,20 @@ pub fn put_f64_dataset(g: &Group, name: &str, data: &[f64], units: &str) -> Resu
     ensure_finite(g, name, data)?;
     let ds = g
         .new_dataset_builder()
+        .fletcher32()
         .with_data(data)
         .create(name)
         .map_err(h5err(name))?;
-    put_str_attr(&ds, "units", units)
+    put_str_attr(&ds, "units", units)?;
+    flush_dataset(&ds, name)
+}
+
+/// Flush a dataset just written while its handle is open: a write error (a
+/// full disk) is reported here. Dropping a dataset with unwritten data would
+/// lose the error (libhdf5's close fails silently) and has left an identifier
+/// that crashed a later flush (issue 17).
+pub(crate) fn flush_dataset(ds: &hdf5::Dataset, name: &str) -> Result<()> {
+    ds.flush().map_err(h5err(name))
 }
 
 /// Write an n-D f64 dataset (row-major `shape`) with `units` and the names of its axes.
@@ -81,21 +115,25 @@ pub(crate) fn put_f64_array(
         .map_err(|e| Error::internal(format!("shape of {name}: {e}")))?;
     let ds = g
         .new_dataset_builder()
+        .fletcher32()
         .with_data(&arr)
         .create(name)
         .map_err(h5err(name))?;
     put_str_attr(&ds, "units", units)?;
-    put_str_attr(&ds, "axes", &axes.join(","))
+    put_str_attr(&ds, "axes", &axes.join(","))?;
+    flush_dataset(&ds, name)
 }
 
-/// Write a 1-D dataset of unicode strings.
+/// Write a 1-D dataset of unicode strings. Variable-length data cannot take
+/// HDF5 filters (libhdf5 refuses fletcher32 on them): readers check these
+/// names by value (docs/hdf5-layout.md, "Integrity").
 pub(crate) fn put_str_dataset(g: &Group, name: &str, data: &[&str]) -> Result<()> {
     let v: Vec<VarLenUnicode> = data.iter().map(|s| unicode(s)).collect();
     g.new_dataset_builder()
         .with_data(&v)
         .create(name)
-        .map(|_| ())
         .map_err(h5err(name))
+        .and_then(|ds| flush_dataset(&ds, name))
 }
 
 /// Create a group.
@@ -126,7 +164,8 @@ pub(crate) fn write_provenance(f: &File, p: &Provenance, kind: &str) -> Result<(
         for (key, v) in t {
             let name = format!("{section}.{key}");
             match v {
-                toml::Value::Float(x) => put_f64_attr(&g, &name, *x)?,
+                // An input, possibly a documented infinity (-inf / inf).
+                toml::Value::Float(x) => put_input_f64_attr(&g, &name, *x)?,
                 // Every integer field is a u64; the seed exactly, also above 2^63
                 // (where the TOML text holds it as a string).
                 _ if name == "simulation.seed" => {
@@ -161,9 +200,8 @@ pub fn write_atomic(
     check_output_path(path, force)?;
     let tmp = temp_path(path);
     let result = (|| {
-        let f = File::create_excl(&tmp).map_err(|e| {
-            Error::input("--output", format!("cannot create {}: {e}", tmp.display()))
-        })?;
+        let f = create_file(&tmp)
+            .map_err(|e| Error::environment(format!("cannot create {}: {e}", tmp.display())))?;
         fill(&f)?;
         f.flush().map_err(h5err("flush"))?;
         f.close().map_err(h5err("close"))?;

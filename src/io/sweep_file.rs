@@ -6,10 +6,12 @@
 //! that `--resume` continues.
 
 use super::dimscale::{attach_scales, make_scale, write_reference_lists};
-use super::hdf5_file::{put_f64_dataset, put_str_attr, put_str_dataset, put_u64_attr};
+use super::hdf5_file::{
+    flush_dataset, h5err, put_f64_dataset, put_str_attr, put_str_dataset, put_u64_attr,
+};
 use crate::error::{Error, Result};
 use crate::sweep::{Grid, Outcome, PointResult};
-use hdf5::dataset::AllocTime;
+use hdf5::dataset::{AllocTime, FillTime};
 use hdf5::types::FixedAscii;
 use hdf5::{Dataset, File, Group, H5Type, Hyperslab, SliceOrIndex};
 use ndarray::{ArrayD, IxDyn};
@@ -115,10 +117,6 @@ pub(crate) fn vars(mc: bool) -> impl Iterator<Item = &'static Var> {
     SOLVE_VARS.iter().chain(MC_VARS.iter().filter(move |_| mc))
 }
 
-fn h5err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
-    move |e| Error::internal(format!("HDF5 {what}: {e}"))
-}
-
 /// Units of an axis from its field name's suffix.
 fn axis_units(field: &str) -> &'static str {
     let f = field.trim_end_matches(".x").trim_end_matches(".y");
@@ -148,10 +146,12 @@ fn put_axis(g: &Group, a: &crate::sweep::Axis) -> Result<()> {
     }
     let ds = g
         .new_dataset_builder()
+        .fletcher32()
         .with_data(&a.values)
         .create(a.field.as_str())
         .map_err(h5err(&a.field))?;
-    put_str_attr(&ds, "units", axis_units(&a.field))
+    put_str_attr(&ds, "units", axis_units(&a.field))?;
+    flush_dataset(&ds, &a.field)
 }
 
 /// Shape and dimension names of `var` in a sweep over `grid` with `slots`
@@ -179,10 +179,36 @@ pub(crate) fn var_dims(
     (shape, names)
 }
 
-fn create_var<T: H5Type>(g: &Group, name: &str, shape: &[usize]) -> Result<Dataset> {
+/// Bytes a chunk of a sweep array aims at (docs/hdf5-layout.md, "Integrity").
+const CHUNK_BYTES: usize = 16 * 1024;
+
+/// The chunk of an array of `shape` whose last `tail` dimensions are per
+/// point: whole per-point blocks, several points along the last axis up to
+/// about [`CHUNK_BYTES`], one index on every other axis.
+pub(crate) fn chunk_shape(shape: &[usize], tail: usize, elem_bytes: usize) -> Vec<usize> {
+    let axes = shape.len() - tail;
+    let block: usize = shape[axes..].iter().product::<usize>() * elem_bytes;
+    let mut chunk: Vec<usize> = shape.iter().map(|&n| n.max(1)).collect();
+    for c in &mut chunk[..axes] {
+        *c = 1;
+    }
+    if axes > 0 {
+        chunk[axes - 1] = (CHUNK_BYTES / block.max(1)).clamp(1, shape[axes - 1].max(1));
+    }
+    chunk
+}
+
+/// An array with its space allocated and filled (zeros) at creation, in
+/// checksummed (fletcher32) chunks: writing a point then changes no metadata
+/// and needs no new space, and a damaged chunk is detected on read.
+fn create_var<T: H5Type>(g: &Group, name: &str, shape: &[usize], tail: usize) -> Result<Dataset> {
+    let chunk = chunk_shape(shape, tail, std::mem::size_of::<T>());
     g.new_dataset::<T>()
         .shape(shape)
+        .chunk(chunk)
+        .fletcher32()
         .alloc_time(Some(AllocTime::Early))
+        .fill_time(FillTime::Alloc)
         .create(name)
         .map_err(h5err(name))
 }
@@ -235,16 +261,16 @@ pub(crate) fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
         put_axis(&g, a)?;
     }
     put_str_dataset(&g, "scheme", &names)?;
-    let slot: Vec<u64> = (0..h.slots as u64).collect();
-    g.new_dataset_builder()
-        .with_data(&slot)
-        .create("slot")
-        .map_err(h5err("slot"))?;
-    let iteration: Vec<u64> = (0..h.history_length as u64).collect();
-    g.new_dataset_builder()
-        .with_data(&iteration)
-        .create("iteration")
-        .map_err(h5err("iteration"))?;
+    for (name, n) in [("slot", h.slots), ("iteration", h.history_length)] {
+        let v: Vec<u64> = (0..n as u64).collect();
+        let ds = g
+            .new_dataset_builder()
+            .fletcher32()
+            .with_data(&v)
+            .create(name)
+            .map_err(h5err(name))?;
+        flush_dataset(&ds, name)?;
+    }
     let mut scales: Vec<&str> = axes.clone();
     scales.extend(["scheme", "slot", "iteration"]);
     for s in &scales {
@@ -253,12 +279,13 @@ pub(crate) fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
     let mut uses = Vec::new();
     for var in vars(h.trials > 0) {
         let (shape, dims) = var_dims(h.grid, var.per, h.slots, h.history_length);
+        let tail = shape.len() - h.grid.axes.len();
         let ds = match var.kind {
-            Kind::F64 => create_var::<f64>(&g, var.name, &shape)?,
-            Kind::U64 => create_var::<u64>(&g, var.name, &shape)?,
-            Kind::U8 => create_var::<u8>(&g, var.name, &shape)?,
-            Kind::Stop => create_var::<StopText>(&g, var.name, &shape)?,
-            Kind::Skip => create_var::<SkipText>(&g, var.name, &shape)?,
+            Kind::F64 => create_var::<f64>(&g, var.name, &shape, tail)?,
+            Kind::U64 => create_var::<u64>(&g, var.name, &shape, tail)?,
+            Kind::U8 => create_var::<u8>(&g, var.name, &shape, tail)?,
+            Kind::Stop => create_var::<StopText>(&g, var.name, &shape, tail)?,
+            Kind::Skip => create_var::<SkipText>(&g, var.name, &shape, tail)?,
         };
         if !var.units.is_empty() {
             put_str_attr(&ds, "units", var.units)?;
@@ -284,15 +311,14 @@ fn fixed<const N: usize>(s: &str) -> FixedAscii<N> {
     FixedAscii::from_ascii(&ascii).unwrap_or_default()
 }
 
-/// Write `data` (the trailing dims of `var`) at the grid index `idx`.
+/// Write `data` (the trailing dims `tail`) of `ds` at the grid index `idx`.
 fn put<T: H5Type>(
-    g: &Group,
+    ds: &Dataset,
     name: &str,
     idx: &[usize],
     tail: &[usize],
     data: Vec<T>,
 ) -> Result<()> {
-    let ds = g.dataset(name).map_err(h5err(name))?;
     let mut sel: Vec<SliceOrIndex> = idx.iter().map(|&i| SliceOrIndex::Index(i)).collect();
     sel.extend(tail.iter().map(|&n| SliceOrIndex::from(0..n)));
     let arr = ArrayD::from_shape_vec(IxDyn(tail), data)
@@ -301,59 +327,114 @@ fn put<T: H5Type>(
         .map_err(h5err(name))
 }
 
-/// Write one finished point, then its `done` flag, then flush the file.
-pub(crate) fn write_point(f: &File, h: &SweepHeader, r: &PointResult) -> Result<()> {
-    let (grid, slots, mc) = (h.grid, h.slots, h.trials > 0);
-    let g = f.group("sweep").map_err(h5err("sweep"))?;
-    let idx = grid.multi_index(r.index);
-    let ns = grid.schemes.len();
-    match &r.outcome {
-        Outcome::Skipped(why) => {
-            put(&g, "skipped", &idx, &[], vec![1u8])?;
-            put(&g, "skip_reason", &idx, &[], vec![fixed::<200>(why)])?;
+/// The writer of a streamed sweep file: its arrays stay open for the whole
+/// run (a dataset closed with unwritten data would lose the write error), and
+/// a point counts as done only once durably written (docs/hdf5-layout.md,
+/// "Streaming"): its arrays, flush, fsync, then its `done` flag, flush.
+pub(crate) struct SweepWriter<'a> {
+    file: File,
+    /// The same file for fsync.
+    sync: std::fs::File,
+    h: &'a SweepHeader<'a>,
+    arrays: Vec<(&'static Var, Dataset)>,
+    done: Dataset,
+    path: std::path::PathBuf,
+}
+
+impl<'a> SweepWriter<'a> {
+    /// The writer of the open sweep file `file` at `path`.
+    pub(crate) fn new(file: File, path: &std::path::Path, h: &'a SweepHeader<'a>) -> Result<Self> {
+        let g = file.group("sweep").map_err(h5err("sweep"))?;
+        let mut arrays = Vec::new();
+        for var in vars(h.trials > 0).filter(|v| v.name != "done") {
+            arrays.push((var, g.dataset(var.name).map_err(h5err(var.name))?));
         }
-        Outcome::Done {
-            sols,
-            analytic,
-            mc: sim,
-        } => {
-            for var in vars(mc) {
-                match (var.kind, var.per) {
+        let done = g.dataset("done").map_err(h5err("done"))?;
+        let sync = std::fs::File::open(path).map_err(|e| {
+            Error::environment(format!("cannot open {} to fsync it: {e}", path.display()))
+        })?;
+        Ok(SweepWriter {
+            file,
+            sync,
+            h,
+            arrays,
+            done,
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// Flush the file and fsync it: everything written so far is durable.
+    fn make_durable(&self) -> Result<()> {
+        self.file.flush().map_err(h5err("flush"))?;
+        self.sync
+            .sync_data()
+            .map_err(|e| Error::environment(format!("cannot fsync {}: {e}", self.path.display())))
+    }
+
+    /// Write one finished point durably, then its `done` flag.
+    pub(crate) fn write_point(&mut self, r: &PointResult) -> Result<()> {
+        let (grid, slots) = (self.h.grid, self.h.slots);
+        let idx = grid.multi_index(r.index);
+        let ns = grid.schemes.len();
+        for (var, ds) in &self.arrays {
+            let name = var.name;
+            match &r.outcome {
+                Outcome::Skipped(why) => match name {
+                    "skipped" => put(ds, name, &idx, &[], vec![1u8])?,
+                    "skip_reason" => put(ds, name, &idx, &[], vec![fixed::<200>(why)])?,
+                    _ => {}
+                },
+                Outcome::Done {
+                    sols,
+                    analytic,
+                    mc: sim,
+                } => match (var.kind, var.per) {
                     (Kind::F64, Per::Scheme) => {
-                        let data = scheme_values(sols, analytic, sim.as_deref(), var.name)
-                            .ok_or_else(|| {
-                                Error::internal(format!("no values for {}", var.name))
-                            })?;
-                        put(&g, var.name, &idx, &[ns], data)?
+                        let data = scheme_values(sols, analytic, sim.as_deref(), name)
+                            .ok_or_else(|| Error::internal(format!("no values for {name}")))?;
+                        put(ds, name, &idx, &[ns], data)?
                     }
-                    (Kind::F64, Per::Slot) => put(
-                        &g,
-                        var.name,
-                        &idx,
-                        &[ns, slots],
-                        slot_values(sols, var.name),
-                    )?,
+                    (Kind::F64, Per::Slot) => {
+                        put(ds, name, &idx, &[ns, slots], slot_values(sols, name))?
+                    }
                     (Kind::F64, Per::Iteration) => {
-                        let n = h.history_length;
-                        put(&g, var.name, &idx, &[ns, n], history_values(sols, n))?
+                        let n = self.h.history_length;
+                        put(ds, name, &idx, &[ns, n], history_values(sols, n))?
                     }
-                    (Kind::U64, _) => put(&g, var.name, &idx, &[ns], count_values(sols, var.name))?,
+                    (Kind::U64, _) => put(ds, name, &idx, &[ns], count_values(sols, name))?,
                     (Kind::Stop, _) => {
                         let v = sols.iter().map(|s| fixed::<64>(&s.stop.label())).collect();
-                        put(&g, var.name, &idx, &[ns], v)?
+                        put(ds, name, &idx, &[ns], v)?
                     }
                     _ => {}
-                }
+                },
             }
         }
+        self.make_durable()?;
+        put(&self.done, "done", &idx, &[], vec![1u8])?;
+        self.file.flush().map_err(h5err("flush"))
     }
-    put(&g, "done", &idx, &[], vec![1u8])?;
-    f.flush().map_err(h5err("flush"))
+
+    /// The end of the run: the last flags durable, the file closed.
+    pub(crate) fn finish(self) -> Result<()> {
+        self.make_durable()?;
+        let SweepWriter {
+            file, arrays, done, ..
+        } = self;
+        drop(arrays);
+        drop(done);
+        file.close().map_err(h5err("close"))
+    }
 }
 
 /// The `done` flags of a sweep file, flattened (point k at index k).
 pub(crate) fn read_done(g: &Group) -> Result<Vec<u8>> {
     g.dataset("done")
         .and_then(|d| d.read_raw::<u8>())
-        .map_err(h5err("done"))
+        .map_err(|e| {
+            Error::input(
+                g.filename(),
+                format!("dataset /sweep/done cannot be read: {e}"),
+            )
+        })
 }

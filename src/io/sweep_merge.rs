@@ -3,7 +3,9 @@
 //! point once, then combined point by point into one file whose data arrays
 //! equal the unsharded run's.
 
-use super::hdf5_file::{get_str_attr, put_str_attr, write_atomic, write_provenance};
+use super::hdf5_file::{
+    flush_dataset, get_str_attr, h5err as write_err, put_str_attr, write_atomic, write_provenance,
+};
 use super::sweep_file::{
     IDENTITY_ATTRS, LAYOUT_VERSION, SweepHeader, TIMING_VARS, create_sweep, read_done, vars,
 };
@@ -15,8 +17,10 @@ use hdf5::types::{TypeDescriptor, VarLenUnicode};
 use hdf5::{Dataset, File, Group, H5Type};
 use std::path::{Path, PathBuf};
 
+/// A failed read of a sweep file (checked beforehand by `sweep_check`, so
+/// this is a damage the check did not see): bad input, exit 2.
 fn h5err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
-    move |e| Error::internal(format!("HDF5 {what}: {e}"))
+    move |e| Error::input("sweep file", format!("HDF5 {what}: {e}"))
 }
 
 /// Open the `/sweep` group of `path`; a file that is not a sweep is bad input.
@@ -138,7 +142,8 @@ fn write_merged<T: H5Type + Clone>(
     block: usize,
 ) -> Result<()> {
     let v = merge_values::<T>(parts, owner, block)?;
-    out.write_raw(&v).map_err(h5err("write"))
+    out.write_raw(&v).map_err(write_err("write"))?;
+    flush_dataset(out, "merged array")
 }
 
 /// Check that `shards` are one sweep covering every point once; return, per
@@ -237,7 +242,7 @@ pub(crate) fn merge_shards(out: &Path, force: bool, paths: &[PathBuf]) -> Result
                 .iter()
                 .map(|g| g.dataset(var.name).map_err(h5err(var.name)))
                 .collect::<Result<Vec<_>>>()?;
-            let dst = g.dataset(var.name).map_err(h5err(var.name))?;
+            let dst = g.dataset(var.name).map_err(write_err(var.name))?;
             let block = parts[0].size() / owner.len().max(1);
             by_type!(parts[0], write_merged, &dst, &parts, &owner, block)?;
         }

@@ -2,12 +2,13 @@
 //! reopened for `--resume` after checking it holds the same sweep.
 
 use super::Provenance;
-use super::hdf5_file::{check_output_path, write_provenance};
+use super::hdf5_file::{check_output_path, create_file, h5err, write_provenance};
+use super::output_path::{publish, temp_path};
 use super::sweep_file::{IDENTITY_ATTRS, SweepHeader, create_sweep};
 use super::sweep_merge::{attr_text, identity_difference, open_sweep};
 use crate::error::{Error, Result};
 use crate::study::SweepPlan;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The file header of `p`.
 pub(crate) fn sweep_header(p: &SweepPlan) -> SweepHeader<'_> {
@@ -23,34 +24,84 @@ pub(crate) fn sweep_header(p: &SweepPlan) -> SweepHeader<'_> {
     }
 }
 
-/// Create the output exclusively (replacing a regular file only with `force`).
-pub(crate) fn create_sweep_output(path: &Path, force: bool, p: &SweepPlan) -> Result<hdf5::File> {
-    check_output_path(path, force)?;
-    if force && path.is_file() {
-        std::fs::remove_file(path).map_err(|e| {
-            Error::input(
-                "--output",
-                format!("cannot replace {}: {e}", path.display()),
-            )
-        })?;
+/// A sweep's open output file, and with `--force` the lock on the file it
+/// replaced, held for the whole run.
+pub(crate) struct SweepTarget {
+    pub file: hdf5::File,
+    pub replaced: Option<std::fs::File>,
+}
+
+/// The lock every writer of a sweep file holds (`flock(2)`, the lock libhdf5
+/// takes on a file it opens for writing, so the one `--resume` meets):
+/// a file that is locked is being written by another run, exit 2.
+fn lock_replaced(path: &Path) -> Result<std::fs::File> {
+    let bad = |m: String| Error::input("--output", format!("{}: {m}", path.display()));
+    let f =
+        std::fs::File::open(path).map_err(|e| bad(format!("cannot open it to replace it: {e}")))?;
+    match f.try_lock() {
+        Ok(()) => Ok(f),
+        Err(std::fs::TryLockError::WouldBlock) => Err(bad(
+            "is being written by another uavsec run (it holds the file's lock); nothing was computed"
+                .into(),
+        )),
+        Err(std::fs::TryLockError::Error(e)) => Err(bad(format!("cannot lock it: {e}"))),
     }
-    let f = hdf5::File::create_excl(path).map_err(|e| {
-        Error::input(
-            "--output",
-            format!("cannot create {} exclusively: {e}", path.display()),
-        )
-    })?;
+}
+
+/// Write the header of `p` into the new file `f` (provenance, `/sweep`, every
+/// array allocated and filled), flushed.
+fn fill_header(f: &hdf5::File, p: &SweepPlan) -> Result<()> {
     let h = sweep_header(p);
     let prov = Provenance::now(&p.base, h.trials, rayon::current_num_threads());
-    let made = write_provenance(&f, &prov, "sweep").and_then(|_| create_sweep(&f, &h).map(|_| ()));
-    if let Err(e) = made {
+    write_provenance(f, &prov, "sweep")?;
+    create_sweep(f, &h)?;
+    f.flush().map_err(h5err("flush"))
+}
+
+/// Create `path` (which must not exist) with the header of `p`; on error it
+/// is removed.
+fn create_new(path: &Path, p: &SweepPlan) -> Result<hdf5::File> {
+    let f = create_file(path).map_err(|e| {
+        if path.exists() {
+            Error::input(
+                "--output",
+                format!("cannot create {} exclusively: {e}", path.display()),
+            )
+        } else {
+            Error::environment(format!("cannot create {}: {e}", path.display()))
+        }
+    })?;
+    if let Err(e) = fill_header(&f, p) {
         drop(f);
         let _ = std::fs::remove_file(path);
         return Err(e);
     }
-    f.flush()
-        .map_err(|e| Error::internal(format!("HDF5 flush: {e}")))?;
     Ok(f)
+}
+
+/// Create the output exclusively; with `force` an existing regular file is
+/// replaced, after taking its lock (exit 2 if another run holds it), by a new
+/// file written next to it and renamed over it.
+pub(crate) fn create_sweep_output(path: &Path, force: bool, p: &SweepPlan) -> Result<SweepTarget> {
+    check_output_path(path, force)?;
+    if !(force && path.is_file()) {
+        return Ok(SweepTarget {
+            file: create_new(path, p)?,
+            replaced: None,
+        });
+    }
+    let replaced = lock_replaced(path)?;
+    let tmp = temp_path(path);
+    let file = create_new(&tmp, p)?;
+    if let Err(e) = publish(&tmp, path, true) {
+        drop(file);
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
+    Ok(SweepTarget {
+        file,
+        replaced: Some(replaced),
+    })
 }
 
 /// Reopen a killed sweep's file; it must be the same sweep and shard.
@@ -59,7 +110,9 @@ pub(crate) fn reopen_sweep_output(path: &Path, p: &SweepPlan) -> Result<hdf5::Fi
     {
         let (_f, g) = open_sweep(path)?;
         let probe = probe_file(p)?;
-        let (_pf, pg) = open_sweep(&probe.0)?;
+        let pg = probe
+            .group("sweep")
+            .map_err(|e| Error::internal(format!("probe: {e}")))?;
         let mut names: Vec<&str> = IDENTITY_ATTRS.to_vec();
         names.extend(["seed", "shard"]);
         for n in names {
@@ -80,22 +133,14 @@ pub(crate) fn reopen_sweep_output(path: &Path, p: &SweepPlan) -> Result<hdf5::Fi
     hdf5::File::open_rw(path).map_err(|e| Error::input(field, format!("cannot reopen: {e}")))
 }
 
-/// A throw-away file with this sweep's header, to compare against on --resume.
-fn probe_file(p: &SweepPlan) -> Result<TempFile> {
-    let path = std::env::temp_dir().join(format!("uavsec-resume-probe-{}.h5", std::process::id()));
-    let _ = std::fs::remove_file(&path);
-    let f =
-        hdf5::File::create_excl(&path).map_err(|e| Error::internal(format!("probe file: {e}")))?;
-    let t = TempFile(path);
+/// An in-memory file (never written to disk, so no temporary directory is
+/// needed) with this sweep's header, to compare against on --resume.
+fn probe_file(p: &SweepPlan) -> Result<hdf5::File> {
+    let name = format!("uavsec-resume-probe-{}.h5", std::process::id());
+    let f = hdf5::File::with_options()
+        .with_fapl(|a| a.core_filebacked(false))
+        .create(&name)
+        .map_err(|e| Error::internal(format!("in-memory probe file: {e}")))?;
     create_sweep(&f, &sweep_header(p))?;
-    Ok(t)
-}
-
-/// A file removed when dropped.
-struct TempFile(PathBuf);
-
-impl Drop for TempFile {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.0);
-    }
+    Ok(f)
 }
