@@ -65,3 +65,14 @@ impl std::error::Error for Error {}
 
 /// Result alias used across the crate.
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// A number for a message: as Rust prints it when that is short (at most 17
+/// characters), else in short scientific form (`1e-300`, not 300 digits).
+pub fn short_num(x: f64) -> String {
+    let plain = format!("{x}");
+    if plain.len() <= 17 {
+        plain
+    } else {
+        format!("{x:e}")
+    }
+}

@@ -36,6 +36,17 @@ pub enum Command {
     Merge(MergeArgs),
     /// Compare the data arrays of two sweep files bit for bit (exit 0 same, 3 different).
     Compare(CompareArgs),
+    /// Internal: read and check an untrusted file (run as a child process, io::untrusted).
+    #[command(hide = true)]
+    CheckFile(CheckFileArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct CheckFileArgs {
+    /// `sweep` or `schedule`.
+    #[arg(long)]
+    pub kind: String,
+    pub path: PathBuf,
 }
 
 /// The scenario file and the overrides every command takes.
@@ -118,6 +129,7 @@ impl ScenarioArgs {
         let Some(path) = schedule else {
             return self.scenario();
         };
+        crate::io::untrusted::check_bounded(path, crate::io::untrusted::FileKind::Schedule)?;
         let Some(stored) = read_stored_scenario(path)? else {
             return self.scenario();
         };

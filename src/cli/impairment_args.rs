@@ -18,11 +18,7 @@ pub enum AnCancellationArg {
 #[derive(Debug, Args, Clone, Default)]
 pub struct ImpairmentArgs {
     /// Fraction of the forwarded AN power Bob's cancellation leaves (dB, <= 0); overrides bob.an_residual_db.
-    #[arg(
-        long = "an-residual-db",
-        value_name = "DB",
-        allow_negative_numbers = true
-    )]
+    #[arg(long = "an-residual-db", value_name = "DB", allow_hyphen_values = true)]
     pub an_residual_db: Option<f64>,
     /// Bob's AN cancellation: perfect (the paper) or estimated (least squares per
     /// coherence block of simulation.coherence_symbols). Overrides bob.an_cancellation.

@@ -51,6 +51,7 @@ where
         Command::Validate(a) => validate::run(a),
         Command::Merge(a) => merge::run(a),
         Command::Compare(a) => compare::run(a),
+        Command::CheckFile(a) => check_file(a),
     };
     let result = crate::study::with_pool(threads, dispatch).and_then(|r| r);
     match result {
@@ -59,6 +60,30 @@ where
             eprintln!("uavsec: {e}");
             e.exit_code()
         }
+    }
+}
+
+/// `check-file`, the child of io::untrusted: check the file; a refusal's
+/// field and message go to stdout on two lines, exit 2.
+fn check_file(a: &args::CheckFileArgs) -> Result<i32, Error> {
+    use crate::io::untrusted::{FileKind, check_here};
+    let kind = match a.kind.as_str() {
+        "sweep" => FileKind::Sweep,
+        "schedule" => FileKind::Schedule,
+        other => {
+            return Err(Error::input(
+                "--kind",
+                format!("{other:?}; allowed: sweep, schedule"),
+            ));
+        }
+    };
+    match check_here(&a.path, kind) {
+        Ok(()) => Ok(0),
+        Err(Error::Input { field, message }) => {
+            emit(&format!("{field}\n{message}\n"))?;
+            Ok(2)
+        }
+        Err(e) => Err(e),
     }
 }
 

@@ -152,15 +152,22 @@ fn sweep(a: &SweepArgs, path: &Path, p: &SweepPlan) -> Result<i32> {
     let h = sweep_header(p);
     let mut writer = SweepWriter::new(f, path, &h)?;
     let (mut finished, mut skipped) = (0usize, 0usize);
-    p.run(&pending, |r| {
+    let ran = p.run(&pending, |r| {
         writer.write_point(&r)?;
         finished += 1;
         skipped += usize::from(matches!(r.outcome, Outcome::Skipped(_)));
         bar.inc(1);
         Ok(())
-    })?;
+    });
     bar.finish_and_clear();
-    writer.finish()?;
+    ran.and_then(|()| writer.finish()).map_err(|e| match e {
+        Error::Environment(m) => Error::environment(format!(
+            "{m}; the points marked done in {} are durable: free space and run the same \
+             command with --resume to compute the others",
+            path.display()
+        )),
+        other => other,
+    })?;
     emit(&format!(
         "points {} (shard {}/{}: {} computed now, {} skipped as invalid, {} already done)\n",
         p.counts.points,

@@ -156,6 +156,13 @@ pub(crate) fn write_provenance(f: &File, p: &Provenance, kind: &str) -> Result<(
     put_str_attr(f, "scenario_toml", &toml_text)?;
     let g = group(f, "scenario")?;
     put_str_attr(&g, "toml", &toml_text)?;
+    // The text lives in the global heap, which has no checksum: its digest
+    // (an integer in the checksummed object header) lets a reader verify it.
+    put_u64_attr(
+        &g,
+        "toml_fnv1a64",
+        crate::model::stable_hash::fnv1a64(&toml_text),
+    )?;
     let table: toml::Table = toml_text
         .parse()
         .map_err(|e| Error::internal(format!("scenario TOML: {e}")))?;
@@ -211,7 +218,12 @@ pub fn write_atomic(
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
-    result
+    result.map_err(|e| match e {
+        Error::Environment(m) => {
+            Error::environment(format!("{m}; {} was not written", path.display()))
+        }
+        other => other,
+    })
 }
 
 /// Read a unicode string attribute.

@@ -8,9 +8,11 @@ pub mod output_path;
 pub mod provenance;
 pub mod results;
 pub mod scenario_file;
+pub mod sweep_check;
 pub mod sweep_file;
 pub mod sweep_merge;
 pub mod sweep_output;
+pub mod untrusted;
 
 pub use provenance::Provenance;
 pub use scenario_file::{Overrides, PAPER_TOML, load_scenario, parse_scenario};

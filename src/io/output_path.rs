@@ -61,7 +61,34 @@ pub(crate) fn check_output_path(path: &Path, force: bool) -> Result<()> {
             format!("directory {} does not exist", dir.display()),
         ));
     }
-    check_target(path, force)
+    check_target(path, force)?;
+    check_writable(path)
+}
+
+/// The directory of `path` takes a new file: one is created exclusively
+/// under this process's temporary name and removed (a read-only file
+/// system, a missing permission or a full inode table is found before any
+/// computation, exit 2).
+fn check_writable(path: &Path) -> Result<()> {
+    let probe = temp_path(path);
+    match std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+    {
+        Ok(f) => {
+            drop(f);
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) => Err(bad(
+            path,
+            format!(
+                "cannot create a file in directory {}: {e}",
+                output_dir(path).display()
+            ),
+        )),
+    }
 }
 
 /// The target itself: absent, or a regular file when `force`.

@@ -189,6 +189,20 @@ pub fn read_stored_scenario(path: &Path) -> Result<Option<Scenario>> {
     };
     let text = get_str_attr(&g, "toml")
         .map_err(|_| bad("/scenario has no readable `toml` attribute".into()))?;
+    // Files since issue 17 carry the text's digest (absent in older files).
+    if let Ok(a) = g.attr("toml_fnv1a64") {
+        let stored: u64 = a.read_scalar().map_err(|e| {
+            bad(format!(
+                "/scenario attribute toml_fnv1a64 cannot be read: {e}"
+            ))
+        })?;
+        if stored != crate::model::stable_hash::fnv1a64(&text) {
+            return Err(bad(
+                "/scenario attribute toml does not match its checksum toml_fnv1a64 (the file is damaged)"
+                    .into(),
+            ));
+        }
+    }
     let origin = format!("{} (/scenario/toml)", path.display());
     parse_scenario(&text, &origin).map(Some)
 }

@@ -225,6 +225,21 @@ pub(crate) const IDENTITY_ATTRS: [&str; 8] = [
     "scenario_toml",
 ];
 
+/// FNV-1a 64 of the identity attributes, `seed` and `shard` as text
+/// (`name=value` lines): stored as `identity_fnv1a64`, an integer kept in the
+/// checksummed object header, while the strings live in libhdf5's global
+/// heap, which has no checksum.
+pub(crate) fn identity_digest(g: &Group) -> Result<u64> {
+    let mut text = String::new();
+    for name in IDENTITY_ATTRS.iter().chain(&["seed", "shard"]) {
+        text.push_str(&format!(
+            "{name}={}\n",
+            super::sweep_merge::attr_text(g, name)?
+        ));
+    }
+    Ok(crate::model::stable_hash::fnv1a64(&text))
+}
+
 /// The sweep's identity and shard, written as `/sweep` attributes.
 pub(crate) struct SweepHeader<'a> {
     pub grid: &'a Grid,
@@ -255,6 +270,8 @@ pub(crate) fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
     put_u64_attr(&g, "seed", h.seed)?;
     put_str_attr(&g, "scenario_toml", &h.scenario_toml)?;
     put_str_attr(&g, "shard", &format!("{}/{}", h.shard.0, h.shard.1))?;
+    let digest = identity_digest(&g)?;
+    put_u64_attr(&g, "identity_fnv1a64", digest)?;
     put_str_attr(&g, "order", "row-major over the axes; point k = flat index")?;
     put_str_attr(&g, "design_note", super::montecarlo_file::DESIGN_NOTE)?;
     for a in &h.grid.axes {

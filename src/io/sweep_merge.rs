@@ -45,6 +45,13 @@ pub(crate) fn open_sweep(path: &Path) -> Result<(File, Group)> {
     Ok((f, g))
 }
 
+/// Check the sweep file `path` before use: in a bounded child process (the
+/// uavsec binary), then here (io::untrusted, io::sweep_check).
+pub(crate) fn check_untrusted_sweep(path: &Path) -> Result<()> {
+    super::untrusted::check_bounded(path, super::untrusted::FileKind::Sweep)?;
+    super::sweep_check::check_sweep_file(path)
+}
+
 /// An attribute as text (strings as they are, integers in decimal).
 pub(crate) fn attr_text(g: &Group, name: &str) -> Result<String> {
     if let Ok(s) = get_str_attr(g, name) {
@@ -205,6 +212,10 @@ pub(crate) fn merge_shards(out: &Path, force: bool, paths: &[PathBuf]) -> Result
             "no shard given; allowed: one or more sweep files",
         ));
     }
+    super::output_path::check_output_path(out, force)?;
+    for p in paths {
+        check_untrusted_sweep(p)?;
+    }
     let opened = paths
         .iter()
         .map(|p| open_sweep(p))
@@ -279,6 +290,8 @@ fn f64_bits(ds: &Dataset) -> Result<Option<Vec<u64>>> {
 
 /// The first difference between the data arrays of two sweep files (None: identical).
 pub(crate) fn first_difference(a: &Path, b: &Path) -> Result<Option<String>> {
+    check_untrusted_sweep(a)?;
+    check_untrusted_sweep(b)?;
     let ((_fa, ga), (_fb, gb)) = (open_sweep(a)?, open_sweep(b)?);
     let mut names = ga.member_names().map_err(h5err("members"))?;
     let names_b = gb.member_names().map_err(h5err("members"))?;

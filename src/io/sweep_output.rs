@@ -68,13 +68,22 @@ fn create_new(path: &Path, p: &SweepPlan) -> Result<hdf5::File> {
                 format!("cannot create {} exclusively: {e}", path.display()),
             )
         } else {
-            Error::environment(format!("cannot create {}: {e}", path.display()))
+            Error::environment(format!(
+                "cannot create {}: {e}; nothing was computed",
+                path.display()
+            ))
         }
     })?;
     if let Err(e) = fill_header(&f, p) {
         drop(f);
         let _ = std::fs::remove_file(path);
-        return Err(e);
+        return Err(match e {
+            Error::Environment(m) => Error::environment(format!(
+                "{m} (allocating the sweep's arrays in {}); nothing was computed, no file is left",
+                path.display()
+            )),
+            other => other,
+        });
     }
     Ok(f)
 }
@@ -107,6 +116,7 @@ pub(crate) fn create_sweep_output(path: &Path, force: bool, p: &SweepPlan) -> Re
 /// Reopen a killed sweep's file; it must be the same sweep and shard.
 pub(crate) fn reopen_sweep_output(path: &Path, p: &SweepPlan) -> Result<hdf5::File> {
     let field = format!("--resume {}", path.display());
+    super::sweep_merge::check_untrusted_sweep(path)?;
     {
         let (_f, g) = open_sweep(path)?;
         let probe = probe_file(p)?;

@@ -179,7 +179,10 @@ impl Scenario {
         {
             return Err(Error::input(
                 "simulation.target_rate",
-                format!("{t} is out of range; allowed: a finite number of bit/s/Hz >= 0"),
+                format!(
+                    "{} is out of range; allowed: a finite number of bit/s/Hz >= 0",
+                    crate::error::short_num(t)
+                ),
             ));
         }
         if let Some(r) = self.bob.an_residual_db
@@ -188,7 +191,8 @@ impl Scenario {
             return Err(Error::input(
                 "bob.an_residual_db",
                 format!(
-                    "{r} is out of range; allowed: a number of dB <= {MAX_AN_RESIDUAL_DB} (a fraction of the AN power; -inf = perfect cancellation)"
+                    "{} is out of range; allowed: a number of dB <= {MAX_AN_RESIDUAL_DB} (a fraction of the AN power; -inf = perfect cancellation)",
+                    crate::error::short_num(r)
                 ),
             ));
         }
