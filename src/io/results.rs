@@ -184,9 +184,15 @@ fn read_slot_dataset(
 pub fn read_stored_scenario(path: &Path) -> Result<Option<Scenario>> {
     let bad = |m: String| Error::input("--schedule", format!("{}: {m}", path.display()));
     let f = File::open(path).map_err(|e| bad(format!("cannot open as HDF5: {e}")))?;
-    let Ok(g) = f.group("scenario") else {
+    // Absent in files of other tools; present but unreadable is damage.
+    if !f.link_exists("scenario") {
         return Ok(None);
-    };
+    }
+    let g = f.group("scenario").map_err(|e| {
+        bad(format!(
+            "group /scenario cannot be read (the file is damaged): {e}"
+        ))
+    })?;
     let text = get_str_attr(&g, "toml")
         .map_err(|_| bad("/scenario has no readable `toml` attribute".into()))?;
     // Files since issue 17 carry the text's digest (absent in older files).

@@ -160,6 +160,12 @@ impl Checker<'_> {
             &toml,
             &format!("{} (/sweep/scenario_toml)", self.path.display()),
         )?;
+        for (name, n) in [("slot", slots), ("iteration", history_length)] {
+            let v: Vec<u64> = self.read(&self.dataset(name)?, name)?;
+            if !v.iter().copied().eq(0..n as u64) {
+                return Err(self.bad(&format!("dataset /sweep/{name}"), format!("is not 0..{n}")));
+            }
+        }
         let mut flags: Vec<(&str, Vec<u8>)> = Vec::new();
         for var in vars(trials > 0) {
             let ds = self.dataset(var.name)?;

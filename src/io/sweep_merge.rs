@@ -34,7 +34,12 @@ pub(crate) fn open_sweep(path: &Path) -> Result<(File, Group)> {
         .attr("layout_version")
         .and_then(|a| a.read_scalar::<u64>())
     {
-        Err(_) => return Err(bad("has no sweep layout_version (an old layout)".into())),
+        Err(_) => {
+            return Err(bad(
+                "has no readable sweep layout_version (an old layout, or the file is damaged)"
+                    .into(),
+            ));
+        }
         Ok(v) if v != LAYOUT_VERSION => {
             return Err(bad(format!(
                 "has sweep layout_version {v}; allowed: {LAYOUT_VERSION} (this uavsec's)"

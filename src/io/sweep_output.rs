@@ -62,14 +62,17 @@ fn fill_header(f: &hdf5::File, p: &SweepPlan) -> Result<()> {
 /// is removed.
 fn create_new(path: &Path, p: &SweepPlan) -> Result<hdf5::File> {
     let f = create_file(path).map_err(|e| {
-        if path.exists() {
+        let text = e.to_string();
+        if text.contains("File exists") {
             Error::input(
                 "--output",
-                format!("cannot create {} exclusively: {e}", path.display()),
+                format!("cannot create {} exclusively: {text}", path.display()),
             )
         } else {
+            // Not EEXIST: a file there is this process's partial one.
+            let _ = std::fs::remove_file(path);
             Error::environment(format!(
-                "cannot create {}: {e}; nothing was computed",
+                "cannot create {}: {text}; nothing was computed",
                 path.display()
             ))
         }
