@@ -12,13 +12,56 @@ const COPIES: u64 = 100;
 /// The time bound of uavsec's own child read (io::untrusted), small here.
 const READ_BOUND_S: &str = "5";
 
+/// A run that takes longer than this is a hang (a failure of the test).
+const HANG_S: u64 = 60;
+
 /// Run uavsec with `args` and the small read bound.
 fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavsec"))
+    run_bounded(args, &[("UAVSEC_READ_TIMEOUT_S", READ_BOUND_S)])
+}
+
+/// Run uavsec with `args` and `env`; a run longer than [`HANG_S`] is killed
+/// and reported with "hang" on stderr.
+pub fn run_bounded(args: &[&str], env: &[(&str, &str)]) -> Output {
+    use std::io::Read;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_uavsec"))
         .args(args)
-        .env("UAVSEC_READ_TIMEOUT_S", READ_BOUND_S)
-        .output()
-        .expect("run uavsec")
+        .envs(env.iter().copied())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run uavsec");
+    let (mut out, mut err) = (child.stdout.take().unwrap(), child.stderr.take().unwrap());
+    let reader = std::thread::spawn(move || {
+        let mut e = Vec::new();
+        let _ = err.read_to_end(&mut e);
+        e
+    });
+    let mut stdout = Vec::new();
+    let t = std::time::Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if t.elapsed().as_secs() > HANG_S {
+            let _ = child.kill();
+            let s = child.wait().unwrap();
+            let mut e = reader.join().unwrap();
+            e.extend_from_slice(format!("hang: no answer in {HANG_S} s").as_bytes());
+            return Output {
+                status: s,
+                stdout,
+                stderr: e,
+            };
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    };
+    let _ = out.read_to_end(&mut stdout);
+    Output {
+        status,
+        stdout,
+        stderr: reader.join().unwrap(),
+    }
 }
 
 /// A small deterministic generator (splitmix64) for the damage.

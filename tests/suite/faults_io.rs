@@ -248,18 +248,17 @@ fn shards_with_bad_values_are_refused_naming_file_and_dataset() {
 fn a_file_that_hangs_libhdf5_is_refused_within_the_bound() {
     let hang = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/suite/data/hang_solve_10.h5");
     let t = std::time::Instant::now();
-    let out = Command::new(env!("CARGO_BIN_EXE_uavsec"))
-        .args([
+    let out = crate::faults_corrupt::run_bounded(
+        &[
             "simulate",
             "--schedule",
             s(&hang),
             "--trials",
             "200",
             "--quiet",
-        ])
-        .env("UAVSEC_READ_TIMEOUT_S", "2")
-        .output()
-        .unwrap();
+        ],
+        &[("UAVSEC_READ_TIMEOUT_S", "2")],
+    );
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
@@ -352,12 +351,12 @@ fn two_sweep_force_runs_to_one_file_one_wins() {
         assert!(t.elapsed().as_secs() < 60, "the first run did not start");
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
+    let overlapped = first.try_wait().unwrap().is_none();
     let second = uavsec(&args);
     let status = first.wait().unwrap();
     assert_eq!(status.code(), Some(0));
-    if second.status.code() == Some(0) {
-        // The first run finished before the second began: nothing was lost.
-        return eprintln!("the first run ended before the second started; no overlap to test");
+    if !overlapped {
+        return eprintln!("skipped: the first run ended before the second started");
     }
     assert_eq!(second.status.code(), Some(2), "{}", text(&second.stderr));
     let c = uavsec(&[
