@@ -129,7 +129,13 @@ impl ScenarioArgs {
         let Some(path) = schedule else {
             return self.scenario();
         };
-        crate::io::untrusted::check_bounded(path, crate::io::untrusted::FileKind::Schedule)?;
+        crate::io::untrusted::check_bounded(path, crate::io::untrusted::FileKind::Schedule)
+            .map_err(|e| match e {
+                Error::Input { field, message } if field != "--schedule" => {
+                    Error::input("--schedule", format!("{field}: {message}"))
+                }
+                other => other,
+            })?;
         let Some(stored) = read_stored_scenario(path)? else {
             return self.scenario();
         };

@@ -17,10 +17,22 @@ pub(crate) fn h5err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
 
 /// Create `path` exclusively as an HDF5 file in the 1.10 format, whose
 /// metadata (superblock, object headers, chunk indices) all carry checksums
-/// (docs/hdf5-layout.md, "Integrity").
+/// (docs/hdf5-layout.md, "Integrity"). For files written at once
+/// (`write_atomic`): a 1.10 superblock marks a file open for writing, and
+/// libhdf5 refuses to open one whose writer was killed.
 pub(crate) fn create_file(path: &Path) -> hdf5::Result<File> {
     File::with_options()
         .with_fapl(|p| p.libver_v110())
+        .create_excl(path)
+}
+
+/// Create `path` exclusively as an HDF5 file in the 1.8 format (checksummed
+/// superblock and object headers; chunk indices are version-1 B-trees, which
+/// have none): for a streamed sweep file, which must open again after its
+/// writer was killed (`--resume`).
+pub(crate) fn create_streamed_file(path: &Path) -> hdf5::Result<File> {
+    File::with_options()
+        .with_fapl(|p| p.libver_v18())
         .create_excl(path)
 }
 

@@ -2,7 +2,7 @@
 //! reopened for `--resume` after checking it holds the same sweep.
 
 use super::Provenance;
-use super::hdf5_file::{check_output_path, create_file, h5err, write_provenance};
+use super::hdf5_file::{check_output_path, create_streamed_file, h5err, write_provenance};
 use super::output_path::{publish, temp_path};
 use super::sweep_file::{IDENTITY_ATTRS, SweepHeader, create_sweep};
 use super::sweep_merge::{attr_text, identity_difference, open_sweep};
@@ -61,7 +61,7 @@ fn fill_header(f: &hdf5::File, p: &SweepPlan) -> Result<()> {
 /// Create `path` (which must not exist) with the header of `p`; on error it
 /// is removed.
 fn create_new(path: &Path, p: &SweepPlan) -> Result<hdf5::File> {
-    let f = create_file(path).map_err(|e| {
+    let f = create_streamed_file(path).map_err(|e| {
         let text = e.to_string();
         if text.contains("File exists") {
             Error::input(
