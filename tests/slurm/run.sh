@@ -79,6 +79,10 @@ expect_usage_error --shards 4 -- --slots 20
 expect_usage_error --shards 4 --out /nonexistent/x --bogus
 expect_usage_error --shards 4 --out /nonexistent/x --cpus-per-task two
 expect_usage_error --shards 4 --out /nonexistent/x -- --shard 1/2
+expect_usage_error --shards 4 --out /nonexistent/x --time '----'
+expect_usage_error --shards 4 --out /nonexistent/x --time 99999999999999
+expect_usage_error --shards 4 --out /nonexistent/x --mem lots
+expect_usage_error --shards 100000 --out /nonexistent/x
 "$submit" --help | grep -q -- '--dependency=afterok' || fail "submit --help"
 if "$UAVSEC" sweep --help | grep -q -- '--dry-run'; then
   # Bad sweep arguments are refused before anything is queued.

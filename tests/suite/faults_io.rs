@@ -413,3 +413,78 @@ fn resume_works_without_a_temporary_directory() {
         .unwrap();
     assert_ok(&out);
 }
+
+/// `scripts/slurm/submit` refuses a bad `--time`, `--mem` or too many
+/// `--shards` (exit 2), and a failed sbatch leaves no DIR/logs behind (old
+/// main: `--time '----'`, `99999999999999`, `--mem lots`, `--shards 100000`
+/// accepted; DIR/logs created).
+#[test]
+fn slurm_submit_validates_its_options_and_leaves_nothing_when_sbatch_fails() {
+    let submit = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/slurm/submit");
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str], path: &str| {
+        Command::new("bash")
+            .arg(&submit)
+            .args(args)
+            .env("UAVSEC", env!("CARGO_BIN_EXE_uavsec"))
+            .env("PATH", path)
+            .current_dir(dir.path())
+            .output()
+            .unwrap()
+    };
+    let path = std::env::var("PATH").unwrap();
+    let base = ["--dry-run", "--no-check", "--shards", "4", "--out", "d"];
+    for (flag, v) in [
+        ("--time", "----"),
+        ("--time", "99999999999999"),
+        ("--time", "0"),
+        ("--time", "10:60"),
+        ("--merge-time", "2-25"),
+        ("--mem", "lots"),
+        ("--mem", "0"),
+        ("--shards", "100000"),
+    ] {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend([flag, v]);
+        let out = run(&a, &path);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{flag} {v}: {err}");
+        assert!(err.contains(flag), "{flag} {v}: {err}");
+    }
+    for (flag, v) in [
+        ("--time", "00:05:00"),
+        ("--time", "1-00"),
+        ("--mem", "4G"),
+        ("--shards", "1001"),
+    ] {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend([flag, v]);
+        assert_ok(&run(&a, &path));
+    }
+    let fake = dir.path().join("bin");
+    std::fs::create_dir(&fake).unwrap();
+    std::fs::write(fake.join("sbatch"), "#!/bin/sh\necho refused >&2\nexit 1\n").unwrap();
+    Command::new("chmod")
+        .arg("+x")
+        .arg(fake.join("sbatch"))
+        .status()
+        .unwrap();
+    let out = run(
+        &[
+            "--no-check",
+            "--shards",
+            "2",
+            "--out",
+            "d",
+            "--",
+            "--slots",
+            "5",
+        ],
+        &format!("{}:{path}", fake.display()),
+    );
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    assert!(
+        !dir.path().join("d").exists(),
+        "DIR left behind after sbatch failed"
+    );
+}
