@@ -184,11 +184,31 @@ fn read_slot_dataset(
 pub fn read_stored_scenario(path: &Path) -> Result<Option<Scenario>> {
     let bad = |m: String| Error::input("--schedule", format!("{}: {m}", path.display()));
     let f = File::open(path).map_err(|e| bad(format!("cannot open as HDF5: {e}")))?;
-    let Ok(g) = f.group("scenario") else {
+    // Absent in files of other tools; present but unreadable is damage.
+    if !f.link_exists("scenario") {
         return Ok(None);
-    };
+    }
+    let g = f.group("scenario").map_err(|e| {
+        bad(format!(
+            "group /scenario cannot be read (the file is damaged): {e}"
+        ))
+    })?;
     let text = get_str_attr(&g, "toml")
         .map_err(|_| bad("/scenario has no readable `toml` attribute".into()))?;
+    // Files since issue 17 carry the text's digest (absent in older files).
+    if let Ok(a) = g.attr("toml_fnv1a64") {
+        let stored: u64 = a.read_scalar().map_err(|e| {
+            bad(format!(
+                "/scenario attribute toml_fnv1a64 cannot be read: {e}"
+            ))
+        })?;
+        if stored != crate::model::stable_hash::fnv1a64(&text) {
+            return Err(bad(
+                "/scenario attribute toml does not match its checksum toml_fnv1a64 (the file is damaged)"
+                    .into(),
+            ));
+        }
+    }
     let origin = format!("{} (/scenario/toml)", path.display());
     parse_scenario(&text, &origin).map(Some)
 }

@@ -6,16 +6,18 @@
 //! that `--resume` continues.
 
 use super::dimscale::{attach_scales, make_scale, write_reference_lists};
-use super::hdf5_file::{put_f64_dataset, put_str_attr, put_str_dataset, put_u64_attr};
+use super::hdf5_file::{
+    flush_dataset, h5err, put_f64_dataset, put_str_attr, put_str_dataset, put_u64_attr,
+};
 use crate::error::{Error, Result};
-use crate::sweep::{Grid, Outcome, PointResult};
-use hdf5::dataset::AllocTime;
+use crate::sweep::Grid;
+use hdf5::dataset::{AllocTime, FillTime};
 use hdf5::types::FixedAscii;
-use hdf5::{Dataset, File, Group, H5Type, Hyperslab, SliceOrIndex};
-use ndarray::{ArrayD, IxDyn};
+use hdf5::{Dataset, File, Group, H5Type};
 
 mod values;
-use values::{count_values, history_values, scheme_values, slot_values};
+mod writer;
+pub(crate) use writer::SweepWriter;
 
 /// Version of this layout (root attribute `sweep_layout_version` and `/sweep` attribute).
 pub(crate) const LAYOUT_VERSION: u64 = 3;
@@ -115,10 +117,6 @@ pub(crate) fn vars(mc: bool) -> impl Iterator<Item = &'static Var> {
     SOLVE_VARS.iter().chain(MC_VARS.iter().filter(move |_| mc))
 }
 
-fn h5err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
-    move |e| Error::internal(format!("HDF5 {what}: {e}"))
-}
-
 /// Units of an axis from its field name's suffix.
 fn axis_units(field: &str) -> &'static str {
     let f = field.trim_end_matches(".x").trim_end_matches(".y");
@@ -148,10 +146,12 @@ fn put_axis(g: &Group, a: &crate::sweep::Axis) -> Result<()> {
     }
     let ds = g
         .new_dataset_builder()
+        .fletcher32()
         .with_data(&a.values)
         .create(a.field.as_str())
         .map_err(h5err(&a.field))?;
-    put_str_attr(&ds, "units", axis_units(&a.field))
+    put_str_attr(&ds, "units", axis_units(&a.field))?;
+    flush_dataset(&ds, &a.field)
 }
 
 /// Shape and dimension names of `var` in a sweep over `grid` with `slots`
@@ -179,10 +179,36 @@ pub(crate) fn var_dims(
     (shape, names)
 }
 
-fn create_var<T: H5Type>(g: &Group, name: &str, shape: &[usize]) -> Result<Dataset> {
+/// Bytes a chunk of a sweep array aims at (docs/hdf5-layout.md, "Integrity").
+const CHUNK_BYTES: usize = 16 * 1024;
+
+/// The chunk of an array of `shape` whose last `tail` dimensions are per
+/// point: whole per-point blocks, several points along the last axis up to
+/// about [`CHUNK_BYTES`], one index on every other axis.
+pub(crate) fn chunk_shape(shape: &[usize], tail: usize, elem_bytes: usize) -> Vec<usize> {
+    let axes = shape.len() - tail;
+    let block: usize = shape[axes..].iter().product::<usize>() * elem_bytes;
+    let mut chunk: Vec<usize> = shape.iter().map(|&n| n.max(1)).collect();
+    for c in &mut chunk[..axes] {
+        *c = 1;
+    }
+    if axes > 0 {
+        chunk[axes - 1] = (CHUNK_BYTES / block.max(1)).clamp(1, shape[axes - 1].max(1));
+    }
+    chunk
+}
+
+/// An array with its space allocated and filled (zeros) at creation, in
+/// checksummed (fletcher32) chunks: writing a point then changes no metadata
+/// and needs no new space, and a damaged chunk is detected on read.
+fn create_var<T: H5Type>(g: &Group, name: &str, shape: &[usize], tail: usize) -> Result<Dataset> {
+    let chunk = chunk_shape(shape, tail, std::mem::size_of::<T>());
     g.new_dataset::<T>()
         .shape(shape)
+        .chunk(chunk)
+        .fletcher32()
         .alloc_time(Some(AllocTime::Early))
+        .fill_time(FillTime::Alloc)
         .create(name)
         .map_err(h5err(name))
 }
@@ -198,6 +224,21 @@ pub(crate) const IDENTITY_ATTRS: [&str; 8] = [
     "batches",
     "scenario_toml",
 ];
+
+/// FNV-1a 64 of the identity attributes, `seed` and `shard` as text
+/// (`name=value` lines): stored as `identity_fnv1a64`, an integer kept in the
+/// checksummed object header, while the strings live in libhdf5's global
+/// heap, which has no checksum.
+pub(crate) fn identity_digest(g: &Group) -> Result<u64> {
+    let mut text = String::new();
+    for name in IDENTITY_ATTRS.iter().chain(&["seed", "shard"]) {
+        text.push_str(&format!(
+            "{name}={}\n",
+            super::sweep_merge::attr_text(g, name)?
+        ));
+    }
+    Ok(crate::model::stable_hash::fnv1a64(&text))
+}
 
 /// The sweep's identity and shard, written as `/sweep` attributes.
 pub(crate) struct SweepHeader<'a> {
@@ -229,22 +270,24 @@ pub(crate) fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
     put_u64_attr(&g, "seed", h.seed)?;
     put_str_attr(&g, "scenario_toml", &h.scenario_toml)?;
     put_str_attr(&g, "shard", &format!("{}/{}", h.shard.0, h.shard.1))?;
+    let digest = identity_digest(&g)?;
+    put_u64_attr(&g, "identity_fnv1a64", digest)?;
     put_str_attr(&g, "order", "row-major over the axes; point k = flat index")?;
     put_str_attr(&g, "design_note", super::montecarlo_file::DESIGN_NOTE)?;
     for a in &h.grid.axes {
         put_axis(&g, a)?;
     }
     put_str_dataset(&g, "scheme", &names)?;
-    let slot: Vec<u64> = (0..h.slots as u64).collect();
-    g.new_dataset_builder()
-        .with_data(&slot)
-        .create("slot")
-        .map_err(h5err("slot"))?;
-    let iteration: Vec<u64> = (0..h.history_length as u64).collect();
-    g.new_dataset_builder()
-        .with_data(&iteration)
-        .create("iteration")
-        .map_err(h5err("iteration"))?;
+    for (name, n) in [("slot", h.slots), ("iteration", h.history_length)] {
+        let v: Vec<u64> = (0..n as u64).collect();
+        let ds = g
+            .new_dataset_builder()
+            .fletcher32()
+            .with_data(&v)
+            .create(name)
+            .map_err(h5err(name))?;
+        flush_dataset(&ds, name)?;
+    }
     let mut scales: Vec<&str> = axes.clone();
     scales.extend(["scheme", "slot", "iteration"]);
     for s in &scales {
@@ -253,12 +296,13 @@ pub(crate) fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
     let mut uses = Vec::new();
     for var in vars(h.trials > 0) {
         let (shape, dims) = var_dims(h.grid, var.per, h.slots, h.history_length);
+        let tail = shape.len() - h.grid.axes.len();
         let ds = match var.kind {
-            Kind::F64 => create_var::<f64>(&g, var.name, &shape)?,
-            Kind::U64 => create_var::<u64>(&g, var.name, &shape)?,
-            Kind::U8 => create_var::<u8>(&g, var.name, &shape)?,
-            Kind::Stop => create_var::<StopText>(&g, var.name, &shape)?,
-            Kind::Skip => create_var::<SkipText>(&g, var.name, &shape)?,
+            Kind::F64 => create_var::<f64>(&g, var.name, &shape, tail)?,
+            Kind::U64 => create_var::<u64>(&g, var.name, &shape, tail)?,
+            Kind::U8 => create_var::<u8>(&g, var.name, &shape, tail)?,
+            Kind::Stop => create_var::<StopText>(&g, var.name, &shape, tail)?,
+            Kind::Skip => create_var::<SkipText>(&g, var.name, &shape, tail)?,
         };
         if !var.units.is_empty() {
             put_str_attr(&ds, "units", var.units)?;
@@ -274,86 +318,14 @@ pub(crate) fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
     Ok(g)
 }
 
-/// Fixed-length ASCII text (non-ASCII bytes become '?', cut to N bytes).
-fn fixed<const N: usize>(s: &str) -> FixedAscii<N> {
-    let ascii: String = s
-        .chars()
-        .map(|c| if c.is_ascii() && c != '\0' { c } else { '?' })
-        .take(N)
-        .collect();
-    FixedAscii::from_ascii(&ascii).unwrap_or_default()
-}
-
-/// Write `data` (the trailing dims of `var`) at the grid index `idx`.
-fn put<T: H5Type>(
-    g: &Group,
-    name: &str,
-    idx: &[usize],
-    tail: &[usize],
-    data: Vec<T>,
-) -> Result<()> {
-    let ds = g.dataset(name).map_err(h5err(name))?;
-    let mut sel: Vec<SliceOrIndex> = idx.iter().map(|&i| SliceOrIndex::Index(i)).collect();
-    sel.extend(tail.iter().map(|&n| SliceOrIndex::from(0..n)));
-    let arr = ArrayD::from_shape_vec(IxDyn(tail), data)
-        .map_err(|e| Error::internal(format!("shape of {name}: {e}")))?;
-    ds.write_slice(&arr, Hyperslab::from(sel))
-        .map_err(h5err(name))
-}
-
-/// Write one finished point, then its `done` flag, then flush the file.
-pub(crate) fn write_point(f: &File, h: &SweepHeader, r: &PointResult) -> Result<()> {
-    let (grid, slots, mc) = (h.grid, h.slots, h.trials > 0);
-    let g = f.group("sweep").map_err(h5err("sweep"))?;
-    let idx = grid.multi_index(r.index);
-    let ns = grid.schemes.len();
-    match &r.outcome {
-        Outcome::Skipped(why) => {
-            put(&g, "skipped", &idx, &[], vec![1u8])?;
-            put(&g, "skip_reason", &idx, &[], vec![fixed::<200>(why)])?;
-        }
-        Outcome::Done {
-            sols,
-            analytic,
-            mc: sim,
-        } => {
-            for var in vars(mc) {
-                match (var.kind, var.per) {
-                    (Kind::F64, Per::Scheme) => {
-                        let data = scheme_values(sols, analytic, sim.as_deref(), var.name)
-                            .ok_or_else(|| {
-                                Error::internal(format!("no values for {}", var.name))
-                            })?;
-                        put(&g, var.name, &idx, &[ns], data)?
-                    }
-                    (Kind::F64, Per::Slot) => put(
-                        &g,
-                        var.name,
-                        &idx,
-                        &[ns, slots],
-                        slot_values(sols, var.name),
-                    )?,
-                    (Kind::F64, Per::Iteration) => {
-                        let n = h.history_length;
-                        put(&g, var.name, &idx, &[ns, n], history_values(sols, n))?
-                    }
-                    (Kind::U64, _) => put(&g, var.name, &idx, &[ns], count_values(sols, var.name))?,
-                    (Kind::Stop, _) => {
-                        let v = sols.iter().map(|s| fixed::<64>(&s.stop.label())).collect();
-                        put(&g, var.name, &idx, &[ns], v)?
-                    }
-                    _ => {}
-                }
-            }
-        }
-    }
-    put(&g, "done", &idx, &[], vec![1u8])?;
-    f.flush().map_err(h5err("flush"))
-}
-
 /// The `done` flags of a sweep file, flattened (point k at index k).
 pub(crate) fn read_done(g: &Group) -> Result<Vec<u8>> {
     g.dataset("done")
         .and_then(|d| d.read_raw::<u8>())
-        .map_err(h5err("done"))
+        .map_err(|e| {
+            Error::input(
+                g.filename(),
+                format!("dataset /sweep/done cannot be read: {e}"),
+            )
+        })
 }

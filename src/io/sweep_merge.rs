@@ -3,7 +3,9 @@
 //! point once, then combined point by point into one file whose data arrays
 //! equal the unsharded run's.
 
-use super::hdf5_file::{get_str_attr, put_str_attr, write_atomic, write_provenance};
+use super::hdf5_file::{
+    flush_dataset, get_str_attr, h5err as write_err, put_str_attr, write_atomic, write_provenance,
+};
 use super::sweep_file::{
     IDENTITY_ATTRS, LAYOUT_VERSION, SweepHeader, TIMING_VARS, create_sweep, read_done, vars,
 };
@@ -15,8 +17,10 @@ use hdf5::types::{TypeDescriptor, VarLenUnicode};
 use hdf5::{Dataset, File, Group, H5Type};
 use std::path::{Path, PathBuf};
 
+/// A failed read of a sweep file (checked beforehand by `sweep_check`, so
+/// this is a damage the check did not see): bad input, exit 2.
 fn h5err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
-    move |e| Error::internal(format!("HDF5 {what}: {e}"))
+    move |e| Error::input("sweep file", format!("HDF5 {what}: {e}"))
 }
 
 /// Open the `/sweep` group of `path`; a file that is not a sweep is bad input.
@@ -30,7 +34,12 @@ pub(crate) fn open_sweep(path: &Path) -> Result<(File, Group)> {
         .attr("layout_version")
         .and_then(|a| a.read_scalar::<u64>())
     {
-        Err(_) => return Err(bad("has no sweep layout_version (an old layout)".into())),
+        Err(_) => {
+            return Err(bad(
+                "has no readable sweep layout_version (an old layout, or the file is damaged)"
+                    .into(),
+            ));
+        }
         Ok(v) if v != LAYOUT_VERSION => {
             return Err(bad(format!(
                 "has sweep layout_version {v}; allowed: {LAYOUT_VERSION} (this uavsec's)"
@@ -39,6 +48,13 @@ pub(crate) fn open_sweep(path: &Path) -> Result<(File, Group)> {
         Ok(_) => {}
     }
     Ok((f, g))
+}
+
+/// Check the sweep file `path` before use: in a bounded child process (the
+/// uavsec binary), then here (io::untrusted, io::sweep_check).
+pub(crate) fn check_untrusted_sweep(path: &Path) -> Result<()> {
+    super::untrusted::check_bounded(path, super::untrusted::FileKind::Sweep)?;
+    super::sweep_check::check_sweep_file(path)
 }
 
 /// An attribute as text (strings as they are, integers in decimal).
@@ -138,7 +154,8 @@ fn write_merged<T: H5Type + Clone>(
     block: usize,
 ) -> Result<()> {
     let v = merge_values::<T>(parts, owner, block)?;
-    out.write_raw(&v).map_err(h5err("write"))
+    out.write_raw(&v).map_err(write_err("write"))?;
+    flush_dataset(out, "merged array")
 }
 
 /// Check that `shards` are one sweep covering every point once; return, per
@@ -200,6 +217,10 @@ pub(crate) fn merge_shards(out: &Path, force: bool, paths: &[PathBuf]) -> Result
             "no shard given; allowed: one or more sweep files",
         ));
     }
+    super::output_path::check_output_path(out, force)?;
+    for p in paths {
+        check_untrusted_sweep(p)?;
+    }
     let opened = paths
         .iter()
         .map(|p| open_sweep(p))
@@ -237,7 +258,7 @@ pub(crate) fn merge_shards(out: &Path, force: bool, paths: &[PathBuf]) -> Result
                 .iter()
                 .map(|g| g.dataset(var.name).map_err(h5err(var.name)))
                 .collect::<Result<Vec<_>>>()?;
-            let dst = g.dataset(var.name).map_err(h5err(var.name))?;
+            let dst = g.dataset(var.name).map_err(write_err(var.name))?;
             let block = parts[0].size() / owner.len().max(1);
             by_type!(parts[0], write_merged, &dst, &parts, &owner, block)?;
         }
@@ -274,6 +295,8 @@ fn f64_bits(ds: &Dataset) -> Result<Option<Vec<u64>>> {
 
 /// The first difference between the data arrays of two sweep files (None: identical).
 pub(crate) fn first_difference(a: &Path, b: &Path) -> Result<Option<String>> {
+    check_untrusted_sweep(a)?;
+    check_untrusted_sweep(b)?;
     let ((_fa, ga), (_fb, gb)) = (open_sweep(a)?, open_sweep(b)?);
     let mut names = ga.member_names().map_err(h5err("members"))?;
     let names_b = gb.member_names().map_err(h5err("members"))?;
