@@ -17,6 +17,11 @@ use args::{Cli, Command};
 use clap::Parser;
 use std::ffi::OsString;
 
+/// The objects `simulate --json` and `validate --json` print, for another
+/// front (the Python bindings, python/) to give the same bits.
+pub use simulate::{Done as SimulateRun, json_report as simulate_json};
+pub use validate::json_report as validate_json;
+
 /// Exit status of a run whose verdict is "fail" (e.g. `validate`).
 pub const EXIT_FAIL: i32 = 3;
 

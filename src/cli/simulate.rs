@@ -64,11 +64,11 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
 }
 
 /// A finished run: the designs and their reports.
-struct Done<'a> {
-    sys: &'a System,
-    cfg: &'a SimConfig,
-    designs: &'a [Design],
-    reports: &'a [SimReport],
+pub struct Done<'a> {
+    pub sys: &'a System,
+    pub cfg: &'a SimConfig,
+    pub designs: &'a [Design],
+    pub reports: &'a [SimReport],
 }
 
 /// Write `--output`, if given: provenance, each scheme's schedule, convergence
@@ -95,7 +95,7 @@ fn write_output(a: &SimulateArgs, sc: &Scenario, d: &Done) -> Result<()> {
 }
 
 /// The run as JSON: settings, then per scheme every report metric.
-fn json_report(d: &Done, per_slot: bool) -> serde_json::Value {
+pub fn json_report(d: &Done, per_slot: bool) -> serde_json::Value {
     let schemes: Vec<_> = d
         .designs
         .iter()

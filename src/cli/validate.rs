@@ -36,7 +36,7 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
 }
 
 /// The verdict as JSON, with the decision rule it was reached under.
-fn json_report(st: &ValidateStudy) -> serde_json::Value {
+pub fn json_report(st: &ValidateStudy) -> serde_json::Value {
     let cfg = &st.cfg;
     let per_slot_test = match st.per_slot_test {
         PerSlotTest::FadingBatchMeans => format!(

@@ -9,7 +9,7 @@ use std::fmt;
 
 /// Ok when every f32/f64 inside `value` is finite; otherwise an internal error
 /// naming `what` and the path of the first non-finite number.
-pub(crate) fn ensure_finite_value<T: Serialize + ?Sized>(what: &str, value: &T) -> Result<()> {
+pub fn ensure_finite_value<T: Serialize + ?Sized>(what: &str, value: &T) -> Result<()> {
     let mut w = Walker { path: Vec::new() };
     match value.serialize(&mut w) {
         Ok(()) => Ok(()),

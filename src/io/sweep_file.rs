@@ -200,7 +200,7 @@ pub(crate) const IDENTITY_ATTRS: [&str; 8] = [
 ];
 
 /// The sweep's identity and shard, written as `/sweep` attributes.
-pub(crate) struct SweepHeader<'a> {
+pub struct SweepHeader<'a> {
     pub grid: &'a Grid,
     pub slots: usize,
     /// Entries of each convergence history (max_iterations + 1).
@@ -302,7 +302,7 @@ fn put<T: H5Type>(
 }
 
 /// Write one finished point, then its `done` flag, then flush the file.
-pub(crate) fn write_point(f: &File, h: &SweepHeader, r: &PointResult) -> Result<()> {
+pub fn write_point(f: &File, h: &SweepHeader, r: &PointResult) -> Result<()> {
     let (grid, slots, mc) = (h.grid, h.slots, h.trials > 0);
     let g = f.group("sweep").map_err(h5err("sweep"))?;
     let idx = grid.multi_index(r.index);

@@ -10,7 +10,7 @@ use crate::study::SweepPlan;
 use std::path::{Path, PathBuf};
 
 /// The file header of `p`.
-pub(crate) fn sweep_header(p: &SweepPlan) -> SweepHeader<'_> {
+pub fn sweep_header(p: &SweepPlan) -> SweepHeader<'_> {
     SweepHeader {
         grid: &p.grid,
         slots: p.base.mobility.slots as usize,
@@ -24,7 +24,7 @@ pub(crate) fn sweep_header(p: &SweepPlan) -> SweepHeader<'_> {
 }
 
 /// Create the output exclusively (replacing a regular file only with `force`).
-pub(crate) fn create_sweep_output(path: &Path, force: bool, p: &SweepPlan) -> Result<hdf5::File> {
+pub fn create_sweep_output(path: &Path, force: bool, p: &SweepPlan) -> Result<hdf5::File> {
     check_output_path(path, force)?;
     if force && path.is_file() {
         std::fs::remove_file(path).map_err(|e| {

@@ -121,7 +121,7 @@ impl SimConfig {
     }
 
     /// Check the settings (exit 2 naming the field) before any simulation.
-    pub(crate) fn check(&self) -> Result<()> {
+    pub fn check(&self) -> Result<()> {
         if self.batches < 2 {
             return Err(Error::input(
                 "--batches",

@@ -8,7 +8,8 @@ use crate::model::System;
 use crate::sim::rng::scheme_stream;
 use crate::sim::validate::check_fading_batches;
 use crate::sim::{
-    ClosedForms, Criteria, EveMode, SimConfig, Validation, simulate_schedule, validate_report,
+    ClosedForms, Criteria, EveMode, SimConfig, SimReport, Validation, simulate_schedule,
+    validate_report,
 };
 use crate::solver::Scheme;
 
@@ -43,6 +44,8 @@ pub struct ValidateStudy {
     /// The configuration simulated (the paper's Eve only).
     pub cfg: SimConfig,
     pub results: Vec<(Scheme, Validation)>,
+    /// The Monte Carlo each verdict judged, in the order of `results`.
+    pub reports: Vec<SimReport>,
     /// The run's family-wise false-alarm probability.
     pub run_alpha: f64,
     /// Each scheme's share of it (the budget split evenly).
@@ -79,7 +82,7 @@ pub fn validate_designs(
     let criteria = Criteria {
         family_alpha: run_alpha / designs.len().max(1) as f64,
     };
-    let mut results = Vec::new();
+    let (mut results, mut reports) = (Vec::new(), Vec::new());
     for d in designs {
         let c = SimConfig {
             stream: scheme_stream(d.scheme.name()),
@@ -89,6 +92,7 @@ pub fn validate_designs(
         let report = simulate_schedule(&s, &d.schedule, &c, progress)?;
         let v = validate_report(&s, &d.schedule, &report, &ClosedForms::default(), criteria)?;
         results.push((d.scheme, v));
+        reports.push(report);
     }
     Ok(ValidateStudy {
         tests: results.iter().map(|(_, v)| v.rule.tests).sum(),
@@ -96,6 +100,7 @@ pub fn validate_designs(
         per_slot_test: PerSlotTest::of(&cfg),
         cfg,
         results,
+        reports,
         run_alpha,
         criteria,
     })

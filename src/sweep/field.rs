@@ -168,7 +168,7 @@ pub(crate) fn numeric_fields(t: &toml::Table) -> Vec<String> {
     out
 }
 
-/// The slot of `field` in `t`, checked to be a number.
+/// The slot of `field` in `t`, checked to be a number that may be an axis.
 fn slot<'a>(t: &'a mut toml::Table, field: &str) -> Result<&'a mut toml::Value> {
     if let Some((_, why)) = NOT_SWEEPABLE.iter().find(|(f, _)| *f == field) {
         return Err(Error::input(
@@ -176,6 +176,11 @@ fn slot<'a>(t: &'a mut toml::Table, field: &str) -> Result<&'a mut toml::Value> 
             format!("cannot be a sweep axis: {why}"),
         ));
     }
+    numeric_slot(t, field)
+}
+
+/// The slot of `field` in `t`, checked to be a number.
+fn numeric_slot<'a>(t: &'a mut toml::Table, field: &str) -> Result<&'a mut toml::Value> {
     let known = numeric_fields(t).join(", ");
     insert_absent(t, field)?;
     let unknown = || {
@@ -216,7 +221,11 @@ pub(crate) fn check_field(base: &Scenario, field: &str) -> Result<()> {
 
 /// Set `field` to `value` in `t` (integer fields take integral values only).
 pub(crate) fn set_field(t: &mut toml::Table, field: &str, value: f64) -> Result<()> {
-    let v = slot(t, field)?;
+    set_number(slot(t, field)?, field, value)
+}
+
+/// Set the numeric slot `v` of `field` to `value` (integral for an integer field).
+fn set_number(v: &mut toml::Value, field: &str, value: f64) -> Result<()> {
     *v = match v {
         toml::Value::Integer(_) => {
             if value.fract() != 0.0 || !(0.0..=9.007_199_254_740_992e15).contains(&value) {
@@ -230,6 +239,58 @@ pub(crate) fn set_field(t: &mut toml::Table, field: &str, value: f64) -> Result<
         _ => toml::Value::Float(value),
     };
     Ok(())
+}
+
+/// A value [`with_values`] sets: a number (as a sweep axis sets it) or a flag
+/// or name (as a scenario file sets it).
+#[derive(Debug, Clone, PartialEq)]
+pub enum FieldValue {
+    Number(f64),
+    Flag(bool),
+    Name(String),
+}
+
+/// `base` with each dotted field of `values` set, validated: numbers by the
+/// code of `sweep --axis` (the same names and errors, present fields before
+/// optional ones as at a sweep point; `mobility.slots` too), flags and names
+/// as `section.key` of a scenario file (errors name the field).
+pub fn with_values(base: &Scenario, values: &[(String, FieldValue)]) -> Result<Scenario> {
+    let mut t = scenario_table(base)?;
+    for optional in [false, true] {
+        for (f, v) in values {
+            if let FieldValue::Number(x) = v
+                && is_optional(f) == optional
+            {
+                set_number(numeric_slot(&mut t, f)?, f, *x)?;
+            }
+        }
+    }
+    for (f, v) in values {
+        let v = match v {
+            FieldValue::Number(_) => continue,
+            FieldValue::Flag(b) => toml::Value::Boolean(*b),
+            FieldValue::Name(s) => toml::Value::String(s.clone()),
+        };
+        let sec = match f.split_once('.') {
+            Some((s, k)) if !k.is_empty() && !k.contains('.') => t
+                .entry(s)
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+                .as_table_mut()
+                .map(|sec| (sec, k)),
+            _ => None,
+        };
+        let Some((sec, key)) = sec else {
+            return Err(Error::input(
+                f.as_str(),
+                "no such scenario field; allowed: section.key for a flag or a name",
+            ));
+        };
+        sec.insert(key.to_string(), v);
+    }
+    let s: Scenario = serde_path_to_error::deserialize(toml::Value::Table(t))
+        .map_err(|e| Error::input(e.path().to_string(), e.inner().to_string()))?;
+    s.validate()?;
+    Ok(s)
 }
 
 /// The scenario `t` describes, validated.

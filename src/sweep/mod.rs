@@ -8,8 +8,8 @@ mod range;
 mod run;
 
 pub(crate) use field::check_field;
-pub use field::{OPTIONAL_FIELDS, OptionalField, scenario_table};
-pub(crate) use range::parse_axis;
+pub use field::{FieldValue, OPTIONAL_FIELDS, OptionalField, scenario_table, with_values};
+pub use range::parse_axis;
 pub(crate) use run::SweepMc;
 pub use run::{Outcome, PointResult, compute_point, design_groups, run_points};
 

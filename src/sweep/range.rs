@@ -96,7 +96,7 @@ fn parse_range(field: &str, text: &str) -> Result<Vec<f64>> {
 
 /// Parse a comma list whose items are numbers, `inf`, `-inf` or ranges
 /// `start:stop:step` (docs/hdf5-layout.md, "Axis values"): `-inf,-60:0:10`.
-pub(crate) fn parse_axis(field: &str, text: &str) -> Result<Vec<f64>> {
+pub fn parse_axis(field: &str, text: &str) -> Result<Vec<f64>> {
     let too_many = || {
         Error::input(
             field,

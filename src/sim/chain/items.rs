@@ -21,6 +21,7 @@ pub struct Run<'a> {
     /// Per slot: the secrecy-outage target (bit/s/Hz).
     pub targets: &'a [f64],
     pub custom: &'a [CustomMetric],
+    /// Called with 0 as each work item starts and its symbols as it ends.
     pub progress: Option<&'a (dyn Fn(u64) + Sync)>,
 }
 
@@ -49,6 +50,10 @@ impl Run<'_> {
                     target_rate: self.targets[slot],
                     ls: ls_cancels(&cfg.impairments, &self.links[slot]),
                 };
+                if let Some(p) = self.progress {
+                    // 0 as an item starts: a caller may stop the run here (unwinding).
+                    p(0);
+                }
                 let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, batch as u64);
                 let mut mons: Vec<_> = self.custom.iter().map(|c| (c.monitor)()).collect();
                 let out = run_item(&channels[slot], &plan, &mut mons, &mut rng);
