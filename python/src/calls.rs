@@ -1,0 +1,446 @@
+//! The study calls: each checks its arguments (raising `InputError` before
+//! any work), runs the study the CLI runs (`uavsec::study`, `uavsec::sweep`)
+//! through [`crate::run::run`], and returns the CLI's JSON object as text.
+
+use crate::errors::{invalid, to_py};
+use crate::run::{Ctl, run};
+use crate::scenario::PyScenario;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use serde_json::json;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use uavsec::cli::{SimulateRun, simulate_json, validate_json};
+use uavsec::io::finite::ensure_finite_value;
+use uavsec::io::results::solution_json;
+use uavsec::model::Schedule;
+use uavsec::scenario::Scenario;
+use uavsec::sim::metrics::{REPORT_METRICS, SLOT_METRICS};
+use uavsec::sim::runner::{DEFAULT_BATCHES, MAX_THREADS, MAX_TRIALS};
+use uavsec::sim::{EveMode, Modulation, SimConfig};
+use uavsec::solver::{Scheme, Solution, parse_schemes};
+use uavsec::study::{
+    Design, GivenSchedules, budget_notes, designs_from_schedules, solve_all, solve_designs,
+    validate::validation_config, validate_designs,
+};
+
+/// A schedule handed in from Python: scheme name and x, y (m), pa, pb (W), alpha.
+type GivenSchedule = (String, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// The schemes of the comma list `text` (or `all`), each at most once.
+fn schemes_of(py: Python<'_>, text: &str) -> PyResult<Vec<Scheme>> {
+    let schemes = parse_schemes(text).map_err(|e| match e {
+        uavsec::Error::Input { message, .. } => invalid(py, "schemes", &message),
+        e => to_py(py, e),
+    })?;
+    for (k, s) in schemes.iter().enumerate() {
+        if schemes[..k].contains(s) {
+            return Err(invalid(
+                py,
+                "schemes",
+                &format!("{s} is listed twice; allowed: each scheme at most once"),
+            ));
+        }
+    }
+    Ok(schemes)
+}
+
+/// `threads` checked as `--threads` is: None (one per core) or 1..=MAX_THREADS.
+fn threads_of(py: Python<'_>, threads: Option<i64>) -> PyResult<Option<usize>> {
+    match threads {
+        None => Ok(None),
+        Some(n) if n >= 1 && n <= MAX_THREADS as i64 => Ok(Some(n as usize)),
+        Some(n) => Err(invalid(
+            py,
+            "threads",
+            &format!("{n} is out of range; allowed: an integer in 1..={MAX_THREADS}"),
+        )),
+    }
+}
+
+/// `trials` (symbols per slot) checked as `--trials` is: an integer in 1..=1e12.
+fn trials_of(py: Python<'_>, trials: f64) -> PyResult<u64> {
+    if trials.is_finite() && trials.fract() == 0.0 && trials >= 1.0 && trials <= MAX_TRIALS as f64 {
+        Ok(trials as u64)
+    } else {
+        Err(invalid(
+            py,
+            "trials",
+            &format!(
+                "{trials} is not allowed; allowed: an integer in 1..=1e12 (e.g. 100_000, 1e5)"
+            ),
+        ))
+    }
+}
+
+/// The last guard before output, as `solve`'s: every number of `s` is finite.
+fn ensure_finite_solution(s: &Solution) -> uavsec::Result<()> {
+    let asr = [s.asr, s.seconds, s.asr_nominal, s.asr_worst_case];
+    let fields: BTreeMap<&str, &[f64]> = BTreeMap::from([
+        ("asr_and_seconds", &asr[..]),
+        ("history", &s.history[..]),
+        ("x", s.schedule.x()),
+        ("y", s.schedule.y()),
+        ("pa", s.schedule.pa()),
+        ("pb", s.schedule.pb()),
+        ("alpha", s.schedule.alpha()),
+    ]);
+    ensure_finite_value(&format!("{} solution", s.scheme.name()), &fields)
+}
+
+/// The schedule of `s` as a dict of numpy arrays `x`, `y` (m), `pa`, `pb` (W), `alpha`.
+fn schedule_arrays<'py>(py: Python<'py>, s: &Schedule) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let (x, y, pa, pb, alpha) = s.clone().into_parts();
+    for (k, v) in [("x", x), ("y", y), ("pa", pa), ("pb", pb), ("alpha", alpha)] {
+        d.set_item(k, PyArray1::from_vec(py, v))?;
+    }
+    Ok(d)
+}
+
+/// Solve `schemes` (comma list or `all`) on `scenario` as `uavsec solve
+/// --json --per-slot` does: returns (the CLI's JSON text, each scheme's
+/// schedule as numpy arrays, the budget notes the CLI prints on stderr).
+#[pyfunction]
+#[pyo3(signature = (scenario, schemes, threads=None, progress=None))]
+pub fn solve<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    schemes: &str,
+    threads: Option<i64>,
+    progress: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(String, Vec<Bound<'py, PyDict>>, Vec<String>)> {
+    let schemes = schemes_of(py, schemes)?;
+    let threads = threads_of(py, threads)?;
+    let sc = scenario.inner.clone();
+    let sys = sc.system().map_err(|e| to_py(py, e))?;
+    let settings = (&sc.solver).try_into().map_err(|e| to_py(py, e))?;
+    let notes = budget_notes(&sys, &schemes);
+    let r = sc.geometry.eve_uncertainty_m;
+    let sols = run(py, threads, progress, move |ctl: &Ctl| {
+        ctl.set_total(schemes.len() as u64);
+        let sols = solve_all(&sys, &schemes, settings, r);
+        for s in &sols {
+            ensure_finite_solution(s)?;
+        }
+        ctl.advance(sols.len() as u64);
+        let v = json!({
+            "duration_s": sys.duration(),
+            "slots": sys.slots(),
+            "eve_uncertainty_m": r,
+            "schemes": sols.iter().map(|s| solution_json(s, r, true)).collect::<Vec<_>>(),
+        });
+        Ok((v.to_string(), sols))
+    })?;
+    let arrays = sols
+        .1
+        .iter()
+        .map(|s| schedule_arrays(py, &s.schedule))
+        .collect::<PyResult<Vec<_>>>()?;
+    Ok((sols.0, arrays, notes))
+}
+
+/// The simulator configuration of a `simulate`/`validate` call, checked.
+struct McArgs {
+    sc: Scenario,
+    cfg: SimConfig,
+    schemes: Vec<Scheme>,
+    given: Option<GivenSchedules>,
+    threads: Option<usize>,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn mc_args(
+    py: Python<'_>,
+    scenario: &PyScenario,
+    trials: f64,
+    schemes: &str,
+    schedules: Option<Vec<GivenSchedule>>,
+    eve: &str,
+    modulation: &str,
+    batches: Option<i64>,
+    threads: Option<i64>,
+) -> PyResult<McArgs> {
+    let sc = scenario.inner.clone();
+    let schemes = schemes_of(py, schemes)?;
+    let threads = threads_of(py, threads)?;
+    let batches = match batches {
+        None => DEFAULT_BATCHES,
+        Some(b) => u32::try_from(b).map_err(|_| {
+            invalid(
+                py,
+                "batches",
+                &format!("{b} is out of range; allowed: an integer >= 2"),
+            )
+        })?,
+    };
+    let mut cfg = SimConfig {
+        trials: trials_of(py, trials)?,
+        batches,
+        threads,
+        ..SimConfig::from_scenario(&sc)
+    };
+    cfg.eve = match eve {
+        "baseline" => EveMode::Baseline,
+        "joint" => EveMode::Joint,
+        "both" => EveMode::Both,
+        _ => {
+            return Err(invalid(
+                py,
+                "eve",
+                &format!("{eve:?}; allowed: baseline, joint, both"),
+            ));
+        }
+    };
+    cfg.modulation = match modulation {
+        "gaussian" => Modulation::Gaussian,
+        "qpsk" => Modulation::Qpsk,
+        "16qam" => Modulation::Qam16,
+        _ => {
+            return Err(invalid(
+                py,
+                "modulation",
+                &format!("{modulation:?}; allowed: gaussian, qpsk, 16qam"),
+            ));
+        }
+    };
+    cfg.check().map_err(|e| to_py(py, e))?;
+    let given = match schedules {
+        None => None,
+        Some(list) => {
+            let mut out = Vec::new();
+            for (name, x, y, pa, pb, alpha) in list {
+                let scheme: Scheme = name.parse().map_err(|e| match e {
+                    uavsec::Error::Input { message, .. } => invalid(py, "schedules", &message),
+                    e => to_py(py, e),
+                })?;
+                let s = Schedule::new(x, y, pa, pb, alpha).map_err(|e| match e {
+                    uavsec::Error::Input { field, message } => {
+                        invalid(py, &format!("schedules ({name}.{field})"), &message)
+                    }
+                    e => to_py(py, e),
+                })?;
+                out.push((scheme, s));
+            }
+            Some(GivenSchedules {
+                field: "schedules".into(),
+                origin: "the schedules given".into(),
+                schedules: out,
+            })
+        }
+    };
+    Ok(McArgs {
+        sc,
+        cfg,
+        schemes,
+        given,
+        threads,
+    })
+}
+
+/// The designs of a call: solved now, or the given schedules checked.
+fn designs_of(a: &McArgs) -> uavsec::Result<Vec<Design>> {
+    match &a.given {
+        None => solve_designs(&a.sc, &a.schemes),
+        Some(g) => designs_from_schedules(&a.sc, &a.schemes, g),
+    }
+}
+
+/// Simulate as `uavsec simulate --json --per-slot` does: returns (the CLI's
+/// JSON text, the budget notes).
+#[pyfunction]
+#[pyo3(signature = (scenario, trials, schemes, schedules=None, eve="both", modulation="gaussian", batches=None, threads=None, progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn simulate<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    trials: f64,
+    schemes: &str,
+    schedules: Option<Vec<GivenSchedule>>,
+    eve: &str,
+    modulation: &str,
+    batches: Option<i64>,
+    threads: Option<i64>,
+    progress: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(String, Vec<String>)> {
+    let a = mc_args(
+        py, scenario, trials, schemes, schedules, eve, modulation, batches, threads,
+    )?;
+    let sys = a.sc.system().map_err(|e| to_py(py, e))?;
+    let notes = match a.given {
+        None => budget_notes(&sys, &a.schemes),
+        Some(_) => Vec::new(),
+    };
+    let threads = a.threads;
+    let text = run(py, threads, progress, move |ctl: &Ctl| {
+        let designs = designs_of(&a)?;
+        let cfg = &a.cfg;
+        ctl.set_total(cfg.trials * sys.slots() as u64 * designs.len() as u64);
+        let inc = |n: u64| ctl.advance(n);
+        let reports = uavsec::study::simulate_designs(&sys, &designs, cfg, Some(&inc))?;
+        ensure_finite_value("simulate results", &reports)?;
+        let done = SimulateRun {
+            sys: &sys,
+            cfg,
+            designs: &designs,
+            reports: &reports,
+        };
+        Ok(simulate_json(&done, true).to_string())
+    })?;
+    Ok((text, notes))
+}
+
+/// Validate as `uavsec validate --json` does: returns (the CLI's JSON text,
+/// the per-slot Monte Carlo of every scheme as JSON text, the budget notes).
+#[pyfunction]
+#[pyo3(signature = (scenario, trials, schemes, schedules=None, eve="both", modulation="gaussian", batches=None, threads=None, progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn validate<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    trials: f64,
+    schemes: &str,
+    schedules: Option<Vec<GivenSchedule>>,
+    eve: &str,
+    modulation: &str,
+    batches: Option<i64>,
+    threads: Option<i64>,
+    progress: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(String, String, Vec<String>)> {
+    let a = mc_args(
+        py, scenario, trials, schemes, schedules, eve, modulation, batches, threads,
+    )?;
+    let sys = a.sc.system().map_err(|e| to_py(py, e))?;
+    // Checked before any solve, as the CLI does.
+    let cfg = validation_config(&a.cfg).map_err(|e| to_py(py, e))?;
+    let notes = match a.given {
+        None => budget_notes(&sys, &a.schemes),
+        Some(_) => Vec::new(),
+    };
+    let threads = a.threads;
+    let out = run(py, threads, progress, move |ctl: &Ctl| {
+        let designs = designs_of(&a)?;
+        ctl.set_total(cfg.trials * sys.slots() as u64 * designs.len() as u64);
+        let inc = |n: u64| ctl.advance(n);
+        let study = validate_designs(&sys, &designs, &cfg, Some(&inc))?;
+        let verdicts: Vec<_> = study.results.iter().map(|(_, v)| v).collect();
+        ensure_finite_value("validate results", &verdicts)?;
+        let per_slot: Vec<_> = study
+            .results
+            .iter()
+            .zip(&study.reports)
+            .map(|((s, _), r)| json!({"name": s.name(), "per_slot": r.per_slot}))
+            .collect();
+        Ok((
+            validate_json(&study).to_string(),
+            serde_json::Value::from(per_slot).to_string(),
+        ))
+    })?;
+    Ok((out.0, out.1, notes))
+}
+
+/// Run a sweep as `uavsec sweep [--axis FIELD=v1,v2,..]... --scheme S
+/// [--trials K] --output PATH` does, writing PATH (created exclusively).
+/// `axes` are (dotted field, comma list of values) in grid order.
+#[pyfunction]
+#[pyo3(signature = (scenario, axes, schemes, output, trials=None, threads=None, progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn sweep<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    axes: Vec<(String, String)>,
+    schemes: &str,
+    output: PathBuf,
+    trials: Option<f64>,
+    threads: Option<i64>,
+    progress: Option<&Bound<'py, PyAny>>,
+) -> PyResult<()> {
+    use uavsec::io::sweep_file::write_point;
+    use uavsec::io::sweep_output::{create_sweep_output, sweep_header};
+    use uavsec::study::SweepPlan;
+    use uavsec::sweep::{Axis, Grid, parse_axis};
+    let base = scenario.inner.clone();
+    let schemes = schemes_of(py, schemes)?;
+    let threads = threads_of(py, threads)?;
+    let mut grid_axes = Vec::new();
+    for (field, text) in &axes {
+        let values = parse_axis(field, text).map_err(|e| to_py(py, e))?;
+        grid_axes.push(Axis {
+            field: field.clone(),
+            flag: "--axis".into(),
+            values,
+        });
+    }
+    if grid_axes.is_empty() {
+        return Err(invalid(
+            py,
+            "axes",
+            "is empty; allowed: at least one {field: values} (e.g. {\"power.p_ave_dbm\": [0, 5]})",
+        ));
+    }
+    let mc = match trials {
+        None => None,
+        Some(t) => Some(SimConfig {
+            trials: trials_of(py, t)?,
+            threads,
+            ..SimConfig::from_scenario(&base)
+        }),
+    };
+    let grid = Grid {
+        axes: grid_axes,
+        schemes,
+    };
+    let plan = SweepPlan::new(base, grid, mc, (0, 1)).map_err(|e| to_py(py, e))?;
+    // The output's checks (exclusive creation) before any work.
+    let f = create_sweep_output(&output, false, &plan).map_err(|e| to_py(py, e))?;
+    run(py, threads, progress, move |ctl: &Ctl| {
+        let h = sweep_header(&plan);
+        let pending = plan.shard_points();
+        ctl.set_total(pending.len() as u64);
+        let res = plan.run(&pending, |r| {
+            if ctl.stopped() {
+                return Err(uavsec::Error::internal("stopped"));
+            }
+            write_point(&f, &h, &r)?;
+            ctl.count(1);
+            Ok(())
+        });
+        // A stop is reported as one (KeyboardInterrupt), not as its error.
+        ctl.check();
+        res?;
+        f.close()
+            .map_err(|e| uavsec::Error::internal(format!("HDF5 close: {e}")))
+    })
+}
+
+/// Unit and meaning of every Monte-Carlo column by its CLI name: the per-slot
+/// columns and the per-scheme summaries (`uavsec::sim::metrics`).
+#[pyfunction]
+pub fn metric_units() -> BTreeMap<&'static str, (&'static str, &'static str)> {
+    let mut m = BTreeMap::new();
+    for s in SLOT_METRICS {
+        m.insert(s.name, (s.unit, s.meaning));
+    }
+    for r in REPORT_METRICS {
+        m.insert(r.name, (r.unit, r.meaning));
+    }
+    m
+}
+
+/// The names of every scheme (the paper's five first; `all` means those five).
+#[pyfunction]
+pub fn scheme_names() -> (Vec<&'static str>, Vec<&'static str>) {
+    (
+        Scheme::ALL.iter().map(|s| s.name()).collect(),
+        Scheme::REGISTERED.iter().map(|s| s.name()).collect(),
+    )
+}
+
+/// A Rust panic inside a long call (for the tests: it must arrive as a Python exception).
+#[pyfunction]
+pub fn panic_for_test(py: Python<'_>) -> PyResult<()> {
+    run(py, Some(1), None, |_: &Ctl| -> uavsec::Result<()> {
+        panic!("panic_for_test")
+    })
+}
