@@ -99,7 +99,7 @@ class _Bar:
         if self.bar is None and total > 0:
             from tqdm.auto import tqdm
 
-            self.bar = tqdm(total=total, unit=self.unit, desc=self.desc, unit_scale=True)
+            self.bar = tqdm(total=total, unit=self.unit, desc=self.desc, unit_scale=self.unit == "sym")
         if self.bar is not None and done > self.bar.n:
             self.bar.update(done - self.bar.n)
 

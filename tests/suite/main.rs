@@ -52,3 +52,4 @@ mod sweep_cli;
 mod sweep_inputs;
 mod sweep_relaxed;
 mod validated_types;
+mod with_values;
