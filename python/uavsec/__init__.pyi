@@ -15,6 +15,7 @@ from ._uavsec import __version__ as __version__
 PAPER_SCHEMES: Tuple[str, ...]
 SCHEMES: Tuple[str, ...]
 TIMING_KEYS: Tuple[str, ...]
+ALL_SLOTS_SUFFIX: str
 
 Schemes = Union[str, Sequence[str]]
 Progress = Union[None, bool, Callable[[int, int], Any]]
