@@ -278,7 +278,8 @@ fn own_pool(cfg: &SimConfig) -> Result<Option<rayon::ThreadPool>> {
 
 /// Simulate every slot of `sched` (designed for `sys`; simulated in
 /// `cfg.impairments.simulated_system(sys)`). `progress`, if given, is called from the
-/// workers with the number of symbols each finished work item added (an increment).
+/// workers with the number of symbols each finished work item added (an increment;
+/// 0 as an item starts, a point where the caller may stop the run by unwinding).
 pub fn simulate_schedule(
     sys: &System,
     sched: &Schedule,
