@@ -10,13 +10,11 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde_json::json;
 use std::collections::BTreeMap;
-use std::path::PathBuf;
 use uavsec::cli::{SimulateRun, simulate_json, validate_json};
 use uavsec::io::finite::ensure_finite_value;
 use uavsec::io::results::solution_json;
 use uavsec::model::Schedule;
 use uavsec::scenario::Scenario;
-use uavsec::sim::metrics::{REPORT_METRICS, SLOT_METRICS};
 use uavsec::sim::runner::{DEFAULT_BATCHES, MAX_THREADS, MAX_TRIALS};
 use uavsec::sim::{EveMode, Modulation, SimConfig};
 use uavsec::solver::{Scheme, Solution, parse_schemes};
@@ -29,7 +27,7 @@ use uavsec::study::{
 type GivenSchedule = (String, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
 
 /// The schemes of the comma list `text` (or `all`), each at most once.
-fn schemes_of(py: Python<'_>, text: &str) -> PyResult<Vec<Scheme>> {
+pub(crate) fn schemes_of(py: Python<'_>, text: &str) -> PyResult<Vec<Scheme>> {
     let schemes = parse_schemes(text).map_err(|e| match e {
         uavsec::Error::Input { message, .. } => invalid(py, "schemes", &message),
         e => to_py(py, e),
@@ -47,7 +45,7 @@ fn schemes_of(py: Python<'_>, text: &str) -> PyResult<Vec<Scheme>> {
 }
 
 /// `threads` checked as `--threads` is: None (one per core) or 1..=MAX_THREADS.
-fn threads_of(py: Python<'_>, threads: Option<i64>) -> PyResult<Option<usize>> {
+pub(crate) fn threads_of(py: Python<'_>, threads: Option<i64>) -> PyResult<Option<usize>> {
     match threads {
         None => Ok(None),
         Some(n) if n >= 1 && n <= MAX_THREADS as i64 => Ok(Some(n as usize)),
@@ -60,7 +58,7 @@ fn threads_of(py: Python<'_>, threads: Option<i64>) -> PyResult<Option<usize>> {
 }
 
 /// `trials` (symbols per slot) checked as `--trials` is: an integer in 1..=1e12.
-fn trials_of(py: Python<'_>, trials: f64) -> PyResult<u64> {
+pub(crate) fn trials_of(py: Python<'_>, trials: f64) -> PyResult<u64> {
     if trials.is_finite() && trials.fract() == 0.0 && trials >= 1.0 && trials <= MAX_TRIALS as f64 {
         Ok(trials as u64)
     } else {
@@ -338,109 +336,4 @@ pub fn validate<'py>(
         ))
     })?;
     Ok((out.0, out.1, notes))
-}
-
-/// Run a sweep as `uavsec sweep [--axis FIELD=v1,v2,..]... --scheme S
-/// [--trials K] --output PATH` does, writing PATH (created exclusively).
-/// `axes` are (dotted field, comma list of values) in grid order.
-#[pyfunction]
-#[pyo3(signature = (scenario, axes, schemes, output, trials=None, threads=None, progress=None))]
-#[allow(clippy::too_many_arguments)]
-pub fn sweep<'py>(
-    py: Python<'py>,
-    scenario: &PyScenario,
-    axes: Vec<(String, String)>,
-    schemes: &str,
-    output: PathBuf,
-    trials: Option<f64>,
-    threads: Option<i64>,
-    progress: Option<&Bound<'py, PyAny>>,
-) -> PyResult<()> {
-    use uavsec::io::sweep_file::write_point;
-    use uavsec::io::sweep_output::{create_sweep_output, sweep_header};
-    use uavsec::study::SweepPlan;
-    use uavsec::sweep::{Axis, Grid, parse_axis};
-    let base = scenario.inner.clone();
-    let schemes = schemes_of(py, schemes)?;
-    let threads = threads_of(py, threads)?;
-    let mut grid_axes = Vec::new();
-    for (field, text) in &axes {
-        let values = parse_axis(field, text).map_err(|e| to_py(py, e))?;
-        grid_axes.push(Axis {
-            field: field.clone(),
-            flag: "--axis".into(),
-            values,
-        });
-    }
-    if grid_axes.is_empty() {
-        return Err(invalid(
-            py,
-            "axes",
-            "is empty; allowed: at least one {field: values} (e.g. {\"power.p_ave_dbm\": [0, 5]})",
-        ));
-    }
-    let mc = match trials {
-        None => None,
-        Some(t) => Some(SimConfig {
-            trials: trials_of(py, t)?,
-            threads,
-            ..SimConfig::from_scenario(&base)
-        }),
-    };
-    let grid = Grid {
-        axes: grid_axes,
-        schemes,
-    };
-    let plan = SweepPlan::new(base, grid, mc, (0, 1)).map_err(|e| to_py(py, e))?;
-    // The output's checks (exclusive creation) before any work.
-    let f = create_sweep_output(&output, false, &plan).map_err(|e| to_py(py, e))?;
-    run(py, threads, progress, move |ctl: &Ctl| {
-        let h = sweep_header(&plan);
-        let pending = plan.shard_points();
-        ctl.set_total(pending.len() as u64);
-        let res = plan.run(&pending, |r| {
-            if ctl.stopped() {
-                return Err(uavsec::Error::internal("stopped"));
-            }
-            write_point(&f, &h, &r)?;
-            ctl.count(1);
-            Ok(())
-        });
-        // A stop is reported as one (KeyboardInterrupt), not as its error.
-        ctl.check();
-        res?;
-        f.close()
-            .map_err(|e| uavsec::Error::internal(format!("HDF5 close: {e}")))
-    })
-}
-
-/// Unit and meaning of every Monte-Carlo column by its CLI name: the per-slot
-/// columns and the per-scheme summaries (`uavsec::sim::metrics`).
-#[pyfunction]
-pub fn metric_units() -> BTreeMap<&'static str, (&'static str, &'static str)> {
-    let mut m = BTreeMap::new();
-    for s in SLOT_METRICS {
-        m.insert(s.name, (s.unit, s.meaning));
-    }
-    for r in REPORT_METRICS {
-        m.insert(r.name, (r.unit, r.meaning));
-    }
-    m
-}
-
-/// The names of every scheme (the paper's five first; `all` means those five).
-#[pyfunction]
-pub fn scheme_names() -> (Vec<&'static str>, Vec<&'static str>) {
-    (
-        Scheme::ALL.iter().map(|s| s.name()).collect(),
-        Scheme::REGISTERED.iter().map(|s| s.name()).collect(),
-    )
-}
-
-/// A Rust panic inside a long call (for the tests: it must arrive as a Python exception).
-#[pyfunction]
-pub fn panic_for_test(py: Python<'_>) -> PyResult<()> {
-    run(py, Some(1), None, |_: &Ctl| -> uavsec::Result<()> {
-        panic!("panic_for_test")
-    })
 }

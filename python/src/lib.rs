@@ -8,6 +8,7 @@ mod calls;
 mod errors;
 mod run;
 mod scenario;
+mod sweep;
 
 use pyo3::prelude::*;
 
@@ -22,9 +23,9 @@ fn _uavsec(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(calls::solve, m)?)?;
     m.add_function(wrap_pyfunction!(calls::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(calls::validate, m)?)?;
-    m.add_function(wrap_pyfunction!(calls::sweep, m)?)?;
-    m.add_function(wrap_pyfunction!(calls::metric_units, m)?)?;
-    m.add_function(wrap_pyfunction!(calls::scheme_names, m)?)?;
-    m.add_function(wrap_pyfunction!(calls::panic_for_test, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::metric_units, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::scheme_names, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::panic_for_test, m)?)?;
     Ok(())
 }
