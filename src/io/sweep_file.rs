@@ -17,7 +17,7 @@ use hdf5::{Dataset, File, Group, H5Type};
 
 mod values;
 mod writer;
-pub(crate) use writer::SweepWriter;
+pub use writer::SweepWriter;
 
 /// Version of this layout (root attribute `sweep_layout_version` and `/sweep` attribute).
 pub(crate) const LAYOUT_VERSION: u64 = 3;
@@ -241,7 +241,7 @@ pub(crate) fn identity_digest(g: &Group) -> Result<u64> {
 }
 
 /// The sweep's identity and shard, written as `/sweep` attributes.
-pub(crate) struct SweepHeader<'a> {
+pub struct SweepHeader<'a> {
     pub grid: &'a Grid,
     pub slots: usize,
     /// Entries of each convergence history (max_iterations + 1).

@@ -11,7 +11,7 @@ use crate::study::SweepPlan;
 use std::path::Path;
 
 /// The file header of `p`.
-pub(crate) fn sweep_header(p: &SweepPlan) -> SweepHeader<'_> {
+pub fn sweep_header(p: &SweepPlan) -> SweepHeader<'_> {
     SweepHeader {
         grid: &p.grid,
         slots: p.base.mobility.slots as usize,
@@ -26,7 +26,7 @@ pub(crate) fn sweep_header(p: &SweepPlan) -> SweepHeader<'_> {
 
 /// A sweep's open output file, and with `--force` the lock on the file it
 /// replaced, held for the whole run.
-pub(crate) struct SweepTarget {
+pub struct SweepTarget {
     pub file: hdf5::File,
     pub replaced: Option<std::fs::File>,
 }
@@ -94,7 +94,7 @@ fn create_new(path: &Path, p: &SweepPlan) -> Result<hdf5::File> {
 /// Create the output exclusively; with `force` an existing regular file is
 /// replaced, after taking its lock (exit 2 if another run holds it), by a new
 /// file written next to it and renamed over it.
-pub(crate) fn create_sweep_output(path: &Path, force: bool, p: &SweepPlan) -> Result<SweepTarget> {
+pub fn create_sweep_output(path: &Path, force: bool, p: &SweepPlan) -> Result<SweepTarget> {
     check_output_path(path, force)?;
     if !(force && path.is_file()) {
         return Ok(SweepTarget {

@@ -121,7 +121,7 @@ impl SimConfig {
     }
 
     /// Check the settings (exit 2 naming the field) before any simulation.
-    pub(crate) fn check(&self) -> Result<()> {
+    pub fn check(&self) -> Result<()> {
         if self.batches < 2 {
             return Err(Error::input(
                 "--batches",
@@ -301,7 +301,8 @@ fn own_pool(cfg: &SimConfig) -> Result<Option<rayon::ThreadPool>> {
 
 /// Simulate every slot of `sched` (designed for `sys`; simulated in
 /// `cfg.impairments.simulated_system(sys)`). `progress`, if given, is called from the
-/// workers with the number of symbols each finished work item added (an increment).
+/// workers with the number of symbols each finished work item added (an increment;
+/// 0 as an item starts, a point where the caller may stop the run by unwinding).
 pub fn simulate_schedule(
     sys: &System,
     sched: &Schedule,

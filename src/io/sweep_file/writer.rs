@@ -40,7 +40,7 @@ fn put<T: H5Type>(
 /// run (a dataset closed with unwritten data would lose the write error), and
 /// a point counts as done only once durably written (docs/hdf5-layout.md,
 /// "Streaming"): its arrays, flush, fsync, then its `done` flag, flush.
-pub(crate) struct SweepWriter<'a> {
+pub struct SweepWriter<'a> {
     file: File,
     /// The same file for fsync.
     sync: std::fs::File,
@@ -52,7 +52,7 @@ pub(crate) struct SweepWriter<'a> {
 
 impl<'a> SweepWriter<'a> {
     /// The writer of the open sweep file `file` at `path`.
-    pub(crate) fn new(file: File, path: &std::path::Path, h: &'a SweepHeader<'a>) -> Result<Self> {
+    pub fn new(file: File, path: &std::path::Path, h: &'a SweepHeader<'a>) -> Result<Self> {
         let g = file.group("sweep").map_err(h5err("sweep"))?;
         let mut arrays = Vec::new();
         for var in vars(h.trials > 0).filter(|v| v.name != "done") {
@@ -81,7 +81,7 @@ impl<'a> SweepWriter<'a> {
     }
 
     /// Write one finished point durably, then its `done` flag.
-    pub(crate) fn write_point(&mut self, r: &PointResult) -> Result<()> {
+    pub fn write_point(&mut self, r: &PointResult) -> Result<()> {
         let (grid, slots) = (self.h.grid, self.h.slots);
         let idx = grid.multi_index(r.index);
         let ns = grid.schemes.len();
@@ -125,7 +125,7 @@ impl<'a> SweepWriter<'a> {
     }
 
     /// The end of the run: the last flags durable, the file closed.
-    pub(crate) fn finish(self) -> Result<()> {
+    pub fn finish(self) -> Result<()> {
         self.make_durable()?;
         let SweepWriter {
             file, arrays, done, ..
