@@ -78,6 +78,44 @@ pub struct FixedOverrides {
         allow_negative_numbers = true
     )]
     pub eve_uncertainty_m: Option<f64>,
+    /// Short packets of N channel uses (1..=1e9; 1e3 notation accepted):
+    /// finite-blocklength metrics beside the ASR; overrides fbl.blocklength.
+    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = blocklength)]
+    pub blocklength: Option<u64>,
+    /// Bob's block-error target eps in (0, 0.5); overrides fbl.epsilon.
+    #[arg(
+        long = "fbl-epsilon",
+        value_name = "EPS",
+        allow_negative_numbers = true
+    )]
+    pub fbl_epsilon: Option<f64>,
+    /// Eve's leakage target delta in (0, 0.5); overrides fbl.delta.
+    #[arg(
+        long = "fbl-delta",
+        value_name = "DELTA",
+        allow_negative_numbers = true
+    )]
+    pub fbl_delta: Option<f64>,
+}
+
+/// clap value parser of `--blocklength`: a non-negative integer, also written
+/// as 1e3 (the range 1..=1e9 is the scenario's check, which names the field).
+pub fn blocklength(text: &str) -> std::result::Result<u64, String> {
+    let t = text.trim().replace('_', "");
+    let bad = || {
+        format!(
+            "{text:?} is not an integer (fbl.blocklength); allowed: an integer in 1..=1e9 (e.g. 200, 1e4)"
+        )
+    };
+    if let Ok(v) = t.parse::<u64>() {
+        return Ok(v);
+    }
+    match t.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 && v.fract() == 0.0 && !t.starts_with('+') => {
+            Ok(v.min(u64::MAX as f64) as u64)
+        }
+        _ => Err(bad()),
+    }
 }
 
 impl FixedOverrides {
@@ -88,6 +126,9 @@ impl FixedOverrides {
             eta: self.eta,
             seed: self.seed,
             eve_uncertainty_m: self.eve_uncertainty_m,
+            blocklength: self.blocklength,
+            fbl_epsilon: self.fbl_epsilon,
+            fbl_delta: self.fbl_delta,
             ..Overrides::default()
         }
     }

@@ -4,10 +4,13 @@ use super::args::SolveArgs;
 use super::{emit, print_json};
 use crate::error::Result;
 use crate::io::Provenance;
+use crate::io::fbl_output::{put_summary_json, slots_json, targets_json, write_design_under};
 use crate::io::finite::ensure_finite_value;
 use crate::io::hdf5_file::{check_output_path, write_atomic, write_provenance};
 use crate::io::results::{evaluated_asr, solution_json, write_solutions};
 use crate::model::System;
+use crate::model::fbl::FblTargets;
+use crate::model::fbl_schedule::{FblSlot, FblSummary, design_slots, summarise};
 use crate::scenario::Scenario;
 use crate::solver::Solution;
 use crate::study::{budget_notes, solve_all};
@@ -32,15 +35,77 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
     }
     // Results go to stdout first: a run that loses the race for --output
     // (exit 2) has still reported them.
-    print_results(a, &scenario, &sys, &sols)?;
+    let fbl = scenario
+        .fbl
+        .targets()
+        .map(|t| (t, design_fbl(&sys, &sols, r, &t)));
+    print_results(a, &scenario, &sys, &sols, fbl.as_ref())?;
     if let Some(path) = &a.output.output {
         let prov = Provenance::now(&scenario, 0, rayon::current_num_threads());
         write_atomic(path, a.output.force, |f| {
             write_provenance(f, &prov, "solve")?;
-            write_solutions(f, &sys, &sols, r).map(|_| ())
+            let root = write_solutions(f, &sys, &sols, r)?;
+            if let Some((t, per)) = &fbl {
+                for (sol, (slots, summary)) in sols.iter().zip(per) {
+                    write_design_under(&root, sol.scheme.name(), t, slots, summary)?;
+                }
+            }
+            Ok(())
         })?;
     }
     Ok(0)
+}
+
+/// Each solution's short-packet design world: per-slot values and summary
+/// (rates from the SINRs against the Eve model it was designed for).
+pub(crate) fn design_fbl(
+    sys: &System,
+    sols: &[Solution],
+    r: f64,
+    t: &FblTargets,
+) -> Vec<(Vec<FblSlot>, FblSummary)> {
+    sols.iter()
+        .map(|s| {
+            let slots = design_slots(
+                &s.schedule,
+                &s.scheme.system(sys),
+                &*s.scheme.eve_model(r),
+                t,
+            );
+            let summary = summarise(&slots);
+            (slots, summary)
+        })
+        .collect()
+}
+
+/// The short-packet block of the `solve` table (design world).
+pub(crate) fn fbl_table(out: &mut String, t: &FblTargets, rows: &[(&str, f64, &FblSummary)]) {
+    writeln!(
+        out,
+        "\nshort packets: n = {}, eps = {}, delta = {} (design world: LoS, the designed Eve)",
+        t.blocklength, t.epsilon, t.delta
+    )
+    .ok();
+    writeln!(
+        out,
+        "{:<8} {:>10} {:>10} {:>10} {:>10} {:>8}",
+        "scheme", "ASR", "AST", "AIL", "BLER Bob", "silent"
+    )
+    .ok();
+    let opt = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3e}"));
+    for (name, asr, s) in rows {
+        writeln!(
+            out,
+            "{:<8} {:>10.6} {:>10.6} {:>10} {:>10} {:>8}",
+            name,
+            asr,
+            s.ast,
+            opt(s.ail),
+            opt(s.bler_bob),
+            format!("{}/{}", s.silent_slots, s.slots)
+        )
+        .ok();
+    }
 }
 
 /// The last guard before output: every number of the solution is finite.
@@ -64,15 +129,29 @@ fn print_results(
     scenario: &Scenario,
     sys: &System,
     sols: &[Solution],
+    fbl: Option<&(FblTargets, Vec<(Vec<FblSlot>, FblSummary)>)>,
 ) -> Result<()> {
     let r = scenario.geometry.eve_uncertainty_m;
     if a.json {
-        let v = json!({
+        let mut schemes: Vec<_> = sols
+            .iter()
+            .map(|s| solution_json(s, r, a.per_slot))
+            .collect();
+        let mut v = json!({
             "duration_s": sys.duration,
             "slots": sys.slots,
             "eve_uncertainty_m": r,
-            "schemes": sols.iter().map(|s| solution_json(s, r, a.per_slot)).collect::<Vec<_>>(),
         });
+        if let Some((t, per)) = fbl {
+            v["fbl"] = targets_json(t);
+            for (j, (slots, summary)) in schemes.iter_mut().zip(per) {
+                put_summary_json(j, "", summary);
+                if a.per_slot {
+                    j["fbl_per_slot"] = slots_json(slots);
+                }
+            }
+        }
+        v["schemes"] = json!(schemes);
         return print_json(&v);
     }
     let mut out = String::new();
@@ -116,6 +195,14 @@ fn print_results(
                 s.scheme, s.stats.trajectory_failures, s.stats.power_failures
             );
         }
+    }
+    if let Some((t, per)) = fbl {
+        let rows: Vec<_> = sols
+            .iter()
+            .zip(per)
+            .map(|(s, (_, summary))| (s.scheme.name(), s.asr, summary))
+            .collect();
+        fbl_table(&mut out, t, &rows);
     }
     if a.per_slot {
         write_per_slot(&mut out, sys, sols);

@@ -60,6 +60,9 @@ pub struct Overrides {
     pub eta: Option<f64>,
     pub seed: Option<u64>,
     pub eve_uncertainty_m: Option<f64>,
+    pub blocklength: Option<u64>,
+    pub fbl_epsilon: Option<f64>,
+    pub fbl_delta: Option<f64>,
 }
 
 impl Overrides {
@@ -93,6 +96,18 @@ impl Overrides {
         if let Some(v) = self.eve_uncertainty_m {
             s.geometry.eve_uncertainty_m = v;
             set.push(("geometry.eve_uncertainty_m", "--eve-uncertainty-m"));
+        }
+        if let Some(v) = self.blocklength {
+            s.fbl.blocklength = Some(v);
+            set.push(("fbl.blocklength", "--blocklength"));
+        }
+        if let Some(v) = self.fbl_epsilon {
+            s.fbl.epsilon = v;
+            set.push(("fbl.epsilon", "--fbl-epsilon"));
+        }
+        if let Some(v) = self.fbl_delta {
+            s.fbl.delta = v;
+            set.push(("fbl.delta", "--fbl-delta"));
         }
         match s.validate() {
             Ok(()) => Ok(s),

@@ -5,6 +5,8 @@ pub mod baseline;
 pub mod eve;
 pub mod eve_region;
 pub mod fbl;
+pub mod fbl_fading;
+pub mod fbl_schedule;
 pub mod impairments;
 pub mod joint_eve_fading;
 pub mod link;

@@ -1,0 +1,388 @@
+//! Short packets in the simulated world (docs/fbl.md sections 6-7): the
+//! design's rates (F3) met by every impairment of the world (Rician fading,
+//! residual AN, estimated cancellation, Eve moved or at the disk's worst
+//! point), and the joint Eve as a second view of Eve. One fading state per
+//! packet (n <= L, or a receiver that does not fade): closed forms by
+//! quadrature; a packet over n / L coherence blocks: a channel-draw Monte
+//! Carlo with its standard error.
+
+use super::analytic::{bob_sinr_analytic, fading_rule, simulated_link};
+use super::normal::standard_normal;
+use super::rng::{fnv1a64, item_rng, splitmix64};
+use crate::error::{Error, Result};
+use crate::model::eve::EveModel;
+use crate::model::fbl::{FblRates, FblTargets, block_error, capacity, dispersion, leakage};
+use crate::model::fbl_fading::{mean_block_error_fading, mean_leakage_fading, mean_leakage_joint};
+use crate::model::fbl_schedule::{FblSlot, FblSummary, design_rates, summarise};
+use crate::model::joint_eve_fading::JointEve;
+use crate::model::link::g2g_mean_gain;
+use crate::model::rician::{RicianRule, sinr_bob_fading, sinr_eve_fading};
+use crate::model::{Schedule, SlotLink, System, distance};
+use crate::scenario::Impairments;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use rayon::prelude::*;
+
+/// Packets per slot of the channel-draw Monte Carlo (fewer when a packet spans
+/// many blocks: at most [`MC_STATES_PER_SLOT`] fading states per slot).
+pub const MC_PACKETS: u64 = 2000;
+/// Fading states drawn per slot at most by the Monte Carlo.
+pub const MC_STATES_PER_SLOT: u64 = 1_000_000;
+/// Fewest packets per slot: n / L may be at most MC_STATES_PER_SLOT / this.
+pub const MC_MIN_PACKETS: u64 = 100;
+
+/// How the simulated world's short-packet values of a run are computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FblMethod {
+    /// One fading state per packet: closed forms by quadrature.
+    Quadrature,
+    /// `blocks` coherence blocks per packet: `packets` channel draws per slot.
+    MonteCarlo { blocks: u64, packets: u64 },
+}
+
+impl FblMethod {
+    /// The method's name in outputs.
+    pub fn label(&self) -> &'static str {
+        match self {
+            FblMethod::Quadrature => "quadrature",
+            FblMethod::MonteCarlo { .. } => "monte-carlo",
+        }
+    }
+}
+
+/// What a short-packet evaluation of the simulated world needs besides the schedule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FblRun {
+    pub targets: FblTargets,
+    /// L: symbols per coherence block (`simulation.coherence_symbols`).
+    pub coherence_symbols: u64,
+    pub seed: u64,
+    /// The scheme's stream (rng.rs); the Monte Carlo draws from a stream derived from it.
+    pub stream: u64,
+    /// Also the joint Eve's leakage.
+    pub joint: bool,
+    /// Multiplier of E|g_be|^2 (SimConfig::g2g_scale).
+    pub g2g_scale: f64,
+}
+
+impl FblRun {
+    /// Whether some reported receiver fades within a packet of n > L symbols
+    /// (Rician air-to-ground links, or the joint Eve's Rayleigh G2G link).
+    fn spans_blocks(&self, imp: &Impairments) -> bool {
+        let n = self.targets.blocklength as u64;
+        n > self.coherence_symbols && (imp.rician_k.is_some() || self.joint)
+    }
+
+    /// The method, checked before any work: with n > L in a fading world, n
+    /// must be a multiple of L, with at most MC_STATES_PER_SLOT / MC_MIN_PACKETS blocks per packet.
+    pub fn method(&self, imp: &Impairments) -> Result<FblMethod> {
+        if !self.spans_blocks(imp) {
+            return Ok(FblMethod::Quadrature);
+        }
+        let (n, l) = (self.targets.blocklength as u64, self.coherence_symbols);
+        let fields = "fbl.blocklength, simulation.coherence_symbols";
+        if n % l != 0 {
+            return Err(Error::input(
+                fields,
+                format!(
+                    "a packet of n = {n} channel uses spans more than one coherence block of L = {l} \
+                     symbols; allowed: n <= L, or n a multiple of L (the packet then sees n / L fading states)"
+                ),
+            ));
+        }
+        let blocks = n / l;
+        let max_blocks = MC_STATES_PER_SLOT / MC_MIN_PACKETS;
+        if blocks > max_blocks {
+            return Err(Error::input(
+                fields,
+                format!(
+                    "n / L = {blocks} coherence blocks per packet; allowed: at most {max_blocks} \
+                     (the channel-draw Monte Carlo draws n / L states per packet)"
+                ),
+            ));
+        }
+        let packets = (MC_STATES_PER_SLOT / blocks).min(MC_PACKETS);
+        Ok(FblMethod::MonteCarlo { blocks, packets })
+    }
+}
+
+/// One slot in the simulated world: Bob's mean error and the two Eves' mean
+/// leakages, with standard errors where a Monte Carlo estimated them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FblWorldSlot {
+    pub slot: FblSlot,
+    pub block_error_stderr: Option<f64>,
+    pub leakage_stderr: Option<f64>,
+    pub leakage_joint: Option<f64>,
+    pub leakage_joint_stderr: Option<f64>,
+}
+
+/// A schedule's short-packet values: the design world's and the simulated world's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FblWorld {
+    pub method: FblMethod,
+    pub targets: FblTargets,
+    /// The design world (the rates' own SINRs: error eps, leakage delta).
+    pub design: FblSummary,
+    pub slots: Vec<FblWorldSlot>,
+    pub summary: FblSummary,
+    /// Standard errors of the summary's AST, AIL and BLER (Monte Carlo only).
+    pub ast_stderr: Option<f64>,
+    pub ail_stderr: Option<f64>,
+    pub bler_bob_stderr: Option<f64>,
+    /// The joint Eve's AIL (mean over the sending slots) and its standard error.
+    pub ail_joint: Option<f64>,
+    pub ail_joint_stderr: Option<f64>,
+}
+
+/// One fading state's SINRs (Bob, paper's Eve, joint Eve).
+fn draw_state(rng: &mut Xoshiro256PlusPlus, w: &SlotWorldRef) -> (f64, f64, f64) {
+    let (rule, rho, joint) = (w.rule, w.rho, w.joint);
+    let mut gain = |fades: bool| {
+        if !fades {
+            return 1.0;
+        }
+        let k = rule.k();
+        let (re, im) = (standard_normal(rng), standard_normal(rng));
+        let (a, b) = (
+            k.sqrt() + re * std::f64::consts::FRAC_1_SQRT_2,
+            im * std::f64::consts::FRAC_1_SQRT_2,
+        );
+        (a * a + b * b) / (k + 1.0)
+    };
+    let fades = !rule.is_los();
+    let (x1, x2, x3) = (gain(fades), gain(fades), gain(fades));
+    let (gb, ge) = if fades {
+        (
+            sinr_bob_fading(&w.link, rho, x1, x2),
+            sinr_eve_fading(&w.link, x1, x3),
+        )
+    } else {
+        (w.bob_los, w.link.sinr_eve())
+    };
+    let gj = if joint {
+        let (re, im) = (standard_normal(rng), standard_normal(rng));
+        let u = w.link.pb * w.mean_g * 0.5 * (re * re + im * im);
+        JointEve::with_fading(&w.link, w.mean_g, x1, x3).sinr(u)
+    } else {
+        0.0
+    };
+    (gb, ge, gj)
+}
+
+/// Mean and standard error of the mean of `v`.
+fn mean_se(sum: f64, sum_sq: f64, k: f64) -> (f64, f64) {
+    let m = sum / k;
+    let var = ((sum_sq - k * m * m) / (k - 1.0)).max(0.0);
+    (m, (var / k).sqrt())
+}
+
+/// The channel-draw Monte Carlo of one slot: `packets` packets of `blocks`
+/// states each, C and V averaged over a packet's states (docs/fbl.md (F8));
+/// (mean, stderr) of Bob's error, Eve's leakage and the joint Eve's leakage.
+pub(crate) fn monte_carlo_slot(
+    rng: &mut Xoshiro256PlusPlus,
+    w: &SlotWorldRef,
+    rates: &FblRates,
+    blocks: u64,
+    packets: u64,
+) -> [(f64, f64); 3] {
+    let n = w.n;
+    let mut acc = [(0.0, 0.0); 3];
+    for _ in 0..packets {
+        let mut cv = [(0.0, 0.0); 3];
+        for _ in 0..blocks {
+            let (gb, ge, gj) = draw_state(rng, w);
+            for (i, g) in [gb, ge, gj].into_iter().enumerate() {
+                cv[i].0 += capacity(g);
+                cv[i].1 += dispersion(g);
+            }
+        }
+        let b = blocks as f64;
+        let v = [
+            block_error(cv[0].0 / b, cv[0].1 / b, rates.codeword, n),
+            leakage(cv[1].0 / b, cv[1].1 / b, rates.redundancy, n),
+            leakage(cv[2].0 / b, cv[2].1 / b, rates.redundancy, n),
+        ];
+        for (a, x) in acc.iter_mut().zip(v) {
+            a.0 += x;
+            a.1 += x * x;
+        }
+    }
+    acc.map(|(s, s2)| mean_se(s, s2, packets as f64))
+}
+
+/// A slot of the simulated world as the formulas and the Monte Carlo see it.
+#[derive(Debug, Clone, Copy)]
+pub struct SlotWorldRef<'a> {
+    pub link: SlotLink,
+    /// Bob's SINR on the LoS channel in this world ((I1), (I6)).
+    pub bob_los: f64,
+    /// E|g_be|^2 at Eve's simulated position.
+    pub mean_g: f64,
+    pub rule: &'a RicianRule,
+    pub rho: f64,
+    pub joint: bool,
+    pub n: f64,
+}
+
+/// The Monte Carlo's generator of slot `slot`: its own stream, derived from the scheme's.
+pub(crate) fn fbl_rng(seed: u64, stream: u64, slot: u64) -> Xoshiro256PlusPlus {
+    item_rng(seed, splitmix64(stream ^ fnv1a64("fbl")), slot, 0)
+}
+
+/// The schedule's short-packet values in the design world (rates from the
+/// designed SINRs against `eve`) and in the simulated world `imp` (docs/fbl.md).
+pub fn simulated_fbl(
+    design: &System,
+    sched: &Schedule,
+    eve: &dyn EveModel,
+    imp: &Impairments,
+    run: &FblRun,
+) -> Result<FblWorld> {
+    let method = run.method(imp)?;
+    let t = run.targets;
+    let rates = design_rates(sched, design, eve, &t);
+    let design_slots = crate::model::fbl_schedule::design_slots(sched, design, eve, &t);
+    let rule =
+        fading_rule(imp).unwrap_or_else(|| RicianRule::new(f64::INFINITY).expect("LoS rule"));
+    let rho = imp.an_residual;
+    let slots: Vec<FblWorldSlot> = (0..sched.len())
+        .into_par_iter()
+        .map(|k| {
+            let link = simulated_link(design, sched, imp, k);
+            let s = imp.simulated_system_at(design, sched.position(k));
+            let mean_g = run.g2g_scale * g2g_mean_gain(s.gamma0, distance(s.bob, s.eve), s.eta);
+            let w = SlotWorldRef {
+                link,
+                bob_los: bob_sinr_analytic(&link, imp, imp.ls_block_symbols as f64),
+                mean_g,
+                rule: &rule,
+                rho,
+                joint: run.joint,
+                n: t.blocklength,
+            };
+            world_slot(&w, &rates[k], method, run, k as u64)
+        })
+        .collect();
+    Ok(summarise_world(method, t, summarise(&design_slots), slots))
+}
+
+/// One slot's simulated-world values by the run's method.
+fn world_slot(
+    w: &SlotWorldRef,
+    r: &FblRates,
+    method: FblMethod,
+    run: &FblRun,
+    k: u64,
+) -> FblWorldSlot {
+    let n = w.n;
+    let fades = !w.rule.is_los();
+    let closed = |joint: bool| {
+        let e = if fades {
+            mean_block_error_fading(w.rule, &w.link, w.rho, r.codeword, n)
+        } else {
+            crate::model::fbl::block_error_at(w.bob_los, r.codeword, n)
+        };
+        let d = if fades {
+            mean_leakage_fading(w.rule, &w.link, r.redundancy, n)
+        } else {
+            crate::model::fbl::leakage_at(w.link.sinr_eve(), r.redundancy, n)
+        };
+        let dj =
+            joint.then(|| mean_leakage_joint(Some(w.rule), &w.link, w.mean_g, r.redundancy, n));
+        (e, d, dj)
+    };
+    match method {
+        FblMethod::Quadrature => {
+            let (e, d, dj) = closed(w.joint);
+            FblWorldSlot {
+                slot: FblSlot {
+                    rates: *r,
+                    block_error: e,
+                    leakage: d,
+                },
+                block_error_stderr: None,
+                leakage_stderr: None,
+                leakage_joint: dj,
+                leakage_joint_stderr: None,
+            }
+        }
+        FblMethod::MonteCarlo { blocks, packets } => {
+            let mut rng = fbl_rng(run.seed, run.stream, k);
+            let [e, d, dj] = monte_carlo_slot(&mut rng, w, r, blocks, packets);
+            // A receiver that does not fade sees one state: its closed form is exact.
+            let (e, d) = if fades {
+                (e, d)
+            } else {
+                let (ce, cd, _) = closed(false);
+                ((ce, 0.0), (cd, 0.0))
+            };
+            FblWorldSlot {
+                slot: FblSlot {
+                    rates: *r,
+                    block_error: e.0,
+                    leakage: d.0,
+                },
+                block_error_stderr: fades.then_some(e.1),
+                leakage_stderr: fades.then_some(d.1),
+                leakage_joint: w.joint.then_some(dj.0),
+                leakage_joint_stderr: w.joint.then_some(dj.1),
+            }
+        }
+    }
+}
+
+/// sqrt(sum se^2) / count over the sending slots (None without any stderr).
+fn pooled_se(
+    slots: &[FblWorldSlot],
+    se: impl Fn(&FblWorldSlot) -> Option<f64>,
+    weight: impl Fn(&FblWorldSlot) -> f64,
+    count: usize,
+) -> Option<f64> {
+    let mut any = false;
+    let mut var = 0.0;
+    for s in slots.iter().filter(|s| s.slot.rates.sends()) {
+        if let Some(x) = se(s) {
+            any = true;
+            var += (weight(s) * x).powi(2);
+        }
+    }
+    (any && count > 0).then(|| var.sqrt() / count as f64)
+}
+
+/// The run's summary and standard errors from its slots.
+fn summarise_world(
+    method: FblMethod,
+    targets: FblTargets,
+    design: FblSummary,
+    slots: Vec<FblWorldSlot>,
+) -> FblWorld {
+    let plain: Vec<FblSlot> = slots.iter().map(|s| s.slot).collect();
+    let summary = summarise(&plain);
+    let sending = slots.iter().filter(|s| s.slot.rates.sends()).count();
+    let joint_vals: Option<Vec<f64>> = slots
+        .iter()
+        .filter(|s| s.slot.rates.sends())
+        .map(|s| s.leakage_joint)
+        .collect();
+    let ail_joint = joint_vals
+        .filter(|v| !v.is_empty())
+        .map(|v| v.iter().sum::<f64>() / v.len() as f64);
+    FblWorld {
+        method,
+        targets,
+        design,
+        ast_stderr: pooled_se(
+            &slots,
+            |s| s.block_error_stderr,
+            |s| 0.5 * s.slot.rates.secrecy,
+            slots.len(),
+        ),
+        ail_stderr: pooled_se(&slots, |s| s.leakage_stderr, |_| 1.0, sending),
+        bler_bob_stderr: pooled_se(&slots, |s| s.block_error_stderr, |_| 1.0, sending),
+        ail_joint,
+        ail_joint_stderr: pooled_se(&slots, |s| s.leakage_joint_stderr, |_| 1.0, sending),
+        summary,
+        slots,
+    }
+}
