@@ -5,15 +5,19 @@ use super::args::{EveArg, ModulationArg, SimulateArgs};
 use super::montecarlo::{designs, sim_config};
 use super::simulate_table::report_table;
 use super::{emit, print_json, progress_bar};
+use crate::error::Error;
 use crate::error::Result;
 use crate::io::Provenance;
+use crate::io::fbl_output::{put_world_json, targets_json, write_design, write_world};
 use crate::io::finite::ensure_finite_value;
 use crate::io::hdf5_file::{check_output_path, group, write_atomic, write_provenance};
 use crate::io::montecarlo_file::{DESIGN_NOTE, write_joint_eve_curve, write_report};
 use crate::io::results::{write_convergence, write_schedule};
 use crate::model::System;
 use crate::scenario::Scenario;
+use crate::sim::fbl::{FblRun, FblWorld, simulated_fbl};
 use crate::sim::metrics::REPORT_METRICS;
+use crate::sim::rng::scheme_stream;
 use crate::sim::{EveMode, Modulation, SimConfig, SimReport};
 use crate::study::{Design, joint_eve_curve, simulate_designs};
 use serde_json::json;
@@ -36,6 +40,7 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         ModulationArg::Qpsk => Modulation::Qpsk,
         ModulationArg::Qam16 => Modulation::Qam16,
     };
+    let fbl = fbl_run(a, &sc, &cfg)?;
     if let Some(path) = &a.output.output {
         check_output_path(path, a.output.force)?;
     }
@@ -46,18 +51,47 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
     let reports = simulate_designs(&sys, &jobs, &cfg, Some(&inc))?;
     bar.finish_and_clear();
     ensure_finite_value("simulate results", &reports)?;
+    let r = sc.geometry.eve_uncertainty_m;
+    let worlds: Option<Vec<FblWorld>> = match &fbl {
+        None => None,
+        Some(run) => Some(
+            jobs.iter()
+                .map(|d| {
+                    let run = FblRun {
+                        stream: scheme_stream(d.scheme.name()),
+                        ..*run
+                    };
+                    let eve = d.scheme.eve_model(r);
+                    let w = simulated_fbl(
+                        &d.scheme.system(&sys),
+                        &d.schedule,
+                        &*eve,
+                        &cfg.impairments,
+                        &run,
+                    )?;
+                    w.ensure_finite(d.scheme.name())?;
+                    Ok(w)
+                })
+                .collect::<Result<_>>()?,
+        ),
+    };
     let done = Done {
         sys: &sys,
         cfg: &cfg,
         designs: &jobs,
         reports: &reports,
+        fbl: worlds.as_deref(),
     };
     // Written after the results are printed: a run that loses the race for
     // --output (exit 2) has still reported them.
     if a.mc.json {
         print_json(&json_report(&done, a.per_slot))?;
     } else {
-        emit(&report_table(&sys, &cfg, &jobs, &reports, a.per_slot))?;
+        let mut out = report_table(&sys, &cfg, &jobs, &reports, a.per_slot);
+        if let Some(w) = &worlds {
+            fbl_table(&mut out, &jobs, w);
+        }
+        emit(&out)?;
     }
     write_output(a, &sc, &done)?;
     Ok(0)
@@ -69,6 +103,80 @@ struct Done<'a> {
     cfg: &'a SimConfig,
     designs: &'a [Design],
     reports: &'a [SimReport],
+    /// The short-packet worlds (with fbl.blocklength), one per design.
+    fbl: Option<&'a [FblWorld]>,
+}
+
+/// The short-packet evaluation's settings (None without fbl.blocklength),
+/// checked before any work: a packet over several fading blocks must span
+/// whole blocks (the error names both fields, and the flag when given).
+fn fbl_run(a: &SimulateArgs, sc: &Scenario, cfg: &SimConfig) -> Result<Option<FblRun>> {
+    let Some(targets) = sc.fbl.targets() else {
+        return Ok(None);
+    };
+    let run = FblRun {
+        targets,
+        coherence_symbols: cfg.coherence_symbols,
+        seed: cfg.seed,
+        stream: 0,
+        joint: cfg.eve.joint(),
+        g2g_scale: cfg.g2g_scale,
+    };
+    match run.method(&cfg.impairments) {
+        Ok(_) => Ok(Some(run)),
+        Err(Error::Input { field, message }) if a.scenario.fixed.blocklength.is_some() => {
+            Err(Error::input(
+                field.replace("fbl.blocklength", "--blocklength (fbl.blocklength)"),
+                message,
+            ))
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// The short-packet block of the `simulate` table: the design world's AST
+/// beside the simulated world's AST, Bob's block error and both Eves' AIL.
+fn fbl_table(out: &mut String, jobs: &[Design], worlds: &[FblWorld]) {
+    use std::fmt::Write;
+    let Some(w0) = worlds.first() else { return };
+    let t = w0.targets;
+    let how = match w0.method {
+        crate::sim::fbl::FblMethod::Quadrature => "closed forms by quadrature".to_string(),
+        crate::sim::fbl::FblMethod::MonteCarlo { blocks, packets } => format!(
+            "channel-draw Monte Carlo, {blocks} blocks per packet, {packets} packets per slot, +- 95% CI"
+        ),
+    };
+    writeln!(
+        out,
+        "\nshort packets: n = {}, eps = {}, delta = {} (simulated world; {how})",
+        t.blocklength, t.epsilon, t.delta
+    )
+    .ok();
+    writeln!(
+        out,
+        "{:<8} {:>12} {:>12} {:>12} {:>12} {:>14} {:>8}",
+        "scheme", "designed AST", "AST", "BLER Bob", "AIL Eve", "AIL joint Eve", "silent"
+    )
+    .ok();
+    let opt = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3e}"));
+    for (j, w) in jobs.iter().zip(worlds) {
+        let s = &w.summary;
+        let ci = w
+            .ast_stderr
+            .map_or(String::new(), |se| format!(" +- {:.5}", 1.96 * se));
+        writeln!(
+            out,
+            "{:<8} {:>12.6} {:>12} {:>12} {:>12} {:>14} {:>8}",
+            j.scheme.name(),
+            w.design.ast,
+            format!("{:.6}{ci}", s.ast),
+            opt(s.bler_bob),
+            opt(s.ail),
+            opt(w.ail_joint),
+            format!("{}/{}", s.silent_slots, s.slots)
+        )
+        .ok();
+    }
 }
 
 /// Write `--output`, if given: provenance, each scheme's schedule, convergence
@@ -89,6 +197,22 @@ fn write_output(a: &SimulateArgs, sc: &Scenario, d: &Done) -> Result<()> {
                 write_convergence(&g, sol)?;
             }
             write_report(&g, r)?;
+        }
+        if let Some(worlds) = d.fbl {
+            for (job, w) in d.designs.iter().zip(worlds) {
+                let g = root
+                    .group(job.scheme.name())
+                    .and_then(|g| g.group("montecarlo").map(|mc| (g, mc)))
+                    .map_err(|e| Error::internal(format!("HDF5 {}: {e}", job.scheme.name())))?;
+                let design: Vec<_> = crate::model::fbl_schedule::design_slots(
+                    &job.schedule,
+                    &job.scheme.system(d.sys),
+                    &*job.scheme.eve_model(sc.geometry.eve_uncertainty_m),
+                    &w.targets,
+                );
+                write_design(&g.0, &w.targets, &design, &w.design)?;
+                write_world(&g.1, w)?;
+            }
         }
         write_joint_eve_curve(f, &joint_eve_curve(d.sys, d.designs, d.reports))
     })
@@ -119,8 +243,14 @@ fn json_report(d: &Done, per_slot: bool) -> serde_json::Value {
             v
         })
         .collect();
+    let mut schemes = schemes;
+    if let Some(worlds) = d.fbl {
+        for (v, w) in schemes.iter_mut().zip(worlds) {
+            put_world_json(v, w, per_slot);
+        }
+    }
     let cfg = d.cfg;
-    json!({
+    let mut out = json!({
         "trials": cfg.trials,
         "seed": cfg.seed,
         "batches": cfg.batches,
@@ -132,5 +262,9 @@ fn json_report(d: &Done, per_slot: bool) -> serde_json::Value {
         "impairments_text": cfg.impairments.describe(),
         "design_note": DESIGN_NOTE,
         "schemes": schemes,
-    })
+    });
+    if let Some(w) = d.fbl.and_then(|w| w.first()) {
+        out["fbl"] = targets_json(&w.targets);
+    }
+    out
 }

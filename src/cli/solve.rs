@@ -56,6 +56,9 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
     Ok(0)
 }
 
+/// A solution's short-packet design world: per-slot values and summary.
+pub(crate) type DesignFbl = (Vec<FblSlot>, FblSummary);
+
 /// Each solution's short-packet design world: per-slot values and summary
 /// (rates from the SINRs against the Eve model it was designed for).
 pub(crate) fn design_fbl(
@@ -63,7 +66,7 @@ pub(crate) fn design_fbl(
     sols: &[Solution],
     r: f64,
     t: &FblTargets,
-) -> Vec<(Vec<FblSlot>, FblSummary)> {
+) -> Vec<DesignFbl> {
     sols.iter()
         .map(|s| {
             let slots = design_slots(
@@ -129,7 +132,7 @@ fn print_results(
     scenario: &Scenario,
     sys: &System,
     sols: &[Solution],
-    fbl: Option<&(FblTargets, Vec<(Vec<FblSlot>, FblSummary)>)>,
+    fbl: Option<&(FblTargets, Vec<DesignFbl>)>,
 ) -> Result<()> {
     let r = scenario.geometry.eve_uncertainty_m;
     if a.json {

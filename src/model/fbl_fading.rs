@@ -14,9 +14,10 @@ use super::rician::{RicianRule, sinr_bob_fading, sinr_eve_fading};
 /// Outer tensor nodes of weight below this are dropped (integrands are in [0, 1]).
 const OUTER_WEIGHT_CUT: f64 = 1e-12;
 /// Gauss-Legendre order of the graded sub-panels of the exponential law.
-const EXP_ORDER: usize = 8;
-/// Halvings of the graded sub-panels towards a step.
-const HALVINGS: usize = 24;
+const EXP_ORDER: usize = 6;
+/// Halvings of the graded sub-panels towards a step (the last sub-panel is
+/// 2^-16 of the distance to the step: below any width 1/sqrt(n) matters at).
+const HALVINGS: usize = 16;
 
 /// The SINR at which C(g) = rate: g* = 2^rate - 1 (the step's centre).
 pub fn step_sinr(rate: f64) -> f64 {
@@ -57,6 +58,24 @@ fn expect_outer(rule: &RicianRule, inner: impl Fn(f64) -> f64) -> f64 {
     {
         sum += wi * inner(xi);
         mass += wi;
+    }
+    sum / mass
+}
+
+/// E over two independent X of the rule of `phi(x1, x3)` by the tensor
+/// nodes whose weight product is >= OUTER_WEIGHT_CUT (renormalised).
+fn expect_pairs(rule: &RicianRule, phi: impl Fn(f64, f64) -> f64) -> f64 {
+    let (x, w) = rule.nodes();
+    let (mut sum, mut mass) = (0.0, 0.0);
+    for (&x1, &w1) in x.iter().zip(w) {
+        for (&x3, &w3) in x
+            .iter()
+            .zip(w)
+            .take_while(|&(_, &w3)| w1 * w3 >= OUTER_WEIGHT_CUT)
+        {
+            sum += w1 * w3 * phi(x1, x3);
+            mass += w1 * w3;
+        }
     }
     sum / mass
 }
@@ -109,14 +128,15 @@ fn joint_step_u(j: &JointEve, g: f64) -> f64 {
     (g * j.d / den - 1.0).max(0.0)
 }
 
-/// E over u ~ Exp(mean `mu`) of phi(u), in p = 1 - e^{-u/mu} (uniform), split
-/// at the step `u_cut` and graded towards it.
+/// E over u ~ Exp(mean `mu`) of phi(u), in q = e^{-u/mu} (uniform on (0, 1]),
+/// split at the step `u_cut` and graded towards it (and towards q = 0, where
+/// u runs off to infinity, when the step is beyond every representable q).
 pub fn expect_exponential_split(mu: f64, u_cut: f64, phi: impl Fn(f64) -> f64) -> f64 {
     if mu <= 0.0 {
         return phi(0.0);
     }
     let (x, w) = gauss_legendre(EXP_ORDER);
-    let u_of = |p: f64| -mu * (-p).ln_1p();
+    let u_of = |q: f64| -mu * q.ln();
     let panel = |lo: f64, hi: f64| -> f64 {
         let half = 0.5 * (hi - lo);
         x.iter()
@@ -134,16 +154,11 @@ pub fn expect_exponential_split(mu: f64, u_cut: f64, phi: impl Fn(f64) -> f64) -
         }
         s + panel(a.min(to), a.max(to))
     };
-    let p_cut = if u_cut.is_finite() {
-        -(-u_cut / mu).exp_m1()
-    } else {
-        1.0
-    };
-    if p_cut <= 0.0 || p_cut >= 1.0 {
-        // No step inside: grade towards p = 1, where u runs off to infinity.
-        return graded(0.0, 1.0);
+    let q_cut = (-u_cut.max(0.0) / mu).exp();
+    if q_cut >= 1.0 || q_cut <= 0.0 {
+        return graded(1.0, 0.0);
     }
-    graded(0.0, p_cut) + graded(1.0, p_cut)
+    graded(1.0, q_cut) + graded(0.0, q_cut)
 }
 
 /// The joint Eve's average information leakage at redundancy rate `r_e`:
@@ -162,9 +177,9 @@ pub fn mean_leakage_joint(
         expect_exponential_split(j.mu, cut, |u| leakage_at(j.sinr(u), r_e, n))
     };
     match rule {
-        Some(r) if !r.is_los() => expect_outer(r, |x1| {
-            expect_outer(r, |x3| over_u(JointEve::with_fading(l, mean_g, x1, x3)))
-        }),
+        Some(r) if !r.is_los() => {
+            expect_pairs(r, |x1, x3| over_u(JointEve::with_fading(l, mean_g, x1, x3)))
+        }
         _ => over_u(JointEve::new(l, mean_g)),
     }
 }

@@ -386,3 +386,44 @@ fn summarise_world(
         slots,
     }
 }
+
+impl FblWorld {
+    /// The last guard before output: every number is finite (else an internal
+    /// error naming the quantity; nothing is printed or written).
+    pub fn ensure_finite(&self, scheme: &str) -> Result<()> {
+        let s = &self.summary;
+        let mut v = vec![
+            ("ast", Some(s.ast)),
+            ("ail", s.ail),
+            ("bler_bob", s.bler_bob),
+        ];
+        v.extend([
+            ("ast_ideal", Some(self.design.ast)),
+            ("ast_stderr", self.ast_stderr),
+            ("ail_joint_eve", self.ail_joint),
+        ]);
+        for (k, sl) in self.slots.iter().enumerate() {
+            for (name, x) in [
+                ("block_error", Some(sl.slot.block_error)),
+                ("leakage", Some(sl.slot.leakage)),
+                ("leakage_joint_eve", sl.leakage_joint),
+                ("rate_secrecy", Some(sl.slot.rates.secrecy)),
+            ] {
+                if x.is_some_and(|x| !x.is_finite()) {
+                    return Err(Error::internal(format!(
+                        "{scheme}: short-packet {name} of slot {k} is not finite"
+                    )));
+                }
+            }
+        }
+        match v
+            .into_iter()
+            .find(|(_, x)| x.is_some_and(|x| !x.is_finite()))
+        {
+            Some((name, x)) => Err(Error::internal(format!(
+                "{scheme}: short-packet {name} = {x:?} is not finite"
+            ))),
+            None => Ok(()),
+        }
+    }
+}
