@@ -3,7 +3,10 @@
 use super::args::AsrArgs;
 use super::{emit, print_json};
 use crate::error::Result;
+use crate::io::fbl_output::{put_summary_json, slots_json, targets_json};
 use crate::io::finite::ensure_finite_value;
+use crate::model::eve::Nominal;
+use crate::model::fbl_schedule::{design_slots, summarise};
 use crate::model::{Schedule, baseline_trajectory};
 use serde_json::json;
 use std::fmt::Write;
@@ -17,10 +20,26 @@ pub fn run(a: &AsrArgs) -> Result<i32> {
     let rates = s.secrecy_rates(&sys);
     let asr = s.asr(&sys);
     ensure_finite_value("ANERA ASR", &(asr, &rates))?;
+    // Short packets (docs/fbl.md): the design world of the ANERA point.
+    let fbl = scenario.fbl.targets().map(|t| {
+        let slots = design_slots(&s, &sys, &Nominal, &t);
+        let summary = summarise(&slots);
+        (t, slots, summary)
+    });
+    if let Some((_, _, m)) = &fbl {
+        ensure_finite_value("ANERA AST", &m.ast)?;
+    }
     if a.json {
         let mut v = json!({ "scheme": "ANERA", "asr": asr, "duration_s": sys.duration, "slots": sys.slots });
         if a.per_slot {
             v["per_slot"] = json!(rates);
+        }
+        if let Some((t, slots, m)) = &fbl {
+            v["fbl"] = targets_json(t);
+            put_summary_json(&mut v, "", m);
+            if a.per_slot {
+                v["fbl_per_slot"] = slots_json(slots);
+            }
         }
         print_json(&v)?;
     } else {
@@ -32,6 +51,9 @@ pub fn run(a: &AsrArgs) -> Result<i32> {
         )
         .ok();
         writeln!(out, "ANERA   {asr:.6}").ok();
+        if let Some((t, _, m)) = &fbl {
+            super::solve::fbl_table(&mut out, t, &[("ANERA", asr, m)]);
+        }
         if a.per_slot {
             writeln!(out, "\nslot      x (m)      y (m)   R_sec (bit/s/Hz)").ok();
             for (n, r) in rates.iter().enumerate() {

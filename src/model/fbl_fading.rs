@@ -155,10 +155,15 @@ pub fn expect_exponential_split(mu: f64, u_cut: f64, phi: impl Fn(f64) -> f64) -
         s + panel(a.min(to), a.max(to))
     };
     let q_cut = (-u_cut.max(0.0) / mu).exp();
-    if q_cut >= 1.0 || q_cut <= 0.0 {
+    // Below MIN_POSITIVE the cut's panels would round nodes to q = 0 (u = inf);
+    // the mass beyond such a step is below 1e-300.
+    if q_cut >= 1.0 || q_cut < f64::MIN_POSITIVE {
         return graded(1.0, 0.0);
     }
-    graded(1.0, q_cut) + graded(0.0, q_cut)
+    // Below the cut, also graded towards q = 0 (u -> inf, where the integrand
+    // approaches its limit like 1 / ln(1/q): not polynomial-like).
+    let mid = 0.5 * q_cut;
+    graded(1.0, q_cut) + graded(mid, q_cut) + graded(mid, 0.0)
 }
 
 /// The joint Eve's average information leakage at redundancy rate `r_e`:

@@ -16,7 +16,7 @@ use crate::model::fbl_fading::{mean_block_error_fading, mean_leakage_fading, mea
 use crate::model::fbl_schedule::{FblSlot, FblSummary, design_rates, summarise};
 use crate::model::joint_eve_fading::JointEve;
 use crate::model::link::g2g_mean_gain;
-use crate::model::rician::{RicianRule, sinr_bob_fading, sinr_eve_fading};
+use crate::model::rician::{RicianRule, RuleLayout, sinr_bob_fading, sinr_eve_fading};
 use crate::model::{Schedule, SlotLink, System, distance};
 use crate::scenario::Impairments;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -179,7 +179,7 @@ fn mean_se(sum: f64, sum_sq: f64, k: f64) -> (f64, f64) {
 /// The channel-draw Monte Carlo of one slot: `packets` packets of `blocks`
 /// states each, C and V averaged over a packet's states (docs/fbl.md (F8));
 /// (mean, stderr) of Bob's error, Eve's leakage and the joint Eve's leakage.
-pub(crate) fn monte_carlo_slot(
+pub fn monte_carlo_slot(
     rng: &mut Xoshiro256PlusPlus,
     w: &SlotWorldRef,
     rates: &FblRates,
@@ -219,14 +219,17 @@ pub struct SlotWorldRef<'a> {
     pub bob_los: f64,
     /// E|g_be|^2 at Eve's simulated position.
     pub mean_g: f64,
+    /// The fading law for Bob and the paper's Eve (quadrature and draws): the FINE rule.
     pub rule: &'a RicianRule,
+    /// The rule of the joint Eve's (three-dimensional) quadrature: the default one.
+    pub joint_rule: &'a RicianRule,
     pub rho: f64,
     pub joint: bool,
     pub n: f64,
 }
 
 /// The Monte Carlo's generator of slot `slot`: its own stream, derived from the scheme's.
-pub(crate) fn fbl_rng(seed: u64, stream: u64, slot: u64) -> Xoshiro256PlusPlus {
+pub fn fbl_rng(seed: u64, stream: u64, slot: u64) -> Xoshiro256PlusPlus {
     item_rng(seed, splitmix64(stream ^ fnv1a64("fbl")), slot, 0)
 }
 
@@ -243,8 +246,14 @@ pub fn simulated_fbl(
     let t = run.targets;
     let rates = design_rates(sched, design, eve, &t);
     let design_slots = crate::model::fbl_schedule::design_slots(sched, design, eve, &t);
-    let rule =
-        fading_rule(imp).unwrap_or_else(|| RicianRule::new(f64::INFINITY).expect("LoS rule"));
+    let los = || RicianRule::new(f64::INFINITY).expect("the LoS rule");
+    // Bob's and the paper's Eve's one-dimensional outer integrals need the FINE
+    // rule (the default one is off by ~1e-5 at K = 0 dB: tests/suite/fbl_quadrature.rs).
+    let rule = imp
+        .rician_k
+        .and_then(|k| RicianRule::with_layout(k, RuleLayout::FINE))
+        .unwrap_or_else(los);
+    let joint_rule = fading_rule(imp).unwrap_or_else(los);
     let rho = imp.an_residual;
     let slots: Vec<FblWorldSlot> = (0..sched.len())
         .into_par_iter()
@@ -257,6 +266,7 @@ pub fn simulated_fbl(
                 bob_los: bob_sinr_analytic(&link, imp, imp.ls_block_symbols as f64),
                 mean_g,
                 rule: &rule,
+                joint_rule: &joint_rule,
                 rho,
                 joint: run.joint,
                 n: t.blocklength,
@@ -288,8 +298,8 @@ fn world_slot(
         } else {
             crate::model::fbl::leakage_at(w.link.sinr_eve(), r.redundancy, n)
         };
-        let dj =
-            joint.then(|| mean_leakage_joint(Some(w.rule), &w.link, w.mean_g, r.redundancy, n));
+        let dj = joint
+            .then(|| mean_leakage_joint(Some(w.joint_rule), &w.link, w.mean_g, r.redundancy, n));
         (e, d, dj)
     };
     match method {
