@@ -157,7 +157,7 @@ pub fn expect_exponential_split(mu: f64, u_cut: f64, phi: impl Fn(f64) -> f64) -
     let q_cut = (-u_cut.max(0.0) / mu).exp();
     // Below MIN_POSITIVE the cut's panels would round nodes to q = 0 (u = inf);
     // the mass beyond such a step is below 1e-300.
-    if q_cut >= 1.0 || q_cut < f64::MIN_POSITIVE {
+    if !(f64::MIN_POSITIVE..1.0).contains(&q_cut) {
         return graded(1.0, 0.0);
     }
     // Below the cut, also graded towards q = 0 (u -> inf, where the integrand
