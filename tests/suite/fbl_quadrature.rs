@@ -66,7 +66,7 @@ fn quadrature_equals_channel_draw_monte_carlo() {
                     joint: true,
                     n: t.blocklength,
                 };
-                let seed = (k_db as u64) << 32 | (rho > 0.0) as u64 * 1000 + i as u64;
+                let seed = ((k_db as u64) << 32) | ((rho > 0.0) as u64 * 1000 + i as u64);
                 let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
                 let mc = monte_carlo_slot(&mut rng, &w, &r, 1, packets);
                 let quad = [

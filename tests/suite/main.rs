@@ -12,6 +12,7 @@ mod eve_model;
 mod fading_cli;
 mod fading_edges;
 mod fading_sim;
+mod fbl_cli;
 mod fbl_design;
 mod fbl_quadrature;
 mod hdf5_output;
