@@ -107,12 +107,24 @@ pub(crate) const MC_VARS: [Var; 8] = [
     ),
     v("max_abs_z", Kind::F64, Per::Scheme, "1"),
 ];
+/// The short-packet arrays (with fbl.blocklength; docs/fbl.md).
+pub(crate) const FBL_VARS: [Var; 6] = [
+    v("ast_ideal", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("ast", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("ast_stderr", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("ail", Kind::F64, Per::Scheme, "1"),
+    v("bler_bob", Kind::F64, Per::Scheme, "1"),
+    v("silent_slots", Kind::U64, Per::Scheme, "1"),
+];
 /// Arrays whose values are wall-clock times: not compared, not part of the result.
 pub(crate) const TIMING_VARS: [&str; 1] = ["solve_seconds"];
 
-/// The arrays of a sweep with or without the Monte Carlo.
-pub(crate) fn vars(mc: bool) -> impl Iterator<Item = &'static Var> {
-    SOLVE_VARS.iter().chain(MC_VARS.iter().filter(move |_| mc))
+/// The arrays of a sweep with or without the Monte Carlo and short packets.
+pub(crate) fn vars(mc: bool, fbl: bool) -> impl Iterator<Item = &'static Var> {
+    SOLVE_VARS
+        .iter()
+        .chain(MC_VARS.iter().filter(move |_| mc))
+        .chain(FBL_VARS.iter().filter(move |_| fbl))
 }
 
 fn h5err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
@@ -211,6 +223,8 @@ pub(crate) struct SweepHeader<'a> {
     pub seed: u64,
     /// (K, N): this file holds the points k with k mod N = K.
     pub shard: (u64, u64),
+    /// The short-packet arrays are present (`sweep::sweep_has_fbl`).
+    pub fbl: bool,
 }
 
 /// Create the `/sweep` group: axes as coordinate datasets, every array allocated.
@@ -251,7 +265,7 @@ pub(crate) fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
         make_scale(&g, s)?;
     }
     let mut uses = Vec::new();
-    for var in vars(h.trials > 0) {
+    for var in vars(h.trials > 0, h.fbl) {
         let (shape, dims) = var_dims(h.grid, var.per, h.slots, h.history_length);
         let ds = match var.kind {
             Kind::F64 => create_var::<f64>(&g, var.name, &shape)?,
@@ -316,14 +330,16 @@ pub(crate) fn write_point(f: &File, h: &SweepHeader, r: &PointResult) -> Result<
             sols,
             analytic,
             mc: sim,
+            fbl,
         } => {
-            for var in vars(mc) {
+            for var in vars(mc, h.fbl) {
                 match (var.kind, var.per) {
                     (Kind::F64, Per::Scheme) => {
-                        let data = scheme_values(sols, analytic, sim.as_deref(), var.name)
-                            .ok_or_else(|| {
-                                Error::internal(format!("no values for {}", var.name))
-                            })?;
+                        let data =
+                            scheme_values(sols, analytic, sim.as_deref(), fbl.as_deref(), var.name)
+                                .ok_or_else(|| {
+                                    Error::internal(format!("no values for {}", var.name))
+                                })?;
                         put(&g, var.name, &idx, &[ns], data)?
                     }
                     (Kind::F64, Per::Slot) => put(
@@ -337,7 +353,13 @@ pub(crate) fn write_point(f: &File, h: &SweepHeader, r: &PointResult) -> Result<
                         let n = h.history_length;
                         put(&g, var.name, &idx, &[ns, n], history_values(sols, n))?
                     }
-                    (Kind::U64, _) => put(&g, var.name, &idx, &[ns], count_values(sols, var.name))?,
+                    (Kind::U64, _) => put(
+                        &g,
+                        var.name,
+                        &idx,
+                        &[ns],
+                        count_values(sols, fbl.as_deref(), var.name)?,
+                    )?,
                     (Kind::Stop, _) => {
                         let v = sols.iter().map(|s| fixed::<64>(&s.stop.label())).collect();
                         put(&g, var.name, &idx, &[ns], v)?

@@ -20,6 +20,7 @@ pub(crate) fn sweep_header(p: &SweepPlan) -> SweepHeader<'_> {
         scenario_toml: p.base.to_toml(),
         seed: p.base.simulation.seed,
         shard: p.shard,
+        fbl: crate::sweep::sweep_has_fbl(&p.base, &p.grid),
     }
 }
 

@@ -20,6 +20,8 @@ pub struct OptionalField {
     pub name: &'static str,
     pub absent: &'static str,
     pub pair_default: Option<&'static str>,
+    /// An integer field (inserted as an integer to be set).
+    pub integer: bool,
 }
 
 /// Optional numeric fields a sweep axis may set (docs/hdf5-layout.md, "Grid,
@@ -29,21 +31,31 @@ pub const OPTIONAL_FIELDS: &[OptionalField] = &[
         name: "bob.an_residual_db",
         absent: "perfect cancellation (the same as -inf)",
         pair_default: None,
+        integer: false,
     },
     OptionalField {
         name: "geometry.eve_true_xy_m",
         absent: "Eve where the design put her (geometry.eve_xy_m)",
         pair_default: Some("geometry.eve_xy_m"),
+        integer: false,
     },
     OptionalField {
         name: "channel.rician_k_db",
         absent: "pure LoS (the same as inf)",
         pair_default: None,
+        integer: false,
     },
     OptionalField {
         name: "simulation.target_rate",
         absent: "each slot's design rate",
         pair_default: None,
+        integer: false,
+    },
+    OptionalField {
+        name: "fbl.blocklength",
+        absent: "infinitely long codewords (no short-packet arrays)",
+        pair_default: None,
+        integer: true,
     },
 ];
 
@@ -91,6 +103,7 @@ fn insert_absent(t: &mut toml::Table, field: &str) -> Result<()> {
         .split_once('.')
         .ok_or_else(|| Error::internal("optional field without a section"))?;
     let value = match o.pair_default {
+        None if o.integer => toml::Value::Integer(0),
         None => toml::Value::Float(0.0),
         Some(d) => {
             let (ds, dk) = d
@@ -108,6 +121,18 @@ fn insert_absent(t: &mut toml::Table, field: &str) -> Result<()> {
     if let Some(sec) = sec.as_table_mut() {
         sec.entry(key).or_insert(value);
     }
+    Ok(())
+}
+
+/// Insert the default `[fbl]` section (epsilon, delta) when the scenario has
+/// none (it is not serialised at its defaults), so that its fields can be set.
+fn insert_default_fbl(t: &mut toml::Table) -> Result<()> {
+    if t.contains_key("fbl") {
+        return Ok(());
+    }
+    let d = toml::Table::try_from(crate::scenario::FblSettings::default())
+        .map_err(|e| Error::internal(format!("fbl to TOML: {e}")))?;
+    t.insert("fbl".into(), toml::Value::Table(d));
     Ok(())
 }
 
@@ -175,6 +200,9 @@ fn slot<'a>(t: &'a mut toml::Table, field: &str) -> Result<&'a mut toml::Value> 
             field,
             format!("cannot be a sweep axis: {why}"),
         ));
+    }
+    if field.starts_with("fbl.") {
+        insert_default_fbl(t)?;
     }
     let known = numeric_fields(t).join(", ");
     insert_absent(t, field)?;

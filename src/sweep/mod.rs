@@ -10,8 +10,8 @@ mod run;
 pub(crate) use field::check_field;
 pub use field::{OPTIONAL_FIELDS, OptionalField, scenario_table};
 pub(crate) use range::parse_axis;
-pub(crate) use run::SweepMc;
 pub use run::{Outcome, PointResult, compute_point, design_groups, run_points};
+pub(crate) use run::{SweepFbl, SweepMc, sweep_has_fbl};
 
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;

@@ -9,6 +9,7 @@ use crate::error::{Error, Result};
 use crate::model::System;
 use crate::scenario::Scenario;
 use crate::sim::analytic::asr_analytic;
+use crate::sim::fbl::{FblRun, simulated_fbl};
 use crate::sim::rng::sweep_stream;
 use crate::sim::{EveMode, SimConfig, simulate_schedule};
 use crate::solver::{Solution, solve_scheme_at};
@@ -32,6 +33,64 @@ pub struct SweepMc {
     pub max_abs_z: f64,
 }
 
+/// Short-packet summary of one (grid point, scheme) (docs/fbl.md): the design
+/// world's AST and the point's simulated world (Bob and the paper's Eve).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepFbl {
+    pub ast_ideal: f64,
+    pub ast: f64,
+    /// 0 when no slot sends (then silent_slots = slots).
+    pub ail: f64,
+    pub bler_bob: f64,
+    /// 0 for closed forms (one fading state per packet).
+    pub ast_stderr: f64,
+    pub silent_slots: u64,
+}
+
+/// Whether a sweep from `base` over `grid` reports short packets: the base
+/// sets `fbl.blocklength` or an axis does (docs/fbl.md).
+pub fn sweep_has_fbl(base: &Scenario, grid: &Grid) -> bool {
+    base.fbl.blocklength.is_some() || grid.axes.iter().any(|a| a.field == "fbl.blocklength")
+}
+
+/// The short-packet summaries of `sols` at point `p` (None without fbl.blocklength).
+fn point_fbl(p: &Point, sols: &[Solution]) -> Result<Option<Vec<SweepFbl>>> {
+    let Some(targets) = p.sc.fbl.targets() else {
+        return Ok(None);
+    };
+    let imp = p.sc.impairments();
+    let r = p.sc.geometry.eve_uncertainty_m;
+    sols.iter()
+        .map(|s| {
+            let run = FblRun {
+                targets,
+                coherence_symbols: p.sc.simulation.coherence_symbols,
+                seed: p.sc.simulation.seed,
+                stream: sweep_stream(p.k as u64, s.scheme.name()),
+                joint: false,
+                g2g_scale: 1.0,
+            };
+            let w = simulated_fbl(
+                &s.scheme.system(&p.sys),
+                &s.schedule,
+                &*s.scheme.eve_model(r),
+                &imp,
+                &run,
+            )?;
+            w.ensure_finite(s.scheme.name())?;
+            Ok(SweepFbl {
+                ast_ideal: w.design.ast,
+                ast: w.summary.ast,
+                ail: w.summary.ail.unwrap_or(0.0),
+                bler_bob: w.summary.bler_bob.unwrap_or(0.0),
+                ast_stderr: w.ast_stderr.unwrap_or(0.0),
+                silent_slots: w.summary.silent_slots as u64,
+            })
+        })
+        .collect::<Result<Vec<_>>>()
+        .map(Some)
+}
+
 /// What became of a grid point.
 #[derive(Debug, Clone)]
 pub enum Outcome {
@@ -43,6 +102,8 @@ pub enum Outcome {
         sols: Vec<Solution>,
         analytic: Vec<f64>,
         mc: Option<Vec<SweepMc>>,
+        /// With fbl.blocklength: the short-packet summaries.
+        fbl: Option<Vec<SweepFbl>>,
     },
 }
 
@@ -144,6 +205,16 @@ fn solve_design(p: &Point, grid: &Grid) -> Result<Vec<Solution>> {
 /// Carlo with `mc` (whose `asr_analytic` must be the same number).
 fn finish(p: &Point, sols: Vec<Solution>, mc: Option<&SimConfig>) -> Result<PointResult> {
     let imp = p.sc.impairments();
+    let fbl = match point_fbl(p, &sols) {
+        Ok(f) => f,
+        Err(e @ Error::Input { .. }) => {
+            return Ok(PointResult {
+                index: p.k,
+                outcome: Outcome::Skipped(e.to_string()),
+            });
+        }
+        Err(e) => return Err(e),
+    };
     let analytic: Vec<f64> = sols
         .iter()
         .map(|s| asr_analytic(&s.scheme.system(&p.sys), &s.schedule, &imp))
@@ -177,7 +248,12 @@ fn finish(p: &Point, sols: Vec<Solution>, mc: Option<&SimConfig>) -> Result<Poin
     };
     Ok(PointResult {
         index: p.k,
-        outcome: Outcome::Done { sols, analytic, mc },
+        outcome: Outcome::Done {
+            sols,
+            analytic,
+            mc,
+            fbl,
+        },
     })
 }
 

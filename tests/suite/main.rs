@@ -15,6 +15,7 @@ mod fading_sim;
 mod fbl_cli;
 mod fbl_design;
 mod fbl_quadrature;
+mod fbl_sweep;
 mod hdf5_output;
 mod hdf5_smoke;
 mod impairments_cli;

@@ -69,7 +69,9 @@ fn sol_bits(s: &Solution) -> Vec<u64> {
 fn bits(r: &PointResult) -> (Vec<u64>, String) {
     match &r.outcome {
         Outcome::Skipped(why) => (vec![], why.clone()),
-        Outcome::Done { sols, analytic, mc } => {
+        Outcome::Done {
+            sols, analytic, mc, ..
+        } => {
             let mut v: Vec<u64> = sols.iter().flat_map(sol_bits).collect();
             v.extend(analytic.iter().map(|x| x.to_bits()));
             for m in mc.iter().flatten() {
@@ -133,7 +135,10 @@ fn solver_only_columns_equal_simulates() {
     let g = grid();
     let table = scenario_table(&base()).unwrap();
     for r in run(&g, true, None) {
-        let Outcome::Done { sols, analytic, mc } = &r.outcome else {
+        let Outcome::Done {
+            sols, analytic, mc, ..
+        } = &r.outcome
+        else {
             continue;
         };
         assert!(mc.is_none());

@@ -1,8 +1,9 @@
 //! The values one finished point writes into each per-scheme, per-slot and
 //! per-iteration array of a sweep file (docs/hdf5-layout.md, "Arrays").
 
+use crate::error::{Error, Result};
 use crate::solver::Solution;
-use crate::sweep::SweepMc;
+use crate::sweep::{SweepFbl, SweepMc};
 
 /// The per-scheme f64 array `name` of a point (None: not a per-scheme f64 array,
 /// or a Monte-Carlo one without the Monte Carlo).
@@ -10,10 +11,12 @@ pub(super) fn scheme_values(
     sols: &[Solution],
     analytic: &[f64],
     mc: Option<&[SweepMc]>,
+    fbl: Option<&[SweepFbl]>,
     name: &str,
 ) -> Option<Vec<f64>> {
     let s = |f: fn(&Solution) -> f64| Some(sols.iter().map(f).collect());
     let m = |f: fn(&SweepMc) -> f64| mc.map(|m| m.iter().map(f).collect());
+    let b = |f: fn(&SweepFbl) -> f64| fbl.map(|m| m.iter().map(f).collect());
     match name {
         "asr" => s(|x| x.asr),
         "asr_worst_case" => s(|x| x.asr_worst_case),
@@ -29,19 +32,34 @@ pub(super) fn scheme_values(
         "asr_joint_eve_signed_empirical" => m(|x| x.asr_joint_eve_signed_empirical),
         "asr_joint_eve_signed_stderr" => m(|x| x.asr_joint_eve_signed_stderr),
         "max_abs_z" => m(|x| x.max_abs_z),
+        "ast_ideal" => b(|x| x.ast_ideal),
+        "ast" => b(|x| x.ast),
+        "ast_stderr" => b(|x| x.ast_stderr),
+        "ail" => b(|x| x.ail),
+        "bler_bob" => b(|x| x.bler_bob),
         _ => None,
     }
 }
 
-pub(super) fn count_values(sols: &[Solution], name: &str) -> Vec<u64> {
-    sols.iter()
+pub(super) fn count_values(
+    sols: &[Solution],
+    fbl: Option<&[SweepFbl]>,
+    name: &str,
+) -> Result<Vec<u64>> {
+    if name == "silent_slots" {
+        return fbl
+            .map(|f| f.iter().map(|x| x.silent_slots).collect())
+            .ok_or_else(|| Error::internal("no short-packet values for silent_slots"));
+    }
+    Ok(sols
+        .iter()
         .map(|s| match name {
             "iterations" => s.iterations,
             "trajectory_almost_solved" => s.stats.almost_solved,
             "trajectory_failures" => s.stats.trajectory_failures,
             _ => s.stats.rejected_steps,
         } as u64)
-        .collect()
+        .collect())
 }
 
 pub(super) fn slot_values(sols: &[Solution], name: &str) -> Vec<f64> {
