@@ -24,6 +24,7 @@ pub mod analytic;
 pub mod chain;
 pub mod estimators;
 pub mod fbl;
+pub mod fbl_mc;
 pub mod joint_eve;
 pub mod ls_estimate;
 pub mod metrics;
