@@ -89,6 +89,21 @@ fn packets_over_part_of_a_coherence_block_are_refused() {
     let v = json_of(&run(&["--blocklength", "300", "--rician-k-db", "6"]));
     assert_eq!(v["schemes"][0]["fbl_method"], "monte-carlo");
     assert!(v["schemes"][0]["ast_stderr"].as_f64().unwrap() > 0.0);
+    // The channel draws are keyed by (seed, scheme, slot): any thread count, same numbers.
+    let one = json_of(&run(&[
+        "--blocklength",
+        "300",
+        "--rician-k-db",
+        "6",
+        "--threads",
+        "1",
+    ]));
+    for key in ["ast", "ast_stderr", "ail", "ail_joint_eve", "bler_bob"] {
+        assert_eq!(one["schemes"][0][key], v["schemes"][0][key], "{key}");
+    }
+    // Without --blocklength simulate reports none of it.
+    let plain = json_of(&run(&[]));
+    assert!(plain.get("fbl").is_none() && plain["schemes"][0].get("ast").is_none());
 }
 
 /// `solve --blocklength 200 --json`: ast, ail, bler_bob, silent_slots beside
