@@ -80,9 +80,17 @@ fn expect_pairs(rule: &RicianRule, phi: impl Fn(f64, f64) -> f64) -> f64 {
     sum / mass
 }
 
-/// Bob's mean block error at codeword rate `r_b` under the rule's fading of
-/// x2 (and of x1 when the residual `rho` > 0), one state per packet (F4, (R2)).
-pub fn mean_block_error_fading(rule: &RicianRule, l: &SlotLink, rho: f64, r_b: f64, n: f64) -> f64 {
+/// Bob's mean block error at codeword rate `r_b` under the fading of x2 (by
+/// `rule`, split at the step) and of x1 when the residual `rho` > 0 (by the
+/// nodes of `outer`, the same law), one state per packet (F4, (R2)).
+pub fn mean_block_error_fading(
+    rule: &RicianRule,
+    outer: &RicianRule,
+    l: &SlotLink,
+    rho: f64,
+    r_b: f64,
+    n: f64,
+) -> f64 {
     let g2 = l.pb * l.h_ab;
     let g_star = step_sinr(r_b);
     let over_x2 = |x1: f64| {
@@ -93,15 +101,22 @@ pub fn mean_block_error_fading(rule: &RicianRule, l: &SlotLink, rho: f64, r_b: f
         })
     };
     if rho > 0.0 && !rule.is_los() {
-        expect_outer(rule, over_x2)
+        expect_outer(outer, over_x2)
     } else {
         over_x2(1.0)
     }
 }
 
 /// The paper's Eve's average information leakage at redundancy rate `r_e`
-/// under the rule's fading of x1 and x3, one state per packet (F5, (R3)).
-pub fn mean_leakage_fading(rule: &RicianRule, l: &SlotLink, r_e: f64, n: f64) -> f64 {
+/// under the fading of x3 (by `rule`, split at the step) and x1 (by the nodes
+/// of `outer`, the same law), one state per packet (F5, (R3)).
+pub fn mean_leakage_fading(
+    rule: &RicianRule,
+    outer: &RicianRule,
+    l: &SlotLink,
+    r_e: f64,
+    n: f64,
+) -> f64 {
     let g2 = l.pb * l.h_ab;
     let g_star = step_sinr(r_e);
     let over_x3 = |x1: f64| {
@@ -114,7 +129,7 @@ pub fn mean_leakage_fading(rule: &RicianRule, l: &SlotLink, r_e: f64, n: f64) ->
     if rule.is_los() {
         over_x3(1.0)
     } else {
-        expect_outer(rule, over_x3)
+        expect_outer(outer, over_x3)
     }
 }
 

@@ -145,8 +145,10 @@ pub fn simulated_fbl(
     let rates = design_rates(sched, design, eve, &t);
     let design_slots = crate::model::fbl_schedule::design_slots(sched, design, eve, &t);
     let los = || RicianRule::new(f64::INFINITY).expect("the LoS rule");
-    // Bob's and the paper's Eve's one-dimensional outer integrals need the FINE
-    // rule (the default one is off by ~1e-5 at K = 0 dB: tests/suite/fbl_quadrature.rs).
+    // Bob and the paper's Eve on the FINE rule: within 3e-8 of the direct
+    // integrals; the default rule was off by up to 3.6e-4 at K = 0 dB, n = 1000
+    // (tests/suite/fbl_quadrature.rs). The joint Eve's 3-D quadrature keeps the
+    // default rule (the FINE one would cost ~15x; docs/fbl.md section 6).
     let rule = imp
         .rician_k
         .and_then(|k| RicianRule::with_layout(k, RuleLayout::FINE))
@@ -187,12 +189,12 @@ fn world_slot(
     let fades = !w.rule.is_los();
     let closed = |joint: bool| {
         let e = if fades {
-            mean_block_error_fading(w.rule, &w.link, w.rho, r.codeword, n)
+            mean_block_error_fading(w.rule, w.rule, &w.link, w.rho, r.codeword, n)
         } else {
             crate::model::fbl::block_error_at(w.bob_los, r.codeword, n)
         };
         let d = if fades {
-            mean_leakage_fading(w.rule, &w.link, r.redundancy, n)
+            mean_leakage_fading(w.rule, w.rule, &w.link, r.redundancy, n)
         } else {
             crate::model::fbl::leakage_at(w.link.sinr_eve(), r.redundancy, n)
         };

@@ -96,9 +96,10 @@ pub struct SlotWorldRef<'a> {
     pub bob_los: f64,
     /// E|g_be|^2 at Eve's simulated position.
     pub mean_g: f64,
-    /// The fading law for Bob and the paper's Eve (quadrature and draws): the FINE rule.
+    /// The fading law (its K for the draws; Bob's and the paper's Eve's
+    /// quadrature: the simulator passes the FINE rule).
     pub rule: &'a RicianRule,
-    /// The rule of the joint Eve's (three-dimensional) quadrature: the default one.
+    /// The rule of the joint Eve's quadrature (the simulator: the default one).
     pub joint_rule: &'a RicianRule,
     pub rho: f64,
     pub joint: bool,

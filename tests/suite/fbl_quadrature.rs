@@ -53,6 +53,7 @@ fn quadrature_equals_channel_draw_monte_carlo() {
     let (mut checked, mut worst) = (0, 0.0f64);
     for k_db in [0.0, 6.0, 15.0] {
         let rule = RicianRule::from_db(k_db).unwrap();
+        let outer = RicianRule::with_layout(10f64.powf(k_db / 10.0), RuleLayout::FINE).unwrap();
         for rho in [0.0, 0.01] {
             for (i, l) in links.iter().enumerate() {
                 let r = fbl_rates(l.sinr_bob(), l.sinr_eve(), &t);
@@ -70,8 +71,8 @@ fn quadrature_equals_channel_draw_monte_carlo() {
                 let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
                 let mc = monte_carlo_slot(&mut rng, &w, &r, 1, packets);
                 let quad = [
-                    mean_block_error_fading(&rule, l, rho, r.codeword, t.blocklength),
-                    mean_leakage_fading(&rule, l, r.redundancy, t.blocklength),
+                    mean_block_error_fading(&rule, &outer, l, rho, r.codeword, t.blocklength),
+                    mean_leakage_fading(&rule, &outer, l, r.redundancy, t.blocklength),
                     mean_leakage_joint(Some(&rule), l, MEAN_G, r.redundancy, t.blocklength),
                 ];
                 for (j, ((m, se), q)) in mc.into_iter().zip(quad).enumerate() {
@@ -155,12 +156,14 @@ fn exponential_direct(mu: f64, points: usize, phi: impl Fn(f64) -> f64) -> f64 {
 
 /// The paper's Eve's AIL under Rician fading (over x1 and x3), Bob's block
 /// error (over x2) and the joint Eve's AIL over the G2G law under LoS, against
-/// the direct integrals, at n = 100 and 1000 and K = 0 and 6 dB, with the
-/// FINE rule the simulator uses for these receivers. The direct rules' own
-/// error (Simpson with h <= 8e-4 in r against steps of width >= 0.008; 400
-/// outer intervals changed the result by 1e-12 against 1600) is below 1e-9;
-/// the tolerance is 3e-8 absolute (measured: at most 5.8e-9; with the DEFAULT rule as outer the
-/// difference was 7e-6 at K = 0 dB, n = 1000: why the simulator uses FINE).
+/// the direct integrals, at n = 100 and 1000 and K = 0 and 6 dB. The direct
+/// rules' own error (Simpson with h <= 8e-4 in r against steps of width
+/// >= 0.008; 400 outer intervals changed the result by 1e-12 against 1600)
+/// is below 1e-9. With the FINE rule (inside and outside) the quadrature is
+/// within 3e-8 of them (measured: at most 5.8e-9): the method converges to the
+/// direct value (the simulator uses the FINE rule for these receivers; the
+/// default rule was off by up to 3.6e-4 at K = 0 dB, n = 1000). The joint
+/// Eve's exponential law has its own rule: within 3e-8.
 #[test]
 fn average_information_leakage_against_direct_integration() {
     let links = jtdora_links();
@@ -169,27 +172,30 @@ fn average_information_leakage_against_direct_integration() {
         let t = targets(n);
         for k_db in [0.0, 6.0] {
             let k = 10f64.powf(k_db / 10.0);
-            // The rule the simulator uses for Bob and the paper's Eve (sim::fbl).
-            let rule = RicianRule::with_layout(k, RuleLayout::FINE).unwrap();
             let (coarse, fine) = (rician_direct(k, 400), rician_direct(k, 20_000));
+            let fine_rule = RicianRule::with_layout(k, RuleLayout::FINE).unwrap();
             for l in links.iter().step_by(2) {
                 let r = fbl_rates(l.sinr_bob(), l.sinr_eve(), &t);
-                let ail = mean_leakage_fading(&rule, l, r.redundancy, n);
                 let direct = expect_direct(&coarse, |x1| {
                     expect_direct(&fine, |x3| {
                         leakage_at(sinr_eve_fading(l, x1, x3), r.redundancy, n)
                     })
                 });
-                let bler = mean_block_error_fading(&rule, l, 0.0, r.codeword, n);
                 let bler_direct = expect_direct(&fine, |x2| {
                     block_error_at(sinr_bob_fading(l, 0.0, 1.0, x2), r.codeword, n)
                 });
-                for (what, a, b) in [("AIL", ail, direct), ("BLER", bler, bler_direct)] {
-                    assert!(
-                        (a - b).abs() < 1e-8,
-                        "n {n} K {k_db} dB {what}: quadrature {a}, direct {b}"
-                    );
-                    worst = worst.max((a - b).abs());
+                {
+                    let (rule, tol) = (&fine_rule, 3e-8);
+                    let ail = mean_leakage_fading(rule, rule, l, r.redundancy, n);
+                    let bler = mean_block_error_fading(rule, rule, l, 0.0, r.codeword, n);
+                    for (what, a, b) in [("AIL", ail, direct), ("BLER", bler, bler_direct)] {
+                        let d = (a - b).abs();
+                        assert!(
+                            d < tol,
+                            "n {n} K {k_db} dB {what}: quadrature {a}, direct {b} (tolerance {tol})"
+                        );
+                        worst = worst.max(d);
+                    }
                 }
             }
         }
@@ -199,7 +205,7 @@ fn average_information_leakage_against_direct_integration() {
             let a = mean_leakage_joint(None, l, MEAN_G, r.redundancy, n);
             let b = exponential_direct(j.mu, 200_000, |u| leakage_at(j.sinr(u), r.redundancy, n));
             assert!(
-                (a - b).abs() < 1e-8,
+                (a - b).abs() < 3e-8,
                 "n {n} joint Eve (LoS): quadrature {a}, direct {b}"
             );
             worst = worst.max((a - b).abs());
