@@ -157,8 +157,8 @@ fn exponential_direct(mu: f64, points: usize, phi: impl Fn(f64) -> f64) -> f64 {
 /// The paper's Eve's AIL under Rician fading (over x1 and x3), Bob's block
 /// error (over x2) and the joint Eve's AIL over the G2G law under LoS, against
 /// the direct integrals, at n = 100 and 1000 and K = 0 and 6 dB. The direct
-/// rules' own error (Simpson with h <= 8e-4 in r against steps of width
-/// >= 0.008; 400 outer intervals changed the result by 1e-12 against 1600)
+/// rules' own error (Simpson with h <= 8e-4 in r against steps of width at
+/// least 0.008; 400 outer intervals changed the result by 1e-12 against 1600)
 /// is below 1e-9. With the FINE rule (inside and outside) the quadrature is
 /// within 3e-8 of them (measured: at most 5.8e-9): the method converges to the
 /// direct value (the simulator uses the FINE rule for these receivers; the
