@@ -109,12 +109,24 @@ pub(crate) const MC_VARS: [Var; 8] = [
     ),
     v("max_abs_z", Kind::F64, Per::Scheme, "1"),
 ];
+/// The short-packet arrays (with fbl.blocklength; docs/fbl.md).
+pub(crate) const FBL_VARS: [Var; 6] = [
+    v("ast_ideal", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("ast", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("ast_stderr", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("ail", Kind::F64, Per::Scheme, "1"),
+    v("bler_bob", Kind::F64, Per::Scheme, "1"),
+    v("silent_slots", Kind::U64, Per::Scheme, "1"),
+];
 /// Arrays whose values are wall-clock times: not compared, not part of the result.
 pub(crate) const TIMING_VARS: [&str; 1] = ["solve_seconds"];
 
-/// The arrays of a sweep with or without the Monte Carlo.
-pub(crate) fn vars(mc: bool) -> impl Iterator<Item = &'static Var> {
-    SOLVE_VARS.iter().chain(MC_VARS.iter().filter(move |_| mc))
+/// The arrays of a sweep with or without the Monte Carlo and short packets.
+pub(crate) fn vars(mc: bool, fbl: bool) -> impl Iterator<Item = &'static Var> {
+    SOLVE_VARS
+        .iter()
+        .chain(MC_VARS.iter().filter(move |_| mc))
+        .chain(FBL_VARS.iter().filter(move |_| fbl))
 }
 
 /// Units of an axis from its field name's suffix.
@@ -252,6 +264,8 @@ pub struct SweepHeader<'a> {
     pub seed: u64,
     /// (K, N): this file holds the points k with k mod N = K.
     pub shard: (u64, u64),
+    /// The short-packet arrays are present (`sweep::sweep_has_fbl`).
+    pub fbl: bool,
 }
 
 /// Create the `/sweep` group: axes as coordinate datasets, every array allocated.
@@ -294,7 +308,7 @@ pub(crate) fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
         make_scale(&g, s)?;
     }
     let mut uses = Vec::new();
-    for var in vars(h.trials > 0) {
+    for var in vars(h.trials > 0, h.fbl) {
         let (shape, dims) = var_dims(h.grid, var.per, h.slots, h.history_length);
         let tail = shape.len() - h.grid.axes.len();
         let ds = match var.kind {

@@ -55,7 +55,7 @@ impl<'a> SweepWriter<'a> {
     pub fn new(file: File, path: &std::path::Path, h: &'a SweepHeader<'a>) -> Result<Self> {
         let g = file.group("sweep").map_err(h5err("sweep"))?;
         let mut arrays = Vec::new();
-        for var in vars(h.trials > 0).filter(|v| v.name != "done") {
+        for var in vars(h.trials > 0, h.fbl).filter(|v| v.name != "done") {
             arrays.push((var, g.dataset(var.name).map_err(h5err(var.name))?));
         }
         let done = g.dataset("done").map_err(h5err("done"))?;
@@ -97,9 +97,10 @@ impl<'a> SweepWriter<'a> {
                     sols,
                     analytic,
                     mc: sim,
+                    fbl,
                 } => match (var.kind, var.per) {
                     (Kind::F64, Per::Scheme) => {
-                        let data = scheme_values(sols, analytic, sim.as_deref(), name)
+                        let data = scheme_values(sols, analytic, sim.as_deref(), fbl.as_deref(), name)
                             .ok_or_else(|| Error::internal(format!("no values for {name}")))?;
                         put(ds, name, &idx, &[ns], data)?
                     }
@@ -110,7 +111,13 @@ impl<'a> SweepWriter<'a> {
                         let n = self.h.history_length;
                         put(ds, name, &idx, &[ns, n], history_values(sols, n))?
                     }
-                    (Kind::U64, _) => put(ds, name, &idx, &[ns], count_values(sols, name))?,
+                    (Kind::U64, _) => put(
+                        ds,
+                        name,
+                        &idx,
+                        &[ns],
+                        count_values(sols, fbl.as_deref(), name)?,
+                    )?,
                     (Kind::Stop, _) => {
                         let v = sols.iter().map(|s| fixed::<64>(&s.stop.label())).collect();
                         put(ds, name, &idx, &[ns], v)?
