@@ -205,8 +205,8 @@ impl SimConfig {
         let per = self.trials / u64::from(self.batches.max(1));
         if !imp.an_cancellation.is_perfect()
             && imp.rician_k.is_some()
-            && (self.trials % u64::from(self.batches.max(1)) != 0
-                || per % self.coherence_symbols != 0)
+            && (!self.trials.is_multiple_of(u64::from(self.batches.max(1)))
+                || !per.is_multiple_of(self.coherence_symbols))
         {
             return Err(Error::input(
                 "--trials, --batches, simulation.coherence_symbols",

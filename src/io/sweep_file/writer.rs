@@ -100,8 +100,9 @@ impl<'a> SweepWriter<'a> {
                     fbl,
                 } => match (var.kind, var.per) {
                     (Kind::F64, Per::Scheme) => {
-                        let data = scheme_values(sols, analytic, sim.as_deref(), fbl.as_deref(), name)
-                            .ok_or_else(|| Error::internal(format!("no values for {name}")))?;
+                        let data =
+                            scheme_values(sols, analytic, sim.as_deref(), fbl.as_deref(), name)
+                                .ok_or_else(|| Error::internal(format!("no values for {name}")))?;
                         put(ds, name, &idx, &[ns], data)?
                     }
                     (Kind::F64, Per::Slot) => {
