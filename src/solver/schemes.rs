@@ -286,7 +286,7 @@ pub fn check_schemes_runnable(schemes: &[Scheme], fbl: Option<FblTargets>) -> Re
             "fbl.blocklength",
             format!(
                 "{s} maximises the short-packet throughput and needs the blocklength; \
-                 allowed: 1..={} channel uses (set blocklength in the scenario's [fbl] section)",
+                 allowed: 1..={} channel uses (--blocklength N, or blocklength in the scenario's [fbl] section)",
                 crate::scenario::fbl::MAX_BLOCKLENGTH
             ),
         )),
