@@ -10,9 +10,10 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde_json::json;
 use std::collections::BTreeMap;
-use uavsec::cli::{SimulateRun, simulate_json, validate_json};
+use uavsec::cli::{
+    SimulateRun, fbl_settings, fbl_worlds, simulate_json, solve_json, validate_json,
+};
 use uavsec::io::finite::ensure_finite_value;
-use uavsec::io::results::solution_json;
 use uavsec::model::Schedule;
 use uavsec::scenario::Scenario;
 use uavsec::sim::runner::{DEFAULT_BATCHES, MAX_THREADS, MAX_TRIALS};
@@ -113,7 +114,8 @@ pub fn solve<'py>(
     let threads = threads_of(py, threads)?;
     let sc = scenario.inner.clone();
     let sys = sc.system().map_err(|e| to_py(py, e))?;
-    let settings = (&sc.solver).try_into().map_err(|e| to_py(py, e))?;
+    let settings = uavsec::solver::BcdSettings::of_scenario(&sc).map_err(|e| to_py(py, e))?;
+    uavsec::solver::check_schemes_runnable(&schemes, settings.fbl()).map_err(|e| to_py(py, e))?;
     let notes = budget_notes(&sys, &schemes);
     let r = sc.geometry.eve_uncertainty_m;
     let sols = run(py, threads, progress, move |ctl: &Ctl| {
@@ -123,12 +125,7 @@ pub fn solve<'py>(
             ensure_finite_solution(s)?;
         }
         ctl.advance(sols.len() as u64);
-        let v = json!({
-            "duration_s": sys.duration(),
-            "slots": sys.slots(),
-            "eve_uncertainty_m": r,
-            "schemes": sols.iter().map(|s| solution_json(s, r, true)).collect::<Vec<_>>(),
-        });
+        let v = solve_json(&sc, &sys, &sols, true);
         Ok((v.to_string(), sols))
     })?;
     let arrays = sols
@@ -271,6 +268,8 @@ pub fn simulate<'py>(
         Some(_) => Vec::new(),
     };
     let threads = a.threads;
+    // The short-packet settings checked before any work, as the CLI does.
+    let fbl = fbl_settings(&a.sc, &a.cfg).map_err(|e| to_py(py, e))?;
     let text = run(py, threads, progress, move |ctl: &Ctl| {
         let designs = designs_of(&a)?;
         let cfg = &a.cfg;
@@ -278,11 +277,16 @@ pub fn simulate<'py>(
         let inc = |n: u64| ctl.advance(n);
         let reports = uavsec::study::simulate_designs(&sys, &designs, cfg, Some(&inc))?;
         ensure_finite_value("simulate results", &reports)?;
+        let worlds = fbl
+            .as_ref()
+            .map(|run| fbl_worlds(run, &a.sc, &sys, cfg, &designs))
+            .transpose()?;
         let done = SimulateRun {
             sys: &sys,
             cfg,
             designs: &designs,
             reports: &reports,
+            fbl: worlds.as_deref(),
         };
         Ok(simulate_json(&done, true).to_string())
     })?;

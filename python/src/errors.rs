@@ -43,6 +43,8 @@ pub fn to_py(py: Python<'_>, e: uavsec::Error) -> PyErr {
             input_error(py, f, &e.to_string())
         }
         uavsec::Error::Internal(_) => InternalError::new_err(e.to_string()),
+        // A write that failed (disk full, I/O error): the environment's, as the CLI's exit 4.
+        uavsec::Error::Environment(_) => pyo3::exceptions::PyOSError::new_err(e.to_string()),
     }
 }
 

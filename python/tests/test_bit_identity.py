@@ -145,3 +145,17 @@ def test_threads_do_not_change_the_dataset():
     s1 = uavsec.sweep(sc, {"power.lambda": [0.3, 0.7]}, trials=1e3, threads=1)
     s4 = uavsec.sweep(sc, {"power.lambda": [0.3, 0.7]}, trials=1e3, threads=4)
     xr.testing.assert_equal(drop_timing(s1), drop_timing(s4))
+
+
+def test_short_packet_solve_equals_cli_json(cli_json):
+    """With fbl.blocklength (set by the sweep-axis name) the solutions carry the
+    CLI's short-packet keys (ast, ail, bler_bob, silent_slots) and FJTDORA runs."""
+    sc = uavsec.Scenario.paper().with_values({"fbl.blocklength": 200})
+    sols = uavsec.solve(sc, schemes=("JTDORA", "FJTDORA"))
+    ref = cli_json("solve", "--scheme", "JTDORA,FJTDORA", "--blocklength", "200")["schemes"]
+    ref_slots = cli_json("solve", "--scheme", "JTDORA,FJTDORA", "--blocklength", "200", "--per-slot")["schemes"]
+    for s, r, rs in zip(sols, ref, ref_slots):
+        assert strip_timing(s.to_dict()) == strip_timing(r)
+        assert strip_timing(s.to_dict(per_slot=True)) == strip_timing(rs)
+        assert same_bits(s.ast, r["ast"]) and s.silent_slots == r["silent_slots"]
+    assert sols[1].ast > sols[0].ast

@@ -130,8 +130,10 @@ class Solution:
     bit/s/Hz), ``asr_worst_case`` and ``eve_uncertainty_m`` (m; only when the
     scenario has an uncertainty disk), ``iterations``, ``stop`` (stop reason),
     ``seconds`` (wall clock, s), ``rejected_steps``, ``trajectory_*`` and
-    ``power_failures`` (counts), ``restarts``, ``eve_model`` -- every scalar
-    of the CLI's JSON object under its name; ``history`` (ASR after each BCD
+    ``power_failures`` (counts), ``restarts``, ``eve_model``; with
+    ``fbl.blocklength`` also ``ast`` (average secrecy throughput, bit/s/Hz),
+    ``ail`` (mean leakage, 1), ``bler_bob`` (1), ``silent_slots`` and
+    ``fbl_per_slot`` -- every scalar of the CLI's JSON object under its name; ``history`` (ASR after each BCD
     iteration, bit/s/Hz, numpy array) and ``schedule``: a dict of numpy
     arrays, one value per slot, ``x``, ``y`` (UAV position, m), ``pa``,
     ``pb`` (Alice's and Bob's power, W), ``alpha`` (share of Alice's power on
@@ -142,6 +144,8 @@ class Solution:
     def __init__(self, obj: Mapping[str, Any], schedule: Mapping[str, Any]):
         obj = dict(obj)
         obj.pop("schedule", None)
+        # With fbl.blocklength: the per-slot short-packet rows (--per-slot's).
+        self.fbl_per_slot = obj.pop("fbl_per_slot", None)
         self._keys = list(obj)
         for k, v in obj.items():
             setattr(self, k, np.asarray(v, dtype=np.float64) if k == "history" else v)
@@ -164,6 +168,8 @@ class Solution:
             out[k] = v.tolist() if isinstance(v, np.ndarray) else v
         if per_slot:
             out["schedule"] = {k: np.asarray(self.schedule[k], dtype=np.float64).tolist() for k in _SCHEDULE_KEYS}
+            if self.fbl_per_slot is not None:
+                out["fbl_per_slot"] = self.fbl_per_slot
         return out
 
     def _given(self) -> tuple:
@@ -185,8 +191,9 @@ def solve(
     Arguments:
         scenario: the :class:`Scenario` (e.g. ``Scenario.paper()``).
         schemes: scheme names (``"JTDORA"``, ``"ANOPC"``, ``"ANTD"``,
-            ``"ANERA"``, ``"TDPC"``, ``"RJTDORA"``, ``"RTDPC"``) or ``"all"``
-            (the paper's five); each at most once.
+            ``"ANERA"``, ``"TDPC"``, ``"RJTDORA"``, ``"RTDPC"``, ``"FJTDORA"``
+            -- the short-packet design, which needs ``fbl.blocklength``) or
+            ``"all"`` (the paper's five); each at most once.
         threads: worker threads of the one rayon pool, 1..=1024 (None: one
             per core); results do not depend on it.
         progress: True for a tqdm bar (schemes solved), or a callable

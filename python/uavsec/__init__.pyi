@@ -36,6 +36,11 @@ class Solution:
     restarts: int
     asr_worst_case: float
     eve_uncertainty_m: float
+    ast: float
+    ail: Optional[float]
+    bler_bob: Optional[float]
+    silent_slots: int
+    fbl_per_slot: Optional[list]
     history: npt.NDArray[np.float64]
     schedule: Dict[str, npt.NDArray[np.float64]]
     def __init__(self, obj: Mapping[str, Any], schedule: Mapping[str, Any]) -> None: ...

@@ -19,7 +19,8 @@ use std::ffi::OsString;
 
 /// The objects `simulate --json` and `validate --json` print, for another
 /// front (the Python bindings, python/) to give the same bits.
-pub use simulate::{Done as SimulateRun, json_report as simulate_json};
+pub use simulate::{Done as SimulateRun, fbl_settings, fbl_worlds, json_report as simulate_json};
+pub use solve::solve_json;
 pub use validate::json_report as validate_json;
 
 /// Exit status of a run whose verdict is "fail" (e.g. `validate`).

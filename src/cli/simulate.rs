@@ -51,30 +51,10 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
     let reports = simulate_designs(&sys, &jobs, &cfg, Some(&inc))?;
     bar.finish_and_clear();
     ensure_finite_value("simulate results", &reports)?;
-    let r = sc.geometry.eve_uncertainty_m;
-    let worlds: Option<Vec<FblWorld>> = match &fbl {
-        None => None,
-        Some(run) => Some(
-            jobs.iter()
-                .map(|d| {
-                    let run = FblRun {
-                        stream: scheme_stream(d.scheme.name()),
-                        ..*run
-                    };
-                    let eve = d.scheme.eve_model(r);
-                    let w = simulated_fbl(
-                        &d.scheme.system(&sys),
-                        &d.schedule,
-                        &*eve,
-                        &cfg.impairments,
-                        &run,
-                    )?;
-                    w.ensure_finite(d.scheme.name())?;
-                    Ok(w)
-                })
-                .collect::<Result<_>>()?,
-        ),
-    };
+    let worlds = fbl
+        .as_ref()
+        .map(|run| fbl_worlds(run, &sc, &sys, &cfg, &jobs))
+        .transpose()?;
     let done = Done {
         sys: &sys,
         cfg: &cfg,
@@ -107,10 +87,10 @@ pub struct Done<'a> {
     pub fbl: Option<&'a [FblWorld]>,
 }
 
-/// The short-packet evaluation's settings (None without fbl.blocklength),
-/// checked before any work: a packet over several fading blocks must span
-/// whole blocks (the error names both fields, and the flag when given).
-fn fbl_run(a: &SimulateArgs, sc: &Scenario, cfg: &SimConfig) -> Result<Option<FblRun>> {
+/// The short-packet evaluation's settings of a scenario (None without
+/// fbl.blocklength), checked before any work: a packet over several fading
+/// blocks must span whole blocks (docs/fbl.md; the error names both fields).
+pub fn fbl_settings(sc: &Scenario, cfg: &SimConfig) -> Result<Option<FblRun>> {
     let Some(targets) = sc.fbl.targets() else {
         return Ok(None);
     };
@@ -122,16 +102,51 @@ fn fbl_run(a: &SimulateArgs, sc: &Scenario, cfg: &SimConfig) -> Result<Option<Fb
         joint: cfg.eve.joint(),
         g2g_scale: cfg.g2g_scale,
     };
-    match run.method(&cfg.impairments) {
-        Ok(_) => Ok(Some(run)),
+    run.method(&cfg.impairments)?;
+    Ok(Some(run))
+}
+
+/// [`fbl_settings`], naming the flag too when `--blocklength` was given.
+fn fbl_run(a: &SimulateArgs, sc: &Scenario, cfg: &SimConfig) -> Result<Option<FblRun>> {
+    match fbl_settings(sc, cfg) {
         Err(Error::Input { field, message }) if a.scenario.fixed.blocklength.is_some() => {
             Err(Error::input(
                 field.replace("fbl.blocklength", "--blocklength (fbl.blocklength)"),
                 message,
             ))
         }
-        Err(e) => Err(e),
+        other => other,
     }
+}
+
+/// Each design's short-packet simulated world (docs/fbl.md), its channel
+/// draws keyed by the scheme's name.
+pub fn fbl_worlds(
+    run: &FblRun,
+    sc: &Scenario,
+    sys: &System,
+    cfg: &SimConfig,
+    jobs: &[Design],
+) -> Result<Vec<FblWorld>> {
+    let r = sc.geometry.eve_uncertainty_m;
+    jobs.iter()
+        .map(|d| {
+            let run = FblRun {
+                stream: scheme_stream(d.scheme.name()),
+                ..*run
+            };
+            let eve = d.scheme.eve_model(r);
+            let w = simulated_fbl(
+                &d.scheme.system(sys),
+                &d.schedule,
+                &*eve,
+                &cfg.impairments,
+                &run,
+            )?;
+            w.ensure_finite(d.scheme.name())?;
+            Ok(w)
+        })
+        .collect()
 }
 
 /// The short-packet block of the `simulate` table: the design world's AST

@@ -14,7 +14,7 @@ use crate::model::fbl_schedule::{FblSlot, FblSummary, design_slots, summarise};
 use crate::scenario::Scenario;
 use crate::solver::{BcdSettings, Solution, check_schemes_runnable};
 use crate::study::{budget_notes, solve_all};
-use serde_json::json;
+use serde_json::{Value, json};
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
@@ -128,6 +128,45 @@ fn ensure_finite_solution(s: &Solution) -> Result<()> {
     ensure_finite_value(&format!("{} solution", s.scheme.name()), &fields)
 }
 
+/// The `solve --json` object: the mission, each scheme's solution and, with
+/// `fbl.blocklength`, its design-world short-packet summary (the one builder
+/// of this object, also for the Python front).
+pub fn solve_json(scenario: &Scenario, sys: &System, sols: &[Solution], per_slot: bool) -> Value {
+    let r = scenario.geometry.eve_uncertainty_m;
+    let fbl = scenario
+        .fbl
+        .targets()
+        .map(|t| (t, design_fbl(sys, sols, r, &t)));
+    results_json(sys, sols, r, fbl.as_ref(), per_slot)
+}
+
+/// The `solve --json` object from the solutions and their short-packet design worlds.
+fn results_json(
+    sys: &System,
+    sols: &[Solution],
+    r: f64,
+    fbl: Option<&(FblTargets, Vec<DesignFbl>)>,
+    per_slot: bool,
+) -> Value {
+    let mut schemes: Vec<_> = sols.iter().map(|s| solution_json(s, r, per_slot)).collect();
+    let mut v = json!({
+        "duration_s": sys.duration,
+        "slots": sys.slots,
+        "eve_uncertainty_m": r,
+    });
+    if let Some((t, per)) = fbl {
+        v["fbl"] = targets_json(t);
+        for (j, (slots, summary)) in schemes.iter_mut().zip(per) {
+            put_summary_json(j, "", summary);
+            if per_slot {
+                j["fbl_per_slot"] = slots_json(slots);
+            }
+        }
+    }
+    v["schemes"] = json!(schemes);
+    v
+}
+
 /// Print the solutions as JSON or as a table.
 fn print_results(
     a: &SolveArgs,
@@ -138,26 +177,7 @@ fn print_results(
 ) -> Result<()> {
     let r = scenario.geometry.eve_uncertainty_m;
     if a.json {
-        let mut schemes: Vec<_> = sols
-            .iter()
-            .map(|s| solution_json(s, r, a.per_slot))
-            .collect();
-        let mut v = json!({
-            "duration_s": sys.duration,
-            "slots": sys.slots,
-            "eve_uncertainty_m": r,
-        });
-        if let Some((t, per)) = fbl {
-            v["fbl"] = targets_json(t);
-            for (j, (slots, summary)) in schemes.iter_mut().zip(per) {
-                put_summary_json(j, "", summary);
-                if a.per_slot {
-                    j["fbl_per_slot"] = slots_json(slots);
-                }
-            }
-        }
-        v["schemes"] = json!(schemes);
-        return print_json(&v);
+        return print_json(&results_json(sys, sols, r, fbl, a.per_slot));
     }
     let mut out = String::new();
     writeln!(
