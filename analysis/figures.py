@@ -36,6 +36,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+import fbl  # noqa: E402
 import relaxed  # noqa: E402
 from figcommon import SCHEME_STYLE, _axes, _names, _nearest, _save, _scenario_attr  # noqa: E402
 
@@ -401,6 +402,11 @@ RELAXED = [("rician", "channel.rician_k_db"), ("residual", "bob.an_residual_db")
            ("eve-offset", "geometry.eve_true_xy_m.x/.y (2-D, around the designed Eve)")]
 
 
+FBL = [("fbl-ast-n", "sweep over fbl.blocklength: AST vs n, ASR dashed"),
+       ("fbl-ail-k", "sweep with --blocklength over channel.rician_k_db: AIL and Bob's BLER vs K"),
+       ("fbl-schedule", "solve/simulate file with JTDORA and FJTDORA and --blocklength: trajectories and powers")]
+
+
 def relaxed_figures(a) -> list[str]:
     """The relaxed-assumption figures asked for on the command line."""
     made = []
@@ -430,10 +436,13 @@ def main(argv: list[str] | None = None) -> int:
         ap.add_argument(f"--{flag}", help=f"sweep over {what} (relaxed.py); analytic lines")
         ap.add_argument(f"--{flag}-mc", help="the same kind of sweep with --trials: Monte-Carlo points")
     ap.add_argument("--eve-offset-bound", help="sweep over geometry.eve_uncertainty_m: the worst-case bound")
+    for flag, what in FBL:
+        ap.add_argument(f"--{flag}", help=what + " (fbl.py)")
     a = ap.parse_args(argv)
-    relaxed_given = any(getattr(a, f.replace("-", "_")) for f, _ in RELAXED)
+    relaxed_given = any(getattr(a, f.replace("-", "_")) for f, _ in RELAXED + FBL)
     if (a.sweep is None) != (a.run is None) or (a.sweep is None and not (a.map or a.robust or relaxed_given)):
-        print("give SWEEP and RUN, or only --map / --robust / --rician / --residual / --coherence / --eve-offset",
+        print("give SWEEP and RUN, or only --map / --robust / --rician / --residual / --coherence / --eve-offset"
+              " / --fbl-ast-n / --fbl-ail-k / --fbl-schedule",
               file=sys.stderr)
         return 2
     if a.eve_offset and not a.eve_offset_bound:
@@ -467,6 +476,15 @@ def main(argv: list[str] | None = None) -> int:
             else:
                 made.append(fig_robust(f, a.out))
     made += relaxed_figures(a)
+    for flag, fig in [("fbl_ast_n", fbl.fig_ast_vs_blocklength), ("fbl_ail_k", fbl.fig_ail_vs_rician),
+                      ("fbl_schedule", fbl.fig_fjtdora_schedule)]:
+        if getattr(a, flag):
+            with h5py.File(getattr(a, flag), "r") as f:
+                try:
+                    made.append(fig(f, a.out))
+                except ValueError as e:
+                    print(f"{getattr(a, flag)}: {e}", file=sys.stderr)
+                    return 2
     for p in made:
         print(p)
     return 0
