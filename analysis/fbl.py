@@ -19,7 +19,6 @@ import numpy as np  # noqa: E402
 from figcommon import SCHEME_STYLE, _axes, _names, _save, _scenario_attr  # noqa: E402
 
 BLOCKLENGTH, RICIAN = "fbl.blocklength", "channel.rician_k_db"
-SCHEME_STYLE = {**SCHEME_STYLE, "FJTDORA": dict(color="C9", marker="*")}
 
 
 def _fbl(f: h5py.File, key: str, default=None):

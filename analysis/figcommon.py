@@ -17,6 +17,7 @@ SCHEME_STYLE = {
     "TDPC": dict(color="C1", marker="D"),
     "RJTDORA": dict(color="C4", marker="P"),
     "RTDPC": dict(color="C5", marker="X"),
+    "FJTDORA": dict(color="C9", marker="*"),
 }
 
 

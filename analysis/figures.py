@@ -18,6 +18,10 @@ joint-Eve secrecy loss against eta, and (with --map) the secrecy map: ASR over
 Eve's position; (with --robust) worst-case ASR against Eve's uncertainty radius r and the
 robust trajectories with the disk drawn.
 
+Short packets (fbl.py): --fbl-ast-n (sweep over fbl.blocklength: AST vs n, ASR dashed),
+--fbl-ail-k (sweep with --blocklength over channel.rician_k_db: AIL and Bob's BLER vs K),
+--fbl-schedule (solve file with JTDORA and FJTDORA and --blocklength: trajectories and powers).
+
 Sweep arrays are indexed by the axes named in the `axes` attribute of
 /sweep (dotted scenario fields), then scheme, then slot or iteration.
 """
