@@ -223,6 +223,11 @@ def check_montecarlo(c: Checker, full: bool) -> None:
         c.printed("JTDORA D simulated", m.group(2), s["asr_signed_empirical"], cmd)
         c.printed("JTDORA D 95 % CI", m.group(3), 1.96 * s["asr_empirical_stderr"], cmd)
         c.printed("JTDORA D z", m.group(4), s["asr_z"], cmd)
+        mz = c.phrase(r"every slot's \|z\| below ([0-9.]+);")
+        if mz:
+            c.checked += 1
+            if not s["max_abs_z"] < float(mz.group(1)):
+                c.failures.append(f"{cmd}: worst slot |z| {s['max_abs_z']:.2f}, README: below {mz.group(1)}")
     else:
         c.within("JTDORA D simulated (small trials)", float(m.group(1)), s["asr_signed_empirical"],
                  s["asr_empirical_stderr"], cmd)
@@ -328,7 +333,6 @@ def check_robust_extra(c: Checker, full: bool) -> None:
         c.checked += 1
         if s["RJTDORA"]["stop"] != "converged" or not s["RTDPC"]["stop"].startswith("degenerate"):
             c.failures.append(f"r = 1000 m: stops {s['RJTDORA']['stop']}, {s['RTDPC']['stop']} (README: converged, degenerate)")
-    m = c.phrase(r"\(0\.3092 / 0\.2966 / 0\.2856 at r = 25 / 50 / 100 m against JTDORA's 0\.3007 /\s+0\.2757 / 0\.2551\)")
     m = c.phrase(r"e\.g\.\s+([0-9.]+) \+- ([0-9.]+) against ([0-9.]+) at r = 25 m, z = ([-0-9.]+); the 12 z-scores of\s+"
                  r"the run lie within \+-([0-9.]+)\)")
     if m:
@@ -547,6 +551,58 @@ def check_trajectory_facts(c: Checker) -> None:
                       f"solve --duration {t} --per-slot")
 
 
+def check_robust_sentences(c: Checker) -> None:
+    """The robust-design sentences that restate the tables (solved again, not read from the table)."""
+    def wc(scheme: str, r: str) -> float:
+        s = asr_of(c.run_json("solve", "--scheme", "JTDORA,RJTDORA", "--eve-uncertainty-m", r))
+        return s[scheme].get("asr_worst_case", s[scheme]["asr"]), s[scheme].get("asr_nominal", s[scheme]["asr"])
+    m = c.phrase(r"\+([0-9.]+) % at\s+r = 10 m, \+([0-9.]+) % at 25 m, \+([0-9.]+) % at 50 m, for ([0-9.]+)-([0-9.]+) % "
+                 r"of nominal ASR")
+    m2 = c.phrase(r"\(([0-9.]+) / ([0-9.]+) / ([0-9.]+) at r = 25 / 50 / 100 m against JTDORA's ([0-9.]+) /\s+"
+                  r"([0-9.]+) / ([0-9.]+)\)")
+    v = {r: (wc("JTDORA", r), wc("RJTDORA", r)) for r in ("10", "25", "50", "100")}
+    cmd = "solve --scheme JTDORA,RJTDORA --eve-uncertainty-m R"
+    if m:
+        for g, r in [(1, "10"), (2, "25"), (3, "50")]:
+            (jw, _), (rw, _) = v[r]
+            c.printed(f"robust r = {r} m: gain %", m.group(g), 100 * (rw / jw - 1), cmd)
+        given = [100 * (1 - v[r][1][1] / v[r][0][1]) for r in ("10", "25", "50")]
+        c.printed("robust: nominal given up, least %", m.group(4), min(given), cmd)
+        c.printed("robust: nominal given up, most %", m.group(5), max(given), cmd)
+    if m2:
+        for g, r in [(1, "25"), (2, "50"), (3, "100")]:
+            c.printed(f"robust r = {r} m: RJTDORA worst case", m2.group(g), v[r][1][0], cmd)
+            c.printed(f"robust r = {r} m: JTDORA worst case", m2.group(g + 3), v[r][0][0], cmd)
+
+
+def check_corrections(c: Checker) -> None:
+    """Corrections to the paper: TDPC at high power, the no-AN corner, the inner passes."""
+    m = c.phrase(r"now it reaches ([0-9.]+) at 30-60 dBm")
+    if m:
+        for p in ("30", "45", "60"):
+            c.printed(f"TDPC at {p} dBm", m.group(1),
+                      asr_of(c.run_json("solve", "--scheme", "TDPC", "--p-ave-dbm", p))["TDPC"]["asr"],
+                      f"solve --scheme TDPC --p-ave-dbm {p}")
+    m = c.phrase(r"lambda = 0\.9 this lifts it from ([0-9.]+) \(exactly TDPC with 0\.9 P_ave\) to\s+([0-9.]+)\.")
+    if m:
+        import math
+        p = f"{-5 + 10 * math.log10(0.9):.12f}"
+        c.printed("TDPC with 0.9 P_ave at -5 dBm", m.group(1),
+                  asr_of(c.run_json("solve", "--scheme", "TDPC", f"--p-ave-dbm={p}"))["TDPC"]["asr"],
+                  f"solve --scheme TDPC --p-ave-dbm {p}")
+        c.printed("JTDORA at -5 dBm, lambda 0.9", m.group(2),
+                  asr_of(c.run_json("solve", "--scheme", "JTDORA", "--p-ave-dbm=-5", "--lambda", "0.9"))["JTDORA"]["asr"],
+                  "solve --p-ave-dbm -5 --lambda 0.9")
+    m = c.phrase(r"On Table 1 this takes JTDORA from ([0-9]+) to\s+([0-9]+)\s+iterations at the same ASR \(([0-9.]+)\)")
+    if m:
+        one = asr_of(c.run_json("solve", _scenario(c, "[solver]\ninner_passes = 1\n"), "--scheme", "JTDORA"))["JTDORA"]
+        dflt = asr_of(c.run_json("solve", "--scheme", "JTDORA"))["JTDORA"]
+        c.printed("JTDORA iterations, inner_passes = 1", m.group(1), one["iterations"], "solve (inner_passes = 1)")
+        c.printed("JTDORA iterations, default", m.group(2), dflt["iterations"], "solve")
+        c.printed("JTDORA ASR, inner_passes = 1", m.group(3), one["asr"], "solve (inner_passes = 1)")
+        c.printed("JTDORA ASR, default", m.group(3), dflt["asr"], "solve")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     mode = ap.add_mutually_exclusive_group(required=True)
@@ -566,6 +622,8 @@ def main(argv=None) -> int:
     check_captions(c, a.full)
     check_impairment_example(c, a.full)
     check_trajectory_facts(c)
+    check_robust_sentences(c)
+    check_corrections(c)
     for f in c.failures:
         print(f"STALE: {f}", file=sys.stderr)
     print(f"readme_numbers ({'full' if a.full else 'fast'}): {c.checked} numbers checked, "
