@@ -603,6 +603,51 @@ def check_corrections(c: Checker) -> None:
         c.printed("JTDORA ASR, default", m.group(3), dflt["asr"], "solve")
 
 
+def _sweep_abs_z(c: Checker, *args: str):
+    """|z| of the signed ASR at every computed (point, scheme) of `uavsec sweep ARGS --trials 1e5` (h5py)."""
+    try:
+        import h5py
+        import numpy as np
+    except ImportError:
+        c.failures.append(f"`sweep {' '.join(args)}` needs h5py to read (run --full with a venv of analysis/requirements.txt)")
+        return None
+    _scenario(c, "")
+    fd, out = tempfile.mkstemp(suffix=".h5", dir=c.tmp.name)
+    os.close(fd)
+    os.unlink(out)
+    c.run("sweep", *args, "--scheme", "all", "--trials", "1e5", "--quiet", "--output", out)
+    with h5py.File(out, "r") as f:
+        g = f["sweep"]
+        a, e, se = (g[k][()] for k in ("asr_signed_analytic", "asr_signed_empirical", "asr_signed_stderr"))
+    z = np.abs((e - a) / se)
+    return z[np.isfinite(z)]
+
+
+def check_figure_runs_z(c: Checker) -> None:
+    """--full only: the largest |z| of the relaxed-assumption figures' Monte-Carlo sweeps."""
+    m = c.phrase(r"in these runs every \|z\| < ([0-9.]+)\.")
+    if m:
+        for args in (["--axis", "bob.an_residual_db=-60,-30,-20,-10,-5,0"],
+                     ["--axis", "geometry.eve_true_xy_m.x=100,90,75,50,25,5"]):
+            z = _sweep_abs_z(c, *args)
+            c.checked += 1
+            if z is not None and not z.max() < float(m.group(1)):
+                c.failures.append(f"sweep {' '.join(args)} --trials 1e5: largest |z| {z.max():.2f}, README: < {m.group(1)}")
+    m = c.phrase(r"sit on their closed forms \(largest \|z\| ([0-9.]+)\)")
+    if m:
+        z = _sweep_abs_z(c, "--axis", "channel.rician_k_db=0,3,6,10,15,20,30,inf")
+        if z is not None:
+            c.printed("Rician MC: largest |z|", m.group(1), z.max(), "sweep --axis channel.rician_k_db=... --trials 1e5")
+    m = c.phrase(r"The Monte Carlo matches\s+\(largest \|z\| ([0-9.]+) over ([0-9]+) points\)")
+    if m:
+        ls = _scenario(c, '[bob]\nan_cancellation = "estimated"\n')
+        z = _sweep_abs_z(c, ls, "--axis", "simulation.coherence_symbols=2,5,10,20,50,100,200,1000")
+        if z is not None:
+            cmd = "sweep ls.toml --axis simulation.coherence_symbols=... --trials 1e5"
+            c.printed("LS MC: largest |z|", m.group(1), z.max(), cmd)
+            c.printed("LS MC: points", m.group(2), z.size, cmd)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     mode = ap.add_mutually_exclusive_group(required=True)
@@ -624,6 +669,8 @@ def main(argv=None) -> int:
     check_trajectory_facts(c)
     check_robust_sentences(c)
     check_corrections(c)
+    if a.full:
+        check_figure_runs_z(c)
     for f in c.failures:
         print(f"STALE: {f}", file=sys.stderr)
     print(f"readme_numbers ({'full' if a.full else 'fast'}): {c.checked} numbers checked, "
