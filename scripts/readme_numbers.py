@@ -648,6 +648,28 @@ def check_figure_runs_z(c: Checker) -> None:
             c.printed("LS MC: points", m.group(2), z.size, cmd)
 
 
+def check_validate_example(c: Checker) -> None:
+    """`validate` on the impairment example (1e5 symbols, 2 s: run in both modes, exactly as printed)."""
+    m = c.phrase(r"--eve-true-xy 80,20` passes \(([0-9]+) tests, smallest p = ([0-9.e-]+) against a level of\s+([0-9.e-]+)\)")
+    if not m:
+        return
+    cmd = "validate --trials 1e5 --rician-k-db 6 --an-residual-db -30 --eve-true-xy 80,20"
+    doc = c.run_json("validate", "--trials", "1e5", "--rician-k-db", "6", "--an-residual-db=-30", "--eve-true-xy", "80,20")
+    c.printed("validate example: tests", m.group(1), doc["decision_rule"]["tests"], cmd)
+    v = {s["name"]: s["validation"] for s in doc["schemes"]}
+    c.checked += 1
+    if not doc["pass"]:
+        c.failures.append(f"`{cmd}` fails")
+    sci = lambda x: f"{x:.1e}".replace("e-0", "e-")
+    for what, got, want in [("smallest p", sci(min(s["min_p_value"] for s in v.values())), m.group(2)),
+                            ("JTDORA's level", sci(v["JTDORA"]["rule"]["per_test_alpha"]), m.group(3))]:
+        c.checked += 1
+        if c.show:
+            print(f"validate example: {what}: {got} (README {want}; {cmd})")
+        if got != want:
+            c.failures.append(f"validate example: {what}: README says {want}, `{cmd}` gives {got}")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     mode = ap.add_mutually_exclusive_group(required=True)
@@ -669,6 +691,7 @@ def main(argv=None) -> int:
     check_trajectory_facts(c)
     check_robust_sentences(c)
     check_corrections(c)
+    check_validate_example(c)
     if a.full:
         check_figure_runs_z(c)
     for f in c.failures:
