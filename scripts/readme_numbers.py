@@ -16,7 +16,9 @@ Statistical checks of the fast mode: a Monte-Carlo estimate at small trials
 against the README's analytic value, |z| < 5 with the run's own standard error;
 there are at most 10 such checks, so a correct README fails by chance with
 probability <= 10 x 5.7e-7 = 5.7e-6 (normal z; the batch means are sums of
-thousands of terms).
+thousands of terms). --full reads sweep files with h5py (run it with a Python that has
+analysis/requirements.txt); the fast mode is stdlib only. The checks beyond the tables are in
+scripts/readme_numbers_more.py.
 """
 from __future__ import annotations
 
@@ -223,6 +225,11 @@ def check_montecarlo(c: Checker, full: bool) -> None:
         c.printed("JTDORA D simulated", m.group(2), s["asr_signed_empirical"], cmd)
         c.printed("JTDORA D 95 % CI", m.group(3), 1.96 * s["asr_empirical_stderr"], cmd)
         c.printed("JTDORA D z", m.group(4), s["asr_z"], cmd)
+        mz = c.phrase(r"every slot's \|z\| below ([0-9.]+);")
+        if mz:
+            c.checked += 1
+            if not s["max_abs_z"] < float(mz.group(1)):
+                c.failures.append(f"{cmd}: worst slot |z| {s['max_abs_z']:.2f}, README: below {mz.group(1)}")
     else:
         c.within("JTDORA D simulated (small trials)", float(m.group(1)), s["asr_signed_empirical"],
                  s["asr_empirical_stderr"], cmd)
@@ -258,6 +265,19 @@ def main(argv=None) -> int:
     check_robust_tables(c)
     check_relaxed(c)
     check_montecarlo(c, a.full)
+    from readme_numbers_more import (check_captions, check_corrections, check_figure_runs_z,
+                                     check_impairment_example, check_robust_extra, check_robust_sentences,
+                                     check_secrecy_map, check_trajectory_facts, check_validate_example)
+    check_secrecy_map(c, a.full)
+    check_robust_extra(c, a.full)
+    check_captions(c, a.full)
+    check_impairment_example(c, a.full)
+    check_trajectory_facts(c)
+    check_robust_sentences(c)
+    check_corrections(c)
+    check_validate_example(c)
+    if a.full:
+        check_figure_runs_z(c)
     for f in c.failures:
         print(f"STALE: {f}", file=sys.stderr)
     print(f"readme_numbers ({'full' if a.full else 'fast'}): {c.checked} numbers checked, "
