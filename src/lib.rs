@@ -4,9 +4,11 @@
 //! [`model`] (pure closed forms) <- [`scenario`] (parameters) <- [`solver`]
 //! (BCD / SCA, schemes) <- [`sim`] (link-level Monte Carlo) <- [`study`] and
 //! [`sweep`] (what a command does) <- [`io`] (scenario files, HDF5) <- [`cli`]
-//! (parse, call, print).
+//! (parse, call, print). Beside [`model`], [`coding`] is the 5G NR LDPC code
+//! layer (pure: encode, rate match, decode), used by [`sim`].
 
 pub mod cli;
+pub mod coding;
 pub mod error;
 pub mod io;
 pub mod model;
