@@ -63,8 +63,8 @@ fn repetition_wraps_with_period_ncb_minus_fillers() {
     for k in period..s.len() {
         assert_eq!(s[k], s[k - period], "k = {k}");
     }
-    let rm = c.rate_match(&c.encode_codeword(&vec![1; 100]));
-    assert_eq!(rm, c.encode(&vec![1; 100]));
+    let rm = c.rate_match(&c.encode_codeword(&[1; 100]));
+    assert_eq!(rm, c.encode(&[1; 100]));
 }
 
 #[test]
