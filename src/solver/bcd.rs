@@ -105,7 +105,8 @@ pub struct Bcd {
     failure: Option<(Block, String)>,
     /// Whether the final tight phase (tolerance epsilon * TIGHT_FACTOR) runs.
     tight: bool,
-    /// The trajectory steps' clarabel set-up, reused between iterations.
+    /// The trajectory steps' clarabel set-ups, reused between iterations
+    /// (taken from the thread's pool and given back when the run ends).
     solver_cache: SolverCache,
 }
 
@@ -155,7 +156,7 @@ impl Bcd {
             changed: false,
             failure: None,
             tight: false,
-            solver_cache: SolverCache::default(),
+            solver_cache: SolverCache::pooled(),
         }
     }
 
