@@ -7,6 +7,7 @@
 pub mod alpha;
 pub mod bcd;
 mod clarabel_reuse;
+pub mod csc_assembly;
 mod extrapolate;
 mod fbl_blocks;
 pub mod fbl_surrogate;

@@ -18,6 +18,7 @@
 //! Variables per slot: `delta` (2); for an active slot also `sigma`
 //! (`sigma s0 >= ||w - w_b||^2 / H^2 + 1`), the kept concave Bob terms and Eve's.
 
+use super::csc_assembly::csc_from_row_ordered_triplets;
 use super::trajectory_surrogate::SlotSurrogate;
 use crate::model::{Point, System};
 use clarabel::algebra::CscMatrix;
@@ -260,7 +261,11 @@ pub(crate) fn build_program(
     b.soc(&[(1.0, &[]), (r[0], &[(lx, -1.0)]), (r[1], &[(ly, -1.0)])]);
 
     let nvar = q.len();
-    let a = CscMatrix::new_from_triplets(b.rows, nvar, b.ai, b.aj, b.av);
+    // Rows are written in order: a counting sort by column (csc_assembly).
+    let a = match csc_from_row_ordered_triplets(b.rows, nvar, &b.ai, &b.aj, &b.av) {
+        Some(a) => a,
+        None => CscMatrix::new_from_triplets(b.rows, nvar, b.ai, b.aj, b.av),
+    };
     let p = CscMatrix::zeros((nvar, nvar));
     Program {
         p,

@@ -58,6 +58,7 @@ mod solver_convergence;
 mod solver_edges;
 mod solver_power;
 mod solver_schemes;
+mod solver_speed;
 mod solver_trajectory;
 mod study;
 mod sweep_cache;
