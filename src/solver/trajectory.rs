@@ -279,14 +279,6 @@ fn clarabel_settings(robust: bool) -> DefaultSettings<f64> {
     settings.tol_gap_abs = 1e-6;
     settings.tol_gap_rel = 1e-6;
     settings.tol_feas = 1e-7;
-    if let Some(t) = std::env::var("UAVSEC_TOL").ok().and_then(|v| v.parse::<f64>().ok()) {
-        settings.tol_gap_abs = t;
-        settings.tol_gap_rel = t;
-        settings.tol_feas = t / 10.0;
-    }
-    if let Some(t) = std::env::var("UAVSEC_MSF").ok().and_then(|v| v.parse::<f64>().ok()) {
-        settings.max_step_fraction = t;
-    }
     settings
 }
 
