@@ -64,7 +64,7 @@ fn bench(c: &mut Criterion) {
         eve: EveMode::Both,
         threads: Some(1),
         impairments: Impairments {
-            rician_k: Some(10f64.powf(0.6)),
+            fading: uavsec::model::fading::FadingSpec::rician(10f64.powf(0.6)).unwrap(),
             ..Impairments::IDEAL
         },
         ..SimConfig::default()

@@ -6,8 +6,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use uavsec::model::SlotLink;
+use uavsec::model::fading::{GainRule, ergodic_secrecy_rate};
 use uavsec::model::joint_eve_fading::ergodic_joint_eve_rate;
-use uavsec::model::rician::{RicianRule, ergodic_secrecy_rate};
 use uavsec::model::rician_outage::{secrecy_outage, secrecy_outage_reference};
 
 fn bench(c: &mut Criterion) {
@@ -15,10 +15,10 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("rician");
     g.sample_size(20);
     g.bench_function("rule_k_6db", |b| {
-        b.iter(|| RicianRule::from_db(black_box(6.0)))
+        b.iter(|| GainRule::rician_db(black_box(6.0)))
     });
     for kdb in [-20.0, 6.0, 60.0] {
-        let rule = RicianRule::from_db(kdb).unwrap();
+        let rule = GainRule::rician_db(kdb).unwrap();
         for rho in [0.0, 1e-3] {
             g.bench_function(format!("ergodic_rate_k_{kdb}db_rho_{rho}"), |b| {
                 b.iter(|| ergodic_secrecy_rate(&rule, black_box(&link), black_box(rho)))
@@ -26,7 +26,7 @@ fn bench(c: &mut Criterion) {
         }
     }
     for kdb in [0.0, 6.0, 15.0] {
-        let rule = RicianRule::from_db(kdb).unwrap();
+        let rule = GainRule::rician_db(kdb).unwrap();
         for rho in [0.0, 1e-3] {
             g.bench_function(format!("outage_k_{kdb}db_rho_{rho}"), |b| {
                 b.iter(|| secrecy_outage(&rule, black_box(&link), rho, black_box(0.5)))
@@ -37,7 +37,7 @@ fn bench(c: &mut Criterion) {
         }
     }
     for kdb in [0.0, 6.0, 15.0] {
-        let rule = RicianRule::from_db(kdb).unwrap();
+        let rule = GainRule::rician_db(kdb).unwrap();
         // Table 1's G2G mean gain at d_be = 100 m, eta = 2.5 (mu = Pb E|g_be|^2 = 0.5 with Pb = 0.5 mW).
         let mean_g = 1e3;
         g.bench_function(format!("joint_eve_rate_k_{kdb}db"), |b| {

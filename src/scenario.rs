@@ -145,6 +145,11 @@ pub struct Channel {
     /// or +inf; absent or +inf = pure LoS (the paper). Issue 10, scenario/impairments.rs.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rician_k_db: Option<f64>,
+    /// Nakagami-m shape of the simulated air-to-ground links (power gain ~
+    /// Gamma(m, 1/m)): a number in [0.5, 1e4]; absent = no Nakagami fading.
+    /// Not together with rician_k_db (docs/impairments.md section 6).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nakagami_m: Option<f64>,
 }
 
 impl Default for Channel {
@@ -154,6 +159,7 @@ impl Default for Channel {
             eta: 3.0,
             carrier_hz: 2.4e9,
             rician_k_db: None,
+            nakagami_m: None,
         }
     }
 }

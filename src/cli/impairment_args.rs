@@ -1,5 +1,6 @@
 //! The flags of what the simulated world relaxes of the designed one
-//! (`simulate`, `validate`), each overriding its scenario field.
+//! (`simulate`, `validate`; `sweep` takes `--nakagami-m` too), each overriding
+//! its scenario field.
 
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;
@@ -30,6 +31,9 @@ pub struct ImpairmentArgs {
     /// Rician K-factor (dB, >= -20, or inf = pure LoS) of the simulated air-to-ground links; overrides channel.rician_k_db.
     #[arg(long = "rician-k-db", value_name = "DB", allow_hyphen_values = true)]
     pub rician_k_db: Option<f64>,
+    /// Nakagami-m shape (0.5..=1e4; 1 = Rayleigh) of the simulated air-to-ground links; overrides channel.nakagami_m (not together with a Rician K-factor).
+    #[arg(long = "nakagami-m", value_name = "M", allow_hyphen_values = true)]
+    pub nakagami_m: Option<f64>,
     /// Secrecy-outage target rate (bit/s/Hz, >= 0; default: each slot's designed rate); overrides simulation.target_rate.
     #[arg(long = "target-rate", value_name = "R", allow_hyphen_values = true)]
     pub target_rate: Option<f64>,
@@ -74,6 +78,11 @@ impl ImpairmentArgs {
             sc.channel.rician_k_db = Some(k);
             sc.validate()
                 .map_err(|e| Error::input("--rician-k-db", e.to_string()))?;
+        }
+        if let Some(m) = self.nakagami_m {
+            sc.channel.nakagami_m = Some(m);
+            sc.validate()
+                .map_err(|e| Error::input("--nakagami-m", e.to_string()))?;
         }
         if let Some(t) = self.target_rate {
             sc.simulation.target_rate = Some(t);

@@ -69,7 +69,7 @@ pub fn designs(sc: &Scenario, mc: &MonteCarloArgs, schemes: &[Scheme]) -> Result
     } else {
         schemes.len()
     };
-    let fading = sc.impairments().rician_k.is_some();
+    let fading = sc.impairments().fading.is_faded();
     let threads = mc.threads.unwrap_or_else(rayon::current_num_threads);
     let trials = parse_trials(&mc.trials)?;
     let est = RunEstimate::of(

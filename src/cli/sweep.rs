@@ -89,10 +89,15 @@ fn mc_config(a: &SweepArgs, base: &Scenario) -> Result<Option<SimConfig>> {
 
 /// The checked plan of these arguments.
 fn plan(a: &SweepArgs) -> Result<SweepPlan> {
-    let base = a
+    let mut base = a
         .fixed
         .overrides()
         .apply(load_scenario(a.scenario.as_deref())?)?;
+    if let Some(m) = a.nakagami_m {
+        base.channel.nakagami_m = Some(m);
+        base.validate()
+            .map_err(|e| Error::input("--nakagami-m", e.to_string()))?;
+    }
     let grid = grid(a, &base)?;
     let mc = mc_config(a, &base)?;
     let shard = shard(a)?;

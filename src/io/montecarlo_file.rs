@@ -35,12 +35,10 @@ fn write_impairments(mc: &Group, imp: &Impairments) -> Result<()> {
         put_f64_attr(mc, "eve_true_y_m", y)?;
     }
     put_f64_attr(mc, "eve_uncertainty_m", imp.eve_uncertainty_m)?;
-    // Rician K (linear and dB) only under fading: absent = pure LoS.
-    if let Some(k) = imp.rician_k {
-        put_f64_attr(mc, "rician_k", k)?;
-        if k > 0.0 {
-            put_f64_attr(mc, "rician_k_db", 10.0 * k.log10())?;
-        }
+    // The fading law's parameters only under fading (e.g. rician_k and
+    // rician_k_db, or nakagami_m): absent = pure LoS.
+    for (name, v) in imp.fading.law().attributes() {
+        put_f64_attr(mc, name, v)?;
     }
     if let Some(t) = imp.target_rate {
         put_f64_attr(mc, "target_rate", t)?;

@@ -5,11 +5,11 @@
 //! step's centre (where C(g) equals the rate) and graded geometrically
 //! towards it, so the rule resolves any blocklength.
 
+use super::fading::{GainRule, sinr_bob_fading, sinr_eve_fading};
 use super::fbl::{block_error_at, leakage_at};
 use super::joint_eve_fading::JointEve;
 use super::link::SlotLink;
 use super::quadrature::gauss_legendre;
-use super::rician::{RicianRule, sinr_bob_fading, sinr_eve_fading};
 
 /// Outer tensor nodes of weight below this are dropped (integrands are in [0, 1]).
 const OUTER_WEIGHT_CUT: f64 = 1e-12;
@@ -35,7 +35,7 @@ pub fn sinr_form_inverse(a: f64, c: f64, q: f64, g: f64) -> f64 {
 }
 
 /// E[phi(X)] by `rule`, split at `cut` (graded towards it on both sides).
-pub fn expect_split(rule: &RicianRule, cut: f64, phi: impl Fn(f64) -> f64) -> f64 {
+pub fn expect_split(rule: &GainRule, cut: f64, phi: impl Fn(f64) -> f64) -> f64 {
     if rule.is_los() {
         return phi(1.0);
     }
@@ -48,7 +48,7 @@ pub fn expect_split(rule: &RicianRule, cut: f64, phi: impl Fn(f64) -> f64) -> f6
 
 /// E over the rule's X of `inner(x)` by its nodes of weight >= OUTER_WEIGHT_CUT
 /// (renormalised; nodes are in descending weight).
-fn expect_outer(rule: &RicianRule, inner: impl Fn(f64) -> f64) -> f64 {
+fn expect_outer(rule: &GainRule, inner: impl Fn(f64) -> f64) -> f64 {
     let (x, w) = rule.nodes();
     let (mut sum, mut mass) = (0.0, 0.0);
     for (&xi, &wi) in x
@@ -64,7 +64,7 @@ fn expect_outer(rule: &RicianRule, inner: impl Fn(f64) -> f64) -> f64 {
 
 /// E over two independent X of the rule of `phi(x1, x3)` by the tensor
 /// nodes whose weight product is >= OUTER_WEIGHT_CUT (renormalised).
-fn expect_pairs(rule: &RicianRule, phi: impl Fn(f64, f64) -> f64) -> f64 {
+fn expect_pairs(rule: &GainRule, phi: impl Fn(f64, f64) -> f64) -> f64 {
     let (x, w) = rule.nodes();
     let (mut sum, mut mass) = (0.0, 0.0);
     for (&x1, &w1) in x.iter().zip(w) {
@@ -84,8 +84,8 @@ fn expect_pairs(rule: &RicianRule, phi: impl Fn(f64, f64) -> f64) -> f64 {
 /// `rule`, split at the step) and of x1 when the residual `rho` > 0 (by the
 /// nodes of `outer`, the same law), one state per packet (F4, (R2)).
 pub fn mean_block_error_fading(
-    rule: &RicianRule,
-    outer: &RicianRule,
+    rule: &GainRule,
+    outer: &GainRule,
     l: &SlotLink,
     rho: f64,
     r_b: f64,
@@ -111,8 +111,8 @@ pub fn mean_block_error_fading(
 /// under the fading of x3 (by `rule`, split at the step) and x1 (by the nodes
 /// of `outer`, the same law), one state per packet (F5, (R3)).
 pub fn mean_leakage_fading(
-    rule: &RicianRule,
-    outer: &RicianRule,
+    rule: &GainRule,
+    outer: &GainRule,
     l: &SlotLink,
     r_e: f64,
     n: f64,
@@ -185,7 +185,7 @@ pub fn expect_exponential_split(mu: f64, u_cut: f64, phi: impl Fn(f64) -> f64) -
 /// over the Rayleigh G2G gain u = Pb |g_be|^2 (mean Pb `mean_g`) and, under
 /// Rician fading, over x1 and x3; one state per packet (F5, docs/joint-eve.md).
 pub fn mean_leakage_joint(
-    rule: Option<&RicianRule>,
+    rule: Option<&GainRule>,
     l: &SlotLink,
     mean_g: f64,
     r_e: f64,

@@ -57,7 +57,7 @@
 //! closed form above with those constants, by the 2-D rule.
 
 use super::SlotLink;
-use super::rician::RicianRule;
+use super::fading::GainRule;
 use std::f64::consts::LN_2;
 
 /// `f(x) = e^x E1(x)` for x >= 0: series for x < 1, Lentz continued fraction
@@ -238,7 +238,7 @@ pub fn exp_e1_fast(x: f64) -> f64 {
 /// E_{x1, x3}[phi(x1, x3)] by the tensor rule; products of weights below
 /// 1e-13 are dropped (the nodes are in descending weight; the dropped mass is
 /// below 5e-11 for every K, and the integrands are at most ~60 times their mean).
-fn expect_over_x1_x3(rule: &RicianRule, phi: impl Fn(f64, f64) -> f64) -> f64 {
+fn expect_over_x1_x3(rule: &GainRule, phi: impl Fn(f64, f64) -> f64) -> f64 {
     let (x, w) = rule.nodes();
     x.iter()
         .zip(w)
@@ -258,7 +258,7 @@ fn expect_over_x1_x3(rule: &RicianRule, phi: impl Fn(f64, f64) -> f64) -> f64 {
 /// air-to-ground links and the Rayleigh G2G link of mean gain `mean_g`
 /// (module docs, "Under Rician fading"); the LoS rule gives
 /// [`JointEve::ergodic_rate`].
-pub fn ergodic_joint_eve_rate(rule: &RicianRule, link: &SlotLink, mean_g: f64) -> f64 {
+pub fn ergodic_joint_eve_rate(rule: &GainRule, link: &SlotLink, mean_g: f64) -> f64 {
     if rule.is_los() {
         return JointEve::new(link, mean_g).ergodic_rate();
     }
@@ -269,7 +269,7 @@ pub fn ergodic_joint_eve_rate(rule: &RicianRule, link: &SlotLink, mean_g: f64) -
 
 /// E gamma_J of a slot under the same fading (module docs); the LoS rule
 /// gives [`JointEve::ergodic_sinr`].
-pub fn ergodic_joint_eve_sinr(rule: &RicianRule, link: &SlotLink, mean_g: f64) -> f64 {
+pub fn ergodic_joint_eve_sinr(rule: &GainRule, link: &SlotLink, mean_g: f64) -> f64 {
     if rule.is_los() {
         return JointEve::new(link, mean_g).ergodic_sinr();
     }

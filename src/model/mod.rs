@@ -4,6 +4,7 @@
 pub mod baseline;
 pub mod eve;
 pub mod eve_region;
+pub mod fading;
 pub mod fbl;
 pub mod fbl_fading;
 pub mod fbl_schedule;
@@ -11,7 +12,6 @@ pub mod impairments;
 pub mod joint_eve_fading;
 pub mod link;
 pub mod quadrature;
-pub mod rician;
 pub mod rician_ls;
 pub mod rician_outage;
 pub mod schedule;

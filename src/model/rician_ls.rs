@@ -6,7 +6,7 @@
 //! gain `x2` only, so its ergodic values are 1-D expectations over the rule.
 
 use super::SlotLink;
-use super::rician::{RicianRule, ln_one_plus_sinr};
+use super::fading::{GainRule, ln_one_plus_sinr};
 use std::f64::consts::LN_2;
 
 /// Signal and interference-plus-noise of gamma_LS at Alice -> Bob gain `x2` and
@@ -44,7 +44,7 @@ pub struct LsErgodic {
 /// E gamma_LS, E log2(1 + gamma_LS), E 1/(1 + gamma_LS) over the rule's x2
 /// (docs/impairments.md eq. (I9)); the LoS rule gives (I6) at L bit for bit in
 /// the SINR.
-pub fn ergodic_bob_ls(rule: &RicianRule, l: &SlotLink, len: f64) -> LsErgodic {
+pub fn ergodic_bob_ls(rule: &GainRule, l: &SlotLink, len: f64) -> LsErgodic {
     let (mut sinr, mut rate, mut mse) = (0.0, 0.0, 0.0);
     let (x, w) = rule.nodes();
     for (&xi, &wi) in x.iter().zip(w) {
@@ -81,7 +81,7 @@ mod tests {
             let a = sinr_bob_ls_fading(&l, 1.0, len as f64);
             let b = sinr_bob_ls(&l, LsBlock::new(len).unwrap());
             assert!((a - b).abs() <= 1e-13 * b, "{len}: {a} vs {b}");
-            let e = ergodic_bob_ls(&RicianRule::new(f64::INFINITY).unwrap(), &l, len as f64);
+            let e = ergodic_bob_ls(&GainRule::rician(f64::INFINITY).unwrap(), &l, len as f64);
             assert!((e.sinr - b).abs() <= 1e-13 * b);
             assert!((e.mse - 1.0 / (1.0 + b)).abs() <= 1e-13);
             assert!((e.rate - (1.0 + b).log2()).abs() <= 1e-13);

@@ -3,9 +3,9 @@
 //! breakpoints of the outage region, by a fast route (what the simulator
 //! calls) and the reference route it replaced (docs/impairments.md section 4).
 
+use super::fading::{GainRule, sinr_form};
 use super::impairments::sinr_bob_residual;
 use super::link::SlotLink;
-use super::rician::{RicianRule, sinr_form};
 
 /// Rates within this many bit/s/Hz below the target are not an outage, so a
 /// tie (a LoS slot whose target is its own design rate) is decided the same
@@ -25,23 +25,18 @@ pub fn rate_in_outage(gamma_b: f64, gamma_e: f64, target_rate: f64) -> bool {
 /// in |h2|^2 (its CDF) and by the rule in |h3|^2 up to where the outage
 /// becomes certain; then averaged over |h1|^2, split where that point is
 /// infinite. The LoS rule gives the 0/1 indicator [`rate_in_outage`].
-pub fn secrecy_outage(rule: &RicianRule, l: &SlotLink, rho: f64, target_rate: f64) -> f64 {
+pub fn secrecy_outage(rule: &GainRule, l: &SlotLink, rho: f64, target_rate: f64) -> f64 {
     outage_by(rule, l, rho, target_rate, false)
 }
 
 /// The same probability by the reference route (docs/impairments.md section
 /// 4): Gauss-Legendre CDF, every clipped panel graded 24 times, no skipping.
-pub fn secrecy_outage_reference(
-    rule: &RicianRule,
-    l: &SlotLink,
-    rho: f64,
-    target_rate: f64,
-) -> f64 {
+pub fn secrecy_outage_reference(rule: &GainRule, l: &SlotLink, rho: f64, target_rate: f64) -> f64 {
     outage_by(rule, l, rho, target_rate, true)
 }
 
 /// The x1 integral of eq. (R6), by the fast or the reference route.
-fn outage_by(rule: &RicianRule, l: &SlotLink, rho: f64, target_rate: f64, reference: bool) -> f64 {
+fn outage_by(rule: &GainRule, l: &SlotLink, rho: f64, target_rate: f64, reference: bool) -> f64 {
     if rule.is_los() {
         let out = rate_in_outage(sinr_bob_residual(l, rho), l.sinr_eve(), target_rate);
         return if out { 1.0 } else { 0.0 };
@@ -92,7 +87,7 @@ fn outage_by(rule: &RicianRule, l: &SlotLink, rho: f64, target_rate: f64, refere
 /// certain-outage point x3_top of [`outage_given_x1`] reaches 0 (p(x1) = p*);
 /// below, it is split and graded where x3_top is infinite, which is where the
 /// conditional probability leaves its plateau (docs/impairments.md section 4).
-fn outage_fast(rule: &RicianRule, l: &SlotLink, rho: f64, scale: f64) -> f64 {
+fn outage_fast(rule: &GainRule, l: &SlotLink, rho: f64, scale: f64) -> f64 {
     let (g2, a, c1) = (l.pb * l.h_ab, l.alpha, l.pa * l.h_ab);
     let xc = rule.x_max() * c1;
     let x1_top = if rho * g2 > 0.0 && a > 0.0 && a < 1.0 && scale > 1.0 {
@@ -177,13 +172,7 @@ fn quadratic_roots(qa: f64, qb: f64, qc: f64) -> Vec<f64> {
 }
 
 /// P(outage | |h1|^2 = x1 h_ab) with scale = 2^(2 R_s), reference route.
-fn outage_given_x1_reference(
-    rule: &RicianRule,
-    l: &SlotLink,
-    rho: f64,
-    scale: f64,
-    x1: f64,
-) -> f64 {
+fn outage_given_x1_reference(rule: &GainRule, l: &SlotLink, rho: f64, scale: f64, x1: f64) -> f64 {
     let g2 = l.pb * l.h_ab;
     let (c1, c3, a) = (l.pa * l.h_ab, l.pa * l.h_ae, l.alpha);
     let p = (1.0 + rho * g2 * x1) / (g2 + 1.0);
@@ -234,7 +223,7 @@ fn outage_given_x1_reference(
 /// P(outage | |h1|^2 = x1 h_ab) with scale = 2^(2 R_s): the x3 integral up to
 /// x3_top, where Bob's threshold x2 reaches the rule's largest node power
 /// (beyond, the outage is certain), with the monotone stop towards x3_top.
-fn outage_given_x1(rule: &RicianRule, l: &SlotLink, rho: f64, scale: f64, x1: f64) -> f64 {
+fn outage_given_x1(rule: &GainRule, l: &SlotLink, rho: f64, scale: f64, x1: f64) -> f64 {
     let g2 = l.pb * l.h_ab;
     let (c1, c3, a) = (l.pa * l.h_ab, l.pa * l.h_ae, l.alpha);
     let p = (1.0 + rho * g2 * x1) / (g2 + 1.0);

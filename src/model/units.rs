@@ -34,3 +34,14 @@ mod tests {
         assert!((db_to_linear(80.0) - 1e8).abs() < 1e-6);
     }
 }
+
+/// A number for a message: plain when moderate, scientific when tiny or huge
+/// (`1e-80`, not eighty zeros).
+pub fn num(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (1e-4..1e7).contains(&a) || !v.is_finite() {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}

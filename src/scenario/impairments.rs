@@ -6,6 +6,7 @@ use super::Scenario;
 use super::limits::{self, position};
 use crate::error::{Error, Result};
 use crate::model::eve_region::worst_case_eve_position;
+use crate::model::fading::{FadingSpec, MAX_NAKAGAMI_M, MIN_NAKAGAMI_M};
 use crate::model::impairments::LsBlock;
 use crate::model::units::{db_to_linear, dbm_to_watt};
 use crate::model::{Point, System, distance};
@@ -68,9 +69,11 @@ pub struct Impairments {
     /// Eve simulated, per slot, at the disk's point nearest to the UAV (the
     /// worst case of docs/robust-eve.md section 2).
     pub eve_at_worst_point: bool,
-    /// Linear Rician K-factor of the three air-to-ground links (None = pure LoS,
-    /// the paper; `channel.rician_k_db`, docs/impairments.md section 3).
-    pub rician_k: Option<f64>,
+    /// Small-scale fading of the three air-to-ground links (LoS = the paper;
+    /// `channel.rician_k_db` or `channel.nakagami_m`, docs/impairments.md
+    /// sections 3 and 6), validated once by [`Scenario::fading`].
+    #[serde(flatten)]
+    pub fading: FadingSpec,
     /// Secrecy-outage target (bit/s/Hz; None = each slot's rsec_ideal;
     /// `simulation.target_rate`). Changes no rate, only the outage columns.
     pub target_rate: Option<f64>,
@@ -87,7 +90,7 @@ impl Impairments {
         eve_true_xy_m: None,
         eve_uncertainty_m: 0.0,
         eve_at_worst_point: false,
-        rician_k: None,
+        fading: FadingSpec::Los,
         target_rate: None,
         an_cancellation: AnCancellation::Perfect,
         ls_block_symbols: 0,
@@ -98,7 +101,7 @@ impl Impairments {
         self.an_residual == 0.0
             && self.eve_true_xy_m.is_none()
             && !self.eve_at_worst_point
-            && self.rician_k.is_none()
+            && !self.fading.is_faded()
             && self.an_cancellation.is_perfect()
     }
 
@@ -113,11 +116,8 @@ impl Impairments {
     /// One line naming every impairment (empty when ideal).
     pub fn describe(&self) -> String {
         let mut v = Vec::new();
-        if let Some(k) = self.rician_k {
-            v.push(format!(
-                "Rician block fading K = {} dB on the air-to-ground links",
-                limits::num(10.0 * k.log10())
-            ));
+        if self.fading.is_faded() {
+            v.push(self.fading.law().describe());
         }
         if self.an_residual > 0.0 {
             v.push(format!(
@@ -167,17 +167,7 @@ impl Impairments {
 impl Scenario {
     /// Check the issue-10 fields (exit 2 naming the field).
     pub(super) fn validate_impairments(&self) -> Result<()> {
-        if let Some(k) = self.channel.rician_k_db
-            && !(k >= limits::MIN_RICIAN_K_DB && k != f64::NEG_INFINITY)
-        {
-            return Err(Error::input(
-                "channel.rician_k_db",
-                format!(
-                    "{k} is out of range; allowed: a number of dB >= {} or +inf (pure LoS)",
-                    limits::MIN_RICIAN_K_DB
-                ),
-            ));
-        }
+        self.fading()?;
         if let Some(t) = self.simulation.target_rate
             && !(t.is_finite() && t >= 0.0)
         {
@@ -239,22 +229,80 @@ impl Scenario {
         Ok(())
     }
 
-    /// Rician fading needs coherence blocks of >= 3 symbols: the per-block SINR
+    /// The fading of the simulated links: the one check of `channel.rician_k_db`
+    /// and `channel.nakagami_m` (exit 2 naming the field and the range).
+    pub fn fading(&self) -> Result<FadingSpec> {
+        let c = &self.channel;
+        match (c.rician_k_db, c.nakagami_m) {
+            (Some(_), Some(_)) => Err(Error::input(
+                "channel.rician_k_db, channel.nakagami_m",
+                "two fading laws for the same links; allowed: one of channel.rician_k_db and channel.nakagami_m",
+            )),
+            (None, None) => Ok(FadingSpec::Los),
+            (Some(k), None) => (k >= limits::MIN_RICIAN_K_DB && k != f64::NEG_INFINITY)
+                .then(|| FadingSpec::rician(db_to_linear(k)))
+                .flatten()
+                .ok_or_else(|| {
+                    Error::input(
+                        "channel.rician_k_db",
+                        format!(
+                            "{k} is out of range; allowed: a number of dB >= {} or +inf (pure LoS)",
+                            limits::MIN_RICIAN_K_DB
+                        ),
+                    )
+                }),
+            (None, Some(m)) => FadingSpec::nakagami(m).ok_or_else(|| {
+                Error::input(
+                    "channel.nakagami_m",
+                    format!(
+                        "{} is out of range; allowed: a number in [{MIN_NAKAGAMI_M}, {}] (m = 1 is Rayleigh)",
+                        limits::num(m),
+                        limits::num(MAX_NAKAGAMI_M)
+                    ),
+                )
+            }),
+        }
+    }
+
+    /// The field that set the fading (for messages).
+    fn fading_field(&self) -> String {
+        match (self.channel.rician_k_db, self.channel.nakagami_m) {
+            (_, Some(m)) => format!("channel.nakagami_m = {}", limits::num(m)),
+            (k, None) => format!(
+                "channel.rician_k_db = {}",
+                limits::num(k.unwrap_or(f64::INFINITY))
+            ),
+        }
+    }
+
+    /// Fading needs coherence blocks of >= 3 symbols: the per-block SINR
     /// estimate (docs/statistics.md "Block estimators under fading") divides by
     /// `M_k - 2`, so shorter blocks have no unbiased SINR estimate to report.
     fn validate_fading_blocks(&self) -> Result<()> {
-        let fading = self
-            .channel
-            .rician_k_db
-            .is_some_and(|k| db_to_linear(k) <= crate::model::rician::K_POINT_MASS);
+        let fading = self.fading()?;
         let l = self.simulation.coherence_symbols;
-        if fading && l < MIN_FADING_BLOCK_SYMBOLS {
+        if fading.is_faded() && l < MIN_FADING_BLOCK_SYMBOLS {
+            let field = if self.channel.nakagami_m.is_some() {
+                "simulation.coherence_symbols, channel.nakagami_m"
+            } else {
+                "simulation.coherence_symbols, channel.rician_k_db"
+            };
             return Err(Error::input(
-                "simulation.coherence_symbols, channel.rician_k_db",
+                field,
                 format!(
-                    "coherence blocks of {l} symbol(s) with Rician fading (channel.rician_k_db = {}): the per-block SINR estimate needs >= {MIN_FADING_BLOCK_SYMBOLS} symbols per block (docs/statistics.md \"Block estimators under fading\"); allowed: simulation.coherence_symbols in {MIN_FADING_BLOCK_SYMBOLS}..={} with fading, or channel.rician_k_db absent or inf (pure LoS)",
-                    limits::num(self.channel.rician_k_db.unwrap_or(f64::INFINITY)),
-                    limits::MAX_COHERENCE_SYMBOLS
+                    "coherence blocks of {l} symbol(s) with {} fading ({}): the per-block SINR estimate needs >= {MIN_FADING_BLOCK_SYMBOLS} symbols per block (docs/statistics.md \"Block estimators under fading\"); allowed: simulation.coherence_symbols in {MIN_FADING_BLOCK_SYMBOLS}..={} with fading, or {}",
+                    if self.channel.nakagami_m.is_some() {
+                        "Nakagami-m"
+                    } else {
+                        "Rician"
+                    },
+                    self.fading_field(),
+                    limits::MAX_COHERENCE_SYMBOLS,
+                    if self.channel.nakagami_m.is_some() {
+                        "channel.nakagami_m absent (no fading)"
+                    } else {
+                        "channel.rician_k_db absent or inf (pure LoS)"
+                    }
                 ),
             ));
         }
@@ -294,11 +342,7 @@ impl Scenario {
             eve_at_worst_point: self.geometry.eve_at_worst_point,
             // +inf dB is the paper's LoS channel (the LoS path, bit for bit), and
             // so is any K above the point-mass limit of the quadrature rule.
-            rician_k: self
-                .channel
-                .rician_k_db
-                .map(db_to_linear)
-                .filter(|&k| k <= crate::model::rician::K_POINT_MASS),
+            fading: self.fading().unwrap_or_default(),
             target_rate: self.simulation.target_rate,
             an_cancellation: self.bob.an_cancellation,
             ls_block_symbols: self.simulation.coherence_symbols,

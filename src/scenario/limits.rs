@@ -44,16 +44,7 @@ pub const MAX_ITERATIONS: u64 = 10_000;
 /// Largest number of inner passes.
 pub const MAX_INNER_PASSES: u64 = 1000;
 
-/// A number for a message: plain when moderate, scientific when tiny or huge
-/// (`1e-80`, not eighty zeros).
-pub fn num(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 || (1e-4..1e7).contains(&a) || !v.is_finite() {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
+pub use crate::model::units::num;
 
 /// `v` is a finite number, or an error naming `field`.
 pub fn finite(field: &str, v: f64) -> Result<()> {

@@ -6,18 +6,18 @@
 use super::chain::receiver::{Bob, PaperEve};
 use super::ls_estimate::{ls_cancels, sinr_bob_ls_mean_block};
 pub use super::outage::slot_outage_analytic;
+use crate::model::fading::{
+    ErgodicRates, GainRule, ergodic_rates, sinr_bob_fading, sinr_eve_fading,
+};
 use crate::model::joint_eve_fading::{ergodic_joint_eve_rate, ergodic_joint_eve_sinr};
 use crate::model::link::secrecy_rate_from_sinr;
-use crate::model::rician::{
-    ErgodicRates, RicianRule, ergodic_rates, sinr_bob_fading, sinr_eve_fading,
-};
 use crate::model::rician_ls::ergodic_bob_ls;
 use crate::model::{Schedule, SlotLink, System};
 use crate::scenario::Impairments;
 
 /// The fading rule of the simulated world, built once per run (None = pure LoS).
-pub fn fading_rule(imp: &Impairments) -> Option<RicianRule> {
-    imp.rician_k.and_then(RicianRule::new)
+pub fn fading_rule(imp: &Impairments) -> Option<GainRule> {
+    imp.fading.is_faded().then(|| GainRule::new(imp.fading))
 }
 
 /// One slot's analytic values: SINR columns (E gamma under fading), rate columns
@@ -39,7 +39,7 @@ pub(crate) fn log2_1p(g: f64) -> f64 {
 
 /// E gamma_B and E gamma_E under the rule's fading with residual rho (tensor
 /// product of the rule over x1 and x2, x3; docs/impairments.md eqs. (R1)-(R3)).
-pub fn mean_sinrs(rule: &RicianRule, l: &SlotLink, rho: f64) -> (f64, f64) {
+pub fn mean_sinrs(rule: &GainRule, l: &SlotLink, rho: f64) -> (f64, f64) {
     let (x, w) = rule.nodes();
     let e2 = |f: &dyn Fn(f64, f64) -> f64| -> f64 {
         x.iter()
@@ -62,10 +62,10 @@ pub fn mean_sinrs(rule: &RicianRule, l: &SlotLink, rho: f64) -> (f64, f64) {
 pub(crate) fn slot_analytic_with(
     link: &SlotLink,
     imp: &Impairments,
-    rule: Option<&RicianRule>,
+    rule: Option<&GainRule>,
     mean_block: f64,
-    rates: fn(&RicianRule, &SlotLink, f64) -> ErgodicRates,
-    sinrs: fn(&RicianRule, &SlotLink, f64) -> (f64, f64),
+    rates: fn(&GainRule, &SlotLink, f64) -> ErgodicRates,
+    sinrs: fn(&GainRule, &SlotLink, f64) -> (f64, f64),
 ) -> SlotAnalytic {
     let rho = imp.an_residual;
     let Some(rule) = rule else {
@@ -108,11 +108,7 @@ pub(crate) fn slot_analytic_with(
 
 /// [`slot_analytic_with`] with the model's formulas: eq. (11) / (I1) under LoS,
 /// eq. (R5) and the mean SINRs under fading.
-pub fn slot_analytic(
-    link: &SlotLink,
-    imp: &Impairments,
-    rule: Option<&RicianRule>,
-) -> SlotAnalytic {
+pub fn slot_analytic(link: &SlotLink, imp: &Impairments, rule: Option<&GainRule>) -> SlotAnalytic {
     slot_analytic_at_block(link, imp, rule, imp.ls_block_symbols as f64)
 }
 
@@ -121,7 +117,7 @@ pub fn slot_analytic(
 pub(crate) fn slot_analytic_at_block(
     link: &SlotLink,
     imp: &Impairments,
-    rule: Option<&RicianRule>,
+    rule: Option<&GainRule>,
     mean_block: f64,
 ) -> SlotAnalytic {
     slot_analytic_with(link, imp, rule, mean_block, ergodic_rates, mean_sinrs)
@@ -142,7 +138,7 @@ pub(crate) fn bob_sinr_analytic(link: &SlotLink, imp: &Impairments, mean_block: 
 pub(crate) fn slot_secrecy_rate_analytic(
     link: &SlotLink,
     imp: &Impairments,
-    rule: Option<&RicianRule>,
+    rule: Option<&GainRule>,
 ) -> f64 {
     if rule.is_none() {
         // Only the rate is needed: no SINR means by quadrature.
@@ -158,20 +154,12 @@ pub(crate) fn slot_secrecy_rate_analytic(
 
 /// The joint Eve's E log2(1 + gamma_J) under Rician fading (docs/impairments.md
 /// eq. (R7)); `Option` so that a model without it can report it absent.
-pub(crate) fn joint_eve_rate_fading(
-    rule: &RicianRule,
-    link: &SlotLink,
-    mean_g: f64,
-) -> Option<f64> {
+pub(crate) fn joint_eve_rate_fading(rule: &GainRule, link: &SlotLink, mean_g: f64) -> Option<f64> {
     Some(ergodic_joint_eve_rate(rule, link, mean_g))
 }
 
 /// The joint Eve's E gamma_J under Rician fading (docs/impairments.md eq. (R7)).
-pub(crate) fn joint_eve_sinr_fading(
-    rule: &RicianRule,
-    link: &SlotLink,
-    mean_g: f64,
-) -> Option<f64> {
+pub(crate) fn joint_eve_sinr_fading(rule: &GainRule, link: &SlotLink, mean_g: f64) -> Option<f64> {
     Some(ergodic_joint_eve_sinr(rule, link, mean_g))
 }
 

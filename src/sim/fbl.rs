@@ -6,15 +6,15 @@
 //! quadrature; a packet over n / L coherence blocks: a channel-draw Monte
 //! Carlo with its standard error.
 
-use super::analytic::{bob_sinr_analytic, fading_rule, simulated_link};
+use super::analytic::{bob_sinr_analytic, simulated_link};
 pub use super::fbl_mc::{SlotWorldRef, fbl_rng, monte_carlo_slot};
 use crate::error::{Error, Result};
 use crate::model::eve::EveModel;
+use crate::model::fading::{GainRule, RuleLayout};
 use crate::model::fbl::{FblRates, FblTargets};
 use crate::model::fbl_fading::{mean_block_error_fading, mean_leakage_fading, mean_leakage_joint};
 use crate::model::fbl_schedule::{FblSlot, FblSummary, design_rates, summarise};
 use crate::model::link::g2g_mean_gain;
-use crate::model::rician::{RicianRule, RuleLayout};
 use crate::model::{Schedule, System, distance};
 use crate::scenario::Impairments;
 use rayon::prelude::*;
@@ -66,7 +66,7 @@ impl FblRun {
     /// (Rician air-to-ground links, or the joint Eve's Rayleigh G2G link).
     fn spans_blocks(&self, imp: &Impairments) -> bool {
         let n = self.targets.blocklength as u64;
-        n > self.coherence_symbols && (imp.rician_k.is_some() || self.joint)
+        n > self.coherence_symbols && (imp.fading.is_faded() || self.joint)
     }
 
     /// The method, checked before any work: with n > L in a fading world, n
@@ -144,16 +144,13 @@ pub fn simulated_fbl(
     let t = run.targets;
     let rates = design_rates(sched, design, eve, &t);
     let design_slots = crate::model::fbl_schedule::design_slots(sched, design, eve, &t);
-    let los = || RicianRule::new(f64::INFINITY).expect("the LoS rule");
+
     // Bob and the paper's Eve on the FINE rule: within 3e-8 of the direct
     // integrals; the default rule was off by up to 3.6e-4 at K = 0 dB, n = 1000
     // (tests/suite/fbl_quadrature.rs). The joint Eve's 3-D quadrature keeps the
     // default rule (the FINE one would cost ~15x; docs/fbl.md section 6).
-    let rule = imp
-        .rician_k
-        .and_then(|k| RicianRule::with_layout(k, RuleLayout::FINE))
-        .unwrap_or_else(los);
-    let joint_rule = fading_rule(imp).unwrap_or_else(los);
+    let rule = GainRule::with_layout(imp.fading, RuleLayout::FINE).expect("the FINE layout");
+    let joint_rule = GainRule::new(imp.fading);
     let rho = imp.an_residual;
     let slots: Vec<FblWorldSlot> = (0..sched.len())
         .into_par_iter()

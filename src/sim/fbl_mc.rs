@@ -3,28 +3,24 @@
 //! packet's states (F8), the slot's mean error and leakages with their
 //! standard errors; one Xoshiro256++ stream per (seed, scheme, slot).
 
+use super::chain::fading::RngSource;
 use super::normal::standard_normal;
 use super::rng::{fnv1a64, item_rng, splitmix64};
 use crate::model::SlotLink;
+use crate::model::fading::{GainRule, sinr_bob_fading, sinr_eve_fading};
 use crate::model::fbl::{FblRates, block_error, capacity, dispersion, leakage};
 use crate::model::joint_eve_fading::JointEve;
-use crate::model::rician::{RicianRule, sinr_bob_fading, sinr_eve_fading};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// One fading state's SINRs (Bob, paper's Eve, joint Eve).
 fn draw_state(rng: &mut Xoshiro256PlusPlus, w: &SlotWorldRef) -> (f64, f64, f64) {
     let (rule, rho, joint) = (w.rule, w.rho, w.joint);
+    let law = rule.spec().law();
     let mut gain = |fades: bool| {
         if !fades {
             return 1.0;
         }
-        let k = rule.k();
-        let (re, im) = (standard_normal(rng), standard_normal(rng));
-        let (a, b) = (
-            k.sqrt() + re * std::f64::consts::FRAC_1_SQRT_2,
-            im * std::f64::consts::FRAC_1_SQRT_2,
-        );
-        (a * a + b * b) / (k + 1.0)
+        law.power_gain(&mut RngSource(&mut *rng))
     };
     let fades = !rule.is_los();
     let (x1, x2, x3) = (gain(fades), gain(fades), gain(fades));
@@ -98,9 +94,9 @@ pub struct SlotWorldRef<'a> {
     pub mean_g: f64,
     /// The fading law (its K for the draws; Bob's and the paper's Eve's
     /// quadrature: the simulator passes the FINE rule).
-    pub rule: &'a RicianRule,
+    pub rule: &'a GainRule,
     /// The rule of the joint Eve's quadrature (the simulator: the default one).
-    pub joint_rule: &'a RicianRule,
+    pub joint_rule: &'a GainRule,
     pub rho: f64,
     pub joint: bool,
     pub n: f64,

@@ -5,14 +5,14 @@
 
 use super::chain::channel::Block;
 use crate::model::SlotLink;
-use crate::model::rician::RicianRule;
+use crate::model::fading::GainRule;
 use crate::model::rician_outage::{rate_in_outage, secrecy_outage};
 
 /// P(0.5 [log2(1+gamma_B) - log2(1+gamma_E)] < target) per block with Bob's
 /// residual rho (docs/impairments.md eq. (R6)); the LoS rule (`is_los`) gives
 /// the 0/1 indicator of the closed forms. Ties within
 /// [`crate::model::rician_outage::OUTAGE_TIE_BITS`] are not an outage.
-pub fn slot_outage_analytic(rule: &RicianRule, link: &SlotLink, rho: f64, target: f64) -> f64 {
+pub fn slot_outage_analytic(rule: &GainRule, link: &SlotLink, rho: f64, target: f64) -> f64 {
     secrecy_outage(rule, link, rho, target)
 }
 

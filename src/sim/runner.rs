@@ -174,14 +174,6 @@ impl SimConfig {
         if !(0.0..=1.0).contains(&rho) {
             return Err(Error::input("bob.an_residual_db", "must be <= 0 dB"));
         }
-        if let Some(k) = self.impairments.rician_k
-            && !(k >= 0.0 && k.is_finite())
-        {
-            return Err(Error::input(
-                "channel.rician_k_db",
-                "the linear K-factor must be finite and >= 0 (None = LoS)",
-            ));
-        }
         if let Some(t) = self.impairments.target_rate
             && !(t >= 0.0 && t.is_finite())
         {
@@ -204,14 +196,14 @@ impl SimConfig {
         }
         let per = self.trials / u64::from(self.batches.max(1));
         if !imp.an_cancellation.is_perfect()
-            && imp.rician_k.is_some()
+            && imp.fading.is_faded()
             && (!self.trials.is_multiple_of(u64::from(self.batches.max(1)))
                 || !per.is_multiple_of(self.coherence_symbols))
         {
             return Err(Error::input(
                 "--trials, --batches, simulation.coherence_symbols",
                 format!(
-                    "bob.an_cancellation = \"estimated\" under Rician fading needs whole coherence blocks: --trials ({}) a multiple of --batches x simulation.coherence_symbols ({} x {} = {}), so that every block has L symbols (docs/impairments.md (I9)); allowed: e.g. --trials {}",
+                    "bob.an_cancellation = \"estimated\" under fading needs whole coherence blocks: --trials ({}) a multiple of --batches x simulation.coherence_symbols ({} x {} = {}), so that every block has L symbols (docs/impairments.md (I9)); allowed: e.g. --trials {}",
                     self.trials,
                     self.batches,
                     self.coherence_symbols,

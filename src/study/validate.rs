@@ -28,7 +28,7 @@ pub enum PerSlotTest {
 impl PerSlotTest {
     /// The test `cfg` calls for.
     pub fn of(cfg: &SimConfig) -> Self {
-        if cfg.impairments.rician_k.is_some() {
+        if cfg.impairments.fading.is_faded() {
             PerSlotTest::FadingBatchMeans
         } else if cfg.impairments.ls_block().is_some() {
             PerSlotTest::LsJackknife

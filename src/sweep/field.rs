@@ -46,6 +46,12 @@ pub const OPTIONAL_FIELDS: &[OptionalField] = &[
         integer: false,
     },
     OptionalField {
+        name: "channel.nakagami_m",
+        absent: "no Nakagami fading",
+        pair_default: None,
+        integer: false,
+    },
+    OptionalField {
         name: "simulation.target_rate",
         absent: "each slot's design rate",
         pair_default: None,
@@ -69,6 +75,7 @@ pub(crate) const SIMULATION_ONLY: &[&str] = &[
     "geometry.eve_at_worst_point",
     "channel.carrier_hz",
     "channel.rician_k_db",
+    "channel.nakagami_m",
 ];
 
 /// Whether `field` (dotted, pair components included) is simulation-only.

@@ -2,6 +2,7 @@
 //! (every large-scale gain and SNR in [0, 1e15]) and at the extremes of the
 //! K-factor (-20 dB, 60 dB): Ok with finite numbers, never a panic, NaN or hang.
 
+use uavsec::model::fading::FadingSpec;
 use uavsec::model::{Schedule, System};
 use uavsec::scenario::Impairments;
 use uavsec::sim::{EveMode, Modulation, SimConfig};
@@ -29,7 +30,7 @@ fn check_corner(sys: &System, sched: &Schedule) {
             eve: EveMode::Both,
             mi_symbols_per_batch: 20,
             impairments: Impairments {
-                rician_k: Some(10f64.powf(k_db / 10.0)),
+                fading: FadingSpec::rician(10f64.powf(k_db / 10.0)).unwrap(),
                 an_residual: rho,
                 ..Impairments::IDEAL
             },

@@ -12,7 +12,8 @@
 
 use crate::common;
 use common::*;
-use uavsec::model::rician::{ErgodicRates, RicianRule, ergodic_rates};
+use uavsec::model::fading::FadingSpec;
+use uavsec::model::fading::{ErgodicRates, GainRule, ergodic_rates};
 use uavsec::model::{Schedule, SlotLink};
 use uavsec::scenario::Impairments;
 use uavsec::sim::analytic::{
@@ -23,7 +24,7 @@ use uavsec::sim::{ClosedForms, Criteria, EveMode, SimConfig, simulate_schedule, 
 
 fn fading(k_db: f64) -> Impairments {
     Impairments {
-        rician_k: Some(10f64.powf(k_db / 10.0)),
+        fading: FadingSpec::rician(10f64.powf(k_db / 10.0)).unwrap(),
         ..Impairments::IDEAL
     }
 }
@@ -56,7 +57,7 @@ fn validate_passes_under_fading_at_k_0_6_15() {
     }
 }
 
-fn rates_x102(rule: &RicianRule, l: &SlotLink, rho: f64) -> ErgodicRates {
+fn rates_x102(rule: &GainRule, l: &SlotLink, rho: f64) -> ErgodicRates {
     let r = ergodic_rates(rule, l, rho);
     ErgodicRates {
         bob: 1.02 * r.bob,
@@ -64,7 +65,7 @@ fn rates_x102(rule: &RicianRule, l: &SlotLink, rho: f64) -> ErgodicRates {
     }
 }
 
-fn sinrs_x102(rule: &RicianRule, l: &SlotLink, rho: f64) -> (f64, f64) {
+fn sinrs_x102(rule: &GainRule, l: &SlotLink, rho: f64) -> (f64, f64) {
     let (b, e) = mean_sinrs(rule, l, rho);
     (b, 1.02 * e)
 }
@@ -98,7 +99,7 @@ fn huge_k_gives_the_los_numbers() {
             ..Impairments::IDEAL
         };
         let k = Impairments {
-            rician_k: Some(1e30),
+            fading: FadingSpec::rician(1e30).unwrap(),
             ..los
         };
         let rule = fading_rule(&k).unwrap();

@@ -8,10 +8,10 @@ use crate::common::solve;
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::SlotLink;
+use uavsec::model::fading::{GainRule, RuleLayout, sinr_bob_fading, sinr_eve_fading};
 use uavsec::model::fbl::{FblTargets, block_error_at, fbl_rates, leakage_at};
 use uavsec::model::fbl_fading::{mean_block_error_fading, mean_leakage_fading, mean_leakage_joint};
 use uavsec::model::joint_eve_fading::JointEve;
-use uavsec::model::rician::{RicianRule, RuleLayout, sinr_bob_fading, sinr_eve_fading};
 use uavsec::scenario::Scenario;
 use uavsec::sim::fbl::{SlotWorldRef, monte_carlo_slot};
 use uavsec::solver::Scheme;
@@ -52,8 +52,9 @@ fn quadrature_equals_channel_draw_monte_carlo() {
     let t = targets(200.0);
     let (mut checked, mut worst) = (0, 0.0f64);
     for k_db in [0.0, 6.0, 15.0] {
-        let rule = RicianRule::from_db(k_db).unwrap();
-        let outer = RicianRule::with_layout(10f64.powf(k_db / 10.0), RuleLayout::FINE).unwrap();
+        let rule = GainRule::rician_db(k_db).unwrap();
+        let outer =
+            GainRule::rician_with_layout(10f64.powf(k_db / 10.0), RuleLayout::FINE).unwrap();
         for rho in [0.0, 0.01] {
             for (i, l) in links.iter().enumerate() {
                 let r = fbl_rates(l.sinr_bob(), l.sinr_eve(), &t);
@@ -173,7 +174,7 @@ fn average_information_leakage_against_direct_integration() {
         for k_db in [0.0, 6.0] {
             let k = 10f64.powf(k_db / 10.0);
             let (coarse, fine) = (rician_direct(k, 400), rician_direct(k, 20_000));
-            let fine_rule = RicianRule::with_layout(k, RuleLayout::FINE).unwrap();
+            let fine_rule = GainRule::rician_with_layout(k, RuleLayout::FINE).unwrap();
             for l in links.iter().step_by(2) {
                 let r = fbl_rates(l.sinr_bob(), l.sinr_eve(), &t);
                 let direct = expect_direct(&coarse, |x1| {

@@ -18,7 +18,8 @@ use common::*;
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::SlotLink;
-use uavsec::model::rician::RicianRule;
+use uavsec::model::fading::FadingSpec;
+use uavsec::model::fading::GainRule;
 use uavsec::model::rician_ls::{LsErgodic, ergodic_bob_ls, sinr_bob_ls_fading};
 use uavsec::scenario::Impairments;
 use uavsec::scenario::impairments::AnCancellation;
@@ -26,7 +27,7 @@ use uavsec::sim::{ClosedForms, Criteria, EveMode, SimConfig, simulate_schedule, 
 
 fn imp(k_db: f64, l: u64) -> Impairments {
     Impairments {
-        rician_k: Some(db(k_db)),
+        fading: FadingSpec::rician(db(k_db)).unwrap(),
         an_cancellation: AnCancellation::Estimated,
         ls_block_symbols: l,
         ..Impairments::IDEAL
@@ -61,7 +62,7 @@ fn ergodic_ls_forms_match_brute_force_gain_draws() {
     let l = sched.link(&sys, 40);
     let mut seed = 1;
     for k_db in [0.0, 6.0, 15.0] {
-        let rule = RicianRule::new(db(k_db)).unwrap();
+        let rule = GainRule::rician(db(k_db)).unwrap();
         for len in [2.0, 10.0, 100.0] {
             let e = ergodic_bob_ls(&rule, &l, len);
             let g = |x: f64| sinr_bob_ls_fading(&l, x, len);
@@ -111,14 +112,14 @@ fn validate_passes_under_fading_with_estimated_cancellation_at_k_0_6_15() {
 }
 
 /// (I6) at the mean gain (x2 = 1) instead of the expectation over x2.
-fn at_mean_gain(rule: &RicianRule, l: &SlotLink, len: f64) -> LsErgodic {
+fn at_mean_gain(rule: &GainRule, l: &SlotLink, len: f64) -> LsErgodic {
     let _ = rule;
-    ergodic_bob_ls(&RicianRule::new(f64::INFINITY).unwrap(), l, len)
+    ergodic_bob_ls(&GainRule::rician(f64::INFINITY).unwrap(), l, len)
 }
 
 /// The per-sample "noise plus estimation error" form sigma^2 L/(L-1), i.e. the
 /// block length L - 1 in (I6): wrong per docs/impairments.md (I4).
-fn naive_block(rule: &RicianRule, l: &SlotLink, len: f64) -> LsErgodic {
+fn naive_block(rule: &GainRule, l: &SlotLink, len: f64) -> LsErgodic {
     ergodic_bob_ls(rule, l, len - 1.0)
 }
 
@@ -130,7 +131,7 @@ fn perturbed_ls_fading_forms_fail() {
     for (what, f) in [
         (
             "mean gain",
-            at_mean_gain as fn(&RicianRule, &SlotLink, f64) -> LsErgodic,
+            at_mean_gain as fn(&GainRule, &SlotLink, f64) -> LsErgodic,
         ),
         ("L - 1", naive_block),
     ] {

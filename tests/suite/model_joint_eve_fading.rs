@@ -4,16 +4,17 @@
 //! with brute-force draws of (x1, x3, g_be).
 
 use crate::common;
+use crate::common::draws::rule_k;
 use common::draws::{cn, db, default_and_fine, rel, rician_coefficient};
 use num_complex::Complex64;
 use rand::prelude::*;
 use rand_distr::Exp1;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::SlotLink;
+use uavsec::model::fading::GainRule;
 use uavsec::model::joint_eve_fading::{
     JointEve, ergodic_joint_eve_rate, ergodic_joint_eve_sinr, exp_e1, exp_e1_fast,
 };
-use uavsec::model::rician::RicianRule;
 
 fn links() -> [SlotLink; 3] {
     [
@@ -36,8 +37,8 @@ fn lmmse_sinr_explicit(c_s: Complex64, c_z: Complex64, d2: f64, v1: Complex64) -
 
 #[test]
 fn los_rule_gives_the_closed_form() {
-    let los = RicianRule::from_db(f64::INFINITY).unwrap();
-    let near = RicianRule::new(1e9).unwrap();
+    let los = GainRule::rician_db(f64::INFINITY).unwrap();
+    let near = GainRule::rician(1e9).unwrap();
     for l in links() {
         for mean_g in [0.0, 1e-3, 1.0, 1e3] {
             let je = JointEve::new(&l, mean_g);
@@ -128,14 +129,14 @@ fn quadrature_matches_brute_force_draws() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(202);
     let n = 200_000;
     for kdb in [0.0, 6.0, 15.0] {
-        let rule = RicianRule::from_db(kdb).unwrap();
+        let rule = GainRule::rician_db(kdb).unwrap();
         for l in links() {
             for mean_g in [0.1, 1e3] {
                 let expected = ergodic_joint_eve_rate(&rule, &l, mean_g);
                 let (mut s1, mut s2) = (0.0, 0.0);
                 for _ in 0..n {
-                    let x1 = rician_coefficient(&mut rng, rule.k()).norm_sqr();
-                    let x3 = rician_coefficient(&mut rng, rule.k()).norm_sqr();
+                    let x1 = rician_coefficient(&mut rng, rule_k(&rule)).norm_sqr();
+                    let x3 = rician_coefficient(&mut rng, rule_k(&rule)).norm_sqr();
                     let e: f64 = rng.sample(Exp1);
                     let u = l.pb() * mean_g * e;
                     let y = JointEve::with_fading(&l, mean_g, x1, x3).sinr(u).ln_1p() / 2f64.ln();
@@ -188,7 +189,7 @@ fn fast_exp_e1_matches_the_closed_forms() {
 fn corners_of_the_box_give_finite_numbers() {
     let gains: [f64; 3] = [0.0, 1e-12, 1e15];
     for kdb in [-20.0, 60.0, f64::INFINITY] {
-        let rule = RicianRule::from_db(kdb).unwrap();
+        let rule = GainRule::rician_db(kdb).unwrap();
         for &g1 in &gains {
             for &g2 in &gains {
                 for &g3 in &gains {

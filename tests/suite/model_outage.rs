@@ -4,12 +4,13 @@
 //! indicator and its tie rule, and the default rule against the FINE rule.
 
 use crate::common;
+use crate::common::draws::rule_k;
 use common::draws::{db, default_and_fine, random_link, rel, rician_coefficient};
 use num_complex::Complex64;
 use rand::prelude::*;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::SlotLink;
-use uavsec::model::rician::{RicianRule, RuleLayout, sinr_bob_fading, sinr_eve_fading};
+use uavsec::model::fading::{GainRule, RuleLayout, sinr_bob_fading, sinr_eve_fading};
 use uavsec::model::rician_outage::{secrecy_outage, secrecy_outage_reference};
 use uavsec::sim::chain::channel::Block;
 use uavsec::sim::outage::{block_in_outage, block_sinrs, slot_outage_analytic};
@@ -76,7 +77,7 @@ fn fraction_of_blocks_in_outage_matches_the_analytic_probability() {
     let n = 100_000;
     let mut checks = 0;
     for kdb in [0.0, 6.0, 15.0] {
-        let rule = RicianRule::from_db(kdb).unwrap();
+        let rule = GainRule::rician_db(kdb).unwrap();
         for rho in [0.0, 1e-3] {
             for l in &links {
                 let design = l.secrecy_rate_signed();
@@ -84,7 +85,7 @@ fn fraction_of_blocks_in_outage_matches_the_analytic_probability() {
                     let p = slot_outage_analytic(&rule, l, rho, target);
                     let hits = (0..n)
                         .filter(|_| {
-                            block_in_outage(&draw_block(&mut rng, rule.k(), l).0, rho, target)
+                            block_in_outage(&draw_block(&mut rng, rule_k(&rule), l).0, rho, target)
                         })
                         .count();
                     let phat = hits as f64 / n as f64;
@@ -110,7 +111,7 @@ fn fraction_of_blocks_in_outage_matches_the_analytic_probability() {
 /// is a tie and not an outage.
 #[test]
 fn los_outage_is_the_indicator_of_the_closed_forms() {
-    let los = RicianRule::from_db(f64::INFINITY).unwrap();
+    let los = GainRule::rician_db(f64::INFINITY).unwrap();
     assert!(los.is_los());
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(103);
     for i in 0..5000 {
@@ -197,7 +198,7 @@ fn interpolated_cdf_matches_gauss_legendre() {
     for i in 0..=16 {
         let k = db(-20.0 + 5.0 * i as f64);
         for layout in [RuleLayout::DEFAULT, RuleLayout::FINE] {
-            let rule = RicianRule::with_layout(k, layout).unwrap();
+            let rule = GainRule::rician_with_layout(k, layout).unwrap();
             let top = rule.x_max();
             for j in 0..=3000 {
                 let x = top * 1.05 * (j as f64 / 3000.0).powi(3);
@@ -208,7 +209,7 @@ fn interpolated_cdf_matches_gauss_legendre() {
             assert_eq!(rule.cdf(top * 1.001), 1.0);
         }
     }
-    let ray = RicianRule::new(0.0).unwrap();
+    let ray = GainRule::rician(0.0).unwrap();
     for j in 1..2000 {
         let x = j as f64 * 0.005;
         assert!((ray.cdf(x) + (-x).exp_m1()).abs() < 1e-14, "x {x}");
@@ -239,7 +240,7 @@ fn corners_of_the_box_give_finite_outages() {
                         assert!(gb.is_finite() && ge.is_finite() && gb >= 0.0 && ge >= 0.0);
                     }
                     for kdb in [-20.0, 60.0, f64::INFINITY] {
-                        let rule = RicianRule::from_db(kdb).unwrap();
+                        let rule = GainRule::rician_db(kdb).unwrap();
                         let l = SlotLink::new(1.0, g2 / g1.max(1e-12), a, g1, g3).unwrap();
                         for rho in [0.0, 1.0] {
                             for target in [0.0, 1.0, 25.0] {

@@ -4,14 +4,15 @@
 //! and the secrecy outage against brute force.
 
 use crate::common;
+use crate::common::draws::rule_k;
 use common::draws::{db, default_and_fine, random_link, rel};
 use rand::prelude::*;
 use rand_distr::StandardNormal;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::SlotLink;
+use uavsec::model::fading::*;
 use uavsec::model::impairments::sinr_bob_residual;
 use uavsec::model::quadrature::{bessel_i0_scaled, gauss_legendre};
-use uavsec::model::rician::*;
 use uavsec::model::rician_outage::secrecy_outage;
 
 #[test]
@@ -58,7 +59,7 @@ fn scaled_bessel_matches_its_integral_form() {
 fn rule_reproduces_the_moments_and_the_rayleigh_cdf() {
     for i in 0..=16 {
         let k = db(-20.0 + 5.0 * i as f64);
-        let rule = RicianRule::new(k).unwrap();
+        let rule = GainRule::rician(k).unwrap();
         let m1 = rule.expect(|x| x);
         let m2 = rule.expect(|x| x * x);
         // E|sqrt K + w|^2 = K + 1, E|sqrt K + w|^4 = K^2 + 4K + 2.
@@ -71,18 +72,18 @@ fn rule_reproduces_the_moments_and_the_rayleigh_cdf() {
             prev = c;
         }
     }
-    let ray = RicianRule::new(0.0).unwrap();
+    let ray = GainRule::rician(0.0).unwrap();
     for j in 1..200 {
         let x = j as f64 * 0.05;
         assert!((ray.cdf(x) - (-(-x).exp_m1())).abs() < 1e-13, "x {x}");
     }
-    assert!(RicianRule::new(f64::NAN).is_none() && RicianRule::new(-1.0).is_none());
+    assert!(GainRule::rician(f64::NAN).is_none() && GainRule::rician(-1.0).is_none());
 }
 
 #[test]
 fn infinite_k_gives_the_los_closed_forms() {
-    let los = RicianRule::from_db(f64::INFINITY).unwrap();
-    let near = RicianRule::new(1e9).unwrap();
+    let los = GainRule::rician_db(f64::INFINITY).unwrap();
+    let near = GainRule::rician(1e9).unwrap();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
     for _ in 0..2000 {
         let l = random_link(&mut rng, -27.0);
@@ -174,7 +175,7 @@ fn quadrature_matches_brute_force_channel_draws() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(20261214);
     let n = 200_000;
     for kdb in [-20.0, 0.0, 6.0, 15.0, 30.0] {
-        let rule = RicianRule::from_db(kdb).unwrap();
+        let rule = GainRule::rician_db(kdb).unwrap();
         for (li, l) in links.iter().enumerate() {
             let rho = 1e-2;
             let e = ergodic_rates(&rule, l, rho);
@@ -183,9 +184,9 @@ fn quadrature_matches_brute_force_channel_draws() {
             let mut s = [[0.0f64; 2]; 3];
             for _ in 0..n {
                 let (x1, x2, x3) = (
-                    draw(&mut rng, rule.k()),
-                    draw(&mut rng, rule.k()),
-                    draw(&mut rng, rule.k()),
+                    draw(&mut rng, rule_k(&rule)),
+                    draw(&mut rng, rule_k(&rule)),
+                    draw(&mut rng, rule_k(&rule)),
                 );
                 let b = sinr_bob_fading(l, rho, x1, x2).ln_1p() / 2f64.ln();
                 let v = sinr_eve_fading(l, x1, x3).ln_1p() / 2f64.ln();
@@ -245,7 +246,7 @@ fn corners_of_the_box_give_finite_numbers() {
     let gains: [f64; 3] = [0.0, 1e-12, 1e15];
     let mut n_outage = 0;
     for kdb in [-20.0, 60.0, f64::INFINITY] {
-        let rule = RicianRule::from_db(kdb).unwrap();
+        let rule = GainRule::rician_db(kdb).unwrap();
         for (i, &g1) in gains.iter().enumerate() {
             for (j, &g2) in gains.iter().enumerate() {
                 for (m, &g3) in gains.iter().enumerate() {
@@ -278,11 +279,11 @@ fn corners_of_the_box_give_finite_numbers() {
     // No Bob signal and no Eve signal: gamma_B = gamma_E = 0, never an outage at R_s = 0.
     let l = SlotLink::new(0.0, 1.0, 0.5, 1.0, 1.0).unwrap();
     assert_eq!(
-        secrecy_outage(&RicianRule::from_db(0.0).unwrap(), &l, 0.0, 0.0),
+        secrecy_outage(&GainRule::rician_db(0.0).unwrap(), &l, 0.0, 0.0),
         0.0
     );
     assert_eq!(
-        secrecy_outage(&RicianRule::from_db(0.0).unwrap(), &l, 0.0, 0.1),
+        secrecy_outage(&GainRule::rician_db(0.0).unwrap(), &l, 0.0, 0.1),
         1.0
     );
 }
@@ -292,7 +293,7 @@ fn corners_of_the_box_give_finite_numbers() {
 /// from about 400 dB before the point-mass limit).
 #[test]
 fn huge_k_factors_are_the_los_point_mass() {
-    use uavsec::model::rician::{RicianRule, ergodic_secrecy_rate};
+    use uavsec::model::fading::{GainRule, ergodic_secrecy_rate};
     let sys = uavsec::scenario::Scenario::paper().system().unwrap();
     let traj = uavsec::model::baseline_trajectory(&sys);
     let sched = uavsec::model::Schedule::try_constant(
@@ -302,9 +303,9 @@ fn huge_k_factors_are_the_los_point_mass() {
         0.6,
     )
     .unwrap();
-    let los = RicianRule::new(f64::INFINITY).unwrap();
+    let los = GainRule::rician(f64::INFINITY).unwrap();
     for k_db in [330.0, 400.0, 1000.0, 1e300] {
-        let rule = RicianRule::from_db(k_db).unwrap();
+        let rule = GainRule::rician_db(k_db).unwrap();
         assert!(rule.is_los(), "{k_db} dB");
         for n in [0, 40, 99] {
             let l = sched.link(&sys, n);

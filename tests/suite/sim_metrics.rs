@@ -5,6 +5,7 @@ use crate::common;
 use common::*;
 use std::collections::BTreeSet;
 use uavsec::model::SlotLink;
+use uavsec::model::fading::FadingSpec;
 use uavsec::sim::chain::channel::{Block, Received};
 use uavsec::sim::chain::source::Emitted;
 use uavsec::sim::metrics::{
@@ -52,7 +53,7 @@ fn run_ls_fading() -> SimReport {
     let sched = truncate(&varied(&sys), 3);
     let mut cfg = config(20_000);
     cfg.coherence_symbols = 100;
-    cfg.impairments.rician_k = Some(4.0);
+    cfg.impairments.fading = FadingSpec::rician(4.0).unwrap();
     cfg.impairments.an_cancellation = uavsec::scenario::impairments::AnCancellation::Estimated;
     cfg.impairments.ls_block_symbols = 100;
     simulate_schedule_with(&sys, &sched, &cfg, None, &[eve_power()]).unwrap()
@@ -65,7 +66,7 @@ fn run_with(m: Modulation, rician_k: Option<f64>) -> SimReport {
     let mut cfg = config(20_000);
     cfg.batches = 20;
     cfg.modulation = m;
-    cfg.impairments.rician_k = rician_k;
+    cfg.impairments.fading = rician_k.map_or(FadingSpec::Los, |k| FadingSpec::rician(k).unwrap());
     simulate_schedule_with(&sys, &sched, &cfg, None, &[eve_power()]).unwrap()
 }
 

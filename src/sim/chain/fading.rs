@@ -1,54 +1,64 @@
-//! Rician block fading on the three air-to-ground links (the pinned model of
-//! docs/impairments.md section 3): one draw per coherence block,
-//! `h = sqrt(gain) (sqrt(K/(K+1)) e^{j theta} + sqrt(1/(K+1)) w)`, `w ~ CN(0,1)`,
-//! independent across links and blocks; Alice's fixed forwarding gain keeps the
-//! large-scale normalisation `1/sqrt(Pb h_ab + 1)`; the G2G link as in [`LosChannel`].
+//! Block fading on the three air-to-ground links by any gain law of
+//! `model::fading` (docs/impairments.md sections 3 and 6): one draw per
+//! coherence block, independent across links and blocks; Alice's fixed
+//! forwarding gain keeps the large-scale normalisation `1/sqrt(Pb h_ab + 1)`;
+//! the G2G link as in [`LosChannel`]. Rician: `h = sqrt(gain) (sqrt(K/(K+1))
+//! e^{j theta} + sqrt(1/(K+1)) w)`, `w ~ CN(0,1)`; Nakagami-m: `h = sqrt(gain X)
+//! e^{j theta}`, `X ~ Gamma(m, 1/m)`.
 //!
-//! Draw order per block: w1 (Bob -> Alice, band I, enters `kz`), w2 (Alice ->
-//! Bob, band II, `hb`), w3 (Alice -> Eve, band II, `he`), then the G2G g_be.
+//! Draw order per block: link 1 (Bob -> Alice, band I, enters `kz`), link 2
+//! (Alice -> Bob, band II, `hb`), link 3 (Alice -> Eve, band II, `he`), then
+//! the G2G g_be.
 
-use super::channel::{Block, Channel, LosChannel, cn};
+use super::channel::{Block, Channel, LosChannel};
+use crate::model::fading::{FadingSpec, GainSource};
 use crate::model::{Schedule, System};
+use crate::sim::normal::standard_normal;
 use num_complex::Complex64;
 use rand::Rng;
 
-/// The pinned Rician channel of one slot.
-#[derive(Debug, Clone, Copy)]
-pub struct RicianChannel {
-    /// The LoS channel of the slot (LoS coefficients, forwarding gain, G2G draw).
-    pub los: LosChannel,
-    /// sqrt(K/(K+1)): the weight of the LoS component.
-    pub los_weight: f64,
-    /// sqrt(1/(K+1)): the weight of the scattered component w.
-    pub scatter_weight: f64,
+/// A gain law's random numbers from the simulator's stream: normals by
+/// [`standard_normal`], uniforms in (0, 1] from the top 53 bits of a word.
+pub(crate) struct RngSource<'a, R: ?Sized>(pub &'a mut R);
+
+impl<R: Rng + ?Sized> GainSource for RngSource<'_, R> {
+    #[inline]
+    fn normal(&mut self) -> f64 {
+        standard_normal(self.0)
+    }
+    #[inline]
+    fn uniform(&mut self) -> f64 {
+        ((self.0.next_u64() >> 11) + 1) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
 }
 
-impl RicianChannel {
-    /// Slot n of `sched` with linear K-factor `k` (> 0 finite or 0 = Rayleigh).
+/// The faded channel of one slot.
+#[derive(Debug, Clone, Copy)]
+pub struct FadedChannel {
+    /// The LoS channel of the slot (LoS coefficients, forwarding gain, G2G draw).
+    pub los: LosChannel,
+    /// The gain law of the three air-to-ground links.
+    pub fading: FadingSpec,
+}
+
+impl FadedChannel {
+    /// Slot n of `sched` under `fading`.
     pub fn new(
         sys: &System,
         sched: &Schedule,
         n: usize,
         carrier_hz: f64,
         g2g_scale: f64,
-        k: f64,
+        fading: FadingSpec,
     ) -> Self {
-        RicianChannel {
+        FadedChannel {
             los: LosChannel::new(sys, sched, n, carrier_hz, g2g_scale),
-            los_weight: (k / (k + 1.0)).sqrt(),
-            scatter_weight: (1.0 / (k + 1.0)).sqrt(),
+            fading,
         }
-    }
-
-    /// sqrt(gain) (los_weight e^{j theta} + scatter_weight w) from the LoS
-    /// coefficient `c = sqrt(gain) e^{j theta}` and the draw `w`.
-    #[inline(always)]
-    fn faded(&self, c: Complex64, w: Complex64) -> Complex64 {
-        c * self.los_weight + w * (c.norm() * self.scatter_weight)
     }
 }
 
-impl Channel for RicianChannel {
+impl Channel for FadedChannel {
     const SLOT_CONSTANT: bool = false;
 
     /// The LoS coefficients (E|h|^2 of every link: the estimators' centring).
@@ -56,14 +66,15 @@ impl Channel for RicianChannel {
         self.los.fixed
     }
 
-    /// w1, w2, w3, then the G2G draw (module docs).
+    /// Links 1, 2, 3 by the law, then the G2G draw (module docs).
     #[inline]
     fn block<R: Rng + ?Sized>(&self, rng: &mut R) -> Block {
         let f = &self.los.fixed;
-        let (w1, w2, w3) = (cn(rng), cn(rng), cn(rng));
-        let kz = self.faded(f.kz, w1);
-        let hb = self.faded(f.hb, w2);
-        let he = self.faded(f.he, w3);
+        let law = self.fading.law();
+        let mut src = RngSource(&mut *rng);
+        let kz = law.fade(f.kz, &mut src);
+        let hb = law.fade(f.hb, &mut src);
+        let he = law.fade(f.he, &mut src);
         Block {
             kz,
             hb,

@@ -1,9 +1,9 @@
 //! Every (slot, batch) work item of one run, over the slots' channels: the LoS
-//! channel of the paper, or the Rician one when the run has a K-factor
+//! channel of the paper, or the faded one under a gain law
 //! (docs/extending-sim.md; the runner in `sim::runner` reduces them).
 
 use super::channel::{Channel, LosChannel};
-use super::fading::RicianChannel;
+use super::fading::FadedChannel;
 use super::monitor::ItemOut;
 use super::receiver::Bob;
 use super::{ItemPlan, run_item};
@@ -66,22 +66,23 @@ impl Run<'_> {
     }
 }
 
-/// The LoS channel of every slot, or with a K-factor the Rician one (the LoS
+/// The LoS channel of every slot, or under fading the faded one (the LoS
 /// path is the paper's exactly), and their work items.
 pub(crate) fn run_channels(run: &Run, systems: &[System], sched: &Schedule) -> Vec<ItemOut> {
     let cfg = run.cfg;
     let (fc, g2g) = (cfg.carrier_hz, cfg.g2g_scale);
     let n = sched.len();
-    match cfg.impairments.rician_k {
-        None => run.items(
+    let fading = cfg.impairments.fading;
+    if !fading.is_faded() {
+        return run.items(
             &(0..n)
                 .map(|k| LosChannel::new(&systems[k], sched, k, fc, g2g))
                 .collect::<Vec<_>>(),
-        ),
-        Some(kf) => run.items(
-            &(0..n)
-                .map(|k| RicianChannel::new(&systems[k], sched, k, fc, g2g, kf))
-                .collect::<Vec<_>>(),
-        ),
+        );
     }
+    run.items(
+        &(0..n)
+            .map(|k| FadedChannel::new(&systems[k], sched, k, fc, g2g, fading))
+            .collect::<Vec<_>>(),
+    )
 }

@@ -13,7 +13,7 @@ use super::modulation::Modulation;
 use super::report::SlotResult;
 use super::runner::SimConfig;
 use crate::model::SlotLink;
-use crate::model::rician::RicianRule;
+use crate::model::fading::GainRule;
 use std::f64::consts::LN_2;
 
 mod fields;
@@ -160,7 +160,7 @@ pub(crate) struct SlotContext<'a> {
     /// E|g_be|^2 of the slot.
     pub mean_g: f64,
     /// The run's fading rule (None = the paper's LoS channel).
-    pub rule: Option<&'a RicianRule>,
+    pub rule: Option<&'a GainRule>,
     /// The slot's secrecy-outage target (bit/s/Hz).
     pub target_rate: f64,
 }

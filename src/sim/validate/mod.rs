@@ -23,7 +23,7 @@ use super::report::SlotResult;
 use super::runner::{SimConfig, SimReport, simulate_schedule};
 use super::stats::{FamilyRule, lsq_p_value, t_two_sided_tail};
 use crate::error::{Error, Result};
-use crate::model::rician::{ErgodicRates, RicianRule, ergodic_rates};
+use crate::model::fading::{ErgodicRates, GainRule, ergodic_rates};
 use crate::model::{Schedule, SlotLink, System};
 use crate::scenario::Impairments;
 use serde::Serialize;
@@ -40,14 +40,14 @@ pub struct ClosedForms {
     /// gamma_B with an AN residual rho > 0 at Bob (used when the report has one).
     pub gamma_b_residual: fn(&SlotLink, f64) -> f64,
     /// Under Rician fading: E log2(1 + gamma_B), E log2(1 + gamma_E) (eq. (R5)).
-    pub ergodic_rates: fn(&RicianRule, &SlotLink, f64) -> ErgodicRates,
+    pub ergodic_rates: fn(&GainRule, &SlotLink, f64) -> ErgodicRates,
     /// Under Rician fading: E gamma_B, E gamma_E.
-    pub mean_sinrs: fn(&RicianRule, &SlotLink, f64) -> (f64, f64),
+    pub mean_sinrs: fn(&GainRule, &SlotLink, f64) -> (f64, f64),
     /// gamma_LS of LS-estimated cancellation at a mean block length (docs/impairments.md (I6), (I8)).
     pub gamma_b_ls: fn(&SlotLink, f64) -> f64,
     /// Under fading with LS-estimated cancellation: E gamma_LS, E log2(1 + gamma_LS),
     /// E 1/(1 + gamma_LS) at block length L (docs/impairments.md (I9), (I10)).
-    pub ergodic_bob_ls: fn(&RicianRule, &SlotLink, f64) -> LsErgodic,
+    pub ergodic_bob_ls: fn(&GainRule, &SlotLink, f64) -> LsErgodic,
 }
 
 impl Default for ClosedForms {
@@ -247,7 +247,7 @@ pub fn validate_report(
 fn slot_forms(
     forms: &ClosedForms,
     imp: &Impairments,
-    rule: Option<&RicianRule>,
+    rule: Option<&GainRule>,
     lbar: f64,
     link: &SlotLink,
 ) -> (Option<FadingForms>, f64, f64) {
@@ -296,8 +296,8 @@ pub const MIN_LS_BLOCKS_PER_BATCH: u64 = 20;
 pub fn check_fading_batches(cfg: &SimConfig) -> Result<()> {
     let per_batch = cfg.trials / u64::from(cfg.batches.max(1));
     let blocks = per_batch / cfg.coherence_symbols.max(1);
-    let (need, what) = if cfg.impairments.rician_k.is_some() {
-        (MIN_FADING_BLOCKS_PER_BATCH, "under Rician fading")
+    let (need, what) = if cfg.impairments.fading.is_faded() {
+        (MIN_FADING_BLOCKS_PER_BATCH, "under fading")
     } else if cfg.impairments.ls_block().is_some() {
         (MIN_LS_BLOCKS_PER_BATCH, "with LS-estimated AN cancellation")
     } else {

@@ -6,7 +6,7 @@ use num_complex::Complex64;
 use rand::prelude::*;
 use rand_distr::StandardNormal;
 use uavsec::model::SlotLink;
-use uavsec::model::rician::{RicianRule, RuleLayout};
+use uavsec::model::fading::{GainRule, RuleLayout};
 
 /// |a - b| / max(|a|, |b|), 0 when a == b (also for two zeros or infinities).
 pub fn rel(a: f64, b: f64) -> f64 {
@@ -47,9 +47,18 @@ pub fn random_link(rng: &mut impl Rng, log10_pb_min: f64) -> SlotLink {
 }
 
 /// The default Rician rule at K (linear) and the FINE one to judge it by.
-pub fn default_and_fine(k: f64) -> (RicianRule, RicianRule) {
+pub fn default_and_fine(k: f64) -> (GainRule, GainRule) {
     (
-        RicianRule::new(k).unwrap(),
-        RicianRule::with_layout(k, RuleLayout::FINE).unwrap(),
+        GainRule::rician(k).unwrap(),
+        GainRule::rician_with_layout(k, RuleLayout::FINE).unwrap(),
     )
+}
+
+/// The linear K-factor of a Rician rule (+inf for LoS; panics for another law).
+pub fn rule_k(rule: &uavsec::model::fading::GainRule) -> f64 {
+    match rule.spec() {
+        uavsec::model::fading::FadingSpec::Rician(r) => r.k(),
+        uavsec::model::fading::FadingSpec::Los => f64::INFINITY,
+        other => panic!("not a Rician rule: {other:?}"),
+    }
 }

@@ -1,9 +1,9 @@
-//! Panel-wise integration of a [`RicianRule`] for the secrecy outage
+//! Panel-wise integration of a [`GainRule`] for the secrecy outage
 //! (docs/impairments.md section 4): Chebyshev interpolants of the density and
 //! of the CDF per panel, the reference clipped-and-graded expectation, and the
 //! adaptive one the outage uses.
 
-use super::{RicianRule, amplitude_pdf, panel_nodes};
+use super::{GainRule, panel_nodes};
 
 /// Chebyshev samples per panel (degree 23 for the density, 24 for the mass).
 const CHEB_SAMPLES: usize = 24;
@@ -78,7 +78,7 @@ fn chebyshev_eval(d: &[f64], u: f64) -> f64 {
     d[0] + u * b1 - b2
 }
 
-impl RicianRule {
+impl GainRule {
     /// Index of the panel with lo <= r < hi (None beyond the last).
     #[inline]
     fn panel_at(&self, r: f64) -> Option<usize> {
@@ -108,13 +108,13 @@ impl RicianRule {
     /// The largest normalised power the rule covers (the CDF is 1 beyond).
     pub fn x_max(&self) -> f64 {
         match self.panels.last() {
-            Some(p) => p.hi * p.hi / (self.k + 1.0),
+            Some(p) => p.hi * p.hi / (self.denom),
             None => 1.0,
         }
     }
 }
-impl RicianRule {
-    /// E[phi(X) 1{X < x_hi}] (see [`RicianRule::expect_between`]).
+impl GainRule {
+    /// E[phi(X) 1{X < x_hi}] (see [`GainRule::expect_between`]).
     pub fn expect_below(&self, x_hi: f64, phi: impl Fn(f64) -> f64) -> f64 {
         self.expect_between(0.0, x_hi, phi)
     }
@@ -122,18 +122,18 @@ impl RicianRule {
     /// E[phi(X) 1{x_lo < X < x_hi}]: the panels clipped to the interval, each
     /// clipped panel graded geometrically (ratio 2, 24 sub-panels) towards the
     /// cut, where the outage integrands steepen (docs/impairments.md section 4).
-    /// The reference route of [`RicianRule::expect_between_adaptive`].
+    /// The reference route of [`GainRule::expect_between_adaptive`].
     pub fn expect_between(&self, x_lo: f64, x_hi: f64, phi: impl Fn(f64) -> f64) -> f64 {
         let (r_lo, r_hi) = match self.amplitude_interval(x_lo, x_hi) {
             Interval::PointMass(inside) => return if inside { phi(1.0) } else { 0.0 },
             Interval::Empty => return 0.0,
             Interval::Amplitudes(lo, hi) => (lo, hi),
         };
-        let (sk, scale) = (self.k.sqrt(), 1.0 / (self.k + 1.0));
+        let (law, scale) = (self.spec.law(), 1.0 / (self.denom));
         let mut sum = 0.0;
         let mut add = |gl: &(Vec<f64>, Vec<f64>), lo: f64, hi: f64| {
             for (r, wr) in panel_nodes(gl, lo, hi) {
-                sum += wr * amplitude_pdf(r, sk) * phi(r * r * scale);
+                sum += wr * law.density(r) * phi(r * r * scale);
             }
         };
         for p in &self.panels {
@@ -157,7 +157,7 @@ impl RicianRule {
     }
 }
 
-/// The interval (x_lo, x_hi) of a `RicianRule::expect_between*` as the rule sees it.
+/// The interval (x_lo, x_hi) of a `GainRule::expect_between*` as the rule sees it.
 enum Interval {
     /// The LoS rule (point mass at x = 1): whether 1 lies inside.
     PointMass(bool),
@@ -167,7 +167,7 @@ enum Interval {
     Amplitudes(f64, f64),
 }
 
-impl RicianRule {
+impl GainRule {
     /// (x_lo, x_hi) for the expectations over an interval (module docs).
     fn amplitude_interval(&self, x_lo: f64, x_hi: f64) -> Interval {
         if self.is_los() {
@@ -177,8 +177,8 @@ impl RicianRule {
             return Interval::Empty;
         }
         Interval::Amplitudes(
-            (x_lo.max(0.0) * (self.k + 1.0)).sqrt(),
-            (x_hi * (self.k + 1.0)).sqrt(),
+            (x_lo.max(0.0) * (self.denom)).sqrt(),
+            (x_hi * (self.denom)).sqrt(),
         )
     }
 }
@@ -194,14 +194,14 @@ fn graded(from: f64, to: f64, panel: &mut impl FnMut(f64, f64)) {
     panel(a, to);
 }
 
-impl RicianRule {
+impl GainRule {
     /// Mass from panel i's start to r, and the normalised density at r, by its interpolants.
     #[inline]
     fn panel_mass_to(&self, i: usize, r: f64) -> f64 {
         chebyshev_eval(&self.panels[i].cdf, self.panel_u(i, r))
     }
 
-    /// E[phi(X) 1{x_lo < X < x_hi}] as [`RicianRule::expect_between`], but
+    /// E[phi(X) 1{x_lo < X < x_hi}] as [`GainRule::expect_between`], but
     /// unclipped panels by their stored nodes, the density of graded
     /// sub-panels by the interpolants, masses below MASS_SKIP skipped, and,
     /// when `phi` is non-decreasing with phi(x_hi) = `phi_hi`, a panel whose
@@ -220,7 +220,7 @@ impl RicianRule {
             Interval::Empty => return 0.0,
             Interval::Amplitudes(lo, hi) => (lo, hi),
         };
-        let (mut sum, scale) = (0.0, 1.0 / (self.k + 1.0));
+        let (mut sum, scale) = (0.0, 1.0 / (self.denom));
         // With a monotone phi, phi at the previous panel's end (shared with this start).
         let mut at_end: Option<f64> = None;
         let start = self.panels.partition_point(|p| p.hi <= r_lo);
@@ -274,7 +274,7 @@ impl RicianRule {
         phi_to: Option<f64>,
         phi: &mut impl FnMut(f64) -> f64,
     ) -> f64 {
-        let scale = 1.0 / (self.k + 1.0);
+        let scale = 1.0 / (self.denom);
         let mass_to = self.panel_mass_to(i, to);
         let gl = if phi_to.is_some() { 2 } else { 3 };
         let (mut a, mut sum) = (from, 0.0);
@@ -306,7 +306,7 @@ impl RicianRule {
         v: f64,
         phi: &mut impl FnMut(f64) -> f64,
     ) -> f64 {
-        let scale = 1.0 / (self.k + 1.0);
+        let scale = 1.0 / (self.denom);
         let mass = (self.panel_mass_to(i, v) - self.panel_mass_to(i, u)).abs();
         if mass < COLLAPSE_MASS {
             let mid = 0.5 * (u + v);

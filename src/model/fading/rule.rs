@@ -1,15 +1,14 @@
-//! Rician block fading on the three air-to-ground links with fixed-gain
-//! forwarding: instantaneous SINRs, the per-slot ergodic secrecy rate and the
-//! quadrature rule over the non-central chi-square gains (the secrecy outage
-//! is in `rician_outage`) (docs/impairments.md sections 3-4).
+//! The quadrature rule of a gain law: panels in the law's amplitude variable t
+//! (X = t^2 / denom), nodes and weights for E[phi(X)], the CDF by per-panel
+//! Chebyshev interpolants (the partial expectations are in `panels`)
+//! (docs/impairments.md section 4).
 
-use super::impairments::sinr_bob_residual;
-use super::link::{SlotLink, secrecy_rate_from_sinr};
-use super::quadrature::{bessel_i0_scaled, gauss_legendre};
+use super::FadingSpec;
 
 mod panels;
+use crate::model::quadrature::gauss_legendre;
 
-/// Panel layout of a [`RicianRule`] in the amplitude r = |sqrt(K) + w|.
+/// Panel layout of a [`GainRule`] in the amplitude r = |sqrt(K) + w|.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RuleLayout {
     /// Gauss-Legendre order per bulk panel.
@@ -69,7 +68,7 @@ struct Panel {
 }
 
 impl Panel {
-    /// A panel with no nodes yet (filled by `RicianRule::fill_nodes`).
+    /// A panel with no nodes yet (filled by `GainRule::fill_nodes`).
     const EMPTY: Panel = Panel {
         lo: 0.0,
         hi: 0.0,
@@ -83,11 +82,13 @@ impl Panel {
     };
 }
 
-/// Quadrature rule for E[phi(X)], X = |h|^2 / E|h|^2 ~ |sqrt(K) + w|^2 / (K + 1),
-/// w ~ CN(0,1) (docs/impairments.md section 4); K = +inf is the LoS point mass at 1.
+/// Quadrature rule for E[phi(X)], X = |h|^2 / E|h|^2 of the law `spec`
+/// (docs/impairments.md section 4); LoS is the point mass at 1.
 #[derive(Debug, Clone, PartialEq)]
-pub struct RicianRule {
-    k: f64,
+pub struct GainRule {
+    spec: FadingSpec,
+    /// denom in X = t^2 / denom (K + 1 for Rician, m for Nakagami).
+    denom: f64,
     /// Nodes in normalised power x.
     x: Vec<f64>,
     /// Weights (sum 1).
@@ -99,33 +100,35 @@ pub struct RicianRule {
     total: f64,
 }
 
-/// Density of the amplitude r: 2 r exp(-(r - sqrt K)^2) I0e(2 sqrt(K) r) = 2 r e^{-(r^2+K)} I0(2 sqrt(K) r).
-fn amplitude_pdf(r: f64, sk: f64) -> f64 {
-    2.0 * r * (-(r - sk) * (r - sk)).exp() * bessel_i0_scaled(2.0 * sk * r)
-}
-
-/// Above this linear K-factor the rule is the LoS point mass: x = |sqrt K + w|^2 /
-/// (K + 1) has standard deviation sqrt(2K + 1) / (K + 1) < 1.5e-16, below the
-/// resolution of an f64 at 1, and the panels around sqrt K would lose every digit
-/// (docs/impairments.md section 4).
-pub const K_POINT_MASS: f64 = 1e32;
-
-impl RicianRule {
-    /// The default rule for the linear K-factor `k` >= 0 (+inf = LoS); None for NaN or k < 0.
-    pub fn new(k: f64) -> Option<Self> {
-        Self::with_layout(k, RuleLayout::DEFAULT)
+impl GainRule {
+    /// The default rule of the law `spec`.
+    pub fn new(spec: FadingSpec) -> Self {
+        Self::with_layout(spec, RuleLayout::DEFAULT).expect("the default layout is valid")
     }
 
-    /// The rule for the K-factor in dB (+inf dB = LoS, -inf dB = Rayleigh).
-    pub fn from_db(k_db: f64) -> Option<Self> {
-        Self::new(10f64.powf(k_db / 10.0))
+    /// The default Rician rule for the linear K-factor `k` >= 0 (+inf = LoS); None for NaN or k < 0.
+    pub fn rician(k: f64) -> Option<Self> {
+        FadingSpec::rician(k).map(Self::new)
     }
 
-    /// The rule with an explicit panel layout.
-    pub fn with_layout(k: f64, layout: RuleLayout) -> Option<Self> {
-        if k.is_nan()
-            || k < 0.0
-            || layout.order == 0
+    /// The Rician rule for the K-factor in dB (+inf dB = LoS, -inf dB = Rayleigh).
+    pub fn rician_db(k_db: f64) -> Option<Self> {
+        Self::rician(10f64.powf(k_db / 10.0))
+    }
+
+    /// The Rician rule with an explicit layout (None for NaN, K < 0 or an invalid layout).
+    pub fn rician_with_layout(k: f64, layout: RuleLayout) -> Option<Self> {
+        FadingSpec::rician(k).and_then(|s| Self::with_layout(s, layout))
+    }
+
+    /// The default Nakagami-m rule (None outside the allowed m).
+    pub fn nakagami(m: f64) -> Option<Self> {
+        FadingSpec::nakagami(m).map(Self::new)
+    }
+
+    /// The rule of `spec` with an explicit panel layout (None for an invalid layout).
+    pub fn with_layout(spec: FadingSpec, layout: RuleLayout) -> Option<Self> {
+        if layout.order == 0
             || layout.geo_order == 0
             || !(layout.panel_width > 0.0 && layout.geo_ratio > 1.0)
         {
@@ -137,9 +140,11 @@ impl RicianRule {
             gauss_legendre(panels::GRADED_ORDER_MONOTONE),
             gauss_legendre(panels::GRADED_ORDER),
         ];
-        if k > K_POINT_MASS {
-            return Some(RicianRule {
-                k: f64::INFINITY,
+        let law = spec.law();
+        if law.is_point_mass() {
+            return Some(GainRule {
+                spec: FadingSpec::Los,
+                denom: 1.0,
                 x: vec![1.0],
                 w: vec![1.0],
                 panels: vec![],
@@ -147,7 +152,7 @@ impl RicianRule {
                 total: 1.0,
             });
         }
-        let sk = k.sqrt();
+        let sk = law.centre();
         let mut panels = Vec::new();
         let mut lo = sk - layout.tail;
         if lo < 1.0 {
@@ -183,8 +188,9 @@ impl RicianRule {
                 ..Panel::EMPTY
             });
         }
-        let mut rule = RicianRule {
-            k,
+        let mut rule = GainRule {
+            spec,
+            denom: law.denom(),
             x: vec![],
             w: vec![],
             panels,
@@ -198,26 +204,26 @@ impl RicianRule {
     /// Nodes and weights of every panel, cumulative masses, normalisation and
     /// pruning of weights below 1e-18 (their nodes lie in the far tails).
     fn fill_nodes(&mut self) {
-        let sk = self.k.sqrt();
+        let law = self.spec.law();
         let mut mass = 0.0;
         let (mut x, mut w) = (vec![], vec![]);
         for p in self.panels.iter_mut() {
             p.mass_below = mass;
             for (r, wr) in panel_nodes(&self.gl[p.gl], p.lo, p.hi) {
-                let wi = wr * amplitude_pdf(r, sk);
+                let wi = wr * law.density(r);
                 mass += wi;
-                x.push(r * r / (self.k + 1.0));
+                x.push(r * r / (self.denom));
                 w.push(wi);
             }
         }
         self.total = mass;
-        let scale = 1.0 / (self.k + 1.0);
+        let scale = 1.0 / (self.denom);
         for p in self.panels.iter_mut() {
             p.mass_below /= mass;
             p.nodes = panel_nodes(&self.gl[p.gl], p.lo, p.hi)
-                .map(|(r, wr)| (r * r * scale, wr * amplitude_pdf(r, sk) / mass))
+                .map(|(r, wr)| (r * r * scale, wr * law.density(r) / mass))
                 .collect();
-            p.pdf = panels::chebyshev_fit(|r| amplitude_pdf(r, sk) / mass, p.lo, p.hi);
+            p.pdf = panels::chebyshev_fit(|r| law.density(r) / mass, p.lo, p.hi);
             p.cdf = panels::chebyshev_integral(&p.pdf, 0.5 * (p.hi - p.lo));
             p.mass = p.nodes.iter().map(|n| n.1).sum();
             p.centroid = p.nodes.iter().map(|n| n.0 * n.1).sum::<f64>() / p.mass.max(1e-300);
@@ -230,14 +236,14 @@ impl RicianRule {
         self.w = keep.iter().map(|&i| w[i] / kept).collect();
     }
 
-    /// The linear K-factor.
-    pub fn k(&self) -> f64 {
-        self.k
+    /// The law of the rule.
+    pub fn spec(&self) -> &FadingSpec {
+        &self.spec
     }
 
-    /// True for the LoS rule (K = +inf).
+    /// True for the LoS rule (the point mass at X = 1).
     pub fn is_los(&self) -> bool {
-        self.k == f64::INFINITY
+        self.spec.law().is_point_mass()
     }
 
     /// Nodes (normalised power) and weights in descending weight, sum of weights 1.
@@ -259,7 +265,7 @@ impl RicianRule {
         if x <= 0.0 {
             return 0.0;
         }
-        self.cdf_r((x * (self.k + 1.0)).sqrt())
+        self.cdf_r((x * (self.denom)).sqrt())
     }
 
     /// The same CDF by Gauss-Legendre from the panel start (the reference route).
@@ -270,8 +276,8 @@ impl RicianRule {
         if x <= 0.0 {
             return 0.0;
         }
-        let rho = (x * (self.k + 1.0)).sqrt();
-        let sk = self.k.sqrt();
+        let rho = (x * (self.denom)).sqrt();
+        let law = self.spec.law();
         let Some(p) = self.panels.iter().find(|p| rho < p.hi) else {
             return 1.0;
         };
@@ -279,7 +285,7 @@ impl RicianRule {
             return p.mass_below;
         }
         let part: f64 = panel_nodes(&self.gl[p.gl], p.lo, rho)
-            .map(|(r, wr)| wr * amplitude_pdf(r, sk))
+            .map(|(r, wr)| wr * law.density(r))
             .sum();
         (p.mass_below + part / self.total).min(1.0)
     }
@@ -295,94 +301,4 @@ fn panel_nodes(
     gl.0.iter()
         .zip(&gl.1)
         .map(move |(&xi, &wi)| (lo + half * (xi + 1.0), half * wi))
-}
-
-/// a c x / ((1-a) c x q + 1): the common form of both SINRs (docs/impairments.md eq. (R1)).
-pub(crate) fn sinr_form(a: f64, c: f64, x: f64, q: f64) -> f64 {
-    a * c * x / ((1.0 - a) * c * x * q + 1.0)
-}
-
-/// Instantaneous gamma_B = a Pa|h2|^2 / ((1-a) Pa|h2|^2 (1 + rho Pb|h1|^2)/(Pb h_ab + 1) + 1),
-/// x1 = |h1|^2/h_ab, x2 = |h2|^2/h_ab (docs/impairments.md eq. (R2)).
-pub fn sinr_bob_fading(l: &SlotLink, rho: f64, x1: f64, x2: f64) -> f64 {
-    let g2 = l.pb * l.h_ab;
-    sinr_form(
-        l.alpha,
-        l.pa * l.h_ab,
-        x2,
-        (1.0 + rho * g2 * x1) / (g2 + 1.0),
-    )
-}
-
-/// Instantaneous gamma_E = a Pa|h3|^2 / ((1-a) Pa|h3|^2 (Pb|h1|^2 + 1)/(Pb h_ab + 1) + 1),
-/// x1 = |h1|^2/h_ab, x3 = |h3|^2/h_ae (docs/impairments.md eq. (R3)).
-pub fn sinr_eve_fading(l: &SlotLink, x1: f64, x3: f64) -> f64 {
-    let g2 = l.pb * l.h_ab;
-    sinr_form(l.alpha, l.pa * l.h_ae, x3, (1.0 + g2 * x1) / (g2 + 1.0))
-}
-
-/// E ln(1 + a c X / ((1-a) c X q(Y) + 1)), q(Y) = (1 + b Y)/(g2 + 1), X, Y i.i.d. by `rule`.
-fn ergodic_ln(rule: &RicianRule, a: f64, c: f64, b: f64, g2: f64) -> f64 {
-    let (x, w) = rule.nodes();
-    // Nodes are in descending weight: terms with w_x w_y < 1e-17 are dropped
-    // (at most ~2e4 of them, each below 1e-17 times max ln(1+gamma)).
-    let inner = |q: f64, cut: f64| -> f64 {
-        x.iter()
-            .zip(w)
-            .take_while(|&(_, &wi)| wi >= cut)
-            .map(|(&xi, &wi)| wi * ln_one_plus_sinr(a * c * xi, (1.0 - a) * c * xi * q))
-            .sum()
-    };
-    if b == 0.0 {
-        return inner(1.0 / (g2 + 1.0), 0.0);
-    }
-    x.iter()
-        .zip(w)
-        .map(|(&y, &wy)| wy * inner((1.0 + b * y) / (g2 + 1.0), 1e-17 / wy))
-        .sum()
-}
-
-/// ln(1 + s / (i + 1)) = ln((i + 1 + s) / (i + 1)); ln of the ratio (cheaper)
-/// unless the SINR is below 1e-3, where ln_1p keeps the relative accuracy.
-#[inline]
-pub(crate) fn ln_one_plus_sinr(s: f64, i: f64) -> f64 {
-    let den = i + 1.0;
-    if s > 1e-3 * den {
-        ((den + s) / den).ln()
-    } else {
-        (s / den).ln_1p()
-    }
-}
-
-/// E log2(1 + gamma_B) and E log2(1 + gamma_E) of one slot (bit/s/Hz without the 1/2).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ErgodicRates {
-    pub bob: f64,
-    pub eve: f64,
-}
-
-/// The slot's ergodic log-rates under the rule's fading, residual rho (docs/impairments.md eq. (R5)).
-pub fn ergodic_rates(rule: &RicianRule, l: &SlotLink, rho: f64) -> ErgodicRates {
-    let ln2 = std::f64::consts::LN_2;
-    if rule.is_los() {
-        return ErgodicRates {
-            bob: sinr_bob_residual(l, rho).ln_1p() / ln2,
-            eve: l.sinr_eve().ln_1p() / ln2,
-        };
-    }
-    let g2 = l.pb * l.h_ab;
-    ErgodicRates {
-        bob: ergodic_ln(rule, l.alpha, l.pa * l.h_ab, rho * g2, g2) / ln2,
-        eve: ergodic_ln(rule, l.alpha, l.pa * l.h_ae, g2, g2) / ln2,
-    }
-}
-
-/// R[n] = 0.5 [E log2(1+gamma_B) - E log2(1+gamma_E)]^+ (docs/impairments.md eq. (R5));
-/// the LoS rule gives the closed form `secrecy_rate_from_sinr(gamma_B(rho), gamma_E)`.
-pub fn ergodic_secrecy_rate(rule: &RicianRule, l: &SlotLink, rho: f64) -> f64 {
-    if rule.is_los() {
-        return secrecy_rate_from_sinr(sinr_bob_residual(l, rho), l.sinr_eve());
-    }
-    let r = ergodic_rates(rule, l, rho);
-    (0.5 * (r.bob - r.eve)).max(0.0)
 }
