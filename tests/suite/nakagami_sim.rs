@@ -146,14 +146,23 @@ fn nakagami_draws_are_reproducible() {
         pool.install(|| simulate_schedule(&sys, &sched, &c, None).unwrap())
     };
     let (a, b) = (run(1), run(2));
-    assert_eq!(a.asr_empirical.to_bits(), b.asr_empirical.to_bits());
+    assert_eq!(
+        a.asr_empirical.unwrap().to_bits(),
+        b.asr_empirical.unwrap().to_bits()
+    );
     for (x, y) in a.per_slot.iter().zip(&b.per_slot) {
         assert_eq!(x.gamma_b_empirical.to_bits(), y.gamma_b_empirical.to_bits());
-        assert_eq!(x.gamma_e_empirical.to_bits(), y.gamma_e_empirical.to_bits());
+        assert_eq!(
+            x.gamma_e_empirical.map(f64::to_bits),
+            y.gamma_e_empirical.map(f64::to_bits)
+        );
     }
     // And another m draws another channel.
     let c = simulate_schedule(&sys, &sched, &cfg(nakagami(3.0), 20_000, 5), None).unwrap();
-    assert_ne!(a.asr_empirical.to_bits(), c.asr_empirical.to_bits());
+    assert_ne!(
+        a.asr_empirical.unwrap().to_bits(),
+        c.asr_empirical.unwrap().to_bits()
+    );
 }
 
 #[test]
