@@ -3,6 +3,7 @@
 //! validation that names the offending field and its allowed range.
 
 use crate::error::{Error, Result};
+use crate::model::eve::EveSpec;
 use crate::model::units::{db_to_linear, dbm_to_watt};
 use crate::model::{Budget, System, SystemSpec, distance, fits_minimum_duration, minimum_duration};
 use serde::{Deserialize, Serialize};
@@ -63,6 +64,11 @@ pub struct Geometry {
     /// section 5). Excludes `eve_true_xy_m`.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub eve_at_worst_point: bool,
+    /// Further non-colluding Eves (x, y) (m), at most `limits::MAX_EXTRA_EVES`;
+    /// every scheme designs for and reports the worst Eve of each slot
+    /// (docs/robust-eve.md section 4). Empty (default): the paper's one Eve.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub extra_eves_xy_m: Vec<[f64; 2]>,
 }
 
 impl Default for Geometry {
@@ -76,6 +82,7 @@ impl Default for Geometry {
             eve_uncertainty_m: 0.0,
             eve_true_xy_m: None,
             eve_at_worst_point: false,
+            extra_eves_xy_m: Vec::new(),
         }
     }
 }
@@ -240,19 +247,40 @@ impl Scenario {
             limits::EVE_UNCERTAINTY_M,
             " m",
         )?;
-        let d = distance(g.bob_xy_m, g.eve_xy_m);
-        if d < limits::MIN_BOB_EVE_M {
+        bob_eve_distance("geometry.eve_xy_m", g.bob_xy_m, g.eve_xy_m)?;
+        self.validate_extra_eves()
+    }
+
+    fn validate_extra_eves(&self) -> Result<()> {
+        let g = &self.geometry;
+        let n = g.extra_eves_xy_m.len();
+        if n > limits::MAX_EXTRA_EVES {
             return Err(Error::input(
-                "geometry.eve_xy_m",
+                "geometry.extra_eves_xy_m",
                 format!(
-                    "Eve is {} m from Bob (geometry.bob_xy_m); allowed: a horizontal \
-                     Bob-Eve distance >= {} m",
-                    limits::num(d),
-                    limits::MIN_BOB_EVE_M
+                    "{n} extra Eves; allowed: at most {}",
+                    limits::MAX_EXTRA_EVES
                 ),
             ));
         }
+        for (k, &e) in g.extra_eves_xy_m.iter().enumerate() {
+            let field = format!("geometry.extra_eves_xy_m[{k}]");
+            position(&field, e)?;
+            bob_eve_distance(&field, g.bob_xy_m, e)?;
+        }
         Ok(())
+    }
+
+    /// The Eve models' parameters: every Eve's position (the scenario's Eve
+    /// first) and the uncertainty radius (docs/extending.md, "Eve model").
+    pub fn eve_spec(&self) -> EveSpec {
+        let g = &self.geometry;
+        let mut positions = vec![g.eve_xy_m];
+        positions.extend_from_slice(&g.extra_eves_xy_m);
+        EveSpec {
+            positions,
+            radius: g.eve_uncertainty_m,
+        }
     }
 
     fn validate_mobility(&self) -> Result<()> {
@@ -358,4 +386,21 @@ impl Scenario {
     pub fn to_toml(&self) -> String {
         toml::to_string(self).unwrap_or_default()
     }
+}
+
+/// Eve at `e` at least `limits::MIN_BOB_EVE_M` from Bob at `bob` (horizontally).
+fn bob_eve_distance(field: &str, bob: [f64; 2], e: [f64; 2]) -> Result<()> {
+    let d = distance(bob, e);
+    if d < limits::MIN_BOB_EVE_M {
+        return Err(Error::input(
+            field,
+            format!(
+                "Eve is {} m from Bob (geometry.bob_xy_m); allowed: a horizontal \
+                 Bob-Eve distance >= {} m",
+                limits::num(d),
+                limits::MIN_BOB_EVE_M
+            ),
+        ));
+    }
+    Ok(())
 }

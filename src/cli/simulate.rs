@@ -128,14 +128,14 @@ pub fn fbl_worlds(
     cfg: &SimConfig,
     jobs: &[Design],
 ) -> Result<Vec<FblWorld>> {
-    let r = sc.geometry.eve_uncertainty_m;
+    let spec = sc.eve_spec();
     jobs.iter()
         .map(|d| {
             let run = FblRun {
                 stream: scheme_stream(d.scheme.name()),
                 ..*run
             };
-            let eve = d.scheme.eve_model(r);
+            let eve = d.scheme.eve_model(&spec);
             let w = simulated_fbl(
                 &d.scheme.system(sys),
                 &d.schedule,
@@ -222,7 +222,7 @@ fn write_output(a: &SimulateArgs, sc: &Scenario, d: &Done) -> Result<()> {
                 let design: Vec<_> = crate::model::fbl_schedule::design_slots(
                     &job.schedule,
                     &job.scheme.system(d.sys),
-                    &*job.scheme.eve_model(sc.geometry.eve_uncertainty_m),
+                    &*job.scheme.eve_model(&sc.eve_spec()),
                     &w.targets,
                 );
                 write_design(&g.0, &w.targets, &design, &w.design)?;

@@ -31,7 +31,7 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
     }
     let settings = BcdSettings::of_scenario(&scenario)?;
     check_schemes_runnable(&a.scheme.schemes, settings.fbl())?;
-    let sols = solve_all(&sys, &a.scheme.schemes, settings, r);
+    let sols = solve_all(&sys, &a.scheme.schemes, settings, &scenario.eve_spec());
     for s in &sols {
         ensure_finite_solution(s)?;
     }
@@ -40,7 +40,7 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
     let fbl = scenario
         .fbl
         .targets()
-        .map(|t| (t, design_fbl(&sys, &sols, r, &t)));
+        .map(|t| (t, design_fbl(&sys, &sols, &t)));
     print_results(a, &scenario, &sys, &sols, fbl.as_ref())?;
     if let Some(path) = &a.output.output {
         let prov = Provenance::now(&scenario, 0, rayon::current_num_threads());
@@ -63,20 +63,10 @@ pub(crate) type DesignFbl = (Vec<FblSlot>, FblSummary);
 
 /// Each solution's short-packet design world: per-slot values and summary
 /// (rates from the SINRs against the Eve model it was designed for).
-pub(crate) fn design_fbl(
-    sys: &System,
-    sols: &[Solution],
-    r: f64,
-    t: &FblTargets,
-) -> Vec<DesignFbl> {
+pub(crate) fn design_fbl(sys: &System, sols: &[Solution], t: &FblTargets) -> Vec<DesignFbl> {
     sols.iter()
         .map(|s| {
-            let slots = design_slots(
-                &s.schedule,
-                &s.scheme.system(sys),
-                &*s.scheme.eve_model(r),
-                t,
-            );
+            let slots = design_slots(&s.schedule, &s.scheme.system(sys), &*s.eve, t);
             let summary = summarise(&slots);
             (slots, summary)
         })
@@ -136,7 +126,7 @@ pub fn solve_json(scenario: &Scenario, sys: &System, sols: &[Solution], per_slot
     let fbl = scenario
         .fbl
         .targets()
-        .map(|t| (t, design_fbl(sys, sols, r, &t)));
+        .map(|t| (t, design_fbl(sys, sols, &t)));
     results_json(sys, sols, r, fbl.as_ref(), per_slot)
 }
 
@@ -208,7 +198,7 @@ fn print_results(
             s.scheme.name(),
             nominal,
             wc,
-            s.eve_model,
+            s.eve.name(),
             s.iterations,
             s.stop.label(),
             s.seconds

@@ -88,7 +88,7 @@ pub fn write_convergence(g: &Group, sol: &Solution) -> Result<()> {
 /// against the scheme's Eve model for uncertainty radius `r` (m), the nominal
 /// ASR, the worst-case ASR when `r > 0` (docs/robust-eve.md), convergence.
 pub fn write_solution(g: &Group, sys: &System, sol: &Solution, r: f64) -> Result<()> {
-    write_schedule_against(g, sys, sol.scheme, &sol.schedule, &*sol.scheme.eve_model(r))?;
+    write_schedule_against(g, sys, sol.scheme, &sol.schedule, &*sol.eve)?;
     put_f64_attr(g, "asr_nominal", sol.asr_nominal)?;
     if r > 0.0 {
         put_f64_attr(g, "eve_uncertainty_m", r)?;
@@ -119,7 +119,7 @@ pub fn solution_json(s: &Solution, r: f64, per_slot: bool) -> Value {
     let (nominal, worst) = evaluated_asr(s, r);
     let mut v = json!({
         "name": s.scheme.name(),
-        "eve_model": s.eve_model,
+        "eve_model": s.eve.name(),
         "asr": s.asr,
         "asr_nominal": nominal,
         "iterations": s.iterations,

@@ -13,6 +13,9 @@ pub const MAX_COORD_M: f64 = 1e5;
 pub const MIN_BOB_EVE_M: f64 = 1.0;
 /// Radius of Eve's uncertainty disk (m): 0 (known Eve) to 1e6 (beyond any flight region).
 pub const EVE_UNCERTAINTY_M: (f64, f64) = (0.0, 1e6);
+/// Largest number of extra Eves (`geometry.extra_eves_xy_m`): each adds one
+/// cone per active slot to the trajectory step.
+pub const MAX_EXTRA_EVES: usize = 16;
 /// UAV speed V (m/s).
 pub const SPEED_MPS: (f64, f64) = (0.1, 200.0);
 /// Largest mission time T (s); the smallest is the minimum flight time.

@@ -30,16 +30,17 @@ fn root_dispersion_nats(g: f64) -> (f64, f64) {
 pub(crate) struct FblTerms {
     /// Bob's penalty `-sum_j k_j / (s + d_j)`: the pairs `(k_j, d_j)`.
     pub bob: Vec<(f64, f64)>,
-    /// Eve's penalty `-k_e / (v_t + c3)`.
-    pub eve: f64,
-    /// The tangents' constants `-b (W(gB0) - W'(gB0) gB0) - e (W(gE0) - W'(gE0) gE0)`.
-    pub constant: f64,
+    /// Eve's penalty `-k_e / (v_t + c3)`, per Eve term (`k_e` of term `k`).
+    pub eve: Vec<f64>,
+    /// The tangents' constants `-b (W(gB0) - W'(gB0) gB0) - e (W(gE0) - W'(gE0) gE0)`,
+    /// per Eve term (`gE0` of term `k`).
+    pub constant: Vec<f64>,
 }
 
 impl FblTerms {
     /// The terms for scaled gain constants `p = Pa g`, `q = Pb g`, split `a`,
-    /// expanded at Bob's `s0` and Eve's `v0` (`c2 = a p`, `c3 = (1 - a) p`).
-    pub(crate) fn new(pen: Penalty, (p, q, a): (f64, f64, f64), s0: f64, v0: f64) -> Self {
+    /// expanded at Bob's `s0` and each Eve term's `v0` (`c2 = a p`, `c3 = (1 - a) p`).
+    pub(crate) fn new(pen: Penalty, (p, q, a): (f64, f64, f64), s0: f64, v0: &[f64]) -> Self {
         let r = q + (1.0 - a) * p;
         // gB(s) = a p (s + q) / (s (s + r)) = A1 / s + A2 / (s + r).
         let parts: Vec<(f64, f64)> = if r > 0.0 {
@@ -49,21 +50,28 @@ impl FblTerms {
         };
         let gb0: f64 = parts.iter().map(|&(k, d)| k / (s0 + d)).sum();
         let (c2, c3) = (a * p, (1.0 - a) * p);
-        let ge0 = c2 / (v0 + c3);
         let (wb, sb) = root_dispersion_nats(gb0);
-        let (we, se) = if ge0 > 0.0 {
-            root_dispersion_nats(ge0)
-        } else {
-            (0.0, 0.0)
+        let eve_tangent = |v0: f64| {
+            let ge0 = c2 / (v0 + c3);
+            let (we, se) = if ge0 > 0.0 {
+                root_dispersion_nats(ge0)
+            } else {
+                (0.0, 0.0)
+            };
+            (
+                pen.eve * se * c2,
+                -pen.bob * (wb - sb * gb0) - pen.eve * (we - se * ge0),
+            )
         };
+        let (eve, constant) = v0.iter().map(|&v| eve_tangent(v)).unzip();
         FblTerms {
             bob: parts
                 .into_iter()
                 .filter(|&(k, _)| k > 0.0)
                 .map(|(k, d)| (pen.bob * sb * k, d))
                 .collect(),
-            eve: pen.eve * se * c2,
-            constant: -pen.bob * (wb - sb * gb0) - pen.eve * (we - se * ge0),
+            eve,
+            constant,
         }
     }
 
@@ -77,14 +85,14 @@ impl FblTerms {
         self.bob.iter().map(|&(k, d)| k / ((s + d) * (s + d))).sum()
     }
 
-    /// Eve's penalty at the tangent value `v` (`-inf` where `v + c3 <= 0`).
-    pub(crate) fn eve_at(&self, v: f64, c3: f64) -> f64 {
-        if self.eve == 0.0 {
+    /// Eve term `k`'s penalty at the tangent value `v` (`-inf` where `v + c3 <= 0`).
+    pub(crate) fn eve_at(&self, k: usize, v: f64, c3: f64) -> f64 {
+        if self.eve[k] == 0.0 {
             0.0
         } else if v + c3 <= 0.0 {
             f64::NEG_INFINITY
         } else {
-            -self.eve / (v + c3)
+            -self.eve[k] / (v + c3)
         }
     }
 }
@@ -107,12 +115,8 @@ pub(crate) fn fbl_slot_surrogate(
         return slot;
     }
     let g = sys.gamma0 / (sys.height * sys.height);
-    slot.fbl = Some(FblTerms::new(
-        pen,
-        (pa * g, pb * g, alpha),
-        slot.s0,
-        slot.v0,
-    ));
+    let v0: Vec<f64> = slot.eve.iter().map(|t| t.v0).collect();
+    slot.fbl = Some(FblTerms::new(pen, (pa * g, pb * g, alpha), slot.s0, &v0));
     slot
 }
 
@@ -127,6 +131,19 @@ pub fn fbl_trajectory_surrogate(
     w0: Point,
     w: Point,
 ) -> f64 {
-    let slot = fbl_slot_surrogate(sys, &Nominal, Penalty::new(t), link_params, w0);
+    fbl_trajectory_surrogate_against(sys, &Nominal, t, link_params, w0, w)
+}
+
+/// [`fbl_trajectory_surrogate`] against the Eve model `eve` (with several Eve
+/// terms, the worst Eve's penalty: docs/solver.md, "Several Eve terms").
+pub fn fbl_trajectory_surrogate_against(
+    sys: &System,
+    eve: &dyn EveModel,
+    t: &FblTargets,
+    link_params: (f64, f64, f64),
+    w0: Point,
+    w: Point,
+) -> f64 {
+    let slot = fbl_slot_surrogate(sys, eve, Penalty::new(t), link_params, w0);
     slot.value_scaled(scaled(sys, w), scaled(sys, sys.bob))
 }

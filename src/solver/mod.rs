@@ -26,4 +26,4 @@ pub use objective::{schedule_design_ast, silent_slots};
 pub use schemes::{
     Block, Goal, Scheme, SchemeDef, check_schemes_runnable, parse_schemes, scheme_names,
 };
-pub use solve::{Solution, solve_scheme, solve_scheme_against, solve_scheme_at};
+pub use solve::{Solution, solve_scheme, solve_scheme_against, solve_scheme_at, solve_scheme_for};

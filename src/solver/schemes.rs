@@ -3,6 +3,7 @@
 //! the Eve model), and [`Scheme`], the typed handle `--scheme` parses into.
 
 use crate::error::{Error, Result};
+use crate::model::eve::EveSpec;
 use crate::model::fbl::FblTargets;
 use crate::model::stable_hash::fnv1a64;
 use crate::model::{Schedule, SharedEve, System, baseline_trajectory, eve_model};
@@ -201,9 +202,9 @@ impl Scheme {
         self.def().blocks
     }
 
-    /// The Eve model the scheme is designed against, for uncertainty radius `r` (m).
-    pub fn eve_model(self, r: f64) -> SharedEve {
-        eve_model(self.def().eve, r).expect("every registry entry names a registered Eve model")
+    /// The Eve model the scheme is designed against, built from `spec`.
+    pub fn eve_model(self, spec: &EveSpec) -> SharedEve {
+        eve_model(self.def().eve, spec).expect("every registry entry names a registered Eve model")
     }
 
     /// Whether the scheme sends no AN (TDPC's budget: Alice P_ave, Bob 0).

@@ -15,6 +15,7 @@ use super::alpha::optimize_alpha_against;
 use super::bcd::{Bcd, BcdSettings, BcdStats, StopReason};
 use super::objective::{Objective, schedule_design_ast, silent_slots};
 use super::schemes::Scheme;
+use crate::model::eve::{EveSpec, WorstOfSeveral};
 use crate::model::eve_region::worst_case_asr;
 use crate::model::{EveModel, Schedule, SharedEve, System};
 use serde::Serialize;
@@ -24,15 +25,18 @@ use std::time::Instant;
 #[derive(Debug, Clone, Serialize)]
 pub struct Solution {
     pub scheme: Scheme,
-    /// Name of the Eve model `asr` and `history` are computed against.
-    pub eve_model: String,
+    /// The Eve model `asr` and `history` are computed against (written as its name).
+    #[serde(rename = "eve_model", serialize_with = "eve_name")]
+    pub eve: SharedEve,
     pub schedule: Schedule,
     /// The ASR against `eve_model` (the acceptance test's ASR).
     pub asr: f64,
-    /// The schedule's ASR against the paper's Eve.
+    /// The schedule's ASR against the paper's Eve (with several Eves: the
+    /// worst of them at their positions).
     pub asr_nominal: f64,
     /// The schedule's worst-case ASR over Eve's uncertainty disk (equal to
-    /// `asr_nominal` when the radius is 0; docs/robust-eve.md (E2)).
+    /// `asr_nominal` when the radius is 0; docs/robust-eve.md (E2); with
+    /// several Eves over every disk).
     pub asr_worst_case: f64,
     pub history: Vec<f64>,
     pub iterations: usize,
@@ -67,7 +71,7 @@ fn run(mut bcd: Bcd, t0: Instant) -> Solution {
     let fbl = bcd.settings.fbl();
     Solution {
         scheme: bcd.scheme,
-        eve_model: bcd.eve.name().to_string(),
+        eve: bcd.eve.clone(),
         iterations: bcd.history.len() - 1,
         asr,
         design_ast: fbl.map(|t| schedule_design_ast(&bcd.system, &bcd.schedule, &t)),
@@ -116,15 +120,44 @@ pub(crate) fn an_restart(sys: &System, eve: &dyn EveModel, s: &Schedule) -> Sche
 /// Run a scheme to termination against its own Eve model with Eve's
 /// uncertainty radius 0 (Algorithm 1; with the corner escape where the scheme has it).
 pub fn solve_scheme(sys: &System, scheme: Scheme, settings: BcdSettings) -> Solution {
-    solve_scheme_against(sys, scheme, settings, scheme.eve_model(0.0))
+    solve_scheme_against(
+        sys,
+        scheme,
+        settings,
+        scheme.eve_model(&EveSpec::single(sys, 0.0)),
+    )
 }
 
 /// Run a scheme to termination against its Eve model for uncertainty radius `r` (m).
 /// `asr_worst_case` is the schedule's worst case over the disk of radius `r`.
 pub fn solve_scheme_at(sys: &System, scheme: Scheme, settings: BcdSettings, r: f64) -> Solution {
-    let mut sol = solve_scheme_against(sys, scheme, settings, scheme.eve_model(r));
-    sol.asr_worst_case = worst_case_asr(&sol.schedule, &scheme.system(sys), r);
+    solve_scheme_for(sys, scheme, settings, &EveSpec::single(sys, r))
+}
+
+/// Run a scheme to termination against its Eve model built from `spec` (one
+/// or several Eves, each with her disk). `asr_nominal` is against every Eve
+/// at her position, `asr_worst_case` over every disk (the worst Eve per slot).
+pub fn solve_scheme_for(
+    sys: &System,
+    scheme: Scheme,
+    settings: BcdSettings,
+    spec: &EveSpec,
+) -> Solution {
+    let mut sol = solve_scheme_against(sys, scheme, settings, scheme.eve_model(spec));
+    let ssys = scheme.system(sys);
+    if spec.is_several() {
+        let nominal = WorstOfSeveral::new(spec, 0.0);
+        sol.asr_nominal = nominal.asr(&sol.schedule, &ssys);
+        sol.asr_worst_case = WorstOfSeveral::new(spec, spec.radius).asr(&sol.schedule, &ssys);
+    } else {
+        sol.asr_worst_case = worst_case_asr(&sol.schedule, &ssys, spec.radius);
+    }
     sol
+}
+
+/// Serialise an Eve model as its name.
+fn eve_name<S: serde::Serializer>(eve: &SharedEve, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(eve.name())
 }
 
 /// Run a scheme's blocks to termination against the Eve model `eve`.

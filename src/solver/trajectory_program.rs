@@ -125,10 +125,11 @@ fn eve_terms(
     (ix, iy): (usize, usize),
     ell: f64,
 ) {
-    let g = [slot.grad_v[0] * ell, slot.grad_v[1] * ell];
-    let m0 = slot.v0 + slot.c3;
+    let term = &slot.eve[0];
+    let g = [term.grad_v[0] * ell, term.grad_v[1] * ell];
+    let m0 = term.v0 + slot.c3;
     let u0 = m0 + slot.c2;
-    if slot.eve_exact {
+    if term.exact {
         // tau (u / u0) >= tau0 = c2 / u0, t_e <= ln((1 - tau) / sigma0).
         let (itau, ite) = (q.len(), q.len() + 1);
         q.extend([0.0, -1.0]);
@@ -137,7 +138,7 @@ fn eve_terms(
         let uu = [(itau, 1.0), (ix, g[0] * k), (iy, g[1] * k)];
         let ud = [(itau, 1.0), (ix, -g[0] * k), (iy, -g[1] * k)];
         b.soc(&[(1.0, &uu), (2.0 * tau0.sqrt(), &[]), (-1.0, &ud)]);
-        let ks = 1.0 / slot.sigma0;
+        let ks = 1.0 / term.sigma0;
         b.log((0.0, &[(ite, 1.0)]), (ks, &[(itau, -ks)]));
     } else {
         // t_e <= ln((v_t + c3) / m0), plus the linear -(v_t - v0) / u0.
@@ -150,6 +151,69 @@ fn eve_terms(
         );
         q[ix] += g[0] / u0;
         q[iy] += g[1] / u0;
+    }
+}
+
+/// The Eve part of one active slot with several Eve terms: an epigraph
+/// variable `T` (objective `-T`) with `T <= e_k(delta)` for every term `k`
+/// (docs/solver.md, "Several Eve terms"), each one exponential cone in
+/// `T - [affine part of e_k]`; `T` is shifted by `e_ref = min_k e_k(0)` so it is
+/// near 0 at `w0`. An exact term adds its `tau_k` (as in `eve_terms`), a
+/// short-packet term its `z_k >= m0_k / (v_t,k + c3)` (as in `fbl_terms`).
+fn worst_eve_terms(
+    b: &mut ConeBuilder,
+    q: &mut Vec<f64>,
+    slot: &SlotSurrogate,
+    (ix, iy): (usize, usize),
+    ell: f64,
+) {
+    let it = q.len();
+    q.push(-1.0);
+    let fbl = slot.fbl.as_ref();
+    // Each term's constant at w0 (nats): ln sigma0_k - k_e / m0_k + (C_k - C_0).
+    let at_w0 = |k: usize| {
+        let t = &slot.eve[k];
+        let m0 = t.v0 + slot.c3;
+        t.sigma0.ln() + fbl.map_or(0.0, |f| -f.eve[k] / m0 + (f.constant[k] - f.constant[0]))
+    };
+    let e_ref = (0..slot.eve.len()).map(at_w0).fold(f64::INFINITY, f64::min);
+    for (k, term) in slot.eve.iter().enumerate() {
+        let g = [term.grad_v[0] * ell, term.grad_v[1] * ell];
+        let m0 = term.v0 + slot.c3;
+        let u0 = m0 + slot.c2;
+        // x = T + (e_ref - ln sigma0_k - dC_k) [+ linear Eve part] [+ fbl z]: x <= ln(arg).
+        let mut x: Vec<(usize, f64)> = vec![(it, 1.0)];
+        let dc = fbl.map_or(0.0, |f| f.constant[k] - f.constant[0]);
+        let x0 = e_ref - term.sigma0.ln() - dc;
+        if let Some(f) = fbl.filter(|f| f.eve[k] > 0.0) {
+            let iz = q.len();
+            q.push(0.0);
+            x.push((iz, f.eve[k] / m0));
+            let gz = [g[0] / m0, g[1] / m0];
+            b.soc(&[
+                (1.0, &[(iz, 1.0), (ix, gz[0]), (iy, gz[1])]),
+                (2.0, &[]),
+                (-1.0, &[(iz, 1.0), (ix, -gz[0]), (iy, -gz[1])]),
+            ]);
+        }
+        if term.exact {
+            // tau (u / u0) >= tau0 = c2 / u0; T - ... <= ln((1 - tau) / sigma0).
+            let itau = q.len();
+            q.push(0.0);
+            let tau0 = slot.c2 / u0;
+            let kk = 1.0 / u0;
+            let uu = [(itau, 1.0), (ix, g[0] * kk), (iy, g[1] * kk)];
+            let ud = [(itau, 1.0), (ix, -g[0] * kk), (iy, -g[1] * kk)];
+            b.soc(&[(1.0, &uu), (2.0 * tau0.sqrt(), &[]), (-1.0, &ud)]);
+            let ks = 1.0 / term.sigma0;
+            b.log((x0, &x), (ks, &[(itau, -ks)]));
+        } else {
+            // T - ... + (v_t - v0) / u0 <= ln((v_t + c3) / m0).
+            x.push((ix, g[0] / u0));
+            x.push((iy, g[1] / u0));
+            let kk = 1.0 / m0;
+            b.log((x0, &x), (1.0, &[(ix, g[0] * kk), (iy, g[1] * kk)]));
+        }
     }
 }
 
@@ -176,11 +240,12 @@ fn fbl_terms(
             (-y0, &[(iz, 1.0), (is, -ky)]),
         ]);
     }
-    if t.eve > 0.0 {
-        let m0 = slot.v0 + slot.c3;
+    if slot.eve.len() == 1 && t.eve[0] > 0.0 {
+        let term = &slot.eve[0];
+        let m0 = term.v0 + slot.c3;
         let iz = q.len();
-        q.push(t.eve / m0);
-        let g = [slot.grad_v[0] * ell / m0, slot.grad_v[1] * ell / m0];
+        q.push(t.eve[0] / m0);
+        let g = [term.grad_v[0] * ell / m0, term.grad_v[1] * ell / m0];
         b.soc(&[
             (1.0, &[(iz, 1.0), (ix, g[0]), (iy, g[1])]),
             (2.0, &[]),
@@ -251,7 +316,11 @@ pub(crate) fn build_program(
             (-1.0 - e, &[(is, 1.0)]),
         ]);
         bob_terms(&mut b, &mut q, slot, is);
-        eve_terms(&mut b, &mut q, slot, (ix, iy), ell);
+        if slot.eve.len() == 1 {
+            eve_terms(&mut b, &mut q, slot, (ix, iy), ell);
+        } else {
+            worst_eve_terms(&mut b, &mut q, slot, (ix, iy), ell);
+        }
         fbl_terms(&mut b, &mut q, slot, (is, ix, iy), ell);
     }
     // C3: last hop to w_f.

@@ -65,16 +65,24 @@ pub(crate) struct SlotSurrogate {
     /// Scaled expansion point `w0 / H` and Bob `w_b / H`.
     pub w0: Point,
     pub bob: Point,
-    /// `v(w0) = ||w0 - w_e||^2 / H^2 + 1`.
+    /// The Eve terms, one per convex distance term of the model (at least
+    /// one); the Eve part is their minimum (docs/solver.md, "Several Eve terms").
+    pub eve: Vec<EveTerm>,
+    /// FJTDORA's short-packet terms (`fbl_surrogate`); `None` for the ASR.
+    pub fbl: Option<FblTerms>,
+}
+
+/// One convex Eve distance term `v_k` of a slot, expanded at `w0`.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct EveTerm {
+    /// `v_k(w0) = f_k(w0 / H) + 1` (`||w0 - w_e||^2 / H^2 + 1` for the paper's Eve).
     pub v0: f64,
     /// `sigma0 = (v0 + c3) / (v0 + c2 + c3)`: `1 / (1 + gamma_E)` at `w0`.
     pub sigma0: f64,
-    /// Whether the Eve term is exact in `v_t` (else linearised, module docs).
-    pub eve_exact: bool,
-    /// Gradient of `v` at `w0` (scaled; `2 (w0 - w_e) / H` for the paper's Eve).
+    /// Whether the term is exact in `v_t` (else linearised, module docs).
+    pub exact: bool,
+    /// Gradient of `v_k` at `w0` (scaled; `2 (w0 - w_e) / H` for the paper's Eve).
     pub grad_v: Point,
-    /// FJTDORA's short-packet terms (`fbl_surrogate`); `None` for the ASR.
-    pub fbl: Option<FblTerms>,
 }
 
 /// Scaled copy of a point: `w / H`.
@@ -92,15 +100,14 @@ pub(crate) fn scaled_dist_sq(w: Point, g: Point) -> f64 {
 impl SlotSurrogate {
     /// Build the surrogate of a slot with powers `pa`, `pb` (W), split `alpha`,
     /// expanded at the (unscaled) position `w0`, against `eve` (whose
-    /// `distance_sq_scaled` gives `v0 - 1` and `grad_v`).
+    /// `distance_terms_scaled` gives each term's `v0 - 1` and `grad_v`).
     pub fn new(sys: &System, eve: &dyn EveModel, link_params: (f64, f64, f64), w0: Point) -> Self {
         let (pa, pb, alpha) = link_params;
         let g = sys.gamma0 / (sys.height * sys.height);
         let w0s = scaled(sys, w0);
         let bob = scaled(sys, sys.bob);
         let s0 = scaled_dist_sq(w0s, bob);
-        let (f0, grad_v) = eve.distance_sq_scaled(sys, w0s);
-        let v0 = f0 + 1.0;
+        let terms = eve.distance_terms_scaled(sys, w0s);
         let a = alpha;
         let active = pa > 0.0 && a > 0.0;
         let (mut concave, mut convex) = if !active {
@@ -135,7 +142,19 @@ impl SlotSurrogate {
         } else {
             (0.0, 0.0)
         };
-        let sigma0 = (v0 + c3) / (v0 + c2 + c3);
+        let eve = terms
+            .into_iter()
+            .map(|(f0, grad_v)| {
+                let v0 = f0 + 1.0;
+                let sigma0 = (v0 + c3) / (v0 + c2 + c3);
+                EveTerm {
+                    v0,
+                    sigma0,
+                    exact: sigma0 >= EXACT_EVE_MIN_SIGMA,
+                    grad_v,
+                }
+            })
+            .collect();
         SlotSurrogate {
             active,
             concave,
@@ -147,10 +166,7 @@ impl SlotSurrogate {
             c3,
             w0: w0s,
             bob,
-            v0,
-            sigma0,
-            eve_exact: sigma0 >= EXACT_EVE_MIN_SIGMA,
-            grad_v,
+            eve,
             fbl: None,
         }
     }
@@ -161,7 +177,7 @@ impl SlotSurrogate {
         let g = kept - self.convex_at_s0 - self.slope * (s - self.s0);
         match &self.fbl {
             None => g,
-            Some(t) => g + t.constant + t.bob_at(s),
+            Some(t) => g + t.constant[0] + t.bob_at(s),
         }
     }
 
@@ -199,42 +215,62 @@ impl SlotSurrogate {
         self.bob_at(lo).max(self.bob_at(hi))
     }
 
-    /// Tangent of `v` at `w0`, evaluated at the scaled point `ws`.
-    pub(crate) fn v_tangent(&self, ws: Point) -> f64 {
-        self.v0 + self.grad_v[0] * (ws[0] - self.w0[0]) + self.grad_v[1] * (ws[1] - self.w0[1])
+    /// Tangent of Eve term `k`'s `v_k` at `w0`, evaluated at the scaled point `ws`.
+    pub(crate) fn v_tangent(&self, k: usize, ws: Point) -> f64 {
+        let t = &self.eve[k];
+        t.v0 + t.grad_v[0] * (ws[0] - self.w0[0]) + t.grad_v[1] * (ws[1] - self.w0[1])
     }
 
-    /// Eve part at the tangent value `v`: `ln(1 - c2 / (v + c2 + c3))` (exact
-    /// form) or `ln(v + c3) - ln(u0) - (v - v0) / u0` (linearised form);
+    /// Eve term `k`'s part at the tangent value `v`: `ln(1 - c2 / (v + c2 + c3))`
+    /// (exact form) or `ln(v + c3) - ln(u0) - (v - v0) / u0` (linearised form);
     /// `-inf` where `v + c3 <= 0`.
-    pub(crate) fn eve_at(&self, v: f64) -> f64 {
+    pub(crate) fn eve_at(&self, k: usize, v: f64) -> f64 {
         if self.c2 == 0.0 {
             return 0.0;
         }
         if v + self.c3 <= 0.0 {
             return f64::NEG_INFINITY;
         }
-        if self.eve_exact {
+        let t = &self.eve[k];
+        if t.exact {
             (-self.c2 / (v + self.c2 + self.c3)).ln_1p()
         } else {
             // ln((v + c3) / (v0 + c3)) + ln(sigma0) - (v - v0) / u0, each piece O(1).
-            let m0 = self.v0 + self.c3;
+            let m0 = t.v0 + self.c3;
             let u0 = m0 + self.c2;
-            ((v - self.v0) / m0).ln_1p() + self.sigma0.ln() - (v - self.v0) / u0
+            ((v - t.v0) / m0).ln_1p() + t.sigma0.ln() - (v - t.v0) / u0
         }
     }
 
-    /// The surrogate (nats) at the scaled position `ws`.
+    /// Eve term `k`'s whole part at `ws` with the short-packet penalty, relative
+    /// to term 0's constant (which `bob_at` carries).
+    pub(crate) fn eve_term_at(&self, k: usize, ws: Point) -> f64 {
+        let v = self.v_tangent(k, ws);
+        let e = self.eve_at(k, v);
+        match &self.fbl {
+            None => e,
+            Some(t) => e + t.eve_at(k, v, self.c3) + (t.constant[k] - t.constant[0]),
+        }
+    }
+
+    /// The surrogate (nats) at the scaled position `ws`: Bob's part plus the
+    /// minimum of the Eve terms (the worst Eve; docs/solver.md, "Several Eve terms").
     pub(crate) fn value_scaled(&self, ws: Point, bob: Point) -> f64 {
         if !self.active {
             return 0.0;
         }
         let s_min = scaled_dist_sq(ws, bob);
-        let v = self.v_tangent(ws);
-        let value = self.bob_best(s_min) + self.eve_at(v);
+        if self.eve.len() > 1 {
+            let worst = (0..self.eve.len())
+                .map(|k| self.eve_term_at(k, ws))
+                .fold(f64::INFINITY, f64::min);
+            return self.bob_best(s_min) + worst;
+        }
+        let v = self.v_tangent(0, ws);
+        let value = self.bob_best(s_min) + self.eve_at(0, v);
         match &self.fbl {
             None => value,
-            Some(t) => value + t.eve_at(v, self.c3),
+            Some(t) => value + t.eve_at(0, v, self.c3),
         }
     }
 }

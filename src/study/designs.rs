@@ -2,9 +2,10 @@
 //! from an earlier `solve` output) and checked against the scenario.
 
 use crate::error::{Error, Result};
+use crate::model::eve::EveSpec;
 use crate::model::{Schedule, System, Tolerance, check_constraints};
 use crate::scenario::Scenario;
-use crate::solver::{BcdSettings, Scheme, Solution, check_schemes_runnable, solve_scheme_at};
+use crate::solver::{BcdSettings, Scheme, Solution, check_schemes_runnable, solve_scheme_for};
 use rayon::prelude::*;
 
 /// One schedule to study, with its solve when it was solved here.
@@ -23,21 +24,25 @@ pub fn budget_notes(sys: &System, schemes: &[Scheme]) -> Vec<String> {
 
 /// Solve `schemes` on `sys` in parallel on the current pool (each solve is
 /// deterministic, so the order of completion changes nothing), each against its
-/// Eve model for uncertainty radius `r` (m).
-pub fn solve_all(sys: &System, schemes: &[Scheme], settings: BcdSettings, r: f64) -> Vec<Solution> {
+/// Eve model built from `spec` (`Scenario::eve_spec`).
+pub fn solve_all(
+    sys: &System,
+    schemes: &[Scheme],
+    settings: BcdSettings,
+    spec: &EveSpec,
+) -> Vec<Solution> {
     schemes
         .par_iter()
-        .map(|&s| solve_scheme_at(sys, s, settings, r))
+        .map(|&s| solve_scheme_for(sys, s, settings, spec))
         .collect()
 }
 
 /// The designs of `schemes`, solved now on the scenario.
 pub fn solve_designs(sc: &Scenario, schemes: &[Scheme]) -> Result<Vec<Design>> {
     let sys = sc.system()?;
-    let r = sc.geometry.eve_uncertainty_m;
     let settings = BcdSettings::of_scenario(sc)?;
     check_schemes_runnable(schemes, settings.fbl())?;
-    Ok(solve_all(&sys, schemes, settings, r)
+    Ok(solve_all(&sys, schemes, settings, &sc.eve_spec())
         .into_iter()
         .map(|sol| Design {
             scheme: sol.scheme,

@@ -12,7 +12,7 @@ use crate::sim::analytic::asr_analytic;
 use crate::sim::fbl::{FblRun, simulated_fbl};
 use crate::sim::rng::sweep_stream;
 use crate::sim::{EveMode, SimConfig, simulate_schedule};
-use crate::solver::{BcdSettings, Solution, solve_scheme_at};
+use crate::solver::{BcdSettings, Solution, solve_scheme_for};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::mpsc::{SyncSender, sync_channel};
@@ -59,7 +59,6 @@ fn point_fbl(p: &Point, sols: &[Solution]) -> Result<Option<Vec<SweepFbl>>> {
         return Ok(None);
     };
     let imp = p.sc.impairments();
-    let r = p.sc.geometry.eve_uncertainty_m;
     sols.iter()
         .map(|s| {
             let run = FblRun {
@@ -70,13 +69,7 @@ fn point_fbl(p: &Point, sols: &[Solution]) -> Result<Option<Vec<SweepFbl>>> {
                 joint: false,
                 g2g_scale: 1.0,
             };
-            let w = simulated_fbl(
-                &s.scheme.system(&p.sys),
-                &s.schedule,
-                &*s.scheme.eve_model(r),
-                &imp,
-                &run,
-            )?;
+            let w = simulated_fbl(&s.scheme.system(&p.sys), &s.schedule, &*s.eve, &imp, &run)?;
             w.ensure_finite(s.scheme.name())?;
             Ok(SweepFbl {
                 ast_ideal: w.design.ast,
@@ -192,11 +185,11 @@ fn setup(
 /// Solve every scheme of the grid at `p` (the design: the ideal model).
 fn solve_design(p: &Point, grid: &Grid) -> Result<Vec<Solution>> {
     let settings = BcdSettings::of_scenario(&p.sc)?;
-    let r = p.sc.geometry.eve_uncertainty_m;
+    let spec = p.sc.eve_spec();
     Ok(grid
         .schemes
         .iter()
-        .map(|&s| solve_scheme_at(&p.sys, s, settings, r))
+        .map(|&s| solve_scheme_for(&p.sys, s, settings, &spec))
         .collect())
 }
 

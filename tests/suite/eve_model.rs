@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 use uavsec::io::results::solution_json;
-use uavsec::model::eve::{EveModel, Nominal, REGISTRY, eve_model};
+use uavsec::model::eve::{EveModel, EveSpec, Nominal, REGISTRY, eve_model};
 use uavsec::model::link::{distance_sq, los_gain};
 use uavsec::model::{Point, Schedule, SlotLink, System};
 use uavsec::scenario::Scenario;
@@ -23,11 +23,11 @@ impl EveModel for LoudEve {
         let h_ae = 4.0 * los_gain(sys.gamma0(), distance_sq(w, sys.eve(), sys.height()));
         SlotLink::new(l.pa(), l.pb(), l.alpha(), l.h_ab(), h_ae).unwrap()
     }
-    fn distance_sq_scaled(&self, sys: &System, ws: Point) -> (f64, Point) {
+    fn distance_terms_scaled(&self, sys: &System, ws: Point) -> Vec<(f64, Point)> {
         // h_ae = 4 gamma0 / (d^2 + H^2) = gamma0 / (H^2 (f + 1)) with
         // f = (d^2 + H^2) / (4 H^2) - 1: convex in w, gradient 2 (ws - e) / 4.
-        let (d2, g) = Nominal.distance_sq_scaled(sys, ws);
-        ((d2 + 1.0) / 4.0 - 1.0, [g[0] / 4.0, g[1] / 4.0])
+        let (d2, g) = Nominal.distance_terms_scaled(sys, ws)[0];
+        vec![((d2 + 1.0) / 4.0 - 1.0, [g[0] / 4.0, g[1] / 4.0])]
     }
 }
 
@@ -49,7 +49,7 @@ fn a_test_only_eve_model_runs_through_the_solver_and_reaches_the_json() {
     let sys = sc.system().unwrap();
     let set = (&sc.solver).try_into().unwrap();
     let sol = solve_scheme_against(&sys, Scheme::Jtdora, set, Arc::new(LoudEve));
-    assert_eq!(sol.eve_model, "loud-eve (test)");
+    assert_eq!(sol.eve.name(), "loud-eve (test)");
     assert!(sol.stop.is_converged(), "{}", sol.stop.label());
     let truth = loud_asr(&sol.schedule, &sys);
     assert!(
@@ -73,13 +73,15 @@ fn a_test_only_eve_model_runs_through_the_solver_and_reaches_the_json() {
 #[test]
 fn registry_names_and_scheme_keys_are_stable() {
     let names: Vec<&str> = REGISTRY.iter().map(|e| e.name).collect();
-    assert_eq!(names, ["nominal", "worst-case-disk"]);
-    assert!(eve_model("nominal", 0.0).is_some());
-    assert!(eve_model("no-such-eve", 0.0).is_none());
+    assert_eq!(names, ["nominal", "worst-case-disk", "worst-of-several"]);
+    let sys = Scenario::paper().system().unwrap();
+    let one = EveSpec::single(&sys, 25.0);
+    assert!(eve_model("nominal", &one).is_some());
+    assert!(eve_model("no-such-eve", &one).is_none());
     for s in Scheme::REGISTERED {
         assert_eq!(s.stream_key(), uavsec::sim::rng::fnv1a64(s.name()));
         assert_eq!(s.name().parse::<Scheme>().unwrap(), s);
-        assert!(s.eve_model(25.0).name() == s.def().eve);
+        assert!(s.eve_model(&one).name() == s.def().eve);
     }
     // Keys are distinct, and the paper's schemes keep their positions.
     let mut keys: Vec<u64> = Scheme::REGISTERED.iter().map(|s| s.stream_key()).collect();

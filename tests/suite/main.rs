@@ -45,6 +45,7 @@ mod robust_cli;
 mod robust_sim;
 mod scenario_file;
 mod schedule_input;
+mod several_eves;
 mod sim_ber;
 mod sim_determinism;
 mod sim_edges;

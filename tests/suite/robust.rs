@@ -101,7 +101,7 @@ fn rjtdora_beats_jtdora_in_the_worst_case_and_is_feasible_and_monotone() {
         let jt = solve_scheme(&sys, Scheme::Jtdora, set);
         for r in [10.0, 25.0, 50.0] {
             let rj = solve_scheme_at(&sys, Scheme::Rjtdora, set, r);
-            assert_eq!(rj.eve_model, "worst-case-disk");
+            assert_eq!(rj.eve.name(), "worst-case-disk");
             assert!(rj.stop.is_converged(), "T {t} r {r}: {}", rj.stop.label());
             check_constraints(&sys, &rj.schedule, Tolerance::default())
                 .unwrap_or_else(|v| panic!("T {t} r {r}: C1-C8 violated: {v}"));

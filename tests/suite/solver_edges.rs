@@ -24,7 +24,9 @@ fn assert_sound_at(what: &str, sys: &uavsec::model::System, sol: &Solution, r: f
     );
     check_constraints(&ssys, &sol.schedule, Tolerance::default())
         .unwrap_or_else(|v| panic!("{what}: {v}"));
-    let eve = sol.scheme.eve_model(r);
+    let eve = sol
+        .scheme
+        .eve_model(&uavsec::model::eve::EveSpec::single(sys, r));
     assert_eq!(sol.asr, eve.asr(&sol.schedule, &ssys), "{what}");
     assert!(
         sol.asr_worst_case.is_finite() && sol.asr_nominal.is_finite(),

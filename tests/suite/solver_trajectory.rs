@@ -311,7 +311,12 @@ fn reused_clarabel_setup_gives_the_same_iterates_as_a_new_solver() {
         let sys = sc.system().expect("valid scenario");
         let settings: BcdSettings = (&sc.solver).try_into().unwrap();
         for scheme in [Scheme::Jtdora, Scheme::Tdpc, Scheme::Antd] {
-            let mut cached = Bcd::init(&sys, scheme, settings, scheme.eve_model(0.0));
+            let mut cached = Bcd::init(
+                &sys,
+                scheme,
+                settings,
+                scheme.eve_model(&uavsec::model::eve::EveSpec::single(&sys, 0.0)),
+            );
             for k in 0..8 {
                 let mut fresh = cached.clone();
                 cached.next_iter();

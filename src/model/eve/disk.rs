@@ -3,7 +3,7 @@
 //! section 2; closed forms in `model::eve_region`).
 
 use super::EveModel;
-use super::nominal::Nominal;
+use super::nominal::nominal_term;
 use crate::model::eve_region::{
     disk_distance_sq, disk_distance_sq_gradient, worst_case_asr, worst_case_link,
 };
@@ -14,7 +14,7 @@ use crate::model::system::{Point, System};
 pub(super) const NAME: &str = "worst-case-disk";
 
 /// Eve anywhere within `r` metres of `System::eve`; the design is judged at
-/// her worst point. With `r = 0` every method is [`Nominal`]'s, bit for bit.
+/// her worst point. With `r = 0` every method is [`super::Nominal`]'s, bit for bit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WorstCaseDisk {
     /// Disk radius r (m), finite and >= 0.
@@ -41,20 +41,27 @@ impl EveModel for WorstCaseDisk {
         worst_case_link(sys, w, pa, pb, alpha, self.radius)
     }
 
-    /// `f = max(||ws - e/H|| - r/H, 0)^2` and its gradient (docs/robust-eve.md (E1), (E3)).
-    fn distance_sq_scaled(&self, sys: &System, ws: Point) -> (f64, Point) {
-        if self.radius == 0.0 {
-            return Nominal.distance_sq_scaled(sys, ws);
-        }
-        let e = [sys.eve[0] / sys.height, sys.eve[1] / sys.height];
-        let r = self.radius / sys.height;
-        (
-            disk_distance_sq(ws, e, r),
-            disk_distance_sq_gradient(ws, e, r),
-        )
+    /// One term: `f = max(||ws - e/H|| - r/H, 0)^2` and its gradient
+    /// (docs/robust-eve.md (E1), (E3)).
+    fn distance_terms_scaled(&self, sys: &System, ws: Point) -> Vec<(f64, Point)> {
+        vec![disk_term(sys, sys.eve, self.radius, ws)]
     }
 
     fn asr(&self, s: &Schedule, sys: &System) -> f64 {
         worst_case_asr(s, sys, self.radius)
     }
+}
+
+/// Eve term of the disk of radius `r` (m) around `e` (m) at the scaled `ws`:
+/// `(max(||ws - e/H|| - r/H, 0)^2, gradient)`; `r = 0` is the nominal term.
+pub(super) fn disk_term(sys: &System, e: Point, r: f64, ws: Point) -> (f64, Point) {
+    if r == 0.0 {
+        return nominal_term(sys, e, ws);
+    }
+    let e = [e[0] / sys.height, e[1] / sys.height];
+    let r = r / sys.height;
+    (
+        disk_distance_sq(ws, e, r),
+        disk_distance_sq_gradient(ws, e, r),
+    )
 }
