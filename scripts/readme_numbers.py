@@ -267,13 +267,15 @@ def main(argv=None) -> int:
     check_montecarlo(c, a.full)
     from readme_numbers_more import (check_captions, check_corrections, check_figure_runs_z,
                                      check_impairment_example, check_robust_extra, check_robust_sentences,
-                                     check_secrecy_map, check_trajectory_facts, check_validate_example)
+                                     check_secrecy_map, check_several_eves, check_trajectory_facts,
+                                     check_validate_example)
     check_secrecy_map(c, a.full)
     check_robust_extra(c, a.full)
     check_captions(c, a.full)
     check_impairment_example(c, a.full)
     check_trajectory_facts(c)
     check_robust_sentences(c)
+    check_several_eves(c)
     check_corrections(c)
     check_validate_example(c)
     if a.full:

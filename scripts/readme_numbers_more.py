@@ -428,3 +428,41 @@ def check_validate_example(c: Checker) -> None:
         if got != want:
             c.failures.append(f"validate example: {what}: README says {want}, `{cmd}` gives {got}")
 
+
+
+def _worst_eve_asr(sch: dict, eves: list[tuple[float, float]], gamma0: float, h: float) -> float:
+    """(1/N) sum_n 0.5 [log2(1 + gB) - max_k log2(1 + gE_k)]^+ (eq. (11), Eves placed; Bob at (0, 0))."""
+    from math import log2
+    total = 0.0
+    n = len(sch["x"])
+    for x, y, pa, pb, a in zip(sch["x"], sch["y"], sch["pa"], sch["pb"], sch["alpha"]):
+        hab = gamma0 / (x * x + y * y + h * h)
+        g1, g2 = pa * hab, pb * hab
+        bob = (1 + g1 + g2 + a * g1 * g2) / (1 + g2 + (1 - a) * g1)
+        eve = max((1 + pa * gamma0 / ((x - ex) ** 2 + (y - ey) ** 2 + h * h))
+                  / (1 + (1 - a) * pa * gamma0 / ((x - ex) ** 2 + (y - ey) ** 2 + h * h)) for ex, ey in eves)
+        total += max(0.0, 0.5 * (log2(bob) - log2(eve)))
+    return total / n
+
+
+def check_several_eves(c: Checker) -> None:
+    """Several Eves: JTDORA designed for three Eves vs designed for (100, 0) alone, both against the worst."""
+    m = c.phrase(r"JTDORA designed for the three Eves reaches ([0-9.]+) bit/s/Hz against the worst of them;\s+"
+                 r"JTDORA designed for \(100, 0\) alone gets ([0-9.]+) against the same worst Eve \(([0-9.]+) against\s+"
+                 r"\(100, 0\) alone\)")
+    if not m:
+        return
+    eves = [(100.0, 0.0), (-100.0, 0.0), (0.0, 150.0)]
+    sc = _scenario(c, "[geometry]\nextra_eves_xy_m = [[-100.0, 0.0], [0.0, 150.0]]\n")
+    three = asr_of(c.run_json("solve", sc, "--scheme", "JTDORA", "--per-slot"))["JTDORA"]
+    one = asr_of(c.run_json("solve", "--scheme", "JTDORA", "--per-slot"))["JTDORA"]
+    gamma0, h = 1e8, 100.0  # scenarios/paper.toml: gamma0_db = 80, height_m = 100
+    mine = _worst_eve_asr(three["schedule"], eves, gamma0, h)
+    c.checked += 1
+    if abs(mine - three["asr"]) > 1e-9:
+        c.failures.append(f"several Eves: the script's worst-Eve ASR {mine} != solve's {three['asr']}")
+    cmd = "solve SC --scheme JTDORA (SC: extra_eves_xy_m = [[-100, 0], [0, 150]])"
+    c.printed("several Eves: JTDORA for three, against the worst", m.group(1), three["asr"], cmd)
+    c.printed("several Eves: JTDORA for (100, 0), against the worst of three", m.group(2),
+              _worst_eve_asr(one["schedule"], eves, gamma0, h), "solve --scheme JTDORA --per-slot, placed Eves")
+    c.printed("several Eves: JTDORA for (100, 0), against (100, 0)", m.group(3), one["asr"], "solve --scheme JTDORA")

@@ -271,6 +271,21 @@ impl Scenario {
         Ok(())
     }
 
+    /// Exit 2 naming `geometry.extra_eves_xy_m` when it is set: `command`
+    /// simulates one Eve (several Eves reach `solve` and the Python front only).
+    pub fn one_eve_only(&self, command: &str) -> Result<()> {
+        if self.geometry.extra_eves_xy_m.is_empty() {
+            return Ok(());
+        }
+        Err(Error::input(
+            "geometry.extra_eves_xy_m",
+            format!(
+                "{command} simulates one Eve; allowed: an empty list (several Eves are \
+                 designed for and reported by `solve`)"
+            ),
+        ))
+    }
+
     /// The Eve models' parameters: every Eve's position (the scenario's Eve
     /// first) and the uncertainty radius (docs/extending.md, "Eve model").
     pub fn eve_spec(&self) -> EveSpec {

@@ -5,7 +5,7 @@ use super::{emit, print_json};
 use crate::error::Result;
 use crate::io::fbl_output::{put_summary_json, slots_json, targets_json};
 use crate::io::finite::ensure_finite_value;
-use crate::model::eve::Nominal;
+use crate::model::eve::eve_model;
 use crate::model::fbl_schedule::{design_slots, summarise};
 use crate::model::{Schedule, baseline_trajectory};
 use serde_json::json;
@@ -17,12 +17,14 @@ pub fn run(a: &AsrArgs) -> Result<i32> {
     let sys = scenario.system()?;
     let traj = baseline_trajectory(&sys);
     let s = Schedule::average_powers_on(&sys, &traj)?;
-    let rates = s.secrecy_rates(&sys);
-    let asr = s.asr(&sys);
+    // The paper's Eve, or with geometry.extra_eves_xy_m the worst Eve per slot.
+    let eve = eve_model("nominal", &scenario.eve_spec()).expect("a registered Eve model");
+    let rates = eve.secrecy_rates(&s, &sys);
+    let asr = eve.asr(&s, &sys);
     ensure_finite_value("ANERA ASR", &(asr, &rates))?;
     // Short packets (docs/fbl.md): the design world of the ANERA point.
     let fbl = scenario.fbl.targets().map(|t| {
-        let slots = design_slots(&s, &sys, &Nominal, &t);
+        let slots = design_slots(&s, &sys, &*eve, &t);
         let summary = summarise(&slots);
         (t, slots, summary)
     });

@@ -29,6 +29,7 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         .scenario_with_schedule(a.mc.schedule.as_deref())?;
     let sc = a.mc.impairments.apply(sc)?;
     let sys = sc.system()?;
+    sc.one_eve_only("simulate")?;
     let mut cfg = sim_config(&sc, &a.mc)?;
     cfg.eve = match a.eve {
         EveArg::Baseline => EveMode::Baseline,

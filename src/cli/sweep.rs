@@ -93,6 +93,7 @@ fn plan(a: &SweepArgs) -> Result<SweepPlan> {
         .fixed
         .overrides()
         .apply(load_scenario(a.scenario.as_deref())?)?;
+    base.one_eve_only("sweep")?;
     let grid = grid(a, &base)?;
     let mc = mc_config(a, &base)?;
     let shard = shard(a)?;

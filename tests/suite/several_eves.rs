@@ -229,7 +229,7 @@ fn every_scheme_designs_for_the_worst_eve_with_a_monotone_history() {
             sol.asr
         );
         assert_eq!(sol.asr_nominal, sol.asr, "{what}");
-        assert!(sol.eve.name().starts_with("worst-of-several"), "{what}");
+        assert_eq!(sol.eve.name(), "worst-of-3", "{what}");
         // Against the worst of three it can do no better than against the paper's Eve alone.
         let one = solve_scheme_at(&sys, scheme, set, 0.0);
         assert!(
@@ -265,6 +265,7 @@ fn disks_around_several_eves_make_the_worst_case_lower() {
     assert!(rj.stop.is_converged());
     assert!(rj.history.windows(2).all(|h| h[1] >= h[0]));
     assert_eq!(rj.asr, rj.asr_worst_case);
+    assert_eq!(rj.eve.name(), "worst-of-3-disks");
     assert!(rj.asr_worst_case < rj.asr_nominal);
 }
 
@@ -285,4 +286,62 @@ fn bad_extra_eves_name_the_field() {
         e.contains("geometry.extra_eves_xy_m") && e.contains("at most 16"),
         "{e}"
     );
+}
+
+#[test]
+fn the_cli_designs_for_several_eves_and_refuses_what_simulates_one() {
+    use crate::cli_common::{assert_bad, json_of, uavsec};
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, eves: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, format!("[geometry]\nextra_eves_xy_m = {eves}\n")).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let good = write("good.toml", "[[-100.0, 0.0], [0.0, 150.0]]");
+    let out = uavsec(&["solve", &good, "--scheme", "JTDORA", "--json"]);
+    let v = json_of(&out);
+    let s = &v["schemes"][0];
+    assert_eq!(s["eve_model"], "worst-of-3");
+    assert_eq!(s["asr"], s["asr_nominal"]);
+    for cmd in ["simulate", "validate"] {
+        assert_bad(
+            uavsec(&[cmd, &good, "--trials", "300", "--quiet"]),
+            &["geometry.extra_eves_xy_m", "simulates one Eve"],
+        );
+    }
+    let nan = write("nan.toml", "[[nan, 0.0]]");
+    assert_bad(uavsec(&["solve", &nan]), &["geometry.extra_eves_xy_m[0]"]);
+    let shape = write("shape.toml", "[[1.0, 2.0, 3.0]]");
+    assert_bad(uavsec(&["solve", &shape]), &["extra_eves_xy_m"]);
+}
+
+#[test]
+fn the_baseline_point_is_reported_against_the_worst_eve() {
+    use crate::cli_common::json;
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("three.toml");
+    std::fs::write(
+        &p,
+        "[geometry]\nextra_eves_xy_m = [[-100.0, 0.0], [0.0, 150.0]]\n",
+    )
+    .unwrap();
+    let three = json(&["asr", p.to_str().unwrap(), "--json"]);
+    let sc = three_eves();
+    let sys = sc.system().unwrap();
+    let traj = uavsec::model::baseline_trajectory(&sys);
+    let s = uavsec::model::Schedule::average_powers_on(&sys, &traj).unwrap();
+    let spec = EveSpec {
+        radius: 0.0,
+        ..sc.eve_spec()
+    };
+    let truth: f64 = (0..s.len())
+        .map(|n| {
+            let p = (s.pa()[n], s.pb()[n], s.alpha()[n]);
+            (0.5 * true_worst(&sys, &spec, s.position(n), p).0 / LN_2).max(0.0)
+        })
+        .sum::<f64>()
+        / s.len() as f64;
+    let got = three["asr"].as_f64().unwrap();
+    assert!((got - truth).abs() <= 1e-12, "{got} vs {truth}");
+    assert!(got < json(&["asr", "--json"])["asr"].as_f64().unwrap());
 }

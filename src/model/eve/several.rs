@@ -28,7 +28,7 @@ pub struct WorstOfSeveral {
 }
 
 impl WorstOfSeveral {
-    /// The model of `spec`'s Eves, each with the disk of radius `radius` (m;
+    /// The model of `spec`'s Eves, named `worst-of-N` (`worst-of-N-disks` with r > 0), each with the disk of radius `radius` (m;
     /// 0 for the nominal design, `spec.radius` for the robust one).
     pub fn new(spec: &EveSpec, radius: f64) -> Self {
         let radius = if radius.is_finite() && radius > 0.0 {
@@ -36,9 +36,13 @@ impl WorstOfSeveral {
         } else {
             0.0
         };
-        let kind = if radius > 0.0 { "disk" } else { "nominal" };
+        let n = spec.positions.len();
         WorstOfSeveral {
-            name: format!("{NAME} ({} {kind})", spec.positions.len()),
+            // Short enough for the `solve` table's "designed for" column.
+            name: match radius > 0.0 {
+                false => format!("worst-of-{n}"),
+                true => format!("worst-of-{n}-disks"),
+            },
             positions: spec.positions.clone(),
             radius,
         }
