@@ -29,6 +29,7 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         .scenario_with_schedule(a.mc.schedule.as_deref())?;
     let sc = a.mc.impairments.apply(sc)?;
     let sys = sc.system()?;
+    sc.one_eve_only("simulate")?;
     let mut cfg = sim_config(&sc, &a.mc)?;
     cfg.eve = match a.eve {
         EveArg::Baseline => EveMode::Baseline,
@@ -128,14 +129,14 @@ pub fn fbl_worlds(
     cfg: &SimConfig,
     jobs: &[Design],
 ) -> Result<Vec<FblWorld>> {
-    let r = sc.geometry.eve_uncertainty_m;
+    let spec = sc.eve_spec();
     jobs.iter()
         .map(|d| {
             let run = FblRun {
                 stream: scheme_stream(d.scheme.name()),
                 ..*run
             };
-            let eve = d.scheme.eve_model(r);
+            let eve = d.scheme.eve_model(&spec);
             let w = simulated_fbl(
                 &d.scheme.system(sys),
                 &d.schedule,
@@ -222,7 +223,7 @@ fn write_output(a: &SimulateArgs, sc: &Scenario, d: &Done) -> Result<()> {
                 let design: Vec<_> = crate::model::fbl_schedule::design_slots(
                     &job.schedule,
                     &job.scheme.system(d.sys),
-                    &*job.scheme.eve_model(sc.geometry.eve_uncertainty_m),
+                    &*job.scheme.eve_model(&sc.eve_spec()),
                     &w.targets,
                 );
                 write_design(&g.0, &w.targets, &design, &w.design)?;

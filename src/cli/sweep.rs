@@ -98,6 +98,7 @@ fn plan(a: &SweepArgs) -> Result<SweepPlan> {
         base.validate()
             .map_err(|e| Error::input("--nakagami-m", e.to_string()))?;
     }
+    base.one_eve_only("sweep")?;
     let grid = grid(a, &base)?;
     let mc = mc_config(a, &base)?;
     let shard = shard(a)?;
