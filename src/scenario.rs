@@ -172,6 +172,10 @@ pub struct Simulation {
     /// designed rate rsec_ideal. Issue 10, scenario/impairments.rs.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub target_rate: Option<f64>,
+    /// Precision target: the standard error of the signed ASR to reach (finite,
+    /// > 0); absent = a fixed `--trials`. docs/statistics.md "A precision target".
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_stderr: Option<f64>,
 }
 
 impl Default for Simulation {
@@ -180,6 +184,7 @@ impl Default for Simulation {
             seed: 20_210_601,
             coherence_symbols: 100,
             target_rate: None,
+            target_stderr: None,
         }
     }
 }
@@ -222,6 +227,14 @@ impl Scenario {
             1,
             limits::MAX_COHERENCE_SYMBOLS,
         )?;
+        if let Some(x) = self.simulation.target_stderr {
+            open_closed(
+                "simulation.target_stderr",
+                x,
+                (0.0, limits::MAX_TARGET_STDERR),
+                " bit/s/Hz",
+            )?;
+        }
         self.validate_derived()?;
         self.validate_impairments()
     }

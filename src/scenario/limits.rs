@@ -37,6 +37,10 @@ pub const CARRIER_HZ: (f64, f64) = (1e6, 1e12);
 pub const MIN_RICIAN_K_DB: f64 = -20.0;
 /// Largest number of symbols per G2G coherence block.
 pub const MAX_COHERENCE_SYMBOLS: u64 = 10_000_000;
+
+/// Largest `simulation.target_stderr` / `--target-stderr` (bit/s/Hz): above any
+/// possible standard error of an ASR.
+pub const MAX_TARGET_STDERR: f64 = 100.0;
 /// Largest peak SNR (linear; 150 dB) of the air-to-ground and the G2G links.
 pub const MAX_SNR: f64 = 1e15;
 /// Largest BCD iteration cap.

@@ -17,7 +17,10 @@
 //! - [`stats`]: Student-t tails and the family-wise (Bonferroni) rule;
 //! - [`validate`]: the closed-form verdict with injectable formulas.
 //!
-//! Stop criterion: a fixed number of symbols per slot (`SimConfig::trials`).
+//! - [`precision`]: the two-stage precision target (pilot, then a fresh main sample).
+//!
+//! Stop criterion: a fixed number of symbols per slot (`SimConfig::trials`), or
+//! a precision target (`SimConfig::target_stderr`, docs/statistics.md).
 //! Results are bit-identical for any thread count.
 
 pub mod analytic;
@@ -32,6 +35,7 @@ pub mod metrics;
 pub mod modulation;
 pub mod normal;
 pub mod outage;
+pub mod precision;
 pub mod reduce;
 pub mod report;
 pub mod rng;

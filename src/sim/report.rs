@@ -2,6 +2,7 @@
 
 use super::estimators::{LsqStat, z_score};
 use super::metrics::{CustomValue, Role, slot_columns};
+use super::precision::Precision;
 use super::runner::SimConfig;
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
@@ -177,6 +178,9 @@ pub struct SimReport {
     /// E|g_be|^2 used (after g2g_scale).
     pub g2g_mean_gain: f64,
     pub config: SimConfig,
+    /// With a precision target: the rounds, symbols and stderr reached
+    /// (`sim::precision`); the estimates above are the main sample's.
+    pub precision: Option<Precision>,
 }
 
 fn pooled(
@@ -272,6 +276,7 @@ pub(crate) fn assemble(
         threads,
         g2g_mean_gain: mean_g,
         config: cfg.clone(),
+        precision: None,
         per_slot,
     }
 }

@@ -59,7 +59,8 @@ impl EveMode {
     }
 }
 
-/// Monte-Carlo settings. Stop criterion: a fixed number of symbols per slot.
+/// Monte-Carlo settings. Stop criterion: a fixed number of symbols per slot, or
+/// with `target_stderr` the two-stage precision rule of `sim::precision`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SimConfig {
     /// Symbols per slot (split evenly over the batches), >= 3 * batches.
@@ -85,6 +86,16 @@ pub struct SimConfig {
     /// What the simulated world relaxes of the designed one (issue 10): the
     /// closed forms the estimates are compared with follow it; `asr_ideal` does not.
     pub impairments: Impairments,
+    /// The precision target (`--target-stderr`, `simulation.target_stderr`): the
+    /// standard error of the signed ASR D to reach; None = `trials` symbols per slot.
+    pub target_stderr: Option<f64>,
+    /// With `target_stderr`: the most symbols per slot, pilot and main together
+    /// (`--max-trials`).
+    pub max_trials: u64,
+    /// Global index of this run's first batch: the batch index range of a round
+    /// (0 for a fixed-trials run; the main round of the precision rule starts
+    /// after the pilot's batches). Streams are keyed by the global index.
+    pub first_batch: u64,
 }
 
 /// Default symbols per slot (`--trials`).
@@ -117,11 +128,24 @@ impl SimConfig {
             g2g_scale: 1.0,
             mi_symbols_per_batch: 1000,
             impairments: sc.impairments(),
+            target_stderr: sc.simulation.target_stderr,
+            max_trials: super::precision::DEFAULT_MAX_TRIALS,
+            first_batch: 0,
         }
     }
 
     /// Check the settings (exit 2 naming the field) before any simulation.
     pub fn check(&self) -> Result<()> {
+        if self.target_stderr.is_some() {
+            super::precision::check_target(self)?;
+            // The rounds' sizes replace `trials`: the rest is checked at the pilot's.
+            let pilot = SimConfig {
+                trials: super::precision::pilot_trials(self),
+                target_stderr: None,
+                ..self.clone()
+            };
+            return pilot.check();
+        }
         if self.batches < 2 {
             return Err(Error::input(
                 "--batches",
@@ -322,6 +346,9 @@ pub fn simulate_schedule_with(
 ) -> Result<SimReport> {
     cfg.check()?;
     sched.validate()?;
+    if let Some(x) = cfg.target_stderr {
+        return super::precision::simulate_to_target(sys, sched, cfg, x, progress, custom);
+    }
     let design = sys;
     let imp = &cfg.impairments;
     let systems: Vec<System> = (0..sched.len())

@@ -54,7 +54,8 @@ impl Run<'_> {
                     // 0 as an item starts: a caller may stop the run here (unwinding).
                     p(0);
                 }
-                let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, batch as u64);
+                let global = cfg.first_batch + batch as u64;
+                let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, global);
                 let mut mons: Vec<_> = self.custom.iter().map(|c| (c.monitor)()).collect();
                 let out = run_item(&channels[slot], &plan, &mut mons, &mut rng);
                 if let Some(p) = self.progress {
