@@ -272,6 +272,8 @@ pub struct SweepArgs {
     /// Also run the Monte Carlo with this many symbols per slot at every point.
     #[arg(long, value_name = "K", allow_hyphen_values = true)]
     pub trials: Option<String>,
+    #[command(flatten)]
+    pub precision: PrecisionArgs,
     /// Worker threads, 1..=1024 (default: all cores); results do not depend on it.
     #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = thread_count)]
     pub threads: Option<usize>,
@@ -329,17 +331,28 @@ pub enum ModulationArg {
     Qam16,
 }
 
+/// The precision target of `simulate`, `validate` and `sweep` (docs/statistics.md
+/// "A precision target").
+#[derive(Debug, Args, Clone)]
+pub struct PrecisionArgs {
+    /// Run until the standard error of the signed ASR is <= X (bit/s/Hz, in
+    /// (0, 100]): a pilot round sizes a fresh main sample. Exclusive with --trials.
+    #[arg(long, value_name = "X", allow_hyphen_values = true)]
+    pub target_stderr: Option<String>,
+    /// With --target-stderr: the most symbols per slot, pilot and main (default 1e7).
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
+    pub max_trials: Option<String>,
+}
+
 /// Monte-Carlo options shared by `simulate` and `validate`.
 #[derive(Debug, Args, Clone)]
 pub struct MonteCarloArgs {
-    /// Symbols per slot: an integer >= 1 (1e5, 100000 and 1_000_000 are accepted).
-    #[arg(
-        long,
-        default_value_t = crate::sim::runner::DEFAULT_TRIALS.to_string(),
-        value_name = "K",
-        allow_hyphen_values = true
-    )]
-    pub trials: String,
+    /// Symbols per slot: an integer >= 1 (1e5, 100000 and 1_000_000 are accepted;
+    /// default 100000). Exclusive with --target-stderr.
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
+    pub trials: Option<String>,
+    #[command(flatten)]
+    pub precision: PrecisionArgs,
     /// Batches per slot for the batch-means standard errors (>= 2).
     #[arg(long, default_value_t = crate::sim::runner::DEFAULT_BATCHES, value_name = "B")]
     pub batches: u32,

@@ -2,22 +2,28 @@
 //! designs to study (solved, or read from `--schedule`), and the simulator
 //! configuration from the flags.
 
-use super::args::MonteCarloArgs;
+use super::args::{MonteCarloArgs, PrecisionArgs};
 use crate::error::{Error, Result};
 use crate::io::results::read_schedules;
 use crate::scenario::Scenario;
 use crate::sim::SimConfig;
 use crate::sim::cost::RunEstimate;
-use crate::sim::runner::MAX_TRIALS;
+use crate::sim::precision::{DEFAULT_MAX_TRIALS, MAX_TARGET_STDERR};
+use crate::sim::runner::{DEFAULT_TRIALS, MAX_TRIALS};
 use crate::solver::Scheme;
 use crate::study::{Design, GivenSchedules, budget_notes, designs_from_schedules, solve_designs};
 
 /// Parse `--trials`: an integer in 1..=1e12 written as `100000`, `1_000_000`,
 /// `1e5` or `1e+5`; zero, negatives, fractions and non-numbers are rejected.
 pub fn parse_trials(text: &str) -> Result<u64> {
+    parse_symbols("--trials", text)
+}
+
+/// Parse a symbol count of flag `field` (the forms of [`parse_trials`]).
+pub fn parse_symbols(field: &str, text: &str) -> Result<u64> {
     let bad = |why: &str| {
         Error::input(
-            "--trials",
+            field,
             format!(
                 "{text:?} {why}; allowed: an integer in 1..=1e12 (e.g. 100000, 1_000_000, 1e5)"
             ),
@@ -71,7 +77,10 @@ pub fn designs(sc: &Scenario, mc: &MonteCarloArgs, schemes: &[Scheme]) -> Result
     };
     let fading = sc.impairments().rician_k.is_some();
     let threads = mc.threads.unwrap_or_else(rayon::current_num_threads);
-    let trials = parse_trials(&mc.trials)?;
+    let trials = match &mc.trials {
+        Some(t) => parse_trials(t)?,
+        None => DEFAULT_TRIALS,
+    };
     let est = RunEstimate::of(
         sc.mobility.slots as usize,
         solved,
@@ -80,7 +89,8 @@ pub fn designs(sc: &Scenario, mc: &MonteCarloArgs, schemes: &[Scheme]) -> Result
         threads,
         fading,
     );
-    if let Some(note) = est.long_run_note() {
+    // A precision-target run's size is known after its pilot only.
+    if let Some(note) = est.long_run_note().filter(|_| mc.precision.target_stderr.is_none()) {
         eprintln!("uavsec: note: {note}");
     }
     match &mc.schedule {
@@ -99,14 +109,65 @@ pub fn designs(sc: &Scenario, mc: &MonteCarloArgs, schemes: &[Scheme]) -> Result
 /// The simulator configuration from the scenario and the flags, checked
 /// (`SimConfig::check`: the one home of its limits) before any work.
 pub fn sim_config(sc: &Scenario, mc: &MonteCarloArgs) -> Result<SimConfig> {
+    let (target_stderr, max_trials) = precision(sc, mc.trials.as_deref(), &mc.precision)?;
     let cfg = SimConfig {
-        trials: parse_trials(&mc.trials)?,
+        trials: match &mc.trials {
+            Some(t) => parse_trials(t)?,
+            None => DEFAULT_TRIALS,
+        },
         batches: mc.batches,
         threads: mc.threads,
+        target_stderr,
+        max_trials,
         ..SimConfig::from_scenario(sc)
     };
     cfg.check()?;
     Ok(cfg)
+}
+
+/// Parse `--target-stderr`: a finite number in (0, MAX_TARGET_STDERR].
+pub fn parse_target_stderr(text: &str) -> Result<f64> {
+    let bad = || {
+        Error::input(
+            "--target-stderr",
+            format!("{text:?} is out of range; allowed: a finite number in (0, {MAX_TARGET_STDERR}] (bit/s/Hz)"),
+        )
+    };
+    let x: f64 = text.trim().parse().map_err(|_| bad())?;
+    if x > 0.0 && x <= MAX_TARGET_STDERR {
+        Ok(x)
+    } else {
+        Err(bad())
+    }
+}
+
+/// The precision target and `--max-trials` of the flags (the target of
+/// `--target-stderr`, else the scenario's `simulation.target_stderr` unless
+/// `--trials` is given): `--trials` with `--target-stderr` and `--max-trials`
+/// without a target are refused (exit 2 naming both flags).
+pub fn precision(sc: &Scenario, trials: Option<&str>, p: &PrecisionArgs) -> Result<(Option<f64>, u64)> {
+    if trials.is_some() && p.target_stderr.is_some() {
+        return Err(Error::input(
+            "--trials, --target-stderr",
+            "are exclusive: give a trial count or a precision target, not both",
+        ));
+    }
+    let target = match &p.target_stderr {
+        Some(t) => Some(parse_target_stderr(t)?),
+        None if trials.is_none() => sc.simulation.target_stderr,
+        None => None,
+    };
+    let max_trials = match &p.max_trials {
+        Some(t) => parse_symbols("--max-trials", t)?,
+        None => DEFAULT_MAX_TRIALS,
+    };
+    if p.max_trials.is_some() && target.is_none() {
+        return Err(Error::input(
+            "--max-trials, --target-stderr",
+            "--max-trials bounds a precision-target run; allowed: with --target-stderr (or simulation.target_stderr) only",
+        ));
+    }
+    Ok((target, max_trials))
 }
 
 #[cfg(test)]

@@ -45,7 +45,9 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         check_output_path(path, a.output.force)?;
     }
     let jobs = designs(&sc, &a.mc, &a.scheme.schemes)?;
-    let total = cfg.trials * sys.slots as u64 * jobs.len() as u64;
+    // A precision-target run's bar counts to its upper bound (--max-trials).
+    let per_slot_bound = cfg.target_stderr.map_or(cfg.trials, |_| cfg.max_trials);
+    let total = per_slot_bound * sys.slots as u64 * jobs.len() as u64;
     let bar = progress_bar(total, "symbols", a.mc.quiet || total < 20_000_000);
     let inc = |n: u64| bar.inc(n);
     let reports = simulate_designs(&sys, &jobs, &cfg, Some(&inc))?;
@@ -201,7 +203,16 @@ fn write_output(a: &SimulateArgs, sc: &Scenario, d: &Done) -> Result<()> {
         return Ok(());
     };
     let threads = d.reports.first().map(|r| r.threads).unwrap_or(1);
-    let prov = Provenance::now(sc, d.cfg.trials, threads);
+    // A precision-target run records its target in the scenario, and as trials
+    // the largest main sample (each scheme's rounds are in its montecarlo group).
+    let mut sc = sc.clone();
+    sc.simulation.target_stderr = d.cfg.target_stderr;
+    let trials = match d.cfg.target_stderr {
+        None => d.cfg.trials,
+        Some(_) => d.reports.iter().map(|r| r.config.trials).max().unwrap_or(0),
+    };
+    let prov = Provenance::now(&sc, trials, threads);
+    let sc = &sc;
     write_atomic(path, a.output.force, |f| {
         write_provenance(f, &prov, "simulate")?;
         let root = group(f, "schemes")?;
@@ -252,6 +263,10 @@ pub fn json_report(d: &Done, per_slot: bool) -> serde_json::Value {
                 };
             }
             v["symbols_per_second"] = json!(r.symbols as f64 / r.seconds.max(1e-12));
+            if let Some(p) = &r.precision {
+                v["precision"] = json!(p);
+                v["precision"]["verdict"] = json!(p.verdict());
+            }
             if per_slot {
                 v["per_slot"] = json!(r.per_slot);
             }
@@ -266,7 +281,9 @@ pub fn json_report(d: &Done, per_slot: bool) -> serde_json::Value {
     }
     let cfg = d.cfg;
     let mut out = json!({
-        "trials": cfg.trials,
+        "trials": cfg.target_stderr.is_none().then_some(cfg.trials),
+        "target_stderr": cfg.target_stderr,
+        "max_trials": cfg.target_stderr.map(|_| cfg.max_trials),
         "seed": cfg.seed,
         "batches": cfg.batches,
         "modulation": cfg.modulation.cli_name(),

@@ -30,6 +30,9 @@ pub(super) fn report_table(
     let mut o = String::new();
     header(&mut o, sys, cfg);
     main_rows(&mut o, jobs, reports);
+    if cfg.target_stderr.is_some() {
+        precision_table(&mut o, jobs, reports);
+    }
     if !cfg.impairments.is_ideal() {
         designed_vs_realised(&mut o, jobs, reports);
     }
@@ -48,10 +51,17 @@ pub(super) fn report_table(
 /// The settings and, when the world is impaired, what differs.
 fn header(o: &mut String, sys: &System, cfg: &SimConfig) {
     writeln!(o, "uavsec link-level Monte Carlo").ok();
+    let trials = match cfg.target_stderr {
+        None => format!("trials = {} symbols/slot", cfg.trials),
+        Some(x) => format!(
+            "target stderr of D = {x:e} (<= {:e} symbols/slot)",
+            cfg.max_trials
+        ),
+    };
     writeln!(
         o,
-        "  T = {} s, N = {}, trials = {} symbols/slot, {} batches, seed = {}, {} symbols, Eve: {}, eta = {}",
-        sys.duration, sys.slots, cfg.trials, cfg.batches, cfg.seed, cfg.modulation.cli_name(), cfg.eve.cli_name(), sys.eta
+        "  T = {} s, N = {}, {trials}, {} batches, seed = {}, {} symbols, Eve: {}, eta = {}",
+        sys.duration, sys.slots, cfg.batches, cfg.seed, cfg.modulation.cli_name(), cfg.eve.cli_name(), sys.eta
     )
     .ok();
     if !cfg.impairments.is_ideal() {
@@ -107,6 +117,33 @@ fn main_rows(o: &mut String, jobs: &[Design], reports: &[SimReport]) {
          joint = against the Eve that also uses phase I (no Monte-Carlo estimate for QPSK / 16-QAM: none is unbiased there)"
     )
     .ok();
+}
+
+/// Per scheme, the precision target's rounds: the pilot, the main sample, the
+/// stderr reached (docs/statistics.md "A precision target").
+fn precision_table(o: &mut String, jobs: &[Design], reports: &[SimReport]) {
+    writeln!(
+        o,
+        "\nprecision target: a pilot round sizes a fresh main sample; the estimates above are the main sample's\n{:<8} {:>6} {:>12} {:>12} {:>12} {:>14} {:>12}  verdict",
+        "scheme", "rounds", "pilot/slot", "pilot se", "main/slot", "symbols used", "se reached"
+    )
+    .ok();
+    for (j, r) in jobs.iter().zip(reports) {
+        let Some(p) = &r.precision else { continue };
+        writeln!(
+            o,
+            "{:<8} {:>6} {:>12} {:>12.3e} {:>12} {:>14} {:>12.3e}  {}",
+            j.scheme.name(),
+            p.rounds,
+            p.pilot_trials,
+            p.pilot_stderr,
+            p.main_trials,
+            p.symbols,
+            p.stderr,
+            p.verdict()
+        )
+        .ok();
+    }
 }
 
 /// Slot-averaged BERs and the finite-alphabet secrecy rates (QPSK, 16-QAM).

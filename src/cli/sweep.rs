@@ -1,7 +1,7 @@
 //! `uavsec sweep`: a grid of solves (and simulations) streamed into HDF5.
 
 use super::args::SweepArgs;
-use super::montecarlo::parse_trials;
+use super::montecarlo::{parse_trials, precision};
 use super::{emit, progress_bar};
 use crate::error::{Error, Result};
 use crate::io::load_scenario;
@@ -9,6 +9,7 @@ use crate::io::sweep_file::{SweepWriter, read_done};
 use crate::io::sweep_output::{create_sweep_output, reopen_sweep_output, sweep_header};
 use crate::scenario::Scenario;
 use crate::sim::SimConfig;
+use crate::sim::runner::DEFAULT_TRIALS;
 use crate::study::{DryRunEstimate, SweepPlan};
 use crate::sweep::{Axis, Grid, MAX_SHARDS, Outcome, parse_axis};
 use std::path::Path;
@@ -79,10 +80,17 @@ fn shard(a: &SweepArgs) -> Result<(u64, u64)> {
 
 /// The Monte Carlo of `--trials` (checked with the plan).
 fn mc_config(a: &SweepArgs, base: &Scenario) -> Result<Option<SimConfig>> {
-    let Some(t) = &a.trials else { return Ok(None) };
+    let (target_stderr, max_trials) = precision(base, a.trials.as_deref(), &a.precision)?;
+    let trials = match (&a.trials, target_stderr) {
+        (Some(t), _) => parse_trials(t)?,
+        (None, Some(_)) => DEFAULT_TRIALS,
+        (None, None) => return Ok(None),
+    };
     Ok(Some(SimConfig {
-        trials: parse_trials(t)?,
+        trials,
         threads: a.threads,
+        target_stderr,
+        max_trials,
         ..SimConfig::from_scenario(base)
     }))
 }
@@ -95,6 +103,9 @@ fn plan(a: &SweepArgs) -> Result<SweepPlan> {
         .apply(load_scenario(a.scenario.as_deref())?)?;
     let grid = grid(a, &base)?;
     let mc = mc_config(a, &base)?;
+    // The file's scenario (its identity for --resume and merge) records the target.
+    let mut base = base;
+    base.simulation.target_stderr = mc.as_ref().and_then(|c| c.target_stderr);
     let shard = shard(a)?;
     SweepPlan::new(base, grid, mc, shard)
 }

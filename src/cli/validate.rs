@@ -20,7 +20,9 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
     // Checked before any solve: the fading and LS rules on blocks per batch.
     let cfg = validation_config(&sim_config(&sc, &a.mc)?)?;
     let ds = designs(&sc, &a.mc, &a.scheme.schemes)?;
-    let total = cfg.trials * sys.slots as u64 * ds.len() as u64;
+    // A precision-target run's bar counts to its upper bound (--max-trials).
+    let per_slot_bound = cfg.target_stderr.map_or(cfg.trials, |_| cfg.max_trials);
+    let total = per_slot_bound * sys.slots as u64 * ds.len() as u64;
     let bar = progress_bar(total, "symbols", a.mc.quiet || total < 20_000_000);
     let inc = |n: u64| bar.inc(n);
     let study = validate_designs(&sys, &ds, &cfg, Some(&inc))?;
@@ -49,10 +51,20 @@ pub fn json_report(st: &ValidateStudy) -> serde_json::Value {
     let schemes: Vec<_> = st
         .results
         .iter()
-        .map(|(s, v)| json!({"name": s.name(), "validation": v}))
+        .zip(&st.reports)
+        .map(|((s, v), r)| {
+            let mut j = json!({"name": s.name(), "validation": v});
+            if let Some(p) = &r.precision {
+                j["precision"] = json!(p);
+                j["precision"]["verdict"] = json!(p.verdict());
+            }
+            j
+        })
         .collect();
     json!({
-        "pass": st.pass, "trials": cfg.trials, "batches": cfg.batches, "seed": cfg.seed,
+        "pass": st.pass, "trials": cfg.target_stderr.is_none().then_some(cfg.trials),
+        "target_stderr": cfg.target_stderr, "max_trials": cfg.target_stderr.map(|_| cfg.max_trials),
+        "batches": cfg.batches, "seed": cfg.seed,
         "decision_rule": {
             "family_false_alarm_probability": st.run_alpha,
             "per_scheme_false_alarm_probability": st.criteria.family_alpha,
@@ -69,10 +81,17 @@ pub fn json_report(st: &ValidateStudy) -> serde_json::Value {
 fn text_report(st: &ValidateStudy) -> String {
     let (cfg, run_alpha, z_scores, results) = (&st.cfg, st.run_alpha, st.tests, &st.results);
     let mut o = String::new();
+    let trials = match cfg.target_stderr {
+        None => format!("{} symbols/slot", cfg.trials),
+        Some(x) => format!(
+            "precision target: stderr of D <= {x:e} (a pilot sizes a fresh main sample, <= {:e} symbols/slot)",
+            cfg.max_trials
+        ),
+    };
     writeln!(
         o,
-        "closed forms of gamma_B (eq. 9) and gamma_E (eq. 10) against the Monte Carlo: {} symbols/slot, {} batches, seed {}",
-        cfg.trials, cfg.batches, cfg.seed
+        "closed forms of gamma_B (eq. 9) and gamma_E (eq. 10) against the Monte Carlo: {trials}, {} batches, seed {}",
+        cfg.batches, cfg.seed
     )
     .ok();
     if !cfg.impairments.is_ideal() {
@@ -95,7 +114,7 @@ fn text_report(st: &ValidateStudy) -> String {
         "decision rule: {z_scores} tests ({per_slot}, pooled z over slots), Bonferroni: every p >= alpha / K; P(a correct closed form fails this run) <= {run_alpha:e}"
     )
     .ok();
-    for (s, v) in results {
+    for ((s, v), r) in results.iter().zip(&st.reports) {
         writeln!(
             o,
             "{:<8} {}  smallest p = {:.2e} at slot {} ({}) of {} tests, level {:.2e}; worst |z| = {:.2}; pooled z gamma_B {:.2}, gamma_E {:.2} (rel. error {:.3} %, {:.3} %)",
@@ -123,6 +142,14 @@ fn text_report(st: &ValidateStudy) -> String {
         }
         for f in &v.failures {
             writeln!(o, "         {f}").ok();
+        }
+        if let Some(p) = &r.precision {
+            writeln!(
+                o,
+                "         precision: {} rounds, pilot {} symbols/slot (se {:.3e}), main {} symbols/slot, {} symbols used, se reached {:.3e}: {}",
+                p.rounds, p.pilot_trials, p.pilot_stderr, p.main_trials, p.symbols, p.stderr, p.verdict()
+            )
+            .ok();
         }
     }
     writeln!(o, "verdict: {}", if st.pass { "PASS" } else { "FAIL" }).ok();

@@ -8,6 +8,7 @@ use super::hdf5_file::{
 use crate::error::Result;
 use crate::scenario::Impairments;
 use crate::sim::SimReport;
+use crate::sim::precision::Precision;
 use crate::sim::metrics::{REPORT_METRICS, slot_columns};
 use crate::study::JointEveCurve;
 use hdf5::Group;
@@ -58,6 +59,27 @@ fn write_impairments(mc: &Group, imp: &Impairments) -> Result<()> {
 /// Said in every output: the impairments change the simulation, not the design.
 pub(crate) const DESIGN_NOTE: &str = "the solver designs on the paper's ideal model (pure LoS without small-scale fading, perfect AN cancellation, Eve at geometry.eve_xy_m); the impairments change only what is simulated and evaluated: asr_ideal is the design's promise, asr_analytic and the estimates are in the simulated world";
 
+/// The precision-target summary as `precision_*` attributes of `mc`
+/// (docs/statistics.md "A precision target"; the estimates are the main sample's).
+fn write_precision(mc: &Group, p: &Precision) -> Result<()> {
+    put_f64_attr(mc, "precision_target_stderr", p.target_stderr)?;
+    put_u64_attr(mc, "precision_max_trials", p.max_trials)?;
+    put_u64_attr(mc, "precision_rounds", u64::from(p.rounds))?;
+    put_u64_attr(mc, "precision_pilot_trials", p.pilot_trials)?;
+    put_f64_attr(mc, "precision_pilot_stderr", p.pilot_stderr)?;
+    put_u64_attr(mc, "precision_main_trials", p.main_trials)?;
+    put_u64_attr(mc, "precision_symbols", p.symbols)?;
+    put_f64_attr(mc, "precision_stderr", p.stderr)?;
+    put_u64_attr(mc, "precision_capped", u64::from(p.capped))?;
+    put_u64_attr(mc, "precision_reached", u64::from(p.reached))?;
+    put_str_attr(mc, "precision_verdict", &p.verdict())?;
+    put_str_attr(
+        mc,
+        "precision_rule",
+        "two-stage: a pilot (batches [0, B)) sizes a fresh main sample (batches [B, 2B)); the estimates, stderrs and intervals are the main sample's",
+    )
+}
+
 /// Write one scheme's Monte-Carlo report into `<g>/montecarlo`.
 pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
     let mc = group(g, "montecarlo")?;
@@ -78,6 +100,9 @@ pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
         }
     }
     put_f64_attr(&mc, "ns_per_symbol", r.ns_per_symbol)?;
+    if let Some(p) = &r.precision {
+        write_precision(&mc, p)?;
+    }
     put_str_attr(
         &mc,
         "stderr_method",

@@ -84,7 +84,7 @@ pub(crate) const SOLVE_VARS: [Var; 19] = [
     v("alpha", Kind::F64, Per::Slot, "1"),
     v("history", Kind::F64, Per::Iteration, "bit/s/Hz"),
 ];
-pub(crate) const MC_VARS: [Var; 8] = [
+pub(crate) const MC_VARS: [Var; 11] = [
     v("asr_signed_analytic", Kind::F64, Per::Scheme, "bit/s/Hz"),
     v("asr_signed_empirical", Kind::F64, Per::Scheme, "bit/s/Hz"),
     v("asr_signed_stderr", Kind::F64, Per::Scheme, "bit/s/Hz"),
@@ -108,6 +108,11 @@ pub(crate) const MC_VARS: [Var; 8] = [
         "bit/s/Hz",
     ),
     v("max_abs_z", Kind::F64, Per::Scheme, "1"),
+    // The precision target's rounds (docs/statistics.md "A precision target"):
+    // 1 round of `trials` symbols without one.
+    v("mc_rounds", Kind::F64, Per::Scheme, "1"),
+    v("mc_symbols_per_slot", Kind::F64, Per::Scheme, "symbols"),
+    v("mc_target_not_reached", Kind::F64, Per::Scheme, "1"),
 ];
 /// The short-packet arrays (with fbl.blocklength; docs/fbl.md).
 pub(crate) const FBL_VARS: [Var; 6] = [

@@ -16,7 +16,15 @@ pub fn sweep_header(p: &SweepPlan) -> SweepHeader<'_> {
         grid: &p.grid,
         slots: p.base.mobility.slots as usize,
         history_length: p.history_length,
-        trials: p.mc.as_ref().map_or(0, |c| c.trials),
+        // With a precision target: its --max-trials bound (the target itself is
+        // the scenario's simulation.target_stderr).
+        trials: p.mc.as_ref().map_or(0, |c| {
+            if c.target_stderr.is_some() {
+                c.max_trials
+            } else {
+                c.trials
+            }
+        }),
         batches: p.mc.as_ref().map_or(0, |c| c.batches),
         scenario_toml: p.base.to_toml(),
         seed: p.base.simulation.seed,

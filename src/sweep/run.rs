@@ -31,6 +31,12 @@ pub struct SweepMc {
     pub asr_joint_eve_signed_empirical: f64,
     pub asr_joint_eve_signed_stderr: f64,
     pub max_abs_z: f64,
+    /// Rounds run: 1 with `--trials`, 2 with a precision target (pilot, main).
+    pub rounds: f64,
+    /// Symbols simulated per slot over the rounds.
+    pub symbols_per_slot: f64,
+    /// 1 when a precision target was not reached, else 0.
+    pub target_not_reached: f64,
 }
 
 /// Short-packet summary of one (grid point, scheme) (docs/fbl.md): the design
@@ -155,6 +161,12 @@ fn simulate_one(
             .ok_or_else(|| missing("joint Eve"))?,
         asr_joint_eve_signed_stderr: r.asr_joint_eve_stderr.ok_or_else(|| missing("joint Eve"))?,
         max_abs_z: r.max_abs_z,
+        rounds: r.precision.as_ref().map_or(1.0, |p| f64::from(p.rounds)),
+        symbols_per_slot: r
+            .precision
+            .as_ref()
+            .map_or(r.config.trials, |p| p.pilot_trials + p.main_trials) as f64,
+        target_not_reached: r.precision.as_ref().map_or(0.0, |p| f64::from(u8::from(!p.reached))),
     })
 }
 
