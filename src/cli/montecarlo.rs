@@ -90,7 +90,10 @@ pub fn designs(sc: &Scenario, mc: &MonteCarloArgs, schemes: &[Scheme]) -> Result
         fading,
     );
     // A precision-target run's size is known after its pilot only.
-    if let Some(note) = est.long_run_note().filter(|_| mc.precision.target_stderr.is_none()) {
+    if let Some(note) = est
+        .long_run_note()
+        .filter(|_| mc.precision.target_stderr.is_none())
+    {
         eprintln!("uavsec: note: {note}");
     }
     match &mc.schedule {
@@ -130,7 +133,9 @@ pub fn parse_target_stderr(text: &str) -> Result<f64> {
     let bad = || {
         Error::input(
             "--target-stderr",
-            format!("{text:?} is out of range; allowed: a finite number in (0, {MAX_TARGET_STDERR}] (bit/s/Hz)"),
+            format!(
+                "{text:?} is out of range; allowed: a finite number in (0, {MAX_TARGET_STDERR}] (bit/s/Hz)"
+            ),
         )
     };
     let x: f64 = text.trim().parse().map_err(|_| bad())?;
@@ -145,7 +150,11 @@ pub fn parse_target_stderr(text: &str) -> Result<f64> {
 /// `--target-stderr`, else the scenario's `simulation.target_stderr` unless
 /// `--trials` is given): `--trials` with `--target-stderr` and `--max-trials`
 /// without a target are refused (exit 2 naming both flags).
-pub fn precision(sc: &Scenario, trials: Option<&str>, p: &PrecisionArgs) -> Result<(Option<f64>, u64)> {
+pub fn precision(
+    sc: &Scenario,
+    trials: Option<&str>,
+    p: &PrecisionArgs,
+) -> Result<(Option<f64>, u64)> {
     if trials.is_some() && p.target_stderr.is_some() {
         return Err(Error::input(
             "--trials, --target-stderr",

@@ -61,7 +61,13 @@ fn header(o: &mut String, sys: &System, cfg: &SimConfig) {
     writeln!(
         o,
         "  T = {} s, N = {}, {trials}, {} batches, seed = {}, {} symbols, Eve: {}, eta = {}",
-        sys.duration, sys.slots, cfg.batches, cfg.seed, cfg.modulation.cli_name(), cfg.eve.cli_name(), sys.eta
+        sys.duration,
+        sys.slots,
+        cfg.batches,
+        cfg.seed,
+        cfg.modulation.cli_name(),
+        cfg.eve.cli_name(),
+        sys.eta
     )
     .ok();
     if !cfg.impairments.is_ideal() {

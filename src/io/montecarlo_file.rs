@@ -8,8 +8,8 @@ use super::hdf5_file::{
 use crate::error::Result;
 use crate::scenario::Impairments;
 use crate::sim::SimReport;
-use crate::sim::precision::Precision;
 use crate::sim::metrics::{REPORT_METRICS, slot_columns};
+use crate::sim::precision::Precision;
 use crate::study::JointEveCurve;
 use hdf5::Group;
 

@@ -22,10 +22,11 @@ pub const DEFAULT_MAX_TRIALS: u64 = 10_000_000;
 /// The pilot's symbols per slot before rounding to whole batches.
 pub const PILOT_TRIALS: u64 = 10_000;
 
-/// The pilot's variance is inflated by (1 + z / sqrt(2 (B - 1)))^2 with this z,
-/// so that the main sample's own standard error (itself an estimate) is <= the
-/// target in most runs (about 92 % at B = 50, docs/statistics.md).
-pub const PILOT_MARGIN_Z: f64 = 2.0;
+/// The main sample is sized for the target divided by 1 + z / sqrt(nu), nu the
+/// pilot variance's degrees of freedom ([`effective_dof`]), with this z: the main
+/// sample's own standard error (an estimate, as the pilot's is) is then <= the
+/// target in about 95 % of runs (docs/statistics.md "A precision target").
+pub const PILOT_MARGIN_Z: f64 = 1.645;
 
 pub use crate::scenario::limits::MAX_TARGET_STDERR;
 
@@ -42,6 +43,8 @@ pub struct Precision {
     pub pilot_trials: u64,
     /// The pilot's standard error of the signed ASR (sizes the main sample only).
     pub pilot_stderr: f64,
+    /// Its degrees of freedom ([`effective_dof`]; the margin's).
+    pub pilot_dof: f64,
     /// Symbols per slot of the main sample (round 2, batches [B, 2B)).
     pub main_trials: u64,
     /// Symbols simulated in total over the slots, pilot and main.
@@ -86,13 +89,19 @@ pub fn pilot_trials(cfg: &SimConfig) -> u64 {
 }
 
 /// The main sample's symbols per slot from the pilot's `pilot_stderr` at `n0`
-/// symbols: n0 (s0 m / X)^2 with the margin m of [`PILOT_MARGIN_Z`], in whole
-/// units, >= n0 and <= max_trials - n0; and whether that cap cut it.
-pub fn main_trials(cfg: &SimConfig, n0: u64, pilot_stderr: f64, target: f64) -> (u64, bool) {
+/// symbols with `dof` degrees of freedom: n0 (s0 m / X)^2, m = 1 + z / sqrt(dof)
+/// ([`PILOT_MARGIN_Z`]), in whole units, >= n0 and <= max_trials - n0; and
+/// whether that cap cut it.
+pub fn main_trials(
+    cfg: &SimConfig,
+    n0: u64,
+    pilot_stderr: f64,
+    dof: f64,
+    target: f64,
+) -> (u64, bool) {
     let u = trials_unit(cfg);
     let cap = (cfg.max_trials.saturating_sub(n0) / u) * u;
-    let b = f64::from(cfg.batches.max(2));
-    let m = 1.0 + PILOT_MARGIN_Z / (2.0 * (b - 1.0)).sqrt();
+    let m = 1.0 + PILOT_MARGIN_Z / dof.max(1.0).sqrt();
     let want = n0 as f64 * (pilot_stderr * m / target).powi(2);
     if !want.is_finite() || want > cap as f64 {
         return (cap, true);
@@ -108,6 +117,32 @@ pub fn signed_asr_stderr(r: &SimReport) -> Option<f64> {
         .into_iter()
         .flatten()
         .reduce(f64::max)
+}
+
+/// Satterthwaite's degrees of freedom of the pooled variance behind
+/// [`signed_asr_stderr`]: (sum_k s_k^2)^2 / sum_k s_k^4 / (B - 1) over the slots'
+/// batch-means variances s_k^2 of the Eve whose stderr it is (infinite when
+/// every s_k is 0: nothing is random).
+pub fn effective_dof(r: &SimReport) -> f64 {
+    let joint = r.asr_joint_eve_stderr.is_some()
+        && r.asr_joint_eve_stderr >= r.asr_empirical_stderr.or(Some(0.0));
+    let b1 = f64::from(r.config.batches.max(2) - 1);
+    let (mut sum, mut sum_sq) = (0.0, 0.0);
+    for s in &r.per_slot {
+        let se = if joint {
+            s.rsec_joint_stderr
+        } else {
+            s.rsec_stderr
+        };
+        let v = se.unwrap_or(0.0).powi(2);
+        sum += v;
+        sum_sq += v * v / b1;
+    }
+    if sum_sq > 0.0 {
+        sum * sum / sum_sq
+    } else {
+        f64::INFINITY
+    }
 }
 
 /// The precision part of [`SimConfig::check`]: the target finite in
@@ -163,7 +198,7 @@ pub fn simulate_to_target(
     let pilot = simulate_schedule_with(sys, sched, &pilot_cfg, progress, custom)?;
     let none = || Error::internal("precision target: a report without the signed ASR's stderr");
     let s0 = signed_asr_stderr(&pilot).ok_or_else(none)?;
-    let (n_main, capped) = main_trials(cfg, n0, s0, target);
+    let (n_main, capped) = main_trials(cfg, n0, s0, effective_dof(&pilot), target);
     let main_cfg = SimConfig {
         trials: n_main,
         target_stderr: None,
@@ -182,6 +217,7 @@ pub fn simulate_to_target(
         rounds: 2,
         pilot_trials: n0,
         pilot_stderr: s0,
+        pilot_dof: effective_dof(&pilot),
         main_trials: n_main,
         symbols,
         stderr: s,

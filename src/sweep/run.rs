@@ -165,8 +165,12 @@ fn simulate_one(
         symbols_per_slot: r
             .precision
             .as_ref()
-            .map_or(r.config.trials, |p| p.pilot_trials + p.main_trials) as f64,
-        target_not_reached: r.precision.as_ref().map_or(0.0, |p| f64::from(u8::from(!p.reached))),
+            .map_or(r.config.trials, |p| p.pilot_trials + p.main_trials)
+            as f64,
+        target_not_reached: r
+            .precision
+            .as_ref()
+            .map_or(0.0, |p| f64::from(u8::from(!p.reached))),
     })
 }
 

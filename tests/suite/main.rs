@@ -40,6 +40,7 @@ mod model_joint_eve_fading;
 mod model_outage;
 mod model_rician;
 mod output_exclusive;
+mod precision_target;
 mod robust;
 mod robust_cli;
 mod robust_sim;
