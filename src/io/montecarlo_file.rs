@@ -67,6 +67,7 @@ fn write_precision(mc: &Group, p: &Precision) -> Result<()> {
     put_u64_attr(mc, "precision_rounds", u64::from(p.rounds))?;
     put_u64_attr(mc, "precision_pilot_trials", p.pilot_trials)?;
     put_f64_attr(mc, "precision_pilot_stderr", p.pilot_stderr)?;
+    put_f64_attr(mc, "precision_pilot_dof", p.pilot_dof)?;
     put_u64_attr(mc, "precision_main_trials", p.main_trials)?;
     put_u64_attr(mc, "precision_symbols", p.symbols)?;
     put_f64_attr(mc, "precision_stderr", p.stderr)?;
