@@ -228,3 +228,89 @@ fn simulate_reports_the_rounds_in_json() {
     let verdict = p["verdict"].as_str().unwrap();
     assert!(verdict == "reached" || verdict.starts_with("target not reached"));
 }
+
+#[test]
+fn a_one_point_sweep_reproduces_simulate_for_any_thread_count_and_shard() {
+    let _serial = crate::cli_common::hdf5_serial();
+    let sim = |threads: &str| {
+        json(&[
+            "simulate",
+            "--scheme",
+            "ANERA",
+            "--target-stderr",
+            "1e-3",
+            "--threads",
+            threads,
+            "--json",
+            "--quiet",
+        ])
+    };
+    let (a, b) = (sim("1"), sim("2"));
+    let s = &a["schemes"][0];
+    assert_eq!(s["precision"], b["schemes"][0]["precision"]);
+    assert_eq!(
+        s["asr_signed_empirical"],
+        b["schemes"][0]["asr_signed_empirical"]
+    );
+    let dir = tempfile::tempdir().unwrap();
+    for (name, shard, threads) in [("a.h5", "0/1", "1"), ("b.h5", "0/3", "2")] {
+        let path = dir.path().join(name);
+        crate::cli_common::assert_ok(&uavsec(&[
+            "sweep",
+            "--scheme",
+            "ANERA",
+            "--target-stderr",
+            "1e-3",
+            "--shard",
+            shard,
+            "--threads",
+            threads,
+            "--quiet",
+            "--output",
+            path.to_str().unwrap(),
+        ]));
+        let f = hdf5::File::open(&path).unwrap();
+        let g = f.group("sweep").unwrap();
+        let read = |v: &str| g.dataset(v).unwrap().read_raw::<f64>().unwrap()[0];
+        assert_eq!(
+            read("asr_signed_empirical").to_bits(),
+            s["asr_signed_empirical"].as_f64().unwrap().to_bits(),
+            "{name}"
+        );
+        assert_eq!(read("mc_rounds"), 2.0);
+        let p = &s["precision"];
+        let per_slot = p["pilot_trials"].as_u64().unwrap() + p["main_trials"].as_u64().unwrap();
+        assert_eq!(read("mc_symbols_per_slot"), per_slot as f64);
+        let missed = !p["reached"].as_bool().unwrap();
+        assert_eq!(read("mc_target_not_reached"), f64::from(u8::from(missed)));
+    }
+    // simulate --output: the rounds as montecarlo attributes.
+    let path = dir.path().join("sim.h5");
+    crate::cli_common::assert_ok(&uavsec(&[
+        "simulate",
+        "--scheme",
+        "ANERA",
+        "--target-stderr",
+        "1e-3",
+        "--quiet",
+        "--output",
+        path.to_str().unwrap(),
+    ]));
+    let f = hdf5::File::open(&path).unwrap();
+    let mc = f.group("schemes/ANERA/montecarlo").unwrap();
+    let attr_u64 = |n: &str| mc.attr(n).unwrap().read_scalar::<u64>().unwrap();
+    assert_eq!(attr_u64("precision_rounds"), 2);
+    assert_eq!(
+        attr_u64("trials"),
+        s["precision"]["main_trials"].as_u64().unwrap()
+    );
+    let se = mc
+        .attr("precision_stderr")
+        .unwrap()
+        .read_scalar::<f64>()
+        .unwrap();
+    assert_eq!(
+        se.to_bits(),
+        s["precision"]["stderr"].as_f64().unwrap().to_bits()
+    );
+}
