@@ -46,6 +46,7 @@ mod model_outage;
 mod model_rician;
 mod nakagami_sim;
 mod output_exclusive;
+mod precision_target;
 mod robust;
 mod robust_cli;
 mod robust_sim;
