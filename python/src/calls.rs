@@ -16,7 +16,7 @@ use uavsec::cli::{
 use uavsec::io::finite::ensure_finite_value;
 use uavsec::model::Schedule;
 use uavsec::scenario::Scenario;
-use uavsec::sim::runner::{DEFAULT_BATCHES, MAX_THREADS, MAX_TRIALS};
+use uavsec::sim::config::{DEFAULT_BATCHES, MAX_THREADS, MAX_TRIALS};
 use uavsec::sim::{EveMode, Modulation, SimConfig};
 use uavsec::solver::{Scheme, Solution, parse_schemes};
 use uavsec::study::{

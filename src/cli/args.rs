@@ -335,13 +335,13 @@ pub struct MonteCarloArgs {
     /// Symbols per slot: an integer >= 1 (1e5, 100000 and 1_000_000 are accepted).
     #[arg(
         long,
-        default_value_t = crate::sim::runner::DEFAULT_TRIALS.to_string(),
+        default_value_t = crate::sim::config::DEFAULT_TRIALS.to_string(),
         value_name = "K",
         allow_hyphen_values = true
     )]
     pub trials: String,
     /// Batches per slot for the batch-means standard errors (>= 2).
-    #[arg(long, default_value_t = crate::sim::runner::DEFAULT_BATCHES, value_name = "B")]
+    #[arg(long, default_value_t = crate::sim::config::DEFAULT_BATCHES, value_name = "B")]
     pub batches: u32,
     /// Worker threads, 1..=1024 (default: all cores); results do not depend on it.
     #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = thread_count)]
@@ -408,7 +408,7 @@ pub fn scheme_list(text: &str) -> std::result::Result<SchemeList, String> {
 
 /// clap value parser of `--threads`: an integer in 1..=MAX_THREADS.
 pub fn thread_count(text: &str) -> std::result::Result<usize, String> {
-    use crate::sim::runner::MAX_THREADS;
+    use crate::sim::config::MAX_THREADS;
     let bad = || format!("{text:?} is out of range; allowed: an integer in 1..={MAX_THREADS}");
     match text.trim().parse::<i128>() {
         Ok(n) if n >= 1 && n <= MAX_THREADS as i128 => Ok(n as usize),

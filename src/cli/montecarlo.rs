@@ -7,8 +7,8 @@ use crate::error::{Error, Result};
 use crate::io::results::read_schedules;
 use crate::scenario::Scenario;
 use crate::sim::SimConfig;
+use crate::sim::config::MAX_TRIALS;
 use crate::sim::cost::RunEstimate;
-use crate::sim::runner::MAX_TRIALS;
 use crate::solver::Scheme;
 use crate::study::{Design, GivenSchedules, budget_notes, designs_from_schedules, solve_designs};
 

@@ -3,8 +3,8 @@
 //! (docs/impairments.md section 2, docs/statistics.md "Bob with LS-estimated
 //! cancellation").
 
+use super::config::SimConfig;
 use super::estimators::RegressionAcc;
-use super::runner::SimConfig;
 use crate::model::SlotLink;
 use crate::model::impairments::BobSamplePowers;
 use crate::scenario::Impairments;

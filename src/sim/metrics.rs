@@ -9,9 +9,11 @@
 
 use super::chain::channel::{Block, Received};
 use super::chain::source::Emitted;
+pub use super::report::CustomValue;
 use super::report::{SimReport, SlotResult};
 use crate::model::SlotLink;
-use serde::Serialize;
+use serde::ser::SerializeMap;
+use serde::{Serialize, Serializer};
 
 /// What a column holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -206,17 +208,6 @@ pub struct CustomMetric {
     pub monitor: fn() -> Box<dyn SymbolMonitor>,
 }
 
-/// One slot's value of a custom metric.
-#[derive(Debug, Clone, PartialEq, Serialize, Default)]
-pub struct CustomValue {
-    pub name: &'static str,
-    pub unit: &'static str,
-    pub analytic: Option<f64>,
-    pub empirical: f64,
-    pub stderr: f64,
-    pub z: Option<f64>,
-}
-
 /// Every column of slot `s`: the declared ones, then the custom metrics'.
 pub(crate) fn slot_columns(s: &SlotResult) -> Vec<(String, &'static str, Role, Option<f64>)> {
     let mut v: Vec<_> = SLOT_METRICS
@@ -256,4 +247,23 @@ pub fn report_metrics_table() -> String {
         o.push_str(&format!("| `{}` | {} | {} |\n", m.name, m.unit, m.meaning));
     }
     o
+}
+
+impl Serialize for SlotResult {
+    /// `slot`, `lsq_b`, `lsq_e`, then every column of [`slot_columns`].
+    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        let cols = slot_columns(self);
+        let mut m = ser.serialize_map(Some(cols.len() + 3))?;
+        m.serialize_entry("slot", &self.slot)?;
+        m.serialize_entry("lsq_b", &self.lsq_b)?;
+        m.serialize_entry("lsq_e", &self.lsq_e)?;
+        for (name, _, role, v) in cols {
+            match (role, v) {
+                (Role::Flag, Some(x)) => m.serialize_entry(&name, &(x != 0.0))?,
+                (Role::Count, Some(x)) => m.serialize_entry(&name, &(x as u64))?,
+                _ => m.serialize_entry(&name, &v)?,
+            }
+        }
+        m.end()
+    }
 }

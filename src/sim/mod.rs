@@ -22,6 +22,7 @@
 
 pub mod analytic;
 pub mod chain;
+pub mod config;
 pub mod cost;
 pub mod estimators;
 pub mod fbl;
@@ -39,9 +40,8 @@ pub mod runner;
 pub mod stats;
 pub mod validate;
 
+pub use config::{EveMode, SimConfig};
 pub use joint_eve::{JointEve, joint_eve_asr};
 pub use modulation::Modulation;
-pub use runner::{
-    EveMode, SimConfig, SimReport, SlotResult, simulate_schedule, simulate_schedule_with,
-};
+pub use runner::{SimReport, SlotResult, simulate_schedule, simulate_schedule_with};
 pub use validate::{ClosedForms, Criteria, Validation, validate_closed_forms, validate_report};

@@ -1,17 +1,15 @@
 //! The report types and the pooling of slots into ASRs.
 
+use super::config::SimConfig;
 use super::estimators::{LsqStat, z_score};
-use super::metrics::{CustomValue, Role, slot_columns};
-use super::runner::SimConfig;
-use serde::ser::SerializeMap;
-use serde::{Serialize, Serializer};
+use serde::Serialize;
 
 /// Per-slot results: analytic value, empirical estimate, its standard error and
 /// the z-score of their difference. `_e_` is the baseline Eve, `_j_` the joint
 /// Eve (ergodic over the G2G fading); None when that receiver is not simulated
 /// or the alphabet has no bits (BER) / is Gaussian (MI), and the joint Eve's
 /// empirical fields are None for QPSK / 16-QAM (no unbiased estimator there).
-/// Serialised by the metric table (`sim::metrics`), with its column names.
+/// Serialised by the metric table (`sim::metrics`, which holds its `Serialize`), with its column names.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SlotResult {
     pub slot: usize,
@@ -112,23 +110,15 @@ pub struct SlotResult {
     pub custom: Vec<CustomValue>,
 }
 
-impl Serialize for SlotResult {
-    /// `slot`, `lsq_b`, `lsq_e`, then every column of `metrics::slot_columns`.
-    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
-        let cols = slot_columns(self);
-        let mut m = ser.serialize_map(Some(cols.len() + 3))?;
-        m.serialize_entry("slot", &self.slot)?;
-        m.serialize_entry("lsq_b", &self.lsq_b)?;
-        m.serialize_entry("lsq_e", &self.lsq_e)?;
-        for (name, _, role, v) in cols {
-            match (role, v) {
-                (Role::Flag, Some(x)) => m.serialize_entry(&name, &(x != 0.0))?,
-                (Role::Count, Some(x)) => m.serialize_entry(&name, &(x as u64))?,
-                _ => m.serialize_entry(&name, &v)?,
-            }
-        }
-        m.end()
-    }
+/// One slot's value of a custom metric.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct CustomValue {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub analytic: Option<f64>,
+    pub empirical: f64,
+    pub stderr: f64,
+    pub z: Option<f64>,
 }
 
 /// The whole run. ASRs pool the slots: stderr = sqrt(sum of per-slot variances) / N.

@@ -8,10 +8,10 @@ use super::monitor::ItemOut;
 use super::receiver::Bob;
 use super::{ItemPlan, run_item};
 use crate::model::{Schedule, SlotLink, System};
+use crate::sim::config::SimConfig;
 use crate::sim::ls_estimate::ls_cancels;
 use crate::sim::metrics::CustomMetric;
 use crate::sim::rng::item_rng;
-use crate::sim::runner::SimConfig;
 use rayon::prelude::*;
 
 /// Everything the work items of one run share.

@@ -4,9 +4,9 @@
 use super::{SlotContext, Stats, joint_analytic, opt, ratio};
 use crate::sim::analytic::{SlotAnalytic, slot_outage_analytic};
 use crate::sim::chain::monitor::ItemOut;
+use crate::sim::config::SimConfig;
 use crate::sim::estimators::{MeanSe, z_score};
 use crate::sim::report::SlotResult;
-use crate::sim::runner::SimConfig;
 
 /// What the field groups of [`reduce_slot`] share: the slot's statistics, its
 /// closed forms, which receivers are simulated and which estimates are reported.

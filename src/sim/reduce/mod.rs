@@ -6,12 +6,12 @@ use super::analytic::{
 };
 use super::chain::monitor::{BlockMse, ItemOut, Regression};
 use super::chain::receiver::{Bob, JointEveRx};
+use super::config::SimConfig;
 use super::estimators::{LsqStat, MeanSe, mean_se, z_score};
 use super::ls_estimate::{jackknife_pseudo_values, ls_cancels, slot_mean_block};
 use super::metrics::{CustomMetric, CustomValue};
 use super::modulation::Modulation;
 use super::report::SlotResult;
-use super::runner::SimConfig;
 use crate::model::SlotLink;
 use crate::model::rician::RicianRule;
 use std::f64::consts::LN_2;

@@ -17,10 +17,11 @@
 //! test can show that a perturbed formula fails.
 
 use super::analytic::{fading_rule, mean_sinrs};
+use super::config::SimConfig;
 use super::estimators::z_score;
 use super::ls_estimate::{ls_cancels, slot_mean_block};
 use super::report::SlotResult;
-use super::runner::{SimConfig, SimReport, simulate_schedule};
+use super::runner::{SimReport, simulate_schedule};
 use super::stats::{FamilyRule, lsq_p_value, t_two_sided_tail};
 use crate::error::{Error, Result};
 use crate::model::rician::{ErgodicRates, RicianRule, ergodic_rates};
