@@ -8,13 +8,12 @@
 //! `y_b = h_b x_a + nu_b`, `y_e2 = h_e x_a + nu_e2`.
 //! A fading model is one new type implementing [`Channel`].
 
-use super::source::Emitted;
+use super::source::{Emitted, cn};
 use crate::model::link::{distance_sq, g2g_mean_gain};
 use crate::model::{Schedule, System, distance};
-use crate::sim::normal::standard_normal;
 use num_complex::Complex64;
 use rand::Rng;
-use std::f64::consts::{FRAC_1_SQRT_2, TAU};
+use std::f64::consts::TAU;
 
 /// Speed of light (m/s).
 pub(crate) const SPEED_OF_LIGHT: f64 = 299_792_458.0;
@@ -22,14 +21,6 @@ pub(crate) const SPEED_OF_LIGHT: f64 = 299_792_458.0;
 /// Deterministic LoS phase -2 pi f_c d / c, reduced modulo 2 pi before scaling.
 pub(crate) fn los_phase(d: f64, carrier_hz: f64) -> f64 {
     -TAU * (d * carrier_hz / SPEED_OF_LIGHT).fract()
-}
-
-/// One CN(0, 1) draw (two standard normals, real part first).
-#[inline(always)]
-pub fn cn<R: Rng + ?Sized>(rng: &mut R) -> Complex64 {
-    let re = standard_normal(rng);
-    let im = standard_normal(rng);
-    Complex64::new(re * FRAC_1_SQRT_2, im * FRAC_1_SQRT_2)
 }
 
 /// The coefficients of one coherence block (constant over its symbols).

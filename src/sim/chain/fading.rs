@@ -7,7 +7,8 @@
 //! Draw order per block: w1 (Bob -> Alice, band I, enters `kz`), w2 (Alice ->
 //! Bob, band II, `hb`), w3 (Alice -> Eve, band II, `he`), then the G2G g_be.
 
-use super::channel::{Block, Channel, LosChannel, cn};
+use super::channel::{Block, Channel, LosChannel};
+use super::source::cn;
 use crate::model::{Schedule, System};
 use num_complex::Complex64;
 use rand::Rng;

@@ -49,7 +49,7 @@ pub struct ItemPlan {
     pub target_rate: f64,
     /// Bob estimates his AN coefficient per block by least squares ([`BobLs`]; on
     /// slot-constant channels the cancelled sums are pooled over the item, under
-    /// fading each block gives its own values, [`receiver_ls::LsFadingSums`]).
+    /// fading each block gives its own values, [`monitor::LsFadingSums`]).
     pub ls: bool,
 }
 
@@ -96,7 +96,7 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     // Under fading: per-block LMMSE rate monitors and the outage count.
     let fading = !C::SLOT_CONSTANT;
     let mut outage_symbols = 0u64;
-    let mut ls_fading = receiver_ls::LsFadingSums::default();
+    let mut ls_fading = monitor::LsFadingSums::default();
     let mut r = Receivers {
         bob: Bob::new(&b0, plan.gamma_b, plan.an_keep, !C::SLOT_CONSTANT),
         bob_ls: BobLs::default(),

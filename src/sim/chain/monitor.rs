@@ -121,7 +121,7 @@ pub struct ItemOut {
     pub bob_rate: BlockMse,
     pub eve_rate: BlockMse,
     /// Under fading with LS-estimated cancellation: Bob's per-block LS sums.
-    pub bob_ls_fading: super::receiver_ls::LsFadingSums,
+    pub bob_ls_fading: LsFadingSums,
     /// Under fading: symbols of the blocks in secrecy outage (0 otherwise).
     pub outage_symbols: u64,
     /// Bit errors and bits at [Bob, baseline Eve, joint Eve].
@@ -134,4 +134,19 @@ pub struct ItemOut {
     pub mi_count: [u64; 3],
     /// The custom metrics' batch values.
     pub custom: Vec<f64>,
+}
+
+/// Under Rician fading: Bob's per-block LS values (docs/statistics.md "Bob with
+/// LS-estimated cancellation under fading"), sums over the item's blocks.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LsFadingSums {
+    /// sum_k M_k gamma_LS,k, gamma_LS,k from the block's true gains (eq. (I9)).
+    pub sinr_sum: f64,
+    /// sum_k M_k log2(1 + gamma_LS,k).
+    pub rate_sum: f64,
+    /// sum_k ||e_k||^2: the squared errors of the block's LMMSE combiner
+    /// `w = h / sigma^2` on the cancelled samples (eq. (I10)).
+    pub err_sum: f64,
+    /// sum_k M_k.
+    pub weight: f64,
 }

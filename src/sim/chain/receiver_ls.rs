@@ -8,7 +8,7 @@
 //! when its block ends, so Bob's BER and MI are not reported in this mode.
 
 use super::channel::{Block, Received};
-use super::monitor::Regression;
+use super::monitor::{LsFadingSums, Regression};
 use super::source::Emitted;
 use num_complex::Complex64;
 
@@ -27,21 +27,6 @@ pub(crate) struct BobLs {
     szs: Complex64,
     szz: f64,
     sss: f64,
-}
-
-/// Under Rician fading: Bob's per-block LS values (docs/statistics.md "Bob with
-/// LS-estimated cancellation under fading"), sums over the item's blocks.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct LsFadingSums {
-    /// sum_k M_k gamma_LS,k, gamma_LS,k from the block's true gains (eq. (I9)).
-    pub sinr_sum: f64,
-    /// sum_k M_k log2(1 + gamma_LS,k).
-    pub rate_sum: f64,
-    /// sum_k ||e_k||^2: the squared errors of the block's LMMSE combiner
-    /// `w = h / sigma^2` on the cancelled samples (eq. (I10)).
-    pub err_sum: f64,
-    /// sum_k M_k.
-    pub weight: f64,
 }
 
 /// The centred sums of the cancelled samples `q_k = r_k - h s_k`,
@@ -150,7 +135,7 @@ impl BobLs {
 
 #[cfg(test)]
 mod tests {
-    use super::super::channel::cn;
+    use super::super::source::cn;
     use super::*;
     use rand::SeedableRng;
     use rand_xoshiro::Xoshiro256PlusPlus;

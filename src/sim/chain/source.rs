@@ -1,10 +1,19 @@
 //! The source module: the information symbol (with its bits) and Bob's AN
 //! symbol z, drawn in this order for every channel use (docs/extending-sim.md).
 
-use super::channel::cn;
 use crate::sim::modulation::Modulation;
+use crate::sim::normal::standard_normal;
 use num_complex::Complex64;
 use rand::Rng;
+use std::f64::consts::FRAC_1_SQRT_2;
+
+/// One CN(0, 1) draw (two standard normals, real part first).
+#[inline(always)]
+pub fn cn<R: Rng + ?Sized>(rng: &mut R) -> Complex64 {
+    let re = standard_normal(rng);
+    let im = standard_normal(rng);
+    Complex64::new(re * FRAC_1_SQRT_2, im * FRAC_1_SQRT_2)
+}
 
 /// What the source emits for one channel use.
 #[derive(Debug, Clone, Copy)]
