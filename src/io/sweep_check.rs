@@ -8,8 +8,7 @@
 //! (or skipped) holds the fill value 0. Any failure is bad input (exit 2)
 //! naming the file and the dataset.
 
-use super::sweep_file::{Kind, SkipText, StopText, var_dims, vars};
-use super::sweep_merge::{attr_text, open_sweep};
+use super::sweep_file::{Kind, SkipText, StopText, attr_text, open_sweep, var_dims, vars};
 use crate::error::{Error, Result};
 use crate::scenario::MAX_SLOTS;
 use crate::solver::parse_schemes;

@@ -7,13 +7,15 @@
 
 use super::dimscale::{attach_scales, make_scale, write_reference_lists};
 use super::hdf5_file::{
-    flush_dataset, h5err, put_f64_dataset, put_str_attr, put_str_dataset, put_u64_attr,
+    flush_dataset, get_str_attr, h5err, put_f64_dataset, put_str_attr, put_str_dataset,
+    put_u64_attr,
 };
 use crate::error::{Error, Result};
 use crate::sweep::Grid;
 use hdf5::dataset::{AllocTime, FillTime};
 use hdf5::types::FixedAscii;
 use hdf5::{Dataset, File, Group, H5Type};
+use std::path::Path;
 
 mod values;
 mod writer;
@@ -244,10 +246,7 @@ pub(crate) const IDENTITY_ATTRS: [&str; 8] = [
 pub(crate) fn identity_digest(g: &Group) -> Result<u64> {
     let mut text = String::new();
     for name in IDENTITY_ATTRS.iter().chain(&["seed", "shard"]) {
-        text.push_str(&format!(
-            "{name}={}\n",
-            super::sweep_merge::attr_text(g, name)?
-        ));
+        text.push_str(&format!("{name}={}\n", attr_text(g, name)?));
     }
     Ok(crate::model::stable_hash::fnv1a64(&text))
 }
@@ -342,4 +341,48 @@ pub(crate) fn read_done(g: &Group) -> Result<Vec<u8>> {
                 format!("dataset /sweep/done cannot be read: {e}"),
             )
         })
+}
+
+/// A failed read of a sweep file (checked beforehand by `sweep_check`, so
+/// this is a damage the check did not see): bad input, exit 2.
+pub(crate) fn read_err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
+    move |e| Error::input("sweep file", format!("HDF5 {what}: {e}"))
+}
+
+/// Open the `/sweep` group of `path`; a file that is not a sweep is bad input.
+pub(crate) fn open_sweep(path: &Path) -> Result<(File, Group)> {
+    let bad = |m: String| Error::input(path.display().to_string(), m);
+    let f = File::open(path).map_err(|e| bad(format!("cannot open as HDF5: {e}")))?;
+    let g = f
+        .group("sweep")
+        .map_err(|_| bad("has no /sweep group (not a uavsec sweep file)".into()))?;
+    match g
+        .attr("layout_version")
+        .and_then(|a| a.read_scalar::<u64>())
+    {
+        Err(_) => {
+            return Err(bad(
+                "has no readable sweep layout_version (an old layout, or the file is damaged)"
+                    .into(),
+            ));
+        }
+        Ok(v) if v != LAYOUT_VERSION => {
+            return Err(bad(format!(
+                "has sweep layout_version {v}; allowed: {LAYOUT_VERSION} (this uavsec's)"
+            )));
+        }
+        Ok(_) => {}
+    }
+    Ok((f, g))
+}
+
+/// An attribute as text (strings as they are, integers in decimal).
+pub(crate) fn attr_text(g: &Group, name: &str) -> Result<String> {
+    if let Ok(s) = get_str_attr(g, name) {
+        return Ok(s);
+    }
+    g.attr(name)
+        .and_then(|a| a.read_scalar::<u64>())
+        .map(|v| v.to_string())
+        .map_err(read_err(name))
 }

@@ -4,68 +4,25 @@
 //! equal the unsharded run's.
 
 use super::hdf5_file::{
-    flush_dataset, get_str_attr, h5err as write_err, put_str_attr, write_atomic, write_provenance,
+    flush_dataset, h5err as write_err, put_str_attr, write_atomic, write_provenance,
 };
 use super::sweep_file::{
-    IDENTITY_ATTRS, LAYOUT_VERSION, SweepHeader, TIMING_VARS, create_sweep, read_done, vars,
+    IDENTITY_ATTRS, SweepHeader, TIMING_VARS, attr_text, create_sweep, open_sweep, read_done,
+    read_err as h5err, vars,
 };
 use super::{Provenance, parse_scenario};
 use crate::error::{Error, Result};
 use crate::solver::parse_schemes;
 use crate::sweep::{Axis, Grid};
 use hdf5::types::{TypeDescriptor, VarLenUnicode};
-use hdf5::{Dataset, File, Group, H5Type};
+use hdf5::{Dataset, Group, H5Type};
 use std::path::{Path, PathBuf};
-
-/// A failed read of a sweep file (checked beforehand by `sweep_check`, so
-/// this is a damage the check did not see): bad input, exit 2.
-fn h5err(what: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
-    move |e| Error::input("sweep file", format!("HDF5 {what}: {e}"))
-}
-
-/// Open the `/sweep` group of `path`; a file that is not a sweep is bad input.
-pub(crate) fn open_sweep(path: &Path) -> Result<(File, Group)> {
-    let bad = |m: String| Error::input(path.display().to_string(), m);
-    let f = File::open(path).map_err(|e| bad(format!("cannot open as HDF5: {e}")))?;
-    let g = f
-        .group("sweep")
-        .map_err(|_| bad("has no /sweep group (not a uavsec sweep file)".into()))?;
-    match g
-        .attr("layout_version")
-        .and_then(|a| a.read_scalar::<u64>())
-    {
-        Err(_) => {
-            return Err(bad(
-                "has no readable sweep layout_version (an old layout, or the file is damaged)"
-                    .into(),
-            ));
-        }
-        Ok(v) if v != LAYOUT_VERSION => {
-            return Err(bad(format!(
-                "has sweep layout_version {v}; allowed: {LAYOUT_VERSION} (this uavsec's)"
-            )));
-        }
-        Ok(_) => {}
-    }
-    Ok((f, g))
-}
 
 /// Check the sweep file `path` before use: in a bounded child process (the
 /// uavsec binary), then here (io::untrusted, io::sweep_check).
 pub(crate) fn check_untrusted_sweep(path: &Path) -> Result<()> {
     super::untrusted::check_bounded(path, super::untrusted::FileKind::Sweep)?;
     super::sweep_check::check_sweep_file(path)
-}
-
-/// An attribute as text (strings as they are, integers in decimal).
-pub(crate) fn attr_text(g: &Group, name: &str) -> Result<String> {
-    if let Ok(s) = get_str_attr(g, name) {
-        return Ok(s);
-    }
-    g.attr(name)
-        .and_then(|a| a.read_scalar::<u64>())
-        .map(|v| v.to_string())
-        .map_err(h5err(name))
 }
 
 /// The grid a sweep file was made with.
