@@ -27,6 +27,7 @@ mod hdf5_output;
 mod hdf5_smoke;
 mod impairments_cli;
 mod impairments_sim;
+mod import_graph;
 mod input_ranges;
 mod ls_cancellation;
 mod ls_cancellation_bias;
