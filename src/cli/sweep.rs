@@ -9,8 +9,8 @@ use crate::io::sweep_file::{SweepWriter, read_done};
 use crate::io::sweep_output::{create_sweep_output, reopen_sweep_output, sweep_header};
 use crate::scenario::Scenario;
 use crate::sim::SimConfig;
-use crate::study::{DryRunEstimate, SweepPlan};
 use crate::sweep::{Axis, Grid, MAX_SHARDS, Outcome, parse_axis};
+use crate::sweep::{DryRunEstimate, SweepPlan};
 use std::path::Path;
 
 /// The grid: the shorthands (in the order duration, P_ave, lambda), then every --axis.

@@ -8,7 +8,7 @@ use super::sweep_file::{IDENTITY_ATTRS, SweepHeader, create_sweep};
 use super::sweep_file::{attr_text, open_sweep};
 use super::sweep_merge::identity_difference;
 use crate::error::{Error, Result};
-use crate::study::SweepPlan;
+use crate::sweep::SweepPlan;
 use std::path::Path;
 
 /// The file header of `p`.

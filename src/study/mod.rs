@@ -5,14 +5,13 @@
 //! prints, and hands the values to `io` to write (docs/extending.md, "A new
 //! study").
 //!
-//! The sweep study is [`crate::sweep`] (grids, points, the solve cache) with
-//! its plan in [`sweep_plan`].
+//! The sweep study is [`crate::sweep`] (grids, points, the solve cache, and its
+//! plan, `sweep/plan.rs`).
 
 pub mod designs;
 pub mod eta_curve;
 pub mod pool;
 pub mod simulate;
-pub mod sweep_plan;
 pub mod validate;
 
 pub use designs::{
@@ -21,5 +20,4 @@ pub use designs::{
 pub use eta_curve::{JointEveCurve, eta_grid, joint_eve_curve};
 pub use pool::with_pool;
 pub use simulate::{SlotAveragedBer, simulate_designs, slot_averaged_ber};
-pub use sweep_plan::{DryRunEstimate, SweepPlan};
 pub use validate::{PerSlotTest, ValidateStudy, validate_designs};

@@ -4,11 +4,13 @@
 //! resumed runs give the same numbers.
 
 mod field;
+mod plan;
 mod range;
 mod run;
 
 pub(crate) use field::check_field;
 pub use field::{FieldValue, OPTIONAL_FIELDS, OptionalField, scenario_table, with_values};
+pub use plan::{DryRunEstimate, SweepPlan};
 pub use range::parse_axis;
 pub use run::{Outcome, PointResult, compute_point, design_groups, run_points};
 pub(crate) use run::{SweepFbl, SweepMc, sweep_has_fbl};

@@ -12,9 +12,9 @@ use uavsec::scenario::Scenario;
 use uavsec::sim::SimConfig;
 use uavsec::solver::Scheme;
 use uavsec::study::{
-    GivenSchedules, SweepPlan, designs_from_schedules, simulate_designs, solve_designs, with_pool,
+    GivenSchedules, designs_from_schedules, simulate_designs, solve_designs, with_pool,
 };
-use uavsec::sweep::{Axis, Grid};
+use uavsec::sweep::{Axis, Grid, SweepPlan};
 
 fn config(sc: &Scenario) -> SimConfig {
     SimConfig {
