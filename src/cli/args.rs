@@ -1,9 +1,10 @@
 //! clap definitions of the subcommands and the shared scenario options.
 
 pub use super::impairment_args::ImpairmentArgs;
+use super::overrides::Overrides;
 use crate::error::{Error, Result};
+use crate::io::load_scenario;
 use crate::io::results::read_stored_scenario;
-use crate::io::{Overrides, load_scenario};
 use crate::scenario::Scenario;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};

@@ -6,8 +6,10 @@ mod compare;
 mod impairment_args;
 mod merge;
 mod montecarlo;
+mod overrides;
 mod simulate;
 mod simulate_table;
+mod solution_json;
 mod solve;
 mod sweep;
 mod validate;
@@ -20,6 +22,7 @@ use std::ffi::OsString;
 /// The objects `simulate --json` and `validate --json` print, for another
 /// front (the Python bindings, python/) to give the same bits.
 pub use simulate::{Done as SimulateRun, fbl_settings, fbl_worlds, json_report as simulate_json};
+pub use solution_json::{evaluated_asr, solution_json};
 pub use solve::solve_json;
 pub use validate::json_report as validate_json;
 

@@ -1,13 +1,14 @@
 //! `uavsec solve`: run the BCD for one or all schemes.
 
 use super::args::SolveArgs;
+use super::solution_json::{evaluated_asr, solution_json};
 use super::{emit, print_json};
 use crate::error::Result;
 use crate::io::Provenance;
 use crate::io::fbl_output::{put_summary_json, slots_json, targets_json, write_design_under};
 use crate::io::finite::ensure_finite_value;
 use crate::io::hdf5_file::{check_output_path, write_atomic, write_provenance};
-use crate::io::results::{evaluated_asr, solution_json, write_solutions};
+use crate::io::results::write_solutions;
 use crate::model::System;
 use crate::model::fbl::FblTargets;
 use crate::model::fbl_schedule::{FblSlot, FblSummary, design_slots, summarise};

@@ -16,4 +16,4 @@ pub mod sweep_output;
 pub mod untrusted;
 
 pub use provenance::Provenance;
-pub use scenario_file::{Overrides, PAPER_TOML, load_scenario, parse_scenario};
+pub use scenario_file::{PAPER_TOML, load_scenario, parse_scenario};

@@ -3,7 +3,7 @@
 //! its JSON report; the registry and the scheme keys behave.
 
 use std::sync::Arc;
-use uavsec::io::results::solution_json;
+use uavsec::cli::solution_json;
 use uavsec::model::eve::{EveModel, Nominal, REGISTRY, eve_model};
 use uavsec::model::link::{distance_sq, los_gain};
 use uavsec::model::{Point, Schedule, SlotLink, System};
