@@ -14,7 +14,7 @@ use crate::model::fbl::FblTargets;
 use crate::model::fbl_schedule::{FblSlot, FblSummary, design_slots, summarise};
 use crate::scenario::Scenario;
 use crate::solver::{BcdSettings, Solution, check_schemes_runnable};
-use crate::study::{budget_notes, solve_all};
+use crate::study::{budget_notes, solve_all_observed};
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -32,7 +32,11 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
     }
     let settings = BcdSettings::of_scenario(&scenario)?;
     check_schemes_runnable(&a.scheme.schemes, settings.fbl())?;
-    let sols = solve_all(&sys, &a.scheme.schemes, settings, r);
+    // One tick per BCD iteration (the driver's observer hook), hidden off a terminal.
+    let cap = (settings.max_iterations as u64).max(1);
+    let bar = super::progress_bar(cap * a.scheme.schemes.len() as u64, "iterations", false);
+    let sols = solve_all_observed(&sys, &a.scheme.schemes, settings, r, &|_| bar.inc(1));
+    bar.finish_and_clear();
     for s in &sols {
         ensure_finite_solution(s)?;
     }

@@ -10,6 +10,7 @@ use super::clarabel_reuse::SolverCache;
 use super::extrapolate::extrapolate;
 use super::fbl_blocks::ast_block;
 use super::objective::Objective;
+use super::observer::{BlockOutcome, BlockResult, IterationState, Observer};
 use super::power_alice::optimize_alice_power_against;
 use super::power_bob::optimize_bob_power;
 use super::schemes::{Block, Scheme};
@@ -107,6 +108,8 @@ pub struct Bcd {
     tight: bool,
     /// The trajectory steps' clarabel set-up, reused between iterations.
     solver_cache: SolverCache,
+    /// The block updates of the current iteration (for the observer).
+    steps: Vec<BlockResult>,
 }
 
 /// The final phase's tolerance relative to epsilon (docs/solver.md,
@@ -156,6 +159,7 @@ impl Bcd {
             failure: None,
             tight: false,
             solver_cache: SolverCache::default(),
+            steps: Vec::new(),
         }
     }
 
@@ -185,7 +189,28 @@ impl Bcd {
         }
     }
 
+    /// [`Bcd::update_block`], recording what it did for the observer.
     fn update(&mut self, block: Block) {
+        let rejected = self.stats.rejected_steps;
+        self.update_block(block);
+        self.record(Some(block), rejected);
+    }
+
+    /// The outcome of the step just taken (`rejected`: the count before it).
+    fn record(&mut self, block: Option<Block>, rejected: usize) {
+        let outcome = match &self.failure {
+            Some((b, why)) if Some(*b) == block => BlockOutcome::Failed(why.clone()),
+            _ if self.stats.rejected_steps > rejected => BlockOutcome::Rejected,
+            _ => BlockOutcome::Accepted,
+        };
+        self.steps.push(BlockResult {
+            block,
+            outcome,
+            objective: self.asr,
+        });
+    }
+
+    fn update_block(&mut self, block: Block) {
         let mut c = self.schedule.clone();
         let eve = &*self.eve;
         let fbl = match self.objective {
@@ -257,6 +282,7 @@ impl Bcd {
     pub fn next_iter(&mut self) -> f64 {
         self.changed = false;
         self.failure = None;
+        self.steps.clear();
         let start = self.schedule.clone();
         let blocks = self.scheme.blocks();
         let cheap = || blocks.iter().filter(|&&b| b != Block::Trajectory);
@@ -295,7 +321,9 @@ impl Bcd {
         let value = |s: &Schedule| obj.value(eve, s, sys);
         if let Some((c, _)) = extrapolate(sys, &value, blocks, &self.schedule, &start, self.asr) {
             self.stats.extrapolations += 1;
+            let rejected = self.stats.rejected_steps;
             self.offer(c);
+            self.record(None, rejected);
         }
         self.history.push(self.asr);
         self.asr
@@ -392,5 +420,29 @@ impl Bcd {
             return Some(StopReason::MaxIterations);
         }
         None
+    }
+}
+
+impl Bcd {
+    /// The state after the last iteration, as the observer sees it.
+    pub fn iteration_state(&self) -> IterationState<'_> {
+        IterationState {
+            scheme: self.scheme,
+            iteration: self.history.len() - 1,
+            objective: self.asr,
+            blocks: &self.steps,
+            schedule: &self.schedule,
+        }
+    }
+
+    /// Iterate to termination (Algorithm 1), calling `obs` after every iteration.
+    pub fn run_observed(&mut self, obs: &mut dyn Observer) -> StopReason {
+        loop {
+            if let Some(r) = self.terminate() {
+                return r;
+            }
+            self.next_iter();
+            obs.observe_iteration(&self.iteration_state());
+        }
     }
 }

@@ -12,6 +12,7 @@ mod fbl_blocks;
 pub mod fbl_surrogate;
 pub mod multiplier;
 pub mod objective;
+pub mod observer;
 pub mod power_alice;
 pub mod power_bob;
 pub mod schemes;
@@ -23,7 +24,11 @@ mod trajectory_surrogate;
 
 pub use bcd::{Bcd, BcdSettings, StopReason};
 pub use objective::{schedule_design_ast, silent_slots};
+pub use observer::{BlockOutcome, BlockResult, IterationState, NoObserver, Observer};
 pub use schemes::{
     Block, Goal, Scheme, SchemeDef, check_schemes_runnable, parse_schemes, scheme_names,
 };
-pub use solve::{Solution, solve_scheme, solve_scheme_against, solve_scheme_at};
+pub use solve::{
+    Solution, solve_scheme, solve_scheme_against, solve_scheme_against_observed, solve_scheme_at,
+    solve_scheme_observed,
+};

@@ -14,6 +14,7 @@
 use super::alpha::optimize_alpha_against;
 use super::bcd::{Bcd, BcdSettings, BcdStats, StopReason};
 use super::objective::{Objective, schedule_design_ast, silent_slots};
+use super::observer::{NoObserver, Observer};
 use super::schemes::Scheme;
 use crate::model::eve_region::worst_case_asr;
 use crate::model::{EveModel, Schedule, SharedEve, System};
@@ -51,14 +52,9 @@ pub struct Solution {
     pub silent_slots: Option<usize>,
 }
 
-/// Run BCD from `bcd`'s start to termination.
-fn run(mut bcd: Bcd, t0: Instant) -> Solution {
-    let stop = loop {
-        if let Some(r) = bcd.terminate() {
-            break r;
-        }
-        bcd.next_iter();
-    };
+/// Run BCD from `bcd`'s start to termination, `obs` called after every iteration.
+fn run(mut bcd: Bcd, t0: Instant, obs: &mut dyn Observer) -> Solution {
+    let stop = bcd.run_observed(obs);
     // FJTDORA's acceptance objective is the AST; its `asr` is the ASR of its schedule.
     let asr = match bcd.objective {
         Objective::Asr => bcd.asr,
@@ -122,7 +118,18 @@ pub fn solve_scheme(sys: &System, scheme: Scheme, settings: BcdSettings) -> Solu
 /// Run a scheme to termination against its Eve model for uncertainty radius `r` (m).
 /// `asr_worst_case` is the schedule's worst case over the disk of radius `r`.
 pub fn solve_scheme_at(sys: &System, scheme: Scheme, settings: BcdSettings, r: f64) -> Solution {
-    let mut sol = solve_scheme_against(sys, scheme, settings, scheme.eve_model(r));
+    solve_scheme_observed(sys, scheme, settings, r, &mut NoObserver)
+}
+
+/// [`solve_scheme_at`] with `obs` called after every BCD iteration (of each start).
+pub fn solve_scheme_observed(
+    sys: &System,
+    scheme: Scheme,
+    settings: BcdSettings,
+    r: f64,
+    obs: &mut dyn Observer,
+) -> Solution {
+    let mut sol = solve_scheme_against_observed(sys, scheme, settings, scheme.eve_model(r), obs);
     sol.asr_worst_case = worst_case_asr(&sol.schedule, &scheme.system(sys), r);
     sol
 }
@@ -134,15 +141,26 @@ pub fn solve_scheme_against(
     settings: BcdSettings,
     eve: SharedEve,
 ) -> Solution {
+    solve_scheme_against_observed(sys, scheme, settings, eve, &mut NoObserver)
+}
+
+/// [`solve_scheme_against`] with `obs` called after every BCD iteration.
+pub fn solve_scheme_against_observed(
+    sys: &System,
+    scheme: Scheme,
+    settings: BcdSettings,
+    eve: SharedEve,
+    obs: &mut dyn Observer,
+) -> Solution {
     let t0 = Instant::now();
-    let first = run(Bcd::init(sys, scheme, settings, eve.clone()), t0);
+    let first = run(Bcd::init(sys, scheme, settings, eve.clone()), t0, obs);
     let budget = scheme.system(sys).budget;
     let escape = scheme.def().corner_escape;
     if !escape || budget.pb_bar <= 0.0 || !in_no_an_corner(&first.schedule) {
         return first;
     }
     let start = an_restart(&scheme.system(sys), &*eve, &first.schedule);
-    let second = run(Bcd::init_at(sys, scheme, settings, eve, start), t0);
+    let second = run(Bcd::init_at(sys, scheme, settings, eve, start), t0, obs);
     let (mut best, other) = if second.asr > first.asr {
         let mut best = second;
         if best.history[0] >= first.asr {

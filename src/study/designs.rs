@@ -4,7 +4,9 @@
 use crate::error::{Error, Result};
 use crate::model::{Schedule, System, Tolerance, check_constraints};
 use crate::scenario::Scenario;
-use crate::solver::{BcdSettings, Scheme, Solution, check_schemes_runnable, solve_scheme_at};
+use crate::solver::{
+    BcdSettings, IterationState, Scheme, Solution, check_schemes_runnable, solve_scheme_observed,
+};
 use rayon::prelude::*;
 
 /// One schedule to study, with its solve when it was solved here.
@@ -25,9 +27,23 @@ pub fn budget_notes(sys: &System, schemes: &[Scheme]) -> Vec<String> {
 /// deterministic, so the order of completion changes nothing), each against its
 /// Eve model for uncertainty radius `r` (m).
 pub fn solve_all(sys: &System, schemes: &[Scheme], settings: BcdSettings, r: f64) -> Vec<Solution> {
+    solve_all_observed(sys, schemes, settings, r, &|_: &IterationState<'_>| {})
+}
+
+/// [`solve_all`] with `obs` called after every BCD iteration of every scheme
+/// (from the pool's threads; the state names its scheme).
+pub fn solve_all_observed(
+    sys: &System,
+    schemes: &[Scheme],
+    settings: BcdSettings,
+    r: f64,
+    obs: &(dyn Fn(&IterationState<'_>) + Sync),
+) -> Vec<Solution> {
     schemes
         .par_iter()
-        .map(|&s| solve_scheme_at(sys, s, settings, r))
+        .map(|&s| {
+            solve_scheme_observed(sys, s, settings, r, &mut |st: &IterationState<'_>| obs(st))
+        })
         .collect()
 }
 

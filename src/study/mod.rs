@@ -15,7 +15,8 @@ pub mod simulate;
 pub mod validate;
 
 pub use designs::{
-    Design, GivenSchedules, budget_notes, designs_from_schedules, solve_all, solve_designs,
+    Design, GivenSchedules, budget_notes, designs_from_schedules, solve_all, solve_all_observed,
+    solve_designs,
 };
 pub use eta_curve::{JointEveCurve, eta_grid, joint_eve_curve};
 pub use pool::with_pool;
