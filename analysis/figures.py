@@ -5,7 +5,7 @@
 
     python analysis/figures.py sweep.h5 run.h5 --map map.h5 --out figures/
 
-sweep.h5: `uavsec sweep --duration 100:160:10 --p-ave-dbm -5,0,5,10 --lambda 0.5,0.9 --output sweep.h5`
+sweep.h5: `uavsec sweep --duration-s 100:160:10 --p-ave-dbm -5,0,5,10 --lambda 0.5,0.9 --output sweep.h5`
 run.h5:   `uavsec simulate --trials 1e5 --scheme all --output run.h5`
 map.h5:   `uavsec sweep --axis geometry.eve_xy_m.x=-200:200:10 --axis geometry.eve_xy_m.y=-200:200:10 --output map.h5`
 robust.h5: `uavsec sweep --axis geometry.eve_uncertainty_m=0,10,25,50,100 --scheme JTDORA,RJTDORA,TDPC --output robust.h5`

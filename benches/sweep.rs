@@ -78,7 +78,7 @@ fn bench(c: &mut Criterion) {
     let one = Grid {
         axes: vec![Axis {
             field: "mobility.duration_s".into(),
-            flag: "--duration".into(),
+            flag: "--duration-s".into(),
             values: vec![120.0],
         }],
         schemes: Scheme::ALL.to_vec(),

@@ -109,16 +109,16 @@ def check_results_tables(c: Checker) -> None:
     """Results on Table 1: ASR against T and against (P_ave, lambda), every scheme."""
     for row in c.table("| T (s) | JTDORA | ANOPC"):
         t = row[0]
-        cmd = f"solve --scheme all --duration {t}"
-        s = asr_of(c.run_json("solve", "--scheme", "all", "--duration", t))
+        cmd = f"solve --scheme all --duration-s {t}"
+        s = asr_of(c.run_json("solve", "--scheme", "all", "--duration-s", t))
         for name, cell in zip(SCHEMES, row[1:]):
             c.printed(f"T = {t} s, {name}", cell, s[name]["asr"], cmd)
-            if s[name]["stop"] not in ("converged", "fixed") or s[name]["trajectory_failures"]:
-                c.failures.append(f"{cmd}: {name} stopped with {s[name]['stop']}")
+            if s[name]["stop_reason"] not in ("converged", "fixed") or s[name]["trajectory_failures"]:
+                c.failures.append(f"{cmd}: {name} stopped with {s[name]['stop_reason']}")
     for row in c.table("| P_ave (dBm) | lambda"):
         p, lam = row[0], row[1]
-        cmd = f"solve --scheme all --duration 120 --p-ave-dbm {p} --lambda {lam}"
-        s = asr_of(c.run_json("solve", "--scheme", "all", "--duration", "120", f"--p-ave-dbm={p}", "--lambda", lam))
+        cmd = f"solve --scheme all --duration-s 120 --p-ave-dbm {p} --lambda {lam}"
+        s = asr_of(c.run_json("solve", "--scheme", "all", "--duration-s", "120", f"--p-ave-dbm={p}", "--lambda", lam))
         for name, cell in zip(SCHEMES, row[2:]):
             c.printed(f"P_ave = {p} dBm, lambda = {lam}, {name}", cell, s[name]["asr"], cmd)
 
@@ -133,7 +133,7 @@ def check_robust_tables(c: Checker) -> None:
             j, r = s["JTDORA"], s["RJTDORA"]
             jw = j.get("asr_worst_case", j["asr"])
             rw = r.get("asr_worst_case", r["asr"])
-            jn, rn = j.get("asr_nominal", j["asr"]), r.get("asr_nominal", r["asr"])
+            jn, rn = j.get("asr_ideal", j["asr"]), r.get("asr_ideal", r["asr"])
             c.printed(f"{row[0]}: JTDORA worst case", row[1], jw, cmd)
             c.printed(f"{row[0]}: RJTDORA worst case", row[2], rw, cmd)
             c.printed(f"{row[0]}: gain %", row[3].split()[0], 100 * (rw / jw - 1), cmd)
@@ -144,7 +144,7 @@ def check_robust_tables(c: Checker) -> None:
                 c.printed(f"{row[0]}: nominal given up %", m.group(1), 100 * (rn / jn - 1), cmd)
 
     rows("| r (m) | JTDORA worst case", lambda r: ["--eve-uncertainty-m", r])
-    rows("| T (s) | JTDORA worst case", lambda t: ["--eve-uncertainty-m", "25", "--duration", t])
+    rows("| T (s) | JTDORA worst case", lambda t: ["--eve-uncertainty-m", "25", "--duration-s", t])
 
 
 def check_relaxed(c: Checker) -> None:

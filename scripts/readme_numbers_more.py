@@ -90,8 +90,8 @@ def check_robust_extra(c: Checker, full: bool) -> None:
         c.printed("r = 1000 m: RJTDORA worst case", m.group(1), s["RJTDORA"].get("asr_worst_case", s["RJTDORA"]["asr"]),
                   "solve --scheme RJTDORA,RTDPC --eve-uncertainty-m 1000")
         c.checked += 1
-        if s["RJTDORA"]["stop"] != "converged" or not s["RTDPC"]["stop"].startswith("degenerate"):
-            c.failures.append(f"r = 1000 m: stops {s['RJTDORA']['stop']}, {s['RTDPC']['stop']} (README: converged, degenerate)")
+        if s["RJTDORA"]["stop_reason"] != "converged" or not s["RTDPC"]["stop_reason"].startswith("degenerate"):
+            c.failures.append(f"r = 1000 m: stops {s['RJTDORA']['stop_reason']}, {s['RTDPC']['stop_reason']} (README: converged, degenerate)")
     m = c.phrase(r"e\.g\.\s+([0-9.]+) \+- ([0-9.]+) against ([0-9.]+) at r = 25 m, z = ([-0-9.]+); the 12 z-scores of\s+"
                  r"the run lie within \+-([0-9.]+)\)")
     if m:
@@ -179,9 +179,9 @@ def check_captions(c: Checker, full: bool) -> None:
     radii = list(range(0, 101, 5)) if full else [35, 40, 45, 50]
     near = {r: [p for p in pts if abs(((p[0] - 100) ** 2 + p[1] ** 2) ** 0.5 - r) <= 2.5] for r in radii}
     allp = sorted({p for r in radii for p in near[r] if p != (0.0, 0.0)})
-    got = dict(zip(allp, _pmap(lambda p: _analytic_on_table1(c, "--eve-true-xy", f"{p[0]:g},{p[1]:g}"), allp)))
+    got = dict(zip(allp, _pmap(lambda p: _analytic_on_table1(c, "--eve-true-xy-m", f"{p[0]:g},{p[1]:g}"), allp)))
     worst = {r: {n: min(got[p][n]["asr_analytic"] for p in near[r] if p in got) for n in SCHEMES} for r in radii}
-    cmd = "simulate --eve-true-xy X,Y (min over the 5 m grid within 2.5 m of the circle)"
+    cmd = "simulate --eve-true-xy-m X,Y (min over the 5 m grid within 2.5 m of the circle)"
     if m:
         for n, g0, g1, gp in [("JTDORA", 1, 2, 3), ("TDPC", 4, 5, 6)]:
             c.printed(f"Eve 50 m off: {n} ideal", m.group(g0), ideal[n]["asr_analytic"], cmd)
@@ -265,9 +265,9 @@ def check_impairment_example(c: Checker, full: bool) -> None:
     if not m:
         return
     trials = "1e5" if full else "2e3"
-    cmd = f"simulate --trials {trials} --rician-k-db 6 --an-residual-db -30 --eve-true-xy 80,20"
+    cmd = f"simulate --trials {trials} --rician-k-db 6 --an-residual-db -30 --eve-true-xy-m 80,20"
     s = asr_of(c.run_json("simulate", "--trials", trials, "--rician-k-db", "6", "--an-residual-db=-30",
-                          "--eve-true-xy", "80,20", "--quiet"))["JTDORA"]
+                          "--eve-true-xy-m", "80,20", "--quiet"))["JTDORA"]
     c.printed("impairments: designed ASR", m.group(1), s["asr_ideal"], cmd)
     c.printed("impairments: realised (cf)", m.group(2), s["asr_analytic"], cmd)
     c.printed("impairments: realised D (cf)", m.group(3), s["asr_signed_analytic"], cmd)
@@ -290,9 +290,9 @@ def check_trajectory_facts(c: Checker) -> None:
         hop = 4 * 100 / 100
         c.printed("T = 100 s: path length (m)", m.group(1), 101 * hop, "V T (N + 1) / N")
         c.printed("T = 100 s: largest detour (m)", m.group(2), ((101 * hop / 2) ** 2 - 200 ** 2) ** 0.5, "closed form")
-        sch = asr_of(c.run_json("solve", "--scheme", "JTDORA", "--duration", "100", "--per-slot"))["JTDORA"]["schedule"]
+        sch = asr_of(c.run_json("solve", "--scheme", "JTDORA", "--duration-s", "100", "--per-slot"))["JTDORA"]["schedule"]
         c.printed("T = 100 s: JTDORA's detour towards Bob (m)", m.group(3), 50 - min(sch["x"]),
-                  "solve --duration 100 --per-slot")
+                  "solve --duration-s 100 --per-slot")
     m = c.phrase(r"T >= ([0-9.]+) s\.\*\* With discrete hops a waypoint lands on the point above Bob\s+"
                  r"iff ceil\(([0-9.]+)/d\) <= 50")
     if m:
@@ -304,17 +304,17 @@ def check_trajectory_facts(c: Checker) -> None:
     if m:
         from collections import Counter
         for g, t in [(1, "110"), (2, "120"), (3, "140"), (4, "160")]:
-            sch = asr_of(c.run_json("solve", "--scheme", "JTDORA", "--duration", t, "--per-slot"))["JTDORA"]["schedule"]
+            sch = asr_of(c.run_json("solve", "--scheme", "JTDORA", "--duration-s", t, "--per-slot"))["JTDORA"]["schedule"]
             (hx, hy), _ = Counter((round(x, 1), round(y, 1)) for x, y in zip(sch["x"], sch["y"])).most_common(1)[0]
             c.printed(f"T = {t} s: JTDORA hover x (most visited waypoint, m)", m.group(g), hx,
-                      f"solve --duration {t} --per-slot")
+                      f"solve --duration-s {t} --per-slot")
 
 
 def check_robust_sentences(c: Checker) -> None:
     """The robust-design sentences that restate the tables (solved again, not read from the table)."""
     def wc(scheme: str, r: str) -> float:
         s = asr_of(c.run_json("solve", "--scheme", "JTDORA,RJTDORA", "--eve-uncertainty-m", r))
-        return s[scheme].get("asr_worst_case", s[scheme]["asr"]), s[scheme].get("asr_nominal", s[scheme]["asr"])
+        return s[scheme].get("asr_worst_case", s[scheme]["asr"]), s[scheme].get("asr_ideal", s[scheme]["asr"])
     m = c.phrase(r"\+([0-9.]+) % at\s+r = 10 m, \+([0-9.]+) % at 25 m, \+([0-9.]+) % at 50 m, for ([0-9.]+)-([0-9.]+) % "
                  r"of nominal ASR")
     m2 = c.phrase(r"\(([0-9.]+) / ([0-9.]+) / ([0-9.]+) at r = 25 / 50 / 100 m against JTDORA's ([0-9.]+) /\s+"
@@ -409,11 +409,11 @@ def check_figure_runs_z(c: Checker) -> None:
 
 def check_validate_example(c: Checker) -> None:
     """`validate` on the impairment example (1e5 symbols, 2 s: run in both modes, exactly as printed)."""
-    m = c.phrase(r"--eve-true-xy 80,20` passes \(([0-9]+) tests, smallest p = ([0-9.e-]+) against a level of\s+([0-9.e-]+)\)")
+    m = c.phrase(r"--eve-true-xy-m 80,20` passes \(([0-9]+) tests, smallest p = ([0-9.e-]+) against a level of\s+([0-9.e-]+)\)")
     if not m:
         return
-    cmd = "validate --trials 1e5 --rician-k-db 6 --an-residual-db -30 --eve-true-xy 80,20"
-    doc = c.run_json("validate", "--trials", "1e5", "--rician-k-db", "6", "--an-residual-db=-30", "--eve-true-xy", "80,20")
+    cmd = "validate --trials 1e5 --rician-k-db 6 --an-residual-db -30 --eve-true-xy-m 80,20"
+    doc = c.run_json("validate", "--trials", "1e5", "--rician-k-db", "6", "--an-residual-db=-30", "--eve-true-xy-m", "80,20")
     c.printed("validate example: tests", m.group(1), doc["decision_rule"]["tests"], cmd)
     v = {s["name"]: s["validation"] for s in doc["schemes"]}
     c.checked += 1

@@ -26,7 +26,7 @@ def files(tmp_path_factory):
     d = tmp_path_factory.mktemp("h5")
     sweep = d / "sweep.h5"
     runf = d / "run.h5"
-    run("sweep", "--duration", "100,110,120,140", "--p-ave-dbm", "-5,0,5", "--lambda", "0.5,0.9",
+    run("sweep", "--duration-s", "100,110,120,140", "--p-ave-dbm", "-5,0,5", "--lambda", "0.5,0.9",
         "--quiet", "--output", str(sweep))
     run("simulate", "--trials", "2e4", "--scheme", "all", "--quiet", "--output", str(runf))
     return sweep, runf

@@ -17,7 +17,7 @@ PNG = b"\x89PNG\r\n\x1a\n"
 # (name, sweep arguments, PNGs that must be drawn, figures that must be skipped)
 CASES = [
     # The reproducer: a 1-D sweep over T only.
-    ("1d-duration", ["--duration", "100:140:20"],
+    ("1d-duration", ["--duration-s", "100:140:20"],
      ["asr_vs_duration.png", "trajectories.png", "convergence.png"], ["asr_vs_power.png"]),
     ("1d-height", ["--axis", "geometry.height_m=80,100,120"],
      ["asr_vs_geometry_height_m.png", "trajectories.png", "convergence.png"],
@@ -31,7 +31,7 @@ CASES = [
      ["asr_vs_geometry_eve_xy_m_x.png", "asr_vs_geometry_eve_xy_m_y.png", "trajectories.png"],
      ["asr_vs_duration.png", "asr_vs_power.png"]),
     ("3d-height-power-duration",
-     ["--axis", "geometry.height_m=90,100", "--p-ave-dbm", "0,5", "--duration", "110,120"],
+     ["--axis", "geometry.height_m=90,100", "--p-ave-dbm", "0,5", "--duration-s", "110,120"],
      ["asr_vs_duration.png", "asr_vs_power.png", "asr_vs_geometry_height_m.png", "trajectories.png",
       "convergence.png"], []),
 ]

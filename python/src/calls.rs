@@ -75,7 +75,7 @@ pub(crate) fn trials_of(py: Python<'_>, trials: f64) -> PyResult<u64> {
 
 /// The last guard before output, as `solve`'s: every number of `s` is finite.
 fn ensure_finite_solution(s: &Solution) -> uavsec::Result<()> {
-    let asr = [s.asr, s.seconds, s.asr_nominal, s.asr_worst_case];
+    let asr = [s.asr, s.seconds, s.asr_ideal, s.asr_worst_case];
     let fields: BTreeMap<&str, &[f64]> = BTreeMap::from([
         ("asr_and_seconds", &asr[..]),
         ("history", &s.history[..]),

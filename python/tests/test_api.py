@@ -98,7 +98,7 @@ def test_a_rust_panic_is_a_python_exception():
         uavsec._uavsec.panic_for_test()
     assert issubclass(uavsec.InternalError, RuntimeError)
     # the module still works afterwards
-    assert uavsec.solve(uavsec.Scenario.paper(), schemes=("ANERA",))[0].stop == "fixed"
+    assert uavsec.solve(uavsec.Scenario.paper(), schemes=("ANERA",))[0].stop_reason == "fixed"
 
 
 def test_progress_bar_and_callable(capsys):

@@ -126,9 +126,9 @@ class Solution:
     """One scheme's solve, as ``uavsec solve --json`` reports it.
 
     Attributes: ``name`` (scheme), ``asr`` (average secrecy rate against
-    ``eve_model``, bit/s/Hz), ``asr_nominal`` (against the paper's Eve,
+    ``eve_model``, bit/s/Hz), ``asr_ideal`` (against the paper's Eve,
     bit/s/Hz), ``asr_worst_case`` and ``eve_uncertainty_m`` (m; only when the
-    scenario has an uncertainty disk), ``iterations``, ``stop`` (stop reason),
+    scenario has an uncertainty disk), ``iterations``, ``stop_reason``,
     ``seconds`` (wall clock, s), ``rejected_steps``, ``trajectory_*`` and
     ``power_failures`` (counts), ``restarts``, ``eve_model``; with
     ``fbl.blocklength`` also ``ast`` (average secrecy throughput, bit/s/Hz),
@@ -177,7 +177,7 @@ class Solution:
         return (self.name,) + tuple(np.ascontiguousarray(s[k], dtype=np.float64).tolist() for k in _SCHEDULE_KEYS)
 
     def __repr__(self) -> str:
-        return f"Solution({self.name}, asr={self.asr:.6f} bit/s/Hz, stop={self.stop!r}, iterations={self.iterations})"
+        return f"Solution({self.name}, asr={self.asr:.6f} bit/s/Hz, stop_reason={self.stop_reason!r}, iterations={self.iterations})"
 
 
 def solve(

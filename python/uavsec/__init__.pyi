@@ -24,9 +24,9 @@ class Solution:
     name: str
     eve_model: str
     asr: float
-    asr_nominal: float
+    asr_ideal: float
     iterations: int
-    stop: str
+    stop_reason: str
     seconds: float
     rejected_steps: int
     trajectory_almost_solved: int

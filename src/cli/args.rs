@@ -56,8 +56,13 @@ pub struct ScenarioArgs {
     /// Scenario file (TOML); the built-in Table-1 scenario when omitted.
     #[arg(value_name = "SCENARIO")]
     pub scenario: Option<PathBuf>,
-    /// Mission time T (s); overrides mobility.duration_s.
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    /// Mission time T (s); overrides mobility.duration_s. (`--duration`: a hidden alias for one release.)
+    #[arg(
+        long = "duration-s",
+        alias = "duration",
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
     pub duration: Option<f64>,
     /// Network average power P_ave (dBm); overrides power.p_ave_dbm.
     #[arg(long = "p-ave-dbm", value_name = "DBM", allow_negative_numbers = true)]
@@ -188,7 +193,7 @@ impl ScenarioArgs {
         let sc = self.overrides().apply(base)?;
         if let Some((field, ours, theirs)) = sc.mission_difference(&stored) {
             let flag = match field {
-                "mobility.duration_s" if self.duration.is_some() => "--duration ",
+                "mobility.duration_s" if self.duration.is_some() => "--duration-s ",
                 "mobility.slots" if self.fixed.slots.is_some() => "--slots ",
                 _ => "",
             };
@@ -255,8 +260,13 @@ pub struct SweepArgs {
     /// field by dotted TOML name (e.g. geometry.eve_xy_m.x=-200:200:10); repeatable.
     #[arg(long = "axis", value_name = "FIELD=SPEC", allow_hyphen_values = true)]
     pub axis: Vec<String>,
-    /// Mission times (s): start:stop:step or a comma list (axis mobility.duration_s).
-    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    /// Mission times (s): start:stop:step or a comma list (axis mobility.duration_s). (`--duration`: a hidden alias for one release.)
+    #[arg(
+        long = "duration-s",
+        alias = "duration",
+        value_name = "RANGE",
+        allow_hyphen_values = true
+    )]
     pub duration: Option<String>,
     /// Average powers (dBm): start:stop:step or a comma list (axis power.p_ave_dbm).
     #[arg(long = "p-ave-dbm", value_name = "RANGE", allow_hyphen_values = true)]
@@ -266,6 +276,9 @@ pub struct SweepArgs {
     pub lambda: Option<String>,
     #[command(flatten)]
     pub fixed: FixedOverrides,
+    /// The impairment flags of `simulate` and `validate` (what the Monte Carlo at every point simulates).
+    #[command(flatten)]
+    pub impairments: ImpairmentArgs,
     /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, RJTDORA, RTDPC, a comma list,
     /// or all (the paper's five).
     #[arg(long, default_value = "all", value_name = "NAME|all", value_parser = scheme_list)]

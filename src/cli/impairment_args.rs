@@ -24,8 +24,13 @@ pub struct ImpairmentArgs {
     /// coherence block of simulation.coherence_symbols). Overrides bob.an_cancellation.
     #[arg(long = "an-cancellation", value_enum, value_name = "MODE")]
     pub an_cancellation: Option<AnCancellationArg>,
-    /// Where Eve really is, "X,Y" (m); the design keeps geometry.eve_xy_m. Overrides geometry.eve_true_xy_m.
-    #[arg(long = "eve-true-xy", value_name = "X,Y", allow_hyphen_values = true)]
+    /// Where Eve really is, "X,Y" (m); the design keeps geometry.eve_xy_m. Overrides geometry.eve_true_xy_m. (`--eve-true-xy`: a hidden alias for one release.)
+    #[arg(
+        long = "eve-true-xy-m",
+        alias = "eve-true-xy",
+        value_name = "X,Y",
+        allow_hyphen_values = true
+    )]
     pub eve_true_xy: Option<String>,
     /// Rician K-factor (dB, >= -20, or inf = pure LoS) of the simulated air-to-ground links; overrides channel.rician_k_db.
     #[arg(long = "rician-k-db", value_name = "DB", allow_hyphen_values = true)]
@@ -57,7 +62,7 @@ impl ImpairmentArgs {
         if let Some(t) = &self.eve_true_xy {
             let bad = || {
                 Error::input(
-                    "--eve-true-xy",
+                    "--eve-true-xy-m",
                     format!("{t:?} is not X,Y; allowed: two finite numbers (m), e.g. 80,20"),
                 )
             };
@@ -68,7 +73,7 @@ impl ImpairmentArgs {
             let [x, y] = v[..] else { return Err(bad()) };
             sc.geometry.eve_true_xy_m = Some([x, y]);
             sc.validate()
-                .map_err(|e| Error::input("--eve-true-xy", e.to_string()))?;
+                .map_err(|e| Error::input("--eve-true-xy-m", e.to_string()))?;
         }
         if let Some(k) = self.rician_k_db {
             sc.channel.rician_k_db = Some(k);

@@ -26,6 +26,11 @@ pub use solution_json::{evaluated_asr, solution_json};
 pub use solve::solve_json;
 pub use validate::json_report as validate_json;
 
+/// The clap command tree of the tool (for tests and docs: every subcommand and flag).
+pub fn command() -> clap::Command {
+    <Cli as clap::CommandFactory>::command()
+}
+
 /// Exit status of a run whose verdict is "fail" (e.g. `validate`).
 pub const EXIT_FAIL: i32 = 3;
 

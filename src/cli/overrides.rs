@@ -26,7 +26,7 @@ impl Overrides {
         let mut set: Vec<(&str, &str)> = Vec::new();
         if let Some(v) = self.duration_s {
             s.mobility.duration_s = v;
-            set.push(("mobility.duration_s", "--duration"));
+            set.push(("mobility.duration_s", "--duration-s"));
         }
         if let Some(v) = self.slots {
             s.mobility.slots = v;

@@ -6,7 +6,7 @@ use serde_json::{Value, json};
 /// The ASR of `s`'s schedule against the paper's Eve and, when `r > 0`, its
 /// worst case over the disk of radius `r` (docs/robust-eve.md (E2)).
 pub fn evaluated_asr(s: &Solution, r: f64) -> (f64, Option<f64>) {
-    (s.asr_nominal, (r > 0.0).then_some(s.asr_worst_case))
+    (s.asr_ideal, (r > 0.0).then_some(s.asr_worst_case))
 }
 
 /// JSON of one solution (SI units: m, W, s); `asr` and `history` are against
@@ -17,10 +17,10 @@ pub fn solution_json(s: &Solution, r: f64, per_slot: bool) -> Value {
         "name": s.scheme.name(),
         "eve_model": s.eve_model,
         "asr": s.asr,
-        "asr_nominal": nominal,
+        "asr_ideal": nominal,
         "iterations": s.iterations,
         "history": s.history,
-        "stop": s.stop.label(),
+        "stop_reason": s.stop.label(),
         "seconds": s.seconds,
         "rejected_steps": s.stats.rejected_steps,
         "trajectory_almost_solved": s.stats.almost_solved,

@@ -120,7 +120,7 @@ pub(crate) fn fbl_table(out: &mut String, t: &FblTargets, rows: &[(&str, f64, &F
 
 /// The last guard before output: every number of the solution is finite.
 fn ensure_finite_solution(s: &Solution) -> Result<()> {
-    let asr = [s.asr, s.seconds, s.asr_nominal, s.asr_worst_case];
+    let asr = [s.asr, s.seconds, s.asr_ideal, s.asr_worst_case];
     let fields: BTreeMap<&str, &[f64]> = BTreeMap::from([
         ("asr_and_seconds", &asr[..]),
         ("history", &s.history[..]),

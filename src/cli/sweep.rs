@@ -17,7 +17,7 @@ use std::path::Path;
 fn grid(a: &SweepArgs, base: &Scenario) -> Result<Grid> {
     let mut axes = Vec::new();
     for (flag, field, v) in [
-        ("--duration", "mobility.duration_s", &a.duration),
+        ("--duration-s", "mobility.duration_s", &a.duration),
         ("--p-ave-dbm", "power.p_ave_dbm", &a.p_ave_dbm),
         ("--lambda", "power.lambda", &a.lambda),
     ] {
@@ -47,7 +47,7 @@ fn grid(a: &SweepArgs, base: &Scenario) -> Result<Grid> {
     if axes.is_empty() {
         axes.push(Axis {
             field: "mobility.duration_s".into(),
-            flag: "--duration".into(),
+            flag: "--duration-s".into(),
             values: vec![base.mobility.duration_s],
         });
     }
@@ -93,6 +93,7 @@ fn plan(a: &SweepArgs) -> Result<SweepPlan> {
         .fixed
         .overrides()
         .apply(load_scenario(a.scenario.as_deref())?)?;
+    let base = a.impairments.apply(base)?;
     let grid = grid(a, &base)?;
     let mc = mc_config(a, &base)?;
     let shard = shard(a)?;

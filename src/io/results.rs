@@ -73,6 +73,13 @@ pub fn write_convergence(g: &Group, sol: &Solution) -> Result<()> {
         "trajectory_failures",
         sol.stats.trajectory_failures as u64,
     )?;
+    put_u64_attr(
+        g,
+        "trajectory_fallbacks",
+        sol.stats.trajectory_fallbacks as u64,
+    )?;
+    put_u64_attr(g, "power_failures", sol.stats.power_failures as u64)?;
+    put_u64_attr(g, "restarts", sol.restarts as u64)?;
     let conv = group(g, "convergence")?;
     put_f64_dataset(&conv, "asr", &sol.history, "bit/s/Hz")?;
     put_str_attr(&conv, "stop_reason", &sol.stop.label())?;
@@ -88,7 +95,7 @@ pub fn write_convergence(g: &Group, sol: &Solution) -> Result<()> {
 /// ASR, the worst-case ASR when `r > 0` (docs/robust-eve.md), convergence.
 pub fn write_solution(g: &Group, sys: &System, sol: &Solution, r: f64) -> Result<()> {
     write_schedule_against(g, sys, sol.scheme, &sol.schedule, &*sol.scheme.eve_model(r))?;
-    put_f64_attr(g, "asr_nominal", sol.asr_nominal)?;
+    put_f64_attr(g, "asr_ideal", sol.asr_ideal)?;
     if r > 0.0 {
         put_f64_attr(g, "eve_uncertainty_m", r)?;
         put_f64_attr(g, "asr_worst_case", sol.asr_worst_case)?;

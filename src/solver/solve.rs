@@ -31,9 +31,9 @@ pub struct Solution {
     /// The ASR against `eve_model` (the acceptance test's ASR).
     pub asr: f64,
     /// The schedule's ASR against the paper's Eve.
-    pub asr_nominal: f64,
+    pub asr_ideal: f64,
     /// The schedule's worst-case ASR over Eve's uncertainty disk (equal to
-    /// `asr_nominal` when the radius is 0; docs/robust-eve.md (E2)).
+    /// `asr_ideal` when the radius is 0; docs/robust-eve.md (E2)).
     pub asr_worst_case: f64,
     pub history: Vec<f64>,
     pub iterations: usize,
@@ -68,7 +68,7 @@ fn run(mut bcd: Bcd, t0: Instant, obs: &mut dyn Observer) -> Solution {
         asr,
         design_ast: fbl.map(|t| schedule_design_ast(&bcd.system, &bcd.schedule, &t)),
         silent_slots: fbl.map(|t| silent_slots(&bcd.system, &bcd.schedule, &t)),
-        asr_nominal: bcd.schedule.asr(&bcd.system),
+        asr_ideal: bcd.schedule.asr(&bcd.system),
         asr_worst_case: bcd.schedule.asr(&bcd.system),
         history: bcd.history,
         schedule: bcd.schedule,

@@ -50,15 +50,15 @@ pub fn slot_averaged_ber(r: &SimReport) -> SlotAveragedBer {
     SlotAveragedBer {
         bob: (
             slot_mean(r, |s| s.ber_b_empirical),
-            slot_mean(r, |s| s.ber_b_theory),
+            slot_mean(r, |s| s.ber_b_analytic),
         ),
         eve: (
             slot_mean(r, |s| s.ber_e_empirical),
-            slot_mean(r, |s| s.ber_e_theory),
+            slot_mean(r, |s| s.ber_e_analytic),
         ),
         joint_eve: (
             slot_mean(r, |s| s.ber_j_empirical),
-            slot_mean(r, |s| s.ber_j_theory),
+            slot_mean(r, |s| s.ber_j_analytic),
         ),
     }
 }

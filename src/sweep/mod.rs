@@ -37,7 +37,7 @@ const MAX_VALUE_CHECKS: usize = 10_000;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
     pub field: String,
-    /// The flag that set it (`--duration` or `--axis`), for error messages.
+    /// The flag that set it (`--duration-s` or `--axis`), for error messages.
     pub flag: String,
     pub values: Vec<f64>,
 }
@@ -58,7 +58,7 @@ pub struct Counts {
     pub symbols: f64,
 }
 
-const GRID_FIELDS: &str = "--duration, --p-ave-dbm, --lambda, --axis, --scheme";
+const GRID_FIELDS: &str = "--duration-s, --p-ave-dbm, --lambda, --axis, --scheme";
 
 fn too_big(what: &str, n: f64, max: f64) -> Error {
     Error::input(
@@ -226,7 +226,7 @@ fn names_axis(field: &str, axis: &str) -> bool {
     field == axis || axis.strip_suffix(".x").or(axis.strip_suffix(".y")) == Some(field)
 }
 
-/// Prefix the flag (`--duration (mobility.duration_s)`) to an input error's field.
+/// Prefix the flag (`--duration-s (mobility.duration_s)`) to an input error's field.
 fn with_flag(e: Error, a: &Axis) -> Error {
     match e {
         Error::Input { field, message } if a.flag != "--axis" => Error::Input {

@@ -132,7 +132,7 @@ mod tests {
         let v = parse_axis("--lambda", "0.09:1:0.07").unwrap();
         assert_eq!(v.len(), 14);
         assert!((v[13] - 1.0).abs() < 1e-15 && v[13] == 1.0, "{v:?}");
-        let v = parse_axis("--duration", "120:120.0000001:1e-8").unwrap();
+        let v = parse_axis("--duration-s", "120:120.0000001:1e-8").unwrap();
         assert_eq!(v.len(), 11);
         assert_eq!(*v.last().unwrap(), 120.0000001);
         let v = parse_axis("--lambda", "0:1:0.3").unwrap();
@@ -161,8 +161,8 @@ mod tests {
             "1,,2",
             "0:1e4:1,1",
         ] {
-            match parse_axis("--duration", bad) {
-                Err(Error::Input { field, .. }) => assert_eq!(field, "--duration", "{bad}"),
+            match parse_axis("--duration-s", bad) {
+                Err(Error::Input { field, .. }) => assert_eq!(field, "--duration-s", "{bad}"),
                 other => panic!("{bad}: {other:?}"),
             }
         }

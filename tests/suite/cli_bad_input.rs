@@ -155,8 +155,8 @@ fn start_equal_to_end_needs_a_positive_time() {
 #[test]
 fn bad_overrides_name_the_flag() {
     assert_bad(
-        uavsec(&["asr", "--duration", "10"]),
-        &["--duration", "99.0099"],
+        uavsec(&["asr", "--duration-s", "10"]),
+        &["--duration-s", "99.0099"],
     );
     assert_bad(uavsec(&["asr", "--slots", "0"]), &["--slots", "1..=20000"]);
     assert_bad(uavsec(&["asr", "--lambda", "2"]), &["--lambda", "[0, 1]"]);
@@ -166,7 +166,7 @@ fn bad_overrides_name_the_flag() {
         &["--p-ave-dbm", "finite"],
     );
     assert_bad(uavsec(&["asr", "--slots", "-3"]), &["--slots"]);
-    assert_bad(uavsec(&["asr", "--duration", "abc"]), &["--duration"]);
+    assert_bad(uavsec(&["asr", "--duration-s", "abc"]), &["--duration-s"]);
     assert_bad(uavsec(&["asr", "--no-such-flag"]), &["--no-such-flag"]);
     assert_bad(uavsec(&["no-such-command"]), &["no-such-command"]);
 }

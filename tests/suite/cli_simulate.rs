@@ -167,10 +167,10 @@ fn schedule_round_trip_through_hdf5() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("solve.h5");
     let p = path.to_str().unwrap();
-    let out = uavsec(&["solve", "--duration", "110", "--output", p]);
+    let out = uavsec(&["solve", "--duration-s", "110", "--output", p]);
     assert_eq!(out.status.code(), Some(0));
     let common = [
-        "--duration",
+        "--duration-s",
         "110",
         "--trials",
         "2e4",
@@ -185,14 +185,21 @@ fn schedule_round_trip_through_hdf5() {
     )));
     assert_eq!(direct, from_file);
     // The file's schedules belong to T = 110 s: another T is named, not "C1 violated".
-    let out = uavsec(&["simulate", "--schedule", p, "--duration", "100", "--quiet"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--duration (mobility.duration_s)"));
     let out = uavsec(&[
         "simulate",
         "--schedule",
         p,
-        "--duration",
+        "--duration-s",
+        "100",
+        "--quiet",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--duration-s (mobility.duration_s)"));
+    let out = uavsec(&[
+        "simulate",
+        "--schedule",
+        p,
+        "--duration-s",
         "110",
         "--slots",
         "50",
@@ -275,7 +282,7 @@ fn finite_alphabets_report_ber_and_mi() {
         for slot in s["per_slot"].as_array().unwrap() {
             let (e, t) = (
                 slot["ber_b_empirical"].as_f64().unwrap(),
-                slot["ber_b_theory"].as_f64().unwrap(),
+                slot["ber_b_analytic"].as_f64().unwrap(),
             );
             assert!((0.0..=0.5).contains(&e) && (0.0..=0.5).contains(&t));
         }
@@ -305,7 +312,7 @@ fn tdpc_at_the_minimum_time_has_an_unbiased_signed_rate() {
     let t_min = format!("{}", 400.0 * 100.0 / (101.0 * 4.0));
     let v = json_of(&uavsec(&[
         "simulate",
-        "--duration",
+        "--duration-s",
         &t_min,
         "--trials",
         "1e5",

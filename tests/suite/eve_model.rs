@@ -66,7 +66,7 @@ fn a_test_only_eve_model_runs_through_the_solver_and_reaches_the_json() {
     let v = solution_json(&sol, 0.0, false);
     assert_eq!(v["eve_model"], "loud-eve (test)");
     assert_eq!(v["asr"].as_f64(), Some(sol.asr));
-    assert_eq!(v["asr_nominal"].as_f64(), Some(sol.asr_nominal));
+    assert_eq!(v["asr_ideal"].as_f64(), Some(sol.asr_ideal));
     assert!(v.get("asr_worst_case").is_none());
 }
 

@@ -172,7 +172,7 @@ fn finite_alphabets_under_fading_print_no_biased_rate() {
     assert!(r.asr_empirical.is_none() && r.asr_signed_empirical.is_none());
     for s in &r.per_slot {
         assert!(s.rate_b_empirical.is_none() && s.rate_e_empirical.is_none());
-        assert!(s.ber_b_theory.is_none() && s.ber_b_empirical.is_some());
+        assert!(s.ber_b_analytic.is_none() && s.ber_b_empirical.is_some());
         assert!(s.gamma_b_empirical.is_finite());
     }
 }

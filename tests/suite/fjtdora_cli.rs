@@ -38,7 +38,7 @@ fn fjtdora_with_an_fbl_section_solves_beside_jtdora() {
     let s = v["schemes"].as_array().unwrap();
     assert_eq!(s[0]["name"], "JTDORA");
     assert_eq!(s[1]["name"], "FJTDORA");
-    assert_eq!(s[1]["stop"], "converged");
+    assert_eq!(s[1]["stop_reason"], "converged");
     // FJTDORA's history is its AST (here 0.1976 at n = 200), non-decreasing.
     let h: Vec<f64> = s[1]["history"]
         .as_array()

@@ -22,13 +22,13 @@ fn solve_output_reads_back() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("run.h5");
     let p = path.to_str().unwrap();
-    let out = uavsec(&["solve", "--duration", "110", "--seed", "5", "--output", p]);
+    let out = uavsec(&["solve", "--duration-s", "110", "--seed", "5", "--output", p]);
     assert_ok(&out);
 
     let f = hdf5::File::open(&path).unwrap();
     assert_eq!(str_attr(&f, "kind"), "solve");
     assert_eq!(str_attr(&f, "uavsec_version"), env!("CARGO_PKG_VERSION"));
-    assert!(str_attr(&f, "command_line").contains("--duration 110"));
+    assert!(str_attr(&f, "command_line").contains("--duration-s 110"));
     assert_eq!(f.attr("seed").unwrap().read_scalar::<u64>().unwrap(), 5);
     assert_eq!(f.attr("trials").unwrap().read_scalar::<u64>().unwrap(), 0);
     assert!(f.attr("threads").unwrap().read_scalar::<u64>().unwrap() >= 1);
@@ -68,6 +68,13 @@ fn solve_output_reads_back() {
             sol.asr
         );
         assert_eq!(str_attr(&g, "stop_reason"), sol.stop.label());
+        let count = |n: &str| g.attr(n).unwrap().read_scalar::<u64>().unwrap();
+        assert_eq!(
+            count("trajectory_fallbacks"),
+            sol.stats.trajectory_fallbacks as u64
+        );
+        assert_eq!(count("power_failures"), sol.stats.power_failures as u64);
+        assert_eq!(count("restarts"), sol.restarts as u64);
         let ds = |n: &str| g.dataset(n).unwrap().read_raw::<f64>().unwrap();
         let units = |n: &str| str_attr(&g.dataset(n).unwrap(), "units");
         assert_eq!(ds("x"), sol.schedule.x());
@@ -128,7 +135,7 @@ fn existing_file_is_refused_unless_forced() {
         "solve",
         "--scheme",
         "ANERA",
-        "--duration",
+        "--duration-s",
         "130",
         "--output",
         p,
@@ -140,7 +147,7 @@ fn existing_file_is_refused_unless_forced() {
         "solve",
         "--scheme",
         "ANERA",
-        "--duration",
+        "--duration-s",
         "130",
         "--output",
         p,
@@ -172,13 +179,13 @@ fn no_file_left_after_a_failure() {
     // Bad input with --output: exit 2 and nothing written.
     let p = path.to_str().unwrap();
     assert_eq!(
-        uavsec(&["solve", "--duration", "10", "--output", p])
+        uavsec(&["solve", "--duration-s", "10", "--output", p])
             .status
             .code(),
         Some(2)
     );
     assert_eq!(
-        uavsec(&["sweep", "--duration", "90:100:5", "--output", p])
+        uavsec(&["sweep", "--duration-s", "90:100:5", "--output", p])
             .status
             .code(),
         Some(2)

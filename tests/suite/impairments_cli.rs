@@ -18,13 +18,13 @@ fn bad_impairments_exit_2_naming_the_field() {
             vec!["--an-residual-db", "bob.an_residual_db"],
         ),
         (
-            vec!["--eve-true-xy", "0,0.5"],
-            vec!["--eve-true-xy", "geometry.eve_true_xy_m"],
+            vec!["--eve-true-xy-m", "0,0.5"],
+            vec!["--eve-true-xy-m", "geometry.eve_true_xy_m"],
         ),
-        (vec!["--eve-true-xy", "1"], vec!["--eve-true-xy", "X,Y"]),
+        (vec!["--eve-true-xy-m", "1"], vec!["--eve-true-xy-m", "X,Y"]),
         (
-            vec!["--eve-true-xy", "1,inf"],
-            vec!["--eve-true-xy", "geometry.eve_true_xy_m"],
+            vec!["--eve-true-xy-m", "1,inf"],
+            vec!["--eve-true-xy-m", "geometry.eve_true_xy_m"],
         ),
     ] {
         cli_common::simulate_and_validate_refuse(&args, &needles);
@@ -41,7 +41,7 @@ fn impaired_runs_name_the_impairments_and_report_the_design() {
         "--quiet",
         "--an-residual-db",
         "-30",
-        "--eve-true-xy",
+        "--eve-true-xy-m",
         "80,20",
     ];
     let out = uavsec(&args);
@@ -80,7 +80,7 @@ fn the_hdf5_file_carries_the_impairments_and_the_design() {
         "--quiet",
         "--an-residual-db",
         "-20",
-        "--eve-true-xy",
+        "--eve-true-xy-m",
         "80,20",
         "--output",
         p,

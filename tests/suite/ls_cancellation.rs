@@ -158,7 +158,7 @@ fn bob_has_no_hard_decisions_with_ls_cancellation() {
     };
     let rep = run(&sys, &sched, &c);
     for r in &rep.per_slot {
-        assert!(r.ber_b_empirical.is_none() && r.ber_b_theory.is_none() && r.mi_b.is_none());
+        assert!(r.ber_b_empirical.is_none() && r.ber_b_analytic.is_none() && r.mi_b.is_none());
         assert!(r.ber_e_empirical.is_some() && r.mi_e.is_some());
         assert!(r.rsec_mi.is_none());
         assert!(r.gamma_b_empirical.is_finite() && r.gamma_b_stderr > 0.0);

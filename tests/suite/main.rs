@@ -40,6 +40,7 @@ mod model_impairments;
 mod model_joint_eve_fading;
 mod model_outage;
 mod model_rician;
+mod naming;
 mod output_exclusive;
 mod robust;
 mod robust_cli;

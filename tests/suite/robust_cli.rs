@@ -26,7 +26,7 @@ fn solve_reports_the_worst_case_next_to_the_design_asr() {
     assert_eq!(jt["eve_model"], "nominal");
     assert_eq!(rj["eve_model"], "worst-case-disk");
     let f = |x: &serde_json::Value, k: &str| x[k].as_f64().unwrap_or_else(|| panic!("{k}"));
-    assert_eq!(f(jt, "asr"), f(jt, "asr_nominal"));
+    assert_eq!(f(jt, "asr"), f(jt, "asr_ideal"));
     assert_eq!(f(rj, "asr"), f(rj, "asr_worst_case"));
     assert!(f(rj, "asr_worst_case") > f(jt, "asr_worst_case"));
     assert!(f(jt, "asr_worst_case") < f(jt, "asr"));
@@ -34,7 +34,7 @@ fn solve_reports_the_worst_case_next_to_the_design_asr() {
     let v0 = json(&["solve", "--scheme", "RJTDORA", "--json"]);
     let r0 = &v0["schemes"][0];
     assert!(r0.get("asr_worst_case").is_none());
-    assert_eq!(f(r0, "asr"), f(r0, "asr_nominal"));
+    assert_eq!(f(r0, "asr"), f(r0, "asr_ideal"));
 }
 
 #[test]
@@ -81,7 +81,7 @@ fn the_hdf5_output_names_the_eve_model_and_the_worst_case() {
     assert_eq!(attr(&g, "asr"), attr(&g, "asr_worst_case"));
     assert_eq!(attr(&g, "eve_uncertainty_m"), 10.0);
     let t = f.group("schemes/TDPC").unwrap();
-    assert_eq!(attr(&t, "asr"), attr(&t, "asr_nominal"));
+    assert_eq!(attr(&t, "asr"), attr(&t, "asr_ideal"));
     assert!(attr(&t, "asr_worst_case") < attr(&t, "asr"));
 }
 
@@ -257,7 +257,12 @@ fn the_worst_point_option_matches_the_worst_case_and_excludes_a_true_position() 
     );
     let out = uavsec(
         &[
-            &["simulate", "--eve-at-worst-point", "--eve-true-xy", "80,20"][..],
+            &[
+                "simulate",
+                "--eve-at-worst-point",
+                "--eve-true-xy-m",
+                "80,20",
+            ][..],
             &common[..],
         ]
         .concat(),

@@ -107,7 +107,7 @@ fn the_stored_scenario_is_the_default_and_may_not_be_contradicted() {
         "solve",
         "--scheme",
         "ANERA",
-        "--duration",
+        "--duration-s",
         "140",
         "--output",
         p,
@@ -136,10 +136,10 @@ fn the_stored_scenario_is_the_default_and_may_not_be_contradicted() {
         "ANERA",
         "--trials",
         "150",
-        "--duration",
+        "--duration-s",
         "130",
     ]);
-    assert_bad(&out, &["--duration", "mobility.duration_s", "140"]);
+    assert_bad(&out, &["--duration-s", "mobility.duration_s", "140"]);
     assert!(!String::from_utf8_lossy(&out.stderr).contains("C1"));
     let out = uavsec(&[
         "validate",

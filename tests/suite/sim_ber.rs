@@ -14,9 +14,9 @@ fn check_ber(m: Modulation) {
     let mut pooled = [(0.0, 0.0); 3];
     for r in &rep.per_slot {
         let rows = [
-            (r.ber_b_empirical, r.ber_b_theory, r.ber_b_stderr),
-            (r.ber_e_empirical, r.ber_e_theory, r.ber_e_stderr),
-            (r.ber_j_empirical, r.ber_j_theory, r.ber_j_stderr),
+            (r.ber_b_empirical, r.ber_b_analytic, r.ber_b_stderr),
+            (r.ber_e_empirical, r.ber_e_analytic, r.ber_e_stderr),
+            (r.ber_j_empirical, r.ber_j_analytic, r.ber_j_stderr),
         ];
         for (k, (e, t, s)) in rows.into_iter().enumerate() {
             let (e, t, s) = (e.unwrap(), t.unwrap(), s.unwrap());

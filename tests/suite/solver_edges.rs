@@ -27,7 +27,7 @@ fn assert_sound_at(what: &str, sys: &uavsec::model::System, sol: &Solution, r: f
     let eve = sol.scheme.eve_model(r);
     assert_eq!(sol.asr, eve.asr(&sol.schedule, &ssys), "{what}");
     assert!(
-        sol.asr_worst_case.is_finite() && sol.asr_nominal.is_finite(),
+        sol.asr_worst_case.is_finite() && sol.asr_ideal.is_finite(),
         "{what}"
     );
     assert!(sol.history.windows(2).all(|w| w[1] >= w[0]), "{what}");

@@ -134,7 +134,7 @@ fn a_sweep_plan_refuses_a_bad_monte_carlo_before_any_work() {
     let grid = Grid {
         axes: vec![Axis {
             field: "mobility.duration_s".into(),
-            flag: "--duration".into(),
+            flag: "--duration-s".into(),
             values: vec![110.0, 120.0],
         }],
         schemes: vec![Scheme::Jtdora],

@@ -60,7 +60,7 @@ fn sol_bits(s: &Solution) -> Vec<u64> {
     [sc.x(), sc.y(), sc.pa(), sc.pb(), sc.alpha(), &s.history]
         .iter()
         .flat_map(|v| v.iter().map(|x| x.to_bits()))
-        .chain([s.asr, s.asr_nominal, s.asr_worst_case].map(f64::to_bits))
+        .chain([s.asr, s.asr_ideal, s.asr_worst_case].map(f64::to_bits))
         .chain([s.iterations as u64])
         .collect()
 }
@@ -153,13 +153,13 @@ fn solver_only_columns_equal_simulates() {
                 ..SimConfig::from_scenario(&sc)
             };
             let sim = simulate_schedule(&design, &s.schedule, &cfg, None).unwrap();
-            assert_eq!(s.asr_nominal.to_bits(), sim.asr_ideal.to_bits());
-            assert_eq!(s.asr.to_bits(), s.asr_nominal.to_bits());
+            assert_eq!(s.asr_ideal.to_bits(), sim.asr_ideal.to_bits());
+            assert_eq!(s.asr.to_bits(), s.asr_ideal.to_bits());
             assert_eq!(a.to_bits(), sim.asr_analytic.to_bits());
             let direct = asr_analytic(&design, &s.schedule, &sc.impairments());
             assert_eq!(a.to_bits(), direct.to_bits());
             if idx[0] == 0 && idx[2] == 0 {
-                assert_eq!(a.to_bits(), s.asr_nominal.to_bits());
+                assert_eq!(a.to_bits(), s.asr_ideal.to_bits());
             }
         }
     }

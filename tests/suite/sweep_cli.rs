@@ -113,7 +113,7 @@ fn values_match_direct_solves_and_invalid_points_are_skipped() {
     let p = path.to_str().unwrap();
     let out = uavsec(&[
         "sweep",
-        "--duration",
+        "--duration-s",
         "90,110",
         "--lambda",
         "0.5,0.9",

@@ -12,7 +12,7 @@ fn bad_grids_are_refused_before_any_work() {
     let p = p.to_str().unwrap();
     let huge = [
         "sweep",
-        "--duration",
+        "--duration-s",
         "100:10099:1",
         "--p-ave-dbm",
         "-200:99.97:0.03",
@@ -25,12 +25,12 @@ fn bad_grids_are_refused_before_any_work() {
     refused(&huge, "at most 1e6 grid points");
     assert!(t.elapsed().as_secs_f64() < 5.0);
     refused(
-        &["sweep", "--duration", "100:160", "--output", p],
-        "--duration",
+        &["sweep", "--duration-s", "100:160", "--output", p],
+        "--duration-s",
     );
     refused(
-        &["sweep", "--duration", "90:100:5", "--output", p],
-        "--duration",
+        &["sweep", "--duration-s", "90:100:5", "--output", p],
+        "--duration-s",
     );
     refused(
         &["sweep", "--axis", "power.nope=1", "--output", p],
@@ -83,7 +83,7 @@ fn seeds_above_two_to_the_63_sweep_and_are_stored_exactly() {
         "sweep",
         "--seed",
         &seed_text,
-        "--duration",
+        "--duration-s",
         "120",
         "--scheme",
         "ANERA",
@@ -123,7 +123,7 @@ fn float_ranges_keep_their_stop() {
     assert_eq!(*l.last().unwrap(), 1.0);
     let out = uavsec(&[
         "sweep",
-        "--duration",
+        "--duration-s",
         "120:120.0000001:1e-8",
         "--scheme",
         "ANERA",

@@ -21,7 +21,7 @@ pub(super) fn scheme_values(
         "asr" => s(|x| x.asr),
         "asr_worst_case" => s(|x| x.asr_worst_case),
         // The paper's closed form at the designed Eve: simulate's asr_ideal.
-        "asr_ideal" => s(|x| x.asr_nominal),
+        "asr_ideal" => s(|x| x.asr_ideal),
         "asr_analytic" => Some(analytic.to_vec()),
         "solve_seconds" => s(|x| x.seconds),
         "asr_signed_analytic" => m(|x| x.asr_signed_analytic),

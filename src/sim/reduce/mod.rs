@@ -332,17 +332,17 @@ fn fill_finite_alphabet(
         .flatten();
     let mi = |k: usize| stat(&|o: &ItemOut| ratio(o.mi_sum[k], o.mi_count[k] as f64));
     let (mi_b, mi_e, mi_j) = (mi(0), mi(1), mi(2));
-    r.ber_b_theory = ber_b_th;
+    r.ber_b_analytic = ber_b_th;
     r.ber_b_empirical = opt(bob_ok, ber_b.mean);
     r.ber_b_stderr = opt(bob_ok, ber_b.stderr);
     r.ber_b_z = ber_b_th.map(|t| z_score(ber_b.mean, t, ber_b.stderr));
-    r.ber_e_theory = ber_e_th.filter(|_| bl);
+    r.ber_e_analytic = ber_e_th.filter(|_| bl);
     r.ber_e_empirical = opt(b_ok && bl, ber_e.mean);
     r.ber_e_stderr = opt(b_ok && bl, ber_e.stderr);
     r.ber_e_z = ber_e_th
         .filter(|_| bl)
         .map(|t| z_score(ber_e.mean, t, ber_e.stderr));
-    r.ber_j_theory = opt(b_ok && jt, ber_j_th);
+    r.ber_j_analytic = opt(b_ok && jt, ber_j_th);
     r.ber_j_empirical = opt(b_ok && jt, ber_j.mean);
     r.ber_j_stderr = opt(b_ok && jt, ber_j.stderr);
     r.ber_j_z = opt(b_ok && jt, z_score(ber_j.mean, ber_j_th, ber_j.stderr));
