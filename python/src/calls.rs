@@ -16,7 +16,7 @@ use uavsec::cli::{
 use uavsec::io::finite::ensure_finite_value;
 use uavsec::model::Schedule;
 use uavsec::scenario::Scenario;
-use uavsec::sim::runner::{DEFAULT_BATCHES, MAX_THREADS, MAX_TRIALS};
+use uavsec::sim::config::{DEFAULT_BATCHES, MAX_THREADS, MAX_TRIALS};
 use uavsec::sim::{EveMode, Modulation, SimConfig};
 use uavsec::solver::{Scheme, Solution, parse_schemes};
 use uavsec::study::{
@@ -75,7 +75,7 @@ pub(crate) fn trials_of(py: Python<'_>, trials: f64) -> PyResult<u64> {
 
 /// The last guard before output, as `solve`'s: every number of `s` is finite.
 fn ensure_finite_solution(s: &Solution) -> uavsec::Result<()> {
-    let asr = [s.asr, s.seconds, s.asr_nominal, s.asr_worst_case];
+    let asr = [s.asr, s.seconds, s.asr_ideal, s.asr_worst_case];
     let fields: BTreeMap<&str, &[f64]> = BTreeMap::from([
         ("asr_and_seconds", &asr[..]),
         ("history", &s.history[..]),

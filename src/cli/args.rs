@@ -1,9 +1,10 @@
 //! clap definitions of the subcommands and the shared scenario options.
 
 pub use super::impairment_args::ImpairmentArgs;
+use super::overrides::Overrides;
 use crate::error::{Error, Result};
+use crate::io::load_scenario;
 use crate::io::results::read_stored_scenario;
-use crate::io::{Overrides, load_scenario};
 use crate::scenario::Scenario;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
@@ -55,8 +56,13 @@ pub struct ScenarioArgs {
     /// Scenario file (TOML); the built-in Table-1 scenario when omitted.
     #[arg(value_name = "SCENARIO")]
     pub scenario: Option<PathBuf>,
-    /// Mission time T (s); overrides mobility.duration_s.
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    /// Mission time T (s); overrides mobility.duration_s. (`--duration`: a hidden alias for one release.)
+    #[arg(
+        long = "duration-s",
+        alias = "duration",
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
     pub duration: Option<f64>,
     /// Network average power P_ave (dBm); overrides power.p_ave_dbm.
     #[arg(long = "p-ave-dbm", value_name = "DBM", allow_negative_numbers = true)]
@@ -187,7 +193,7 @@ impl ScenarioArgs {
         let sc = self.overrides().apply(base)?;
         if let Some((field, ours, theirs)) = sc.mission_difference(&stored) {
             let flag = match field {
-                "mobility.duration_s" if self.duration.is_some() => "--duration ",
+                "mobility.duration_s" if self.duration.is_some() => "--duration-s ",
                 "mobility.slots" if self.fixed.slots.is_some() => "--slots ",
                 _ => "",
             };
@@ -254,8 +260,13 @@ pub struct SweepArgs {
     /// field by dotted TOML name (e.g. geometry.eve_xy_m.x=-200:200:10); repeatable.
     #[arg(long = "axis", value_name = "FIELD=SPEC", allow_hyphen_values = true)]
     pub axis: Vec<String>,
-    /// Mission times (s): start:stop:step or a comma list (axis mobility.duration_s).
-    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    /// Mission times (s): start:stop:step or a comma list (axis mobility.duration_s). (`--duration`: a hidden alias for one release.)
+    #[arg(
+        long = "duration-s",
+        alias = "duration",
+        value_name = "RANGE",
+        allow_hyphen_values = true
+    )]
     pub duration: Option<String>,
     /// Average powers (dBm): start:stop:step or a comma list (axis power.p_ave_dbm).
     #[arg(long = "p-ave-dbm", value_name = "RANGE", allow_hyphen_values = true)]
@@ -265,6 +276,9 @@ pub struct SweepArgs {
     pub lambda: Option<String>,
     #[command(flatten)]
     pub fixed: FixedOverrides,
+    /// The impairment flags of `simulate` and `validate` (what the Monte Carlo at every point simulates).
+    #[command(flatten)]
+    pub impairments: ImpairmentArgs,
     /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, RJTDORA, RTDPC, a comma list,
     /// or all (the paper's five).
     #[arg(long, default_value = "all", value_name = "NAME|all", value_parser = scheme_list)]
@@ -358,7 +372,7 @@ pub struct MonteCarloArgs {
     #[command(flatten)]
     pub precision: PrecisionArgs,
     /// Batches per slot for the batch-means standard errors (>= 2).
-    #[arg(long, default_value_t = crate::sim::runner::DEFAULT_BATCHES, value_name = "B")]
+    #[arg(long, default_value_t = crate::sim::config::DEFAULT_BATCHES, value_name = "B")]
     pub batches: u32,
     /// Worker threads, 1..=1024 (default: all cores); results do not depend on it.
     #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = thread_count)]
@@ -425,7 +439,7 @@ pub fn scheme_list(text: &str) -> std::result::Result<SchemeList, String> {
 
 /// clap value parser of `--threads`: an integer in 1..=MAX_THREADS.
 pub fn thread_count(text: &str) -> std::result::Result<usize, String> {
-    use crate::sim::runner::MAX_THREADS;
+    use crate::sim::config::MAX_THREADS;
     let bad = || format!("{text:?} is out of range; allowed: an integer in 1..={MAX_THREADS}");
     match text.trim().parse::<i128>() {
         Ok(n) if n >= 1 && n <= MAX_THREADS as i128 => Ok(n as usize),

@@ -1,19 +1,20 @@
 //! `uavsec solve`: run the BCD for one or all schemes.
 
 use super::args::SolveArgs;
+use super::solution_json::{evaluated_asr, solution_json};
 use super::{emit, print_json};
 use crate::error::Result;
 use crate::io::Provenance;
 use crate::io::fbl_output::{put_summary_json, slots_json, targets_json, write_design_under};
 use crate::io::finite::ensure_finite_value;
 use crate::io::hdf5_file::{check_output_path, write_atomic, write_provenance};
-use crate::io::results::{evaluated_asr, solution_json, write_solutions};
+use crate::io::results::write_solutions;
 use crate::model::System;
 use crate::model::fbl::FblTargets;
 use crate::model::fbl_schedule::{FblSlot, FblSummary, design_slots, summarise};
 use crate::scenario::Scenario;
 use crate::solver::{BcdSettings, Solution, check_schemes_runnable};
-use crate::study::{budget_notes, solve_all};
+use crate::study::{budget_notes, solve_all_observed};
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -31,7 +32,11 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
     }
     let settings = BcdSettings::of_scenario(&scenario)?;
     check_schemes_runnable(&a.scheme.schemes, settings.fbl())?;
-    let sols = solve_all(&sys, &a.scheme.schemes, settings, &scenario.eve_spec());
+    // One tick per BCD iteration (the driver's observer hook), hidden off a terminal.
+    let cap = (settings.max_iterations as u64).max(1);
+    let bar = super::progress_bar(cap * a.scheme.schemes.len() as u64, "iterations", false);
+    let sols = solve_all_observed(&sys, &a.scheme.schemes, settings, &scenario.eve_spec(), &|_| bar.inc(1));
+    bar.finish_and_clear();
     for s in &sols {
         ensure_finite_solution(s)?;
     }
@@ -105,7 +110,7 @@ pub(crate) fn fbl_table(out: &mut String, t: &FblTargets, rows: &[(&str, f64, &F
 
 /// The last guard before output: every number of the solution is finite.
 fn ensure_finite_solution(s: &Solution) -> Result<()> {
-    let asr = [s.asr, s.seconds, s.asr_nominal, s.asr_worst_case];
+    let asr = [s.asr, s.seconds, s.asr_ideal, s.asr_worst_case];
     let fields: BTreeMap<&str, &[f64]> = BTreeMap::from([
         ("asr_and_seconds", &asr[..]),
         ("history", &s.history[..]),

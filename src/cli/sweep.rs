@@ -9,16 +9,16 @@ use crate::io::sweep_file::{SweepWriter, read_done};
 use crate::io::sweep_output::{create_sweep_output, reopen_sweep_output, sweep_header};
 use crate::scenario::Scenario;
 use crate::sim::SimConfig;
-use crate::sim::runner::DEFAULT_TRIALS;
-use crate::study::{DryRunEstimate, SweepPlan};
+use crate::sim::config::DEFAULT_TRIALS;
 use crate::sweep::{Axis, Grid, MAX_SHARDS, Outcome, parse_axis};
+use crate::sweep::{DryRunEstimate, SweepPlan};
 use std::path::Path;
 
 /// The grid: the shorthands (in the order duration, P_ave, lambda), then every --axis.
 fn grid(a: &SweepArgs, base: &Scenario) -> Result<Grid> {
     let mut axes = Vec::new();
     for (flag, field, v) in [
-        ("--duration", "mobility.duration_s", &a.duration),
+        ("--duration-s", "mobility.duration_s", &a.duration),
         ("--p-ave-dbm", "power.p_ave_dbm", &a.p_ave_dbm),
         ("--lambda", "power.lambda", &a.lambda),
     ] {
@@ -48,7 +48,7 @@ fn grid(a: &SweepArgs, base: &Scenario) -> Result<Grid> {
     if axes.is_empty() {
         axes.push(Axis {
             field: "mobility.duration_s".into(),
-            flag: "--duration".into(),
+            flag: "--duration-s".into(),
             values: vec![base.mobility.duration_s],
         });
     }
@@ -101,6 +101,7 @@ fn plan(a: &SweepArgs) -> Result<SweepPlan> {
         .fixed
         .overrides()
         .apply(load_scenario(a.scenario.as_deref())?)?;
+    let base = a.impairments.apply(base)?;
     if let Some(m) = a.nakagami_m {
         base.channel.nakagami_m = Some(m);
         base.validate()

@@ -11,7 +11,6 @@ use crate::model::{Schedule, System};
 use crate::scenario::{MAX_SLOTS, Scenario};
 use crate::solver::{Scheme, Solution};
 use hdf5::{File, Group};
-use serde_json::{Value, json};
 use std::path::Path;
 
 /// Write one scheme's schedule and its analytic per-slot values (paper's Eve) into `g`.
@@ -74,6 +73,13 @@ pub fn write_convergence(g: &Group, sol: &Solution) -> Result<()> {
         "trajectory_failures",
         sol.stats.trajectory_failures as u64,
     )?;
+    put_u64_attr(
+        g,
+        "trajectory_fallbacks",
+        sol.stats.trajectory_fallbacks as u64,
+    )?;
+    put_u64_attr(g, "power_failures", sol.stats.power_failures as u64)?;
+    put_u64_attr(g, "restarts", sol.restarts as u64)?;
     let conv = group(g, "convergence")?;
     put_f64_dataset(&conv, "asr", &sol.history, "bit/s/Hz")?;
     put_str_attr(&conv, "stop_reason", &sol.stop.label())?;
@@ -89,7 +95,7 @@ pub fn write_convergence(g: &Group, sol: &Solution) -> Result<()> {
 /// ASR, the worst-case ASR when `r > 0` (docs/robust-eve.md), convergence.
 pub fn write_solution(g: &Group, sys: &System, sol: &Solution, r: f64) -> Result<()> {
     write_schedule_against(g, sys, sol.scheme, &sol.schedule, &*sol.eve)?;
-    put_f64_attr(g, "asr_nominal", sol.asr_nominal)?;
+    put_f64_attr(g, "asr_ideal", sol.asr_ideal)?;
     if r > 0.0 {
         put_f64_attr(g, "eve_uncertainty_m", r)?;
         put_f64_attr(g, "asr_worst_case", sol.asr_worst_case)?;
@@ -105,45 +111,6 @@ pub fn write_solutions(f: &File, sys: &System, sols: &[Solution], r: f64) -> Res
         write_solution(&g, sys, sol, r)?;
     }
     Ok(root)
-}
-
-/// The ASR of `s`'s schedule against the paper's Eve and, when `r > 0`, its
-/// worst case over the disk of radius `r` (docs/robust-eve.md (E2)).
-pub fn evaluated_asr(s: &Solution, r: f64) -> (f64, Option<f64>) {
-    (s.asr_nominal, (r > 0.0).then_some(s.asr_worst_case))
-}
-
-/// JSON of one solution (SI units: m, W, s); `asr` and `history` are against
-/// `eve_model`, `asr_worst_case` is present when `r > 0`.
-pub fn solution_json(s: &Solution, r: f64, per_slot: bool) -> Value {
-    let (nominal, worst) = evaluated_asr(s, r);
-    let mut v = json!({
-        "name": s.scheme.name(),
-        "eve_model": s.eve.name(),
-        "asr": s.asr,
-        "asr_nominal": nominal,
-        "iterations": s.iterations,
-        "history": s.history,
-        "stop": s.stop.label(),
-        "seconds": s.seconds,
-        "rejected_steps": s.stats.rejected_steps,
-        "trajectory_almost_solved": s.stats.almost_solved,
-        "trajectory_failures": s.stats.trajectory_failures,
-        "trajectory_fallbacks": s.stats.trajectory_fallbacks,
-        "power_failures": s.stats.power_failures,
-        "restarts": s.restarts,
-    });
-    if let Some(w) = worst {
-        v["asr_worst_case"] = json!(w);
-        v["eve_uncertainty_m"] = json!(r);
-    }
-    if per_slot {
-        v["schedule"] = json!({
-            "x": s.schedule.x, "y": s.schedule.y, "pa": s.schedule.pa,
-            "pb": s.schedule.pb, "alpha": s.schedule.alpha,
-        });
-    }
-    v
 }
 
 /// The five per-slot datasets of a schedule, in `Schedule` order.

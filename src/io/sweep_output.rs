@@ -5,9 +5,10 @@ use super::Provenance;
 use super::hdf5_file::{check_output_path, create_streamed_file, h5err, write_provenance};
 use super::output_path::{publish, temp_path};
 use super::sweep_file::{IDENTITY_ATTRS, SweepHeader, create_sweep};
-use super::sweep_merge::{attr_text, identity_difference, open_sweep};
+use super::sweep_file::{attr_text, open_sweep};
+use super::sweep_merge::identity_difference;
 use crate::error::{Error, Result};
-use crate::study::SweepPlan;
+use crate::sweep::SweepPlan;
 use std::path::Path;
 
 /// The file header of `p`.

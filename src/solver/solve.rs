@@ -14,6 +14,7 @@
 use super::alpha::optimize_alpha_against;
 use super::bcd::{Bcd, BcdSettings, BcdStats, StopReason};
 use super::objective::{Objective, schedule_design_ast, silent_slots};
+use super::observer::{NoObserver, Observer};
 use super::schemes::Scheme;
 use crate::model::eve::{EveSpec, WorstOfSeveral};
 use crate::model::eve_region::worst_case_asr;
@@ -33,9 +34,9 @@ pub struct Solution {
     pub asr: f64,
     /// The schedule's ASR against the paper's Eve (with several Eves: the
     /// worst of them at their positions).
-    pub asr_nominal: f64,
+    pub asr_ideal: f64,
     /// The schedule's worst-case ASR over Eve's uncertainty disk (equal to
-    /// `asr_nominal` when the radius is 0; docs/robust-eve.md (E2); with
+    /// `asr_ideal` when the radius is 0; docs/robust-eve.md (E2); with
     /// several Eves over every disk).
     pub asr_worst_case: f64,
     pub history: Vec<f64>,
@@ -55,14 +56,9 @@ pub struct Solution {
     pub silent_slots: Option<usize>,
 }
 
-/// Run BCD from `bcd`'s start to termination.
-fn run(mut bcd: Bcd, t0: Instant) -> Solution {
-    let stop = loop {
-        if let Some(r) = bcd.terminate() {
-            break r;
-        }
-        bcd.next_iter();
-    };
+/// Run BCD from `bcd`'s start to termination, `obs` called after every iteration.
+fn run(mut bcd: Bcd, t0: Instant, obs: &mut dyn Observer) -> Solution {
+    let stop = bcd.run_observed(obs);
     // FJTDORA's acceptance objective is the AST; its `asr` is the ASR of its schedule.
     let asr = match bcd.objective {
         Objective::Asr => bcd.asr,
@@ -76,7 +72,7 @@ fn run(mut bcd: Bcd, t0: Instant) -> Solution {
         asr,
         design_ast: fbl.map(|t| schedule_design_ast(&bcd.system, &bcd.schedule, &t)),
         silent_slots: fbl.map(|t| silent_slots(&bcd.system, &bcd.schedule, &t)),
-        asr_nominal: bcd.schedule.asr(&bcd.system),
+        asr_ideal: bcd.schedule.asr(&bcd.system),
         asr_worst_case: bcd.schedule.asr(&bcd.system),
         history: bcd.history,
         schedule: bcd.schedule,
@@ -135,7 +131,7 @@ pub fn solve_scheme_at(sys: &System, scheme: Scheme, settings: BcdSettings, r: f
 }
 
 /// Run a scheme to termination against its Eve model built from `spec` (one
-/// or several Eves, each with her disk). `asr_nominal` is against every Eve
+/// or several Eves, each with her disk). `asr_ideal` is against every Eve
 /// at her position, `asr_worst_case` over every disk (the worst Eve per slot).
 pub fn solve_scheme_for(
     sys: &System,
@@ -143,11 +139,23 @@ pub fn solve_scheme_for(
     settings: BcdSettings,
     spec: &EveSpec,
 ) -> Solution {
-    let mut sol = solve_scheme_against(sys, scheme, settings, scheme.eve_model(spec));
+    solve_scheme_observed(sys, scheme, settings, spec, &mut NoObserver)
+}
+
+/// [`solve_scheme_for`] with `obs` called after every BCD iteration (of each start).
+pub fn solve_scheme_observed(
+    sys: &System,
+    scheme: Scheme,
+    settings: BcdSettings,
+    spec: &EveSpec,
+    obs: &mut dyn Observer,
+) -> Solution {
+    let mut sol =
+        solve_scheme_against_observed(sys, scheme, settings, scheme.eve_model(spec), obs);
     let ssys = scheme.system(sys);
     if spec.is_several() {
         let nominal = WorstOfSeveral::new(spec, 0.0);
-        sol.asr_nominal = nominal.asr(&sol.schedule, &ssys);
+        sol.asr_ideal = nominal.asr(&sol.schedule, &ssys);
         sol.asr_worst_case = WorstOfSeveral::new(spec, spec.radius).asr(&sol.schedule, &ssys);
     } else {
         sol.asr_worst_case = worst_case_asr(&sol.schedule, &ssys, spec.radius);
@@ -167,15 +175,26 @@ pub fn solve_scheme_against(
     settings: BcdSettings,
     eve: SharedEve,
 ) -> Solution {
+    solve_scheme_against_observed(sys, scheme, settings, eve, &mut NoObserver)
+}
+
+/// [`solve_scheme_against`] with `obs` called after every BCD iteration.
+pub fn solve_scheme_against_observed(
+    sys: &System,
+    scheme: Scheme,
+    settings: BcdSettings,
+    eve: SharedEve,
+    obs: &mut dyn Observer,
+) -> Solution {
     let t0 = Instant::now();
-    let first = run(Bcd::init(sys, scheme, settings, eve.clone()), t0);
+    let first = run(Bcd::init(sys, scheme, settings, eve.clone()), t0, obs);
     let budget = scheme.system(sys).budget;
     let escape = scheme.def().corner_escape;
     if !escape || budget.pb_bar <= 0.0 || !in_no_an_corner(&first.schedule) {
         return first;
     }
     let start = an_restart(&scheme.system(sys), &*eve, &first.schedule);
-    let second = run(Bcd::init_at(sys, scheme, settings, eve, start), t0);
+    let second = run(Bcd::init_at(sys, scheme, settings, eve, start), t0, obs);
     let (mut best, other) = if second.asr > first.asr {
         let mut best = second;
         if best.history[0] >= first.asr {

@@ -5,7 +5,9 @@ use crate::error::{Error, Result};
 use crate::model::eve::EveSpec;
 use crate::model::{Schedule, System, Tolerance, check_constraints};
 use crate::scenario::Scenario;
-use crate::solver::{BcdSettings, Scheme, Solution, check_schemes_runnable, solve_scheme_for};
+use crate::solver::{
+    BcdSettings, IterationState, Scheme, Solution, check_schemes_runnable, solve_scheme_observed,
+};
 use rayon::prelude::*;
 
 /// One schedule to study, with its solve when it was solved here.
@@ -31,9 +33,23 @@ pub fn solve_all(
     settings: BcdSettings,
     spec: &EveSpec,
 ) -> Vec<Solution> {
+    solve_all_observed(sys, schemes, settings, spec, &|_: &IterationState<'_>| {})
+}
+
+/// [`solve_all`] with `obs` called after every BCD iteration of every scheme
+/// (from the pool's threads; the state names its scheme).
+pub fn solve_all_observed(
+    sys: &System,
+    schemes: &[Scheme],
+    settings: BcdSettings,
+    spec: &EveSpec,
+    obs: &(dyn Fn(&IterationState<'_>) + Sync),
+) -> Vec<Solution> {
     schemes
         .par_iter()
-        .map(|&s| solve_scheme_for(sys, s, settings, spec))
+        .map(|&s| {
+            solve_scheme_observed(sys, s, settings, spec, &mut |st: &IterationState<'_>| obs(st))
+        })
         .collect()
 }
 

@@ -12,9 +12,9 @@ use uavsec::scenario::Scenario;
 use uavsec::sim::SimConfig;
 use uavsec::solver::Scheme;
 use uavsec::study::{
-    GivenSchedules, SweepPlan, designs_from_schedules, simulate_designs, solve_designs, with_pool,
+    GivenSchedules, designs_from_schedules, simulate_designs, solve_designs, with_pool,
 };
-use uavsec::sweep::{Axis, Grid};
+use uavsec::sweep::{Axis, Grid, SweepPlan};
 
 fn config(sc: &Scenario) -> SimConfig {
     SimConfig {
@@ -134,7 +134,7 @@ fn a_sweep_plan_refuses_a_bad_monte_carlo_before_any_work() {
     let grid = Grid {
         axes: vec![Axis {
             field: "mobility.duration_s".into(),
-            flag: "--duration".into(),
+            flag: "--duration-s".into(),
             values: vec![110.0, 120.0],
         }],
         schemes: vec![Scheme::Jtdora],
