@@ -11,11 +11,7 @@
 //! the G2G g_be.
 
 use super::channel::{Block, Channel, LosChannel};
-<<<<<<< HEAD
 use crate::model::fading::{FadingSpec, GainSource};
-=======
-use super::source::cn;
->>>>>>> house
 use crate::model::{Schedule, System};
 use crate::sim::normal::standard_normal;
 use num_complex::Complex64;
