@@ -184,11 +184,11 @@ fn two_sample_z(e1: usize, e2: usize, n: usize) -> f64 {
 fn min_sum_within_half_a_db_of_toolbox_bp() {
     let c = NrLdpc::new(200, 400).unwrap();
     let n = 400;
-    let (ms, bp) = bler_pair(&c, 2.0, n, 31);
-    let (_, bp_lower) = bler_pair(&c, 1.5, n, 32);
+    let (ms, bp) = bler_pair(&c, 1.5, n, 31);
+    let (_, bp_lower) = bler_pair(&c, 1.0, n, 32);
     let z_same = two_sample_z(ms, bp, n);
     let z_loss = two_sample_z(ms, bp_lower, n);
-    eprintln!("min-sum {ms}/{n}, BP {bp}/{n} at 2.0 dB; BP {bp_lower}/{n} at 1.5 dB");
+    eprintln!("min-sum {ms}/{n}, BP {bp}/{n} at 1.5 dB; BP {bp_lower}/{n} at 1.0 dB");
     assert!(z_same > -5.0, "min-sum beats BP: z = {z_same}");
     assert!(z_loss < 5.0, "min-sum loses > 0.5 dB: z = {z_loss}");
 }

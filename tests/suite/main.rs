@@ -9,6 +9,7 @@ mod cli_bad_input;
 mod cli_simulate;
 mod coding_decoder;
 mod coding_encoder;
+mod coding_gap;
 mod coding_params;
 mod coding_rate_match;
 mod coherence_short;
