@@ -2,7 +2,8 @@
 //! clarabel and the rest (printed once per N); RJTDORA (r = 25 m) against
 //! JTDORA at N = 100 (README "Robust design": within 1.5x); FJTDORA at
 //! blocklength n = 100 and 1000 against JTDORA at N = 100 (docs/fjtdora.md:
-//! within 2x).
+//! within 2x); JTDORA at N = 100 with an empty set-up pool (a fresh thread
+//! per solve).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -89,5 +90,24 @@ fn fjtdora(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, jtdora, rjtdora, fjtdora);
+/// JTDORA at N = 100 on a fresh thread per solve: the thread's pool of
+/// clarabel set-ups (docs/solver.md) starts empty, as for a sweep's first
+/// point; `jtdora_table1_T120/100` repeats solves on one thread (warm pool).
+fn jtdora_cold(c: &mut Criterion) {
+    let mut g = c.benchmark_group("jtdora_cold_pool_T120");
+    g.sample_size(10);
+    let sc = Scenario::paper();
+    let sys = sc.system().unwrap();
+    let settings: BcdSettings = (&sc.solver).try_into().unwrap();
+    g.bench_function("100", |b| {
+        b.iter(|| {
+            let sys = sys.clone();
+            let sol = std::thread::spawn(move || solve_scheme(&sys, Scheme::Jtdora, settings));
+            black_box(sol.join().expect("solve thread"))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, jtdora, jtdora_cold, rjtdora, fjtdora);
 criterion_main!(benches);

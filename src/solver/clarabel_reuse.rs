@@ -166,7 +166,8 @@ impl SolverCache {
             let solver =
                 DefaultSolver::new(&prog.p, &prog.q, &prog.a, &prog.b, &prog.cones, settings)
                     .map_err(|e| format!("clarabel setup: {e:?}"))?;
-            self.entries.insert(0, (Pattern::of(prog), Box::new(solver)));
+            self.entries
+                .insert(0, (Pattern::of(prog), Box::new(solver)));
             // The new set-up stays even beyond MAX_ROWS (for this run;
             // the pool does not keep it).
             truncate(&mut self.entries, 1);

@@ -64,7 +64,11 @@ fn same(a: &Solution, b: &Solution, what: &str) {
 #[test]
 fn pooled_setups_give_the_same_solutions_as_a_fresh_thread() {
     let schemes = [Scheme::Jtdora, Scheme::Tdpc, Scheme::Antd];
-    let points = [([100.0, 0.0], 120.0), ([10.0, 10.0], 140.0), ([-50.0, 80.0], 120.0)];
+    let points = [
+        ([100.0, 0.0], 120.0),
+        ([10.0, 10.0], 140.0),
+        ([-50.0, 80.0], 120.0),
+    ];
     // Warm: every point's solves on this thread, one after another, twice
     // (the second round finds the first round's set-ups in the pool).
     let mut warm = Vec::new();
