@@ -12,10 +12,11 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
+use uavsec::model::fading::FadingSpec;
 use uavsec::model::{Schedule, System, baseline_trajectory};
 use uavsec::scenario::{Impairments, Scenario};
 use uavsec::sim::chain::channel::{Channel, LosChannel};
-use uavsec::sim::chain::fading::RicianChannel;
+use uavsec::sim::chain::fading::FadedChannel;
 use uavsec::sim::chain::{ItemPlan, run_item};
 use uavsec::sim::modulation::Modulation;
 use uavsec::sim::rng::item_rng;
@@ -64,7 +65,7 @@ fn bench(c: &mut Criterion) {
         eve: EveMode::Both,
         threads: Some(1),
         impairments: Impairments {
-            fading: uavsec::model::fading::FadingSpec::rician(10f64.powf(0.6)).unwrap(),
+            fading: FadingSpec::rician(10f64.powf(0.6)).unwrap(),
             ..Impairments::IDEAL
         },
         ..SimConfig::default()
@@ -109,7 +110,8 @@ fn chain(c: &mut Criterion, sys: &System, sched: &Schedule) {
         run_item(ch, plan, &mut [], &mut rng).bob.batch_sinr()
     }
     let los = LosChannel::new(sys, sched, n, 2.4e9, 1.0);
-    let rician = RicianChannel::new(sys, sched, n, 2.4e9, 1.0, 10f64.powf(0.6));
+    let k6 = FadingSpec::rician(10f64.powf(0.6)).unwrap();
+    let rician = FadedChannel::new(sys, sched, n, 2.4e9, 1.0, k6);
     g.bench_function("los_block100", |b| b.iter(|| black_box(item(&los, &plan))));
     g.bench_function("rician_k6db_block100", |b| {
         b.iter(|| black_box(item(&rician, &plan)))

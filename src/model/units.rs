@@ -20,6 +20,17 @@ pub fn nats_to_bits(nats: f64) -> f64 {
     nats / std::f64::consts::LN_2
 }
 
+/// A number for a message: plain when moderate, scientific when tiny or huge
+/// (`1e-80`, not eighty zeros).
+pub fn num(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (1e-4..1e7).contains(&a) || !v.is_finite() {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -32,16 +43,5 @@ mod tests {
             assert!((watt_to_dbm(dbm_to_watt(p)) - p).abs() < 1e-12);
         }
         assert!((db_to_linear(80.0) - 1e8).abs() < 1e-6);
-    }
-}
-
-/// A number for a message: plain when moderate, scientific when tiny or huge
-/// (`1e-80`, not eighty zeros).
-pub fn num(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 || (1e-4..1e7).contains(&a) || !v.is_finite() {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
     }
 }
