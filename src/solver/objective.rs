@@ -50,13 +50,33 @@ pub fn schedule_sinrs(eve: &dyn EveModel, s: &Schedule, sys: &System) -> Vec<(f6
 /// The design-world AST of `s` (the paper's Eve, LoS; docs/fbl.md (F7)) on
 /// the scheme's system `sys`.
 pub fn schedule_design_ast(sys: &System, s: &Schedule, t: &FblTargets) -> f64 {
-    design_ast(&schedule_sinrs(&Nominal, s, sys), t)
+    schedule_design_ast_against(&Nominal, sys, s, t)
+}
+
+/// [`schedule_design_ast`] against the Eve model `eve`.
+pub fn schedule_design_ast_against(
+    eve: &dyn EveModel,
+    sys: &System,
+    s: &Schedule,
+    t: &FblTargets,
+) -> f64 {
+    design_ast(&schedule_sinrs(eve, s, sys), t)
 }
 
 /// Slots of `s` that send no secret packet in the design world (R_s <= 0,
 /// docs/fbl.md (F3)), the paper's Eve, on the scheme's system `sys`.
 pub fn silent_slots(sys: &System, s: &Schedule, t: &FblTargets) -> usize {
-    schedule_sinrs(&Nominal, s, sys)
+    silent_slots_against(&Nominal, sys, s, t)
+}
+
+/// [`silent_slots`] against the Eve model `eve`.
+pub fn silent_slots_against(
+    eve: &dyn EveModel,
+    sys: &System,
+    s: &Schedule,
+    t: &FblTargets,
+) -> usize {
+    schedule_sinrs(eve, s, sys)
         .iter()
         .filter(|&&(gb, ge)| !fbl_rates(gb, ge, t).sends())
         .count()

@@ -13,7 +13,9 @@
 
 use super::alpha::optimize_alpha_against;
 use super::bcd::{Bcd, BcdSettings, BcdStats, StopReason};
-use super::objective::{Objective, schedule_design_ast, silent_slots};
+use super::objective::{
+    Objective, schedule_design_ast, schedule_design_ast_against, silent_slots, silent_slots_against,
+};
 use super::schemes::Scheme;
 use crate::model::eve::{EveSpec, WorstOfSeveral};
 use crate::model::eve_region::worst_case_asr;
@@ -47,7 +49,7 @@ pub struct Solution {
     /// the best converged run, `history` that run's.
     pub restarts: usize,
     /// The schedule's design-world AST (`model::fbl::design_ast`, the paper's
-    /// Eve) when the settings carry short-packet targets; FJTDORA's `history`
+    /// Eve; with several Eves the worst at their positions) when the settings carry short-packet targets; FJTDORA's `history`
     /// is this objective's (docs/fjtdora.md).
     pub design_ast: Option<f64>,
     /// The schedule's slots that send no secret packet in the design world
@@ -148,6 +150,15 @@ pub fn solve_scheme_for(
     if spec.is_several() {
         let nominal = WorstOfSeveral::new(spec, 0.0);
         sol.asr_nominal = nominal.asr(&sol.schedule, &ssys);
+        if let Some(t) = settings.fbl() {
+            sol.design_ast = Some(schedule_design_ast_against(
+                &nominal,
+                &ssys,
+                &sol.schedule,
+                &t,
+            ));
+            sol.silent_slots = Some(silent_slots_against(&nominal, &ssys, &sol.schedule, &t));
+        }
         sol.asr_worst_case = WorstOfSeveral::new(spec, spec.radius).asr(&sol.schedule, &ssys);
     } else {
         sol.asr_worst_case = worst_case_asr(&sol.schedule, &ssys, spec.radius);

@@ -345,3 +345,52 @@ fn the_baseline_point_is_reported_against_the_worst_eve() {
     assert!((got - truth).abs() <= 1e-12, "{got} vs {truth}");
     assert!(got < json(&["asr", "--json"])["asr"].as_f64().unwrap());
 }
+
+#[test]
+fn fjtdora_designs_for_the_worst_eve_with_a_monotone_ast_history() {
+    use uavsec::model::fbl::design_ast;
+    let sc = three_eves();
+    let sys = sc.system().unwrap();
+    let spec = sc.eve_spec();
+    let t = targets(200.0);
+    let set = uavsec::solver::BcdSettings::of_scenario(&sc)
+        .unwrap()
+        .with_fbl(Some(t));
+    let f = solve_scheme_for(&sys, Scheme::Fjtdora, set, &spec);
+    assert!(f.stop.is_converged(), "{}", f.stop.label());
+    check_constraints(&sys, &f.schedule, Tolerance::default()).unwrap();
+    assert!(
+        f.history.windows(2).all(|h| h[1] >= h[0]),
+        "{:?}",
+        f.history
+    );
+    // The design-world AST against the placed Eves' worst, independently.
+    let s = &f.schedule;
+    let nom = EveSpec {
+        radius: 0.0,
+        ..spec.clone()
+    };
+    let sinrs: Vec<(f64, f64)> = (0..s.len())
+        .map(|n| {
+            let p = (s.pa()[n], s.pb()[n], s.alpha()[n]);
+            let ls = links(&sys, &nom, s.position(n), p);
+            let ge = ls.iter().map(|l| l.sinr_eve()).fold(0.0, f64::max);
+            (ls[0].sinr_bob(), ge)
+        })
+        .collect();
+    let ast = design_ast(&sinrs, &t);
+    assert!(
+        (f.design_ast.unwrap() - ast).abs() <= 1e-12,
+        "{:?} vs {ast}",
+        f.design_ast
+    );
+    assert!((f.history.last().unwrap() - ast).abs() <= 1e-12);
+    // Against the worst of three, the three-Eve design beats JTDORA's.
+    let j = solve_scheme_for(&sys, Scheme::Jtdora, set, &spec);
+    assert!(
+        f.design_ast.unwrap() >= j.design_ast.unwrap(),
+        "{:?} {:?}",
+        f.design_ast,
+        j.design_ast
+    );
+}
