@@ -35,6 +35,10 @@
 //!   the term is `ln(v_t + c3) - ln(u0) - (v_t - v0) / u0`, `u0 = v0 + c2 + c3`.
 //!   The exact form would need `1 - c2 / u` to relative accuracy `sigma0`, which
 //!   an interior-point solver cannot deliver once `sigma0` is ~1e-7.
+//!
+//! With several Eve terms (`EveModel::distance_terms_scaled`, e.g. several Eves)
+//! each term has its own `v_k`, tangent and form, and the Eve part is their
+//! minimum: the worst Eve (docs/solver.md, "Several Eve terms").
 
 use super::fbl_surrogate::FblTerms;
 use crate::model::eve::{EveModel, Nominal};
