@@ -227,13 +227,16 @@ impl Scenario {
             1,
             limits::MAX_COHERENCE_SYMBOLS,
         )?;
-        if let Some(x) = self.simulation.target_stderr {
-            open_closed(
+        if let Some(x) = self.simulation.target_stderr
+            && !(x > 0.0 && x <= limits::MAX_TARGET_STDERR)
+        {
+            return Err(Error::input(
                 "simulation.target_stderr",
-                x,
-                (0.0, limits::MAX_TARGET_STDERR),
-                " bit/s/Hz",
-            )?;
+                format!(
+                    "{x} is out of range; allowed: (0, {}] bit/s/Hz, a finite number",
+                    limits::MAX_TARGET_STDERR
+                ),
+            ));
         }
         self.validate_derived()?;
         self.validate_impairments()

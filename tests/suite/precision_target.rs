@@ -314,3 +314,35 @@ fn a_one_point_sweep_reproduces_simulate_for_any_thread_count_and_shard() {
         s["precision"]["stderr"].as_f64().unwrap().to_bits()
     );
 }
+
+#[test]
+fn the_scenario_target_is_checked_and_trials_overrides_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let with = |x: &str| {
+        let p = dir.path().join(format!("s{}.toml", x.len()));
+        let text = crate::cli_common::paper_with(|t| {
+            t.replace(
+                "[simulation]\n",
+                &format!("[simulation]\ntarget_stderr = {x}\n"),
+            )
+        });
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    for bad in ["0.0", "-1e-3", "nan", "inf", "200.0"] {
+        assert_bad(
+            uavsec(&["simulate", &with(bad), "--quiet"]),
+            &["simulation.target_stderr", "allowed: (0, 100]"],
+        );
+    }
+    let good = with("3e-3");
+    let v = json(&["simulate", &good, "--scheme", "ANERA", "--quiet", "--json"]);
+    assert_eq!(v["target_stderr"], 3e-3);
+    assert_eq!(v["schemes"][0]["precision"]["rounds"], 2);
+    let v = json(&[
+        "simulate", &good, "--scheme", "ANERA", "--trials", "1000", "--quiet", "--json",
+    ]);
+    assert_eq!(v["trials"], 1000);
+    assert!(v["target_stderr"].is_null());
+    assert!(v["schemes"][0].get("precision").is_none());
+}
