@@ -102,7 +102,11 @@ fn plan(a: &SweepArgs) -> Result<SweepPlan> {
         .overrides()
         .apply(load_scenario(a.scenario.as_deref())?)?;
     let grid = grid(a, &base)?;
-    if grid.axes.iter().any(|x| x.field == "simulation.target_stderr") {
+    if grid
+        .axes
+        .iter()
+        .any(|x| x.field == "simulation.target_stderr")
+    {
         return Err(Error::input(
             "--axis simulation.target_stderr",
             "the precision target is one per sweep; allowed: --target-stderr X (or the base scenario's value)",
