@@ -80,11 +80,22 @@ fn trials_unit(cfg: &SimConfig) -> u64 {
     }
 }
 
-/// The pilot's symbols per slot: [`PILOT_TRIALS`] (and >= 3 per batch), rounded
-/// up to whole units of [`trials_unit`].
+/// The pilot's symbols per slot: [`PILOT_TRIALS`] (and >= 3 per batch; under
+/// fading or with LS cancellation the coherence blocks per batch `validate`'s
+/// batch-means rule needs, so that the main sample, never smaller, has them),
+/// rounded up to whole units of [`trials_unit`].
 pub fn pilot_trials(cfg: &SimConfig) -> u64 {
+    use super::validate::{MIN_FADING_BLOCKS_PER_BATCH, MIN_LS_BLOCKS_PER_BATCH};
     let u = trials_unit(cfg);
-    let n = PILOT_TRIALS.max(3 * u64::from(cfg.batches));
+    let per_block = u64::from(cfg.batches) * cfg.coherence_symbols;
+    let blocks = if cfg.impairments.rician_k.is_some() {
+        MIN_FADING_BLOCKS_PER_BATCH * per_block
+    } else if cfg.impairments.ls_block().is_some() {
+        MIN_LS_BLOCKS_PER_BATCH * per_block
+    } else {
+        0
+    };
+    let n = PILOT_TRIALS.max(3 * u64::from(cfg.batches)).max(blocks);
     n.div_ceil(u).saturating_mul(u)
 }
 

@@ -64,7 +64,11 @@ pub fn validation_config(cfg: &SimConfig) -> Result<SimConfig> {
         ..cfg.clone()
     };
     c.check()?;
-    check_fading_batches(&c)?;
+    // A precision target's rounds have the blocks per batch by construction
+    // (`sim::precision::pilot_trials`); `trials` is not used then.
+    if c.target_stderr.is_none() {
+        check_fading_batches(&c)?;
+    }
     Ok(c)
 }
 

@@ -79,6 +79,20 @@ fn rounds_are_batch_ranges_and_thread_count_free() {
 }
 
 #[test]
+fn the_pilot_has_the_blocks_per_batch_validate_needs_under_fading() {
+    let mut cfg = target_config(1, 1e-3, 1);
+    assert_eq!(pilot_trials(&cfg), 10_000);
+    cfg.impairments.rician_k = Some(4.0);
+    // 10 coherence blocks of 100 symbols in each of 50 batches.
+    assert_eq!(pilot_trials(&cfg), 50_000);
+    uavsec::sim::validate::check_fading_batches(&SimConfig {
+        trials: pilot_trials(&cfg),
+        ..cfg
+    })
+    .unwrap();
+}
+
+#[test]
 fn main_size_is_capped_by_max_trials() {
     let cfg = SimConfig {
         max_trials: 30_000,
