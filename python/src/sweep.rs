@@ -31,8 +31,7 @@ pub fn sweep<'py>(
 ) -> PyResult<()> {
     use uavsec::io::sweep_file::SweepWriter;
     use uavsec::io::sweep_output::{create_sweep_output, sweep_header};
-    use uavsec::study::SweepPlan;
-    use uavsec::sweep::{Axis, Grid, parse_axis};
+    use uavsec::sweep::{Axis, Grid, SweepPlan, parse_axis};
     let base = scenario.inner.clone();
     let schemes = schemes_of(py, schemes)?;
     let threads = threads_of(py, threads)?;
