@@ -300,10 +300,6 @@ pub struct SweepArgs {
     /// Print the number of points, solves and symbols and a time estimate; compute nothing.
     #[arg(long)]
     pub dry_run: bool,
-    /// Nakagami-m shape (0.5..=1e4; 1 = Rayleigh) of the simulated air-to-ground
-    /// links at every point; overrides channel.nakagami_m.
-    #[arg(long = "nakagami-m", value_name = "M", allow_hyphen_values = true)]
-    pub nakagami_m: Option<f64>,
     /// Silence the progress bar.
     #[arg(long)]
     pub quiet: bool,

@@ -1,5 +1,5 @@
 //! The flags of what the simulated world relaxes of the designed one
-//! (`simulate`, `validate`; `sweep` takes `--nakagami-m` too), each overriding
+//! (`simulate`, `validate` and `sweep`), each overriding
 //! its scenario field.
 
 use crate::error::{Error, Result};

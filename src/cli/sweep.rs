@@ -97,16 +97,11 @@ fn mc_config(a: &SweepArgs, base: &Scenario) -> Result<Option<SimConfig>> {
 
 /// The checked plan of these arguments.
 fn plan(a: &SweepArgs) -> Result<SweepPlan> {
-    let mut base = a
+    let base = a
         .fixed
         .overrides()
         .apply(load_scenario(a.scenario.as_deref())?)?;
     let base = a.impairments.apply(base)?;
-    if let Some(m) = a.nakagami_m {
-        base.channel.nakagami_m = Some(m);
-        base.validate()
-            .map_err(|e| Error::input("--nakagami-m", e.to_string()))?;
-    }
     base.one_eve_only("sweep")?;
     let grid = grid(a, &base)?;
     if grid

@@ -10,7 +10,8 @@
 
 use super::metrics::CustomMetric;
 use super::modulation::Modulation;
-use super::runner::{MAX_TRIALS, SimConfig, SimReport, simulate_schedule_with};
+use super::config::{MAX_TRIALS, SimConfig};
+use super::runner::{SimReport, simulate_schedule_with};
 use crate::error::{Error, Result};
 use crate::model::{Schedule, System};
 use serde::Serialize;
@@ -73,7 +74,7 @@ impl Precision {
 fn trials_unit(cfg: &SimConfig) -> u64 {
     let b = u64::from(cfg.batches.max(1));
     let imp = &cfg.impairments;
-    if !imp.an_cancellation.is_perfect() && imp.rician_k.is_some() {
+    if !imp.an_cancellation.is_perfect() && imp.fading.is_faded() {
         b * cfg.coherence_symbols.max(1)
     } else {
         b
@@ -88,7 +89,7 @@ pub fn pilot_trials(cfg: &SimConfig) -> u64 {
     use super::validate::{MIN_FADING_BLOCKS_PER_BATCH, MIN_LS_BLOCKS_PER_BATCH};
     let u = trials_unit(cfg);
     let per_block = u64::from(cfg.batches) * cfg.coherence_symbols;
-    let blocks = if cfg.impairments.rician_k.is_some() {
+    let blocks = if cfg.impairments.fading.is_faded() {
         MIN_FADING_BLOCKS_PER_BATCH * per_block
     } else if cfg.impairments.ls_block().is_some() {
         MIN_LS_BLOCKS_PER_BATCH * per_block

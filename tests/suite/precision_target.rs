@@ -82,7 +82,7 @@ fn rounds_are_batch_ranges_and_thread_count_free() {
 fn the_pilot_has_the_blocks_per_batch_validate_needs_under_fading() {
     let mut cfg = target_config(1, 1e-3, 1);
     assert_eq!(pilot_trials(&cfg), 10_000);
-    cfg.impairments.rician_k = Some(4.0);
+    cfg.impairments.fading = uavsec::model::fading::FadingSpec::rician(4.0).unwrap();
     // 10 coherence blocks of 100 symbols in each of 50 batches.
     assert_eq!(pilot_trials(&cfg), 50_000);
     uavsec::sim::validate::check_fading_batches(&SimConfig {

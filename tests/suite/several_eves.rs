@@ -228,7 +228,7 @@ fn every_scheme_designs_for_the_worst_eve_with_a_monotone_history() {
             "{what}: {} vs {truth}",
             sol.asr
         );
-        assert_eq!(sol.asr_nominal, sol.asr, "{what}");
+        assert_eq!(sol.asr_ideal, sol.asr, "{what}");
         assert_eq!(sol.eve.name(), "worst-of-3", "{what}");
         // Against the worst of three it can do no better than against the paper's Eve alone.
         let one = solve_scheme_at(&sys, scheme, set, 0.0);
@@ -266,7 +266,7 @@ fn disks_around_several_eves_make_the_worst_case_lower() {
     assert!(rj.history.windows(2).all(|h| h[1] >= h[0]));
     assert_eq!(rj.asr, rj.asr_worst_case);
     assert_eq!(rj.eve.name(), "worst-of-3-disks");
-    assert!(rj.asr_worst_case < rj.asr_nominal);
+    assert!(rj.asr_worst_case < rj.asr_ideal);
 }
 
 #[test]
@@ -302,7 +302,7 @@ fn the_cli_designs_for_several_eves_and_refuses_what_simulates_one() {
     let v = json_of(&out);
     let s = &v["schemes"][0];
     assert_eq!(s["eve_model"], "worst-of-3");
-    assert_eq!(s["asr"], s["asr_nominal"]);
+    assert_eq!(s["asr"], s["asr_ideal"]);
     for cmd in ["simulate", "validate"] {
         assert_bad(
             uavsec(&[cmd, &good, "--trials", "300", "--quiet"]),
