@@ -24,7 +24,7 @@ benches=(montecarlo solver rng_floor)
 executables() {
     (cd "$1" && cargo bench --no-run "${benches[@]/#/--bench=}" 2>&1) |
         sed -n 's/.*Executable benches\/\([a-z_]*\)\.rs (\(.*\))/\1 \2/p' |
-        while read -r name path; do echo "$name $1/$path"; done
+        while read -r name path; do case $path in /*) echo "$name $path" ;; *) echo "$name $1/$path" ;; esac; done
 }
 declare -A bin_old bin_new
 while read -r n p; do bin_old[$n]=$p; done < <(CARGO_TARGET_DIR="$wt/target" executables "$wt")
