@@ -7,12 +7,14 @@ use crate::model::units::{db_to_linear, dbm_to_watt};
 use crate::model::{Budget, System, SystemSpec, distance, fits_minimum_duration, minimum_duration};
 use serde::{Deserialize, Serialize};
 
+pub mod coding;
 pub mod fbl;
 pub mod impairments;
 pub mod limits;
 mod seed_repr;
 mod solver_settings;
 
+pub use coding::CodingSettings;
 pub use fbl::FblSettings;
 pub use impairments::{BobSettings, Impairments};
 
@@ -35,6 +37,9 @@ pub struct Scenario {
     /// Short packets (issue 19, docs/fbl.md; absent = infinitely long codewords).
     #[serde(skip_serializing_if = "FblSettings::is_default")]
     pub fbl: FblSettings,
+    /// Coded packets (issue 20, docs/coded-sim.md; absent = none).
+    #[serde(skip_serializing_if = "CodingSettings::is_default")]
+    pub coding: CodingSettings,
 }
 
 /// Node positions (m). Ground nodes at z = 0, the UAV at z = height_m.
@@ -216,6 +221,7 @@ impl Scenario {
         )?;
         self.solver.check()?;
         self.fbl.check()?;
+        self.coding.check(self.fbl.blocklength)?;
         count(
             "simulation.coherence_symbols",
             self.simulation.coherence_symbols,

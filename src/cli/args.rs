@@ -107,6 +107,26 @@ pub struct FixedOverrides {
         allow_negative_numbers = true
     )]
     pub fbl_delta: Option<f64>,
+    /// Channel code of the packets: none or nr-ldpc (5G NR LDPC, needs
+    /// --blocklength); overrides coding.code.
+    #[arg(long, value_name = "none|nr-ldpc")]
+    pub code: Option<CodeArg>,
+    /// Backoff (dB, in [0, 30]) of Bob's designed SINR before the MCS is
+    /// chosen; overrides coding.backoff_db.
+    #[arg(
+        long = "code-backoff-db",
+        value_name = "DB",
+        allow_negative_numbers = true
+    )]
+    pub code_backoff_db: Option<f64>,
+}
+
+/// The `--code` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CodeArg {
+    None,
+    #[value(name = "nr-ldpc")]
+    NrLdpc,
 }
 
 /// clap value parser of `--blocklength`: a non-negative integer, also written
@@ -140,6 +160,11 @@ impl FixedOverrides {
             blocklength: self.blocklength,
             fbl_epsilon: self.fbl_epsilon,
             fbl_delta: self.fbl_delta,
+            code: self.code.map(|c| match c {
+                CodeArg::None => crate::scenario::coding::CodeName::None,
+                CodeArg::NrLdpc => crate::scenario::coding::CodeName::NrLdpc,
+            }),
+            code_backoff_db: self.code_backoff_db,
             ..Overrides::default()
         }
     }
@@ -327,6 +352,12 @@ pub enum ModulationArg {
     Qpsk,
     #[value(name = "16qam")]
     Qam16,
+    /// Coded packets only (--code nr-ldpc).
+    #[value(name = "64qam")]
+    Qam64,
+    /// Coded packets only (--code nr-ldpc).
+    #[value(name = "256qam")]
+    Qam256,
 }
 
 /// Monte-Carlo options shared by `simulate` and `validate`.
@@ -372,12 +403,18 @@ pub struct SimulateArgs {
     /// Eavesdropper receivers: the paper's (baseline), phase I + II (joint), or both.
     #[arg(long, value_enum, default_value_t = EveArg::Both)]
     pub eve: EveArg,
-    /// Information symbols.
-    #[arg(long, value_enum, default_value_t = ModulationArg::Gaussian)]
-    pub modulation: ModulationArg,
+    /// Information symbols (default gaussian); with --code, the coded
+    /// packets' forced alphabet (qpsk, 16qam, 64qam, 256qam; overrides
+    /// coding.modulation; gaussian cannot be coded).
+    #[arg(long, value_enum)]
+    pub modulation: Option<ModulationArg>,
     /// Also print the per-slot table.
     #[arg(long)]
     pub per_slot: bool,
+    /// With --code: also find, per scheme, the smallest backoff on a 0.25 dB
+    /// grid with Bob's mean BLER <= fbl.epsilon (one coded run per grid point).
+    #[arg(long)]
+    pub code_backoff_search: bool,
     #[command(flatten)]
     pub output: OutputArgs,
 }

@@ -7,6 +7,7 @@ mod impairment_args;
 mod merge;
 mod montecarlo;
 mod simulate;
+mod simulate_coded;
 mod simulate_table;
 mod solve;
 mod sweep;

@@ -1,8 +1,9 @@
 //! `uavsec simulate`: solve (or read) the schedules, run the link-level Monte
 //! Carlo, print a link-level-simulator style report, optionally write HDF5.
 
-use super::args::{EveArg, ModulationArg, SimulateArgs};
+use super::args::{EveArg, SimulateArgs};
 use super::montecarlo::{designs, sim_config};
+use super::simulate_coded::{coded_table, modulations, put_coded_json, run_coded};
 use super::simulate_table::report_table;
 use super::{emit, print_json, progress_bar};
 use crate::error::Error;
@@ -18,7 +19,7 @@ use crate::scenario::Scenario;
 use crate::sim::fbl::{FblRun, FblWorld, simulated_fbl};
 use crate::sim::metrics::REPORT_METRICS;
 use crate::sim::rng::scheme_stream;
-use crate::sim::{EveMode, Modulation, SimConfig, SimReport};
+use crate::sim::{EveMode, SimConfig, SimReport};
 use crate::study::{Design, joint_eve_curve, simulate_designs};
 use serde_json::json;
 
@@ -35,11 +36,8 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         EveArg::Joint => EveMode::Joint,
         EveArg::Both => EveMode::Both,
     };
-    cfg.modulation = match a.modulation {
-        ModulationArg::Gaussian => Modulation::Gaussian,
-        ModulationArg::Qpsk => Modulation::Qpsk,
-        ModulationArg::Qam16 => Modulation::Qam16,
-    };
+    let (symbols, coded) = modulations(a, &sc)?;
+    cfg.modulation = symbols;
     let fbl = fbl_run(a, &sc, &cfg)?;
     if let Some(path) = &a.output.output {
         check_output_path(path, a.output.force)?;
@@ -51,6 +49,12 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
     let reports = simulate_designs(&sys, &jobs, &cfg, Some(&inc))?;
     bar.finish_and_clear();
     ensure_finite_value("simulate results", &reports)?;
+    let coded = coded
+        .map(|(c, t)| run_coded(&sc, &sys, &cfg, &jobs, &c, &t, a.code_backoff_search))
+        .transpose()?;
+    if let Some(c) = &coded {
+        ensure_finite_value("coded results", &c.reports)?;
+    }
     let worlds = fbl
         .as_ref()
         .map(|run| fbl_worlds(run, &sc, &sys, &cfg, &jobs))
@@ -65,11 +69,18 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
     // Written after the results are printed: a run that loses the race for
     // --output (exit 2) has still reported them.
     if a.mc.json {
-        print_json(&json_report(&done, a.per_slot))?;
+        let mut v = json_report(&done, a.per_slot);
+        if let Some(c) = &coded {
+            put_coded_json(&mut v, c, a.per_slot);
+        }
+        print_json(&v)?;
     } else {
         let mut out = report_table(&sys, &cfg, &jobs, &reports, a.per_slot);
         if let Some(w) = &worlds {
             fbl_table(&mut out, &jobs, w);
+        }
+        if let Some(c) = &coded {
+            coded_table(&mut out, &jobs, c, a.per_slot);
         }
         emit(&out)?;
     }

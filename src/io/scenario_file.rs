@@ -63,6 +63,8 @@ pub struct Overrides {
     pub blocklength: Option<u64>,
     pub fbl_epsilon: Option<f64>,
     pub fbl_delta: Option<f64>,
+    pub code: Option<crate::scenario::coding::CodeName>,
+    pub code_backoff_db: Option<f64>,
 }
 
 impl Overrides {
@@ -108,6 +110,14 @@ impl Overrides {
         if let Some(v) = self.fbl_delta {
             s.fbl.delta = v;
             set.push(("fbl.delta", "--fbl-delta"));
+        }
+        if let Some(v) = self.code {
+            s.coding.code = v;
+            set.push(("coding.code", "--code"));
+        }
+        if let Some(v) = self.code_backoff_db {
+            s.coding.backoff_db = v;
+            set.push(("coding.backoff_db", "--code-backoff-db"));
         }
         match s.validate() {
             Ok(()) => Ok(s),

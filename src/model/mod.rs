@@ -10,6 +10,7 @@ pub mod fbl_schedule;
 pub mod impairments;
 pub mod joint_eve_fading;
 pub mod link;
+pub mod mcs;
 pub mod quadrature;
 pub mod rician;
 pub mod rician_ls;

@@ -22,6 +22,7 @@
 
 pub mod analytic;
 pub mod chain;
+pub mod coded;
 pub mod cost;
 pub mod estimators;
 pub mod fbl;
@@ -32,6 +33,7 @@ pub mod metrics;
 pub mod modulation;
 pub mod normal;
 pub mod outage;
+pub mod qam;
 pub mod reduce;
 pub mod report;
 pub mod rng;

@@ -8,6 +8,7 @@
 //! The sweep study is [`crate::sweep`] (grids, points, the solve cache) with
 //! its plan in [`sweep_plan`].
 
+pub mod coded;
 pub mod designs;
 pub mod eta_curve;
 pub mod pool;

@@ -7,6 +7,7 @@ mod common;
 mod baseline;
 mod cli_bad_input;
 mod cli_simulate;
+mod coded_chain;
 mod coherence_short;
 mod constraints;
 mod eve_model;

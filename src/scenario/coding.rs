@@ -1,0 +1,111 @@
+//! The scenario's `[coding]` section: coded packets through the chain
+//! (issue 20, docs/coded-sim.md). Absent or `code = "none"`, nothing changes.
+
+use crate::error::{Error, Result};
+use crate::sim::coded::{
+    CodedConfig, DEFAULT_MAX_BLOCK_ERRORS, DEFAULT_MAX_ITERATIONS, DEFAULT_MAX_PACKETS,
+};
+use serde::{Deserialize, Serialize};
+
+/// The channel code of the packets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum CodeName {
+    /// No coded packets (default).
+    #[default]
+    #[serde(rename = "none")]
+    None,
+    /// 5G NR LDPC (TS 38.212), one codeword per packet of fbl.blocklength channel uses.
+    #[serde(rename = "nr-ldpc")]
+    NrLdpc,
+}
+
+/// `[coding]` in a scenario file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CodingSettings {
+    /// "none" (default) or "nr-ldpc" (needs fbl.blocklength). Flag `--code`.
+    pub code: CodeName,
+    /// Backoff (dB) of Bob's designed SINR before the rate is chosen, in
+    /// [0, 30]. Default 0. Flag `--code-backoff-db`.
+    pub backoff_db: f64,
+    /// Bob's block errors that end a slot, 1..=1e8. Default 100.
+    pub max_block_errors: u64,
+    /// Packets that end a slot, 1..=1e8. Default 2000.
+    pub max_packets: u64,
+    /// Decoder iteration cap, 1..=1000. Default 20.
+    pub max_iterations: u32,
+    /// Force one alphabet: "qpsk", "16qam", "64qam" or "256qam" (absent: the
+    /// MCS table's choice). Flag `--modulation`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modulation: Option<String>,
+}
+
+impl Default for CodingSettings {
+    fn default() -> Self {
+        CodingSettings {
+            code: CodeName::None,
+            backoff_db: 0.0,
+            max_block_errors: DEFAULT_MAX_BLOCK_ERRORS,
+            max_packets: DEFAULT_MAX_PACKETS,
+            max_iterations: DEFAULT_MAX_ITERATIONS,
+            modulation: None,
+        }
+    }
+}
+
+/// Q_m of a coded alphabet's name (None: not one).
+pub fn coded_qm(name: &str) -> Option<u8> {
+    match name {
+        "qpsk" => Some(2),
+        "16qam" => Some(4),
+        "64qam" => Some(6),
+        "256qam" => Some(8),
+        _ => None,
+    }
+}
+
+impl CodingSettings {
+    /// True when the section is absent or all defaults (then it is not written out).
+    pub fn is_default(&self) -> bool {
+        *self == CodingSettings::default()
+    }
+
+    /// Whether packets are coded.
+    pub fn enabled(&self) -> bool {
+        self.code != CodeName::None
+    }
+
+    /// The coded simulation's settings; errors name the field and its range.
+    pub fn config(&self) -> Result<CodedConfig> {
+        let qm = match &self.modulation {
+            None => None,
+            Some(m) => Some(coded_qm(m).ok_or_else(|| {
+                Error::input(
+                    "coding.modulation",
+                    format!("{m:?}; allowed: \"qpsk\", \"16qam\", \"64qam\", \"256qam\" (Gaussian symbols cannot be coded)"),
+                )
+            })?),
+        };
+        let c = CodedConfig {
+            backoff_db: self.backoff_db,
+            max_block_errors: self.max_block_errors,
+            max_packets: self.max_packets,
+            max_iterations: self.max_iterations,
+            qm,
+        };
+        c.check()?;
+        Ok(c)
+    }
+
+    /// Check every field, and that a code has packets (fbl.blocklength given).
+    pub fn check(&self, blocklength: Option<u64>) -> Result<()> {
+        self.config()?;
+        if self.enabled() && blocklength.is_none() {
+            return Err(Error::input(
+                "coding.code, fbl.blocklength",
+                "coded packets need a blocklength: give fbl.blocklength (--blocklength N)",
+            ));
+        }
+        Ok(())
+    }
+}
