@@ -14,7 +14,7 @@ use uavsec::scenario::Scenario;
 use uavsec::sim::SimConfig;
 use uavsec::sim::chain::channel::{Block, Channel, Received};
 use uavsec::sim::chain::source::Emitted;
-use uavsec::sim::coded::code::{Decoded, PacketCode};
+use uavsec::sim::coded::code::PacketCode;
 use uavsec::sim::coded::packet::{PacketPlan, Workspace, run_packet};
 use uavsec::sim::coded::stats::wilson_interval;
 use uavsec::sim::coded::{BATCH_PACKETS, CodedConfig, StopReason, simulate_coded};
@@ -234,8 +234,8 @@ fn noiseless_channel_decodes_every_packet() {
 fn awgn_bler_matches_a_direct_route_at_three_snrs() {
     let (qm, n, k) = (2usize, 128usize, 100usize);
     let q = NrQam::new(qm).unwrap();
-    let m = 3000u64;
-    for snr_db in [3.0f64, 4.5, 6.0] {
+    let m = 1000u64;
+    for snr_db in [-2.0f64, -1.0, 0.0, 1.0, 2.0] {
         let g = 10f64.powf(snr_db / 10.0);
         let mut code = PacketCode::new(k, n * qm, "test").unwrap();
         let ch = ConstChannel::with_bob_sinr(g, 1.0);
@@ -252,7 +252,6 @@ fn awgn_bler_matches_a_direct_route_at_three_snrs() {
             .sum();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(12);
         let (mut info, mut coded, mut llr) = (Vec::new(), Vec::new(), vec![0f32; n * qm]);
-        let mut dec = Decoded::default();
         let mut direct = 0u64;
         for _ in 0..m {
             info.clear();
@@ -263,8 +262,7 @@ fn awgn_bler_matches_a_direct_route_at_three_snrs() {
                 let r = s + uavsec::sim::chain::channel::cn(&mut rng) * (1.0 / g).sqrt();
                 q.llrs(r, 1.0 / g, &mut llr[t * qm..(t + 1) * qm]);
             }
-            code.decode(&llr, 20, &mut dec);
-            direct += u64::from(dec.bits != info);
+            direct += u64::from(code.decode(&llr, 20).bits != info);
         }
         let p = (chain + direct) as f64 / (2 * m) as f64;
         let se = (2.0 * p * (1.0 - p) / m as f64).sqrt();

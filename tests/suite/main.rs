@@ -8,6 +8,7 @@ mod baseline;
 mod cli_bad_input;
 mod cli_simulate;
 mod coded_chain;
+mod coded_cli;
 mod coding_decoder;
 mod coding_encoder;
 mod coding_params;

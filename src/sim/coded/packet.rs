@@ -5,7 +5,7 @@
 //! then each receiver forms its unbiased observation of s with its own
 //! effective noise variance, computes exact LLRs and decodes.
 
-use super::code::{Decoded, PacketCode};
+use super::code::PacketCode;
 use crate::sim::chain::channel::{Block, Channel, Received, cn};
 use crate::sim::chain::fading::{bob_signal_noise, eve_signal_noise};
 use crate::sim::chain::source::Emitted;
@@ -57,7 +57,6 @@ pub struct Workspace {
     /// Per symbol of the current block: Bob's sample and z (LS cancellation).
     ls_y: Vec<Complex64>,
     ls_z: Vec<Complex64>,
-    decoded: Decoded,
 }
 
 /// A unit-gain observation r = s + n with its complex noise variance.
@@ -187,8 +186,7 @@ pub fn run_packet<C: Channel, R: Rng + ?Sized>(
         if !on {
             continue;
         }
-        code.decode(&ws.llr[rx], plan.max_iterations, &mut ws.decoded);
-        let d = &ws.decoded;
+        let d = code.decode(&ws.llr[rx], plan.max_iterations);
         let errs = RxErrors {
             block_error: d.bits != ws.info,
             secret_bit_errors: d.bits[..plan.secret]
