@@ -226,7 +226,7 @@ fn noiseless_channel_decodes_every_packet() {
     }
 }
 
-/// The chain's Bob BLER at post-cancellation SINR g against the same code on
+/// The chain's Bob BLER (NR LDPC, QPSK, K = 100, n = 128) at post-cancellation SINR g against the same code on
 /// s + CN(0, 1/g) drawn directly (an independent route to the same
 /// distribution): two binomial counts of m packets each, z of their difference
 /// (pooled variance); |z| < 5 per SNR, three SNRs: false alarm <= 3 * 5.7e-7.
@@ -235,7 +235,7 @@ fn awgn_bler_matches_a_direct_route_at_three_snrs() {
     let (qm, n, k) = (2usize, 128usize, 100usize);
     let q = NrQam::new(qm).unwrap();
     let m = 1000u64;
-    for snr_db in [-2.0f64, -1.0, 0.0, 1.0, 2.0] {
+    for snr_db in [-1.0f64, 0.0, 1.0] {
         let g = 10f64.powf(snr_db / 10.0);
         let mut code = PacketCode::new(k, n * qm, "test").unwrap();
         let ch = ConstChannel::with_bob_sinr(g, 1.0);
