@@ -8,6 +8,7 @@ mod merge;
 mod montecarlo;
 mod overrides;
 mod simulate;
+mod simulate_coded;
 mod simulate_table;
 mod solution_json;
 mod solve;

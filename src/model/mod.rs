@@ -11,6 +11,7 @@ pub mod fbl_schedule;
 pub mod impairments;
 pub mod joint_eve_fading;
 pub mod link;
+pub mod mcs;
 pub mod quadrature;
 pub mod rician_ls;
 pub mod rician_outage;

@@ -25,6 +25,7 @@
 
 pub mod analytic;
 pub mod chain;
+pub mod coded;
 pub mod config;
 pub mod cost;
 pub mod estimators;
@@ -37,6 +38,7 @@ pub mod modulation;
 pub mod normal;
 pub mod outage;
 pub mod precision;
+pub mod qam;
 pub mod reduce;
 pub mod report;
 pub mod rng;

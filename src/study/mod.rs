@@ -8,6 +8,7 @@
 //! The sweep study is [`crate::sweep`] (grids, points, the solve cache, and its
 //! plan, `sweep/plan.rs`).
 
+pub mod coded;
 pub mod designs;
 pub mod eta_curve;
 pub mod pool;

@@ -7,6 +7,8 @@ mod common;
 mod baseline;
 mod cli_bad_input;
 mod cli_simulate;
+mod coded_chain;
+mod coded_cli;
 mod coding_decoder;
 mod coding_encoder;
 mod coding_gap;
