@@ -5,6 +5,7 @@
 use super::designs::Design;
 use crate::error::Result;
 use crate::model::System;
+use crate::model::eve::EveSpec;
 use crate::model::fbl::FblTargets;
 use crate::sim::SimConfig;
 use crate::sim::coded::{CodedConfig, CodedReport, MAX_BACKOFF_DB, simulate_coded};
@@ -42,7 +43,7 @@ fn coded_design(
         stream: scheme_stream(d.scheme.name()),
         ..cfg.clone()
     };
-    let eve = d.scheme.eve_model(r);
+    let eve = d.scheme.eve_model(&EveSpec::single(sys, r));
     simulate_coded(&d.scheme.system(sys), &d.schedule, &*eve, &c, coded, t)
 }
 

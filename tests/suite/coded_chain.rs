@@ -183,7 +183,7 @@ impl Channel for ConstChannel {
         self.b
     }
     fn transmit<R: rand::Rng + ?Sized>(&self, b: &Block, e: &Emitted, rng: &mut R) -> Received {
-        let cn = |r: &mut R| uavsec::sim::chain::channel::cn(r) * self.noise;
+        let cn = |r: &mut R| uavsec::sim::chain::source::cn(r) * self.noise;
         let (nu_a, nu_e1, nu_b, nu_e2) = (cn(rng), cn(rng), cn(rng), cn(rng));
         let xa = e.s * b.sa + (b.kz * e.z + nu_a) * b.fwd;
         Received {
@@ -259,7 +259,7 @@ fn awgn_bler_matches_a_direct_route_at_three_snrs() {
             code.encode(&info, &mut coded);
             for t in 0..n {
                 let s = q.map(&coded[t * qm..(t + 1) * qm]);
-                let r = s + uavsec::sim::chain::channel::cn(&mut rng) * (1.0 / g).sqrt();
+                let r = s + uavsec::sim::chain::source::cn(&mut rng) * (1.0 / g).sqrt();
                 q.llrs(r, 1.0 / g, &mut llr[t * qm..(t + 1) * qm]);
             }
             direct += u64::from(code.decode(&llr, 20).bits != info);

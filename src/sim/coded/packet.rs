@@ -6,7 +6,8 @@
 //! effective noise variance, computes exact LLRs and decodes.
 
 use super::code::PacketCode;
-use crate::sim::chain::channel::{Block, Channel, Received, cn};
+use crate::sim::chain::channel::{Block, Channel, Received};
+use crate::sim::chain::source::cn;
 use crate::sim::chain::fading::{bob_signal_noise, eve_signal_noise};
 use crate::sim::chain::source::Emitted;
 use crate::sim::joint_eve::lmmse_combiner;

@@ -15,11 +15,11 @@ use crate::model::mcs::{PacketBits, packet_bits};
 use crate::model::{Schedule, System};
 use crate::sim::analytic::simulated_link;
 use crate::sim::chain::channel::{Channel, LosChannel};
-use crate::sim::chain::fading::RicianChannel;
+use crate::sim::chain::fading::FadedChannel;
 use crate::sim::ls_estimate::ls_cancels;
 use crate::sim::qam::NrQam;
 use crate::sim::rng::{item_rng, splitmix64};
-use crate::sim::runner::SimConfig;
+use crate::sim::config::SimConfig;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -167,8 +167,18 @@ pub fn simulate_coded(
     let run = |k: usize| -> CodedSlot {
         let plan = &plans[k];
         let ls = ls_cancels(imp, &simulated_link(sys, sched, imp, k));
-        match imp.rician_k {
-            None => run_slot(
+        if imp.fading.is_faded() {
+            run_slot(
+                &FadedChannel::new(&systems[k], sched, k, fc, g2g, imp.fading),
+                plan,
+                k,
+                ls,
+                cfg,
+                coded,
+                t,
+            )
+        } else {
+            run_slot(
                 &LosChannel::new(&systems[k], sched, k, fc, g2g),
                 plan,
                 k,
@@ -176,16 +186,7 @@ pub fn simulate_coded(
                 cfg,
                 coded,
                 t,
-            ),
-            Some(kf) => run_slot(
-                &RicianChannel::new(&systems[k], sched, k, fc, g2g, kf),
-                plan,
-                k,
-                ls,
-                cfg,
-                coded,
-                t,
-            ),
+            )
         }
     };
     let per_slot: Vec<CodedSlot> = match cfg.threads {
