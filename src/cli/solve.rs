@@ -35,7 +35,13 @@ pub fn run(a: &SolveArgs) -> Result<i32> {
     // One tick per BCD iteration (the driver's observer hook), hidden off a terminal.
     let cap = (settings.max_iterations as u64).max(1);
     let bar = super::progress_bar(cap * a.scheme.schemes.len() as u64, "iterations", false);
-    let sols = solve_all_observed(&sys, &a.scheme.schemes, settings, &scenario.eve_spec(), &|_| bar.inc(1));
+    let sols = solve_all_observed(
+        &sys,
+        &a.scheme.schemes,
+        settings,
+        &scenario.eve_spec(),
+        &|_| bar.inc(1),
+    );
     bar.finish_and_clear();
     for s in &sols {
         ensure_finite_solution(s)?;

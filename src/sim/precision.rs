@@ -8,9 +8,9 @@
 //! estimate, its standard error and its interval: given its size it is an
 //! ordinary fixed-trials run, whose size depends on the pilot alone.
 
+use super::config::{MAX_TRIALS, SimConfig};
 use super::metrics::CustomMetric;
 use super::modulation::Modulation;
-use super::config::{MAX_TRIALS, SimConfig};
 use super::runner::{SimReport, simulate_schedule_with};
 use crate::error::{Error, Result};
 use crate::model::{Schedule, System};

@@ -152,8 +152,7 @@ pub fn solve_scheme_observed(
     spec: &EveSpec,
     obs: &mut dyn Observer,
 ) -> Solution {
-    let mut sol =
-        solve_scheme_against_observed(sys, scheme, settings, scheme.eve_model(spec), obs);
+    let mut sol = solve_scheme_against_observed(sys, scheme, settings, scheme.eve_model(spec), obs);
     let ssys = scheme.system(sys);
     if spec.is_several() {
         let nominal = WorstOfSeveral::new(spec, 0.0);

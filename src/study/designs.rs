@@ -48,7 +48,9 @@ pub fn solve_all_observed(
     schemes
         .par_iter()
         .map(|&s| {
-            solve_scheme_observed(sys, s, settings, spec, &mut |st: &IterationState<'_>| obs(st))
+            solve_scheme_observed(sys, s, settings, spec, &mut |st: &IterationState<'_>| {
+                obs(st)
+            })
         })
         .collect()
 }

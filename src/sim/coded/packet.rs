@@ -7,9 +7,9 @@
 
 use super::code::PacketCode;
 use crate::sim::chain::channel::{Block, Channel, Received};
-use crate::sim::chain::source::cn;
 use crate::sim::chain::fading::{bob_signal_noise, eve_signal_noise};
 use crate::sim::chain::source::Emitted;
+use crate::sim::chain::source::cn;
 use crate::sim::joint_eve::lmmse_combiner;
 use crate::sim::qam::NrQam;
 use num_complex::Complex64;
