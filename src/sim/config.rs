@@ -5,6 +5,7 @@ use super::modulation::Modulation;
 use crate::error::{Error, Result};
 use crate::scenario::Impairments;
 use crate::scenario::Scenario;
+use crate::scenario::limits::MAX_TARGET_STDERR;
 use serde::Serialize;
 /// Fewest batches per slot with LS-estimated cancellation (the jackknife's bias
 /// measured against its standard error, docs/statistics.md).
@@ -117,7 +118,7 @@ impl SimConfig {
             mi_symbols_per_batch: 1000,
             impairments: sc.impairments(),
             target_stderr: sc.simulation.target_stderr,
-            max_trials: super::precision::DEFAULT_MAX_TRIALS,
+            max_trials: DEFAULT_MAX_TRIALS,
             first_batch: 0,
         }
     }
@@ -125,10 +126,10 @@ impl SimConfig {
     /// Check the settings (exit 2 naming the field) before any simulation.
     pub fn check(&self) -> Result<()> {
         if self.target_stderr.is_some() {
-            super::precision::check_target(self)?;
+            check_target(self)?;
             // The rounds' sizes replace `trials`: the rest is checked at the pilot's.
             let pilot = SimConfig {
-                trials: super::precision::pilot_trials(self),
+                trials: pilot_trials(self),
                 target_stderr: None,
                 ..self.clone()
             };
@@ -240,4 +241,84 @@ impl SimConfig {
         }
         Ok(())
     }
+}
+
+/// Fewest coherence blocks per batch `validate` accepts under fading: each batch
+/// value is a mean over its blocks' channel draws, and the Student t rule needs
+/// batch values close to normal (docs/statistics.md "Block estimators under fading").
+pub const MIN_FADING_BLOCKS_PER_BATCH: u64 = 10;
+
+/// Fewest LS blocks per batch `validate` accepts with LS-estimated cancellation:
+/// the jackknife pseudo-values are skewed when a batch holds few blocks, and the
+/// measured false-alarm rate reached about 2 alpha at 2 blocks per batch, alpha from
+/// 20 on (docs/statistics.md "Bob with LS-estimated cancellation").
+pub const MIN_LS_BLOCKS_PER_BATCH: u64 = 20;
+
+/// Default most symbols per slot of a precision-target run (`--max-trials`).
+pub const DEFAULT_MAX_TRIALS: u64 = 10_000_000;
+
+/// The pilot's symbols per slot before rounding to whole batches.
+pub const PILOT_TRIALS: u64 = 10_000;
+
+/// Symbols per slot must be whole multiples of this (whole batches; with LS
+/// estimation under fading, whole coherence blocks per batch: `SimConfig::check`).
+pub(crate) fn trials_unit(cfg: &SimConfig) -> u64 {
+    let b = u64::from(cfg.batches.max(1));
+    let imp = &cfg.impairments;
+    if !imp.an_cancellation.is_perfect() && imp.fading.is_faded() {
+        b * cfg.coherence_symbols.max(1)
+    } else {
+        b
+    }
+}
+
+/// The pilot's symbols per slot: [`PILOT_TRIALS`] (and >= 3 per batch; under
+/// fading or with LS cancellation the coherence blocks per batch `validate`'s
+/// batch-means rule needs, so that the main sample, never smaller, has them),
+/// rounded up to whole units of [`trials_unit`].
+pub fn pilot_trials(cfg: &SimConfig) -> u64 {
+    let u = trials_unit(cfg);
+    let per_block = u64::from(cfg.batches) * cfg.coherence_symbols;
+    let blocks = if cfg.impairments.fading.is_faded() {
+        MIN_FADING_BLOCKS_PER_BATCH * per_block
+    } else if cfg.impairments.ls_block().is_some() {
+        MIN_LS_BLOCKS_PER_BATCH * per_block
+    } else {
+        0
+    };
+    let n = PILOT_TRIALS.max(3 * u64::from(cfg.batches)).max(blocks);
+    n.div_ceil(u).saturating_mul(u)
+}
+
+/// The precision part of [`SimConfig::check`]: the target finite in
+/// (0, MAX_TARGET_STDERR], `--max-trials` room for the pilot and a main sample of
+/// its size, and a signed ASR with a standard error to aim at.
+pub(crate) fn check_target(cfg: &SimConfig) -> Result<()> {
+    let Some(x) = cfg.target_stderr else {
+        return Ok(());
+    };
+    if !(x > 0.0 && x <= MAX_TARGET_STDERR) {
+        return Err(Error::input(
+            "--target-stderr (simulation.target_stderr)",
+            format!("{x} is out of range; allowed: a finite number in (0, {MAX_TARGET_STDERR}]"),
+        ));
+    }
+    let n0 = pilot_trials(cfg);
+    let least = 2 * n0;
+    if !(least..=MAX_TRIALS).contains(&cfg.max_trials) {
+        return Err(Error::input(
+            "--max-trials",
+            format!(
+                "{} is out of range; allowed: {least}..={MAX_TRIALS:e} (the pilot's {n0} symbols per slot and a main sample at least as large)",
+                cfg.max_trials
+            ),
+        ));
+    }
+    if !cfg.eve.baseline() && cfg.modulation != Modulation::Gaussian {
+        return Err(Error::input(
+            "--target-stderr, --eve",
+            "the joint Eve alone has no signed-ASR estimate with QPSK / 16-QAM (docs/statistics.md); allowed: --eve baseline or both, or Gaussian symbols",
+        ));
+    }
+    Ok(())
 }

@@ -43,11 +43,13 @@ pub mod reduce;
 pub mod report;
 pub mod rng;
 pub mod runner;
+pub mod simulate;
 pub mod stats;
 pub mod validate;
 
 pub use config::{EveMode, SimConfig};
 pub use joint_eve::{JointEve, joint_eve_asr};
 pub use modulation::Modulation;
-pub use runner::{SimReport, SlotResult, simulate_schedule, simulate_schedule_with};
+pub use runner::{SimReport, SlotResult};
+pub use simulate::{simulate_schedule, simulate_schedule_with};
 pub use validate::{ClosedForms, Criteria, Validation, validate_closed_forms, validate_report};

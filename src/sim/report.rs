@@ -2,7 +2,6 @@
 
 use super::config::SimConfig;
 use super::estimators::{LsqStat, z_score};
-use super::precision::Precision;
 use serde::Serialize;
 
 /// Per-slot results: analytic value, empirical estimate, its standard error and
@@ -268,5 +267,43 @@ pub(crate) fn assemble(
         config: cfg.clone(),
         precision: None,
         per_slot,
+    }
+}
+
+/// What a precision-target run did, per scheme (reported beside the estimates).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Precision {
+    /// The requested standard error of the signed ASR.
+    pub target_stderr: f64,
+    /// The most symbols per slot allowed (pilot and main).
+    pub max_trials: u64,
+    /// Rounds run: the pilot and the main sample.
+    pub rounds: u32,
+    /// Symbols per slot of the pilot (round 1, batches [0, B)).
+    pub pilot_trials: u64,
+    /// The pilot's standard error of the signed ASR (sizes the main sample only).
+    pub pilot_stderr: f64,
+    /// Its degrees of freedom ([`effective_dof`](super::precision::effective_dof); the margin's).
+    pub pilot_dof: f64,
+    /// Symbols per slot of the main sample (round 2, batches [B, 2B)).
+    pub main_trials: u64,
+    /// Symbols simulated in total over the slots, pilot and main.
+    pub symbols: u64,
+    /// The standard error reached: the main sample's, that of the reported estimate.
+    pub stderr: f64,
+    /// The main sample's size was cut to `max_trials` - `pilot_trials`.
+    pub capped: bool,
+    /// `stderr` <= `target_stderr`.
+    pub reached: bool,
+}
+
+impl Precision {
+    /// "reached" or "target not reached" (with the reason), for the text reports.
+    pub fn verdict(&self) -> String {
+        match (self.reached, self.capped) {
+            (true, _) => "reached".into(),
+            (false, true) => "target not reached (--max-trials)".into(),
+            (false, false) => "target not reached (pilot underestimated the variance)".into(),
+        }
     }
 }

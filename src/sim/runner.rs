@@ -76,21 +76,10 @@ fn own_pool(cfg: &SimConfig) -> Result<Option<rayon::ThreadPool>> {
     }
 }
 
-/// Simulate every slot of `sched` (designed for `sys`; simulated in
-/// `cfg.impairments.simulated_system(sys)`). `progress`, if given, is called from the
-/// workers with the number of symbols each finished work item added (an increment;
-/// 0 as an item starts, a point where the caller may stop the run by unwinding).
-pub fn simulate_schedule(
-    sys: &System,
-    sched: &Schedule,
-    cfg: &SimConfig,
-    progress: Option<&(dyn Fn(u64) + Sync)>,
-) -> Result<SimReport> {
-    simulate_schedule_with(sys, sched, cfg, progress, &[])
-}
-
-/// [`simulate_schedule`] with custom metrics run beside the declared ones.
-pub fn simulate_schedule_with(
+/// The fixed-trials run behind [`crate::sim::simulate_schedule_with`]: `cfg.trials`
+/// symbols per slot (`cfg.target_stderr` must be None; `sim::precision` runs the
+/// precision rule's rounds through this).
+pub fn simulate_fixed_trials(
     sys: &System,
     sched: &Schedule,
     cfg: &SimConfig,
@@ -99,9 +88,7 @@ pub fn simulate_schedule_with(
 ) -> Result<SimReport> {
     cfg.check()?;
     sched.validate()?;
-    if let Some(x) = cfg.target_stderr {
-        return super::precision::simulate_to_target(sys, sched, cfg, x, progress, custom);
-    }
+    debug_assert!(cfg.target_stderr.is_none());
     let design = sys;
     let imp = &cfg.impairments;
     let systems: Vec<System> = (0..sched.len())

@@ -441,7 +441,7 @@ fn layer(file: &str) -> usize {
     let top = file.split(['/', '.']).next().unwrap_or("");
     match top {
         "error" => 0,
-        "model" => 1,
+        "model" | "coding" => 1,
         "scenario" => 2,
         "solver" => 3,
         "sim" => 4,

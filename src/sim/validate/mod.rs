@@ -18,10 +18,12 @@
 
 use super::analytic::{fading_rule, mean_sinrs};
 use super::config::SimConfig;
+pub use super::config::{MIN_FADING_BLOCKS_PER_BATCH, MIN_LS_BLOCKS_PER_BATCH};
 use super::estimators::z_score;
 use super::ls_estimate::{ls_cancels, slot_mean_block};
+use super::report::SimReport;
 use super::report::SlotResult;
-use super::runner::{SimReport, simulate_schedule};
+use super::simulate::simulate_schedule;
 use super::stats::{FamilyRule, lsq_p_value, t_two_sided_tail};
 use crate::error::{Error, Result};
 use crate::model::fading::{ErgodicRates, GainRule, ergodic_rates};
@@ -279,17 +281,6 @@ fn slot_forms(
     };
     (fading, gb, ge)
 }
-
-/// Fewest coherence blocks per batch `validate` accepts under fading: each batch
-/// value is a mean over its blocks' channel draws, and the Student t rule needs
-/// batch values close to normal (docs/statistics.md "Block estimators under fading").
-pub const MIN_FADING_BLOCKS_PER_BATCH: u64 = 10;
-
-/// Fewest LS blocks per batch `validate` accepts with LS-estimated cancellation:
-/// the jackknife pseudo-values are skewed when a batch holds few blocks, and the
-/// measured false-alarm rate reached about 2 alpha at 2 blocks per batch, alpha from
-/// 20 on (docs/statistics.md "Bob with LS-estimated cancellation").
-pub const MIN_LS_BLOCKS_PER_BATCH: u64 = 20;
 
 /// Under fading, at least [`MIN_FADING_BLOCKS_PER_BATCH`] blocks per batch, and with
 /// LS-estimated cancellation at least [`MIN_LS_BLOCKS_PER_BATCH`] (checked before
