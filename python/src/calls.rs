@@ -117,10 +117,10 @@ pub fn solve<'py>(
     let settings = uavsec::solver::BcdSettings::of_scenario(&sc).map_err(|e| to_py(py, e))?;
     uavsec::solver::check_schemes_runnable(&schemes, settings.fbl()).map_err(|e| to_py(py, e))?;
     let notes = budget_notes(&sys, &schemes);
-    let r = sc.geometry.eve_uncertainty_m;
+    let spec = sc.eve_spec();
     let sols = run(py, threads, progress, move |ctl: &Ctl| {
         ctl.set_total(schemes.len() as u64);
-        let sols = solve_all(&sys, &schemes, settings, r);
+        let sols = solve_all(&sys, &schemes, settings, &spec);
         for s in &sols {
             ensure_finite_solution(s)?;
         }
