@@ -7,7 +7,10 @@ import sys
 import time
 
 CHILD = r"""
-import sys, time, uavsec
+import signal, sys, time, uavsec
+# A child started from a background job of a non-interactive shell inherits
+# SIGINT ignored, and Python then leaves it ignored: install its default handler.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 sc = uavsec.Scenario.paper()
 [s] = uavsec.solve(sc)
 started = []
