@@ -16,7 +16,10 @@ use uavsec::cli::{
 use uavsec::io::finite::ensure_finite_value;
 use uavsec::model::Schedule;
 use uavsec::scenario::Scenario;
-use uavsec::sim::config::{DEFAULT_BATCHES, MAX_THREADS, MAX_TRIALS};
+use uavsec::scenario::limits::MAX_TARGET_STDERR;
+use uavsec::sim::config::{
+    DEFAULT_BATCHES, DEFAULT_MAX_TRIALS, MAX_THREADS, MAX_TRIALS,
+};
 use uavsec::sim::{EveMode, Modulation, SimConfig};
 use uavsec::solver::{Scheme, Solution, parse_schemes};
 use uavsec::study::{
@@ -60,17 +63,87 @@ pub(crate) fn threads_of(py: Python<'_>, threads: Option<i64>) -> PyResult<Optio
 
 /// `trials` (symbols per slot) checked as `--trials` is: an integer in 1..=1e12.
 pub(crate) fn trials_of(py: Python<'_>, trials: f64) -> PyResult<u64> {
-    if trials.is_finite() && trials.fract() == 0.0 && trials >= 1.0 && trials <= MAX_TRIALS as f64 {
-        Ok(trials as u64)
+    symbols_of(py, "trials", trials)
+}
+
+/// A symbol count `field` checked as `--trials` / `--max-trials` are: an
+/// integer in 1..=1e12.
+fn symbols_of(py: Python<'_>, field: &str, n: f64) -> PyResult<u64> {
+    if n.is_finite() && n.fract() == 0.0 && n >= 1.0 && n <= MAX_TRIALS as f64 {
+        Ok(n as u64)
     } else {
         Err(invalid(
             py,
-            "trials",
-            &format!(
-                "{trials} is not allowed; allowed: an integer in 1..=1e12 (e.g. 100_000, 1e5)"
-            ),
+            field,
+            &format!("{n} is not allowed; allowed: an integer in 1..=1e12 (e.g. 100_000, 1e5)"),
         ))
     }
+}
+
+/// The symbols per slot of a call without a precision target (the CLI's `--trials` default).
+const DEFAULT_PY_TRIALS: u64 = 100_000;
+
+/// How much to simulate, as given: `trials`, or `target_stderr` (with an
+/// optional `max_trials`); neither: the scenario's `simulation.target_stderr`
+/// if set, else 100 000 symbols per slot (docs/statistics.md, precision target).
+#[derive(Clone, Copy)]
+struct Amount {
+    trials: Option<f64>,
+    target_stderr: Option<f64>,
+    max_trials: Option<f64>,
+}
+
+/// Sets `cfg.trials`, `cfg.target_stderr` and `cfg.max_trials` from `a` by
+/// the CLI's rule (`cli::precision`): `trials` and `target_stderr` are
+/// exclusive, `max_trials` needs a target.
+fn apply_amount(py: Python<'_>, sc: &Scenario, a: Amount, cfg: &mut SimConfig) -> PyResult<()> {
+    if a.trials.is_some() && a.target_stderr.is_some() {
+        return Err(invalid(
+            py,
+            "trials, target_stderr",
+            "are exclusive: give a trial count or a precision target, not both",
+        ));
+    }
+    let target = match a.target_stderr {
+        Some(x) if x > 0.0 && x <= MAX_TARGET_STDERR => Some(x),
+        Some(x) => {
+            return Err(invalid(
+                py,
+                "target_stderr",
+                &format!(
+                    "{x} is out of range; allowed: a finite number in (0, {MAX_TARGET_STDERR}]"
+                ),
+            ));
+        }
+        None if a.trials.is_none() => sc.simulation.target_stderr,
+        None => None,
+    };
+    if a.max_trials.is_some() && target.is_none() {
+        return Err(invalid(
+            py,
+            "max_trials, target_stderr",
+            "max_trials bounds a precision-target run; allowed: with target_stderr (or simulation.target_stderr) only",
+        ));
+    }
+    cfg.target_stderr = target;
+    cfg.max_trials = match a.max_trials {
+        Some(n) => symbols_of(py, "max_trials", n)?,
+        None => DEFAULT_MAX_TRIALS,
+    };
+    cfg.trials = match a.trials {
+        Some(n) => trials_of(py, n)?,
+        None => DEFAULT_PY_TRIALS,
+    };
+    Ok(())
+}
+
+/// The progress total of a Monte-Carlo call: the symbols of a fixed run, or
+/// the bound `max_trials` per slot of a precision-target run (which may stop earlier).
+fn symbols_bound(cfg: &SimConfig, slots: usize, designs: usize) -> u64 {
+    let per_slot = cfg.target_stderr.map_or(cfg.trials, |_| cfg.max_trials);
+    per_slot
+        .saturating_mul(slots as u64)
+        .saturating_mul(designs as u64)
 }
 
 /// The last guard before output, as `solve`'s: every number of `s` is finite.
@@ -149,7 +222,7 @@ struct McArgs {
 fn mc_args(
     py: Python<'_>,
     scenario: &PyScenario,
-    trials: f64,
+    amount: Amount,
     schemes: &str,
     schedules: Option<Vec<GivenSchedule>>,
     eve: &str,
@@ -171,11 +244,11 @@ fn mc_args(
         })?,
     };
     let mut cfg = SimConfig {
-        trials: trials_of(py, trials)?,
         batches,
         threads,
         ..SimConfig::from_scenario(&sc)
     };
+    apply_amount(py, &sc, amount, &mut cfg)?;
     cfg.eve = match eve {
         "baseline" => EveMode::Baseline,
         "joint" => EveMode::Joint,
@@ -245,12 +318,12 @@ fn designs_of(a: &McArgs) -> uavsec::Result<Vec<Design>> {
 /// Simulate as `uavsec simulate --json --per-slot` does: returns (the CLI's
 /// JSON text, the budget notes).
 #[pyfunction]
-#[pyo3(signature = (scenario, trials, schemes, schedules=None, eve="both", modulation="gaussian", batches=None, threads=None, progress=None))]
+#[pyo3(signature = (scenario, trials, schemes, schedules=None, eve="both", modulation="gaussian", batches=None, threads=None, progress=None, target_stderr=None, max_trials=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
     scenario: &PyScenario,
-    trials: f64,
+    trials: Option<f64>,
     schemes: &str,
     schedules: Option<Vec<GivenSchedule>>,
     eve: &str,
@@ -258,9 +331,16 @@ pub fn simulate<'py>(
     batches: Option<i64>,
     threads: Option<i64>,
     progress: Option<&Bound<'py, PyAny>>,
+    target_stderr: Option<f64>,
+    max_trials: Option<f64>,
 ) -> PyResult<(String, Vec<String>)> {
+    let amount = Amount {
+        trials,
+        target_stderr,
+        max_trials,
+    };
     let a = mc_args(
-        py, scenario, trials, schemes, schedules, eve, modulation, batches, threads,
+        py, scenario, amount, schemes, schedules, eve, modulation, batches, threads,
     )?;
     let sys = a.sc.system().map_err(|e| to_py(py, e))?;
     let notes = match a.given {
@@ -273,7 +353,7 @@ pub fn simulate<'py>(
     let text = run(py, threads, progress, move |ctl: &Ctl| {
         let designs = designs_of(&a)?;
         let cfg = &a.cfg;
-        ctl.set_total(cfg.trials * sys.slots() as u64 * designs.len() as u64);
+        ctl.set_total(symbols_bound(cfg, sys.slots(), designs.len()));
         let inc = |n: u64| ctl.advance(n);
         let reports = uavsec::study::simulate_designs(&sys, &designs, cfg, Some(&inc))?;
         ensure_finite_value("simulate results", &reports)?;
@@ -296,12 +376,12 @@ pub fn simulate<'py>(
 /// Validate as `uavsec validate --json` does: returns (the CLI's JSON text,
 /// the per-slot Monte Carlo of every scheme as JSON text, the budget notes).
 #[pyfunction]
-#[pyo3(signature = (scenario, trials, schemes, schedules=None, eve="both", modulation="gaussian", batches=None, threads=None, progress=None))]
+#[pyo3(signature = (scenario, trials, schemes, schedules=None, eve="both", modulation="gaussian", batches=None, threads=None, progress=None, target_stderr=None, max_trials=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn validate<'py>(
     py: Python<'py>,
     scenario: &PyScenario,
-    trials: f64,
+    trials: Option<f64>,
     schemes: &str,
     schedules: Option<Vec<GivenSchedule>>,
     eve: &str,
@@ -309,9 +389,16 @@ pub fn validate<'py>(
     batches: Option<i64>,
     threads: Option<i64>,
     progress: Option<&Bound<'py, PyAny>>,
+    target_stderr: Option<f64>,
+    max_trials: Option<f64>,
 ) -> PyResult<(String, String, Vec<String>)> {
+    let amount = Amount {
+        trials,
+        target_stderr,
+        max_trials,
+    };
     let a = mc_args(
-        py, scenario, trials, schemes, schedules, eve, modulation, batches, threads,
+        py, scenario, amount, schemes, schedules, eve, modulation, batches, threads,
     )?;
     let sys = a.sc.system().map_err(|e| to_py(py, e))?;
     // Checked before any solve, as the CLI does.
@@ -323,7 +410,7 @@ pub fn validate<'py>(
     let threads = a.threads;
     let out = run(py, threads, progress, move |ctl: &Ctl| {
         let designs = designs_of(&a)?;
-        ctl.set_total(cfg.trials * sys.slots() as u64 * designs.len() as u64);
+        ctl.set_total(symbols_bound(&cfg, sys.slots(), designs.len()));
         let inc = |n: u64| ctl.advance(n);
         let study = validate_designs(&sys, &designs, &cfg, Some(&inc))?;
         let verdicts: Vec<_> = study.results.iter().map(|(_, v)| v).collect();

@@ -79,6 +79,14 @@ def test_bad_inputs_raise_with_the_field_named(cli, tmp_path):
     assert field_of(lambda: uavsec.simulate(sc, trials=10, modulation="8psk"))[0] == "modulation"
     assert field_of(lambda: uavsec.simulate(sc, trials=10, batches=1))[0] == "batches"
     assert field_of(lambda: uavsec.simulate(sc, trials=10, progress="yes"))[0] == "progress"
+    # trials and a precision target are exclusive, as --trials and --target-stderr
+    assert field_of(lambda: uavsec.simulate(sc, trials=10, target_stderr=1e-3))[0] == "trials, target_stderr"
+    assert field_of(lambda: uavsec.validate(sc, trials=10, target_stderr=1e-3))[0] == "trials, target_stderr"
+    assert field_of(lambda: uavsec.simulate(sc, trials=10, max_trials=1e6))[0] == "max_trials, target_stderr"
+    assert field_of(lambda: uavsec.simulate(sc, target_stderr=0.0))[0] == "target_stderr"
+    assert field_of(lambda: uavsec.simulate(sc, target_stderr=float("nan")))[0] == "target_stderr"
+    assert field_of(lambda: uavsec.simulate(sc, target_stderr="1e-3"))[0] == "target_stderr"
+    assert field_of(lambda: uavsec.simulate(sc, target_stderr=1e-3, max_trials=0))[0] == "max_trials"
     [s] = uavsec.solve(sc)
     s.schedule["pa"] = s.schedule["pa"] * 100  # breaks the power budget
     assert field_of(lambda: uavsec.simulate(sc, trials=1000, schedules=[s]))[0] == "schedules"

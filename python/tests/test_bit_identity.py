@@ -52,12 +52,17 @@ def test_solve_all_equals_cli_json(cli_json):
 
 def check_dataset_equals_json(ds: xr.Dataset, obj: dict):
     for k in ("trials", "seed", "batches", "modulation", "eve", "duration_s", "slots", "impairments_text", "design_note"):
-        assert ds.attrs[k] == obj[k], k
+        # JSON null (a precision-target run's trials) is the attribute "null"
+        assert ds.attrs[k] == ("null" if obj[k] is None else obj[k]), k
     assert list(ds["scheme"].values) == [s["name"] for s in obj["schemes"]]
     for s in obj["schemes"]:
         row = ds.sel(scheme=s["name"])
         for k, v in s.items():
             if k in TIMING or k in ("name", "per_slot"):
+                continue
+            if k == "precision":  # one variable per entry, precision.<entry>
+                for e, w in v.items():
+                    assert same_bits(row[f"precision.{e}"].item(), w), (s["name"], e)
                 continue
             name = k if k not in s["per_slot"][0] else k + uavsec.ALL_SLOTS_SUFFIX
             assert row[name].dims == (), (s["name"], name)
@@ -84,6 +89,20 @@ def test_simulate_all_equals_cli_json(cli_json):
     check_dataset_equals_json(ds, obj)
     assert ds["rsec_empirical"].attrs["units"] == "bit/s/Hz"
     assert "uavsec_version" in ds.attrs and "scenario_toml" in ds.attrs
+
+
+def test_simulate_to_a_target_stderr_equals_cli_json(cli_json):
+    sc = uavsec.Scenario.paper()
+    ds = uavsec.simulate(sc, target_stderr=4e-3, schemes=("JTDORA", "TDPC"), eve="baseline")
+    obj = cli_json("simulate", "--target-stderr", "4e-3", "--scheme", "JTDORA,TDPC", "--eve", "baseline", "--per-slot")
+    check_dataset_equals_json(ds, obj)
+    assert obj["trials"] is None and obj["target_stderr"] == 4e-3
+    assert list(ds["precision.rounds"].values) == [2, 2]
+    reached = ds["precision.reached"].values
+    assert all(reached == (ds["precision.stderr"].values <= 4e-3))
+    assert ds["precision.stderr"].attrs["units"] == "bit/s/Hz"
+    v = uavsec.validate(sc, target_stderr=4e-3, max_trials=2e6, schemes=("JTDORA",))
+    assert v.to_dict() == cli_json("validate", "--target-stderr", "4e-3", "--max-trials", "2e6", "--scheme", "JTDORA")
 
 
 def test_simulate_given_schedules_equal_solved_ones(cli_json):

@@ -79,12 +79,25 @@ def _input_error(field: str, message: str) -> InputError:
     return e
 
 
-def _trials(trials: Union[int, float]) -> float:
+def _trials(trials: Union[int, float], field: str = "trials") -> float:
     if isinstance(trials, bool) or not isinstance(trials, (int, float, np.integer, np.floating)):
-        raise _input_error("trials", f"{trials!r} is not a number; allowed: an integer in 1..=1e12 (e.g. 100_000, 1e5)")
+        raise _input_error(field, f"{trials!r} is not a number; allowed: an integer in 1..=1e12 (e.g. 100_000, 1e5)")
     if isinstance(trials, (int, np.integer)) and not 1 <= int(trials) <= 10**12:
-        raise _input_error("trials", f"{trials} is out of range; allowed: an integer in 1..=1e12")
+        raise _input_error(field, f"{trials} is out of range; allowed: an integer in 1..=1e12")
     return float(trials)
+
+
+def _amount(trials: Optional[Union[int, float]], target_stderr: Optional[float], max_trials: Optional[Union[int, float]]) -> tuple:
+    """The (trials, target_stderr, max_trials) of a Monte-Carlo call, type-checked
+    (the ranges and the exclusivity are checked natively, as the CLI does)."""
+    t = None if trials is None else _trials(trials)
+    m = None if max_trials is None else _trials(max_trials, "max_trials")
+    if target_stderr is not None and (
+        isinstance(target_stderr, bool) or not isinstance(target_stderr, (int, float, np.integer, np.floating))
+    ):
+        raise _input_error("target_stderr", f"{target_stderr!r} is not a number; allowed: a finite number in (0, 100]")
+    x = None if target_stderr is None else float(target_stderr)
+    return t, x, m
 
 
 class _Bar:
@@ -229,7 +242,7 @@ def _given(schedules: Optional[Sequence[Solution]], schemes: Schemes):
 
 def simulate(
     scenario: Scenario,
-    trials: Union[int, float] = 100_000,
+    trials: Optional[Union[int, float]] = None,
     schemes: Schemes = ("JTDORA",),
     schedules: Optional[Sequence[Solution]] = None,
     eve: str = "both",
@@ -237,6 +250,8 @@ def simulate(
     threads: Optional[int] = None,
     progress: Progress = None,
     batches: Optional[int] = None,
+    target_stderr: Optional[float] = None,
+    max_trials: Optional[Union[int, float]] = None,
 ) -> xr.Dataset:
     """Solve (or take ``schedules``) and run the link-level Monte Carlo, as
     ``uavsec simulate --json --per-slot``.
@@ -245,7 +260,17 @@ def simulate(
         scenario: the :class:`Scenario`; its ``simulation.seed`` seeds every
             random stream (same seed: the same bits for any ``threads``).
         trials: symbols simulated per slot, an integer in 1..=1e12
-            (``10_000``, ``1e5``).
+            (``10_000``, ``1e5``); None: the scenario's
+            ``simulation.target_stderr`` if set, else 100 000. Exclusive with
+            ``target_stderr``.
+        target_stderr: a precision target instead of a trial count: per
+            scheme, symbols are added by the CLI's two-stage rule (a pilot,
+            then one main sample sized from it) until the standard error of
+            the signed ASR is at most this (``--target-stderr``;
+            docs/statistics.md); the rounds, symbols used and the stderr
+            reached are in the result.
+        max_trials: with ``target_stderr``, the most symbols per slot
+            (``--max-trials``; None: 1e7).
         schemes: scheme names or ``"all"``; with ``schedules`` (default
             here) the schemes of the given solutions.
         schedules: :class:`Solution` objects (from :func:`solve`, possibly
@@ -277,8 +302,9 @@ def simulate(
     given, names = _given(schedules, schemes)
     hook, bar = _hook(progress, "sym", "simulate")
     try:
+        t, x, m = _amount(trials, target_stderr, max_trials)
         text, notes = _uavsec.simulate(
-            scenario, _trials(trials), names, given, eve, modulation, batches, threads, hook
+            scenario, t, names, given, eve, modulation, batches, threads, hook, target_stderr=x, max_trials=m
         )
     finally:
         if bar is not None:
@@ -326,7 +352,7 @@ class Verdict:
 
 def validate(
     scenario: Scenario,
-    trials: Union[int, float] = 100_000,
+    trials: Optional[Union[int, float]] = None,
     schemes: Schemes = ("JTDORA",),
     schedules: Optional[Sequence[Solution]] = None,
     eve: str = "both",
@@ -334,6 +360,8 @@ def validate(
     threads: Optional[int] = None,
     progress: Progress = None,
     batches: Optional[int] = None,
+    target_stderr: Optional[float] = None,
+    max_trials: Optional[Union[int, float]] = None,
 ) -> Verdict:
     """Judge the closed forms of gamma_B (eq. 9) and gamma_E (eq. 10) against
     the Monte Carlo, as ``uavsec validate --json``: an exact test per slot
@@ -343,7 +371,18 @@ def validate(
     Arguments:
         scenario: the :class:`Scenario`; its ``simulation.seed`` seeds the
             random streams.
-        trials: symbols simulated per slot, an integer in 1..=1e12.
+        trials: symbols simulated per slot, an integer in 1..=1e12
+            (``10_000``, ``1e5``); None: the scenario's
+            ``simulation.target_stderr`` if set, else 100 000. Exclusive with
+            ``target_stderr``.
+        target_stderr: a precision target instead of a trial count: per
+            scheme, symbols are added by the CLI's two-stage rule (a pilot,
+            then one main sample sized from it) until the standard error of
+            the signed ASR is at most this (``--target-stderr``;
+            docs/statistics.md); the rounds, symbols used and the stderr
+            reached are in the result.
+        max_trials: with ``target_stderr``, the most symbols per slot
+            (``--max-trials``; None: 1e7).
         schemes: scheme names or ``"all"``; with ``schedules`` (default
             here) the schemes of the given solutions.
         schedules: :class:`Solution` objects to judge instead of solving.
@@ -362,8 +401,9 @@ def validate(
     given, names = _given(schedules, schemes)
     hook, bar = _hook(progress, "sym", "validate")
     try:
+        t, x, m = _amount(trials, target_stderr, max_trials)
         text, slots, notes = _uavsec.validate(
-            scenario, _trials(trials), names, given, eve, modulation, batches, threads, hook
+            scenario, t, names, given, eve, modulation, batches, threads, hook, target_stderr=x, max_trials=m
         )
     finally:
         if bar is not None:

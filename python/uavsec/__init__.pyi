@@ -64,7 +64,7 @@ def solve(
 ) -> List[Solution]: ...
 def simulate(
     scenario: Scenario,
-    trials: Union[int, float] = 100_000,
+    trials: Optional[Union[int, float]] = None,
     schemes: Schemes = ...,
     schedules: Optional[Sequence[Solution]] = None,
     eve: str = "both",
@@ -72,10 +72,12 @@ def simulate(
     threads: Optional[int] = None,
     progress: Progress = None,
     batches: Optional[int] = None,
+    target_stderr: Optional[float] = None,
+    max_trials: Optional[Union[int, float]] = None,
 ) -> xr.Dataset: ...
 def validate(
     scenario: Scenario,
-    trials: Union[int, float] = 100_000,
+    trials: Optional[Union[int, float]] = None,
     schemes: Schemes = ...,
     schedules: Optional[Sequence[Solution]] = None,
     eve: str = "both",
@@ -83,6 +85,8 @@ def validate(
     threads: Optional[int] = None,
     progress: Progress = None,
     batches: Optional[int] = None,
+    target_stderr: Optional[float] = None,
+    max_trials: Optional[Union[int, float]] = None,
 ) -> Verdict: ...
 def sweep(
     scenario: Scenario,

@@ -41,6 +41,48 @@ def _attrs_of(name: str, units: Mapping[str, tuple]) -> dict:
     return {}
 
 
+# Units and meanings of the entries of a precision-target run's ``precision``
+# object (sim::report::Precision; docs/statistics.md, precision target).
+PRECISION_ENTRIES = {
+    "target_stderr": ("bit/s/Hz", "requested standard error of the signed ASR"),
+    "max_trials": ("symbols", "most symbols per slot allowed, pilot and main"),
+    "rounds": ("1", "rounds run: the pilot and the main sample"),
+    "pilot_trials": ("symbols", "symbols per slot of the pilot"),
+    "pilot_stderr": ("bit/s/Hz", "the pilot's standard error of the signed ASR (sizes the main sample only)"),
+    "pilot_dof": ("1", "degrees of freedom of the pilot's standard error"),
+    "main_trials": ("symbols", "symbols per slot of the main sample"),
+    "symbols": ("symbols", "symbols simulated in total over the slots, pilot and main"),
+    "stderr": ("bit/s/Hz", "standard error reached: the main sample's, that of the reported estimate"),
+    "capped": ("1", "the main sample was cut to max_trials - pilot_trials"),
+    "reached": ("1", "stderr <= target_stderr"),
+    "verdict": ("", "reached, or target not reached and why"),
+}
+
+
+def _precision_variables(schemes: list) -> dict:
+    """A precision-target run's per-scheme ``precision`` object (the CLI's
+    JSON: rounds, symbols, the stderr reached, the verdict, ...) as one
+    variable per entry on ``scheme``, named ``precision.<entry>``; none for a
+    fixed-trials run."""
+    entries = []
+    for s in schemes:
+        for e in (s.get("precision") or {}):
+            if e not in entries:
+                entries.append(e)
+    out = {}
+    for e in entries:
+        values = [(s.get("precision") or {}).get(e) for s in schemes]
+        if all(isinstance(v, str) or v is None for v in values):
+            arr = np.array(["" if v is None else v for v in values], dtype=object)
+        elif all(isinstance(v, bool) for v in values):
+            arr = np.array(values, dtype=bool)
+        else:
+            arr = _value_array([None if isinstance(v, (dict, list)) else v for v in values])
+        unit, meaning = PRECISION_ENTRIES.get(e, ("", ""))
+        out[f"precision.{e}"] = xr.Variable(("scheme",), arr, {"units": unit, "long_name": meaning})
+    return out
+
+
 def mc_dataset(obj: Mapping[str, Any], per_slot_key: str = "per_slot", extra_attrs: Optional[dict] = None) -> xr.Dataset:
     """The CLI's Monte-Carlo JSON object as a Dataset (dims ``scheme``, ``slot``)."""
     units = _uavsec.metric_units()
@@ -74,6 +116,7 @@ def mc_dataset(obj: Mapping[str, Any], per_slot_key: str = "per_slot", extra_att
             name = k + ALL_SLOTS_SUFFIX
             attrs["cli_name"] = k
         data[name] = xr.Variable(("scheme",), _value_array([s.get(k) for s in schemes]), attrs)
+    data.update(_precision_variables(schemes))
     for k in slot_keys:
         rows = [[_column(r, k) for r in s[per_slot_key]] + [None] * (nslots - len(s[per_slot_key])) for s in schemes]
         flat = [v for row in rows for v in row]

@@ -37,7 +37,7 @@ def solve(
 ) -> Tuple[str, List[Dict[str, npt.NDArray[np.float64]]], List[str]]: ...
 def simulate(
     scenario: Scenario,
-    trials: float,
+    trials: Optional[float],
     schemes: str,
     schedules: Optional[_Given] = None,
     eve: str = "both",
@@ -45,10 +45,12 @@ def simulate(
     batches: Optional[int] = None,
     threads: Optional[int] = None,
     progress: _Progress = None,
+    target_stderr: Optional[float] = None,
+    max_trials: Optional[float] = None,
 ) -> Tuple[str, List[str]]: ...
 def validate(
     scenario: Scenario,
-    trials: float,
+    trials: Optional[float],
     schemes: str,
     schedules: Optional[_Given] = None,
     eve: str = "both",
@@ -56,6 +58,8 @@ def validate(
     batches: Optional[int] = None,
     threads: Optional[int] = None,
     progress: _Progress = None,
+    target_stderr: Optional[float] = None,
+    max_trials: Optional[float] = None,
 ) -> Tuple[str, str, List[str]]: ...
 def sweep(
     scenario: Scenario,
