@@ -14,6 +14,7 @@ mod solution_json;
 mod solve;
 mod sweep;
 mod validate;
+mod validate_coded;
 
 use crate::error::Error;
 use args::{Cli, Command};

@@ -3,7 +3,9 @@
 
 use super::args::{EveArg, SimulateArgs};
 use super::montecarlo::{designs, sim_config};
-use super::simulate_coded::{coded_table, modulations, put_coded_json, run_coded};
+use super::simulate_coded::{
+    CodedRun, coded_table, modulations, put_coded_json, run_coded, write_coded_run,
+};
 use super::simulate_table::report_table;
 use super::{emit, print_json, progress_bar};
 use crate::error::Error;
@@ -39,7 +41,17 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
     };
     let (symbols, coded) = modulations(a, &sc)?;
     cfg.modulation = symbols;
-    let fbl = fbl_run(a, &sc, &cfg)?;
+    // A coded packet may end in part of a coherence block (the chain draws a
+    // block per L symbols and a shorter last one); the short-packet
+    // predictions (F8) need whole blocks: a coded run omits them and says why.
+    let (fbl, fbl_omitted) = match fbl_run(a, &sc, &cfg) {
+        Err(Error::Input { field, message })
+            if coded.is_some() && partial_last_block(&sc, &cfg) =>
+        {
+            (None, Some(format!("{field}: {message}")))
+        }
+        other => (other?, None),
+    };
     if let Some(path) = &a.output.output {
         check_output_path(path, a.output.force)?;
     }
@@ -54,7 +66,8 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
     ensure_finite_value("simulate results", &reports)?;
     let coded = coded
         .map(|(c, t)| run_coded(&sc, &sys, &cfg, &jobs, &c, &t, a.code_backoff_search))
-        .transpose()?;
+        .transpose()?
+        .map(|c| CodedRun { fbl_omitted, ..c });
     if let Some(c) = &coded {
         ensure_finite_value("coded results", &c.reports)?;
     }
@@ -87,7 +100,7 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         }
         emit(&out)?;
     }
-    write_output(a, &sc, &done)?;
+    write_output(a, &sc, &done, coded.as_ref())?;
     Ok(0)
 }
 
@@ -118,6 +131,15 @@ pub fn fbl_settings(sc: &Scenario, cfg: &SimConfig) -> Result<Option<FblRun>> {
     };
     run.method(&cfg.impairments)?;
     Ok(Some(run))
+}
+
+/// Whether a packet of fbl.blocklength channel uses ends in part of a
+/// coherence block (n > L, n not a multiple of L).
+fn partial_last_block(sc: &Scenario, cfg: &SimConfig) -> bool {
+    let l = cfg.coherence_symbols.max(1);
+    sc.fbl
+        .blocklength
+        .is_some_and(|n| n > l && !n.is_multiple_of(l))
 }
 
 /// [`fbl_settings`], naming the flag too when `--blocklength` was given.
@@ -210,7 +232,12 @@ fn fbl_table(out: &mut String, jobs: &[Design], worlds: &[FblWorld]) {
 
 /// Write `--output`, if given: provenance, each scheme's schedule, convergence
 /// and Monte-Carlo report, and the joint Eve's curve.
-fn write_output(a: &SimulateArgs, sc: &Scenario, d: &Done) -> Result<()> {
+fn write_output(
+    a: &SimulateArgs,
+    sc: &Scenario,
+    d: &Done,
+    coded: Option<&super::simulate_coded::CodedRun>,
+) -> Result<()> {
     let Some(path) = &a.output.output else {
         return Ok(());
     };
@@ -251,6 +278,9 @@ fn write_output(a: &SimulateArgs, sc: &Scenario, d: &Done) -> Result<()> {
                 write_design(&g.0, &w.targets, &design, &w.design)?;
                 write_world(&g.1, w)?;
             }
+        }
+        if let Some(c) = coded {
+            write_coded_run(&root, c, d, sc.simulation.seed)?;
         }
         write_joint_eve_curve(f, &joint_eve_curve(d.sys, d.designs, d.reports))
     })

@@ -4,6 +4,7 @@
 
 use super::args::{ModulationArg, SimulateArgs};
 use crate::error::{Error, Result};
+use crate::io::hdf5_coded::{CodedOutput, write_coded};
 use crate::model::fbl::FblTargets;
 use crate::scenario::Scenario;
 use crate::scenario::coding::coded_qm;
@@ -105,6 +106,7 @@ pub fn run_coded(
         targets: *t,
         reports,
         backoffs,
+        fbl_omitted: None,
     })
 }
 
@@ -115,6 +117,9 @@ pub struct CodedRun {
     pub reports: Vec<CodedReport>,
     /// Per design the smallest backoff meeting eps (empty: not searched).
     pub backoffs: Vec<Option<f64>>,
+    /// Why the short-packet predictions of the simulated world were not
+    /// evaluated (a packet ending in part of a coherence block; None: they were).
+    pub fbl_omitted: Option<String>,
 }
 
 fn opt(x: Option<f64>) -> String {
@@ -150,6 +155,13 @@ pub fn coded_table(out: &mut String, jobs: &[Design], run: &CodedRun, per_slot: 
             opt(r.ber_joint_eve),
             format!("{}/{}", r.silent_slots, r.per_slot.len()),
             mix.join(" ")
+        )
+        .ok();
+    }
+    if let Some(why) = &run.fbl_omitted {
+        writeln!(
+            out,
+            "short-packet predictions of the simulated world omitted: a packet ends in part of a coherence block ({why}); the coded packets span it (docs/coded-sim.md section 6)"
         )
         .ok();
     }
@@ -210,6 +222,7 @@ pub fn put_coded_json(out: &mut serde_json::Value, run: &CodedRun, per_slot: boo
         "max_iterations": c.max_iterations,
         "forced_qm": c.qm,
         "interval": "wilson-95",
+        "fbl_world_omitted": run.fbl_omitted,
     });
     let Some(schemes) = out["schemes"].as_array_mut() else {
         return;
@@ -224,4 +237,30 @@ pub fn put_coded_json(out: &mut serde_json::Value, run: &CodedRun, per_slot: boo
         }
         v["coded"] = j;
     }
+}
+
+/// Every design's coded group `/schemes/<NAME>/coded` (docs/hdf5-layout.md,
+/// "Coded packets"), the scheme groups already written.
+pub fn write_coded_run(
+    root: &hdf5::Group,
+    run: &CodedRun,
+    d: &super::simulate::Done,
+    seed: u64,
+) -> Result<()> {
+    for (k, (job, r)) in d.designs.iter().zip(&run.reports).enumerate() {
+        let name = job.scheme.name();
+        let g = root
+            .group(name)
+            .map_err(|e| Error::internal(format!("HDF5 {name}: {e}")))?;
+        let o = CodedOutput {
+            config: &run.config,
+            targets: &run.targets,
+            seed,
+            stream: crate::sim::rng::scheme_stream(name),
+            backoff_meeting_epsilon: run.backoffs.get(k).copied(),
+            fbl: d.fbl.and_then(|w| w.get(k)),
+        };
+        write_coded(&g, r, &o)?;
+    }
+    Ok(())
 }

@@ -2,6 +2,7 @@
 
 use super::args::ValidateArgs;
 use super::montecarlo::{designs, sim_config};
+use super::validate_coded::{coded_settings, coded_text, run_coded_check};
 use super::{EXIT_FAIL, emit, print_json, progress_bar};
 use crate::error::Result;
 use crate::io::finite::ensure_finite_value;
@@ -20,6 +21,7 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
     sc.one_eve_only("validate")?;
     // Checked before any solve: the fading and LS rules on blocks per batch.
     let cfg = validation_config(&sim_config(&sc, &a.mc)?)?;
+    let coded = coded_settings(a, &sc)?;
     let ds = designs(&sc, &a.mc, &a.scheme.schemes)?;
     // A precision-target run's bar counts to its upper bound (--max-trials).
     let per_slot_bound = cfg.target_stderr.map_or(cfg.trials, |_| cfg.max_trials);
@@ -30,12 +32,34 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
     bar.finish_and_clear();
     let verdicts: Vec<&Validation> = study.results.iter().map(|(_, v)| v).collect();
     ensure_finite_value("validate results", &verdicts)?;
-    if a.mc.json {
-        print_json(&json_report(&study))?;
-    } else {
-        emit(&text_report(&study))?;
+    let check = coded
+        .map(|c| run_coded_check(&sc, &sys, &cfg, &ds, &c))
+        .transpose()?;
+    if let Some(c) = &check {
+        ensure_finite_value("coded check", c)?;
     }
-    Ok(if study.pass { 0 } else { EXIT_FAIL })
+    let pass = study.pass && check.as_ref().is_none_or(|c| c.pass);
+    if a.mc.json {
+        let mut v = json_report(&study);
+        if let Some(c) = &check {
+            v["coded_check"] = serde_json::json!(c);
+            v["pass"] = serde_json::json!(pass);
+        }
+        print_json(&v)?;
+    } else {
+        let mut o = text_report(&study);
+        if let Some(c) = &check {
+            coded_text(&mut o, c);
+            writeln!(
+                o,
+                "verdict with the coded chain: {}",
+                if pass { "PASS" } else { "FAIL" }
+            )
+            .ok();
+        }
+        emit(&o)?;
+    }
+    Ok(if pass { 0 } else { EXIT_FAIL })
 }
 
 /// The verdict as JSON, with the decision rule it was reached under.

@@ -3,6 +3,7 @@
 pub mod dimscale;
 pub mod fbl_output;
 pub mod finite;
+pub mod hdf5_coded;
 pub mod hdf5_file;
 pub mod montecarlo_file;
 pub mod output_path;
@@ -10,6 +11,7 @@ pub mod provenance;
 pub mod results;
 pub mod scenario_file;
 pub mod sweep_check;
+pub mod sweep_coded;
 pub mod sweep_file;
 pub mod sweep_merge;
 pub mod sweep_output;

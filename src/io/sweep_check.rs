@@ -160,6 +160,7 @@ impl Checker<'_> {
             &format!("{} (/sweep/scenario_toml)", self.path.display()),
         )?;
         let fbl = crate::sweep::sweep_has_fbl(&scenario, &grid);
+        let coded = crate::sweep::coded::sweep_has_coded(&scenario, &grid);
         for (name, n) in [("slot", slots), ("iteration", history_length)] {
             let v: Vec<u64> = self.read(&self.dataset(name)?, name)?;
             if !v.iter().copied().eq(0..n as u64) {
@@ -167,7 +168,7 @@ impl Checker<'_> {
             }
         }
         let mut flags: Vec<(&str, Vec<u8>)> = Vec::new();
-        for var in vars(trials > 0, fbl) {
+        for var in vars(trials > 0, fbl, coded) {
             let ds = self.dataset(var.name)?;
             let (shape, _) = var_dims(&grid, var.per, slots, history_length);
             if ds.shape() != shape {
@@ -208,7 +209,7 @@ impl Checker<'_> {
         let has_values: Vec<bool> = (0..done.len())
             .map(|k| done[k] == 1 && skipped[k] == 0)
             .collect();
-        for var in vars(trials > 0, fbl) {
+        for var in vars(trials > 0, fbl, coded) {
             self.check_values(var.name, var.kind, &has_values)?;
         }
         Ok(())

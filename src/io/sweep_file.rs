@@ -1,4 +1,4 @@
-//! A sweep in HDF5 (docs/hdf5-layout.md, "Sweep files", layout version 3):
+//! A sweep in HDF5 (docs/hdf5-layout.md, "Sweep files", layout version 4):
 //! every array is indexed by the grid's axes (plus scheme, plus slot), created
 //! at the start with its space allocated, and filled point by point as points
 //! finish; `done` says which points hold results. Writing a point touches raw
@@ -22,7 +22,7 @@ mod writer;
 pub use writer::SweepWriter;
 
 /// Version of this layout (root attribute `sweep_layout_version` and `/sweep` attribute).
-pub(crate) const LAYOUT_VERSION: u64 = 3;
+pub(crate) const LAYOUT_VERSION: u64 = 4;
 /// Bytes of a stop reason and of a skip reason (longer text is cut).
 pub(crate) type StopText = FixedAscii<64>;
 pub(crate) type SkipText = FixedAscii<200>;
@@ -128,12 +128,14 @@ pub(crate) const FBL_VARS: [Var; 6] = [
 /// Arrays whose values are wall-clock times: not compared, not part of the result.
 pub(crate) const TIMING_VARS: [&str; 1] = ["solve_seconds"];
 
-/// The arrays of a sweep with or without the Monte Carlo and short packets.
-pub(crate) fn vars(mc: bool, fbl: bool) -> impl Iterator<Item = &'static Var> {
+/// The arrays of a sweep with or without the Monte Carlo, short packets and
+/// coded packets (io/sweep_coded.rs).
+pub(crate) fn vars(mc: bool, fbl: bool, coded: bool) -> impl Iterator<Item = &'static Var> {
     SOLVE_VARS
         .iter()
         .chain(MC_VARS.iter().filter(move |_| mc))
         .chain(FBL_VARS.iter().filter(move |_| fbl))
+        .chain(super::sweep_coded::CODED_VARS.iter().filter(move |_| coded))
 }
 
 /// Units of an axis from its field name's suffix.
@@ -270,6 +272,8 @@ pub struct SweepHeader<'a> {
     pub shard: (u64, u64),
     /// The short-packet arrays are present (`sweep::sweep_has_fbl`).
     pub fbl: bool,
+    /// The coded-packet arrays are present (`sweep::coded::sweep_has_coded`).
+    pub coded: bool,
 }
 
 /// Create the `/sweep` group: axes as coordinate datasets, every array allocated.
@@ -312,7 +316,7 @@ pub(crate) fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
         make_scale(&g, s)?;
     }
     let mut uses = Vec::new();
-    for var in vars(h.trials > 0, h.fbl) {
+    for var in vars(h.trials > 0, h.fbl, h.coded) {
         let (shape, dims) = var_dims(h.grid, var.per, h.slots, h.history_length);
         let tail = shape.len() - h.grid.axes.len();
         let ds = match var.kind {

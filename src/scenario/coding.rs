@@ -28,6 +28,9 @@ pub struct CodedConfig {
     pub max_iterations: u32,
     /// A forced modulation order Q_m (None: the MCS table's choice).
     pub qm: Option<u8>,
+    /// Also tally the receivers' hard decisions before decoding for
+    /// `validate` (docs/coded-sim.md section 7); not a scenario field.
+    pub hard_check: bool,
 }
 
 impl Default for CodedConfig {
@@ -38,6 +41,7 @@ impl Default for CodedConfig {
             max_packets: DEFAULT_MAX_PACKETS,
             max_iterations: DEFAULT_MAX_ITERATIONS,
             qm: None,
+            hard_check: false,
         }
     }
 }
@@ -181,6 +185,7 @@ impl CodingSettings {
             max_packets: self.max_packets,
             max_iterations: self.max_iterations,
             qm,
+            hard_check: false,
         };
         c.check()?;
         Ok(c)

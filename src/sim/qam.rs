@@ -47,6 +47,11 @@ impl NrQam {
         self.qm
     }
 
+    /// The real levels, indexed by a dimension's bits (c0 most significant).
+    pub fn levels(&self) -> &[f64] {
+        &self.levels
+    }
+
     /// The symbol of bits `b[0..Qm]` (0/1), 38.211 5.1.
     pub fn map(&self, b: &[u8]) -> Complex64 {
         let m = self.qm / 2;

@@ -9,6 +9,7 @@
 //! plan, `sweep/plan.rs`).
 
 pub mod coded;
+pub mod coded_check;
 pub mod designs;
 pub mod eta_curve;
 pub mod pool;

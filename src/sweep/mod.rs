@@ -3,6 +3,7 @@
 //! points keyed by their global row-major index so that shards, threads and
 //! resumed runs give the same numbers.
 
+pub mod coded;
 mod field;
 mod plan;
 mod range;
@@ -160,7 +161,7 @@ impl Grid {
         if !self.axes.iter().any(|a| a.field == "fbl.blocklength") {
             crate::solver::check_schemes_runnable(&self.schemes, base.fbl.targets())?;
         }
-        Ok(())
+        coded::check_sweep_coded(base, &self.axes)
     }
 
     /// Whether value `j` of axis `i` makes every point with it (checked up to

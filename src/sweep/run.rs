@@ -4,6 +4,7 @@
 //! (the solve cache, docs/hdf5-layout.md "Solve cache").
 
 use super::Grid;
+use super::coded::{SweepCoded, point_coded};
 use super::field::{design_key, is_simulation_only, scenario_from_table};
 use crate::error::{Error, Result};
 use crate::model::System;
@@ -103,6 +104,8 @@ pub enum Outcome {
         mc: Option<Vec<SweepMc>>,
         /// With fbl.blocklength: the short-packet summaries.
         fbl: Option<Vec<SweepFbl>>,
+        /// With coding.code: the coded-packet summaries (sweep/coded.rs).
+        coded: Option<Vec<SweepCoded>>,
     },
 }
 
@@ -224,6 +227,16 @@ fn finish(p: &Point, sols: Vec<Solution>, mc: Option<&SimConfig>) -> Result<Poin
         }
         Err(e) => return Err(e),
     };
+    let coded = match point_coded(p.k, &p.sc, &p.sys, &sols) {
+        Ok(c) => c,
+        Err(e @ Error::Input { .. }) => {
+            return Ok(PointResult {
+                index: p.k,
+                outcome: Outcome::Skipped(e.to_string()),
+            });
+        }
+        Err(e) => return Err(e),
+    };
     let analytic: Vec<f64> = sols
         .iter()
         .map(|s| asr_analytic(&s.scheme.system(&p.sys), &s.schedule, &imp))
@@ -262,6 +275,7 @@ fn finish(p: &Point, sols: Vec<Solution>, mc: Option<&SimConfig>) -> Result<Poin
             analytic,
             mc,
             fbl,
+            coded,
         },
     })
 }

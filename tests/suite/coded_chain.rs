@@ -203,6 +203,7 @@ fn plan(secret: usize) -> PacketPlan {
         joint: true,
         secret,
         max_iterations: 20,
+        hard: false,
     }
 }
 

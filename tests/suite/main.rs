@@ -9,6 +9,7 @@ mod cli_bad_input;
 mod cli_simulate;
 mod coded_chain;
 mod coded_cli;
+mod coded_outputs;
 mod coding_decoder;
 mod coding_encoder;
 mod coding_gap;

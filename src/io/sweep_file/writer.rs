@@ -5,6 +5,7 @@ use super::values::{count_values, history_values, scheme_values, slot_values};
 use super::{Kind, Per, SweepHeader, Var, vars};
 use crate::error::{Error, Result};
 use crate::io::hdf5_file::h5err;
+use crate::io::sweep_coded::{coded_count_values, coded_scheme_values};
 use crate::sweep::{Outcome, PointResult};
 use hdf5::types::FixedAscii;
 use hdf5::{Dataset, File, H5Type, Hyperslab, SliceOrIndex};
@@ -55,7 +56,7 @@ impl<'a> SweepWriter<'a> {
     pub fn new(file: File, path: &std::path::Path, h: &'a SweepHeader<'a>) -> Result<Self> {
         let g = file.group("sweep").map_err(h5err("sweep"))?;
         let mut arrays = Vec::new();
-        for var in vars(h.trials > 0, h.fbl).filter(|v| v.name != "done") {
+        for var in vars(h.trials > 0, h.fbl, h.coded).filter(|v| v.name != "done") {
             arrays.push((var, g.dataset(var.name).map_err(h5err(var.name))?));
         }
         let done = g.dataset("done").map_err(h5err("done"))?;
@@ -98,10 +99,12 @@ impl<'a> SweepWriter<'a> {
                     analytic,
                     mc: sim,
                     fbl,
+                    coded,
                 } => match (var.kind, var.per) {
                     (Kind::F64, Per::Scheme) => {
                         let data =
                             scheme_values(sols, analytic, sim.as_deref(), fbl.as_deref(), name)
+                                .or_else(|| coded_scheme_values(coded.as_deref(), name))
                                 .ok_or_else(|| Error::internal(format!("no values for {name}")))?;
                         put(ds, name, &idx, &[ns], data)?
                     }
@@ -117,7 +120,10 @@ impl<'a> SweepWriter<'a> {
                         name,
                         &idx,
                         &[ns],
-                        count_values(sols, fbl.as_deref(), name)?,
+                        match coded_count_values(coded.as_deref(), name) {
+                            Some(v) => v,
+                            None => count_values(sols, fbl.as_deref(), name)?,
+                        },
                     )?,
                     (Kind::Stop, _) => {
                         let v = sols.iter().map(|s| fixed::<64>(&s.stop.label())).collect();

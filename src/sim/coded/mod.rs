@@ -5,6 +5,7 @@
 //! Eve, and a deterministic AFF3CT-style stop rule per slot.
 
 pub mod code;
+pub mod hard;
 pub mod packet;
 pub mod slot;
 pub mod stats;

@@ -6,6 +6,7 @@
 //! effective noise variance, computes exact LLRs and decodes.
 
 use super::code::PacketCode;
+use super::hard::{HardTally, LevelTable, nearest_level};
 use crate::sim::chain::channel::{Block, Channel, Received};
 use crate::sim::chain::fading::{bob_signal_noise, eve_signal_noise};
 use crate::sim::chain::source::Emitted;
@@ -29,6 +30,9 @@ pub struct PacketPlan {
     /// Secret bits S (the first S of the K information bits).
     pub secret: usize,
     pub max_iterations: u32,
+    /// Also tally the hard decisions before decoding (docs/coded-sim.md
+    /// section 7; Bob only with perfect cancellation).
+    pub hard: bool,
 }
 
 /// Bit and block errors of one receiver on one packet.
@@ -47,6 +51,8 @@ pub struct PacketOutcome {
     pub bob: RxErrors,
     pub eve: RxErrors,
     pub joint: RxErrors,
+    /// With `PacketPlan::hard`: Bob's, the paper's Eve's, the joint Eve's tally.
+    pub hard: [HardTally; 3],
 }
 
 /// Reusable buffers of one worker.
@@ -58,6 +64,8 @@ pub struct Workspace {
     /// Per symbol of the current block: Bob's sample and z (LS cancellation).
     ls_y: Vec<Complex64>,
     ls_z: Vec<Complex64>,
+    /// The hard-decision tables of the current block, per receiver.
+    tables: [LevelTable; 3],
 }
 
 /// A unit-gain observation r = s + n with its complex noise variance.
@@ -139,6 +147,7 @@ pub fn run_packet<C: Channel, R: Rng + ?Sized>(
         l.clear();
         l.resize(e, 0.0);
     }
+    let mut hard = [HardTally::default(); 3];
     let mut t = 0usize;
     while t < n {
         let len = (plan.coherence as usize).min(n - t);
@@ -149,10 +158,27 @@ pub fn run_packet<C: Channel, R: Rng + ?Sized>(
         let eve = OneTap::new(c_e, n_e);
         let joint = JointTap::new(&b);
         let an = b.bob_an() * plan.an_keep;
+        // Which receivers' hard decisions are checked in this block.
+        let checked = if plan.hard {
+            let on = [!plan.ls, plan.baseline, plan.joint];
+            let s2 = [bob.sigma2, eve.sigma2, joint.sigma2];
+            let mut c = [false; 3];
+            for rx in 0..3 {
+                c[rx] = on[rx] && s2[rx] > 0.0 && s2[rx].is_finite();
+                if c[rx] {
+                    LevelTable::new(qam.levels(), s2[rx], &mut ws.tables[rx]);
+                }
+            }
+            c
+        } else {
+            [false; 3]
+        };
         ws.ls_y.clear();
         ws.ls_z.clear();
         for u in t..t + len {
-            let s = qam.map(&ws.coded[u * qm..(u + 1) * qm]);
+            let sent = &ws.coded[u * qm..(u + 1) * qm];
+            let s = qam.map(sent);
+            let dims = dimension_indices(sent);
             let em = Emitted {
                 s,
                 bits: 0,
@@ -166,14 +192,24 @@ pub fn run_packet<C: Channel, R: Rng + ?Sized>(
             } else {
                 let r = (y.yb - an * em.z) * bob.inv;
                 qam.llrs(r, bob.sigma2, &mut ws.llr[0][bits.clone()]);
+                if checked[0] {
+                    tally(&mut hard[0], &ws.tables[0], qam, r, dims);
+                }
             }
             if plan.baseline {
-                qam.llrs(y.ye2 * eve.inv, eve.sigma2, &mut ws.llr[1][bits.clone()]);
+                let r = y.ye2 * eve.inv;
+                qam.llrs(r, eve.sigma2, &mut ws.llr[1][bits.clone()]);
+                if checked[1] {
+                    tally(&mut hard[1], &ws.tables[1], qam, r, dims);
+                }
             }
             if plan.joint {
                 let ye1 = joint.v1 * em.z + y.nu_e1;
                 let r = joint.w1c * ye1 + joint.w2c * y.ye2;
                 qam.llrs(r, joint.sigma2, &mut ws.llr[2][bits]);
+                if checked[2] {
+                    tally(&mut hard[2], &ws.tables[2], qam, r, dims);
+                }
             }
         }
         if plan.ls {
@@ -181,7 +217,10 @@ pub fn run_packet<C: Channel, R: Rng + ?Sized>(
         }
         t += len;
     }
-    let mut out = PacketOutcome::default();
+    let mut out = PacketOutcome {
+        hard,
+        ..PacketOutcome::default()
+    };
     let which = [(0, true), (1, plan.baseline), (2, plan.joint)];
     for (rx, on) in which {
         if !on {
@@ -227,4 +266,26 @@ fn ls_block_llrs(b: &Block, qam: &NrQam, t0: usize, ws: &mut Workspace) {
         let r = (y - c_hat * z) * bob.inv;
         qam.llrs(r, bob.sigma2, &mut ws.llr[0][u * qm..(u + 1) * qm]);
     }
+}
+
+/// The level indices (real, imaginary) of a symbol's bits b0 b1 .. (38.211:
+/// even bits the real part, c0 most significant).
+fn dimension_indices(b: &[u8]) -> (usize, usize) {
+    let (mut i, mut q) = (0usize, 0usize);
+    for pair in b.chunks_exact(2) {
+        i = (i << 1) | usize::from(pair[0] & 1);
+        q = (q << 1) | usize::from(pair[1] & 1);
+    }
+    (i, q)
+}
+
+/// One symbol's hard decisions (the nearest level per dimension) into `t`,
+/// with their exact conditional mean and variance from the block's table.
+fn tally(t: &mut HardTally, tab: &LevelTable, qam: &NrQam, r: Complex64, (i, q): (usize, usize)) {
+    let lv = qam.levels();
+    let (di, dq) = (nearest_level(lv, r.re), nearest_level(lv, r.im));
+    t.bits += qam.bits_per_symbol() as u64;
+    t.errors += u64::from((di ^ i).count_ones() + (dq ^ q).count_ones());
+    t.mean += tab.mean[i] + tab.mean[q];
+    t.variance += tab.var[i] + tab.var[q];
 }

@@ -5,6 +5,7 @@
 //! own stream keyed by (seed, stream, slot, batch).
 
 use super::code::PacketCode;
+use super::hard::HardTally;
 use super::packet::{PacketPlan, Workspace, run_packet};
 use super::stats::wilson_interval;
 use super::{BATCH_PACKETS, CodedConfig};
@@ -69,6 +70,10 @@ pub struct CodedSlot {
     pub mean_iterations_bob: Option<f64>,
     /// 0.5 (1 - BLER_B) S / n (0 when silent).
     pub throughput: f64,
+    /// With `CodedConfig::hard_check`: the hard-decision tallies of Bob, the
+    /// paper's Eve and the joint Eve (docs/coded-sim.md section 7).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hard_check: Option<[HardTally; 3]>,
 }
 
 /// One scheme's coded results.
@@ -288,6 +293,7 @@ fn run_slot<C: Channel>(
         bler_joint_eve: None,
         mean_iterations_bob: None,
         throughput: 0.0,
+        hard_check: None,
     };
     let Some((bits, code)) = &plan.bits else {
         return out;
@@ -305,10 +311,12 @@ fn run_slot<C: Channel>(
         joint: cfg.eve.joint(),
         secret: bits.secret as usize,
         max_iterations: coded.max_iterations,
+        hard: coded.hard_check,
     };
     let stream = coded_stream(cfg.stream);
     let mut ws = Workspace::default();
     let (mut bob, mut eve, mut joint) = (Counts::default(), Counts::default(), Counts::default());
+    let mut hard = [HardTally::default(); 3];
     let mut packets = 0u64;
     let mut batch = 0u64;
     let stop = loop {
@@ -322,6 +330,9 @@ fn run_slot<C: Channel>(
             bob.add(&o.bob);
             eve.add(&o.eve);
             joint.add(&o.joint);
+            for (h, x) in hard.iter_mut().zip(&o.hard) {
+                h.add(x);
+            }
         }
         packets += m;
         batch += 1;
@@ -355,5 +366,6 @@ fn run_slot<C: Channel>(
         out.bler_joint_eve = Some(joint.blocks as f64 / pk);
     }
     out.throughput = 0.5 * (1.0 - bler) * bits.secret as f64 / t.blocklength;
+    out.hard_check = coded.hard_check.then_some(hard);
     out
 }
