@@ -10,6 +10,7 @@ mod cli_simulate;
 mod coded_chain;
 mod coded_cli;
 mod coded_outputs;
+mod coded_validate;
 mod coding_decoder;
 mod coding_encoder;
 mod coding_gap;
