@@ -15,7 +15,7 @@ fn tally(qm: usize, true_s2: f64, assumed_s2: f64, symbols: usize, seed: u64) ->
     let q = NrQam::new(qm).unwrap();
     let lv = q.levels();
     let mut tab = LevelTable::default();
-    LevelTable::new(lv, assumed_s2, &mut tab);
+    tab.fill(lv, assumed_s2);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     let mut t = HardTally::default();
     let s = (true_s2 / 2.0).sqrt();

@@ -76,17 +76,17 @@ pub fn nearest_level(levels: &[f64], x: f64) -> usize {
 }
 
 impl LevelTable {
-    /// The table of `levels` at complex noise variance `sigma2` (finite, > 0).
-    pub fn new(levels: &[f64], sigma2: f64, out: &mut LevelTable) {
+    /// Refill with the table of `levels` at complex noise variance `sigma2` (finite, > 0).
+    pub fn fill(&mut self, levels: &[f64], sigma2: f64) {
+        let out = self;
         let n = levels.len();
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by(|&i, &j| levels[i].total_cmp(&levels[j]));
         let s = (sigma2 / 2.0).sqrt();
         out.mean.clear();
         out.var.clear();
-        for a in levels {
+        for (ia, a) in levels.iter().enumerate() {
             let (mut m1, mut m2) = (0.0, 0.0);
-            let ia = levels.iter().position(|x| x == a).unwrap_or(0);
             for (r, &l) in order.iter().enumerate() {
                 // The decision region of level l: between the midpoints to its neighbours.
                 let lo = if r == 0 {

@@ -166,7 +166,7 @@ pub fn run_packet<C: Channel, R: Rng + ?Sized>(
             for rx in 0..3 {
                 c[rx] = on[rx] && s2[rx] > 0.0 && s2[rx].is_finite();
                 if c[rx] {
-                    LevelTable::new(qam.levels(), s2[rx], &mut ws.tables[rx]);
+                    ws.tables[rx].fill(qam.levels(), s2[rx]);
                 }
             }
             c
