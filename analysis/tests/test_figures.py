@@ -72,7 +72,7 @@ def test_sweep_layout(files):
     sweep, _ = files
     with h5py.File(sweep, "r") as f:
         g = f["sweep"]
-        assert int(g.attrs["layout_version"]) == 3
+        assert int(g.attrs["layout_version"]) == 4
         assert list(g["scheme"].asstr()[()]) == SCHEMES
         assert g["asr"].shape == (4, 3, 2, 5)
         assert g["asr"].attrs["axes"] == "mobility.duration_s,power.p_ave_dbm,power.lambda,scheme"

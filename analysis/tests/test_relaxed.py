@@ -108,7 +108,7 @@ def synthetic(path: Path, axis: str, values: list[float], mc: bool) -> None:
     v = np.array(values)
     with h5py.File(path, "w") as f:
         g = f.create_group("sweep")
-        g.attrs["axes"], g.attrs["schemes"], g.attrs["layout_version"] = axis, ",".join(names), 3
+        g.attrs["axes"], g.attrs["schemes"], g.attrs["layout_version"] = axis, ",".join(names), 4
         g[axis] = v
         g["scheme"] = np.array(names, dtype=h5py.string_dtype())
         g["done"], g["skipped"] = np.ones(len(v), np.uint8), np.zeros(len(v), np.uint8)
