@@ -280,7 +280,7 @@ fn write_output(
             }
         }
         if let Some(c) = coded {
-            write_coded_run(&root, c, d, sc.simulation.seed)?;
+            write_coded_run(&root, c, d.designs, d.fbl, sc.simulation.seed)?;
         }
         write_joint_eve_curve(f, &joint_eve_curve(d.sys, d.designs, d.reports))
     })

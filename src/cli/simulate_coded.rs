@@ -244,10 +244,11 @@ pub fn put_coded_json(out: &mut serde_json::Value, run: &CodedRun, per_slot: boo
 pub fn write_coded_run(
     root: &hdf5::Group,
     run: &CodedRun,
-    d: &super::simulate::Done,
+    designs: &[Design],
+    fbl: Option<&[crate::sim::fbl::FblWorld]>,
     seed: u64,
 ) -> Result<()> {
-    for (k, (job, r)) in d.designs.iter().zip(&run.reports).enumerate() {
+    for (k, (job, r)) in designs.iter().zip(&run.reports).enumerate() {
         let name = job.scheme.name();
         let g = root
             .group(name)
@@ -258,7 +259,7 @@ pub fn write_coded_run(
             seed,
             stream: crate::sim::rng::scheme_stream(name),
             backoff_meeting_epsilon: run.backoffs.get(k).copied(),
-            fbl: d.fbl.and_then(|w| w.get(k)),
+            fbl: fbl.and_then(|w| w.get(k)),
         };
         write_coded(&g, r, &o)?;
     }

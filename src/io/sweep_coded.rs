@@ -1,28 +1,8 @@
-//! The coded-packet arrays of a sweep file (docs/hdf5-layout.md, "Coded
+//! The values of the coded-packet arrays of a sweep file (docs/hdf5-layout.md, "Coded
 //! packets in a sweep"; layout version 4): per point and scheme, with
 //! `coding.code = "nr-ldpc"`.
 
-use super::sweep_file::{Kind, Per, Var};
 use crate::sweep::coded::SweepCoded;
-
-const fn v(name: &'static str, kind: Kind, units: &'static str) -> Var {
-    Var {
-        name,
-        kind,
-        per: Per::Scheme,
-        units,
-    }
-}
-
-/// The coded arrays (per point and scheme).
-pub(crate) const CODED_VARS: [Var; 6] = [
-    v("ast_coded", Kind::F64, "bit/s/Hz"),
-    v("coded_bler_bob", Kind::F64, "1"),
-    v("coded_ber_eve", Kind::F64, "1"),
-    v("coded_ber_joint_eve", Kind::F64, "1"),
-    v("coded_packets", Kind::U64, "packets"),
-    v("coded_silent_slots", Kind::U64, "1"),
-];
 
 /// The per-scheme f64 coded array `name` of a point (None: not a coded f64 array
 /// or no coded values).

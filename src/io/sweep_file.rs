@@ -125,6 +125,16 @@ pub(crate) const FBL_VARS: [Var; 6] = [
     v("bler_bob", Kind::F64, Per::Scheme, "1"),
     v("silent_slots", Kind::U64, Per::Scheme, "1"),
 ];
+/// The coded-packet arrays (with coding.code; docs/coded-sim.md section 6;
+/// their values: io/sweep_coded.rs).
+pub(crate) const CODED_VARS: [Var; 6] = [
+    v("ast_coded", Kind::F64, Per::Scheme, "bit/s/Hz"),
+    v("coded_bler_bob", Kind::F64, Per::Scheme, "1"),
+    v("coded_ber_eve", Kind::F64, Per::Scheme, "1"),
+    v("coded_ber_joint_eve", Kind::F64, Per::Scheme, "1"),
+    v("coded_packets", Kind::U64, Per::Scheme, "packets"),
+    v("coded_silent_slots", Kind::U64, Per::Scheme, "1"),
+];
 /// Arrays whose values are wall-clock times: not compared, not part of the result.
 pub(crate) const TIMING_VARS: [&str; 1] = ["solve_seconds"];
 
@@ -135,7 +145,7 @@ pub(crate) fn vars(mc: bool, fbl: bool, coded: bool) -> impl Iterator<Item = &'s
         .iter()
         .chain(MC_VARS.iter().filter(move |_| mc))
         .chain(FBL_VARS.iter().filter(move |_| fbl))
-        .chain(super::sweep_coded::CODED_VARS.iter().filter(move |_| coded))
+        .chain(CODED_VARS.iter().filter(move |_| coded))
 }
 
 /// Units of an axis from its field name's suffix.
