@@ -21,6 +21,14 @@ use std::fmt::Write;
 
 /// Run `solve`.
 pub fn run(a: &SolveArgs) -> Result<i32> {
+    // Coded packets are sent by simulate, validate and sweep; a scenario
+    // file's [coding] section is accepted (it describes the scenario).
+    if a.scenario.fixed.code.is_some() || a.scenario.fixed.code_backoff_db.is_some() {
+        return Err(crate::error::Error::input(
+            "--code, --code-backoff-db",
+            "solve designs schedules and sends no packets; allowed with a code: simulate, validate, sweep",
+        ));
+    }
     let scenario = a.scenario.scenario()?;
     let sys = scenario.system()?;
     let r = scenario.geometry.eve_uncertainty_m;

@@ -261,6 +261,23 @@ fn coded_bad_inputs_exit_2_naming_the_field() {
         ],
         "geometry.extra_eves_xy_m",
     );
+    // solve sends no packets: the flags are refused, naming them.
+    refused(
+        &[
+            "solve",
+            "--code",
+            "nr-ldpc",
+            "--blocklength",
+            "64",
+            "--slots",
+            "10",
+        ],
+        "--code",
+    );
+    refused(
+        &["solve", "--code-backoff-db", "1", "--slots", "10"],
+        "--code-backoff-db",
+    );
     // A code without a blocklength in a sweep.
     refused(
         &[
