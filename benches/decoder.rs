@@ -1,6 +1,10 @@
 //! Decoder throughput: information bits per second per core of the project's
 //! layered min-sum decoder (uavsec::coding) and of ldpc-toolbox's decoders on
-//! the same frames (BPSK over AWGN near BLER 1e-2), one thread, same run.
+//! the same frames (BPSK over AWGN near BLER 1e-2), one thread, same run,
+//! for three code sizes (BENCHMARKS.md "LDPC decoder"). The toolbox's fastest
+//! decoder (HLMinstarapproxi8, the reference of the >= 20x target) runs at
+//! every size; its four floating-point decoders only at the smallest (they
+//! take many seconds per sample at the larger ones).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use ldpc_toolbox::decoder::factory::{DecoderFactory, DecoderImplementation};
@@ -61,7 +65,7 @@ fn bench(c: &mut Criterion) {
             "layered min-sum: {:.2} iterations per frame",
             iters as f64 / FRAMES as f64
         );
-        g.bench_function("uavsec_layered_min_sum_f32", |b| {
+        g.bench_function("uavsec_layered_min_sum_i16", |b| {
             b.iter(|| {
                 for l in &llrs {
                     code.decode(black_box(l), MAX_ITER, &mut out);
@@ -78,13 +82,15 @@ fn bench(c: &mut Criterion) {
                 f.iter().map(|&v| v as f64).collect()
             })
             .collect();
-        for imp in [
+        let fastest = [DecoderImplementation::HLMinstarapproxi8];
+        let slow = [
+            DecoderImplementation::HLMinstarapproxf32,
             DecoderImplementation::Phif64,
             DecoderImplementation::HLPhif64,
             DecoderImplementation::Aminstarf32,
-            DecoderImplementation::HLMinstarapproxf32,
-            DecoderImplementation::HLMinstarapproxi8,
-        ] {
+        ];
+        let smallest = k == cases[0].0;
+        for imp in fastest.into_iter().chain(slow.into_iter().filter(|_| smallest)) {
             let mut dec = imp.build_decoder(code.graph().toolbox_matrix());
             g.bench_function(format!("toolbox_{imp}"), |b| {
                 b.iter(|| {

@@ -1,13 +1,23 @@
-//! Layered normalised min-sum decoding of a 5G NR LDPC code block
-//! (docs/coding.md §4): the Z check rows of a base-graph row are one layer,
-//! processed together as contiguous f32 lanes.
+//! Layered normalised min-sum decoding of a 5G NR LDPC code block in 16-bit
+//! fixed point (docs/coding.md §4): the Z check rows of a base-graph row are
+//! one layer, processed together as contiguous i16 lanes (src/coding/lanes.rs),
+//! check messages stored compressed, early stop on the syndrome.
 
+use super::lanes::{Geometry, LANES, LayerScratch, RowMessages, layer, syndrome_holds};
 use super::nr_ldpc::NrLdpc;
 
-/// Normalisation factor of the min-sum check update (docs/coding.md §4).
+/// Normalisation factor of the min-sum check update (docs/coding.md §4),
+/// applied in integers as m - floor(m / 4).
 pub const MIN_SUM_SCALE: f32 = 0.75;
 
-const SIGN: u32 = 0x8000_0000;
+/// LLR quantisation step 1/`LLR_SCALE`: a channel LLR L becomes the i16
+/// round(8 L) (docs/coding.md §4).
+pub const LLR_SCALE: f32 = 8.0;
+
+/// Channel LLRs are clamped to +-`CHANNEL_LLR_MAX` / [`LLR_SCALE`] = +-1024
+/// before decoding (fillers, "known 0", sit at +1024); APPs and messages then
+/// saturate at +-32767 (LLR +-4096).
+pub const CHANNEL_LLR_MAX: i16 = 8191;
 
 /// The result of one decode, and the reusable workspace of one decoding thread:
 /// build one per thread with [`DecodeOutcome::new`]; [`NrLdpc::decode`] then
@@ -20,14 +30,19 @@ pub struct DecodeOutcome {
     pub iterations: u32,
     /// Whether the hard decisions satisfy every parity check of the processed rows.
     pub syndrome_ok: bool,
-    app: Vec<f32>,
-    c2v: Vec<f32>,
-    t: Vec<f32>,
-    min1: Vec<f32>,
-    min2: Vec<f32>,
-    idx: Vec<u32>,
-    sgn: Vec<u32>,
-    hard: Vec<u8>,
+    llr: Vec<f32>,
+    app: Vec<i16>,
+    min1: Vec<i16>,
+    min2: Vec<i16>,
+    index: Vec<i16>,
+    sign: Vec<i16>,
+    signs: Vec<i8>,
+    t: Vec<i16>,
+    n1: Vec<i16>,
+    n2: Vec<i16>,
+    nix: Vec<i16>,
+    nsp: Vec<i16>,
+    parity: Vec<i16>,
 }
 
 impl DecodeOutcome {
@@ -37,14 +52,19 @@ impl DecodeOutcome {
             bits: Vec::new(),
             iterations: 0,
             syndrome_ok: false,
+            llr: Vec::new(),
             app: Vec::new(),
-            c2v: Vec::new(),
-            t: Vec::new(),
             min1: Vec::new(),
             min2: Vec::new(),
-            idx: Vec::new(),
-            sgn: Vec::new(),
-            hard: Vec::new(),
+            index: Vec::new(),
+            sign: Vec::new(),
+            signs: Vec::new(),
+            t: Vec::new(),
+            n1: Vec::new(),
+            n2: Vec::new(),
+            nix: Vec::new(),
+            nsp: Vec::new(),
+            parity: Vec::new(),
         };
         o.fit(code);
         o
@@ -52,143 +72,139 @@ impl DecodeOutcome {
 
     /// Resizes the buffers for `code` (no allocation when already large enough).
     fn fit(&mut self, code: &NrLdpc) {
-        let z = code.graph.z;
-        let edges: usize = code.graph.rows[..code.rows_used].iter().map(Vec::len).sum();
-        let max_deg = code.graph.rows.iter().map(Vec::len).max().unwrap_or(0);
+        let g = Geometry::new(code.graph.z);
+        let rows = &code.graph.rows[..code.rows_used];
+        let edges: usize = rows.iter().map(Vec::len).sum();
+        let max_deg = rows.iter().map(Vec::len).max().unwrap_or(0);
         self.bits.resize(code.k(), 0);
-        self.c2v.resize(edges * z, 0.0);
-        self.t.resize(max_deg * z, 0.0);
-        self.min1.resize(z, 0.0);
-        self.min2.resize(z, 0.0);
-        self.idx.resize(z, 0);
-        self.sgn.resize(z, 0);
-        self.hard.resize(code.n_full(), 0);
+        self.app.resize(code.graph.bg.cols() * g.stride, 0);
+        for v in [&mut self.min1, &mut self.min2, &mut self.index, &mut self.sign] {
+            v.resize(rows.len() * g.zp, 0);
+        }
+        self.signs.resize(edges * g.zp, 0);
+        self.t.resize(max_deg * g.zp, 0);
+        for v in [&mut self.n1, &mut self.n2, &mut self.nix, &mut self.nsp] {
+            v.resize(g.zp, 0);
+        }
+        self.parity.resize(g.zp, 0);
     }
+}
+
+/// A (clamped, NaN-free) LLR to its i16 code round(8 L), within +-[`CHANNEL_LLR_MAX`].
+fn quantise(l: f32) -> i16 {
+    let m = CHANNEL_LLR_MAX as f32;
+    (l * LLR_SCALE).round().clamp(-m, m) as i16
 }
 
 impl NrLdpc {
     /// E channel LLRs (ln P(0)/P(1), positive = 0) -> K' bits by layered
-    /// normalised min-sum, stopping at the first iteration whose hard decisions
-    /// satisfy the syndrome, at most `max_iterations` (docs/coding.md §4).
+    /// normalised min-sum in i16 lanes, stopping once the hard decisions satisfy
+    /// the syndrome, at most `max_iterations` (docs/coding.md §4).
     pub fn decode(&self, llr: &[f32], max_iterations: u32, out: &mut DecodeOutcome) {
         out.fit(self);
-        let mut app = std::mem::take(&mut out.app);
-        self.rate_recover(llr, &mut app);
-        out.app = app;
-        let z = self.graph.z;
-        let edges: usize = self.graph.rows[..self.rows_used].iter().map(Vec::len).sum();
-        out.c2v[..edges * z].iter_mut().for_each(|v| *v = 0.0);
-        out.iterations = 0;
-        out.syndrome_ok = false;
+        let mut full = std::mem::take(&mut out.llr);
+        self.rate_recover(llr, &mut full);
+        let g = Geometry::new(self.graph.z);
+        let (z, stride) = (g.z, g.stride);
+        let cols = self.graph.bg.systematic_cols() + self.rows_used;
+        for (blk, l) in out.app.chunks_exact_mut(stride).zip(full.chunks_exact(z)).take(cols) {
+            let (first, rest) = blk.split_at_mut(z);
+            for (q, &v) in first.iter_mut().zip(l) {
+                *q = quantise(v);
+            }
+            let (second, pad) = rest.split_at_mut(z);
+            second.copy_from_slice(first);
+            pad.fill(0);
+        }
+        out.llr = full;
+        let n = self.rows_used * g.zp;
+        for v in [&mut out.min1, &mut out.min2, &mut out.index, &mut out.sign] {
+            v[..n].fill(0);
+        }
+        out.signs.fill(0);
+        let (iterations, ok) = self.run_iterations(out, max_iterations);
+        out.iterations = iterations;
+        out.syndrome_ok = ok;
+        for (c, bits) in out.bits.chunks_mut(z).enumerate() {
+            for (b, &a) in bits.iter_mut().zip(&out.app[c * stride..]) {
+                *b = (a < 0) as u8;
+            }
+        }
+    }
+
+    /// The iterations with the widest vector unit the CPU has: (iterations, syndrome).
+    fn run_iterations(&self, ws: &mut DecodeOutcome, max_iterations: u32) -> (u32, bool) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512bw") {
+                // SAFETY: the CPU has AVX-512F/BW, checked on the line above.
+                return unsafe { self.iterations_avx512(ws, max_iterations) };
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2, checked on the line above.
+                return unsafe { self.iterations_avx2(ws, max_iterations) };
+            }
+        }
+        self.iterations_lanes(ws, max_iterations)
+    }
+
+    /// [`NrLdpc::iterations_lanes`] compiled for AVX-512BW.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512bw")]
+    fn iterations_avx512(&self, ws: &mut DecodeOutcome, max_iterations: u32) -> (u32, bool) {
+        self.iterations_lanes(ws, max_iterations)
+    }
+
+    /// [`NrLdpc::iterations_lanes`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn iterations_avx2(&self, ws: &mut DecodeOutcome, max_iterations: u32) -> (u32, bool) {
+        self.iterations_lanes(ws, max_iterations)
+    }
+
+    /// Layered iterations over the used rows (docs/coding.md §4): each layer
+    /// reports whether its checks hold on the APPs it wrote; only when every
+    /// layer of an iteration said so (and after the first and the last
+    /// iteration) is the exact syndrome computed; a satisfied one stops.
+    #[inline(always)]
+    fn iterations_lanes(&self, ws: &mut DecodeOutcome, max_iterations: u32) -> (u32, bool) {
+        let g = Geometry::new(self.graph.z);
+        debug_assert_eq!(g.zp % LANES, 0);
+        let zp = g.zp;
+        let rows = &self.graph.rows[..self.rows_used];
         for it in 1..=max_iterations {
-            self.layered_iteration(out);
-            out.iterations = it;
-            if self.syndrome_satisfied(out) {
-                out.syndrome_ok = true;
-                break;
+            let mut clean = true;
+            let mut edge_off = 0;
+            for (i, row) in rows.iter().enumerate() {
+                let deg = row.len();
+                let lanes = i * zp..(i + 1) * zp;
+                let msg = RowMessages {
+                    min1: &mut ws.min1[lanes.clone()],
+                    min2: &mut ws.min2[lanes.clone()],
+                    index: &mut ws.index[lanes.clone()],
+                    sign: &mut ws.sign[lanes],
+                };
+                let scr = LayerScratch {
+                    t: &mut ws.t[..deg * zp],
+                    n1: &mut ws.n1,
+                    n2: &mut ws.n2,
+                    nix: &mut ws.nix,
+                    nsp: &mut ws.nsp,
+                    parity: &mut ws.parity,
+                };
+                let signs = &mut ws.signs[edge_off * zp..(edge_off + deg) * zp];
+                clean &= layer(row, g, &mut ws.app, msg, signs, scr);
+                edge_off += deg;
+            }
+            if (clean || it == 1 || it == max_iterations)
+                && syndrome_holds(rows, g, &ws.app, &mut ws.parity)
+            {
+                return (it, true);
             }
         }
         if max_iterations == 0 {
-            out.syndrome_ok = self.syndrome_satisfied(out);
+            return (0, syndrome_holds(rows, g, &ws.app, &mut ws.parity));
         }
-        let k = self.k();
-        for (b, &l) in out.bits.iter_mut().zip(&out.app[..k]) {
-            *b = (l < 0.0) as u8;
-        }
-    }
-
-    /// One pass over the used base rows, each a layer of Z checks (docs/coding.md §4).
-    fn layered_iteration(&self, ws: &mut DecodeOutcome) {
-        let z = self.graph.z;
-        let mut c2v_off = 0;
-        for row in &self.graph.rows[..self.rows_used] {
-            let deg = row.len();
-            let c2v = &mut ws.c2v[c2v_off..c2v_off + deg * z];
-            c2v_off += deg * z;
-            let t = &mut ws.t[..deg * z];
-            // Gather: t_e = APP (rotated by the shift) - old check message.
-            for (e, edge) in row.iter().enumerate() {
-                let s = edge.shift as usize;
-                let blk = &ws.app[edge.col as usize * z..(edge.col as usize + 1) * z];
-                let te = &mut t[e * z..(e + 1) * z];
-                let re = &c2v[e * z..(e + 1) * z];
-                let (t_lo, t_hi) = te.split_at_mut(z - s);
-                let (r_lo, r_hi) = re.split_at(z - s);
-                for ((t, &a), &r) in t_lo.iter_mut().zip(&blk[s..]).zip(r_lo) {
-                    *t = a - r;
-                }
-                for ((t, &a), &r) in t_hi.iter_mut().zip(&blk[..s]).zip(r_hi) {
-                    *t = a - r;
-                }
-            }
-            // Two smallest magnitudes, position of the smallest, sign product.
-            let (min1, min2) = (&mut ws.min1[..z], &mut ws.min2[..z]);
-            let (idx, sgn) = (&mut ws.idx[..z], &mut ws.sgn[..z]);
-            min1.iter_mut().for_each(|v| *v = f32::MAX);
-            min2.iter_mut().for_each(|v| *v = f32::MAX);
-            sgn.iter_mut().for_each(|v| *v = 0);
-            for e in 0..deg {
-                let te = &t[e * z..(e + 1) * z];
-                let eu = e as u32;
-                for r in 0..z {
-                    let v = te[r];
-                    let a = v.abs();
-                    let m1 = min1[r];
-                    let new = a < m1;
-                    let m2 = if a < min2[r] { a } else { min2[r] };
-                    min2[r] = if new { m1 } else { m2 };
-                    min1[r] = if new { a } else { m1 };
-                    idx[r] = if new { eu } else { idx[r] };
-                    sgn[r] ^= v.to_bits() & SIGN;
-                }
-            }
-            // New messages and APPs, scattered back through the shift.
-            for (e, edge) in row.iter().enumerate() {
-                let te = &mut t[e * z..(e + 1) * z];
-                let re = &mut c2v[e * z..(e + 1) * z];
-                let eu = e as u32;
-                for r in 0..z {
-                    let v = te[r];
-                    let mag = MIN_SUM_SCALE * if idx[r] == eu { min2[r] } else { min1[r] };
-                    let s = (sgn[r] ^ v.to_bits()) & SIGN;
-                    let m = f32::from_bits(mag.to_bits() | s);
-                    re[r] = m;
-                    te[r] = v + m;
-                }
-                let s = edge.shift as usize;
-                let blk = &mut ws.app[edge.col as usize * z..(edge.col as usize + 1) * z];
-                let (b_lo, b_hi) = blk.split_at_mut(s);
-                b_hi.copy_from_slice(&te[..z - s]);
-                b_lo.copy_from_slice(&te[z - s..]);
-            }
-        }
-    }
-
-    /// Whether the hard decisions of the APPs satisfy every check of the used rows.
-    fn syndrome_satisfied(&self, ws: &mut DecodeOutcome) -> bool {
-        let z = self.graph.z;
-        let cols = self.graph.bg.systematic_cols() + self.rows_used;
-        for (h, &l) in ws.hard[..cols * z].iter_mut().zip(&ws.app[..cols * z]) {
-            *h = (l < 0.0) as u8;
-        }
-        let mut acc = std::mem::take(&mut ws.idx);
-        let ok = self.graph.rows[..self.rows_used].iter().all(|row| {
-            let a = &mut acc[..z];
-            a.iter_mut().for_each(|v| *v = 0);
-            for edge in row {
-                let s = edge.shift as usize;
-                let blk = &ws.hard[edge.col as usize * z..(edge.col as usize + 1) * z];
-                let (a_lo, a_hi) = a.split_at_mut(z - s);
-                for (x, &b) in a_lo.iter_mut().zip(&blk[s..]) {
-                    *x ^= b as u32;
-                }
-                for (x, &b) in a_hi.iter_mut().zip(&blk[..s]) {
-                    *x ^= b as u32;
-                }
-            }
-            a.iter().all(|&v| v == 0)
-        });
-        ws.idx = acc;
-        ok
+        (max_iterations, false)
     }
 }

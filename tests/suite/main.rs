@@ -12,6 +12,7 @@ mod coded_cli;
 mod coding_decoder;
 mod coding_encoder;
 mod coding_gap;
+mod coding_loss;
 mod coding_params;
 mod coding_rate_match;
 mod coherence_short;
