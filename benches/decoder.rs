@@ -90,7 +90,10 @@ fn bench(c: &mut Criterion) {
             DecoderImplementation::Aminstarf32,
         ];
         let smallest = k == cases[0].0;
-        for imp in fastest.into_iter().chain(slow.into_iter().filter(|_| smallest)) {
+        for imp in fastest
+            .into_iter()
+            .chain(slow.into_iter().filter(|_| smallest))
+        {
             let mut dec = imp.build_decoder(code.graph().toolbox_matrix());
             g.bench_function(format!("toolbox_{imp}"), |b| {
                 b.iter(|| {

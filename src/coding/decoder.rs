@@ -78,7 +78,12 @@ impl DecodeOutcome {
         let max_deg = rows.iter().map(Vec::len).max().unwrap_or(0);
         self.bits.resize(code.k(), 0);
         self.app.resize(code.graph.bg.cols() * g.stride, 0);
-        for v in [&mut self.min1, &mut self.min2, &mut self.index, &mut self.sign] {
+        for v in [
+            &mut self.min1,
+            &mut self.min2,
+            &mut self.index,
+            &mut self.sign,
+        ] {
             v.resize(rows.len() * g.zp, 0);
         }
         self.signs.resize(edges * g.zp, 0);
@@ -107,7 +112,12 @@ impl NrLdpc {
         let g = Geometry::new(self.graph.z);
         let (z, stride) = (g.z, g.stride);
         let cols = self.graph.bg.systematic_cols() + self.rows_used;
-        for (blk, l) in out.app.chunks_exact_mut(stride).zip(full.chunks_exact(z)).take(cols) {
+        for (blk, l) in out
+            .app
+            .chunks_exact_mut(stride)
+            .zip(full.chunks_exact(z))
+            .take(cols)
+        {
             let (first, rest) = blk.split_at_mut(z);
             for (q, &v) in first.iter_mut().zip(l) {
                 *q = quantise(v);

@@ -38,7 +38,16 @@ fn min_sum_within_measured_loss_of_bp() {
          min-sum {ms_hi}/{FRAMES} at {:.2} dB; z_loss {z_loss:.2}, z_same {z_same:.2}",
         x + GAP_MAX_DB
     );
-    assert!(bp_x >= 30, "BP at {x} dB: too few errors ({bp_x}) for the z test");
-    assert!(z_loss < 5.0, "min-sum loses > {GAP_MAX_DB} dB: z = {z_loss}");
-    assert!(z_same > -5.0, "min-sum beats BP at the same Eb/N0: z = {z_same}");
+    assert!(
+        bp_x >= 30,
+        "BP at {x} dB: too few errors ({bp_x}) for the z test"
+    );
+    assert!(
+        z_loss < 5.0,
+        "min-sum loses > {GAP_MAX_DB} dB: z = {z_loss}"
+    );
+    assert!(
+        z_same > -5.0,
+        "min-sum beats BP at the same Eb/N0: z = {z_same}"
+    );
 }
