@@ -106,13 +106,15 @@ fn interpolate(x0: f64, (e0, n0): (usize, usize), x1: f64, (e1, n1): (usize, usi
     Crossing { ebn0, sigma }
 }
 
-/// Both crossings of one code, walking the grid up from `start` dB.
-fn crossings(c: &NrLdpc, start: f64) -> [Crossing; 2] {
+/// The crossings of one code for the decoders in `want` (min-sum, BP),
+/// walking the grid up from `start` dB.
+fn crossings(c: &NrLdpc, start: f64, want: [bool; 2]) -> [Option<Crossing>; 2] {
     let mut prev: [Option<(f64, (usize, usize))>; 2] = [None, None];
     let mut found: [Option<Crossing>; 2] = [None, None];
+    let mut done = want.map(|w| !w);
     for p in 0..30u64 {
         let x = start + STEP * p as f64;
-        let active = [found[0].is_none(), found[1].is_none()];
+        let active = [!done[0], !done[1]];
         if !active[0] && !active[1] {
             break;
         }
@@ -137,11 +139,13 @@ fn crossings(c: &NrLdpc, start: f64) -> [Crossing; 2] {
             if err[d] * 100 <= n[d] {
                 let (x0, c0) = prev[d].expect("grid start must lie above BLER 1e-2");
                 found[d] = Some(interpolate(x0, c0, x, (err[d], n[d])));
+                done[d] = true;
             }
             prev[d] = Some((x, (err[d], n[d])));
         }
     }
-    found.map(|f| f.expect("BLER 1e-2 not reached on the grid"))
+    assert!(done.iter().all(|&d| d), "BLER 1e-2 not reached on the grid");
+    found
 }
 
 #[test]
@@ -149,7 +153,7 @@ fn crossings(c: &NrLdpc, start: f64) -> [Crossing; 2] {
 fn min_sum_loss_at_bler_1e2() {
     for (k, e, start) in [(100, 200, 2.4), (500, 1000, 1.4), (2000, 4000, 1.0)] {
         let c = NrLdpc::new(k, e).unwrap();
-        let [ms, bp] = crossings(&c, start);
+        let [ms, bp] = crossings(&c, start, [true, true]).map(Option::unwrap);
         let loss = ms.ebn0 - bp.ebn0;
         let sigma = ms.sigma.hypot(bp.sigma);
         println!(
@@ -164,4 +168,23 @@ fn min_sum_loss_at_bler_1e2() {
         );
         assert!(loss > -5.0 * sigma, "min-sum beats BP by {loss} dB");
     }
+}
+
+/// The min-sum crossing alone for K' = 2000 (the BP reference needs ~1e7
+/// decoded bits per point near BLER 1e-2 there: more than a loaded shared
+/// machine gives in a session). With BP's BLER at one Eb/N0 x_BP above 1e-2,
+/// loss <= (min-sum crossing) - x_BP (docs/coding.md §6).
+#[test]
+#[ignore = "measurement, minutes"]
+fn min_sum_crossing_k2000() {
+    let c = NrLdpc::new(2000, 4000).unwrap();
+    let [ms, _] = crossings(&c, 1.0, [true, false]);
+    let ms = ms.unwrap();
+    println!(
+        "K'=2000 E=4000 BG{} Z={}: min-sum {:.3} +- {:.3} dB",
+        c.base_graph().number(),
+        c.lifting_size(),
+        ms.ebn0,
+        ms.sigma
+    );
 }

@@ -11,9 +11,9 @@
 use crate::coding_gap::block_errors;
 use uavsec::coding::NrLdpc;
 
-/// Largest min-sum loss at BLER 1e-2 measured by `coding_gap::` (0.09 dB over
-/// three sizes, docs/coding.md §6), rounded up with margin for this code and BLER.
-const GAP_MAX_DB: f64 = 0.3;
+/// Bound on the min-sum loss: the largest measured by `coding_gap::` at BLER
+/// 1e-2 (0.305 +- 0.023 dB, K' = 500; docs/coding.md §6) plus 4 sigma, rounded up.
+const GAP_MAX_DB: f64 = 0.4;
 /// Frames per decoder and point.
 const FRAMES: usize = 1024;
 
