@@ -300,7 +300,8 @@ impl Scenario {
     }
 
     /// Exit 2 naming `geometry.extra_eves_xy_m` when it is set: `command`
-    /// simulates one Eve (several Eves reach `solve` and the Python front only).
+    /// simulates one Eve (several Eves reach `solve`, the Python front and the
+    /// uncoded long-packet chain of `simulate`, `validate` and `sweep`).
     pub fn one_eve_only(&self, command: &str) -> Result<()> {
         if self.geometry.extra_eves_xy_m.is_empty() {
             return Ok(());
@@ -309,7 +310,7 @@ impl Scenario {
             "geometry.extra_eves_xy_m",
             format!(
                 "{command} simulates one Eve; allowed: an empty list (several Eves are \
-                 designed for and reported by `solve`)"
+                 simulated by the uncoded chain without fbl.blocklength)"
             ),
         ))
     }

@@ -16,6 +16,7 @@ use crate::io::montecarlo_file::{DESIGN_NOTE, write_joint_eve_curve, write_repor
 use crate::io::results::{write_convergence, write_schedule};
 use crate::model::System;
 use crate::scenario::Scenario;
+use crate::sim::eves::{EVE_COLUMNS, EvesReport, SUMMARY_COLUMNS, WORST_COLUMNS};
 use crate::sim::fbl::{FblRun, FblWorld, simulated_fbl};
 use crate::sim::metrics::REPORT_METRICS;
 use crate::sim::rng::scheme_stream;
@@ -30,7 +31,6 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         .scenario_with_schedule(a.mc.schedule.as_deref())?;
     let sc = a.mc.impairments.apply(sc)?;
     let sys = sc.system()?;
-    sc.one_eve_only("simulate")?;
     let mut cfg = sim_config(&sc, &a.mc)?;
     cfg.eve = match a.eve {
         EveArg::Baseline => EveMode::Baseline,
@@ -38,6 +38,13 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         EveArg::Both => EveMode::Both,
     };
     let (symbols, coded) = modulations(a, &sc)?;
+    // Several Eves reach the uncoded, long-packet chain only (sim::eves).
+    if coded.is_some() {
+        sc.one_eve_only("the coded chain (coding.code)")?;
+    }
+    if sc.fbl.targets().is_some() {
+        sc.one_eve_only("the short-packet evaluation (fbl.blocklength)")?;
+    }
     cfg.modulation = symbols;
     let fbl = fbl_run(a, &sc, &cfg)?;
     if let Some(path) = &a.output.output {
@@ -256,6 +263,39 @@ fn write_output(a: &SimulateArgs, sc: &Scenario, d: &Done) -> Result<()> {
     })
 }
 
+/// Several Eves' part of a scheme's JSON: positions and worst-Eve summaries,
+/// with `per_slot` every Eve's and the worst Eve's per-slot columns.
+pub fn eves_json(e: &EvesReport, per_slot: bool) -> serde_json::Value {
+    let mut v = json!({ "eve_xy_m": e.positions });
+    for &(name, _, _, get) in SUMMARY_COLUMNS {
+        v[name] = json!(get(e));
+    }
+    if per_slot {
+        let cols = |r| -> serde_json::Value {
+            EVE_COLUMNS
+                .iter()
+                .map(|c| (c.0.to_string(), json!((c.3)(r))))
+                .collect()
+        };
+        v["per_eve"] = e
+            .per_eve
+            .iter()
+            .map(|rows| rows.iter().map(cols).collect::<Vec<_>>())
+            .collect();
+        v["worst"] = e
+            .worst
+            .iter()
+            .map(|w| -> serde_json::Value {
+                WORST_COLUMNS
+                    .iter()
+                    .map(|c| (c.0.to_string(), json!((c.3)(w))))
+                    .collect()
+            })
+            .collect();
+    }
+    v
+}
+
 /// The run as JSON: settings, then per scheme every report metric.
 pub fn json_report(d: &Done, per_slot: bool) -> serde_json::Value {
     let schemes: Vec<_> = d
@@ -281,6 +321,9 @@ pub fn json_report(d: &Done, per_slot: bool) -> serde_json::Value {
             }
             if per_slot {
                 v["per_slot"] = json!(r.per_slot);
+            }
+            if let Some(e) = &r.eves {
+                v["eves"] = eves_json(e, per_slot);
             }
             v
         })

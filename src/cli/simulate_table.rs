@@ -39,6 +39,9 @@ pub(super) fn report_table(
     if cfg.impairments.eve_uncertainty_m > 0.0 {
         worst_case_table(&mut o, cfg.impairments.eve_uncertainty_m, jobs, reports);
     }
+    if !cfg.extra_eves_xy_m.is_empty() {
+        several_eves_table(&mut o, jobs, reports);
+    }
     if cfg.modulation != Modulation::Gaussian {
         ber_table(&mut o, cfg.modulation, jobs, reports);
     }
@@ -246,6 +249,52 @@ fn worst_case_table(o: &mut String, r: f64, jobs: &[Design], reports: &[SimRepor
             opt(rep.asr_worst_case)
         )
         .ok();
+    }
+}
+
+/// Several Eves: the design's ASR against the worst Eve, the simulated
+/// world's closed form, and the signed D of the analytically worst Eve of each
+/// slot (closed form beside its unbiased estimate, +- 95 %), then each Eve's
+/// mean rate (docs/statistics.md "Several Eves").
+fn several_eves_table(o: &mut String, jobs: &[Design], reports: &[SimReport]) {
+    writeln!(
+        o,
+        "\n{:<8} {:>11} {:>11} {:>11} {:>22} {:>7}   (worst Eve per slot: the largest gain h_ae,k)",
+        "scheme", "ASR worst", "ASR (cf)", "D (cf)", "D (MC) +- 95%", "z"
+    )
+    .ok();
+    for (j, rep) in jobs.iter().zip(reports) {
+        let Some(e) = &rep.eves else { continue };
+        let mc = match (e.asr_worst_eve_signed_empirical, e.asr_worst_eve_stderr) {
+            (Some(m), Some(s)) => format!("{m:.5} +- {:.5}", 1.96 * s),
+            _ => "-".into(),
+        };
+        writeln!(
+            o,
+            "{:<8} {:>11.5} {:>11.5} {:>11.5} {:>22} {:>7}",
+            j.scheme.name(),
+            e.asr_worst_eve_ideal,
+            e.asr_worst_eve_analytic,
+            e.asr_worst_eve_signed_analytic,
+            mc,
+            e.asr_worst_eve_z.map_or("-".into(), zfmt)
+        )
+        .ok();
+        for (k, (p, rows)) in e.positions.iter().zip(&e.per_eve).enumerate() {
+            let n = rows.len().max(1) as f64;
+            let worst = e.worst.iter().filter(|w| w.eve == k).count();
+            let rate_a = rows.iter().map(|r| r.rate_e_analytic).sum::<f64>() / n;
+            let rate_e: Option<f64> = rows.iter().map(|r| r.rate_e_empirical).sum();
+            writeln!(
+                o,
+                "         Eve {k} at ({}, {}) m: mean rate_E (cf) {rate_a:.5}, (MC) {}, worst in {worst} of {} slots",
+                p[0],
+                p[1],
+                opt(rate_e.map(|s| s / n)),
+                rows.len()
+            )
+            .ok();
+        }
     }
 }
 

@@ -17,7 +17,6 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
         .scenario_with_schedule(a.mc.schedule.as_deref())?;
     let sc = a.mc.impairments.apply(sc)?;
     let sys = sc.system()?;
-    sc.one_eve_only("validate")?;
     // Checked before any solve: the fading and LS rules on blocks per batch.
     let cfg = validation_config(&sim_config(&sc, &a.mc)?)?;
     let ds = designs(&sc, &a.mc, &a.scheme.schemes)?;

@@ -1,6 +1,7 @@
 //! Input and output: scenario files, provenance, HDF5.
 
 pub mod dimscale;
+pub mod eves_file;
 pub mod fbl_output;
 pub mod finite;
 pub mod hdf5_file;

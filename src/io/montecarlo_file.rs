@@ -119,6 +119,9 @@ pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
             .collect();
         put_column(&mc, name, v, units)?;
     }
+    if let Some(e) = &r.eves {
+        super::eves_file::write_eves(&mc, e)?;
+    }
     Ok(())
 }
 

@@ -85,6 +85,10 @@ pub struct SimConfig {
     /// (0 for a fixed-trials run; the main round of the precision rule starts
     /// after the pilot's batches). Streams are keyed by the global index.
     pub first_batch: u64,
+    /// The extra Eves' positions (m, `geometry.extra_eves_xy_m`; empty: the
+    /// scenario's Eve only), simulated beside her (`sim::eves`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub extra_eves_xy_m: Vec<[f64; 2]>,
 }
 
 /// Default symbols per slot (`--trials`).
@@ -120,6 +124,7 @@ impl SimConfig {
             target_stderr: sc.simulation.target_stderr,
             max_trials: DEFAULT_MAX_TRIALS,
             first_batch: 0,
+            extra_eves_xy_m: sc.geometry.extra_eves_xy_m.clone(),
         }
     }
 

@@ -29,6 +29,7 @@ pub mod coded;
 pub mod config;
 pub mod cost;
 pub mod estimators;
+pub mod eves;
 pub mod fbl;
 pub mod fbl_mc;
 pub mod joint_eve;

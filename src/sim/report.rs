@@ -170,6 +170,10 @@ pub struct SimReport {
     /// With a precision target: the rounds, symbols and stderr reached
     /// (`sim::precision`); the estimates above are the main sample's.
     pub precision: Option<Precision>,
+    /// With extra Eves (`geometry.extra_eves_xy_m`): every Eve's per-slot
+    /// results and the worst Eve's (`sim::eves`); None with one Eve.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eves: Option<super::eves::EvesReport>,
 }
 
 fn pooled(
@@ -266,6 +270,7 @@ pub(crate) fn assemble(
         g2g_mean_gain: mean_g,
         config: cfg.clone(),
         precision: None,
+        eves: None,
         per_slot,
     }
 }

@@ -4,6 +4,7 @@
 use super::analytic::{fading_rule, simulated_link};
 use super::chain::items::{Run, run_channels};
 use super::config::SimConfig;
+use super::eves::{ExtraWorlds, eves_report, worst_by_gain};
 use super::metrics::CustomMetric;
 use super::reduce::{SlotContext, reduce_custom, reduce_slot};
 use super::report::assemble;
@@ -95,6 +96,11 @@ pub fn simulate_fixed_trials(
         .map(|n| imp.simulated_system_at(design, sched.position(n)))
         .collect();
     check_link_snrs(&systems, sched, cfg.g2g_scale, imp.eve_at_worst_point)?;
+    let extra = ExtraWorlds::new(design, sched, cfg);
+    for s in &extra.systems {
+        check_link_snrs(s, sched, cfg.g2g_scale, imp.eve_at_worst_point)?;
+    }
+    let eve_links = extra.eve_links(sched, cfg);
     let start = Instant::now();
     let n_slots = sched.len();
     let nb = cfg.batches as usize;
@@ -128,10 +134,12 @@ pub fn simulate_fixed_trials(
         targets: &targets,
         custom,
         progress,
+        eve_links: &eve_links,
     };
     // Slots reduce independently (the outage quadrature is ~0.1 s per slot).
     let work = || {
-        let items = run_channels(&run, &systems, sched);
+        let (items, eve_outs): (Vec<_>, Vec<_>) =
+            run_channels(&run, &systems, sched).into_iter().unzip();
         (0..n_slots)
             .into_par_iter()
             .map(|n| {
@@ -145,16 +153,32 @@ pub fn simulate_fixed_trials(
                 let mut r = reduce_slot(n, &ctx, cfg, it);
                 r.rsec_ideal = ideal[n];
                 r.custom = reduce_custom(custom, &links[n], it);
-                r
+                let eo = &eve_outs[n * nb..(n + 1) * nb];
+                let x = extra.reduce_slot(n, cfg, rule.as_ref(), targets[n], it, eo);
+                (r, x)
             })
-            .collect::<Vec<SlotResult>>()
+            .collect::<Vec<(SlotResult, Vec<SlotResult>)>>()
     };
     let per_slot = match &own_pool {
         Some(p) => p.install(work),
         None => work(),
     };
     let seconds = start.elapsed().as_secs_f64();
+    let (per_slot, extra_rows): (Vec<SlotResult>, Vec<Vec<SlotResult>>) =
+        per_slot.into_iter().unzip();
     let mut report = assemble(per_slot, cfg, threads, mean_g, seconds);
+    if !cfg.extra_eves_xy_m.is_empty() {
+        // extra_rows is [n][k - 1]; the report holds [k - 1][n].
+        let by_eve = (0..cfg.extra_eves_xy_m.len())
+            .map(|j| extra_rows.iter().map(|r| r[j].clone()).collect())
+            .collect();
+        let mut positions = vec![design.eve];
+        positions.extend_from_slice(&cfg.extra_eves_xy_m);
+        let worst: Vec<usize> = (0..n_slots)
+            .map(|n| worst_by_gain(&links, &extra, n))
+            .collect();
+        report.eves = Some(eves_report(&report.per_slot, by_eve, positions, &worst));
+    }
     let r = imp.eve_uncertainty_m;
     report.asr_worst_case = (r > 0.0).then(|| worst_case_asr(sched, design, r));
     Ok(report)

@@ -61,6 +61,7 @@ mod several_eves;
 mod sim_ber;
 mod sim_determinism;
 mod sim_edges;
+mod sim_eves;
 mod sim_false_alarm;
 mod sim_joint_eve;
 mod sim_metrics;

@@ -290,7 +290,7 @@ fn bad_extra_eves_name_the_field() {
 
 #[test]
 fn the_cli_designs_for_several_eves_and_refuses_what_simulates_one() {
-    use crate::cli_common::{assert_bad, json_of, uavsec};
+    use crate::cli_common::{assert_bad, assert_ok, json_of, uavsec};
     let dir = tempfile::tempdir().unwrap();
     let write = |name: &str, eves: &str| {
         let p = dir.path().join(name);
@@ -303,12 +303,33 @@ fn the_cli_designs_for_several_eves_and_refuses_what_simulates_one() {
     let s = &v["schemes"][0];
     assert_eq!(s["eve_model"], "worst-of-3");
     assert_eq!(s["asr"], s["asr_ideal"]);
+    // simulate and validate place every Eve (tests/suite/sim_eves.rs); the
+    // short-packet evaluation keeps one.
     for cmd in ["simulate", "validate"] {
-        assert_bad(
-            uavsec(&[cmd, &good, "--trials", "300", "--quiet"]),
-            &["geometry.extra_eves_xy_m", "simulates one Eve"],
-        );
+        assert_ok(&uavsec(&[
+            cmd,
+            &good,
+            "--trials",
+            "300",
+            "--batches",
+            "3",
+            "--quiet",
+            "--scheme",
+            "ANERA",
+        ]));
     }
+    assert_bad(
+        uavsec(&[
+            "simulate",
+            &good,
+            "--trials",
+            "300",
+            "--quiet",
+            "--blocklength",
+            "1000",
+        ]),
+        &["geometry.extra_eves_xy_m", "simulates one Eve"],
+    );
     let nan = write("nan.toml", "[[nan, 0.0]]");
     assert_bad(uavsec(&["solve", &nan]), &["geometry.extra_eves_xy_m[0]"]);
     let shape = write("shape.toml", "[[1.0, 2.0, 3.0]]");

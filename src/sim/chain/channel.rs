@@ -84,6 +84,29 @@ pub trait Channel: Sync {
             ye2: b.he * xa + nu_e2,
         }
     }
+    /// [`Channel::transmit`] (the same draws in the same order) and Alice's
+    /// transmitted phase-II sample `x_a`, which every extra Eve receives too
+    /// (`chain::eves`). A channel that overrides `transmit` overrides this as well.
+    #[inline(always)]
+    fn transmit_with_xa<R: Rng + ?Sized>(
+        &self,
+        b: &Block,
+        e: &Emitted,
+        rng: &mut R,
+    ) -> (Received, Complex64) {
+        let nu_a = cn(rng);
+        let nu_e1 = cn(rng);
+        let nu_b = cn(rng);
+        let nu_e2 = cn(rng);
+        let ya = b.kz * e.z + nu_a;
+        let xa = e.s * b.sa + ya * b.fwd;
+        let y = Received {
+            yb: b.hb * xa + nu_b,
+            nu_e1,
+            ye2: b.he * xa + nu_e2,
+        };
+        (y, xa)
+    }
 }
 
 /// The paper's channel: deterministic LoS air-to-ground links (constant over the

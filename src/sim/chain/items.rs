@@ -3,10 +3,11 @@
 //! (docs/extending-sim.md; the runner in `sim::runner` reduces them).
 
 use super::channel::{Channel, LosChannel};
+use super::eves::{EveLink, EveOut, ExtraEves};
 use super::fading::FadedChannel;
 use super::monitor::ItemOut;
 use super::receiver::Bob;
-use super::{ItemPlan, run_item};
+use super::{ItemPlan, run_item, run_item_eves};
 use crate::model::{Schedule, SlotLink, System};
 use crate::sim::config::SimConfig;
 use crate::sim::ls_estimate::ls_cancels;
@@ -23,11 +24,13 @@ pub struct Run<'a> {
     pub custom: &'a [CustomMetric],
     /// Called with 0 as each work item starts and its symbols as it ends.
     pub progress: Option<&'a (dyn Fn(u64) + Sync)>,
+    /// Per slot: the extra Eves' links (empty: the scenario's Eve only).
+    pub eve_links: &'a [Vec<EveLink>],
 }
 
 impl Run<'_> {
     /// Every (slot, batch) work item over the slots' `channels`, in index order.
-    fn items<C: Channel>(&self, channels: &[C]) -> Vec<ItemOut> {
+    fn items<C: Channel>(&self, channels: &[C]) -> Vec<(ItemOut, Vec<EveOut>)> {
         let cfg = self.cfg;
         let nb = cfg.batches as usize;
         let (per, extra) = (cfg.trials / nb as u64, cfg.trials % nb as u64);
@@ -57,7 +60,17 @@ impl Run<'_> {
                 let global = cfg.first_batch + batch as u64;
                 let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, global);
                 let mut mons: Vec<_> = self.custom.iter().map(|c| (c.monitor)()).collect();
-                let out = run_item(&channels[slot], &plan, &mut mons, &mut rng);
+                let ch = &channels[slot];
+                let links = self.eve_links.get(slot).map_or(&[][..], |l| &l[..]);
+                let out = if links.is_empty() {
+                    (run_item(ch, &plan, &mut mons, &mut rng), Vec::new())
+                } else {
+                    let key = (cfg.seed, cfg.stream, slot as u64, global);
+                    let fading = cfg.impairments.fading;
+                    let mut x = ExtraEves::new(links, fading, key, &ch.reference());
+                    let o = run_item_eves(ch, &plan, &mut mons, &mut x, &mut rng);
+                    (o, x.outs())
+                };
                 if let Some(p) = self.progress {
                     p(plan.symbols);
                 }
@@ -68,8 +81,13 @@ impl Run<'_> {
 }
 
 /// The LoS channel of every slot, or under fading the faded one (the LoS
-/// path is the paper's exactly), and their work items.
-pub(crate) fn run_channels(run: &Run, systems: &[System], sched: &Schedule) -> Vec<ItemOut> {
+/// path is the paper's exactly), and their work items, each with the extra
+/// Eves' sums (empty without extra Eves).
+pub(crate) fn run_channels(
+    run: &Run,
+    systems: &[System],
+    sched: &Schedule,
+) -> Vec<(ItemOut, Vec<EveOut>)> {
     let cfg = run.cfg;
     let (fc, g2g) = (cfg.carrier_hz, cfg.g2g_scale);
     let n = sched.len();

@@ -11,6 +11,7 @@
 //! receivers run.
 
 pub mod channel;
+pub mod eves;
 pub mod fading;
 pub mod items;
 pub mod monitor;
@@ -21,6 +22,7 @@ pub mod source;
 use super::metrics::SymbolMonitor;
 use super::modulation::Modulation;
 use channel::{Channel, Received};
+use eves::ExtraEves;
 use monitor::ItemOut;
 use num_complex::Complex64;
 use rand::Rng;
@@ -71,10 +73,28 @@ pub fn run_item<C: Channel, R: Rng + ?Sized>(
     monitors: &mut [Box<dyn SymbolMonitor>],
     rng: &mut R,
 ) -> ItemOut {
+    let none = &mut ExtraEves::none();
     if monitors.is_empty() {
-        run_item_impl::<false, C, R>(ch, plan, monitors, rng)
+        run_item_impl::<false, false, C, R>(ch, plan, monitors, none, rng)
     } else {
-        run_item_impl::<true, C, R>(ch, plan, monitors, rng)
+        run_item_impl::<true, false, C, R>(ch, plan, monitors, none, rng)
+    }
+}
+
+/// [`run_item`] with the `extras` Eves receiving the same channel uses (their
+/// own links, noises and generators: [`eves`]); a separate instantiation, so
+/// the scenario's-Eve-only loop is unchanged.
+pub fn run_item_eves<C: Channel, R: Rng + ?Sized>(
+    ch: &C,
+    plan: &ItemPlan,
+    monitors: &mut [Box<dyn SymbolMonitor>],
+    extras: &mut ExtraEves,
+    rng: &mut R,
+) -> ItemOut {
+    if monitors.is_empty() {
+        run_item_impl::<false, true, C, R>(ch, plan, monitors, extras, rng)
+    } else {
+        run_item_impl::<true, true, C, R>(ch, plan, monitors, extras, rng)
     }
 }
 
@@ -82,10 +102,11 @@ pub fn run_item<C: Channel, R: Rng + ?Sized>(
 /// instantiation, so that each stays small enough for LLVM to inline the normal
 /// draws into its loop (measured: 9 % of the time when both share one body).
 #[inline(never)]
-fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
+fn run_item_impl<const CUSTOM: bool, const EXTRA: bool, C: Channel, R: Rng + ?Sized>(
     ch: &C,
     plan: &ItemPlan,
     monitors: &mut [Box<dyn SymbolMonitor>],
+    extras: &mut ExtraEves,
     rng: &mut R,
 ) -> ItemOut {
     let m = plan.modulation;
@@ -121,15 +142,18 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
         if plan.joint {
             r.joint.begin_block(&b);
         }
+        if EXTRA {
+            extras.begin_block(&b, len, plan, fading);
+        }
         // Finite alphabets (BER, MI) and Gaussian symbols get separate loops.
         let mon = &mut *monitors;
         if nbits > 0 {
-            run_block::<true, CUSTOM, _, _>(
-                ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
+            run_block::<true, CUSTOM, EXTRA, _, _>(
+                ch, &b, &src, &points, plan, done, len, &mut r, mon, extras, rng,
             );
         } else {
-            run_block::<false, CUSTOM, _, _>(
-                ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
+            run_block::<false, CUSTOM, EXTRA, _, _>(
+                ch, &b, &src, &points, plan, done, len, &mut r, mon, extras, rng,
             );
         }
         if plan.ls && fading {
@@ -146,6 +170,9 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
         }
         if plan.joint {
             r.joint.end_block(len, m);
+        }
+        if EXTRA {
+            extras.end_block(len, plan, fading);
         }
         done += len;
     }
@@ -183,7 +210,7 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
 /// receivers are copied into locals for the loop (kept in registers).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
+fn run_block<const FA: bool, const CUSTOM: bool, const EXTRA: bool, C: Channel, R: Rng + ?Sized>(
     ch: &C,
     b: &channel::Block,
     src: &Source,
@@ -193,14 +220,22 @@ fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     len: u64,
     rx: &mut Receivers,
     monitors: &mut [Box<dyn SymbolMonitor>],
+    extras: &mut ExtraEves,
     rng: &mut R,
 ) {
     let m = plan.modulation;
     let (mut bob, mut bob_ls, mut eve, mut joint) = (rx.bob, rx.bob_ls, rx.eve, rx.joint);
     for k in 0..len {
         let e: Emitted = src.emit(rng);
-        let y: Received = ch.transmit(b, &e, rng);
+        let (y, xa): (Received, _) = if EXTRA {
+            ch.transmit_with_xa(b, &e, rng)
+        } else {
+            (ch.transmit(b, &e, rng), Complex64::new(0.0, 0.0))
+        };
         let fa = FA.then_some((m, points, done + k < plan.mi_symbols));
+        if EXTRA {
+            extras.observe(&e, xa, plan, fa);
+        }
         if plan.ls {
             bob_ls.observe(&e, &y);
         } else {

@@ -31,6 +31,7 @@ use crate::model::{Schedule, SlotLink, System};
 use crate::scenario::Impairments;
 use serde::Serialize;
 
+mod eves;
 mod tally;
 use crate::model::rician_ls::LsErgodic;
 use tally::Tally;
@@ -242,6 +243,7 @@ pub fn validate_report(
             None => slot_tests(r, gb, ge, df, ls_cancels(&imp, &link), n, &mut t.tests),
         }
     }
+    eves::add_extra_eves(sys, sched, report, forms, rule.as_ref(), lbar, &mut t);
     Ok(t.verdict(sched.len(), df, criteria))
 }
 
