@@ -301,7 +301,7 @@ impl Scenario {
 
     /// Exit 2 naming `geometry.extra_eves_xy_m` when it is set: `command`
     /// simulates one Eve (several Eves reach `solve`, the Python front and the
-    /// uncoded long-packet chain of `simulate`, `validate` and `sweep`).
+    /// uncoded long-packet chain of `simulate` and `validate`).
     pub fn one_eve_only(&self, command: &str) -> Result<()> {
         if self.geometry.extra_eves_xy_m.is_empty() {
             return Ok(());
@@ -309,8 +309,8 @@ impl Scenario {
         Err(Error::input(
             "geometry.extra_eves_xy_m",
             format!(
-                "{command} simulates one Eve; allowed: an empty list (several Eves are \
-                 simulated by the uncoded chain without fbl.blocklength)"
+                "{command} simulates one Eve; allowed: an empty list (several Eves reach \
+                 `solve`, and `simulate` / `validate` without coding.code and fbl.blocklength)"
             ),
         ))
     }

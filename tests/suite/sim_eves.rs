@@ -358,3 +358,69 @@ fn the_cli_simulates_several_eves() {
         &["geometry.extra_eves_xy_m", "simulates one Eve"],
     );
 }
+
+/// `validate_report` at a family level alpha = 0.05 on 400 independent seeds
+/// with the two extra Eves (40 slots of the `varied` schedule, 1e3 symbols
+/// per slot, paper's Eve), as `sim_false_alarm` measures it for one Eve: the
+/// fraction of failed runs must be near or below alpha (docs/statistics.md
+/// "Several Eves"). Bound: binomial(400, 0.05) mean + 5 sd + 5 (P(spurious) < 1e-6).
+#[test]
+#[ignore = "measurement: 400 validate runs with three Eves; --ignored --nocapture"]
+fn false_alarm_rate_with_three_eves() {
+    let sys = three_eves().system().unwrap();
+    let sched = truncate(&varied(&sys), 40);
+    let crit = uavsec::sim::Criteria { family_alpha: 0.05 };
+    let (runs, mut failed, mut tests) = (400u64, 0u64, 0usize);
+    for seed in 0..runs {
+        let c = SimConfig {
+            trials: 1000,
+            seed: 1_000_003 * seed + 17,
+            ..cfg(1000, &EXTRA, EveMode::Baseline)
+        };
+        let r = simulate_schedule(&sys, &sched, &c, None).unwrap();
+        let v = uavsec::sim::validate_report(
+            &sys,
+            &sched,
+            &r,
+            &uavsec::sim::ClosedForms::default(),
+            crit,
+        )
+        .unwrap();
+        failed += u64::from(!v.pass);
+        tests = v.rule.tests;
+    }
+    println!("three Eves: {failed} of {runs} runs failed at alpha = 0.05 ({tests} tests per run)");
+    let m = runs as f64 * 0.05;
+    assert!(
+        (failed as f64) <= m + 5.0 * (m * 0.95).sqrt() + 5.0,
+        "{failed}"
+    );
+}
+
+/// The Markdown table of the several-Eves columns (docs/hdf5-layout.md).
+fn eves_table() -> String {
+    use uavsec::sim::eves::{EVE_COLUMNS, SUMMARY_COLUMNS, WORST_COLUMNS};
+    let mut s = String::from("| name | shape | unit | meaning |\n|---|---|---|---|\n");
+    for (name, unit, meaning, _) in SUMMARY_COLUMNS {
+        s += &format!("| `{name}` | attr | {unit} | {meaning} |\n");
+    }
+    s += "| `eve_xy_m` | [K, 2] | m | every Eve's designed position, the scenario's Eve first |\n";
+    for (name, unit, meaning, _) in EVE_COLUMNS {
+        s += &format!("| `{name}` | [K, N] | {unit} | {meaning} |\n");
+    }
+    for (name, unit, meaning, _) in WORST_COLUMNS {
+        s += &format!("| `worst_{name}` | [N] | {unit} | {meaning} |\n");
+    }
+    s
+}
+
+#[test]
+fn the_docs_table_is_the_column_tables() {
+    let d = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/hdf5-layout.md"))
+        .unwrap();
+    let (b, e) = ("<!-- eves-columns:begin -->\n", "<!-- eves-columns:end -->");
+    let i = d.find(b).expect("eves-columns block in docs/hdf5-layout.md") + b.len();
+    let j = d[i..].find(e).unwrap() + i;
+    let want = eves_table();
+    assert_eq!(d[i..j], want, "docs/hdf5-layout.md should hold:\n{want}");
+}
