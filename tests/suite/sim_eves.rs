@@ -419,7 +419,10 @@ fn the_docs_table_is_the_column_tables() {
     let d = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/hdf5-layout.md"))
         .unwrap();
     let (b, e) = ("<!-- eves-columns:begin -->\n", "<!-- eves-columns:end -->");
-    let i = d.find(b).expect("eves-columns block in docs/hdf5-layout.md") + b.len();
+    let i = d
+        .find(b)
+        .expect("eves-columns block in docs/hdf5-layout.md")
+        + b.len();
     let j = d[i..].find(e).unwrap() + i;
     let want = eves_table();
     assert_eq!(d[i..j], want, "docs/hdf5-layout.md should hold:\n{want}");
