@@ -21,12 +21,15 @@ fn jtdora(c: &mut Criterion) {
         let settings = (&sc.solver).try_into().unwrap();
         let sol = solve_scheme(&sys, Scheme::Jtdora, settings);
         eprintln!(
-            "N = {n}: ASR {:.6}, {} iterations, {:.1} ms total, {:.1} ms in clarabel ({:.0} %)",
+            "N = {n}: ASR {:.6}, {} iterations, {:.1} ms total, {:.1} ms in clarabel ({:.0} %), \
+             clarabel solves (main, tight, escape) {:?}, IPM iterations {:?}",
             sol.asr,
             sol.iterations,
             sol.seconds * 1e3,
             sol.stats.clarabel_seconds * 1e3,
-            100.0 * sol.stats.clarabel_seconds / sol.seconds
+            100.0 * sol.stats.clarabel_seconds / sol.seconds,
+            sol.stats.clarabel_solves,
+            sol.stats.ipm_iterations
         );
         g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
             b.iter(|| black_box(solve_scheme(&sys, Scheme::Jtdora, settings)))

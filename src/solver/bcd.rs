@@ -80,6 +80,11 @@ pub struct BcdStats {
     pub last_failure: Option<String>,
     /// Time spent inside clarabel (s).
     pub clarabel_seconds: f64,
+    /// clarabel solves of the trajectory steps (every attempt, fallbacks
+    /// included) by phase: main BCD, tight phase, JTDORA's corner-escape run.
+    pub clarabel_solves: [usize; 3],
+    /// clarabel's interior-point iterations in those solves, by phase.
+    pub ipm_iterations: [usize; 3],
 }
 
 /// State of a running BCD.
@@ -251,6 +256,9 @@ impl Bcd {
                     fbl.as_ref(),
                 );
                 self.stats.clarabel_seconds += step.clarabel_seconds;
+                let phase = usize::from(self.tight);
+                self.stats.clarabel_solves[phase] += step.attempts as usize;
+                self.stats.ipm_iterations[phase] += step.clarabel_iterations as usize;
                 if step.attempts > 1 {
                     self.stats.trajectory_fallbacks += 1;
                 }

@@ -205,6 +205,8 @@ pub fn solve_scheme_against_observed(
     }
     let start = an_restart(&scheme.system(sys), &*eve, &first.schedule);
     let second = run(Bcd::init_at(sys, scheme, settings, eve, start), t0, obs);
+    let solves = escape_counts(&first.stats.clarabel_solves, &second.stats.clarabel_solves);
+    let ipm = escape_counts(&first.stats.ipm_iterations, &second.stats.ipm_iterations);
     let (mut best, other) = if second.asr > first.asr {
         let mut best = second;
         if best.history[0] >= first.asr {
@@ -222,5 +224,12 @@ pub fn solve_scheme_against_observed(
     best.restarts = 1;
     best.seconds = t0.elapsed().as_secs_f64();
     best.stats.clarabel_seconds += other.stats.clarabel_seconds;
+    (best.stats.clarabel_solves, best.stats.ipm_iterations) = (solves, ipm);
     best
+}
+
+/// Counts by phase of a solve with the corner escape: the first run's main
+/// and tight phases, and the escape run's total.
+fn escape_counts(first: &[usize; 3], escape: &[usize; 3]) -> [usize; 3] {
+    [first[0], first[1], escape.iter().sum()]
 }

@@ -68,6 +68,7 @@ mod sim_validate;
 mod slots_bound;
 mod solver_alpha;
 mod solver_convergence;
+mod solver_counts;
 mod solver_edges;
 mod solver_power;
 mod solver_schemes;
