@@ -17,7 +17,7 @@ use crate::io::results::{write_convergence, write_schedule};
 use crate::model::System;
 use crate::scenario::Scenario;
 use crate::sim::fbl::{FblRun, FblWorld, simulated_fbl};
-use crate::sim::metrics::REPORT_METRICS;
+use crate::sim::metrics::report_columns;
 use crate::sim::rng::scheme_stream;
 use crate::sim::{EveMode, SimConfig, SimReport};
 use crate::study::{Design, joint_eve_curve, simulate_designs};
@@ -264,12 +264,12 @@ pub fn json_report(d: &Done, per_slot: bool) -> serde_json::Value {
         .zip(d.reports)
         .map(|(j, r)| {
             let mut v = json!({ "name": j.scheme.name() });
-            for m in REPORT_METRICS {
+            for (name, unit, x) in report_columns(r) {
                 // Without an uncertainty disk there is no worst case to report.
-                if m.name == "asr_worst_case" && r.asr_worst_case.is_none() {
+                if name == "asr_worst_case" && r.asr_worst_case.is_none() {
                     continue;
                 }
-                v[m.name] = match (m.unit, (m.get)(r)) {
+                v[name] = match (unit, x) {
                     ("symbols", Some(x)) => json!(x as u64),
                     (_, x) => json!(x),
                 };

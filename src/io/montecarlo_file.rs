@@ -8,7 +8,7 @@ use super::hdf5_file::{
 use crate::error::Result;
 use crate::scenario::Impairments;
 use crate::sim::SimReport;
-use crate::sim::metrics::{REPORT_METRICS, slot_columns};
+use crate::sim::metrics::{report_columns, slot_columns};
 use crate::sim::precision::Precision;
 use crate::study::JointEveCurve;
 use hdf5::Group;
@@ -92,10 +92,10 @@ pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
     put_str_attr(&mc, "eve", r.config.eve.cli_name())?;
     put_f64_attr(&mc, "g2g_mean_gain", r.g2g_mean_gain)?;
     write_impairments(&mc, &r.config.impairments)?;
-    for m in REPORT_METRICS {
-        match (m.unit, (m.get)(r)) {
-            ("symbols", Some(v)) => put_u64_attr(&mc, m.name, v as u64)?,
-            (_, v) => put_opt_attr(&mc, m.name, v)?,
+    for (name, unit, v) in report_columns(r) {
+        match (unit, v) {
+            ("symbols", Some(v)) => put_u64_attr(&mc, name, v as u64)?,
+            (_, v) => put_opt_attr(&mc, name, v)?,
         }
     }
     put_f64_attr(&mc, "ns_per_symbol", r.ns_per_symbol)?;
@@ -107,7 +107,7 @@ pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
         "stderr_method",
         "batch means over the per-slot batches",
     )?;
-    // One dataset per column of the metric table (and of any custom metric).
+    // One dataset per column of the metric table and of the monitors.
     let Some(first) = r.per_slot.first() else {
         return Ok(());
     };

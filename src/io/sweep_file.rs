@@ -1,4 +1,4 @@
-//! A sweep in HDF5 (docs/hdf5-layout.md, "Sweep files", layout version 3):
+//! A sweep in HDF5 (docs/hdf5-layout.md, "Sweep files", layout version 4):
 //! every array is indexed by the grid's axes (plus scheme, plus slot), created
 //! at the start with its space allocated, and filled point by point as points
 //! finish; `done` says which points hold results. Writing a point touches raw
@@ -11,18 +11,20 @@ use super::hdf5_file::{
     put_u64_attr,
 };
 use crate::error::{Error, Result};
+use crate::sim::monitors::scheme_columns;
 use crate::sweep::Grid;
 use hdf5::dataset::{AllocTime, FillTime};
 use hdf5::types::FixedAscii;
 use hdf5::{Dataset, File, Group, H5Type};
 use std::path::Path;
+use std::sync::LazyLock;
 
 mod values;
 mod writer;
 pub use writer::SweepWriter;
 
 /// Version of this layout (root attribute `sweep_layout_version` and `/sweep` attribute).
-pub(crate) const LAYOUT_VERSION: u64 = 3;
+pub(crate) const LAYOUT_VERSION: u64 = 4;
 /// Bytes of a stop reason and of a skip reason (longer text is cut).
 pub(crate) type StopText = FixedAscii<64>;
 pub(crate) type SkipText = FixedAscii<200>;
@@ -125,6 +127,13 @@ pub(crate) const FBL_VARS: [Var; 6] = [
     v("bler_bob", Kind::F64, Per::Scheme, "1"),
     v("silent_slots", Kind::U64, Per::Scheme, "1"),
 ];
+/// The registered monitors' per-scheme arrays (with `--trials`; after the
+/// Monte Carlo's, docs/hdf5-layout.md "Monitor columns").
+static MONITOR_VARS: LazyLock<Vec<Var>> = LazyLock::new(|| {
+    scheme_columns()
+        .map(|c| v(c.name, Kind::F64, Per::Scheme, c.unit))
+        .collect()
+});
 /// Arrays whose values are wall-clock times: not compared, not part of the result.
 pub(crate) const TIMING_VARS: [&str; 1] = ["solve_seconds"];
 
@@ -133,6 +142,7 @@ pub(crate) fn vars(mc: bool, fbl: bool) -> impl Iterator<Item = &'static Var> {
     SOLVE_VARS
         .iter()
         .chain(MC_VARS.iter().filter(move |_| mc))
+        .chain(MONITOR_VARS.iter().filter(move |_| mc))
         .chain(FBL_VARS.iter().filter(move |_| fbl))
 }
 

@@ -3,48 +3,16 @@
 //! Every per-slot column (name, unit, role, meaning, accessor) is one row of
 //! [`SLOT_METRICS`]; every per-scheme summary one row of [`REPORT_METRICS`]. These
 //! tables drive the JSON keys, the HDF5 dataset and attribute names and the tables
-//! of `docs/hdf5-layout.md` (a test holds all four equal). A metric defined outside
-//! the crate is a [`CustomMetric`]: its monitor runs in the chain, and its columns
-//! `<name>_{analytic,empirical,stderr,z}` join the same outputs.
+//! of `docs/hdf5-layout.md` (a test holds all four equal). These are the
+//! built-in statistics of the receivers; every other metric is a monitor
+//! (`sim::monitors`: one file and a registry line, or outside the crate a type
+//! passed to `simulate_schedule_with`), whose declared columns join the same
+//! outputs after these ([`slot_columns`], [`report_columns`]).
 
-use super::chain::channel::{Block, Received};
-use super::chain::source::Emitted;
-pub use super::report::CustomValue;
+pub use super::monitors::Role;
 use super::report::{SimReport, SlotResult};
-use crate::model::SlotLink;
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
-
-/// What a column holds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
-    /// The closed form (the analytic counterpart).
-    Analytic,
-    /// A Monte-Carlo estimate.
-    Empirical,
-    /// Batch-means standard error of an estimate.
-    Stderr,
-    /// (empirical - analytic) / stderr.
-    Z,
-    /// A 0/1 flag (boolean in JSON).
-    Flag,
-    /// An integer count (integer in JSON).
-    Count,
-}
-
-impl Role {
-    /// The spelling in the docs table.
-    pub fn name(self) -> &'static str {
-        match self {
-            Role::Analytic => "analytic",
-            Role::Empirical => "empirical",
-            Role::Stderr => "stderr",
-            Role::Z => "z",
-            Role::Flag => "flag",
-            Role::Count => "count",
-        }
-    }
-}
 
 /// One per-slot column.
 #[derive(Clone, Copy)]
@@ -189,38 +157,28 @@ pub const REPORT_METRICS: &[ReportMetric] = &[
     r!("symbols", "symbols", "symbols simulated in total", |r| Some(r.symbols as f64)),
 ];
 
-/// A per-symbol monitor of a [`CustomMetric`]: one per work item (batch).
-pub trait SymbolMonitor: Send {
-    /// One channel use: what the source emitted, the block's coefficients, the samples.
-    fn observe(&mut self, e: &Emitted, b: &Block, y: &Received);
-    /// The batch's value (its mean over batches is the estimate).
-    fn batch_value(&self) -> f64;
-}
-
-/// A metric defined outside the crate (one definition: name, unit, estimator, analytic).
-pub struct CustomMetric {
-    pub name: &'static str,
-    pub unit: &'static str,
-    pub meaning: &'static str,
-    /// The analytic counterpart per slot, if any (then a z-score is reported).
-    pub analytic: Option<fn(&SlotLink) -> f64>,
-    /// A fresh monitor for one work item.
-    pub monitor: fn() -> Box<dyn SymbolMonitor>,
-}
-
-/// Every column of slot `s`: the declared ones, then the custom metrics'.
-pub(crate) fn slot_columns(s: &SlotResult) -> Vec<(String, &'static str, Role, Option<f64>)> {
+/// Every column of slot `s`: the declared ones, then the monitors'.
+pub(crate) fn slot_columns(s: &SlotResult) -> Vec<(&'static str, &'static str, Role, Option<f64>)> {
     let mut v: Vec<_> = SLOT_METRICS
         .iter()
-        .map(|m| (m.name.to_string(), m.unit, m.role, (m.get)(s)))
+        .map(|m| (m.name, m.unit, m.role, (m.get)(s)))
         .collect();
-    for c in &s.custom {
-        let col = |suffix: &str| format!("{}_{suffix}", c.name);
-        v.push((col("analytic"), c.unit, Role::Analytic, c.analytic));
-        v.push((col("empirical"), c.unit, Role::Empirical, Some(c.empirical)));
-        v.push((col("stderr"), c.unit, Role::Stderr, Some(c.stderr)));
-        v.push((col("z"), "1", Role::Z, c.z));
+    for mv in &s.monitors {
+        for (c, x) in mv.columns.iter().zip(&mv.values) {
+            v.push((c.name, c.unit, c.role, *x));
+        }
     }
+    v
+}
+
+/// Every per-scheme value of `r` (name, unit, value): [`REPORT_METRICS`], then
+/// the monitors' columns with a per-scheme value (JSON keys, HDF5 attributes).
+pub fn report_columns(r: &SimReport) -> Vec<(&'static str, &'static str, Option<f64>)> {
+    let mut v: Vec<_> = REPORT_METRICS
+        .iter()
+        .map(|m| (m.name, m.unit, (m.get)(r)))
+        .collect();
+    v.extend(r.monitors.entries().map(|(c, x)| (c.name, c.unit, x)));
     v
 }
 
@@ -259,9 +217,9 @@ impl Serialize for SlotResult {
         m.serialize_entry("lsq_e", &self.lsq_e)?;
         for (name, _, role, v) in cols {
             match (role, v) {
-                (Role::Flag, Some(x)) => m.serialize_entry(&name, &(x != 0.0))?,
-                (Role::Count, Some(x)) => m.serialize_entry(&name, &(x as u64))?,
-                _ => m.serialize_entry(&name, &v)?,
+                (Role::Flag, Some(x)) => m.serialize_entry(name, &(x != 0.0))?,
+                (Role::Count, Some(x)) => m.serialize_entry(name, &(x as u64))?,
+                _ => m.serialize_entry(name, &v)?,
             }
         }
         m.end()

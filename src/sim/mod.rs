@@ -35,6 +35,7 @@ pub mod joint_eve;
 pub mod ls_estimate;
 pub mod metrics;
 pub mod modulation;
+pub mod monitors;
 pub mod normal;
 pub mod outage;
 pub mod precision;

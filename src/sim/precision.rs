@@ -10,7 +10,7 @@
 
 pub use super::config::{DEFAULT_MAX_TRIALS, PILOT_TRIALS, pilot_trials};
 use super::config::{SimConfig, trials_unit};
-use super::metrics::CustomMetric;
+use super::monitors::DynMonitor;
 pub use super::report::Precision;
 use super::report::SimReport;
 use super::runner::simulate_fixed_trials;
@@ -91,7 +91,7 @@ pub fn simulate_to_target(
     cfg: &SimConfig,
     target: f64,
     progress: Option<&(dyn Fn(u64) + Sync)>,
-    custom: &[CustomMetric],
+    extra: &[&dyn DynMonitor],
 ) -> Result<SimReport> {
     let start = Instant::now();
     let n0 = pilot_trials(cfg);
@@ -100,7 +100,7 @@ pub fn simulate_to_target(
         target_stderr: None,
         ..cfg.clone()
     };
-    let pilot = simulate_fixed_trials(sys, sched, &pilot_cfg, progress, custom)?;
+    let pilot = simulate_fixed_trials(sys, sched, &pilot_cfg, progress, extra)?;
     let none = || Error::internal("precision target: a report without the signed ASR's stderr");
     let s0 = signed_asr_stderr(&pilot).ok_or_else(none)?;
     let (n_main, capped) = main_trials(cfg, n0, s0, effective_dof(&pilot), target);
@@ -110,7 +110,7 @@ pub fn simulate_to_target(
         first_batch: cfg.first_batch + u64::from(cfg.batches),
         ..cfg.clone()
     };
-    let mut r = simulate_fixed_trials(sys, sched, &main_cfg, progress, custom)?;
+    let mut r = simulate_fixed_trials(sys, sched, &main_cfg, progress, extra)?;
     let s = signed_asr_stderr(&r).ok_or_else(none)?;
     let symbols = pilot.symbols + r.symbols;
     r.seconds = start.elapsed().as_secs_f64();

@@ -2,6 +2,7 @@
 
 use super::config::SimConfig;
 use super::estimators::{LsqStat, z_score};
+use super::monitors::{MonitorSummary, MonitorValues, pool_scheme};
 use serde::Serialize;
 
 /// Per-slot results: analytic value, empirical estimate, its standard error and
@@ -106,19 +107,9 @@ pub struct SlotResult {
     /// 0.5 [I_B - I_E]^+ and 0.5 [I_B - I_J]^+.
     pub rsec_mi: Option<f64>,
     pub rsec_mi_joint: Option<f64>,
-    /// The custom metrics' values, in the order they were given.
-    pub custom: Vec<CustomValue>,
-}
-
-/// One slot's value of a custom metric.
-#[derive(Debug, Clone, PartialEq, Serialize, Default)]
-pub struct CustomValue {
-    pub name: &'static str,
-    pub unit: &'static str,
-    pub analytic: Option<f64>,
-    pub empirical: f64,
-    pub stderr: f64,
-    pub z: Option<f64>,
+    /// The monitors' values (`sim::monitors`): the registered ones, then the
+    /// caller's, each beside its columns.
+    pub monitors: Vec<MonitorValues>,
 }
 
 /// The whole run. ASRs pool the slots: stderr = sqrt(sum of per-slot variances) / N.
@@ -159,6 +150,9 @@ pub struct SimReport {
     pub asr_mi_joint: Option<f64>,
     /// Largest |z| over gamma_B, gamma_E, E gamma_J and E log2(1+gamma_J) of all slots.
     pub max_abs_z: f64,
+    /// The monitors' per-scheme values (`sim::monitors`; JSON: one key per column).
+    #[serde(flatten)]
+    pub monitors: MonitorSummary,
     /// Symbols simulated in total.
     pub symbols: u64,
     pub seconds: f64,
@@ -185,6 +179,20 @@ fn pooled(
         var += se * se;
     }
     Some((m / n, var.sqrt() / n))
+}
+
+/// Each monitor's per-scheme values from its per-slot values.
+fn pool_monitors(per_slot: &[SlotResult]) -> MonitorSummary {
+    let n = per_slot.first().map_or(0, |r| r.monitors.len());
+    MonitorSummary(
+        (0..n)
+            .map(|k| {
+                let slots: Vec<&MonitorValues> =
+                    per_slot.iter().filter_map(|r| r.monitors.get(k)).collect();
+                pool_scheme(&slots)
+            })
+            .collect(),
+    )
 }
 
 pub(crate) fn assemble(
@@ -255,6 +263,7 @@ pub(crate) fn assemble(
         asr_mi,
         asr_mi_joint,
         max_abs_z,
+        monitors: pool_monitors(&per_slot),
         symbols,
         seconds,
         ns_per_symbol: if symbols > 0 {

@@ -4,8 +4,8 @@
 use super::analytic::{fading_rule, simulated_link};
 use super::chain::items::{Run, run_channels};
 use super::config::SimConfig;
-use super::metrics::CustomMetric;
-use super::reduce::{SlotContext, reduce_custom, reduce_slot};
+use super::monitors::{DynMonitor, REGISTRY, SlotCtx, reduce_monitors};
+use super::reduce::{SlotContext, reduce_slot};
 use super::report::assemble;
 pub use super::report::{SimReport, SlotResult};
 use crate::error::{Error, Result};
@@ -84,7 +84,7 @@ pub fn simulate_fixed_trials(
     sched: &Schedule,
     cfg: &SimConfig,
     progress: Option<&(dyn Fn(u64) + Sync)>,
-    custom: &[CustomMetric],
+    extra: &[&dyn DynMonitor],
 ) -> Result<SimReport> {
     cfg.check()?;
     sched.validate()?;
@@ -122,11 +122,26 @@ pub fn simulate_fixed_trials(
     let threads = own_pool
         .as_ref()
         .map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
+    // The registered monitors, then the caller's; their slot contexts.
+    let mut monitors: Vec<&dyn DynMonitor> = REGISTRY.to_vec();
+    monitors.extend_from_slice(extra);
+    let ctxs: Vec<SlotCtx> = (0..n_slots)
+        .map(|n| SlotCtx {
+            slot: n,
+            link: &links[n],
+            rule: rule.as_ref(),
+            an_residual: imp.an_residual,
+            target_rate: targets[n],
+            coherence_symbols: cfg.coherence_symbols,
+            modulation: cfg.modulation,
+        })
+        .collect();
     let run = Run {
         cfg,
         links: &links,
         targets: &targets,
-        custom,
+        monitors: &monitors,
+        ctxs: &ctxs,
         progress,
     };
     // Slots reduce independently (the outage quadrature is ~0.1 s per slot).
@@ -144,7 +159,8 @@ pub fn simulate_fixed_trials(
                 };
                 let mut r = reduce_slot(n, &ctx, cfg, it);
                 r.rsec_ideal = ideal[n];
-                r.custom = reduce_custom(custom, &links[n], it);
+                let states: Vec<&[_]> = it.iter().map(|o| o.monitors.as_slice()).collect();
+                r.monitors = reduce_monitors(&monitors, &states, &ctxs[n]);
                 r
             })
             .collect::<Vec<SlotResult>>()

@@ -3,7 +3,7 @@
 //! (`precision.rs`, docs/statistics.md "A precision target").
 
 use super::config::SimConfig;
-use super::metrics::CustomMetric;
+use super::monitors::DynMonitor;
 use super::report::SimReport;
 use crate::error::Result;
 use crate::model::{Schedule, System};
@@ -21,20 +21,21 @@ pub fn simulate_schedule(
     simulate_schedule_with(sys, sched, cfg, progress, &[])
 }
 
-/// [`simulate_schedule`] with custom metrics run beside the declared ones.
+/// [`simulate_schedule`] with the caller's monitors `extra` run after the
+/// registered ones (`sim::monitors`; their columns join the outputs).
 pub fn simulate_schedule_with(
     sys: &System,
     sched: &Schedule,
     cfg: &SimConfig,
     progress: Option<&(dyn Fn(u64) + Sync)>,
-    custom: &[CustomMetric],
+    extra: &[&dyn DynMonitor],
 ) -> Result<SimReport> {
     match cfg.target_stderr {
         Some(x) => {
             cfg.check()?;
             sched.validate()?;
-            super::precision::simulate_to_target(sys, sched, cfg, x, progress, custom)
+            super::precision::simulate_to_target(sys, sched, cfg, x, progress, extra)
         }
-        None => super::runner::simulate_fixed_trials(sys, sched, cfg, progress, custom),
+        None => super::runner::simulate_fixed_trials(sys, sched, cfg, progress, extra),
     }
 }

@@ -10,8 +10,9 @@ use crate::model::System;
 use crate::scenario::Scenario;
 use crate::sim::analytic::asr_analytic;
 use crate::sim::fbl::{FblRun, simulated_fbl};
+use crate::sim::monitors::scheme_columns;
 use crate::sim::rng::sweep_stream;
-use crate::sim::{EveMode, SimConfig, simulate_schedule};
+use crate::sim::{EveMode, SimConfig, SimReport, simulate_schedule};
 use crate::solver::{BcdSettings, Solution, solve_scheme_for};
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -21,7 +22,7 @@ use std::sync::mpsc::{SyncSender, sync_channel};
 /// ("signed") slot means have an unbiased estimate, so the empirical values are
 /// those, beside their analytic counterparts (docs/statistics.md); the sweep
 /// always simulates Gaussian symbols against both Eves, so every one exists.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SweepMc {
     pub asr_signed_analytic: f64,
     pub asr_signed_empirical: f64,
@@ -37,6 +38,24 @@ pub struct SweepMc {
     pub symbols_per_slot: f64,
     /// 1 when a precision target was not reached, else 0.
     pub target_not_reached: f64,
+    /// The registered monitors' per-scheme values, in the order of
+    /// `sim::monitors::scheme_columns` (each a sweep array of its name).
+    pub monitors: Vec<f64>,
+}
+
+/// The registered monitors' per-scheme values of `r`; each must be present (a
+/// sweep array has no missing value and no NaN).
+fn monitor_values(r: &SimReport, scheme: &str) -> Result<Vec<f64>> {
+    scheme_columns()
+        .map(|c| {
+            r.monitors.get(c.name).ok_or_else(|| {
+                Error::internal(format!(
+                    "{scheme}: the monitor column {} has no per-scheme value for the sweep file",
+                    c.name
+                ))
+            })
+        })
+        .collect()
 }
 
 /// Short-packet summary of one (grid point, scheme) (docs/fbl.md): the design
@@ -164,6 +183,7 @@ fn simulate_one(
             .precision
             .as_ref()
             .map_or(0.0, |p| f64::from(u8::from(!p.reached))),
+        monitors: monitor_values(&r, sol.scheme.name())?,
     })
 }
 

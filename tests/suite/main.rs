@@ -48,6 +48,8 @@ mod model_joint_eve_fading;
 mod model_nakagami;
 mod model_outage;
 mod model_rician;
+mod monitor_columns;
+mod monitor_zero_rate;
 mod nakagami_sim;
 mod naming;
 mod output_exclusive;

@@ -4,40 +4,69 @@
 use crate::common;
 use common::*;
 use std::collections::BTreeSet;
-use uavsec::model::SlotLink;
 use uavsec::model::fading::FadingSpec;
 use uavsec::sim::chain::channel::{Block, Received};
 use uavsec::sim::chain::source::Emitted;
+use uavsec::sim::estimators::z_score;
 use uavsec::sim::metrics::{
-    CustomMetric, REPORT_METRICS, SLOT_METRICS, SymbolMonitor, report_metrics_table,
-    slot_metrics_table,
+    SLOT_METRICS, report_columns, report_metrics_table, slot_metrics_table,
 };
+use uavsec::sim::monitors::{BatchValues, Column, Monitor, Pool, Role, SlotCtx, all_columns};
 use uavsec::sim::{Modulation, SimReport, simulate_schedule_with};
 
 /// Test-only metric: Eve's received power in phase II, E|y_e2|^2 = Pa h_ae + 1
-/// (E|x_a|^2 = alpha + (1 - alpha) = 1 and unit noise).
-struct EvePower {
+/// (E|x_a|^2 = alpha + (1 - alpha) = 1 and unit noise), a monitor defined in
+/// this file alone.
+struct EvePower;
+
+#[derive(Clone, Default)]
+struct EvePowerAcc {
     sum: f64,
     n: u64,
+    batches: BatchValues,
 }
 
-impl SymbolMonitor for EvePower {
-    fn observe(&mut self, _e: &Emitted, _b: &Block, y: &Received) {
-        self.sum += y.ye2.norm_sqr();
-        self.n += 1;
-    }
-    fn batch_value(&self) -> f64 {
-        self.sum / self.n.max(1) as f64
-    }
-}
-
-fn eve_power() -> CustomMetric {
-    CustomMetric {
-        name: "test_eve_power",
+const fn column(name: &'static str, role: Role) -> Column {
+    Column {
+        name,
         unit: "1",
-        meaning: "E|y_e2|^2",
-        analytic: Some(|l: &SlotLink| l.pa() * l.h_ae() + 1.0),
-        monitor: || Box::new(EvePower { sum: 0.0, n: 0 }),
+        role,
+        doc: "E|y_e2|^2",
+        scheme: Pool::None,
+    }
+}
+
+static EVE_POWER: [Column; 4] = [
+    column("test_eve_power_analytic", Role::Analytic),
+    column("test_eve_power_empirical", Role::Empirical),
+    column("test_eve_power_stderr", Role::Stderr),
+    column("test_eve_power_z", Role::Z),
+];
+
+impl Monitor for EvePower {
+    type Acc = EvePowerAcc;
+    fn columns(&self) -> &'static [Column] {
+        &EVE_POWER
+    }
+    fn start(&self, _ctx: &SlotCtx) -> EvePowerAcc {
+        EvePowerAcc::default()
+    }
+    fn observe(&self, a: &mut EvePowerAcc, _c: &SlotCtx, _e: &Emitted, _b: &Block, y: &Received) {
+        a.sum += y.ye2.norm_sqr();
+        a.n += 1;
+    }
+    fn end_item(&self, a: &mut EvePowerAcc, _ctx: &SlotCtx) {
+        a.batches.0.push(a.sum / a.n.max(1) as f64);
+    }
+    fn merge(&self, a: &mut EvePowerAcc, next: &EvePowerAcc) {
+        a.batches.merge(&next.batches);
+    }
+    fn slot_values(&self, a: &EvePowerAcc, ctx: &SlotCtx) -> Vec<Option<f64>> {
+        let p = ctx.link.pa() * ctx.link.h_ae() + 1.0;
+        let st = a.batches.mean_se();
+        [p, st.mean, st.stderr, z_score(st.mean, p, st.stderr)]
+            .map(Some)
+            .to_vec()
     }
 }
 
@@ -56,7 +85,7 @@ fn run_ls_fading() -> SimReport {
     cfg.impairments.fading = FadingSpec::rician(4.0).unwrap();
     cfg.impairments.an_cancellation = uavsec::scenario::impairments::AnCancellation::Estimated;
     cfg.impairments.ls_block_symbols = 100;
-    simulate_schedule_with(&sys, &sched, &cfg, None, &[eve_power()]).unwrap()
+    simulate_schedule_with(&sys, &sched, &cfg, None, &[&EvePower]).unwrap()
 }
 
 /// `rician_k`: the linear K-factor of the fading columns (None = LoS).
@@ -67,7 +96,7 @@ fn run_with(m: Modulation, rician_k: Option<f64>) -> SimReport {
     cfg.batches = 20;
     cfg.modulation = m;
     cfg.impairments.fading = rician_k.map_or(FadingSpec::Los, |k| FadingSpec::rician(k).unwrap());
-    simulate_schedule_with(&sys, &sched, &cfg, None, &[eve_power()]).unwrap()
+    simulate_schedule_with(&sys, &sched, &cfg, None, &[&EvePower]).unwrap()
 }
 
 /// The lines of docs/hdf5-layout.md between `<!-- NAME:begin -->` and `<!-- NAME:end -->`.
@@ -98,8 +127,8 @@ fn custom_columns() -> BTreeSet<String> {
 
 #[test]
 fn json_keys_and_hdf5_datasets_are_the_metric_names() {
-    let declared: BTreeSet<String> = SLOT_METRICS.iter().map(|m| m.name.to_string()).collect();
-    let mut expect = declared.clone();
+    let mut expect: BTreeSet<String> = SLOT_METRICS.iter().map(|m| m.name.to_string()).collect();
+    expect.extend(all_columns(&[]).map(|c| c.name.to_string()));
     expect.extend(custom_columns());
     let dir = tempfile::tempdir().unwrap();
     let mut in_hdf5 = BTreeSet::new();
@@ -138,9 +167,9 @@ fn json_keys_and_hdf5_datasets_are_the_metric_names() {
             );
         }
         in_hdf5.extend(names);
-        for m in REPORT_METRICS {
-            if (m.get)(&r).is_some() {
-                assert!(mc.attr(m.name).is_ok(), "attribute {}", m.name);
+        for (name, _, v) in report_columns(&r) {
+            if v.is_some() {
+                assert!(mc.attr(name).is_ok(), "attribute {name}");
             }
         }
     }

@@ -2,6 +2,7 @@
 //! per-iteration array of a sweep file (docs/hdf5-layout.md, "Arrays").
 
 use crate::error::{Error, Result};
+use crate::sim::monitors::scheme_columns;
 use crate::solver::Solution;
 use crate::sweep::{SweepFbl, SweepMc};
 
@@ -40,8 +41,15 @@ pub(super) fn scheme_values(
         "ast_stderr" => b(|x| x.ast_stderr),
         "ail" => b(|x| x.ail),
         "bler_bob" => b(|x| x.bler_bob),
-        _ => None,
+        _ => monitor_values(mc, name),
     }
+}
+
+/// The per-scheme values of the monitor column `name` (the arrays of
+/// `sim::monitors::scheme_columns`, with the Monte Carlo).
+fn monitor_values(mc: Option<&[SweepMc]>, name: &str) -> Option<Vec<f64>> {
+    let k = scheme_columns().position(|c| c.name == name)?;
+    mc?.iter().map(|x| x.monitors.get(k).copied()).collect()
 }
 
 pub(super) fn count_values(

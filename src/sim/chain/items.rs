@@ -10,7 +10,7 @@ use super::{ItemPlan, run_item};
 use crate::model::{Schedule, SlotLink, System};
 use crate::sim::config::SimConfig;
 use crate::sim::ls_estimate::ls_cancels;
-use crate::sim::metrics::CustomMetric;
+use crate::sim::monitors::{DynMonitor, SlotCtx, start_items};
 use crate::sim::rng::item_rng;
 use rayon::prelude::*;
 
@@ -20,7 +20,9 @@ pub struct Run<'a> {
     pub links: &'a [SlotLink],
     /// Per slot: the secrecy-outage target (bit/s/Hz).
     pub targets: &'a [f64],
-    pub custom: &'a [CustomMetric],
+    /// The run's monitors and, per slot, their context.
+    pub monitors: &'a [&'a dyn DynMonitor],
+    pub ctxs: &'a [SlotCtx<'a>],
     /// Called with 0 as each work item starts and its symbols as it ends.
     pub progress: Option<&'a (dyn Fn(u64) + Sync)>,
 }
@@ -56,7 +58,7 @@ impl Run<'_> {
                 }
                 let global = cfg.first_batch + batch as u64;
                 let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, global);
-                let mut mons: Vec<_> = self.custom.iter().map(|c| (c.monitor)()).collect();
+                let mut mons = start_items(self.monitors, self.ctxs[slot]);
                 let out = run_item(&channels[slot], &plan, &mut mons, &mut rng);
                 if let Some(p) = self.progress {
                     p(plan.symbols);

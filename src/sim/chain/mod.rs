@@ -18,8 +18,8 @@ pub mod receiver;
 pub mod receiver_ls;
 pub mod source;
 
-use super::metrics::SymbolMonitor;
 use super::modulation::Modulation;
+use super::monitors::ItemMonitor;
 use channel::{Channel, Received};
 use monitor::ItemOut;
 use num_complex::Complex64;
@@ -63,29 +63,30 @@ struct Receivers {
 }
 
 /// Run one work item of `plan.symbols` symbols over channel `ch`, with the
-/// custom metrics' `monitors` (empty: the paper's path, instantiated apart so
-/// that its inner loop stays as small as without custom metrics).
+/// running `monitors` (`sim::monitors`): their block hooks run per block; when
+/// none observes symbols the per-symbol loop is the paper's path, instantiated
+/// apart so that its inner loop stays as small as without monitors.
 pub fn run_item<C: Channel, R: Rng + ?Sized>(
     ch: &C,
     plan: &ItemPlan,
-    monitors: &mut [Box<dyn SymbolMonitor>],
+    monitors: &mut [Box<dyn ItemMonitor + '_>],
     rng: &mut R,
 ) -> ItemOut {
-    if monitors.is_empty() {
+    if !monitors.iter().any(|m| m.observes_symbols()) {
         run_item_impl::<false, C, R>(ch, plan, monitors, rng)
     } else {
         run_item_impl::<true, C, R>(ch, plan, monitors, rng)
     }
 }
 
-/// [`run_item`], with or without custom monitors: one function per
+/// [`run_item`], with or without monitors observing symbols: one function per
 /// instantiation, so that each stays small enough for LLVM to inline the normal
 /// draws into its loop (measured: 9 % of the time when both share one body).
 #[inline(never)]
-fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
+fn run_item_impl<const OBSERVE: bool, C: Channel, R: Rng + ?Sized>(
     ch: &C,
     plan: &ItemPlan,
-    monitors: &mut [Box<dyn SymbolMonitor>],
+    monitors: &mut [Box<dyn ItemMonitor + '_>],
     rng: &mut R,
 ) -> ItemOut {
     let m = plan.modulation;
@@ -121,14 +122,17 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
         if plan.joint {
             r.joint.begin_block(&b);
         }
+        for mon in monitors.iter_mut() {
+            mon.begin_block(&b, len);
+        }
         // Finite alphabets (BER, MI) and Gaussian symbols get separate loops.
         let mon = &mut *monitors;
         if nbits > 0 {
-            run_block::<true, CUSTOM, _, _>(
+            run_block::<true, OBSERVE, _, _>(
                 ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
             );
         } else {
-            run_block::<false, CUSTOM, _, _>(
+            run_block::<false, OBSERVE, _, _>(
                 ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
             );
         }
@@ -146,6 +150,9 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
         }
         if plan.joint {
             r.joint.end_block(len, m);
+        }
+        for mon in monitors.iter_mut() {
+            mon.end_block(&b, len);
         }
         done += len;
     }
@@ -171,11 +178,7 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
             r.eve.rx.det.mi_count,
             r.joint.det.mi_count,
         ],
-        custom: if CUSTOM {
-            monitors.iter().map(|m| m.batch_value()).collect()
-        } else {
-            Vec::new()
-        },
+        monitors: monitors.iter_mut().map(|m| m.finish()).collect(),
     }
 }
 
@@ -183,7 +186,7 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
 /// receivers are copied into locals for the loop (kept in registers).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
+fn run_block<const FA: bool, const OBSERVE: bool, C: Channel, R: Rng + ?Sized>(
     ch: &C,
     b: &channel::Block,
     src: &Source,
@@ -192,7 +195,7 @@ fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     done: u64,
     len: u64,
     rx: &mut Receivers,
-    monitors: &mut [Box<dyn SymbolMonitor>],
+    monitors: &mut [Box<dyn ItemMonitor + '_>],
     rng: &mut R,
 ) {
     let m = plan.modulation;
@@ -212,7 +215,7 @@ fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
         if plan.joint {
             joint.observe(&e, &y, fa);
         }
-        if CUSTOM {
+        if OBSERVE {
             for mon in monitors.iter_mut() {
                 mon.observe(&e, b, &y);
             }

@@ -2,6 +2,7 @@
 //! one slot), merged by the reduction in index order (docs/statistics.md).
 
 use crate::sim::estimators::{RegressionAcc, digamma};
+use crate::sim::monitors::State;
 use num_complex::Complex64;
 use std::f64::consts::LN_2;
 
@@ -110,7 +111,7 @@ impl BlockMse {
 }
 
 /// What one work item hands to the reduction (all sums, O(1) memory).
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct ItemOut {
     pub symbols: u64,
     pub bob: Regression,
@@ -132,8 +133,8 @@ pub struct ItemOut {
     /// Finite-alphabet MI sample sums at [Bob, baseline Eve, joint Eve] and their count.
     pub mi_sum: [f64; 3],
     pub mi_count: [u64; 3],
-    /// The custom metrics' batch values.
-    pub custom: Vec<f64>,
+    /// The states of the run's monitors (`sim::monitors`), in their order.
+    pub monitors: Vec<State>,
 }
 
 /// Under Rician fading: Bob's per-block LS values (docs/statistics.md "Bob with

@@ -9,7 +9,6 @@ use super::chain::receiver::{Bob, JointEveRx};
 use super::config::SimConfig;
 use super::estimators::{LsqStat, MeanSe, mean_se, z_score};
 use super::ls_estimate::{jackknife_pseudo_values, ls_cancels, slot_mean_block};
-use super::metrics::{CustomMetric, CustomValue};
 use super::modulation::Modulation;
 use super::report::SlotResult;
 use crate::model::SlotLink;
@@ -354,28 +353,4 @@ fn fill_finite_alphabet(
     r.mi_j_stderr = opt(b_ok && jt, mi_j.stderr);
     r.rsec_mi = opt(bob_ok && bl, (0.5 * (mi_b.mean - mi_e.mean)).max(0.0));
     r.rsec_mi_joint = opt(bob_ok && jt, (0.5 * (mi_b.mean - mi_j.mean)).max(0.0));
-}
-
-/// The custom metrics of one slot: batch means, batch-means stderr, z where analytic.
-pub(crate) fn reduce_custom(
-    custom: &[CustomMetric],
-    link: &SlotLink,
-    it: &[ItemOut],
-) -> Vec<CustomValue> {
-    custom
-        .iter()
-        .enumerate()
-        .map(|(k, c)| {
-            let st = mean_se(&it.iter().map(|o| o.custom[k]).collect::<Vec<_>>());
-            let analytic = c.analytic.map(|f| f(link));
-            CustomValue {
-                name: c.name,
-                unit: c.unit,
-                analytic,
-                empirical: st.mean,
-                stderr: st.stderr,
-                z: analytic.map(|a| z_score(st.mean, a, st.stderr)),
-            }
-        })
-        .collect()
 }
