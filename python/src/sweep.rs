@@ -88,7 +88,8 @@ pub fn sweep<'py>(
 }
 
 /// Unit and meaning of every Monte-Carlo column by its CLI name: the per-slot
-/// columns and the per-scheme summaries (`uavsec::sim::metrics`).
+/// columns and the per-scheme summaries (`uavsec::sim::metrics`), then the
+/// monitors' columns.
 #[pyfunction]
 pub fn metric_units() -> BTreeMap<&'static str, (&'static str, &'static str)> {
     let mut m = BTreeMap::new();
@@ -97,6 +98,10 @@ pub fn metric_units() -> BTreeMap<&'static str, (&'static str, &'static str)> {
     }
     for r in REPORT_METRICS {
         m.insert(r.name, (r.unit, r.meaning));
+    }
+    // The registered monitors' columns (`uavsec::sim::monitors`), declared once.
+    for c in uavsec::sim::monitors::all_columns(&[]) {
+        m.insert(c.name, (c.unit, c.doc));
     }
     m
 }

@@ -111,7 +111,11 @@ fn the_fraction_matches_its_closed_form_under_fading() {
             assert!((0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&e));
             if se == 0.0 {
                 // Every block alike: then the closed form must be certain too.
-                assert!(a < 1e-6 || a > 1.0 - 1e-6, "slot {}: {e} vs {a}", s.slot);
+                assert!(
+                    !(1e-6..=1.0 - 1e-6).contains(&a),
+                    "slot {}: {e} vs {a}",
+                    s.slot
+                );
                 continue;
             }
             let z = (e - a) / se;
