@@ -11,11 +11,13 @@ use super::hdf5_file::{
     put_u64_attr,
 };
 use crate::error::{Error, Result};
+use crate::sim::monitors::scheme_columns;
 use crate::sweep::Grid;
 use hdf5::dataset::{AllocTime, FillTime};
 use hdf5::types::FixedAscii;
 use hdf5::{Dataset, File, Group, H5Type};
 use std::path::Path;
+use std::sync::LazyLock;
 
 mod values;
 mod writer;
@@ -135,6 +137,13 @@ pub(crate) const CODED_VARS: [Var; 6] = [
     v("coded_packets", Kind::U64, Per::Scheme, "packets"),
     v("coded_silent_slots", Kind::U64, Per::Scheme, "1"),
 ];
+/// The registered monitors' per-scheme arrays (with `--trials`; after the
+/// Monte Carlo's, docs/hdf5-layout.md "Monitor columns").
+static MONITOR_VARS: LazyLock<Vec<Var>> = LazyLock::new(|| {
+    scheme_columns()
+        .map(|c| v(c.name, Kind::F64, Per::Scheme, c.unit))
+        .collect()
+});
 /// Arrays whose values are wall-clock times: not compared, not part of the result.
 pub(crate) const TIMING_VARS: [&str; 1] = ["solve_seconds"];
 
@@ -144,6 +153,7 @@ pub(crate) fn vars(mc: bool, fbl: bool, coded: bool) -> impl Iterator<Item = &'s
     SOLVE_VARS
         .iter()
         .chain(MC_VARS.iter().filter(move |_| mc))
+        .chain(MONITOR_VARS.iter().filter(move |_| mc))
         .chain(FBL_VARS.iter().filter(move |_| fbl))
         .chain(CODED_VARS.iter().filter(move |_| coded))
 }

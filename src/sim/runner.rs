@@ -5,8 +5,8 @@ use super::analytic::{fading_rule, simulated_link};
 use super::chain::items::{Run, run_channels};
 use super::config::SimConfig;
 use super::eves::{ExtraWorlds, eves_report, worst_by_gain};
-use super::metrics::CustomMetric;
-use super::reduce::{SlotContext, reduce_custom, reduce_slot};
+use super::monitors::{DynMonitor, REGISTRY, SlotCtx, reduce_monitors};
+use super::reduce::{SlotContext, reduce_slot};
 use super::report::assemble;
 pub use super::report::{SimReport, SlotResult};
 use crate::error::{Error, Result};
@@ -85,7 +85,7 @@ pub fn simulate_fixed_trials(
     sched: &Schedule,
     cfg: &SimConfig,
     progress: Option<&(dyn Fn(u64) + Sync)>,
-    custom: &[CustomMetric],
+    extra: &[&dyn DynMonitor],
 ) -> Result<SimReport> {
     cfg.check()?;
     sched.validate()?;
@@ -96,11 +96,11 @@ pub fn simulate_fixed_trials(
         .map(|n| imp.simulated_system_at(design, sched.position(n)))
         .collect();
     check_link_snrs(&systems, sched, cfg.g2g_scale, imp.eve_at_worst_point)?;
-    let extra = ExtraWorlds::new(design, sched, cfg);
-    for s in &extra.systems {
+    let worlds = ExtraWorlds::new(design, sched, cfg);
+    for s in &worlds.systems {
         check_link_snrs(s, sched, cfg.g2g_scale, imp.eve_at_worst_point)?;
     }
-    let eve_links = extra.eve_links(sched, cfg);
+    let eve_links = worlds.eve_links(sched, cfg);
     let start = Instant::now();
     let n_slots = sched.len();
     let nb = cfg.batches as usize;
@@ -128,11 +128,26 @@ pub fn simulate_fixed_trials(
     let threads = own_pool
         .as_ref()
         .map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
+    // The registered monitors, then the caller's; their slot contexts.
+    let mut monitors: Vec<&dyn DynMonitor> = REGISTRY.to_vec();
+    monitors.extend_from_slice(extra);
+    let ctxs: Vec<SlotCtx> = (0..n_slots)
+        .map(|n| SlotCtx {
+            slot: n,
+            link: &links[n],
+            rule: rule.as_ref(),
+            an_residual: imp.an_residual,
+            target_rate: targets[n],
+            coherence_symbols: cfg.coherence_symbols,
+            modulation: cfg.modulation,
+        })
+        .collect();
     let run = Run {
         cfg,
         links: &links,
         targets: &targets,
-        custom,
+        monitors: &monitors,
+        ctxs: &ctxs,
         progress,
         eve_links: &eve_links,
     };
@@ -152,9 +167,10 @@ pub fn simulate_fixed_trials(
                 };
                 let mut r = reduce_slot(n, &ctx, cfg, it);
                 r.rsec_ideal = ideal[n];
-                r.custom = reduce_custom(custom, &links[n], it);
+                let states: Vec<&[_]> = it.iter().map(|o| o.monitors.as_slice()).collect();
+                r.monitors = reduce_monitors(&monitors, &states, &ctxs[n]);
                 let eo = &eve_outs[n * nb..(n + 1) * nb];
-                let x = extra.reduce_slot(n, cfg, rule.as_ref(), targets[n], it, eo);
+                let x = worlds.reduce_slot(n, cfg, rule.as_ref(), targets[n], it, eo);
                 (r, x)
             })
             .collect::<Vec<(SlotResult, Vec<SlotResult>)>>()
@@ -175,7 +191,7 @@ pub fn simulate_fixed_trials(
         let mut positions = vec![design.eve];
         positions.extend_from_slice(&cfg.extra_eves_xy_m);
         let worst: Vec<usize> = (0..n_slots)
-            .map(|n| worst_by_gain(&links, &extra, n))
+            .map(|n| worst_by_gain(&links, &worlds, n))
             .collect();
         report.eves = Some(eves_report(&report.per_slot, by_eve, positions, &worst));
     }

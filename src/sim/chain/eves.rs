@@ -79,7 +79,7 @@ pub struct EveOut {
 
 impl EveOut {
     /// `main` (Bob and the scenario's Eve) with this Eve's fields in place of
-    /// Eve 0's: the item as seen against her (custom metrics dropped).
+    /// Eve 0's: the item as seen against her (monitor states dropped).
     pub fn item(&self, main: &ItemOut) -> ItemOut {
         ItemOut {
             eve: self.eve,
@@ -91,8 +91,11 @@ impl EveOut {
             joint_ber_theory_sum: self.joint_ber_theory_sum,
             mi_sum: [main.mi_sum[0], self.mi_sum[0], self.mi_sum[1]],
             mi_count: [main.mi_count[0], self.mi_count[0], self.mi_count[1]],
-            custom: Vec::new(),
-            ..main.clone()
+            monitors: Vec::new(),
+            symbols: main.symbols,
+            bob: main.bob.clone(),
+            bob_rate: main.bob_rate.clone(),
+            bob_ls_fading: main.bob_ls_fading.clone(),
         }
     }
 }

@@ -11,7 +11,7 @@ use super::{ItemPlan, run_item, run_item_eves};
 use crate::model::{Schedule, SlotLink, System};
 use crate::sim::config::SimConfig;
 use crate::sim::ls_estimate::ls_cancels;
-use crate::sim::metrics::CustomMetric;
+use crate::sim::monitors::{DynMonitor, SlotCtx, start_items};
 use crate::sim::rng::item_rng;
 use rayon::prelude::*;
 
@@ -21,7 +21,9 @@ pub struct Run<'a> {
     pub links: &'a [SlotLink],
     /// Per slot: the secrecy-outage target (bit/s/Hz).
     pub targets: &'a [f64],
-    pub custom: &'a [CustomMetric],
+    /// The run's monitors and, per slot, their context.
+    pub monitors: &'a [&'a dyn DynMonitor],
+    pub ctxs: &'a [SlotCtx<'a>],
     /// Called with 0 as each work item starts and its symbols as it ends.
     pub progress: Option<&'a (dyn Fn(u64) + Sync)>,
     /// Per slot: the extra Eves' links (empty: the scenario's Eve only).
@@ -59,7 +61,7 @@ impl Run<'_> {
                 }
                 let global = cfg.first_batch + batch as u64;
                 let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, global);
-                let mut mons: Vec<_> = self.custom.iter().map(|c| (c.monitor)()).collect();
+                let mut mons = start_items(self.monitors, self.ctxs[slot]);
                 let ch = &channels[slot];
                 let links = self.eve_links.get(slot).map_or(&[][..], |l| &l[..]);
                 let out = if links.is_empty() {

@@ -19,8 +19,8 @@ pub mod receiver;
 pub mod receiver_ls;
 pub mod source;
 
-use super::metrics::SymbolMonitor;
 use super::modulation::Modulation;
+use super::monitors::ItemMonitor;
 use channel::{Channel, Received};
 use eves::ExtraEves;
 use monitor::ItemOut;
@@ -65,16 +65,17 @@ struct Receivers {
 }
 
 /// Run one work item of `plan.symbols` symbols over channel `ch`, with the
-/// custom metrics' `monitors` (empty: the paper's path, instantiated apart so
-/// that its inner loop stays as small as without custom metrics).
+/// running `monitors` (`sim::monitors`): their block hooks run per block; when
+/// none observes symbols the per-symbol loop is the paper's path, instantiated
+/// apart so that its inner loop stays as small as without monitors.
 pub fn run_item<C: Channel, R: Rng + ?Sized>(
     ch: &C,
     plan: &ItemPlan,
-    monitors: &mut [Box<dyn SymbolMonitor>],
+    monitors: &mut [Box<dyn ItemMonitor + '_>],
     rng: &mut R,
 ) -> ItemOut {
     let none = &mut ExtraEves::none();
-    if monitors.is_empty() {
+    if !monitors.iter().any(|m| m.observes_symbols()) {
         run_item_impl::<false, false, C, R>(ch, plan, monitors, none, rng)
     } else {
         run_item_impl::<true, false, C, R>(ch, plan, monitors, none, rng)
@@ -87,25 +88,25 @@ pub fn run_item<C: Channel, R: Rng + ?Sized>(
 pub fn run_item_eves<C: Channel, R: Rng + ?Sized>(
     ch: &C,
     plan: &ItemPlan,
-    monitors: &mut [Box<dyn SymbolMonitor>],
+    monitors: &mut [Box<dyn ItemMonitor + '_>],
     extras: &mut ExtraEves,
     rng: &mut R,
 ) -> ItemOut {
-    if monitors.is_empty() {
+    if !monitors.iter().any(|m| m.observes_symbols()) {
         run_item_impl::<false, true, C, R>(ch, plan, monitors, extras, rng)
     } else {
         run_item_impl::<true, true, C, R>(ch, plan, monitors, extras, rng)
     }
 }
 
-/// [`run_item`], with or without custom monitors: one function per
+/// [`run_item`], with or without monitors observing symbols: one function per
 /// instantiation, so that each stays small enough for LLVM to inline the normal
 /// draws into its loop (measured: 9 % of the time when both share one body).
 #[inline(never)]
-fn run_item_impl<const CUSTOM: bool, const EXTRA: bool, C: Channel, R: Rng + ?Sized>(
+fn run_item_impl<const OBSERVE: bool, const EXTRA: bool, C: Channel, R: Rng + ?Sized>(
     ch: &C,
     plan: &ItemPlan,
-    monitors: &mut [Box<dyn SymbolMonitor>],
+    monitors: &mut [Box<dyn ItemMonitor + '_>],
     extras: &mut ExtraEves,
     rng: &mut R,
 ) -> ItemOut {
@@ -145,14 +146,17 @@ fn run_item_impl<const CUSTOM: bool, const EXTRA: bool, C: Channel, R: Rng + ?Si
         if EXTRA {
             extras.begin_block(&b, len, plan, fading);
         }
+        for mon in monitors.iter_mut() {
+            mon.begin_block(&b, len);
+        }
         // Finite alphabets (BER, MI) and Gaussian symbols get separate loops.
         let mon = &mut *monitors;
         if nbits > 0 {
-            run_block::<true, CUSTOM, EXTRA, _, _>(
+            run_block::<true, OBSERVE, EXTRA, _, _>(
                 ch, &b, &src, &points, plan, done, len, &mut r, mon, extras, rng,
             );
         } else {
-            run_block::<false, CUSTOM, EXTRA, _, _>(
+            run_block::<false, OBSERVE, EXTRA, _, _>(
                 ch, &b, &src, &points, plan, done, len, &mut r, mon, extras, rng,
             );
         }
@@ -173,6 +177,9 @@ fn run_item_impl<const CUSTOM: bool, const EXTRA: bool, C: Channel, R: Rng + ?Si
         }
         if EXTRA {
             extras.end_block(len, plan, fading);
+        }
+        for mon in monitors.iter_mut() {
+            mon.end_block(&b, len);
         }
         done += len;
     }
@@ -198,11 +205,7 @@ fn run_item_impl<const CUSTOM: bool, const EXTRA: bool, C: Channel, R: Rng + ?Si
             r.eve.rx.det.mi_count,
             r.joint.det.mi_count,
         ],
-        custom: if CUSTOM {
-            monitors.iter().map(|m| m.batch_value()).collect()
-        } else {
-            Vec::new()
-        },
+        monitors: monitors.iter_mut().map(|m| m.finish()).collect(),
     }
 }
 
@@ -210,7 +213,13 @@ fn run_item_impl<const CUSTOM: bool, const EXTRA: bool, C: Channel, R: Rng + ?Si
 /// receivers are copied into locals for the loop (kept in registers).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn run_block<const FA: bool, const CUSTOM: bool, const EXTRA: bool, C: Channel, R: Rng + ?Sized>(
+fn run_block<
+    const FA: bool,
+    const OBSERVE: bool,
+    const EXTRA: bool,
+    C: Channel,
+    R: Rng + ?Sized,
+>(
     ch: &C,
     b: &channel::Block,
     src: &Source,
@@ -219,7 +228,7 @@ fn run_block<const FA: bool, const CUSTOM: bool, const EXTRA: bool, C: Channel, 
     done: u64,
     len: u64,
     rx: &mut Receivers,
-    monitors: &mut [Box<dyn SymbolMonitor>],
+    monitors: &mut [Box<dyn ItemMonitor + '_>],
     extras: &mut ExtraEves,
     rng: &mut R,
 ) {
@@ -247,7 +256,7 @@ fn run_block<const FA: bool, const CUSTOM: bool, const EXTRA: bool, C: Channel, 
         if plan.joint {
             joint.observe(&e, &y, fa);
         }
-        if CUSTOM {
+        if OBSERVE {
             for mon in monitors.iter_mut() {
                 mon.observe(&e, b, &y);
             }
