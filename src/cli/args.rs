@@ -33,6 +33,8 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Check the closed forms of gamma_B and gamma_E against the Monte Carlo, slot by slot.
     Validate(ValidateArgs),
+    /// BLER and secret-bit BER of one packet code against SINR (AWGN test channel): the security gap.
+    SecurityGap(super::security_gap::SecurityGapArgs),
     /// Merge the shard files of one sweep (`sweep --shard K/N`) into one file.
     Merge(MergeArgs),
     /// Compare the data arrays of two sweep files bit for bit (exit 0 same, 3 different).

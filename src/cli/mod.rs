@@ -7,6 +7,7 @@ mod impairment_args;
 mod merge;
 mod montecarlo;
 mod overrides;
+mod security_gap;
 mod simulate;
 mod simulate_coded;
 mod simulate_table;
@@ -56,6 +57,7 @@ where
         Command::Sweep(a) => a.threads,
         Command::Simulate(a) => a.mc.threads,
         Command::Validate(a) => a.mc.threads,
+        Command::SecurityGap(a) => a.threads,
         _ => None,
     };
     let dispatch = || match &cli.command {
@@ -64,6 +66,7 @@ where
         Command::Sweep(a) => sweep::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Validate(a) => validate::run(a),
+        Command::SecurityGap(a) => security_gap::run(a),
         Command::Merge(a) => merge::run(a),
         Command::Compare(a) => compare::run(a),
         Command::CheckFile(a) => check_file(a),

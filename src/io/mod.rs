@@ -9,6 +9,7 @@ pub mod output_path;
 pub mod provenance;
 pub mod results;
 pub mod scenario_file;
+pub mod security_gap_file;
 pub mod sweep_check;
 pub mod sweep_file;
 pub mod sweep_merge;

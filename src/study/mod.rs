@@ -12,6 +12,8 @@ pub mod coded;
 pub mod designs;
 pub mod eta_curve;
 pub mod pool;
+pub mod security_gap;
+pub mod security_gap_design;
 pub mod simulate;
 pub mod validate;
 

@@ -57,6 +57,7 @@ mod robust_cli;
 mod robust_sim;
 mod scenario_file;
 mod schedule_input;
+mod security_gap;
 mod several_eves;
 mod sim_ber;
 mod sim_determinism;

@@ -1,0 +1,306 @@
+#!/usr/bin/env python3
+"""Regenerates every number of the README's "Coded packets (5G NR LDPC)" section
+from the binary (docs/coded-sim.md, docs/security-gap.md).
+
+Full mode (default; about 15 min on 2 cores):
+  * Table 1 at n = 256 and 1024, every scheme: `simulate --code nr-ldpc
+    --blocklength N --scheme all --code-backoff-search --json` on Table 1 with
+    simulation.coherence_symbols = 256 (so the joint Eve's packets span whole
+    blocks; under LoS only her G2G gain is redrawn per block) and
+    coding.max_packets = FULL_PACKETS: ast beside ast_coded, the MCS mix, Bob's
+    mean BLER, Eve's and the joint Eve's mean BER on the secret bits (each
+    with a 95 % interval from the per-slot binomial / packet counts), the
+    smallest backoff on the 0.25 dB grid meeting eps;
+  * the security gap of JTDORA's typical slot at n = 256 (`security-gap
+    --from-slot`), written to docs/figures/security_gap.json (the figure's
+    input, analysis/coded.py) and summarised.
+  It prints the Markdown table lines and the gap sentence; `--check` fails
+  unless each is in README.md as printed.
+
+`--fast --check` (CI, < 3 min): JTDORA at n = 256 with FAST_PACKETS packets
+per slot, no backoff search: its deterministic cells (ast, silent slots, MCS
+mix) must equal the README's row exactly, its Monte-Carlo cells (ast_coded,
+Bob's BLER, both Eves' BER) must agree with the README's within |z| < 5 (the
+fast run's batches are a prefix of the full run's, so the difference's
+variance is at most the fast run's; using the sum of both is conservative);
+and the security gap at the three grid points around its thresholds at
+FAST_GAP_PACKETS packets, each BLER and BER within |z| < 5 of the committed
+docs/figures/security_gap.json, whose thresholds must be the README's.
+8 z-checks at |z| < 5: false alarm <= 8 x 5.7e-7 = 4.6e-6 (normal
+approximation of the counts).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+BIN = os.environ.get("UAVSEC_BIN") or os.environ.get("UAVSEC") or str(ROOT / "target/debug/uavsec")
+GAP_JSON = ROOT / "docs/figures/security_gap.json"
+NS = (256, 1024)
+SCHEMES = ("JTDORA", "ANOPC", "ANTD", "ANERA", "TDPC")
+FULL_PACKETS = {256: 400, 1024: 200}
+SEARCH_PACKETS = 100
+FAST_PACKETS = 200
+STEP_DB = 0.25
+MAX_STEPS = 120
+GAP_GRID = "-10:12:0.25"
+GAP_PACKETS = 20000
+GAP_ERRORS = 200
+FAST_GAP_PACKETS = 300
+Z = 5.0
+
+
+def run(*args: str) -> dict:
+    r = subprocess.run([BIN, *args], capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"readme_coded.py: {' '.join(args)}: exit {r.returncode}\n{r.stderr}")
+    return json.loads(r.stdout)
+
+
+def scenario(tmp: str, packets: int) -> str:
+    """Table 1 with coherence_symbols = 256 and coding.max_packets = packets."""
+    text = (ROOT / "scenarios/paper.toml").read_text()
+    text, k = re.subn(r"(?m)^coherence_symbols = \d+", "coherence_symbols = 256", text)
+    if k != 1:
+        sys.exit("readme_coded.py: scenarios/paper.toml has no coherence_symbols line")
+    path = Path(tmp) / f"coded_{packets}.toml"
+    if path.exists():
+        return str(path)
+    path.write_text(text + f"\n[coding]\nmax_packets = {packets}\n")
+    return str(path)
+
+
+def slot_stats(rep: dict) -> dict:
+    """Per-scheme means over the sending slots and their standard errors: BLER
+    from each slot's binomial count, BER from its packets (each secret bit's
+    error indicator bounded: var <= p (1 - p) per bit, at most S bits per
+    packet fully dependent, so var of a slot's BER <= p (1 - p) / packets)."""
+    send = [s for s in rep["per_slot"] if s["bler_bob"] is not None]
+    out = {"m": len(send)}
+    for key in ("bler_bob", "ber_eve", "ber_joint_eve", "ber_bob"):
+        vals = [s[key] for s in send if s[key] is not None]
+        if not vals:
+            out[key] = (None, None)
+            continue
+        var = sum(v * (1 - v) / s["packets"] for v, s in zip(vals, send)) / len(vals) ** 2
+        out[key] = (sum(vals) / len(vals), math.sqrt(var))
+    n = None
+    tp = 0.0
+    for s in rep["per_slot"]:
+        if s["bler_bob"] is None:
+            continue
+        n = s["coded_bits"] / s["qm"]
+        b = s["bler_bob"]
+        tp += (0.5 * s["secret_bits"] / n) ** 2 * b * (1 - b) / s["packets"]
+    slots = len(rep["per_slot"])
+    out["ast_coded"] = (rep["ast_coded"], math.sqrt(tp) / slots)
+    return out
+
+
+def pm(v, se) -> str:
+    if v is None:
+        return "-"
+    return f"{v:.4f} +- {1.96 * se:.4f}" if v >= 1e-3 else f"{v:.2e} +- {1.96 * se:.1e}"
+
+
+def mix(rep: dict) -> str:
+    return " ".join(f"{k}:{v}" for k, v in sorted(rep["mcs_mix"].items(), key=lambda kv: int(kv[0])))
+
+
+def table_row(n: int, name: str, rep: dict) -> str:
+    st = slot_stats(rep)
+    b = rep.get("search")
+    if b is None:
+        b = "n/a"
+    elif b["backoff_db"] is None:
+        b = "none <= 30 dB"
+    else:
+        bl = "no slot sends" if b["bler_bob"] is None else f"{b['errors']} errors / {b['packets']} packets"
+        b = f"{b['backoff_db']:g} dB ({bl})"
+    silent = f"{rep['silent_slots']}/{len(rep['per_slot'])}"
+    return (f"| {n} | {name} | {rep['ast_fbl']:.4f} | {pm(*st['ast_coded'])} | {silent} | {mix(rep)} | "
+            f"{pm(*st['bler_bob'])} | {pm(*st['ber_eve'])} | {pm(*st['ber_joint_eve'])} | {b} |")
+
+
+HEADER = ("| n | scheme | ast (normal approx.) | ast_coded | silent | MCS mix (index:slots) | BLER Bob | "
+          "BER Eve (secret bits) | BER joint Eve (secret bits) | backoff meeting eps |\n"
+          "|---|---|---|---|---|---|---|---|---|---|")
+
+
+def coded_run(sc: str, n: int, schemes: str, *extra: str) -> dict:
+    args = [sc, "--code", "nr-ldpc", "--blocklength", str(n), "--scheme", schemes, "--trials", "1e3",
+            "--quiet", "--json", "--per-slot", *extra]
+    v = run("simulate", *args)
+    return {s["scheme"]: s["coded"] for s in v["schemes"]}
+
+
+def backoff_search(sc: str, n: int, name: str, schedule: str) -> dict:
+    """The smallest backoff k * 0.25 dB (k <= 120) with Bob's mean BLER over the
+    sending slots <= eps (vacuously when no slot sends), as `simulate
+    --code-backoff-search` defines it, found by doubling then bisection on k:
+    each run at a given backoff is the same deterministic run the linear
+    search makes (same streams), so the two agree wherever the criterion is
+    monotone in k between 0 and the answer (a lower backoff never has a lower
+    mean BLER). Bob-only cost: `--eve baseline` (the Eves draw nothing that
+    Bob's packets use: the channel draws are the same with any Eve)."""
+    cache = {}
+
+    def ok(k: int) -> bool:
+        if k not in cache:
+            r = coded_run(sc, n, name, "--eve", "baseline", "--schedule", schedule, "--code-backoff-db",
+                          f"{k * STEP_DB:g}")[name]
+            eps = 1e-3
+            send = [s for s in r["per_slot"] if s["bler_bob"] is not None]
+            cache[k] = (r["bler_bob"] is None or r["bler_bob"] <= eps, r, send)
+        return cache[k][0]
+
+    lo, hi = -1, None
+    k = 0
+    while k <= MAX_STEPS:
+        if ok(k):
+            hi = k
+            break
+        lo = k
+        k = 4 if k == 0 else min(2 * k, MAX_STEPS) if k < MAX_STEPS else MAX_STEPS + 1
+    if hi is None:
+        return {"backoff_db": None}
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if ok(mid):
+            hi = mid
+        else:
+            lo = mid
+    _, r, send = cache[hi]
+    return {"backoff_db": hi * STEP_DB, "bler_bob": r["bler_bob"],
+            "errors": sum(s["bob_block_errors"] for s in send), "packets": sum(s["packets"] for s in send),
+            "runs": len(cache)}
+
+
+def gap_sentence(g: dict) -> str:
+    c = g["settings"]["code"]
+    f = lambda x: "-" if x is None else f"{x:.2f}"  # noqa: E731
+    rb, sb = g["reliability_threshold_bounds_db"], g["security_threshold_bounds_db"]
+    return (f"Security gap (n = {c['blocklength']}, MCS {c['mcs_index']}, K = {c['info_bits']}, "
+            f"S = {c['secret_bits']}, slot {g['typical_slot']}): reliability threshold "
+            f"{f(g['reliability_threshold_db'])} dB [{f(rb[0])}, {f(rb[1])}], security threshold "
+            f"{f(g['security_threshold_db'])} dB [{f(sb[1])}, {f(sb[0])}], gap {f(g['security_gap_db'])} dB.")
+
+
+def readme_lines() -> list[str]:
+    return (ROOT / "README.md").read_text().splitlines()
+
+
+def parse_pm(cell: str):
+    m = re.fullmatch(r"\s*([0-9.e+-]+) \+- ([0-9.e+-]+)\s*", cell)
+    return (float(m.group(1)), float(m.group(2)) / 1.96) if m else (None, None)
+
+
+def zcheck(what: str, got, ref, fails: list, checks: list):
+    (a, sa), (b, sb) = got, ref
+    if a is None or b is None:
+        if (a is None) != (b is None):
+            fails.append(f"{what}: {a} vs README {b}")
+        return
+    se = math.hypot(sa, sb)
+    z = 0.0 if se == 0 and a == b else (a - b) / se if se > 0 else math.inf
+    checks.append((what, z))
+    if abs(z) >= Z:
+        fails.append(f"{what}: {a:.4g} vs README {b:.4g}, z = {z:.2f}")
+
+
+def fast(check: bool) -> int:
+    fails, checks = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        rep = coded_run(scenario(tmp, FAST_PACKETS), 256, "JTDORA")["JTDORA"]
+    row = table_row(256, "JTDORA", rep)
+    print(row)
+    lines = [ln for ln in readme_lines() if ln.startswith("| 256 | JTDORA |")]
+    if check and len(lines) != 1:
+        fails.append("README.md has no (or several) '| 256 | JTDORA |' rows")
+    if lines:
+        ours, theirs = row.split("|"), lines[0].split("|")
+        for k, name in ((3, "ast"), (5, "silent"), (6, "MCS mix")):  # deterministic
+            if ours[k].strip() != theirs[k].strip():
+                fails.append(f"{name}: {ours[k].strip()} vs README {theirs[k].strip()}")
+        for k, name in ((4, "ast_coded"), (7, "BLER Bob"), (8, "BER Eve"), (9, "BER joint Eve")):
+            zcheck(name, parse_pm(ours[k]), parse_pm(theirs[k]), fails, checks)
+    ref = json.loads(GAP_JSON.read_text())
+    pts = ref["points"]
+    xs = [p["sinr_db"] for p in pts]
+    want = []
+    for t in (ref["reliability_threshold_db"], ref["security_threshold_db"]):
+        if t is not None:
+            want.append(min(range(len(xs)), key=lambda i: abs(xs[i] - t)))
+    idx = sorted(set(want))[:3]
+    grid = ",".join(f"{xs[i]:g}" for i in idx)
+    # The grid's indices key the streams: the fast run has its own points, an
+    # independent sample.
+    g = run("security-gap", "--blocklength", "256", "--from-slot", "--sinr-db", grid, "--max-packets",
+            str(FAST_GAP_PACKETS), "--max-block-errors", str(GAP_ERRORS), "--json")
+    for p, i in zip(g["points"], idx):
+        r = pts[i]
+        for key, ci in (("bler", "bler_ci95"), ("ber", "ber_ci95")):
+            se = lambda q: (q[ci][1] - q[ci][0]) / (2 * 1.96)  # noqa: E731
+            zcheck(f"gap {key} at {r['sinr_db']} dB", (p[key], se(p)), (r[key], se(r)), fails, checks)
+    sent = gap_sentence(ref)
+    if check and sent not in readme_lines():
+        fails.append(f"README.md lacks: {sent}")
+    for what, z in checks:
+        print(f"  {what}: z = {z:+.2f}")
+    if fails:
+        print("\n".join(fails), file=sys.stderr)
+        return 1
+    if check:
+        print(f"README coded numbers (fast): {len(checks)} z-checks |z| < {Z:g}, exact cells equal")
+    return 0
+
+
+def full(check: bool) -> int:
+    out = [HEADER]
+    with tempfile.TemporaryDirectory() as tmp:
+        sched = str(Path(tmp) / "designs.h5")
+        subprocess.run([BIN, "solve", "--scheme", ",".join(SCHEMES), "--output", sched], check=True,
+                       capture_output=True)
+        for n in NS:
+            sc = scenario(tmp, FULL_PACKETS[n])
+            reps = coded_run(sc, n, ",".join(SCHEMES), "--schedule", sched)
+            search_sc = scenario(tmp, SEARCH_PACKETS)
+            for name in SCHEMES:
+                reps[name]["search"] = backoff_search(search_sc, n, name, sched)
+                print(f"# n = {n} {name}: backoff search {reps[name]['search']}", file=sys.stderr)
+            out += [table_row(n, name, reps[name]) for name in SCHEMES]
+        tmpg = Path(tmp) / "gap.json"
+        run("security-gap", "--blocklength", "256", "--from-slot", "--sinr-db", GAP_GRID, "--max-packets",
+            str(GAP_PACKETS), "--max-block-errors", str(GAP_ERRORS), "--json", "--output", str(tmpg))
+        g = json.loads(tmpg.read_text())
+        GAP_JSON.write_text(tmpg.read_text())
+    out.append("")
+    out.append(gap_sentence(g))
+    print("\n".join(out))
+    if check:
+        have = set(readme_lines())
+        miss = [ln for ln in out if ln and ln not in have]
+        if miss:
+            print("README.md lacks:\n" + "\n".join(miss), file=sys.stderr)
+            return 1
+        print("README coded numbers: up to date")
+    return 0
+
+
+def main(argv: list[str]) -> int:
+    bad = [a for a in argv if a not in ("--fast", "--check")]
+    if bad:
+        print(f"usage: {sys.argv[0]} [--fast] [--check]", file=sys.stderr)
+        return 2
+    return fast("--check" in argv) if "--fast" in argv else full("--check" in argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
