@@ -20,14 +20,17 @@ Full mode (default; about 15 min on 2 cores):
 `--fast --check` (CI, < 3 min): JTDORA at n = 256 with FAST_PACKETS packets
 per slot, no backoff search: its deterministic cells (ast, silent slots, MCS
 mix) must equal the README's row exactly, its Monte-Carlo cells (ast_coded,
-Bob's BLER, both Eves' BER) must agree with the README's within |z| < 5 (the
-fast run's batches are a prefix of the full run's, so the difference's
-variance is at most the fast run's; using the sum of both is conservative);
-and the security gap at the three grid points around its thresholds at
-FAST_GAP_PACKETS packets, each BLER and BER within |z| < 5 of the committed
+Bob's BLER, both Eves' BER) must agree with the README's within |z| < 5 (with
+fewer packets than the full run the fast run's batches are a prefix of the
+full run's, so the difference's variance is at most the fast run's; using
+the sum of both is conservative);
+and the security-gap curve at three grid points (BLER nearest 0.5 and 0.1,
+and the point nearest the security threshold) at FAST_GAP_PACKETS packets
+with their own streams, each BLER and BER within |z| < 5 of the committed
 docs/figures/security_gap.json, whose thresholds must be the README's.
-8 z-checks at |z| < 5: false alarm <= 8 x 5.7e-7 = 4.6e-6 (normal
-approximation of the counts).
+At most 10 z-checks at |z| < 5: false alarm <= 10 x 5.7e-7 = 5.7e-6 (normal
+approximation of the counts). With FAST_PACKETS equal to the full run's 100
+the JTDORA row is the full run's own (same streams): equal, z = 0.
 """
 from __future__ import annotations
 
@@ -45,13 +48,13 @@ BIN = os.environ.get("UAVSEC_BIN") or os.environ.get("UAVSEC") or str(ROOT / "ta
 GAP_JSON = ROOT / "docs/figures/security_gap.json"
 NS = (256, 1024)
 SCHEMES = ("JTDORA", "ANOPC", "ANTD", "ANERA", "TDPC")
-FULL_PACKETS = {256: 400, 1024: 200}
+FULL_PACKETS = {256: 100, 1024: 100}
 SEARCH_PACKETS = 100
-FAST_PACKETS = 200
+FAST_PACKETS = 100
 STEP_DB = 0.25
 MAX_STEPS = 120
 GAP_GRID = "-10:12:0.25"
-GAP_PACKETS = 20000
+GAP_PACKETS = 10000
 GAP_ERRORS = 200
 FAST_GAP_PACKETS = 300
 Z = 5.0
@@ -234,11 +237,14 @@ def fast(check: bool) -> int:
     ref = json.loads(GAP_JSON.read_text())
     pts = ref["points"]
     xs = [p["sinr_db"] for p in pts]
-    want = []
-    for t in (ref["reliability_threshold_db"], ref["security_threshold_db"]):
-        if t is not None:
-            want.append(min(range(len(xs)), key=lambda i: abs(xs[i] - t)))
-    idx = sorted(set(want))[:3]
+    # Three points with large counts: the one nearest the security threshold,
+    # and the waterfall's points with BLER nearest 0.5 and 0.1 (near the
+    # reliability threshold itself the counts are too small for |z|).
+    near = lambda f: min(range(len(xs)), key=f)  # noqa: E731
+    want = [near(lambda i: abs(pts[i]["bler"] - b)) for b in (0.5, 0.1)]
+    if ref["security_threshold_db"] is not None:
+        want.append(near(lambda i: abs(xs[i] - ref["security_threshold_db"])))
+    idx = sorted(set(want))
     grid = ",".join(f"{xs[i]:g}" for i in idx)
     # The grid's indices key the streams: the fast run has its own points, an
     # independent sample.
@@ -262,27 +268,56 @@ def fast(check: bool) -> int:
     return 0
 
 
-def full(check: bool) -> int:
-    out = [HEADER]
-    with tempfile.TemporaryDirectory() as tmp:
-        sched = str(Path(tmp) / "designs.h5")
-        subprocess.run([BIN, "solve", "--scheme", ",".join(SCHEMES), "--output", sched], check=True,
+def table_part(work: Path, sched: str, n: int, search: bool) -> None:
+    """The runs of the table at blocklength n into work/table_<n>.json: the
+    main run, then (with `search`) each scheme's backoff search."""
+    reps = coded_run(scenario(str(work), FULL_PACKETS[n]), n, ",".join(SCHEMES), "--schedule", sched)
+    (work / f"table_{n}.json").write_text(json.dumps(reps))
+    if not search:
+        return
+    search_sc = scenario(str(work), SEARCH_PACKETS)
+    for name in SCHEMES:
+        reps[name]["search"] = backoff_search(search_sc, n, name, sched)
+        print(f"# {table_row(n, name, reps[name])}", file=sys.stderr, flush=True)
+        (work / f"table_{n}.json").write_text(json.dumps(reps))
+
+
+def gap_part(work: Path) -> None:
+    run("security-gap", "--blocklength", "256", "--from-slot", "--sinr-db", GAP_GRID, "--max-packets",
+        str(GAP_PACKETS), "--max-block-errors", str(GAP_ERRORS), "--json", "--output",
+        str(work / "gap.json"))
+
+
+def full(check: bool, work: Path, parts: list[str]) -> int:
+    """The parts (table at n = 256 and 1024 with the backoff searches, the
+    gap) side by side into `work`, then the lines from what `work` holds."""
+    from concurrent.futures import ThreadPoolExecutor
+    work.mkdir(parents=True, exist_ok=True)
+    sched = work / "designs.h5"
+    if parts and not sched.exists():
+        subprocess.run([BIN, "solve", "--scheme", ",".join(SCHEMES), "--output", str(sched)], check=True,
                        capture_output=True)
-        for n in NS:
-            sc = scenario(tmp, FULL_PACKETS[n])
-            reps = coded_run(sc, n, ",".join(SCHEMES), "--schedule", sched)
-            search_sc = scenario(tmp, SEARCH_PACKETS)
-            for name in SCHEMES:
-                reps[name]["search"] = backoff_search(search_sc, n, name, sched)
-                print(f"# n = {n} {name}: backoff search {reps[name]['search']}", file=sys.stderr)
-            out += [table_row(n, name, reps[name]) for name in SCHEMES]
-        tmpg = Path(tmp) / "gap.json"
-        run("security-gap", "--blocklength", "256", "--from-slot", "--sinr-db", GAP_GRID, "--max-packets",
-            str(GAP_PACKETS), "--max-block-errors", str(GAP_ERRORS), "--json", "--output", str(tmpg))
-        g = json.loads(tmpg.read_text())
-        GAP_JSON.write_text(tmpg.read_text())
-    out.append("")
-    out.append(gap_sentence(g))
+    for n in NS:  # the scenario files, written before the parts start
+        scenario(str(work), FULL_PACKETS[n])
+    scenario(str(work), SEARCH_PACKETS)
+    jobs = {f"table{n}": (table_part, (work, str(sched), n, True)) for n in NS}
+    jobs.update({f"main{n}": (table_part, (work, str(sched), n, False)) for n in NS})
+    jobs["gap"] = (gap_part, (work,))
+    with ThreadPoolExecutor(max(1, len(parts))) as ex:
+        for f in [ex.submit(jobs[p][0], *jobs[p][1]) for p in parts]:
+            f.result()
+    out = [HEADER]
+    for n in NS:
+        t = work / f"table_{n}.json"
+        if not t.exists():
+            out.append(f"| {n} | (not run) |")
+            continue
+        reps = json.loads(t.read_text())
+        out += [table_row(n, name, reps[name]) for name in SCHEMES]
+    g = json.loads((work / "gap.json").read_text()) if (work / "gap.json").exists() else None
+    if g is not None:
+        GAP_JSON.write_text((work / "gap.json").read_text())
+        out += ["", gap_sentence(g)]
     print("\n".join(out))
     if check:
         have = set(readme_lines())
@@ -295,11 +330,22 @@ def full(check: bool) -> int:
 
 
 def main(argv: list[str]) -> int:
-    bad = [a for a in argv if a not in ("--fast", "--check")]
-    if bad:
-        print(f"usage: {sys.argv[0]} [--fast] [--check]", file=sys.stderr)
-        return 2
-    return fast("--check" in argv) if "--fast" in argv else full("--check" in argv)
+    import argparse
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--fast", action="store_true", help="the CI check (needs --check to compare)")
+    ap.add_argument("--check", action="store_true", help="compare with README.md")
+    ap.add_argument("--workdir", help="keep the runs' JSON here (default: a temporary directory)")
+    ap.add_argument("--parts", default="table256,table1024,gap",
+                    help="comma list of table256, table1024 (main run + backoff searches), main256, "
+                         "main1024 (main run only), gap; empty: only assemble --workdir")
+    a = ap.parse_args(argv)
+    if a.fast:
+        return fast(a.check)
+    parts = [p for p in a.parts.split(",") if p]
+    if a.workdir:
+        return full(a.check, Path(a.workdir), parts)
+    with tempfile.TemporaryDirectory() as tmp:
+        return full(a.check, Path(tmp), parts)
 
 
 if __name__ == "__main__":

@@ -184,7 +184,6 @@ fn bad_inputs_exit_2_naming_the_field_and_write_nothing() {
         (&["--mcs", "4", "--delta-s", "0.5"], "--delta-s"),
         (&["--mcs", "4", "--delta-s", "nan"], "--delta-s"),
         (&["--mcs", "4", "--output", o], "--output"),
-        (&["--mcs", "27", "--blocklength", "2000"], "fbl.blocklength"),
     ];
     for (extra, field) in cases {
         let mut a = base.to_vec();
@@ -208,6 +207,19 @@ fn bad_inputs_exit_2_naming_the_field_and_write_nothing() {
     assert_bad(
         uavsec(&["security-gap", "--mcs", "4", "--sinr-db", "0"]),
         &["fbl.blocklength"],
+    );
+    // K = floor(2000 x 8 x 948 / 1024) = 14812 > 8448: outside one code block.
+    assert_bad(
+        uavsec(&[
+            "security-gap",
+            "--blocklength",
+            "2000",
+            "--mcs",
+            "27",
+            "--sinr-db",
+            "0",
+        ]),
+        &["fbl.blocklength", "MCS 27"],
     );
     assert!(!out.exists());
     // An existing output is refused before any work, and left as it was.
