@@ -141,7 +141,7 @@ def coded_run(sc: str, n: int, schemes: str, *extra: str) -> dict:
     args = [sc, "--code", "nr-ldpc", "--blocklength", str(n), "--scheme", schemes, "--trials", "1e3",
             "--quiet", "--json", "--per-slot", *extra]
     v = run("simulate", *args)
-    return {s["scheme"]: s["coded"] for s in v["schemes"]}
+    return {s["name"]: s["coded"] for s in v["schemes"]}
 
 
 def backoff_search(sc: str, n: int, name: str, schedule: str) -> dict:
@@ -190,10 +190,14 @@ def gap_sentence(g: dict) -> str:
     c = g["settings"]["code"]
     f = lambda x: "-" if x is None else f"{x:.2f}"  # noqa: E731
     rb, sb = g["reliability_threshold_bounds_db"], g["security_threshold_bounds_db"]
+
+    def band(b):
+        v = sorted(x for x in b if x is not None)
+        return f"[{f(v[0])}, {f(v[-1])}]" if len(v) == 2 else "[not bracketed]"
     return (f"Security gap (n = {c['blocklength']}, MCS {c['mcs_index']}, K = {c['info_bits']}, "
             f"S = {c['secret_bits']}, slot {g['typical_slot']}): reliability threshold "
-            f"{f(g['reliability_threshold_db'])} dB [{f(rb[0])}, {f(rb[1])}], security threshold "
-            f"{f(g['security_threshold_db'])} dB [{f(sb[1])}, {f(sb[0])}], gap {f(g['security_gap_db'])} dB.")
+            f"{f(g['reliability_threshold_db'])} dB {band(rb)}, security threshold "
+            f"{f(g['security_threshold_db'])} dB {band(sb)}, gap {f(g['security_gap_db'])} dB.")
 
 
 def readme_lines() -> list[str]:
