@@ -121,7 +121,7 @@ def table_row(n: int, name: str, rep: dict) -> str:
     st = slot_stats(rep)
     b = rep.get("search")
     if b is None:
-        b = "n/a"
+        b = "not searched yet"
     elif b["backoff_db"] is None:
         b = "none <= 30 dB"
     else:
