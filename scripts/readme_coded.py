@@ -310,7 +310,7 @@ def full(check: bool, work: Path, parts: list[str]) -> int:
     with ThreadPoolExecutor(max(1, len(parts))) as ex:
         for f in [ex.submit(jobs[p][0], *jobs[p][1]) for p in parts]:
             f.result()
-    out = [HEADER]
+    out = HEADER.splitlines()
     for n in NS:
         t = work / f"table_{n}.json"
         if not t.exists():
