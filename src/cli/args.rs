@@ -34,7 +34,7 @@ pub enum Command {
     /// Check the closed forms of gamma_B and gamma_E against the Monte Carlo, slot by slot.
     Validate(ValidateArgs),
     /// BLER and secret-bit BER of one packet code against SINR (AWGN test channel): the security gap.
-    SecurityGap(super::security_gap::SecurityGapArgs),
+    SecurityGap(SecurityGapArgs),
     /// Merge the shard files of one sweep (`sweep --shard K/N`) into one file.
     Merge(MergeArgs),
     /// Compare the data arrays of two sweep files bit for bit (exit 0 same, 3 different).
@@ -480,4 +480,58 @@ pub fn thread_count(text: &str) -> std::result::Result<usize, String> {
         Ok(n) if n >= 1 && n <= MAX_THREADS as i128 => Ok(n as usize),
         _ => Err(bad()),
     }
+}
+
+#[derive(Debug, Args)]
+pub struct SecurityGapArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// The code under test: MCS index 0..=27 of TS 38.214 Table 5.1.3.1-2 at
+    /// fbl.blocklength channel uses. Exclusive with --from-slot.
+    #[arg(long, value_name = "0..27", allow_negative_numbers = true)]
+    pub mcs: Option<i64>,
+    /// The code under test: that of JTDORA's typical designed slot on the
+    /// scenario (the median by Bob's designed SINR of the sending slots), its
+    /// MCS and coset bits.
+    #[arg(long)]
+    pub from_slot: bool,
+    /// With --mcs: coset (random) bits of the K information bits (default 0).
+    #[arg(long, value_name = "R", allow_negative_numbers = true)]
+    pub random_bits: Option<i64>,
+    /// SINR grid (dB): START:STOP:STEP or a comma list, strictly increasing.
+    #[arg(
+        long = "sinr-db",
+        value_name = "GRID",
+        allow_hyphen_values = true,
+        default_value = "-10:20:0.5"
+    )]
+    pub sinr_db: String,
+    /// Packets per SINR at most (1..=1e8); overrides coding.max_packets.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub max_packets: Option<i64>,
+    /// Block errors that end a SINR point (1..=1e8); overrides coding.max_block_errors.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub max_block_errors: Option<i64>,
+    /// Decoder iteration cap (1..=1000); overrides coding.max_iterations.
+    #[arg(
+        long = "coding-max-iterations",
+        value_name = "N",
+        allow_negative_numbers = true
+    )]
+    pub max_iterations: Option<i64>,
+    /// Security criterion: secret-bit BER >= 0.5 - delta_s, delta_s in (0, 0.5).
+    #[arg(long = "delta-s", value_name = "D", allow_negative_numbers = true, default_value_t = crate::study::security_gap::DEFAULT_DELTA_S)]
+    pub delta_s: f64,
+    /// Worker threads, 1..=1024 (default: all cores); results do not depend on it.
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = thread_count)]
+    pub threads: Option<usize>,
+    /// Write the report to this file (.json or .h5), created exclusively.
+    #[arg(long, alias = "out", value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Overwrite an existing --output file.
+    #[arg(long)]
+    pub force: bool,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
 }

@@ -3,75 +3,20 @@
 //! thresholds, the gap, and where JTDORA's designed slots sit
 //! (docs/security-gap.md).
 
-use super::args::ScenarioArgs;
+use super::args::SecurityGapArgs;
 use super::{emit, print_json};
 use crate::error::{Error, Result};
 use crate::io::Provenance;
 use crate::io::hdf5_file::check_output_path;
 use crate::io::security_gap_file::{gap_output_is_hdf5, write_gap_output};
-use crate::scenario::coding::{
-    DEFAULT_MAX_BLOCK_ERRORS, DEFAULT_MAX_ITERATIONS, DEFAULT_MAX_PACKETS, MAX_ITERATIONS,
-    MAX_PACKETS,
-};
+use crate::scenario::coding::{MAX_ITERATIONS, MAX_PACKETS};
 use crate::sim::coded::code::PacketCode;
 use crate::solver::Scheme;
-use crate::study::security_gap::{DEFAULT_DELTA_S, GapCode, GapSettings, check_grid, mcs_row};
+use crate::study::security_gap::{GapCode, GapSettings, check_grid, mcs_row};
 use crate::study::security_gap_design::{GapReport, designed_slots, security_gap, typical_code};
 use crate::study::solve_designs;
-use clap::Args;
 use serde_json::json;
 use std::fmt::Write;
-use std::path::PathBuf;
-
-#[derive(Debug, Args)]
-pub struct SecurityGapArgs {
-    #[command(flatten)]
-    pub scenario: ScenarioArgs,
-    /// The code under test: MCS index 0..=27 of TS 38.214 Table 5.1.3.1-2 at
-    /// fbl.blocklength channel uses. Exclusive with --from-slot.
-    #[arg(long, value_name = "0..27", allow_negative_numbers = true)]
-    pub mcs: Option<i64>,
-    /// The code under test: that of JTDORA's typical designed slot on the
-    /// scenario (the median by Bob's designed SINR of the sending slots), its
-    /// MCS and coset bits.
-    #[arg(long)]
-    pub from_slot: bool,
-    /// With --mcs: coset (random) bits of the K information bits (default 0).
-    #[arg(long, value_name = "R", allow_negative_numbers = true)]
-    pub random_bits: Option<i64>,
-    /// SINR grid (dB): START:STOP:STEP or a comma list, strictly increasing.
-    #[arg(
-        long = "sinr-db",
-        value_name = "GRID",
-        allow_hyphen_values = true,
-        default_value = "-10:20:0.5"
-    )]
-    pub sinr_db: String,
-    /// Packets per SINR at most (1..=1e8).
-    #[arg(long, value_name = "N", allow_negative_numbers = true, default_value_t = DEFAULT_MAX_PACKETS as i64)]
-    pub max_packets: i64,
-    /// Block errors that end a SINR point (1..=1e8).
-    #[arg(long, value_name = "N", allow_negative_numbers = true, default_value_t = DEFAULT_MAX_BLOCK_ERRORS as i64)]
-    pub max_block_errors: i64,
-    /// Decoder iteration cap (1..=1000).
-    #[arg(long, value_name = "N", allow_negative_numbers = true, default_value_t = DEFAULT_MAX_ITERATIONS as i64)]
-    pub max_iterations: i64,
-    /// Security criterion: secret-bit BER >= 0.5 - delta_s, delta_s in (0, 0.5).
-    #[arg(long = "delta-s", value_name = "D", allow_negative_numbers = true, default_value_t = DEFAULT_DELTA_S)]
-    pub delta_s: f64,
-    /// Worker threads, 1..=1024 (default: all cores); results do not depend on it.
-    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = super::args::thread_count)]
-    pub threads: Option<usize>,
-    /// Write the report to this file (.json or .h5), created exclusively.
-    #[arg(long, alias = "out", value_name = "FILE")]
-    pub output: Option<PathBuf>,
-    /// Overwrite an existing --output file.
-    #[arg(long)]
-    pub force: bool,
-    /// Print JSON instead of a table.
-    #[arg(long)]
-    pub json: bool,
-}
 
 /// `START:STOP:STEP` (STOP included within half a step) or `v1,v2,...`.
 pub fn parse_grid(text: &str, field: &str) -> Result<Vec<f64>> {
@@ -117,18 +62,24 @@ fn in_range(v: i64, lo: i64, hi: i64, field: &str) -> Result<u64> {
 pub fn run(a: &SecurityGapArgs) -> Result<i32> {
     let sc = a.scenario.scenario()?;
     let grid = parse_grid(&a.sinr_db, "--sinr-db")?;
-    let max_packets = in_range(a.max_packets, 1, MAX_PACKETS as i64, "--max-packets")?;
-    let max_block_errors = in_range(
-        a.max_block_errors,
+    let c = &sc.coding;
+    let max_packets = in_range(
+        a.max_packets.unwrap_or(c.max_packets as i64),
         1,
         MAX_PACKETS as i64,
-        "--max-block-errors",
+        "--max-packets (coding.max_packets)",
+    )?;
+    let max_block_errors = in_range(
+        a.max_block_errors.unwrap_or(c.max_block_errors as i64),
+        1,
+        MAX_PACKETS as i64,
+        "--max-block-errors (coding.max_block_errors)",
     )?;
     let max_iterations = in_range(
-        a.max_iterations,
+        a.max_iterations.unwrap_or(c.max_iterations as i64),
         1,
         MAX_ITERATIONS as i64,
-        "--max-iterations",
+        "--coding-max-iterations (coding.max_iterations)",
     )? as u32;
     if !(a.delta_s > 0.0 && a.delta_s < 0.5) {
         return Err(Error::input(

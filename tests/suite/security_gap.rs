@@ -180,7 +180,10 @@ fn bad_inputs_exit_2_naming_the_field_and_write_nothing() {
             &["--mcs", "4", "--max-block-errors", "0"],
             "--max-block-errors",
         ),
-        (&["--mcs", "4", "--max-iterations", "0"], "--max-iterations"),
+        (
+            &["--mcs", "4", "--coding-max-iterations", "0"],
+            "--coding-max-iterations",
+        ),
         (&["--mcs", "4", "--delta-s", "0.5"], "--delta-s"),
         (&["--mcs", "4", "--delta-s", "nan"], "--delta-s"),
         (&["--mcs", "4", "--output", o], "--output"),
