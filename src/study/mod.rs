@@ -13,6 +13,8 @@ pub mod coded_check;
 pub mod designs;
 pub mod eta_curve;
 pub mod pool;
+pub mod security_gap;
+pub mod security_gap_design;
 pub mod simulate;
 pub mod validate;
 
