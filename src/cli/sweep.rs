@@ -102,7 +102,6 @@ fn plan(a: &SweepArgs) -> Result<SweepPlan> {
         .overrides()
         .apply(load_scenario(a.scenario.as_deref())?)?;
     let base = a.impairments.apply(base)?;
-    base.one_eve_only("sweep")?;
     let grid = grid(a, &base)?;
     if grid
         .axes
@@ -115,6 +114,11 @@ fn plan(a: &SweepArgs) -> Result<SweepPlan> {
         ));
     }
     let mc = mc_config(a, &base)?;
+    // Several Eves: every point's designs are for and against the worst Eve
+    // (the solver's EveSpec); the sweep's Monte-Carlo columns are one Eve's.
+    if mc.is_some() {
+        base.one_eve_only("sweep with --trials / --target-stderr")?;
+    }
     // The file's scenario (its identity for --resume and merge) records the target.
     let mut base = base;
     base.simulation.target_stderr = mc.as_ref().and_then(|c| c.target_stderr);

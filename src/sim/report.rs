@@ -3,6 +3,7 @@
 use super::config::SimConfig;
 use super::estimators::{LsqStat, z_score};
 use super::monitors::{MonitorSummary, MonitorValues, pool_scheme};
+use crate::model::Point;
 use serde::Serialize;
 
 /// Per-slot results: analytic value, empirical estimate, its standard error and
@@ -167,7 +168,7 @@ pub struct SimReport {
     /// With extra Eves (`geometry.extra_eves_xy_m`): every Eve's per-slot
     /// results and the worst Eve's (`sim::eves`); None with one Eve.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub eves: Option<super::eves::EvesReport>,
+    pub eves: Option<EvesReport>,
 }
 
 fn pooled(
@@ -320,4 +321,60 @@ impl Precision {
             (false, false) => "target not reached (pilot underestimated the variance)".into(),
         }
     }
+}
+
+/// The worst Eve of one slot (the analytically worst: module docs).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WorstSlot {
+    /// The paper's Eve: index of the worst Eve (argmax_k of h_ae,k).
+    pub eve: usize,
+    /// The design's promise against the worst Eve, min_k rsec_ideal_k.
+    pub rsec_ideal: f64,
+    pub rsec_analytic: f64,
+    pub rsec_empirical: Option<f64>,
+    pub rsec_stderr: Option<f64>,
+    pub rsec_signed_analytic: f64,
+    pub rsec_signed_empirical: Option<f64>,
+    pub rsec_z: Option<f64>,
+    /// The joint Eve: index of the worst (argmax_k of E log2(1 + gamma_J,k))
+    /// and her secrecy rate (None without the joint Eve).
+    pub eve_joint: Option<usize>,
+    pub rsec_joint_analytic: Option<f64>,
+    pub rsec_joint_empirical: Option<f64>,
+    pub rsec_joint_stderr: Option<f64>,
+    pub rsec_joint_signed_analytic: Option<f64>,
+    pub rsec_joint_signed_empirical: Option<f64>,
+    pub rsec_joint_z: Option<f64>,
+}
+
+/// Several Eves' part of a report: every Eve's per-slot results and the worst.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EvesReport {
+    /// Every Eve's designed position (m), the scenario's Eve first: the list
+    /// index is the Eve's global index (her random stream's key).
+    pub positions: Vec<Point>,
+    /// [k][n]: slot n against Eve k (Eve 0: the report's `per_slot`); her
+    /// columns are the `gamma_e`, `rate_e`, `rsec`, joint and outage ones.
+    #[serde(skip)]
+    pub per_eve: Vec<Vec<SlotResult>>,
+    /// Per slot, the worst Eve.
+    pub worst: Vec<WorstSlot>,
+    /// Means over slots of the worst Eve's secrecy rates; stderr = sqrt(sum of
+    /// per-slot variances) / N, z of the signed means.
+    pub asr_worst_eve_ideal: f64,
+    pub asr_worst_eve_analytic: f64,
+    pub asr_worst_eve_empirical: Option<f64>,
+    pub asr_worst_eve_stderr: Option<f64>,
+    pub asr_worst_eve_signed_analytic: f64,
+    pub asr_worst_eve_signed_empirical: Option<f64>,
+    pub asr_worst_eve_z: Option<f64>,
+    pub asr_worst_joint_eve_analytic: Option<f64>,
+    pub asr_worst_joint_eve_empirical: Option<f64>,
+    pub asr_worst_joint_eve_stderr: Option<f64>,
+    pub asr_worst_joint_eve_signed_analytic: Option<f64>,
+    pub asr_worst_joint_eve_signed_empirical: Option<f64>,
+    pub asr_worst_joint_eve_z: Option<f64>,
+    /// Largest |z| over every Eve's gamma_E, E log2(1 + gamma_E), E gamma_J and
+    /// E log2(1 + gamma_J) of all slots (Eve 0's are also the report's).
+    pub max_abs_z: f64,
 }

@@ -188,3 +188,21 @@ fn min_sum_crossing_k2000() {
         ms.sigma
     );
 }
+
+/// The BP reference's crossing alone for K' = 2000 (with
+/// `min_sum_crossing_k2000`, the third code size of docs/coding.md §6; the
+/// frames are the same as in `min_sum_loss_at_bler_1e2`, point by point).
+#[test]
+#[ignore = "measurement, ~10 min on 2 idle cores"]
+fn bp_crossing_k2000() {
+    let c = NrLdpc::new(2000, 4000).unwrap();
+    let [_, bp] = crossings(&c, 1.0, [false, true]);
+    let bp = bp.unwrap();
+    println!(
+        "K'=2000 E=4000 BG{} Z={}: BP {:.3} +- {:.3} dB",
+        c.base_graph().number(),
+        c.lifting_size(),
+        bp.ebn0,
+        bp.sigma
+    );
+}

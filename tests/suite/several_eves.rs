@@ -330,6 +330,45 @@ fn the_cli_designs_for_several_eves_and_refuses_what_simulates_one() {
         ]),
         &["geometry.extra_eves_xy_m", "simulates one Eve"],
     );
+    // A solve-only sweep designs every point for the worst Eve: its JTDORA asr
+    // at the scenario's point is solve's; with --trials it refuses.
+    let swp = dir.path().join("sweep.h5");
+    let swp = swp.to_str().unwrap();
+    let sweep_args = |out: &str, trials: bool| {
+        let mut a = vec![
+            "sweep".to_string(),
+            good.clone(),
+            "--axis".into(),
+            "power.p_ave_dbm=5,0".into(),
+            "--scheme".into(),
+            "JTDORA".into(),
+            "--quiet".into(),
+            "--output".into(),
+            out.into(),
+        ];
+        if trials {
+            a.extend(["--trials".into(), "300".into()]);
+        }
+        a
+    };
+    let run = |a: Vec<String>| uavsec(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_ok(&run(sweep_args(swp, false)));
+    let f = hdf5::File::open(swp).unwrap();
+    let asr: Vec<f64> = f
+        .group("sweep")
+        .unwrap()
+        .dataset("asr")
+        .unwrap()
+        .read_raw()
+        .unwrap();
+    assert_eq!(asr.len(), 2);
+    assert_eq!(asr[1].to_bits(), s["asr"].as_f64().unwrap().to_bits());
+    let bad = dir.path().join("bad.h5");
+    assert_bad(
+        run(sweep_args(bad.to_str().unwrap(), true)),
+        &["geometry.extra_eves_xy_m", "simulates one Eve"],
+    );
+    assert!(!bad.exists());
     let nan = write("nan.toml", "[[nan, 0.0]]");
     assert_bad(uavsec(&["solve", &nan]), &["geometry.extra_eves_xy_m[0]"]);
     let shape = write("shape.toml", "[[1.0, 2.0, 3.0]]");

@@ -235,15 +235,22 @@ fn validate_counts_every_eves_tests() {
 }
 
 /// The numbers of `simulate --json --per-slot`'s schemes (every number
-/// except `symbols_per_second`, as f64 bits, sorted: independent of key names,
+/// except `symbols_per_second` and the registered monitors' columns, which
+/// 36ae819 did not have, as f64 bits, sorted: independent of key names,
 /// which main renamed since 36ae819), hashed by FNV-1a 64 over their
 /// little-endian bytes.
 fn numbers_hash(args: &[&str]) -> (usize, u64) {
+    fn is_monitor_column(key: &str) -> bool {
+        uavsec::sim::monitors::REGISTRY
+            .iter()
+            .flat_map(|m| m.columns())
+            .any(|c| c.name == key)
+    }
     fn leaves(v: &serde_json::Value, out: &mut Vec<u64>) {
         match v {
             serde_json::Value::Object(m) => m
                 .iter()
-                .filter(|(k, _)| *k != "symbols_per_second")
+                .filter(|(k, _)| *k != "symbols_per_second" && !is_monitor_column(k))
                 .for_each(|(_, v)| leaves(v, out)),
             serde_json::Value::Array(a) => a.iter().for_each(|v| leaves(v, out)),
             serde_json::Value::Number(x) => out.push(x.as_f64().unwrap().to_bits()),

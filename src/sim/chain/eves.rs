@@ -12,10 +12,11 @@
 
 use super::channel::{Block, LosChannel, Received};
 use super::fading::RngSource;
+use super::monitor::ItemOut;
 use super::monitor::{BlockMse, Regression};
+use super::plan::ItemPlan;
 use super::receiver::{JointEveRx, PaperEve};
 use super::source::{Emitted, cn};
-use super::{ItemOut, ItemPlan};
 use crate::model::fading::FadingSpec;
 use crate::model::{Schedule, System};
 use crate::sim::modulation::Modulation;
@@ -93,9 +94,9 @@ impl EveOut {
             mi_count: [main.mi_count[0], self.mi_count[0], self.mi_count[1]],
             monitors: Vec::new(),
             symbols: main.symbols,
-            bob: main.bob.clone(),
-            bob_rate: main.bob_rate.clone(),
-            bob_ls_fading: main.bob_ls_fading.clone(),
+            bob: main.bob,
+            bob_rate: main.bob_rate,
+            bob_ls_fading: main.bob_ls_fading,
         }
     }
 }

@@ -15,45 +15,21 @@ pub mod eves;
 pub mod fading;
 pub mod items;
 pub mod monitor;
+pub mod plan;
 pub mod receiver;
 pub mod receiver_ls;
 pub mod source;
 
-use super::modulation::Modulation;
 use super::monitors::ItemMonitor;
 use channel::{Channel, Received};
 use eves::ExtraEves;
 use monitor::ItemOut;
 use num_complex::Complex64;
+pub use plan::ItemPlan;
 use rand::Rng;
 use receiver::{Bob, JointEveRx, PaperEve};
 use receiver_ls::BobLs;
 use source::{Emitted, Source};
-
-/// Which receivers an item runs and how.
-#[derive(Debug, Clone, Copy)]
-pub struct ItemPlan {
-    pub symbols: u64,
-    pub coherence: u64,
-    pub modulation: Modulation,
-    pub baseline: bool,
-    pub joint: bool,
-    /// MI samples per item (first symbols of the item).
-    pub mi_symbols: u64,
-    /// Analytic SINRs of Bob and the baseline Eve (noise variance of the MI estimator).
-    pub gamma_b: f64,
-    pub gamma_e: f64,
-    /// 1 - sqrt(rho): the share of his AN term Bob subtracts (1 = perfect).
-    pub an_keep: f64,
-    /// rho: Bob's AN residual (the outage event's gamma_B).
-    pub an_residual: f64,
-    /// Secrecy-outage target (bit/s/Hz) of the per-block outage count (fading only).
-    pub target_rate: f64,
-    /// Bob estimates his AN coefficient per block by least squares ([`BobLs`]; on
-    /// slot-constant channels the cancelled sums are pooled over the item, under
-    /// fading each block gives its own values, [`monitor::LsFadingSums`]).
-    pub ls: bool,
-}
 
 /// The receivers of one item.
 #[derive(Clone, Copy)]
@@ -273,6 +249,7 @@ mod tests {
     use crate::model::{Schedule, System};
     use crate::scenario::Scenario;
     use crate::sim::estimators::mean_se;
+    use crate::sim::modulation::Modulation;
     use crate::sim::rng::item_rng;
 
     /// The paper's channel declared as changing per block: the regression
