@@ -1,6 +1,7 @@
 //! CI check of the fixed-point min-sum decoder against ldpc-toolbox's layered
-//! BP on the same LLRs (docs/coding.md §6): our BLER at Eb/N0 x + GAP_MAX is
-//! no worse than BP's at x, and ours at x is no better than BP's at x.
+//! BP on the same LLRs (docs/coding.md §6), at three Eb/N0 x: our BLER at
+//! x + GAP_MAX is no worse than BP's at x, and ours at x is no better than
+//! BP's at x (six z-checks, false alarm < 6 x 6e-7 = 3.6e-6 for the run).
 //!
 //! Statistics: each comparison is a two-sample z of binomial proportions
 //! (pooled variance) over `FRAMES` frames per decoder; |z| < 5 has a
@@ -30,26 +31,28 @@ fn two_sample_z(e1: usize, e2: usize, n: usize) -> f64 {
 #[test]
 fn min_sum_within_measured_loss_of_bp() {
     let c = NrLdpc::new(200, 400).unwrap();
-    let x = 1.75;
-    let [ms_x, bp_x] = block_errors(&c, x, 100, 0..FRAMES, [true, true]);
-    let [ms_hi, _] = block_errors(&c, x + GAP_MAX_DB, 101, 0..FRAMES, [true, false]);
-    let z_loss = two_sample_z(ms_hi, bp_x, FRAMES);
-    let z_same = two_sample_z(ms_x, bp_x, FRAMES);
-    eprintln!(
-        "K'=200 E=400: BP {bp_x}/{FRAMES}, min-sum {ms_x}/{FRAMES} at {x} dB; \
-         min-sum {ms_hi}/{FRAMES} at {:.2} dB; z_loss {z_loss:.2}, z_same {z_same:.2}",
-        x + GAP_MAX_DB
-    );
-    assert!(
-        bp_x >= 30,
-        "BP at {x} dB: too few errors ({bp_x}) for the z test"
-    );
-    assert!(
-        z_loss < 5.0,
-        "min-sum loses > {GAP_MAX_DB} dB: z = {z_loss}"
-    );
-    assert!(
-        z_same > -5.0,
-        "min-sum beats BP at the same Eb/N0: z = {z_same}"
-    );
+    for (i, x) in [1.25f64, 1.5, 1.75].into_iter().enumerate() {
+        let point = 100 + 2 * i as u64;
+        let [ms_x, bp_x] = block_errors(&c, x, point, 0..FRAMES, [true, true]);
+        let [ms_hi, _] = block_errors(&c, x + GAP_MAX_DB, point + 1, 0..FRAMES, [true, false]);
+        let z_loss = two_sample_z(ms_hi, bp_x, FRAMES);
+        let z_same = two_sample_z(ms_x, bp_x, FRAMES);
+        eprintln!(
+            "K'=200 E=400 (rate 1/2): BP {bp_x}/{FRAMES}, min-sum {ms_x}/{FRAMES} at {x} dB; \
+             min-sum {ms_hi}/{FRAMES} at {:.2} dB; z_loss {z_loss:.2}, z_same {z_same:.2}",
+            x + GAP_MAX_DB
+        );
+        assert!(
+            bp_x >= 30,
+            "BP at {x} dB: too few errors ({bp_x}) for the z test"
+        );
+        assert!(
+            z_loss < 5.0,
+            "min-sum loses > {GAP_MAX_DB} dB at {x} dB: z = {z_loss}"
+        );
+        assert!(
+            z_same > -5.0,
+            "min-sum beats BP at the same Eb/N0 {x} dB: z = {z_same}"
+        );
+    }
 }
