@@ -15,7 +15,7 @@ use uavsec::coding::NrLdpc;
 /// Bound on the min-sum loss for this code (K' = 200): the largest measured by
 /// `coding_gap::` at BLER 1e-2 for K' <= 500 (0.305 +- 0.023 dB at K' = 500;
 /// 0.19 dB at K' = 100) plus 4 sigma, rounded up. The loss grows with K'
-/// (about 0.42 dB at K' = 2000, docs/coding.md §6), so this bound is per size.
+/// (0.43 dB at K' = 2000, docs/coding.md §6), so this bound is per size.
 const GAP_MAX_DB: f64 = 0.4;
 /// Frames per decoder and point.
 const FRAMES: usize = 1024;
