@@ -60,22 +60,36 @@ pub fn modulations(
     if let Some(f) = forced {
         c.qm = coded_qm(f);
     }
+    let n_flag = a.scenario.fixed.blocklength.is_some();
+    let t = coded_targets(sc, code_field, n_flag, c.qm)?;
+    Ok((symbols, Some((c, t))))
+}
+
+/// The finite-blocklength targets of a coded run: a code without
+/// `fbl.blocklength`, or a blocklength beyond one code block at Q_m, is an
+/// input error naming the field (the flag's name when `--blocklength` gave it).
+pub(crate) fn coded_targets(
+    sc: &Scenario,
+    code_field: &str,
+    blocklength_flag: bool,
+    qm: Option<u8>,
+) -> Result<FblTargets> {
     let Some(t) = sc.fbl.targets() else {
         return Err(Error::input(
             format!("{code_field}, fbl.blocklength"),
             "coded packets need a blocklength: give --blocklength N",
         ));
     };
-    let n_field = if a.scenario.fixed.blocklength.is_some() {
+    let n_field = if blocklength_flag {
         "--blocklength (fbl.blocklength)"
     } else {
         "fbl.blocklength"
     };
-    check_coded_blocklength(t.blocklength as u64, c.qm).map_err(|e| match e {
+    check_coded_blocklength(t.blocklength as u64, qm).map_err(|e| match e {
         Error::Input { message, .. } => Error::input(n_field, message),
         e => e,
     })?;
-    Ok((symbols, Some((c, t))))
+    Ok(t)
 }
 
 /// Every design's coded report and, with `--code-backoff-search`, the

@@ -3,10 +3,11 @@
 //! before any work.
 
 use super::args::ValidateArgs;
-use crate::error::{Error, Result};
+use super::simulate_coded::coded_targets;
+use crate::error::Result;
 use crate::model::fbl::FblTargets;
 use crate::scenario::Scenario;
-use crate::sim::coded::{CodedConfig, check_coded_blocklength};
+use crate::sim::coded::CodedConfig;
 use crate::sim::{EveMode, SimConfig};
 use crate::study::Design;
 use crate::study::coded_check::{CodedCheck, coded_check};
@@ -27,21 +28,8 @@ pub fn coded_settings(
         "coding.code"
     };
     let c = sc.coding.config()?;
-    let Some(t) = sc.fbl.targets() else {
-        return Err(Error::input(
-            format!("{code_field}, fbl.blocklength"),
-            "coded packets need a blocklength: give --blocklength N",
-        ));
-    };
-    let n_field = if a.scenario.fixed.blocklength.is_some() {
-        "--blocklength (fbl.blocklength)"
-    } else {
-        "fbl.blocklength"
-    };
-    check_coded_blocklength(t.blocklength as u64, c.qm).map_err(|e| match e {
-        Error::Input { message, .. } => Error::input(n_field, message),
-        e => e,
-    })?;
+    let n_flag = a.scenario.fixed.blocklength.is_some();
+    let t = coded_targets(sc, code_field, n_flag, c.qm)?;
     Ok(Some((c, t)))
 }
 

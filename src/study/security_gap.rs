@@ -12,10 +12,10 @@ use crate::model::mcs::{MCS_TABLE_256QAM, Mcs};
 use crate::sim::chain::source::cn;
 use crate::sim::coded::BATCH_PACKETS;
 use crate::sim::coded::code::PacketCode;
+use crate::sim::coded::packet::draw_bits;
 use crate::sim::coded::stats::{Z95, wilson_interval};
 use crate::sim::qam::NrQam;
 use crate::sim::rng::{fnv1a64, item_rng};
-use rand::Rng;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -153,16 +153,6 @@ pub fn gap_stream(code: &GapCode) -> u64 {
         "security-gap/mcs{}/n{}/r{}",
         code.mcs_index, code.blocklength, code.random_bits
     ))
-}
-
-/// Draw `k` uniform bits (as the coded chain: 64 per generator word).
-fn draw_bits<R: Rng + ?Sized>(k: usize, out: &mut Vec<u8>, rng: &mut R) {
-    out.clear();
-    while out.len() < k {
-        let w = rng.next_u64();
-        let take = (k - out.len()).min(64);
-        out.extend((0..take).map(|i| ((w >> i) & 1) as u8));
-    }
 }
 
 /// Per-packet counts of one receiver.

@@ -119,8 +119,8 @@ impl JointTap {
     }
 }
 
-/// Draw `k` uniform bits.
-fn draw_bits<R: Rng + ?Sized>(k: usize, out: &mut Vec<u8>, rng: &mut R) {
+/// Draw `k` uniform bits, 64 per generator word (lowest bit first).
+pub(crate) fn draw_bits<R: Rng + ?Sized>(k: usize, out: &mut Vec<u8>, rng: &mut R) {
     out.clear();
     while out.len() < k {
         let w = rng.next_u64();
