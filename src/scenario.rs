@@ -310,8 +310,8 @@ impl Scenario {
             "geometry.extra_eves_xy_m",
             format!(
                 "{command} simulates one Eve; allowed: an empty list (several Eves reach \
-                 `solve`, a `sweep` without --trials, and `simulate` / `validate` without \
-                 coding.code and fbl.blocklength)"
+                 `solve`, `sweep`, and `simulate` / `validate` without coding.code and \
+                 fbl.blocklength)"
             ),
         ))
     }

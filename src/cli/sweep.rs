@@ -113,12 +113,10 @@ fn plan(a: &SweepArgs) -> Result<SweepPlan> {
             "the precision target is one per sweep; allowed: --target-stderr X (or the base scenario's value)",
         ));
     }
-    let mc = mc_config(a, &base)?;
     // Several Eves: every point's designs are for and against the worst Eve
-    // (the solver's EveSpec); the sweep's Monte-Carlo columns are one Eve's.
-    if mc.is_some() {
-        base.one_eve_only("sweep with --trials / --target-stderr")?;
-    }
+    // (the solver's EveSpec); with the Monte Carlo the file adds the worst
+    // Eve's arrays (sweep/eves.rs).
+    let mc = mc_config(a, &base)?;
     // The file's scenario (its identity for --resume and merge) records the target.
     let mut base = base;
     base.simulation.target_stderr = mc.as_ref().and_then(|c| c.target_stderr);

@@ -8,7 +8,7 @@
 //! (or skipped) holds the fill value 0. Any failure is bad input (exit 2)
 //! naming the file and the dataset.
 
-use super::sweep_file::{Kind, SkipText, StopText, attr_text, open_sweep, var_dims, vars};
+use super::sweep_file::{Kind, Parts, SkipText, StopText, attr_text, open_sweep, var_dims, vars};
 use crate::error::{Error, Result};
 use crate::scenario::MAX_SLOTS;
 use crate::solver::parse_schemes;
@@ -159,8 +159,7 @@ impl Checker<'_> {
             &toml,
             &format!("{} (/sweep/scenario_toml)", self.path.display()),
         )?;
-        let fbl = crate::sweep::sweep_has_fbl(&scenario, &grid);
-        let coded = crate::sweep::coded::sweep_has_coded(&scenario, &grid);
+        let parts = Parts::of(&scenario, &grid, trials);
         for (name, n) in [("slot", slots), ("iteration", history_length)] {
             let v: Vec<u64> = self.read(&self.dataset(name)?, name)?;
             if !v.iter().copied().eq(0..n as u64) {
@@ -168,7 +167,7 @@ impl Checker<'_> {
             }
         }
         let mut flags: Vec<(&str, Vec<u8>)> = Vec::new();
-        for var in vars(trials > 0, fbl, coded) {
+        for var in vars(parts) {
             let ds = self.dataset(var.name)?;
             let (shape, _) = var_dims(&grid, var.per, slots, history_length);
             if ds.shape() != shape {
@@ -209,7 +208,7 @@ impl Checker<'_> {
         let has_values: Vec<bool> = (0..done.len())
             .map(|k| done[k] == 1 && skipped[k] == 0)
             .collect();
-        for var in vars(trials > 0, fbl, coded) {
+        for var in vars(parts) {
             self.check_values(var.name, var.kind, &has_values)?;
         }
         Ok(())

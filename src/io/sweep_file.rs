@@ -11,8 +11,9 @@ use super::hdf5_file::{
     put_u64_attr,
 };
 use crate::error::{Error, Result};
+use crate::scenario::Scenario;
 use crate::sim::monitors::scheme_columns;
-use crate::sweep::Grid;
+use crate::sweep::{Grid, eves_columns, sweep_has_eves};
 use hdf5::dataset::{AllocTime, FillTime};
 use hdf5::types::FixedAscii;
 use hdf5::{Dataset, File, Group, H5Type};
@@ -147,20 +148,57 @@ static MONITOR_VARS: LazyLock<Vec<Var>> = LazyLock::new(|| {
 /// Arrays whose values are wall-clock times: not compared, not part of the result.
 pub(crate) const TIMING_VARS: [&str; 1] = ["solve_seconds"];
 
-/// The arrays of a sweep with or without the Monte Carlo, short packets and
-/// coded packets (io/sweep_coded.rs).
-pub(crate) fn vars(mc: bool, fbl: bool, coded: bool) -> impl Iterator<Item = &'static Var> {
-    SOLVE_VARS
-        .iter()
-        .chain(MC_VARS.iter().filter(move |_| mc))
-        .chain(MONITOR_VARS.iter().filter(move |_| mc))
-        .chain(FBL_VARS.iter().filter(move |_| fbl))
-        .chain(CODED_VARS.iter().filter(move |_| coded))
+/// The worst-Eve arrays (with `--trials` and extra Eves; after the monitors'
+/// and before the short packets', docs/hdf5-layout.md "Several Eves in a sweep").
+static EVES_VARS: LazyLock<Vec<Var>> = LazyLock::new(|| {
+    eves_columns()
+        .map(|c| v(c.name, Kind::F64, Per::Scheme, c.column.1))
+        .collect()
+});
+
+/// Which optional sets of arrays a sweep file holds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Parts {
+    /// The Monte Carlo's and the monitors' (`--trials` or `--target-stderr`).
+    pub mc: bool,
+    /// The short packets' (`sweep::sweep_has_fbl`).
+    pub fbl: bool,
+    /// The coded packets' (`sweep::coded::sweep_has_coded`).
+    pub coded: bool,
+    /// The worst Eve's (the Monte Carlo with `geometry.extra_eves_xy_m`).
+    pub eves: bool,
 }
 
-/// Units of an axis from its field name's suffix.
+impl Parts {
+    /// The parts of a sweep from `base` over `grid` with `trials` symbols per
+    /// slot (0: no Monte Carlo).
+    pub fn of(base: &Scenario, grid: &Grid, trials: u64) -> Self {
+        let mc = trials > 0;
+        Parts {
+            mc,
+            fbl: crate::sweep::sweep_has_fbl(base, grid),
+            coded: crate::sweep::coded::sweep_has_coded(base, grid),
+            eves: mc && sweep_has_eves(base),
+        }
+    }
+}
+
+/// The arrays of a sweep with the parts `p` (io/sweep_coded.rs for the coded).
+pub(crate) fn vars(p: Parts) -> impl Iterator<Item = &'static Var> {
+    SOLVE_VARS
+        .iter()
+        .chain(MC_VARS.iter().filter(move |_| p.mc))
+        .chain(MONITOR_VARS.iter().filter(move |_| p.mc))
+        .chain(EVES_VARS.iter().filter(move |_| p.eves))
+        .chain(FBL_VARS.iter().filter(move |_| p.fbl))
+        .chain(CODED_VARS.iter().filter(move |_| p.coded))
+}
+
+/// Units of an axis from its field name's suffix (before a component and
+/// a list index: `geometry.extra_eves_xy_m[0].x` is in m).
 fn axis_units(field: &str) -> &'static str {
     let f = field.trim_end_matches(".x").trim_end_matches(".y");
+    let f = f.split_once('[').map_or(f, |(f, _)| f);
     [
         ("_dbm", "dBm"),
         ("_db", "dB"),
@@ -290,10 +328,8 @@ pub struct SweepHeader<'a> {
     pub seed: u64,
     /// (K, N): this file holds the points k with k mod N = K.
     pub shard: (u64, u64),
-    /// The short-packet arrays are present (`sweep::sweep_has_fbl`).
-    pub fbl: bool,
-    /// The coded-packet arrays are present (`sweep::coded::sweep_has_coded`).
-    pub coded: bool,
+    /// Its optional arrays ([`Parts::of`] the base scenario, grid and trials).
+    pub parts: Parts,
 }
 
 /// Create the `/sweep` group: axes as coordinate datasets, every array allocated.
@@ -336,7 +372,7 @@ pub(crate) fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
         make_scale(&g, s)?;
     }
     let mut uses = Vec::new();
-    for var in vars(h.trials > 0, h.fbl, h.coded) {
+    for var in vars(h.parts) {
         let (shape, dims) = var_dims(h.grid, var.per, h.slots, h.history_length);
         let tail = shape.len() - h.grid.axes.len();
         let ds = match var.kind {

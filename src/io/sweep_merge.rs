@@ -7,8 +7,8 @@ use super::hdf5_file::{
     flush_dataset, h5err as write_err, put_str_attr, write_atomic, write_provenance,
 };
 use super::sweep_file::{
-    IDENTITY_ATTRS, SweepHeader, TIMING_VARS, attr_text, create_sweep, open_sweep, read_done,
-    read_err as h5err, vars,
+    IDENTITY_ATTRS, Parts, SweepHeader, TIMING_VARS, attr_text, create_sweep, open_sweep,
+    read_done, read_err as h5err, vars,
 };
 use super::{Provenance, parse_scenario};
 use crate::error::{Error, Result};
@@ -202,8 +202,7 @@ pub(crate) fn merge_shards(out: &Path, force: bool, paths: &[PathBuf]) -> Result
         scenario_toml: attr_text(g0, "scenario_toml")?,
         seed: num("seed")?,
         shard: (0, 1),
-        fbl: crate::sweep::sweep_has_fbl(&scenario, &grid),
-        coded: crate::sweep::coded::sweep_has_coded(&scenario, &grid),
+        parts: Parts::of(&scenario, &grid, trials),
     };
     let prov = Provenance::now(&scenario, trials, rayon::current_num_threads());
     let list: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
@@ -212,7 +211,7 @@ pub(crate) fn merge_shards(out: &Path, force: bool, paths: &[PathBuf]) -> Result
         put_str_attr(f, "merged_from_shards", &list.join("\n"))?;
         let g = create_sweep(f, &header)?;
         put_str_attr(&g, "merged_from_shards", &list.join("\n"))?;
-        for var in vars(trials > 0, header.fbl, header.coded) {
+        for var in vars(header.parts) {
             let parts = groups
                 .iter()
                 .map(|g| g.dataset(var.name).map_err(h5err(var.name)))

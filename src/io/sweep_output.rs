@@ -4,7 +4,7 @@
 use super::Provenance;
 use super::hdf5_file::{check_output_path, create_streamed_file, h5err, write_provenance};
 use super::output_path::{publish, temp_path};
-use super::sweep_file::{IDENTITY_ATTRS, SweepHeader, create_sweep};
+use super::sweep_file::{IDENTITY_ATTRS, Parts, SweepHeader, create_sweep};
 use super::sweep_file::{attr_text, open_sweep};
 use super::sweep_merge::identity_difference;
 use crate::error::{Error, Result};
@@ -13,25 +13,25 @@ use std::path::Path;
 
 /// The file header of `p`.
 pub fn sweep_header(p: &SweepPlan) -> SweepHeader<'_> {
+    // With a precision target: its --max-trials bound (the target itself is
+    // the scenario's simulation.target_stderr).
+    let trials = p.mc.as_ref().map_or(0, |c| {
+        if c.target_stderr.is_some() {
+            c.max_trials
+        } else {
+            c.trials
+        }
+    });
     SweepHeader {
         grid: &p.grid,
         slots: p.base.mobility.slots as usize,
         history_length: p.history_length,
-        // With a precision target: its --max-trials bound (the target itself is
-        // the scenario's simulation.target_stderr).
-        trials: p.mc.as_ref().map_or(0, |c| {
-            if c.target_stderr.is_some() {
-                c.max_trials
-            } else {
-                c.trials
-            }
-        }),
+        trials,
         batches: p.mc.as_ref().map_or(0, |c| c.batches),
         scenario_toml: p.base.to_toml(),
         seed: p.base.simulation.seed,
         shard: p.shard,
-        fbl: crate::sweep::sweep_has_fbl(&p.base, &p.grid),
-        coded: crate::sweep::coded::sweep_has_coded(&p.base, &p.grid),
+        parts: Parts::of(&p.base, &p.grid, trials),
     }
 }
 

@@ -4,11 +4,13 @@
 //! resumed runs give the same numbers.
 
 pub mod coded;
+mod eves;
 mod field;
 mod plan;
 mod range;
 mod run;
 
+pub use eves::{SweepEveColumn, eves_columns, eves_columns_table, sweep_has_eves};
 pub(crate) use field::check_field;
 pub use field::{FieldValue, OPTIONAL_FIELDS, OptionalField, scenario_table, with_values};
 pub use plan::{DryRunEstimate, SweepPlan};

@@ -5,6 +5,7 @@
 
 use super::Grid;
 use super::coded::{SweepCoded, point_coded};
+use super::eves::eves_values;
 use super::field::{design_key, is_simulation_only, scenario_from_table};
 use crate::error::{Error, Result};
 use crate::model::System;
@@ -42,6 +43,9 @@ pub struct SweepMc {
     /// The registered monitors' per-scheme values, in the order of
     /// `sim::monitors::scheme_columns` (each a sweep array of its name).
     pub monitors: Vec<f64>,
+    /// With extra Eves: the worst-Eve summaries in the order of
+    /// `sweep::eves_columns` (empty with one Eve; sweep/eves.rs).
+    pub eves: Vec<f64>,
 }
 
 /// The registered monitors' per-scheme values of `r`; each must be present (a
@@ -187,10 +191,11 @@ fn simulate_one(
             .as_ref()
             .map_or(0.0, |p| f64::from(u8::from(!p.reached))),
         monitors: monitor_values(&r, sol.scheme.name())?,
+        eves: eves_values(&r, sol.scheme.name())?,
     })
 }
 
-/// A valid grid point: its scenario, system and design key (field.rs).
+/// A valid grid point: its scenario, system and design key (sweep/field/).
 struct Point {
     k: usize,
     sc: Scenario,
@@ -269,6 +274,8 @@ fn finish(p: &Point, sols: Vec<Solution>, mc: Option<&SimConfig>) -> Result<Poin
                 coherence_symbols: p.sc.simulation.coherence_symbols,
                 carrier_hz: p.sc.channel.carrier_hz,
                 impairments: imp,
+                // The point's own extra Eves (an axis may move one).
+                extra_eves_xy_m: p.sc.geometry.extra_eves_xy_m.clone(),
                 ..cfg.clone()
             };
             let sim: Result<Vec<SweepMc>> = sols
@@ -317,7 +324,7 @@ pub fn compute_point(
 }
 
 /// The points of `pending` grouped by design: equal indices on every axis
-/// that is not simulation-only (field.rs), in order of their first point.
+/// that is not simulation-only (sweep/field/), in order of their first point.
 /// With `cached = false` every point is its own group.
 pub fn design_groups(grid: &Grid, pending: &[usize], cached: bool) -> Vec<Vec<usize>> {
     if !cached {

@@ -84,6 +84,7 @@ mod solver_trajectory;
 mod study;
 mod sweep_cache;
 mod sweep_cli;
+mod sweep_eves;
 mod sweep_inputs;
 mod sweep_relaxed;
 mod validated_types;

@@ -331,7 +331,8 @@ fn the_cli_designs_for_several_eves_and_refuses_what_simulates_one() {
         &["geometry.extra_eves_xy_m", "simulates one Eve"],
     );
     // A solve-only sweep designs every point for the worst Eve: its JTDORA asr
-    // at the scenario's point is solve's; with --trials it refuses.
+    // at the scenario's point is solve's; with --trials it adds the worst
+    // Eve's arrays (tests/suite/sweep_eves.rs).
     let swp = dir.path().join("sweep.h5");
     let swp = swp.to_str().unwrap();
     let sweep_args = |out: &str, trials: bool| {
@@ -363,12 +364,18 @@ fn the_cli_designs_for_several_eves_and_refuses_what_simulates_one() {
         .unwrap();
     assert_eq!(asr.len(), 2);
     assert_eq!(asr[1].to_bits(), s["asr"].as_f64().unwrap().to_bits());
-    let bad = dir.path().join("bad.h5");
-    assert_bad(
-        run(sweep_args(bad.to_str().unwrap(), true)),
-        &["geometry.extra_eves_xy_m", "simulates one Eve"],
-    );
-    assert!(!bad.exists());
+    let mc = dir.path().join("mc.h5");
+    assert_ok(&run(sweep_args(mc.to_str().unwrap(), true)));
+    let f = hdf5::File::open(&mc).unwrap();
+    let g = f.group("sweep").unwrap();
+    let mc_asr: Vec<f64> = g.dataset("asr").unwrap().read_raw().unwrap();
+    assert_eq!(mc_asr, asr);
+    let ideal: Vec<f64> = g
+        .dataset("asr_worst_eve_ideal")
+        .unwrap()
+        .read_raw()
+        .unwrap();
+    assert_eq!(ideal.len(), 2);
     let nan = write("nan.toml", "[[nan, 0.0]]");
     assert_bad(uavsec(&["solve", &nan]), &["geometry.extra_eves_xy_m[0]"]);
     let shape = write("shape.toml", "[[1.0, 2.0, 3.0]]");

@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::sim::monitors::scheme_columns;
 use crate::solver::Solution;
-use crate::sweep::{SweepFbl, SweepMc};
+use crate::sweep::{SweepFbl, SweepMc, eves_columns};
 
 /// The per-scheme f64 array `name` of a point (None: not a per-scheme f64 array,
 /// or a Monte-Carlo one without the Monte Carlo).
@@ -41,8 +41,15 @@ pub(super) fn scheme_values(
         "ast_stderr" => b(|x| x.ast_stderr),
         "ail" => b(|x| x.ail),
         "bler_bob" => b(|x| x.bler_bob),
-        _ => monitor_values(mc, name),
+        _ => monitor_values(mc, name).or_else(|| eves_values(mc, name)),
     }
+}
+
+/// The per-scheme values of the worst-Eve array `name` (`sweep::eves_columns`,
+/// with the Monte Carlo and extra Eves).
+fn eves_values(mc: Option<&[SweepMc]>, name: &str) -> Option<Vec<f64>> {
+    let k = eves_columns().position(|c| c.name == name)?;
+    mc?.iter().map(|x| x.eves.get(k).copied()).collect()
 }
 
 /// The per-scheme values of the monitor column `name` (the arrays of

@@ -56,7 +56,7 @@ impl<'a> SweepWriter<'a> {
     pub fn new(file: File, path: &std::path::Path, h: &'a SweepHeader<'a>) -> Result<Self> {
         let g = file.group("sweep").map_err(h5err("sweep"))?;
         let mut arrays = Vec::new();
-        for var in vars(h.trials > 0, h.fbl, h.coded).filter(|v| v.name != "done") {
+        for var in vars(h.parts).filter(|v| v.name != "done") {
             arrays.push((var, g.dataset(var.name).map_err(h5err(var.name))?));
         }
         let done = g.dataset("done").map_err(h5err("done"))?;

@@ -5,6 +5,14 @@
 //! (absent from the serialised scenario when unset) are declared in
 //! [`OPTIONAL_FIELDS`]; the fields the solver never reads in [`SIMULATION_ONLY`].
 
+mod optional;
+mod path;
+
+pub use optional::{OPTIONAL_FIELDS, OptionalField};
+use optional::{SIMULATION_ONLY, insert_absent, insert_default_fbl};
+pub(crate) use optional::{is_optional, is_simulation_only};
+use path::{FieldPath, numeric_fields};
+
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;
 
@@ -13,135 +21,6 @@ const NOT_SWEEPABLE: [(&str, &str); 1] = [(
     "mobility.slots",
     "the per-slot arrays need one slot count for the whole sweep",
 )];
-
-/// An optional numeric scenario field: what its absence means, and for a pair
-/// the field whose components an absent pair's other component takes.
-pub struct OptionalField {
-    pub name: &'static str,
-    pub absent: &'static str,
-    pub pair_default: Option<&'static str>,
-    /// An integer field (inserted as an integer to be set).
-    pub integer: bool,
-}
-
-/// Optional numeric fields a sweep axis may set (docs/hdf5-layout.md, "Grid,
-/// points and dimensions"). Adding one is one line here.
-pub const OPTIONAL_FIELDS: &[OptionalField] = &[
-    OptionalField {
-        name: "bob.an_residual_db",
-        absent: "perfect cancellation (the same as -inf)",
-        pair_default: None,
-        integer: false,
-    },
-    OptionalField {
-        name: "geometry.eve_true_xy_m",
-        absent: "Eve where the design put her (geometry.eve_xy_m)",
-        pair_default: Some("geometry.eve_xy_m"),
-        integer: false,
-    },
-    OptionalField {
-        name: "channel.rician_k_db",
-        absent: "pure LoS (the same as inf)",
-        pair_default: None,
-        integer: false,
-    },
-    OptionalField {
-        name: "channel.nakagami_m",
-        absent: "no Nakagami fading",
-        pair_default: None,
-        integer: false,
-    },
-    OptionalField {
-        name: "simulation.target_rate",
-        absent: "each slot's design rate",
-        pair_default: None,
-        integer: false,
-    },
-    OptionalField {
-        name: "fbl.blocklength",
-        absent: "infinitely long codewords (no short-packet arrays)",
-        pair_default: None,
-        integer: true,
-    },
-];
-
-/// Scenario fields (or whole `[sections]`) the solver never reads: they change
-/// only what is simulated and evaluated, so points differing only in them share
-/// one design (the solve cache, docs/hdf5-layout.md "Solve cache").
-pub(crate) const SIMULATION_ONLY: &[&str] = &[
-    "bob",
-    "simulation",
-    "geometry.eve_true_xy_m",
-    "geometry.eve_at_worst_point",
-    "channel.carrier_hz",
-    "channel.rician_k_db",
-    "channel.nakagami_m",
-];
-
-/// Whether `field` (dotted, pair components included) is simulation-only.
-pub(crate) fn is_simulation_only(field: &str) -> bool {
-    SIMULATION_ONLY
-        .iter()
-        .any(|s| field == *s || field.starts_with(&format!("{s}.")))
-}
-
-/// The optional field `field` names (itself or a component of it).
-fn optional(field: &str) -> Option<&'static OptionalField> {
-    let base = field.trim_end_matches(".x").trim_end_matches(".y");
-    OPTIONAL_FIELDS.iter().find(|o| {
-        (o.pair_default.is_none() && o.name == field)
-            || (o.pair_default.is_some() && o.name == base && base != field)
-    })
-}
-
-/// Whether `field` is one of [`OPTIONAL_FIELDS`] (or a component of a pair there).
-pub(crate) fn is_optional(field: &str) -> bool {
-    optional(field).is_some()
-}
-
-/// Insert the absent optional field `field` into `t` (a scalar as 0.0, to be
-/// set; a pair as a copy of its default pair) so that it can be set.
-fn insert_absent(t: &mut toml::Table, field: &str) -> Result<()> {
-    let Some(o) = optional(field) else {
-        return Ok(());
-    };
-    let (section, key) = o
-        .name
-        .split_once('.')
-        .ok_or_else(|| Error::internal("optional field without a section"))?;
-    let value = match o.pair_default {
-        None if o.integer => toml::Value::Integer(0),
-        None => toml::Value::Float(0.0),
-        Some(d) => {
-            let (ds, dk) = d
-                .split_once('.')
-                .ok_or_else(|| Error::internal("pair default without a section"))?;
-            t.get(ds)
-                .and_then(|v| v.get(dk))
-                .cloned()
-                .ok_or_else(|| Error::internal(format!("no {d} in the scenario")))?
-        }
-    };
-    let sec = t
-        .entry(section)
-        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-    if let Some(sec) = sec.as_table_mut() {
-        sec.entry(key).or_insert(value);
-    }
-    Ok(())
-}
-
-/// Insert the default `[fbl]` section (epsilon, delta) when the scenario has
-/// none (it is not serialised at its defaults), so that its fields can be set.
-fn insert_default_fbl(t: &mut toml::Table) -> Result<()> {
-    if t.contains_key("fbl") {
-        return Ok(());
-    }
-    let d = toml::Table::try_from(crate::scenario::FblSettings::default())
-        .map_err(|e| Error::internal(format!("fbl to TOML: {e}")))?;
-    t.insert("fbl".into(), toml::Value::Table(d));
-    Ok(())
-}
 
 /// The design-relevant part of a scenario table as text: the table with every
 /// [`SIMULATION_ONLY`] field removed, serialised (the solve cache's key).
@@ -168,38 +47,6 @@ pub fn scenario_table(s: &Scenario) -> Result<toml::Table> {
     toml::Table::try_from(s).map_err(|e| Error::internal(format!("scenario to TOML: {e}")))
 }
 
-/// Every sweepable dotted name of the scenario (pairs as `.x`, `.y`).
-pub(crate) fn numeric_fields(t: &toml::Table) -> Vec<String> {
-    let mut out = Vec::new();
-    for (section, v) in t {
-        let Some(sec) = v.as_table() else { continue };
-        for (key, v) in sec {
-            let name = format!("{section}.{key}");
-            match v {
-                toml::Value::Float(_) | toml::Value::Integer(_) => out.push(name),
-                toml::Value::Array(a) if a.len() == 2 => {
-                    out.push(format!("{name}.x"));
-                    out.push(format!("{name}.y"));
-                }
-                _ => {}
-            }
-        }
-    }
-    for o in OPTIONAL_FIELDS {
-        let names = match o.pair_default {
-            None => vec![o.name.to_string()],
-            Some(_) => vec![format!("{}.x", o.name), format!("{}.y", o.name)],
-        };
-        for n in names {
-            if !out.contains(&n) {
-                out.push(n);
-            }
-        }
-    }
-    out.retain(|n| NOT_SWEEPABLE.iter().all(|(f, _)| f != n));
-    out
-}
-
 /// The slot of `field` in `t`, checked to be a number that may be an axis.
 fn slot<'a>(t: &'a mut toml::Table, field: &str) -> Result<&'a mut toml::Value> {
     if let Some((_, why)) = NOT_SWEEPABLE.iter().find(|(f, _)| *f == field) {
@@ -224,29 +71,9 @@ fn numeric_slot<'a>(t: &'a mut toml::Table, field: &str) -> Result<&'a mut toml:
             format!("no such numeric scenario field; allowed: {known}"),
         )
     };
-    let parts: Vec<&str> = field.split('.').collect();
-    let (section, key, comp) = match parts.as_slice() {
-        [s, k] => (*s, *k, None),
-        [s, k, "x"] => (*s, *k, Some(0)),
-        [s, k, "y"] => (*s, *k, Some(1)),
-        _ => return Err(unknown()),
-    };
-    let v = t
-        .get_mut(section)
-        .and_then(|v| v.as_table_mut())
-        .and_then(|t| t.get_mut(key))
-        .ok_or_else(unknown)?;
-    let v = match comp {
-        None => v,
-        Some(i) => match v {
-            toml::Value::Array(a) if a.len() == 2 => &mut a[i],
-            _ => return Err(unknown()),
-        },
-    };
-    match v {
-        toml::Value::Float(_) | toml::Value::Integer(_) => Ok(v),
-        _ => Err(unknown()),
-    }
+    FieldPath::parse(field)
+        .and_then(|p| p.locate(t))
+        .ok_or_else(unknown)
 }
 
 /// Check that `field` names a numeric scenario field.
