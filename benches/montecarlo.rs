@@ -18,7 +18,7 @@ use uavsec::sim::chain::channel::{Channel, LosChannel};
 use uavsec::sim::chain::fading::RicianChannel;
 use uavsec::sim::chain::{ItemPlan, run_item};
 use uavsec::sim::modulation::Modulation;
-use uavsec::sim::rng::item_rng;
+use uavsec::sim::rng::item_streams;
 use uavsec::sim::{EveMode, SimConfig, simulate_schedule};
 
 const SLOTS: usize = 8;
@@ -105,8 +105,8 @@ fn chain(c: &mut Criterion, sys: &System, sched: &Schedule) {
     g.throughput(Throughput::Elements(SYMBOLS));
     g.sample_size(20);
     fn item<C: Channel>(ch: &C, plan: &ItemPlan) -> f64 {
-        let mut rng = item_rng(1, 0, 0, 0);
-        run_item(ch, plan, &mut [], &mut rng).bob.batch_sinr()
+        let mut st = item_streams(1, 0, 0, 0);
+        run_item(ch, plan, &mut [], &mut st).bob.batch_sinr()
     }
     let los = LosChannel::new(sys, sched, n, 2.4e9, 1.0);
     let rician = RicianChannel::new(sys, sched, n, 2.4e9, 1.0, 10f64.powf(0.6));

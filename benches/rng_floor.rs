@@ -1,6 +1,7 @@
 //! The floor of the Monte-Carlo bench: only draw the 12 standard normals per
-//! symbol with the same generator (Xoshiro256++, rand_distr::StandardNormal),
-//! on one thread. Kept in its own binary (dependencies.md: a shared binary
+//! symbol, on one thread: with the scalar generator of the chain before issue
+//! 22 (Xoshiro256++, rand_distr::StandardNormal) and with today's block
+//! generator (`sim::normal_block`, 32 symbols per block as in the chain). Kept in its own binary (dependencies.md: a shared binary
 //! measured the same generator up to 2x slower).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -8,6 +9,7 @@ use rand::{RngExt, SeedableRng};
 use rand_distr::StandardNormal;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::hint::black_box;
+use uavsec::sim::rng::item_streams;
 
 const SYMBOLS: u64 = 2_000_000;
 
@@ -25,6 +27,17 @@ fn draw_normals(seed: u64, symbols: u64) {
     }
 }
 
+/// The same with the chain's block generator: 12 x 32 normals per fill.
+#[inline(never)]
+fn draw_normal_blocks(seed: u64, symbols: u64) {
+    let mut st = item_streams(seed, 0, 0, 0);
+    let mut buf = [0.0f64; 12 * 32];
+    for _ in 0..symbols / 32 {
+        st.normals.fill(&mut buf, 1.0, &mut st.rng);
+        black_box(&buf);
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("rng_floor");
     g.throughput(Throughput::Elements(SYMBOLS));
@@ -34,6 +47,13 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             seed += 1;
             draw_normals(seed, SYMBOLS)
+        })
+    });
+    g.bench_function("12_normals_per_symbol_blocks_1_thread", |b| {
+        let mut seed = 0u64;
+        b.iter(|| {
+            seed += 1;
+            draw_normal_blocks(seed, SYMBOLS)
         })
     });
     g.finish();

@@ -4,6 +4,7 @@
 //! and fastiron's self-seeded work items):
 //! - [`analytic`]: the analytic secrecy rate in the simulated world (one definition);
 //! - [`rng`]: the per-(seed, stream, slot, batch) Xoshiro256++ generators;
+//! - [`normal_block`]: the chain's normals in blocks (vectorised ziggurat lanes);
 //! - [`modulation`]: the information source and hard decisions;
 //! - [`chain`]: source -> channel -> receivers -> monitors of one work item
 //!   (the two phases, Bob's AN removal, both Eves);
@@ -31,6 +32,7 @@ pub mod ls_estimate;
 pub mod metrics;
 pub mod modulation;
 pub mod normal;
+pub mod normal_block;
 pub mod outage;
 pub mod reduce;
 pub mod report;

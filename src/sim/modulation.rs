@@ -61,14 +61,24 @@ impl Modulation {
                 let im = standard_normal(rng);
                 (Complex64::new(re * FRAC_1_SQRT_2, im * FRAC_1_SQRT_2), 0)
             }
+            _ => self.symbol_of_word(rng.next_u64()),
+        }
+    }
+
+    /// A finite-alphabet symbol from the top bits of one random word, and its
+    /// bits (Gaussian symbols are drawn from normals: [`Modulation::draw`]).
+    #[inline]
+    pub fn symbol_of_word(self, word: u64) -> (Complex64, u64) {
+        match self {
+            Modulation::Gaussian => (Complex64::new(0.0, 0.0), 0),
             Modulation::Qpsk => {
-                let b = rng.next_u64() >> 62;
+                let b = word >> 62;
                 let re = if b & 1 == 1 { 1.0 } else { -1.0 };
                 let im = if b & 2 == 2 { 1.0 } else { -1.0 };
                 (Complex64::new(re * FRAC_1_SQRT_2, im * FRAC_1_SQRT_2), b)
             }
             Modulation::Qam16 => {
-                let b = rng.next_u64() >> 60;
+                let b = word >> 60;
                 let re = pam4(b & 1, (b >> 1) & 1);
                 let im = pam4((b >> 2) & 1, (b >> 3) & 1);
                 (Complex64::new(re * QAM16_SCALE, im * QAM16_SCALE), b)

@@ -13,11 +13,11 @@
 use rand::Rng;
 
 /// R of the normal ziggurat (rand_distr's `ZIG_NORM_R`).
-const ZIG_NORM_R: f64 = 3.654152885361008796;
+pub(crate) const ZIG_NORM_R: f64 = 3.654152885361008796;
 
 /// Layer abscissae (rand_distr's `ZIG_NORM_X`).
 #[rustfmt::skip]
-static ZIG_NORM_X: [f64; 257] = [
+pub(crate) static ZIG_NORM_X: [f64; 257] = [
     3.910757959537090045, 3.654152885361008796, 3.449278298560964462, 3.320244733839166074,
     3.224575052047029100, 3.147889289517149969, 3.083526132001233044, 3.027837791768635434,
     2.978603279880844834, 2.934366867207854224, 2.894121053612348060, 2.857138730872132548,
@@ -87,7 +87,7 @@ static ZIG_NORM_X: [f64; 257] = [
 
 /// Layer densities (rand_distr's `ZIG_NORM_F`).
 #[rustfmt::skip]
-static ZIG_NORM_F: [f64; 257] = [
+pub(crate) static ZIG_NORM_F: [f64; 257] = [
     0.000477467764586655, 0.001260285930498598, 0.002609072746106363, 0.004037972593371872,
     0.005522403299264754, 0.007050875471392110, 0.008616582769422917, 0.010214971439731100,
     0.011842757857943104, 0.013497450601780807, 0.015177088307982072, 0.016880083152595839,
@@ -157,7 +157,7 @@ static ZIG_NORM_F: [f64; 257] = [
 
 /// `(bits >> 12)` with the exponent of 2^exponent: a float in [2^e, 2^(e+1)).
 #[inline(always)]
-fn with_exponent(fraction: u64, exponent: i32) -> f64 {
+pub(crate) fn with_exponent(fraction: u64, exponent: i32) -> f64 {
     f64::from_bits(fraction | (((1023 + exponent) as u64) << 52))
 }
 
@@ -192,7 +192,7 @@ pub(crate) fn standard_normal<R: Rng + ?Sized>(rng: &mut R) -> f64 {
 /// and on rejection the whole loop again (rand_distr's `ziggurat`).
 #[cold]
 #[inline(never)]
-fn slow_path<R: Rng + ?Sized>(rng: &mut R, mut i: usize, mut u: f64, mut x: f64) -> f64 {
+pub(crate) fn slow_path<R: Rng + ?Sized>(rng: &mut R, mut i: usize, mut u: f64, mut x: f64) -> f64 {
     loop {
         if i == 0 {
             return tail(rng, u);

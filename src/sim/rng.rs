@@ -6,11 +6,12 @@
 //! then expands that seed with SplitMix64 (`seed_from_u64`). Results therefore
 //! depend only on these four numbers, not on the thread that runs the item.
 
+use super::normal_block::BlockNormals;
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// One step of SplitMix64 (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
-pub(crate) fn splitmix64(x: u64) -> u64 {
+pub fn splitmix64(x: u64) -> u64 {
     let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
@@ -18,7 +19,7 @@ pub(crate) fn splitmix64(x: u64) -> u64 {
 }
 
 /// The 64-bit seed of work item (slot, batch) of stream `stream` under master `seed`.
-pub(crate) fn item_seed(seed: u64, stream: u64, slot: u64, batch: u64) -> u64 {
+pub fn item_seed(seed: u64, stream: u64, slot: u64, batch: u64) -> u64 {
     let mut h = splitmix64(seed ^ 0x5EC0_0A11_D5EE_D000);
     for (k, v) in [stream, slot, batch].into_iter().enumerate() {
         h = splitmix64(h ^ splitmix64(v.wrapping_add((k as u64 + 1) << 56)));
@@ -47,6 +48,24 @@ pub fn scheme_stream(scheme: &str) -> u64 {
 /// The generator of work item (slot, batch).
 pub fn item_rng(seed: u64, stream: u64, slot: u64, batch: u64) -> Xoshiro256PlusPlus {
     Xoshiro256PlusPlus::seed_from_u64(item_seed(seed, stream, slot, batch))
+}
+
+/// The random streams of one chain work item: the scalar generator (block
+/// coefficients, symbol bits, the normals' slow path) and the per-symbol
+/// normals in blocks, both keyed by the item seed (docs/statistics.md "Random numbers").
+#[derive(Debug, Clone)]
+pub struct ItemStreams {
+    pub rng: Xoshiro256PlusPlus,
+    pub normals: BlockNormals,
+}
+
+/// The streams of chain work item (slot, batch) of stream `stream` under `seed`.
+pub fn item_streams(seed: u64, stream: u64, slot: u64, batch: u64) -> ItemStreams {
+    let h = item_seed(seed, stream, slot, batch);
+    ItemStreams {
+        rng: Xoshiro256PlusPlus::seed_from_u64(h),
+        normals: BlockNormals::new(h),
+    }
 }
 
 #[cfg(test)]

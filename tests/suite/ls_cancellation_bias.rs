@@ -19,13 +19,13 @@ use uavsec::sim::chain::channel::LosChannel;
 use uavsec::sim::chain::{ItemPlan, run_item};
 use uavsec::sim::estimators::{RegressionAcc, mean_se};
 use uavsec::sim::ls_estimate::{item_blocks, jackknife_pseudo_values, sinr_bob_ls_mean_block};
-use uavsec::sim::rng::item_rng;
+use uavsec::sim::rng::item_streams;
 
 /// One slot's three estimates from `batches` items of `per` symbols.
 fn run_slot(ch: &LosChannel, plan: &ItemPlan, batches: u64, seed: u64) -> [f64; 3] {
     let accs: Vec<RegressionAcc> = (0..batches)
         .map(|b| {
-            run_item(ch, plan, &mut [], &mut item_rng(seed, 9, 0, b))
+            run_item(ch, plan, &mut [], &mut item_streams(seed, 9, 0, b))
                 .bob
                 .acc
         })

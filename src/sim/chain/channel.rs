@@ -1,5 +1,5 @@
 //! The channel module: per coherence block it hands the receivers the block's
-//! coefficients, per channel use it draws the four noises and forms the
+//! coefficients, per channel use it takes the four noises and forms the
 //! received samples (two-phase protocol, docs/statistics.md "Signal model").
 //!
 //! Complex baseband, N0 = 1, per symbol:
@@ -78,13 +78,14 @@ pub trait Channel: Sync {
     fn reference(&self) -> Block;
     /// The coefficients of the next coherence block (draws from `rng` if random).
     fn block<R: Rng + ?Sized>(&self, rng: &mut R) -> Block;
-    /// Draw nu_a, nu_e1, nu_b, nu_e2 (in that order) and form the samples.
+    /// Form the samples from the noises nu_a, nu_e1, nu_b, nu_e2 (in that
+    /// order, real part first, each component N(0, 1/2)) of the chain's block.
     #[inline(always)]
-    fn transmit<R: Rng + ?Sized>(&self, b: &Block, e: &Emitted, rng: &mut R) -> Received {
-        let nu_a = cn(rng);
-        let nu_e1 = cn(rng);
-        let nu_b = cn(rng);
-        let nu_e2 = cn(rng);
+    fn transmit(&self, b: &Block, e: &Emitted, nu: &[f64; 8]) -> Received {
+        let nu_a = Complex64::new(nu[0], nu[1]);
+        let nu_e1 = Complex64::new(nu[2], nu[3]);
+        let nu_b = Complex64::new(nu[4], nu[5]);
+        let nu_e2 = Complex64::new(nu[6], nu[7]);
         let ya = b.kz * e.z + nu_a;
         let xa = e.s * b.sa + ya * b.fwd;
         Received {

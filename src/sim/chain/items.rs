@@ -10,7 +10,7 @@ use super::{ItemPlan, run_item};
 use crate::model::{Schedule, SlotLink, System};
 use crate::sim::ls_estimate::ls_cancels;
 use crate::sim::metrics::CustomMetric;
-use crate::sim::rng::item_rng;
+use crate::sim::rng::item_streams;
 use crate::sim::runner::SimConfig;
 use rayon::prelude::*;
 
@@ -54,9 +54,9 @@ impl Run<'_> {
                     // 0 as an item starts: a caller may stop the run here (unwinding).
                     p(0);
                 }
-                let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, batch as u64);
+                let mut st = item_streams(cfg.seed, cfg.stream, slot as u64, batch as u64);
                 let mut mons: Vec<_> = self.custom.iter().map(|c| (c.monitor)()).collect();
-                let out = run_item(&channels[slot], &plan, &mut mons, &mut rng);
+                let out = run_item(&channels[slot], &plan, &mut mons, &mut st);
                 if let Some(p) = self.progress {
                     p(plan.symbols);
                 }

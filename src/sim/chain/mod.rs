@@ -20,6 +20,8 @@ pub mod source;
 
 use super::metrics::SymbolMonitor;
 use super::modulation::Modulation;
+use crate::sim::normal_block::LANES;
+use crate::sim::rng::ItemStreams;
 use channel::{Channel, Received};
 use monitor::ItemOut;
 use num_complex::Complex64;
@@ -27,6 +29,7 @@ use rand::Rng;
 use receiver::{Bob, JointEveRx, PaperEve};
 use receiver_ls::BobLs;
 use source::{Emitted, Source};
+use std::f64::consts::FRAC_1_SQRT_2;
 
 /// Which receivers an item runs and how.
 #[derive(Debug, Clone, Copy)]
@@ -65,16 +68,16 @@ struct Receivers {
 /// Run one work item of `plan.symbols` symbols over channel `ch`, with the
 /// custom metrics' `monitors` (empty: the paper's path, instantiated apart so
 /// that its inner loop stays as small as without custom metrics).
-pub fn run_item<C: Channel, R: Rng + ?Sized>(
+pub fn run_item<C: Channel>(
     ch: &C,
     plan: &ItemPlan,
     monitors: &mut [Box<dyn SymbolMonitor>],
-    rng: &mut R,
+    st: &mut ItemStreams,
 ) -> ItemOut {
     if monitors.is_empty() {
-        run_item_impl::<false, C, R>(ch, plan, monitors, rng)
+        run_item_impl::<false, C>(ch, plan, monitors, st)
     } else {
-        run_item_impl::<true, C, R>(ch, plan, monitors, rng)
+        run_item_impl::<true, C>(ch, plan, monitors, st)
     }
 }
 
@@ -82,11 +85,11 @@ pub fn run_item<C: Channel, R: Rng + ?Sized>(
 /// instantiation, so that each stays small enough for LLVM to inline the normal
 /// draws into its loop (measured: 9 % of the time when both share one body).
 #[inline(never)]
-fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
+fn run_item_impl<const CUSTOM: bool, C: Channel>(
     ch: &C,
     plan: &ItemPlan,
     monitors: &mut [Box<dyn SymbolMonitor>],
-    rng: &mut R,
+    st: &mut ItemStreams,
 ) -> ItemOut {
     let m = plan.modulation;
     let src = Source { modulation: m };
@@ -103,10 +106,11 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
         eve: PaperEve::new(&b0, plan.gamma_e, !C::SLOT_CONSTANT),
         joint: JointEveRx::default(),
     };
+    let mut buf = [0.0f64; NORMALS_PER_SYMBOL * CHUNK];
     let mut done = 0u64;
     while done < plan.symbols {
         let len = plan.coherence.min(plan.symbols - done);
-        let b = ch.block(rng);
+        let b = ch.block(&mut st.rng);
         if plan.ls {
             r.bob_ls.begin_block(&b);
         } else {
@@ -124,12 +128,12 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
         // Finite alphabets (BER, MI) and Gaussian symbols get separate loops.
         let mon = &mut *monitors;
         if nbits > 0 {
-            run_block::<true, CUSTOM, _, _>(
-                ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
+            run_block::<true, CUSTOM, _>(
+                ch, &b, &src, &points, plan, done, len, &mut r, mon, st, &mut buf,
             );
         } else {
-            run_block::<false, CUSTOM, _, _>(
-                ch, &b, &src, &points, plan, done, len, &mut r, mon, rng,
+            run_block::<false, CUSTOM, _>(
+                ch, &b, &src, &points, plan, done, len, &mut r, mon, st, &mut buf,
             );
         }
         if plan.ls && fading {
@@ -179,11 +183,20 @@ fn run_item_impl<const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     }
 }
 
-/// The `len` channel uses of one block, from symbol `done` of the item on. The
-/// receivers are copied into locals for the loop (kept in registers).
+/// Symbols whose normals are drawn in one block (the buffer fits in L1).
+const CHUNK: usize = 32;
+
+/// Normals per symbol at most: s, z and the four channel noises (complex).
+const NORMALS_PER_SYMBOL: usize = 12;
+
+/// The `len` channel uses of one block, from symbol `done` of the item on, in
+/// chunks of [`CHUNK`] symbols whose normals are drawn at once into `buf` (per
+/// symbol: the source's, then the channel's 8; a finite alphabet's bits from
+/// one word of the scalar generator per symbol, after the chunk's normals).
+/// The receivers are copied into locals for the loop (kept in registers).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
+fn run_block<const FA: bool, const CUSTOM: bool, C: Channel>(
     ch: &C,
     b: &channel::Block,
     src: &Source,
@@ -193,30 +206,44 @@ fn run_block<const FA: bool, const CUSTOM: bool, C: Channel, R: Rng + ?Sized>(
     len: u64,
     rx: &mut Receivers,
     monitors: &mut [Box<dyn SymbolMonitor>],
-    rng: &mut R,
+    st: &mut ItemStreams,
+    buf: &mut [f64; NORMALS_PER_SYMBOL * CHUNK],
 ) {
     let m = plan.modulation;
     let (mut bob, mut bob_ls, mut eve, mut joint) = (rx.bob, rx.bob_ls, rx.eve, rx.joint);
-    for k in 0..len {
-        let e: Emitted = src.emit(rng);
-        let y: Received = ch.transmit(b, &e, rng);
-        let fa = FA.then_some((m, points, done + k < plan.mi_symbols));
-        if plan.ls {
-            bob_ls.observe(&e, &y);
-        } else {
-            bob.observe(&e, &y, fa);
-        }
-        if plan.baseline {
-            eve.observe(&e, &y, fa);
-        }
-        if plan.joint {
-            joint.observe(&e, &y, fa);
-        }
-        if CUSTOM {
-            for mon in monitors.iter_mut() {
-                mon.observe(&e, b, &y);
+    let per = if FA { 10 } else { 12 };
+    debug_assert_eq!(per, src.normals() + 8);
+    let mut k0 = 0u64;
+    while k0 < len {
+        let n = (len - k0).min(CHUNK as u64) as usize;
+        let drawn = (n * per).next_multiple_of(LANES);
+        st.normals
+            .fill(&mut buf[..drawn], FRAC_1_SQRT_2, &mut st.rng);
+        for (j, nu) in buf[..n * per].chunks_exact(per).enumerate() {
+            let k = k0 + j as u64;
+            let word = if FA { st.rng.next_u64() } else { 0 };
+            let e: Emitted = src.emit(word, nu);
+            let noise: &[f64; 8] = nu[per - 8..].try_into().unwrap();
+            let y: Received = ch.transmit(b, &e, noise);
+            let fa = FA.then_some((m, points, done + k < plan.mi_symbols));
+            if plan.ls {
+                bob_ls.observe(&e, &y);
+            } else {
+                bob.observe(&e, &y, fa);
+            }
+            if plan.baseline {
+                eve.observe(&e, &y, fa);
+            }
+            if plan.joint {
+                joint.observe(&e, &y, fa);
+            }
+            if CUSTOM {
+                for mon in monitors.iter_mut() {
+                    mon.observe(&e, b, &y);
+                }
             }
         }
+        k0 += n as u64;
     }
     (rx.bob, rx.bob_ls, rx.eve, rx.joint) = (bob, bob_ls, eve, joint);
 }
@@ -229,7 +256,7 @@ mod tests {
     use crate::model::{Schedule, System};
     use crate::scenario::Scenario;
     use crate::sim::estimators::mean_se;
-    use crate::sim::rng::item_rng;
+    use crate::sim::rng::item_streams;
 
     /// The paper's channel declared as changing per block: the regression
     /// monitors then estimate per coherence block.
@@ -274,8 +301,8 @@ mod tests {
         };
         let (mut b, mut e) = (Vec::new(), Vec::new());
         for item in 0..400 {
-            let mut rng = item_rng(7, 0, n as u64, item);
-            let out = run_item(&ch, &plan, &mut [], &mut rng);
+            let mut st = item_streams(7, 0, n as u64, item);
+            let out = run_item(&ch, &plan, &mut [], &mut st);
             assert!(out.bob.pooled().is_none());
             b.push(out.bob.batch_sinr());
             e.push(out.eve.batch_sinr());

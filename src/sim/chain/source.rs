@@ -1,10 +1,9 @@
 //! The source module: the information symbol (with its bits) and Bob's AN
-//! symbol z, drawn in this order for every channel use (docs/extending-sim.md).
+//! symbol z, drawn in this order for every channel use (docs/extending-sim.md),
+//! formed from the chain's block of normals (`sim::normal_block`).
 
-use super::channel::cn;
 use crate::sim::modulation::Modulation;
 use num_complex::Complex64;
-use rand::Rng;
 
 /// What the source emits for one channel use.
 #[derive(Debug, Clone, Copy)]
@@ -24,11 +23,33 @@ pub(crate) struct Source {
 }
 
 impl Source {
-    /// Draw s (and its bits), then z: two to three normals per symbol.
+    /// s (and its bits), then z, from the chain's draws: Gaussian s from the
+    /// first two CN(0, 1/2)-component normals of `nu`, z from the next two; a
+    /// finite-alphabet s from the top bits of `word`, z from `nu[0..2]`.
     #[inline(always)]
-    pub(crate) fn emit<R: Rng + ?Sized>(&self, rng: &mut R) -> Emitted {
-        let (s, bits) = self.modulation.draw(rng);
-        let z = cn(rng);
-        Emitted { s, bits, z }
+    pub(crate) fn emit(&self, word: u64, nu: &[f64]) -> Emitted {
+        if self.modulation.bits_per_symbol() == 0 {
+            Emitted {
+                s: Complex64::new(nu[0], nu[1]),
+                bits: 0,
+                z: Complex64::new(nu[2], nu[3]),
+            }
+        } else {
+            let (s, bits) = self.modulation.symbol_of_word(word);
+            Emitted {
+                s,
+                bits,
+                z: Complex64::new(nu[0], nu[1]),
+            }
+        }
+    }
+
+    /// Normals per symbol: 4 (s, z) with Gaussian symbols, 2 (z) otherwise.
+    pub(crate) fn normals(&self) -> usize {
+        if self.modulation.bits_per_symbol() == 0 {
+            4
+        } else {
+            2
+        }
     }
 }
