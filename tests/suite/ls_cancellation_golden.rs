@@ -1,7 +1,10 @@
 //! Perfect cancellation stays bit-identical to the simulator before LS-estimated
 //! cancellation existed: a digest of every Monte-Carlo number of two runs
 //! (Gaussian symbols with both Eves, QPSK with BER and MI), recorded with the
-//! code of commit 7f47696 (before the `bob.an_cancellation` setting).
+//! code of commit 7f47696 (before the `bob.an_cancellation` setting), and
+//! regenerated once when the chain's normals became block draws (issue 22,
+//! `sim::normal_block`: every stream changed; the perfect-cancellation path
+//! itself did not).
 
 use crate::common;
 use common::*;
@@ -61,4 +64,4 @@ fn perfect_cancellation_is_bit_identical_to_before() {
     assert_eq!(d, GOLDEN);
 }
 
-const GOLDEN: [u64; 2] = [0xb9fd_1ae4_2663_1d25, 0x299f_0376_0961_aa66];
+const GOLDEN: [u64; 2] = [0x48a9_ca2d_6e3e_a7c5, 0x579a_590f_6f4a_26f3];

@@ -39,6 +39,7 @@ mod model_impairments;
 mod model_joint_eve_fading;
 mod model_outage;
 mod model_rician;
+mod normal_block;
 mod output_exclusive;
 mod robust;
 mod robust_cli;
