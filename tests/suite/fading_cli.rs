@@ -59,7 +59,9 @@ fn bad_k_and_target_exit_2_naming_the_field() {
 /// The LoS path is the pre-fading code's: the values were printed by the binary
 /// of commit 7f47696 (before fading) for these arguments, and re-pinned after the
 /// solver speed-up of issue 12 changed the Table-1 schedule in its last digits
-/// (the pre-fading binary gives these same numbers on that schedule, `--schedule`).
+/// (the pre-fading binary gives these same numbers on that schedule, `--schedule`),
+/// and re-pinned once when the chain's normals became block draws (issue 22,
+/// `sim::normal_block`: every Monte-Carlo stream changed).
 #[test]
 fn los_numbers_are_unchanged_bit_for_bit() {
     let _serial = cli_common::hdf5_serial();
@@ -84,11 +86,11 @@ fn los_numbers_are_unchanged_bit_for_bit() {
         let s = &v["schemes"][0];
         assert_eq!(
             s["asr_signed_empirical"].as_f64().unwrap(),
-            0.3386958259160281
+            0.3392854557909379
         );
         assert_eq!(
             s["asr_joint_eve_signed_empirical"].as_f64().unwrap(),
-            0.3302338462653767
+            0.3292256427793045
         );
         assert!(v["impairments"]["rician_k"].is_null());
     }
