@@ -69,10 +69,12 @@ fn sinrs_x102(rule: &RicianRule, l: &SlotLink, rho: f64) -> (f64, f64) {
     (b, 1.02 * e)
 }
 
+/// Power: at 1e5 symbols per slot one of the two 2 % errors passed on the
+/// block-normal streams (issue 22) at this seed; 4e5 doubles every z.
 #[test]
 fn perturbed_fading_forms_fail() {
     let (sys, sched) = schedule();
-    let r = simulate_schedule(&sys, &sched, &cfg(fading(6.0), 100_000, 7), None).unwrap();
+    let r = simulate_schedule(&sys, &sched, &cfg(fading(6.0), 400_000, 7), None).unwrap();
     for forms in [
         ClosedForms {
             ergodic_rates: rates_x102,
