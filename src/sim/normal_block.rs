@@ -32,16 +32,15 @@ impl BlockNormals {
     pub fn new(item_seed: u64) -> Self {
         let mut s = [[0u64; LANES]; 4];
         for lane in 0..LANES {
-            let key = splitmix64(item_seed ^ LANE_KEY ^ lane as u64);
+            let mut z = splitmix64(item_seed ^ LANE_KEY ^ lane as u64);
             // Xoshiro256++'s state is not exposed: build it with the same
             // SplitMix64 expansion as its `seed_from_u64` (tested equal).
-            let mut z = key;
-            for k in 0..4 {
+            for row in s.iter_mut() {
                 z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
                 let mut v = z;
                 v = (v ^ (v >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
                 v = (v ^ (v >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-                s[k][lane] = v ^ (v >> 31);
+                row[lane] = v ^ (v >> 31);
             }
         }
         BlockNormals { s }
