@@ -3,16 +3,19 @@
 //! validation that names the offending field and its allowed range.
 
 use crate::error::{Error, Result};
+use crate::model::eve::EveSpec;
 use crate::model::units::{db_to_linear, dbm_to_watt};
 use crate::model::{Budget, System, SystemSpec, distance, fits_minimum_duration, minimum_duration};
 use serde::{Deserialize, Serialize};
 
+pub mod coding;
 pub mod fbl;
 pub mod impairments;
 pub mod limits;
 mod seed_repr;
 mod solver_settings;
 
+pub use coding::CodingSettings;
 pub use fbl::FblSettings;
 pub use impairments::{BobSettings, Impairments};
 
@@ -35,6 +38,9 @@ pub struct Scenario {
     /// Short packets (issue 19, docs/fbl.md; absent = infinitely long codewords).
     #[serde(skip_serializing_if = "FblSettings::is_default")]
     pub fbl: FblSettings,
+    /// Coded packets (issue 20, docs/coded-sim.md; absent = none).
+    #[serde(skip_serializing_if = "CodingSettings::is_default")]
+    pub coding: CodingSettings,
 }
 
 /// Node positions (m). Ground nodes at z = 0, the UAV at z = height_m.
@@ -63,6 +69,11 @@ pub struct Geometry {
     /// section 5). Excludes `eve_true_xy_m`.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub eve_at_worst_point: bool,
+    /// Further non-colluding Eves (x, y) (m), at most `limits::MAX_EXTRA_EVES`;
+    /// every scheme designs for and reports the worst Eve of each slot
+    /// (docs/robust-eve.md section 4). Empty (default): the paper's one Eve.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub extra_eves_xy_m: Vec<[f64; 2]>,
 }
 
 impl Default for Geometry {
@@ -76,6 +87,7 @@ impl Default for Geometry {
             eve_uncertainty_m: 0.0,
             eve_true_xy_m: None,
             eve_at_worst_point: false,
+            extra_eves_xy_m: Vec::new(),
         }
     }
 }
@@ -145,6 +157,11 @@ pub struct Channel {
     /// or +inf; absent or +inf = pure LoS (the paper). Issue 10, scenario/impairments.rs.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rician_k_db: Option<f64>,
+    /// Nakagami-m shape of the simulated air-to-ground links (power gain ~
+    /// Gamma(m, 1/m)): a number in [0.5, 1e4]; absent = no Nakagami fading.
+    /// Not together with rician_k_db (docs/impairments.md section 6).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nakagami_m: Option<f64>,
 }
 
 impl Default for Channel {
@@ -154,6 +171,7 @@ impl Default for Channel {
             eta: 3.0,
             carrier_hz: 2.4e9,
             rician_k_db: None,
+            nakagami_m: None,
         }
     }
 }
@@ -172,6 +190,10 @@ pub struct Simulation {
     /// designed rate rsec_ideal. Issue 10, scenario/impairments.rs.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub target_rate: Option<f64>,
+    /// Precision target: the standard error of the signed ASR to reach (finite,
+    /// > 0); absent = a fixed `--trials`. docs/statistics.md "A precision target".
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_stderr: Option<f64>,
 }
 
 impl Default for Simulation {
@@ -180,6 +202,7 @@ impl Default for Simulation {
             seed: 20_210_601,
             coherence_symbols: 100,
             target_rate: None,
+            target_stderr: None,
         }
     }
 }
@@ -216,12 +239,24 @@ impl Scenario {
         )?;
         self.solver.check()?;
         self.fbl.check()?;
+        self.coding.check(self.fbl.blocklength)?;
         count(
             "simulation.coherence_symbols",
             self.simulation.coherence_symbols,
             1,
             limits::MAX_COHERENCE_SYMBOLS,
         )?;
+        if let Some(x) = self.simulation.target_stderr
+            && !(x > 0.0 && x <= limits::MAX_TARGET_STDERR)
+        {
+            return Err(Error::input(
+                "simulation.target_stderr",
+                format!(
+                    "{x} is out of range; allowed: (0, {}] bit/s/Hz, a finite number",
+                    limits::MAX_TARGET_STDERR
+                ),
+            ));
+        }
         self.validate_derived()?;
         self.validate_impairments()
     }
@@ -240,19 +275,55 @@ impl Scenario {
             limits::EVE_UNCERTAINTY_M,
             " m",
         )?;
-        let d = distance(g.bob_xy_m, g.eve_xy_m);
-        if d < limits::MIN_BOB_EVE_M {
+        bob_eve_distance("geometry.eve_xy_m", g.bob_xy_m, g.eve_xy_m)?;
+        self.validate_extra_eves()
+    }
+
+    fn validate_extra_eves(&self) -> Result<()> {
+        let g = &self.geometry;
+        let n = g.extra_eves_xy_m.len();
+        if n > limits::MAX_EXTRA_EVES {
             return Err(Error::input(
-                "geometry.eve_xy_m",
+                "geometry.extra_eves_xy_m",
                 format!(
-                    "Eve is {} m from Bob (geometry.bob_xy_m); allowed: a horizontal \
-                     Bob-Eve distance >= {} m",
-                    limits::num(d),
-                    limits::MIN_BOB_EVE_M
+                    "{n} extra Eves; allowed: at most {}",
+                    limits::MAX_EXTRA_EVES
                 ),
             ));
         }
+        for (k, &e) in g.extra_eves_xy_m.iter().enumerate() {
+            let field = format!("geometry.extra_eves_xy_m[{k}]");
+            position(&field, e)?;
+            bob_eve_distance(&field, g.bob_xy_m, e)?;
+        }
         Ok(())
+    }
+
+    /// Exit 2 naming `geometry.extra_eves_xy_m` when it is set: `command`
+    /// simulates one Eve (several Eves reach `solve` and the Python front only).
+    pub fn one_eve_only(&self, command: &str) -> Result<()> {
+        if self.geometry.extra_eves_xy_m.is_empty() {
+            return Ok(());
+        }
+        Err(Error::input(
+            "geometry.extra_eves_xy_m",
+            format!(
+                "{command} simulates one Eve; allowed: an empty list (several Eves are \
+                 designed for and reported by `solve`)"
+            ),
+        ))
+    }
+
+    /// The Eve models' parameters: every Eve's position (the scenario's Eve
+    /// first) and the uncertainty radius (docs/extending.md, "Eve model").
+    pub fn eve_spec(&self) -> EveSpec {
+        let g = &self.geometry;
+        let mut positions = vec![g.eve_xy_m];
+        positions.extend_from_slice(&g.extra_eves_xy_m);
+        EveSpec {
+            positions,
+            radius: g.eve_uncertainty_m,
+        }
     }
 
     fn validate_mobility(&self) -> Result<()> {
@@ -358,4 +429,21 @@ impl Scenario {
     pub fn to_toml(&self) -> String {
         toml::to_string(self).unwrap_or_default()
     }
+}
+
+/// Eve at `e` at least `limits::MIN_BOB_EVE_M` from Bob at `bob` (horizontally).
+fn bob_eve_distance(field: &str, bob: [f64; 2], e: [f64; 2]) -> Result<()> {
+    let d = distance(bob, e);
+    if d < limits::MIN_BOB_EVE_M {
+        return Err(Error::input(
+            field,
+            format!(
+                "Eve is {} m from Bob (geometry.bob_xy_m); allowed: a horizontal \
+                 Bob-Eve distance >= {} m",
+                limits::num(d),
+                limits::MIN_BOB_EVE_M
+            ),
+        ));
+    }
+    Ok(())
 }

@@ -1,9 +1,10 @@
 //! clap definitions of the subcommands and the shared scenario options.
 
 pub use super::impairment_args::ImpairmentArgs;
+use super::overrides::Overrides;
 use crate::error::{Error, Result};
+use crate::io::load_scenario;
 use crate::io::results::read_stored_scenario;
-use crate::io::{Overrides, load_scenario};
 use crate::scenario::Scenario;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
@@ -55,8 +56,13 @@ pub struct ScenarioArgs {
     /// Scenario file (TOML); the built-in Table-1 scenario when omitted.
     #[arg(value_name = "SCENARIO")]
     pub scenario: Option<PathBuf>,
-    /// Mission time T (s); overrides mobility.duration_s.
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    /// Mission time T (s); overrides mobility.duration_s. (`--duration`: a hidden alias for one release.)
+    #[arg(
+        long = "duration-s",
+        alias = "duration",
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
     pub duration: Option<f64>,
     /// Network average power P_ave (dBm); overrides power.p_ave_dbm.
     #[arg(long = "p-ave-dbm", value_name = "DBM", allow_negative_numbers = true)]
@@ -107,6 +113,26 @@ pub struct FixedOverrides {
         allow_negative_numbers = true
     )]
     pub fbl_delta: Option<f64>,
+    /// Channel code of the packets: none or nr-ldpc (5G NR LDPC, needs
+    /// --blocklength); overrides coding.code.
+    #[arg(long, value_name = "none|nr-ldpc")]
+    pub code: Option<CodeArg>,
+    /// Backoff (dB, in [0, 30]) of Bob's designed SINR before the MCS is
+    /// chosen; overrides coding.backoff_db.
+    #[arg(
+        long = "code-backoff-db",
+        value_name = "DB",
+        allow_negative_numbers = true
+    )]
+    pub code_backoff_db: Option<f64>,
+}
+
+/// The `--code` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CodeArg {
+    None,
+    #[value(name = "nr-ldpc")]
+    NrLdpc,
 }
 
 /// clap value parser of `--blocklength`: a non-negative integer, also written
@@ -140,6 +166,11 @@ impl FixedOverrides {
             blocklength: self.blocklength,
             fbl_epsilon: self.fbl_epsilon,
             fbl_delta: self.fbl_delta,
+            code: self.code.map(|c| match c {
+                CodeArg::None => crate::scenario::coding::CodeName::None,
+                CodeArg::NrLdpc => crate::scenario::coding::CodeName::NrLdpc,
+            }),
+            code_backoff_db: self.code_backoff_db,
             ..Overrides::default()
         }
     }
@@ -187,7 +218,7 @@ impl ScenarioArgs {
         let sc = self.overrides().apply(base)?;
         if let Some((field, ours, theirs)) = sc.mission_difference(&stored) {
             let flag = match field {
-                "mobility.duration_s" if self.duration.is_some() => "--duration ",
+                "mobility.duration_s" if self.duration.is_some() => "--duration-s ",
                 "mobility.slots" if self.fixed.slots.is_some() => "--slots ",
                 _ => "",
             };
@@ -254,8 +285,13 @@ pub struct SweepArgs {
     /// field by dotted TOML name (e.g. geometry.eve_xy_m.x=-200:200:10); repeatable.
     #[arg(long = "axis", value_name = "FIELD=SPEC", allow_hyphen_values = true)]
     pub axis: Vec<String>,
-    /// Mission times (s): start:stop:step or a comma list (axis mobility.duration_s).
-    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    /// Mission times (s): start:stop:step or a comma list (axis mobility.duration_s). (`--duration`: a hidden alias for one release.)
+    #[arg(
+        long = "duration-s",
+        alias = "duration",
+        value_name = "RANGE",
+        allow_hyphen_values = true
+    )]
     pub duration: Option<String>,
     /// Average powers (dBm): start:stop:step or a comma list (axis power.p_ave_dbm).
     #[arg(long = "p-ave-dbm", value_name = "RANGE", allow_hyphen_values = true)]
@@ -265,6 +301,9 @@ pub struct SweepArgs {
     pub lambda: Option<String>,
     #[command(flatten)]
     pub fixed: FixedOverrides,
+    /// The impairment flags of `simulate` and `validate` (what the Monte Carlo at every point simulates).
+    #[command(flatten)]
+    pub impairments: ImpairmentArgs,
     /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, RJTDORA, RTDPC, a comma list,
     /// or all (the paper's five).
     #[arg(long, default_value = "all", value_name = "NAME|all", value_parser = scheme_list)]
@@ -272,6 +311,8 @@ pub struct SweepArgs {
     /// Also run the Monte Carlo with this many symbols per slot at every point.
     #[arg(long, value_name = "K", allow_hyphen_values = true)]
     pub trials: Option<String>,
+    #[command(flatten)]
+    pub precision: PrecisionArgs,
     /// Worker threads, 1..=1024 (default: all cores); results do not depend on it.
     #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = thread_count)]
     pub threads: Option<usize>,
@@ -327,21 +368,38 @@ pub enum ModulationArg {
     Qpsk,
     #[value(name = "16qam")]
     Qam16,
+    /// Coded packets only (--code nr-ldpc).
+    #[value(name = "64qam")]
+    Qam64,
+    /// Coded packets only (--code nr-ldpc).
+    #[value(name = "256qam")]
+    Qam256,
+}
+
+/// The precision target of `simulate`, `validate` and `sweep` (docs/statistics.md
+/// "A precision target").
+#[derive(Debug, Args, Clone)]
+pub struct PrecisionArgs {
+    /// Run until the standard error of the signed ASR is <= X (bit/s/Hz, in
+    /// (0, 100]): a pilot round sizes a fresh main sample. Exclusive with --trials.
+    #[arg(long, value_name = "X", allow_hyphen_values = true)]
+    pub target_stderr: Option<String>,
+    /// With --target-stderr: the most symbols per slot, pilot and main (default 1e7).
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
+    pub max_trials: Option<String>,
 }
 
 /// Monte-Carlo options shared by `simulate` and `validate`.
 #[derive(Debug, Args, Clone)]
 pub struct MonteCarloArgs {
-    /// Symbols per slot: an integer >= 1 (1e5, 100000 and 1_000_000 are accepted).
-    #[arg(
-        long,
-        default_value_t = crate::sim::runner::DEFAULT_TRIALS.to_string(),
-        value_name = "K",
-        allow_hyphen_values = true
-    )]
-    pub trials: String,
+    /// Symbols per slot: an integer >= 1 (1e5, 100000 and 1_000_000 are accepted;
+    /// default 100000). Exclusive with --target-stderr.
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
+    pub trials: Option<String>,
+    #[command(flatten)]
+    pub precision: PrecisionArgs,
     /// Batches per slot for the batch-means standard errors (>= 2).
-    #[arg(long, default_value_t = crate::sim::runner::DEFAULT_BATCHES, value_name = "B")]
+    #[arg(long, default_value_t = crate::sim::config::DEFAULT_BATCHES, value_name = "B")]
     pub batches: u32,
     /// Worker threads, 1..=1024 (default: all cores); results do not depend on it.
     #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = thread_count)]
@@ -372,12 +430,18 @@ pub struct SimulateArgs {
     /// Eavesdropper receivers: the paper's (baseline), phase I + II (joint), or both.
     #[arg(long, value_enum, default_value_t = EveArg::Both)]
     pub eve: EveArg,
-    /// Information symbols.
-    #[arg(long, value_enum, default_value_t = ModulationArg::Gaussian)]
-    pub modulation: ModulationArg,
+    /// Information symbols (default gaussian); with --code, the coded
+    /// packets' forced alphabet (qpsk, 16qam, 64qam, 256qam; overrides
+    /// coding.modulation; gaussian cannot be coded).
+    #[arg(long, value_enum)]
+    pub modulation: Option<ModulationArg>,
     /// Also print the per-slot table.
     #[arg(long)]
     pub per_slot: bool,
+    /// With --code: also find, per scheme, the smallest backoff on a 0.25 dB
+    /// grid with Bob's mean BLER <= fbl.epsilon (one coded run per grid point).
+    #[arg(long)]
+    pub code_backoff_search: bool,
     #[command(flatten)]
     pub output: OutputArgs,
 }
@@ -408,7 +472,7 @@ pub fn scheme_list(text: &str) -> std::result::Result<SchemeList, String> {
 
 /// clap value parser of `--threads`: an integer in 1..=MAX_THREADS.
 pub fn thread_count(text: &str) -> std::result::Result<usize, String> {
-    use crate::sim::runner::MAX_THREADS;
+    use crate::sim::config::MAX_THREADS;
     let bad = || format!("{text:?} is out of range; allowed: an integer in 1..={MAX_THREADS}");
     match text.trim().parse::<i128>() {
         Ok(n) if n >= 1 && n <= MAX_THREADS as i128 => Ok(n as usize),

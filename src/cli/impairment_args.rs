@@ -1,5 +1,6 @@
 //! The flags of what the simulated world relaxes of the designed one
-//! (`simulate`, `validate`), each overriding its scenario field.
+//! (`simulate`, `validate` and `sweep`), each overriding
+//! its scenario field.
 
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;
@@ -24,12 +25,20 @@ pub struct ImpairmentArgs {
     /// coherence block of simulation.coherence_symbols). Overrides bob.an_cancellation.
     #[arg(long = "an-cancellation", value_enum, value_name = "MODE")]
     pub an_cancellation: Option<AnCancellationArg>,
-    /// Where Eve really is, "X,Y" (m); the design keeps geometry.eve_xy_m. Overrides geometry.eve_true_xy_m.
-    #[arg(long = "eve-true-xy", value_name = "X,Y", allow_hyphen_values = true)]
+    /// Where Eve really is, "X,Y" (m); the design keeps geometry.eve_xy_m. Overrides geometry.eve_true_xy_m. (`--eve-true-xy`: a hidden alias for one release.)
+    #[arg(
+        long = "eve-true-xy-m",
+        alias = "eve-true-xy",
+        value_name = "X,Y",
+        allow_hyphen_values = true
+    )]
     pub eve_true_xy: Option<String>,
     /// Rician K-factor (dB, >= -20, or inf = pure LoS) of the simulated air-to-ground links; overrides channel.rician_k_db.
     #[arg(long = "rician-k-db", value_name = "DB", allow_hyphen_values = true)]
     pub rician_k_db: Option<f64>,
+    /// Nakagami-m shape (0.5..=1e4; 1 = Rayleigh) of the simulated air-to-ground links; overrides channel.nakagami_m (not together with a Rician K-factor).
+    #[arg(long = "nakagami-m", value_name = "M", allow_hyphen_values = true)]
+    pub nakagami_m: Option<f64>,
     /// Secrecy-outage target rate (bit/s/Hz, >= 0; default: each slot's designed rate); overrides simulation.target_rate.
     #[arg(long = "target-rate", value_name = "R", allow_hyphen_values = true)]
     pub target_rate: Option<f64>,
@@ -57,7 +66,7 @@ impl ImpairmentArgs {
         if let Some(t) = &self.eve_true_xy {
             let bad = || {
                 Error::input(
-                    "--eve-true-xy",
+                    "--eve-true-xy-m",
                     format!("{t:?} is not X,Y; allowed: two finite numbers (m), e.g. 80,20"),
                 )
             };
@@ -68,12 +77,17 @@ impl ImpairmentArgs {
             let [x, y] = v[..] else { return Err(bad()) };
             sc.geometry.eve_true_xy_m = Some([x, y]);
             sc.validate()
-                .map_err(|e| Error::input("--eve-true-xy", e.to_string()))?;
+                .map_err(|e| Error::input("--eve-true-xy-m", e.to_string()))?;
         }
         if let Some(k) = self.rician_k_db {
             sc.channel.rician_k_db = Some(k);
             sc.validate()
                 .map_err(|e| Error::input("--rician-k-db", e.to_string()))?;
+        }
+        if let Some(m) = self.nakagami_m {
+            sc.channel.nakagami_m = Some(m);
+            sc.validate()
+                .map_err(|e| Error::input("--nakagami-m", e.to_string()))?;
         }
         if let Some(t) = self.target_rate {
             sc.simulation.target_rate = Some(t);

@@ -1,8 +1,9 @@
 //! `uavsec simulate`: solve (or read) the schedules, run the link-level Monte
 //! Carlo, print a link-level-simulator style report, optionally write HDF5.
 
-use super::args::{EveArg, ModulationArg, SimulateArgs};
+use super::args::{EveArg, SimulateArgs};
 use super::montecarlo::{designs, sim_config};
+use super::simulate_coded::{coded_table, modulations, put_coded_json, run_coded};
 use super::simulate_table::report_table;
 use super::{emit, print_json, progress_bar};
 use crate::error::Error;
@@ -18,7 +19,7 @@ use crate::scenario::Scenario;
 use crate::sim::fbl::{FblRun, FblWorld, simulated_fbl};
 use crate::sim::metrics::REPORT_METRICS;
 use crate::sim::rng::scheme_stream;
-use crate::sim::{EveMode, Modulation, SimConfig, SimReport};
+use crate::sim::{EveMode, SimConfig, SimReport};
 use crate::study::{Design, joint_eve_curve, simulate_designs};
 use serde_json::json;
 
@@ -29,28 +30,34 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         .scenario_with_schedule(a.mc.schedule.as_deref())?;
     let sc = a.mc.impairments.apply(sc)?;
     let sys = sc.system()?;
+    sc.one_eve_only("simulate")?;
     let mut cfg = sim_config(&sc, &a.mc)?;
     cfg.eve = match a.eve {
         EveArg::Baseline => EveMode::Baseline,
         EveArg::Joint => EveMode::Joint,
         EveArg::Both => EveMode::Both,
     };
-    cfg.modulation = match a.modulation {
-        ModulationArg::Gaussian => Modulation::Gaussian,
-        ModulationArg::Qpsk => Modulation::Qpsk,
-        ModulationArg::Qam16 => Modulation::Qam16,
-    };
+    let (symbols, coded) = modulations(a, &sc)?;
+    cfg.modulation = symbols;
     let fbl = fbl_run(a, &sc, &cfg)?;
     if let Some(path) = &a.output.output {
         check_output_path(path, a.output.force)?;
     }
     let jobs = designs(&sc, &a.mc, &a.scheme.schemes)?;
-    let total = cfg.trials * sys.slots as u64 * jobs.len() as u64;
+    // A precision-target run's bar counts to its upper bound (--max-trials).
+    let per_slot_bound = cfg.target_stderr.map_or(cfg.trials, |_| cfg.max_trials);
+    let total = per_slot_bound * sys.slots as u64 * jobs.len() as u64;
     let bar = progress_bar(total, "symbols", a.mc.quiet || total < 20_000_000);
     let inc = |n: u64| bar.inc(n);
     let reports = simulate_designs(&sys, &jobs, &cfg, Some(&inc))?;
     bar.finish_and_clear();
     ensure_finite_value("simulate results", &reports)?;
+    let coded = coded
+        .map(|(c, t)| run_coded(&sc, &sys, &cfg, &jobs, &c, &t, a.code_backoff_search))
+        .transpose()?;
+    if let Some(c) = &coded {
+        ensure_finite_value("coded results", &c.reports)?;
+    }
     let worlds = fbl
         .as_ref()
         .map(|run| fbl_worlds(run, &sc, &sys, &cfg, &jobs))
@@ -65,11 +72,18 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
     // Written after the results are printed: a run that loses the race for
     // --output (exit 2) has still reported them.
     if a.mc.json {
-        print_json(&json_report(&done, a.per_slot))?;
+        let mut v = json_report(&done, a.per_slot);
+        if let Some(c) = &coded {
+            put_coded_json(&mut v, c, a.per_slot);
+        }
+        print_json(&v)?;
     } else {
         let mut out = report_table(&sys, &cfg, &jobs, &reports, a.per_slot);
         if let Some(w) = &worlds {
             fbl_table(&mut out, &jobs, w);
+        }
+        if let Some(c) = &coded {
+            coded_table(&mut out, &jobs, c, a.per_slot);
         }
         emit(&out)?;
     }
@@ -128,14 +142,14 @@ pub fn fbl_worlds(
     cfg: &SimConfig,
     jobs: &[Design],
 ) -> Result<Vec<FblWorld>> {
-    let r = sc.geometry.eve_uncertainty_m;
+    let spec = sc.eve_spec();
     jobs.iter()
         .map(|d| {
             let run = FblRun {
                 stream: scheme_stream(d.scheme.name()),
                 ..*run
             };
-            let eve = d.scheme.eve_model(r);
+            let eve = d.scheme.eve_model(&spec);
             let w = simulated_fbl(
                 &d.scheme.system(sys),
                 &d.schedule,
@@ -201,7 +215,16 @@ fn write_output(a: &SimulateArgs, sc: &Scenario, d: &Done) -> Result<()> {
         return Ok(());
     };
     let threads = d.reports.first().map(|r| r.threads).unwrap_or(1);
-    let prov = Provenance::now(sc, d.cfg.trials, threads);
+    // A precision-target run records its target in the scenario, and as trials
+    // the largest main sample (each scheme's rounds are in its montecarlo group).
+    let mut sc = sc.clone();
+    sc.simulation.target_stderr = d.cfg.target_stderr;
+    let trials = match d.cfg.target_stderr {
+        None => d.cfg.trials,
+        Some(_) => d.reports.iter().map(|r| r.config.trials).max().unwrap_or(0),
+    };
+    let prov = Provenance::now(&sc, trials, threads);
+    let sc = &sc;
     write_atomic(path, a.output.force, |f| {
         write_provenance(f, &prov, "simulate")?;
         let root = group(f, "schemes")?;
@@ -222,7 +245,7 @@ fn write_output(a: &SimulateArgs, sc: &Scenario, d: &Done) -> Result<()> {
                 let design: Vec<_> = crate::model::fbl_schedule::design_slots(
                     &job.schedule,
                     &job.scheme.system(d.sys),
-                    &*job.scheme.eve_model(sc.geometry.eve_uncertainty_m),
+                    &*job.scheme.eve_model(&sc.eve_spec()),
                     &w.targets,
                 );
                 write_design(&g.0, &w.targets, &design, &w.design)?;
@@ -252,6 +275,10 @@ pub fn json_report(d: &Done, per_slot: bool) -> serde_json::Value {
                 };
             }
             v["symbols_per_second"] = json!(r.symbols as f64 / r.seconds.max(1e-12));
+            if let Some(p) = &r.precision {
+                v["precision"] = json!(p);
+                v["precision"]["verdict"] = json!(p.verdict());
+            }
             if per_slot {
                 v["per_slot"] = json!(r.per_slot);
             }
@@ -266,7 +293,9 @@ pub fn json_report(d: &Done, per_slot: bool) -> serde_json::Value {
     }
     let cfg = d.cfg;
     let mut out = json!({
-        "trials": cfg.trials,
+        "trials": cfg.target_stderr.is_none().then_some(cfg.trials),
+        "target_stderr": cfg.target_stderr,
+        "max_trials": cfg.target_stderr.map(|_| cfg.max_trials),
         "seed": cfg.seed,
         "batches": cfg.batches,
         "modulation": cfg.modulation.cli_name(),

@@ -9,6 +9,7 @@ use crate::error::Result;
 use crate::scenario::Impairments;
 use crate::sim::SimReport;
 use crate::sim::metrics::{REPORT_METRICS, slot_columns};
+use crate::sim::precision::Precision;
 use crate::study::JointEveCurve;
 use hdf5::Group;
 
@@ -35,12 +36,10 @@ fn write_impairments(mc: &Group, imp: &Impairments) -> Result<()> {
         put_f64_attr(mc, "eve_true_y_m", y)?;
     }
     put_f64_attr(mc, "eve_uncertainty_m", imp.eve_uncertainty_m)?;
-    // Rician K (linear and dB) only under fading: absent = pure LoS.
-    if let Some(k) = imp.rician_k {
-        put_f64_attr(mc, "rician_k", k)?;
-        if k > 0.0 {
-            put_f64_attr(mc, "rician_k_db", 10.0 * k.log10())?;
-        }
+    // The fading law's parameters only under fading (e.g. rician_k and
+    // rician_k_db, or nakagami_m): absent = pure LoS.
+    for (name, v) in imp.fading.law().attributes() {
+        put_f64_attr(mc, name, v)?;
     }
     if let Some(t) = imp.target_rate {
         put_f64_attr(mc, "target_rate", t)?;
@@ -57,6 +56,28 @@ fn write_impairments(mc: &Group, imp: &Impairments) -> Result<()> {
 
 /// Said in every output: the impairments change the simulation, not the design.
 pub(crate) const DESIGN_NOTE: &str = "the solver designs on the paper's ideal model (pure LoS without small-scale fading, perfect AN cancellation, Eve at geometry.eve_xy_m); the impairments change only what is simulated and evaluated: asr_ideal is the design's promise, asr_analytic and the estimates are in the simulated world";
+
+/// The precision-target summary as `precision_*` attributes of `mc`
+/// (docs/statistics.md "A precision target"; the estimates are the main sample's).
+fn write_precision(mc: &Group, p: &Precision) -> Result<()> {
+    put_f64_attr(mc, "precision_target_stderr", p.target_stderr)?;
+    put_u64_attr(mc, "precision_max_trials", p.max_trials)?;
+    put_u64_attr(mc, "precision_rounds", u64::from(p.rounds))?;
+    put_u64_attr(mc, "precision_pilot_trials", p.pilot_trials)?;
+    put_f64_attr(mc, "precision_pilot_stderr", p.pilot_stderr)?;
+    put_f64_attr(mc, "precision_pilot_dof", p.pilot_dof)?;
+    put_u64_attr(mc, "precision_main_trials", p.main_trials)?;
+    put_u64_attr(mc, "precision_symbols", p.symbols)?;
+    put_f64_attr(mc, "precision_stderr", p.stderr)?;
+    put_u64_attr(mc, "precision_capped", u64::from(p.capped))?;
+    put_u64_attr(mc, "precision_reached", u64::from(p.reached))?;
+    put_str_attr(mc, "precision_verdict", &p.verdict())?;
+    put_str_attr(
+        mc,
+        "precision_rule",
+        "two-stage: a pilot (batches [0, B)) sizes a fresh main sample (batches [B, 2B)); the estimates, stderrs and intervals are the main sample's",
+    )
+}
 
 /// Write one scheme's Monte-Carlo report into `<g>/montecarlo`.
 pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
@@ -78,6 +99,9 @@ pub fn write_report(g: &Group, r: &SimReport) -> Result<()> {
         }
     }
     put_f64_attr(&mc, "ns_per_symbol", r.ns_per_symbol)?;
+    if let Some(p) = &r.precision {
+        write_precision(&mc, p)?;
+    }
     put_str_attr(
         &mc,
         "stderr_method",

@@ -5,9 +5,10 @@ use super::Provenance;
 use super::hdf5_file::{check_output_path, create_streamed_file, h5err, write_provenance};
 use super::output_path::{publish, temp_path};
 use super::sweep_file::{IDENTITY_ATTRS, SweepHeader, create_sweep};
-use super::sweep_merge::{attr_text, identity_difference, open_sweep};
+use super::sweep_file::{attr_text, open_sweep};
+use super::sweep_merge::identity_difference;
 use crate::error::{Error, Result};
-use crate::study::SweepPlan;
+use crate::sweep::SweepPlan;
 use std::path::Path;
 
 /// The file header of `p`.
@@ -16,7 +17,15 @@ pub fn sweep_header(p: &SweepPlan) -> SweepHeader<'_> {
         grid: &p.grid,
         slots: p.base.mobility.slots as usize,
         history_length: p.history_length,
-        trials: p.mc.as_ref().map_or(0, |c| c.trials),
+        // With a precision target: its --max-trials bound (the target itself is
+        // the scenario's simulation.target_stderr).
+        trials: p.mc.as_ref().map_or(0, |c| {
+            if c.target_stderr.is_some() {
+                c.max_trials
+            } else {
+                c.trials
+            }
+        }),
         batches: p.mc.as_ref().map_or(0, |c| c.batches),
         scenario_toml: p.base.to_toml(),
         seed: p.base.simulation.seed,

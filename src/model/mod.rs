@@ -4,14 +4,15 @@
 pub mod baseline;
 pub mod eve;
 pub mod eve_region;
+pub mod fading;
 pub mod fbl;
 pub mod fbl_fading;
 pub mod fbl_schedule;
 pub mod impairments;
 pub mod joint_eve_fading;
 pub mod link;
+pub mod mcs;
 pub mod quadrature;
-pub mod rician;
 pub mod rician_ls;
 pub mod rician_outage;
 pub mod schedule;

@@ -13,6 +13,9 @@ pub const MAX_COORD_M: f64 = 1e5;
 pub const MIN_BOB_EVE_M: f64 = 1.0;
 /// Radius of Eve's uncertainty disk (m): 0 (known Eve) to 1e6 (beyond any flight region).
 pub const EVE_UNCERTAINTY_M: (f64, f64) = (0.0, 1e6);
+/// Largest number of extra Eves (`geometry.extra_eves_xy_m`): each adds one
+/// cone per active slot to the trajectory step.
+pub const MAX_EXTRA_EVES: usize = 16;
 /// UAV speed V (m/s).
 pub const SPEED_MPS: (f64, f64) = (0.1, 200.0);
 /// Largest mission time T (s); the smallest is the minimum flight time.
@@ -37,6 +40,10 @@ pub const CARRIER_HZ: (f64, f64) = (1e6, 1e12);
 pub const MIN_RICIAN_K_DB: f64 = -20.0;
 /// Largest number of symbols per G2G coherence block.
 pub const MAX_COHERENCE_SYMBOLS: u64 = 10_000_000;
+
+/// Largest `simulation.target_stderr` / `--target-stderr` (bit/s/Hz): above any
+/// possible standard error of an ASR.
+pub const MAX_TARGET_STDERR: f64 = 100.0;
 /// Largest peak SNR (linear; 150 dB) of the air-to-ground and the G2G links.
 pub const MAX_SNR: f64 = 1e15;
 /// Largest BCD iteration cap.
@@ -44,16 +51,7 @@ pub const MAX_ITERATIONS: u64 = 10_000;
 /// Largest number of inner passes.
 pub const MAX_INNER_PASSES: u64 = 1000;
 
-/// A number for a message: plain when moderate, scientific when tiny or huge
-/// (`1e-80`, not eighty zeros).
-pub fn num(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 || (1e-4..1e7).contains(&a) || !v.is_finite() {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
+pub use crate::model::units::num;
 
 /// `v` is a finite number, or an error naming `field`.
 pub fn finite(field: &str, v: f64) -> Result<()> {

@@ -18,11 +18,16 @@
 //! - [`stats`]: Student-t tails and the family-wise (Bonferroni) rule;
 //! - [`validate`]: the closed-form verdict with injectable formulas.
 //!
-//! Stop criterion: a fixed number of symbols per slot (`SimConfig::trials`).
+//! - [`precision`]: the two-stage precision target (pilot, then a fresh main sample).
+//!
+//! Stop criterion: a fixed number of symbols per slot (`SimConfig::trials`), or
+//! a precision target (`SimConfig::target_stderr`, docs/statistics.md).
 //! Results are bit-identical for any thread count.
 
 pub mod analytic;
 pub mod chain;
+pub mod coded;
+pub mod config;
 pub mod cost;
 pub mod estimators;
 pub mod fbl;
@@ -34,16 +39,19 @@ pub mod modulation;
 pub mod normal;
 pub mod normal_block;
 pub mod outage;
+pub mod precision;
+pub mod qam;
 pub mod reduce;
 pub mod report;
 pub mod rng;
 pub mod runner;
+pub mod simulate;
 pub mod stats;
 pub mod validate;
 
+pub use config::{EveMode, SimConfig};
 pub use joint_eve::{JointEve, joint_eve_asr};
 pub use modulation::Modulation;
-pub use runner::{
-    EveMode, SimConfig, SimReport, SlotResult, simulate_schedule, simulate_schedule_with,
-};
+pub use runner::{SimReport, SlotResult};
+pub use simulate::{simulate_schedule, simulate_schedule_with};
 pub use validate::{ClosedForms, Criteria, Validation, validate_closed_forms, validate_report};

@@ -1,10 +1,10 @@
-//! Configuration, the rayon runner over (slot, batch) work items, and the
-//! index-ordered reduction into the report.
+//! The orchestrator: the rayon runner over (slot, batch) work items and the
+//! index-ordered reduction into the report (its settings: `config.rs`).
 
 use super::analytic::{fading_rule, simulated_link};
 use super::chain::items::{Run, run_channels};
+use super::config::SimConfig;
 use super::metrics::CustomMetric;
-use super::modulation::Modulation;
 use super::reduce::{SlotContext, reduce_custom, reduce_slot};
 use super::report::assemble;
 pub use super::report::{SimReport, SlotResult};
@@ -12,231 +12,8 @@ use crate::error::{Error, Result};
 use crate::model::eve_region::worst_case_asr;
 use crate::model::link::g2g_mean_gain;
 use crate::model::{Schedule, System, distance};
-use crate::scenario::Impairments;
-use crate::scenario::Scenario;
 use rayon::prelude::*;
-use serde::Serialize;
 use std::time::Instant;
-
-/// Fewest batches per slot with LS-estimated cancellation (the jackknife's bias
-/// measured against its standard error, docs/statistics.md).
-pub const MIN_LS_BATCHES: u32 = 50;
-
-/// Largest accepted worker-thread count (`--threads` of every command).
-pub const MAX_THREADS: usize = 1024;
-
-/// Largest accepted symbols per slot (`--trials`).
-pub const MAX_TRIALS: u64 = 1_000_000_000_000;
-
-/// Which eavesdroppers to simulate.
-/// Written to files with the CLI's spelling (`--eve`): [`EveMode::cli_name`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum EveMode {
-    /// The paper's Eve: phase II only, AN treated as noise (gamma_E).
-    Baseline,
-    /// Eve also using her phase-I observation (LMMSE over both).
-    Joint,
-    /// Both receivers (they see the same symbols).
-    #[default]
-    Both,
-}
-
-impl EveMode {
-    /// The `--eve` value of this mode (the name every output uses).
-    pub fn cli_name(self) -> &'static str {
-        match self {
-            EveMode::Baseline => "baseline",
-            EveMode::Joint => "joint",
-            EveMode::Both => "both",
-        }
-    }
-    pub fn baseline(self) -> bool {
-        matches!(self, EveMode::Baseline | EveMode::Both)
-    }
-    pub fn joint(self) -> bool {
-        matches!(self, EveMode::Joint | EveMode::Both)
-    }
-}
-
-/// Monte-Carlo settings. Stop criterion: a fixed number of symbols per slot.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SimConfig {
-    /// Symbols per slot (split evenly over the batches), >= 3 * batches.
-    pub trials: u64,
-    /// Batches per slot for the batch-means standard errors, >= 2.
-    pub batches: u32,
-    /// Master seed.
-    pub seed: u64,
-    /// Stream id (e.g. the scheme index), so that schemes get independent draws.
-    pub stream: u64,
-    pub modulation: Modulation,
-    /// Symbols per G2G coherence block (>= 1); fading also restarts at each batch.
-    pub coherence_symbols: u64,
-    /// Carrier (Hz) of the deterministic LoS phases.
-    pub carrier_hz: f64,
-    pub eve: EveMode,
-    /// Worker threads (None: rayon's default). Results do not depend on it.
-    pub threads: Option<usize>,
-    /// Multiplier of E|g_be|^2 (1 = the model; 0 forces g_be = 0).
-    pub g2g_scale: f64,
-    /// Finite-alphabet MI samples per work item (QPSK / 16-QAM only).
-    pub mi_symbols_per_batch: u64,
-    /// What the simulated world relaxes of the designed one (issue 10): the
-    /// closed forms the estimates are compared with follow it; `asr_ideal` does not.
-    pub impairments: Impairments,
-}
-
-/// Default symbols per slot (`--trials`).
-pub const DEFAULT_TRIALS: u64 = 100_000;
-/// Default batches per slot (`--batches`).
-pub const DEFAULT_BATCHES: u32 = 50;
-
-/// The built-in Table-1 scenario's settings ([`SimConfig::from_scenario`]).
-impl Default for SimConfig {
-    fn default() -> Self {
-        SimConfig::from_scenario(&Scenario::default())
-    }
-}
-
-impl SimConfig {
-    /// The defaults: the scenario's seed, coherence block, carrier and
-    /// impairments; [`DEFAULT_TRIALS`], [`DEFAULT_BATCHES`], both Eves,
-    /// Gaussian symbols, the model's G2G gain, rayon's pool.
-    pub fn from_scenario(sc: &Scenario) -> Self {
-        SimConfig {
-            trials: DEFAULT_TRIALS,
-            batches: DEFAULT_BATCHES,
-            seed: sc.simulation.seed,
-            stream: 0,
-            modulation: Modulation::Gaussian,
-            coherence_symbols: sc.simulation.coherence_symbols,
-            carrier_hz: sc.channel.carrier_hz,
-            eve: EveMode::Both,
-            threads: None,
-            g2g_scale: 1.0,
-            mi_symbols_per_batch: 1000,
-            impairments: sc.impairments(),
-        }
-    }
-
-    /// Check the settings (exit 2 naming the field) before any simulation.
-    pub fn check(&self) -> Result<()> {
-        if self.batches < 2 {
-            return Err(Error::input(
-                "--batches",
-                format!("{} is out of range; allowed: >= 2", self.batches),
-            ));
-        }
-        if !(1..=MAX_TRIALS).contains(&self.trials) {
-            return Err(Error::input(
-                "--trials",
-                format!(
-                    "{} is out of range; allowed: 1..={MAX_TRIALS:e}",
-                    self.trials
-                ),
-            ));
-        }
-        if self.trials < 3 * self.batches as u64 {
-            return Err(Error::input(
-                "--trials",
-                format!(
-                    "{} is too few for {} batches; allowed: >= 3 x --batches = {}",
-                    self.trials,
-                    self.batches,
-                    3 * self.batches as u64
-                ),
-            ));
-        }
-        if self.coherence_symbols == 0 {
-            return Err(Error::input("coherence_symbols", "must be >= 1"));
-        }
-        if !(self.carrier_hz > 0.0 && self.carrier_hz.is_finite()) {
-            return Err(Error::input("carrier_hz", "must be finite and > 0"));
-        }
-        if !(self.g2g_scale >= 0.0 && self.g2g_scale.is_finite()) {
-            return Err(Error::input("g2g_scale", "must be finite and >= 0"));
-        }
-        if let Some(t) = self.threads
-            && !(1..=MAX_THREADS).contains(&t)
-        {
-            return Err(Error::input(
-                "--threads",
-                format!("{t} is out of range; allowed: 1..={MAX_THREADS}"),
-            ));
-        }
-        self.check_impairments()
-    }
-
-    /// The impairments part of [`SimConfig::check`].
-    fn check_impairments(&self) -> Result<()> {
-        let rho = self.impairments.an_residual;
-        if !(0.0..=1.0).contains(&rho) {
-            return Err(Error::input("bob.an_residual_db", "must be <= 0 dB"));
-        }
-        if let Some(k) = self.impairments.rician_k
-            && !(k >= 0.0 && k.is_finite())
-        {
-            return Err(Error::input(
-                "channel.rician_k_db",
-                "the linear K-factor must be finite and >= 0 (None = LoS)",
-            ));
-        }
-        if let Some(t) = self.impairments.target_rate
-            && !(t >= 0.0 && t.is_finite())
-        {
-            return Err(Error::input(
-                "simulation.target_rate",
-                "must be finite and >= 0 bit/s/Hz",
-            ));
-        }
-        let imp = &self.impairments;
-        if !imp.an_cancellation.is_perfect()
-            && (imp.ls_block().is_none() || imp.ls_block_symbols != self.coherence_symbols)
-        {
-            return Err(Error::input(
-                "bob.an_cancellation",
-                format!(
-                    "\"estimated\" needs coherence blocks of >= 2 symbols, the same in the impairments ({}) and the simulation ({}); allowed: simulation.coherence_symbols >= 2",
-                    imp.ls_block_symbols, self.coherence_symbols
-                ),
-            ));
-        }
-        let per = self.trials / u64::from(self.batches.max(1));
-        if !imp.an_cancellation.is_perfect()
-            && imp.rician_k.is_some()
-            && (!self.trials.is_multiple_of(u64::from(self.batches.max(1)))
-                || !per.is_multiple_of(self.coherence_symbols))
-        {
-            return Err(Error::input(
-                "--trials, --batches, simulation.coherence_symbols",
-                format!(
-                    "bob.an_cancellation = \"estimated\" under Rician fading needs whole coherence blocks: --trials ({}) a multiple of --batches x simulation.coherence_symbols ({} x {} = {}), so that every block has L symbols (docs/impairments.md (I9)); allowed: e.g. --trials {}",
-                    self.trials,
-                    self.batches,
-                    self.coherence_symbols,
-                    u64::from(self.batches) * self.coherence_symbols,
-                    (self
-                        .trials
-                        .div_ceil(u64::from(self.batches) * self.coherence_symbols))
-                    .max(1)
-                        * u64::from(self.batches)
-                        * self.coherence_symbols
-                ),
-            ));
-        }
-        if !imp.an_cancellation.is_perfect() && self.batches < MIN_LS_BATCHES {
-            return Err(Error::input(
-                "--batches",
-                format!(
-                    "{} batches with bob.an_cancellation = \"estimated\"; allowed: >= {MIN_LS_BATCHES} (the bias of Bob's jackknifed SINR estimate, measured below 0.05 of its standard error at {MIN_LS_BATCHES} batches, reaches 0.2 at 2 batches; docs/statistics.md)",
-                    self.batches
-                ),
-            ));
-        }
-        Ok(())
-    }
-}
 
 /// Largest SNR-like product (Pa h, Pb h, Pb E|g_be|^2) the simulator accepts: 300 dB.
 /// The pinned scenario ranges keep every one below 1e15; beyond 1e30 the sums of
@@ -299,21 +76,10 @@ fn own_pool(cfg: &SimConfig) -> Result<Option<rayon::ThreadPool>> {
     }
 }
 
-/// Simulate every slot of `sched` (designed for `sys`; simulated in
-/// `cfg.impairments.simulated_system(sys)`). `progress`, if given, is called from the
-/// workers with the number of symbols each finished work item added (an increment;
-/// 0 as an item starts, a point where the caller may stop the run by unwinding).
-pub fn simulate_schedule(
-    sys: &System,
-    sched: &Schedule,
-    cfg: &SimConfig,
-    progress: Option<&(dyn Fn(u64) + Sync)>,
-) -> Result<SimReport> {
-    simulate_schedule_with(sys, sched, cfg, progress, &[])
-}
-
-/// [`simulate_schedule`] with custom metrics run beside the declared ones.
-pub fn simulate_schedule_with(
+/// The fixed-trials run behind [`crate::sim::simulate_schedule_with`]: `cfg.trials`
+/// symbols per slot (`cfg.target_stderr` must be None; `sim::precision` runs the
+/// precision rule's rounds through this).
+pub fn simulate_fixed_trials(
     sys: &System,
     sched: &Schedule,
     cfg: &SimConfig,
@@ -322,6 +88,7 @@ pub fn simulate_schedule_with(
 ) -> Result<SimReport> {
     cfg.check()?;
     sched.validate()?;
+    debug_assert!(cfg.target_stderr.is_none());
     let design = sys;
     let imp = &cfg.impairments;
     let systems: Vec<System> = (0..sched.len())

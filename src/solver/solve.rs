@@ -13,8 +13,12 @@
 
 use super::alpha::optimize_alpha_against;
 use super::bcd::{Bcd, BcdSettings, BcdStats, StopReason};
-use super::objective::{Objective, schedule_design_ast, silent_slots};
+use super::objective::{
+    Objective, schedule_design_ast, schedule_design_ast_against, silent_slots, silent_slots_against,
+};
+use super::observer::{NoObserver, Observer};
 use super::schemes::Scheme;
+use crate::model::eve::{EveSpec, WorstOfSeveral};
 use crate::model::eve_region::worst_case_asr;
 use crate::model::{EveModel, Schedule, SharedEve, System};
 use serde::Serialize;
@@ -24,15 +28,18 @@ use std::time::Instant;
 #[derive(Debug, Clone, Serialize)]
 pub struct Solution {
     pub scheme: Scheme,
-    /// Name of the Eve model `asr` and `history` are computed against.
-    pub eve_model: String,
+    /// The Eve model `asr` and `history` are computed against (written as its name).
+    #[serde(rename = "eve_model", serialize_with = "eve_name")]
+    pub eve: SharedEve,
     pub schedule: Schedule,
     /// The ASR against `eve_model` (the acceptance test's ASR).
     pub asr: f64,
-    /// The schedule's ASR against the paper's Eve.
-    pub asr_nominal: f64,
+    /// The schedule's ASR against the paper's Eve (with several Eves: the
+    /// worst of them at their positions).
+    pub asr_ideal: f64,
     /// The schedule's worst-case ASR over Eve's uncertainty disk (equal to
-    /// `asr_nominal` when the radius is 0; docs/robust-eve.md (E2)).
+    /// `asr_ideal` when the radius is 0; docs/robust-eve.md (E2); with
+    /// several Eves over every disk).
     pub asr_worst_case: f64,
     pub history: Vec<f64>,
     pub iterations: usize,
@@ -43,7 +50,7 @@ pub struct Solution {
     /// the best converged run, `history` that run's.
     pub restarts: usize,
     /// The schedule's design-world AST (`model::fbl::design_ast`, the paper's
-    /// Eve) when the settings carry short-packet targets; FJTDORA's `history`
+    /// Eve; with several Eves the worst at their positions) when the settings carry short-packet targets; FJTDORA's `history`
     /// is this objective's (docs/fjtdora.md).
     pub design_ast: Option<f64>,
     /// The schedule's slots that send no secret packet in the design world
@@ -51,14 +58,9 @@ pub struct Solution {
     pub silent_slots: Option<usize>,
 }
 
-/// Run BCD from `bcd`'s start to termination.
-fn run(mut bcd: Bcd, t0: Instant) -> Solution {
-    let stop = loop {
-        if let Some(r) = bcd.terminate() {
-            break r;
-        }
-        bcd.next_iter();
-    };
+/// Run BCD from `bcd`'s start to termination, `obs` called after every iteration.
+fn run(mut bcd: Bcd, t0: Instant, obs: &mut dyn Observer) -> Solution {
+    let stop = bcd.run_observed(obs);
     // FJTDORA's acceptance objective is the AST; its `asr` is the ASR of its schedule.
     let asr = match bcd.objective {
         Objective::Asr => bcd.asr,
@@ -67,12 +69,12 @@ fn run(mut bcd: Bcd, t0: Instant) -> Solution {
     let fbl = bcd.settings.fbl();
     Solution {
         scheme: bcd.scheme,
-        eve_model: bcd.eve.name().to_string(),
+        eve: bcd.eve.clone(),
         iterations: bcd.history.len() - 1,
         asr,
         design_ast: fbl.map(|t| schedule_design_ast(&bcd.system, &bcd.schedule, &t)),
         silent_slots: fbl.map(|t| silent_slots(&bcd.system, &bcd.schedule, &t)),
-        asr_nominal: bcd.schedule.asr(&bcd.system),
+        asr_ideal: bcd.schedule.asr(&bcd.system),
         asr_worst_case: bcd.schedule.asr(&bcd.system),
         history: bcd.history,
         schedule: bcd.schedule,
@@ -116,15 +118,64 @@ pub(crate) fn an_restart(sys: &System, eve: &dyn EveModel, s: &Schedule) -> Sche
 /// Run a scheme to termination against its own Eve model with Eve's
 /// uncertainty radius 0 (Algorithm 1; with the corner escape where the scheme has it).
 pub fn solve_scheme(sys: &System, scheme: Scheme, settings: BcdSettings) -> Solution {
-    solve_scheme_against(sys, scheme, settings, scheme.eve_model(0.0))
+    solve_scheme_against(
+        sys,
+        scheme,
+        settings,
+        scheme.eve_model(&EveSpec::single(sys, 0.0)),
+    )
 }
 
 /// Run a scheme to termination against its Eve model for uncertainty radius `r` (m).
 /// `asr_worst_case` is the schedule's worst case over the disk of radius `r`.
 pub fn solve_scheme_at(sys: &System, scheme: Scheme, settings: BcdSettings, r: f64) -> Solution {
-    let mut sol = solve_scheme_against(sys, scheme, settings, scheme.eve_model(r));
-    sol.asr_worst_case = worst_case_asr(&sol.schedule, &scheme.system(sys), r);
+    solve_scheme_for(sys, scheme, settings, &EveSpec::single(sys, r))
+}
+
+/// Run a scheme to termination against its Eve model built from `spec` (one
+/// or several Eves, each with her disk). `asr_ideal` is against every Eve
+/// at her position, `asr_worst_case` over every disk (the worst Eve per slot).
+pub fn solve_scheme_for(
+    sys: &System,
+    scheme: Scheme,
+    settings: BcdSettings,
+    spec: &EveSpec,
+) -> Solution {
+    solve_scheme_observed(sys, scheme, settings, spec, &mut NoObserver)
+}
+
+/// [`solve_scheme_for`] with `obs` called after every BCD iteration (of each start).
+pub fn solve_scheme_observed(
+    sys: &System,
+    scheme: Scheme,
+    settings: BcdSettings,
+    spec: &EveSpec,
+    obs: &mut dyn Observer,
+) -> Solution {
+    let mut sol = solve_scheme_against_observed(sys, scheme, settings, scheme.eve_model(spec), obs);
+    let ssys = scheme.system(sys);
+    if spec.is_several() {
+        let nominal = WorstOfSeveral::new(spec, 0.0);
+        sol.asr_ideal = nominal.asr(&sol.schedule, &ssys);
+        if let Some(t) = settings.fbl() {
+            sol.design_ast = Some(schedule_design_ast_against(
+                &nominal,
+                &ssys,
+                &sol.schedule,
+                &t,
+            ));
+            sol.silent_slots = Some(silent_slots_against(&nominal, &ssys, &sol.schedule, &t));
+        }
+        sol.asr_worst_case = WorstOfSeveral::new(spec, spec.radius).asr(&sol.schedule, &ssys);
+    } else {
+        sol.asr_worst_case = worst_case_asr(&sol.schedule, &ssys, spec.radius);
+    }
     sol
+}
+
+/// Serialise an Eve model as its name.
+fn eve_name<S: serde::Serializer>(eve: &SharedEve, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(eve.name())
 }
 
 /// Run a scheme's blocks to termination against the Eve model `eve`.
@@ -134,15 +185,26 @@ pub fn solve_scheme_against(
     settings: BcdSettings,
     eve: SharedEve,
 ) -> Solution {
+    solve_scheme_against_observed(sys, scheme, settings, eve, &mut NoObserver)
+}
+
+/// [`solve_scheme_against`] with `obs` called after every BCD iteration.
+pub fn solve_scheme_against_observed(
+    sys: &System,
+    scheme: Scheme,
+    settings: BcdSettings,
+    eve: SharedEve,
+    obs: &mut dyn Observer,
+) -> Solution {
     let t0 = Instant::now();
-    let first = run(Bcd::init(sys, scheme, settings, eve.clone()), t0);
+    let first = run(Bcd::init(sys, scheme, settings, eve.clone()), t0, obs);
     let budget = scheme.system(sys).budget;
     let escape = scheme.def().corner_escape;
     if !escape || budget.pb_bar <= 0.0 || !in_no_an_corner(&first.schedule) {
         return first;
     }
     let start = an_restart(&scheme.system(sys), &*eve, &first.schedule);
-    let second = run(Bcd::init_at(sys, scheme, settings, eve, start), t0);
+    let second = run(Bcd::init_at(sys, scheme, settings, eve, start), t0, obs);
     let (mut best, other) = if second.asr > first.asr {
         let mut best = second;
         if best.history[0] >= first.asr {

@@ -28,7 +28,7 @@ pub enum PerSlotTest {
 impl PerSlotTest {
     /// The test `cfg` calls for.
     pub fn of(cfg: &SimConfig) -> Self {
-        if cfg.impairments.rician_k.is_some() {
+        if cfg.impairments.fading.is_faded() {
             PerSlotTest::FadingBatchMeans
         } else if cfg.impairments.ls_block().is_some() {
             PerSlotTest::LsJackknife
@@ -64,7 +64,11 @@ pub fn validation_config(cfg: &SimConfig) -> Result<SimConfig> {
         ..cfg.clone()
     };
     c.check()?;
-    check_fading_batches(&c)?;
+    // A precision target's rounds have the blocks per batch by construction
+    // (`sim::precision::pilot_trials`); `trials` is not used then.
+    if c.target_stderr.is_none() {
+        check_fading_batches(&c)?;
+    }
     Ok(c)
 }
 

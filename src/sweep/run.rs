@@ -12,7 +12,7 @@ use crate::sim::analytic::asr_analytic;
 use crate::sim::fbl::{FblRun, simulated_fbl};
 use crate::sim::rng::sweep_stream;
 use crate::sim::{EveMode, SimConfig, simulate_schedule};
-use crate::solver::{BcdSettings, Solution, solve_scheme_at};
+use crate::solver::{BcdSettings, Solution, solve_scheme_for};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::mpsc::{SyncSender, sync_channel};
@@ -31,6 +31,12 @@ pub struct SweepMc {
     pub asr_joint_eve_signed_empirical: f64,
     pub asr_joint_eve_signed_stderr: f64,
     pub max_abs_z: f64,
+    /// Rounds run: 1 with `--trials`, 2 with a precision target (pilot, main).
+    pub rounds: f64,
+    /// Symbols simulated per slot over the rounds.
+    pub symbols_per_slot: f64,
+    /// 1 when a precision target was not reached, else 0.
+    pub target_not_reached: f64,
 }
 
 /// Short-packet summary of one (grid point, scheme) (docs/fbl.md): the design
@@ -59,7 +65,6 @@ fn point_fbl(p: &Point, sols: &[Solution]) -> Result<Option<Vec<SweepFbl>>> {
         return Ok(None);
     };
     let imp = p.sc.impairments();
-    let r = p.sc.geometry.eve_uncertainty_m;
     sols.iter()
         .map(|s| {
             let run = FblRun {
@@ -70,13 +75,7 @@ fn point_fbl(p: &Point, sols: &[Solution]) -> Result<Option<Vec<SweepFbl>>> {
                 joint: false,
                 g2g_scale: 1.0,
             };
-            let w = simulated_fbl(
-                &s.scheme.system(&p.sys),
-                &s.schedule,
-                &*s.scheme.eve_model(r),
-                &imp,
-                &run,
-            )?;
+            let w = simulated_fbl(&s.scheme.system(&p.sys), &s.schedule, &*s.eve, &imp, &run)?;
             w.ensure_finite(s.scheme.name())?;
             Ok(SweepFbl {
                 ast_ideal: w.design.ast,
@@ -155,6 +154,16 @@ fn simulate_one(
             .ok_or_else(|| missing("joint Eve"))?,
         asr_joint_eve_signed_stderr: r.asr_joint_eve_stderr.ok_or_else(|| missing("joint Eve"))?,
         max_abs_z: r.max_abs_z,
+        rounds: r.precision.as_ref().map_or(1.0, |p| f64::from(p.rounds)),
+        symbols_per_slot: r
+            .precision
+            .as_ref()
+            .map_or(r.config.trials, |p| p.pilot_trials + p.main_trials)
+            as f64,
+        target_not_reached: r
+            .precision
+            .as_ref()
+            .map_or(0.0, |p| f64::from(u8::from(!p.reached))),
     })
 }
 
@@ -192,11 +201,11 @@ fn setup(
 /// Solve every scheme of the grid at `p` (the design: the ideal model).
 fn solve_design(p: &Point, grid: &Grid) -> Result<Vec<Solution>> {
     let settings = BcdSettings::of_scenario(&p.sc)?;
-    let r = p.sc.geometry.eve_uncertainty_m;
+    let spec = p.sc.eve_spec();
     Ok(grid
         .schemes
         .iter()
-        .map(|&s| solve_scheme_at(&p.sys, s, settings, r))
+        .map(|&s| solve_scheme_for(&p.sys, s, settings, &spec))
         .collect())
 }
 

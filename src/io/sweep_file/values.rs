@@ -21,7 +21,7 @@ pub(super) fn scheme_values(
         "asr" => s(|x| x.asr),
         "asr_worst_case" => s(|x| x.asr_worst_case),
         // The paper's closed form at the designed Eve: simulate's asr_ideal.
-        "asr_ideal" => s(|x| x.asr_nominal),
+        "asr_ideal" => s(|x| x.asr_ideal),
         "asr_analytic" => Some(analytic.to_vec()),
         "solve_seconds" => s(|x| x.seconds),
         "asr_signed_analytic" => m(|x| x.asr_signed_analytic),
@@ -32,6 +32,9 @@ pub(super) fn scheme_values(
         "asr_joint_eve_signed_empirical" => m(|x| x.asr_joint_eve_signed_empirical),
         "asr_joint_eve_signed_stderr" => m(|x| x.asr_joint_eve_signed_stderr),
         "max_abs_z" => m(|x| x.max_abs_z),
+        "mc_rounds" => m(|x| x.rounds),
+        "mc_symbols_per_slot" => m(|x| x.symbols_per_slot),
+        "mc_target_not_reached" => m(|x| x.target_not_reached),
         "ast_ideal" => b(|x| x.ast_ideal),
         "ast" => b(|x| x.ast),
         "ast_stderr" => b(|x| x.ast_stderr),

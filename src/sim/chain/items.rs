@@ -1,17 +1,17 @@
 //! Every (slot, batch) work item of one run, over the slots' channels: the LoS
-//! channel of the paper, or the Rician one when the run has a K-factor
+//! channel of the paper, or the faded one under a gain law
 //! (docs/extending-sim.md; the runner in `sim::runner` reduces them).
 
 use super::channel::{Channel, LosChannel};
-use super::fading::RicianChannel;
+use super::fading::FadedChannel;
 use super::monitor::ItemOut;
 use super::receiver::Bob;
 use super::{ItemPlan, run_item};
 use crate::model::{Schedule, SlotLink, System};
+use crate::sim::config::SimConfig;
 use crate::sim::ls_estimate::ls_cancels;
 use crate::sim::metrics::CustomMetric;
 use crate::sim::rng::item_streams;
-use crate::sim::runner::SimConfig;
 use rayon::prelude::*;
 
 /// Everything the work items of one run share.
@@ -54,7 +54,8 @@ impl Run<'_> {
                     // 0 as an item starts: a caller may stop the run here (unwinding).
                     p(0);
                 }
-                let mut st = item_streams(cfg.seed, cfg.stream, slot as u64, batch as u64);
+                let global = cfg.first_batch + batch as u64;
+                let mut st = item_streams(cfg.seed, cfg.stream, slot as u64, global);
                 let mut mons: Vec<_> = self.custom.iter().map(|c| (c.monitor)()).collect();
                 let out = run_item(&channels[slot], &plan, &mut mons, &mut st);
                 if let Some(p) = self.progress {
@@ -66,22 +67,23 @@ impl Run<'_> {
     }
 }
 
-/// The LoS channel of every slot, or with a K-factor the Rician one (the LoS
+/// The LoS channel of every slot, or under fading the faded one (the LoS
 /// path is the paper's exactly), and their work items.
 pub(crate) fn run_channels(run: &Run, systems: &[System], sched: &Schedule) -> Vec<ItemOut> {
     let cfg = run.cfg;
     let (fc, g2g) = (cfg.carrier_hz, cfg.g2g_scale);
     let n = sched.len();
-    match cfg.impairments.rician_k {
-        None => run.items(
+    let fading = cfg.impairments.fading;
+    if !fading.is_faded() {
+        return run.items(
             &(0..n)
                 .map(|k| LosChannel::new(&systems[k], sched, k, fc, g2g))
                 .collect::<Vec<_>>(),
-        ),
-        Some(kf) => run.items(
-            &(0..n)
-                .map(|k| RicianChannel::new(&systems[k], sched, k, fc, g2g, kf))
-                .collect::<Vec<_>>(),
-        ),
+        );
     }
+    run.items(
+        &(0..n)
+            .map(|k| FadedChannel::new(&systems[k], sched, k, fc, g2g, fading))
+            .collect::<Vec<_>>(),
+    )
 }
