@@ -5,6 +5,7 @@
 //! - [`analytic`]: the analytic secrecy rate in the simulated world (one definition);
 //! - [`rng`]: the per-(seed, stream, slot, batch) Xoshiro256++ generators;
 //! - [`normal_block`]: the chain's normals in blocks (vectorised ziggurat lanes);
+//! - [`normal_zig`]: their 1024-box ziggurat (packed tables, slow path);
 //! - [`modulation`]: the information source and hard decisions;
 //! - [`chain`]: source -> channel -> receivers -> monitors of one work item
 //!   (the two phases, Bob's AN removal, both Eves);
@@ -38,6 +39,7 @@ pub mod metrics;
 pub mod modulation;
 pub mod normal;
 pub mod normal_block;
+pub mod normal_zig;
 pub mod outage;
 pub mod precision;
 pub mod qam;
