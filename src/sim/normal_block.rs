@@ -12,7 +12,7 @@
 //! LANE_KEY ^ l))`; the item's scalar generator stays `item_rng` (seed h).
 
 use super::normal_zig::{LAYERS, first_try, slow, tables};
-use super::rng::splitmix64;
+use crate::model::stable_hash::splitmix64;
 use rand::Rng;
 
 /// Generators stepped together; a block's length must be a multiple of this.

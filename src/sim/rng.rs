@@ -10,13 +10,8 @@ use super::normal_block::BlockNormals;
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-/// One step of SplitMix64 (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
-pub fn splitmix64(x: u64) -> u64 {
-    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
+/// One step of SplitMix64 (one definition, in `model::stable_hash`).
+pub use crate::model::stable_hash::splitmix64;
 
 /// The 64-bit seed of work item (slot, batch) of stream `stream` under master `seed`.
 pub fn item_seed(seed: u64, stream: u64, slot: u64, batch: u64) -> u64 {

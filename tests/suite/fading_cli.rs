@@ -60,8 +60,9 @@ fn bad_k_and_target_exit_2_naming_the_field() {
 /// of commit 7f47696 (before fading) for these arguments, and re-pinned after the
 /// solver speed-up of issue 12 changed the Table-1 schedule in its last digits
 /// (the pre-fading binary gives these same numbers on that schedule, `--schedule`),
-/// and re-pinned once when the chain's normals became block draws (issue 22,
-/// `sim::normal_block`: every Monte-Carlo stream changed).
+/// re-pinned once when the chain's normals became block draws (issue 22,
+/// `sim::normal_block`: every Monte-Carlo stream changed), and once more when
+/// the block draws moved to the 1024-box ziggurat (issue 22 part 3).
 #[test]
 fn los_numbers_are_unchanged_bit_for_bit() {
     let _serial = cli_common::hdf5_serial();
@@ -86,11 +87,11 @@ fn los_numbers_are_unchanged_bit_for_bit() {
         let s = &v["schemes"][0];
         assert_eq!(
             s["asr_signed_empirical"].as_f64().unwrap(),
-            0.3392854557909379
+            0.3390241413746358
         );
         assert_eq!(
             s["asr_joint_eve_signed_empirical"].as_f64().unwrap(),
-            0.3292256427793045
+            0.32932404256230263
         );
         assert!(v["impairments"]["rician_k"].is_null());
     }

@@ -2,9 +2,10 @@
 //! cancellation existed: a digest of every Monte-Carlo number of two runs
 //! (Gaussian symbols with both Eves, QPSK with BER and MI), recorded with the
 //! code of commit 7f47696 (before the `bob.an_cancellation` setting), and
-//! regenerated once when the chain's normals became block draws (issue 22,
+//! regenerated when the chain's normals became block draws (issue 22,
 //! `sim::normal_block`: every stream changed; the perfect-cancellation path
-//! itself did not).
+//! itself did not) and when the block draws moved to the 1024-box ziggurat
+//! (issue 22 part 3, `sim::normal_zig`).
 
 use crate::common;
 use common::*;
@@ -64,4 +65,4 @@ fn perfect_cancellation_is_bit_identical_to_before() {
     assert_eq!(d, GOLDEN);
 }
 
-const GOLDEN: [u64; 2] = [0x48a9_ca2d_6e3e_a7c5, 0x579a_590f_6f4a_26f3];
+const GOLDEN: [u64; 2] = [0x2f7c_34a8_5175_b45d, 0x5ef9_c77b_e68d_5b85];
