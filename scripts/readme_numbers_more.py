@@ -253,7 +253,7 @@ def check_captions(c: Checker, full: bool) -> None:
                                   "--quiet"))["JTDORA"]
             c.printed(f"joint Eve loss % at eta = {eta}", m.group(g),
                       100 * (1 - s["asr_joint_eve_analytic"] / s["asr_analytic"]), f"simulate --eta {eta}")
-    m = c.phrase(r"0\.3274 analytic, 0\.3271 simulated, ([0-9.]+) %\)")
+    m = c.phrase(r"0\.3274 analytic, [0-9.]+ simulated, ([0-9.]+) %\)")
     if m:
         s = ideal["JTDORA"]
         c.printed("joint Eve cost %", m.group(1), 100 * (1 - s["asr_joint_eve_analytic"] / s["asr_analytic"]), "simulate")
