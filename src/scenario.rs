@@ -300,7 +300,8 @@ impl Scenario {
     }
 
     /// Exit 2 naming `geometry.extra_eves_xy_m` when it is set: `command`
-    /// simulates one Eve (several Eves reach `solve` and the Python front only).
+    /// simulates one Eve (several Eves reach `solve`, the Python front and the
+    /// uncoded long-packet chain of `simulate` and `validate`).
     pub fn one_eve_only(&self, command: &str) -> Result<()> {
         if self.geometry.extra_eves_xy_m.is_empty() {
             return Ok(());
@@ -308,8 +309,9 @@ impl Scenario {
         Err(Error::input(
             "geometry.extra_eves_xy_m",
             format!(
-                "{command} simulates one Eve; allowed: an empty list (several Eves are \
-                 designed for and reported by `solve`)"
+                "{command} simulates one Eve; allowed: an empty list (several Eves reach \
+                 `solve`, a `sweep` without --trials, and `simulate` / `validate` without \
+                 coding.code and fbl.blocklength)"
             ),
         ))
     }

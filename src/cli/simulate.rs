@@ -3,7 +3,9 @@
 
 use super::args::{EveArg, SimulateArgs};
 use super::montecarlo::{designs, sim_config};
-use super::simulate_coded::{coded_table, modulations, put_coded_json, run_coded};
+use super::simulate_coded::{
+    CodedRun, coded_table, modulations, put_coded_json, run_coded, write_coded_run,
+};
 use super::simulate_table::report_table;
 use super::{emit, print_json, progress_bar};
 use crate::error::Error;
@@ -16,8 +18,9 @@ use crate::io::montecarlo_file::{DESIGN_NOTE, write_joint_eve_curve, write_repor
 use crate::io::results::{write_convergence, write_schedule};
 use crate::model::System;
 use crate::scenario::Scenario;
+use crate::sim::eves::{EVE_COLUMNS, EvesReport, SUMMARY_COLUMNS, WORST_COLUMNS};
 use crate::sim::fbl::{FblRun, FblWorld, simulated_fbl};
-use crate::sim::metrics::REPORT_METRICS;
+use crate::sim::metrics::report_columns;
 use crate::sim::rng::scheme_stream;
 use crate::sim::{EveMode, SimConfig, SimReport};
 use crate::study::{Design, joint_eve_curve, simulate_designs};
@@ -30,7 +33,6 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         .scenario_with_schedule(a.mc.schedule.as_deref())?;
     let sc = a.mc.impairments.apply(sc)?;
     let sys = sc.system()?;
-    sc.one_eve_only("simulate")?;
     let mut cfg = sim_config(&sc, &a.mc)?;
     cfg.eve = match a.eve {
         EveArg::Baseline => EveMode::Baseline,
@@ -38,8 +40,25 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         EveArg::Both => EveMode::Both,
     };
     let (symbols, coded) = modulations(a, &sc)?;
+    // Several Eves reach the uncoded, long-packet chain only (sim::eves).
+    if coded.is_some() {
+        sc.one_eve_only("the coded chain (coding.code)")?;
+    }
+    if sc.fbl.targets().is_some() {
+        sc.one_eve_only("the short-packet evaluation (fbl.blocklength)")?;
+    }
     cfg.modulation = symbols;
-    let fbl = fbl_run(a, &sc, &cfg)?;
+    // A coded packet may end in part of a coherence block (the chain draws a
+    // block per L symbols and a shorter last one); the short-packet
+    // predictions (F8) need whole blocks: a coded run omits them and says why.
+    let (fbl, fbl_omitted) = match fbl_run(a, &sc, &cfg) {
+        Err(Error::Input { field, message })
+            if coded.is_some() && partial_last_block(&sc, &cfg) =>
+        {
+            (None, Some(format!("{field}: {message}")))
+        }
+        other => (other?, None),
+    };
     if let Some(path) = &a.output.output {
         check_output_path(path, a.output.force)?;
     }
@@ -54,7 +73,8 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
     ensure_finite_value("simulate results", &reports)?;
     let coded = coded
         .map(|(c, t)| run_coded(&sc, &sys, &cfg, &jobs, &c, &t, a.code_backoff_search))
-        .transpose()?;
+        .transpose()?
+        .map(|c| CodedRun { fbl_omitted, ..c });
     if let Some(c) = &coded {
         ensure_finite_value("coded results", &c.reports)?;
     }
@@ -87,7 +107,7 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         }
         emit(&out)?;
     }
-    write_output(a, &sc, &done)?;
+    write_output(a, &sc, &done, coded.as_ref())?;
     Ok(0)
 }
 
@@ -118,6 +138,15 @@ pub fn fbl_settings(sc: &Scenario, cfg: &SimConfig) -> Result<Option<FblRun>> {
     };
     run.method(&cfg.impairments)?;
     Ok(Some(run))
+}
+
+/// Whether a packet of fbl.blocklength channel uses ends in part of a
+/// coherence block (n > L, n not a multiple of L).
+fn partial_last_block(sc: &Scenario, cfg: &SimConfig) -> bool {
+    let l = cfg.coherence_symbols.max(1);
+    sc.fbl
+        .blocklength
+        .is_some_and(|n| n > l && !n.is_multiple_of(l))
 }
 
 /// [`fbl_settings`], naming the flag too when `--blocklength` was given.
@@ -210,7 +239,12 @@ fn fbl_table(out: &mut String, jobs: &[Design], worlds: &[FblWorld]) {
 
 /// Write `--output`, if given: provenance, each scheme's schedule, convergence
 /// and Monte-Carlo report, and the joint Eve's curve.
-fn write_output(a: &SimulateArgs, sc: &Scenario, d: &Done) -> Result<()> {
+fn write_output(
+    a: &SimulateArgs,
+    sc: &Scenario,
+    d: &Done,
+    coded: Option<&super::simulate_coded::CodedRun>,
+) -> Result<()> {
     let Some(path) = &a.output.output else {
         return Ok(());
     };
@@ -252,8 +286,44 @@ fn write_output(a: &SimulateArgs, sc: &Scenario, d: &Done) -> Result<()> {
                 write_world(&g.1, w)?;
             }
         }
+        if let Some(c) = coded {
+            write_coded_run(&root, c, d.designs, d.fbl, sc.simulation.seed)?;
+        }
         write_joint_eve_curve(f, &joint_eve_curve(d.sys, d.designs, d.reports))
     })
+}
+
+/// Several Eves' part of a scheme's JSON: positions and worst-Eve summaries,
+/// with `per_slot` every Eve's and the worst Eve's per-slot columns.
+pub fn eves_json(e: &EvesReport, per_slot: bool) -> serde_json::Value {
+    let mut v = json!({ "eve_xy_m": e.positions });
+    for &(name, _, _, get) in SUMMARY_COLUMNS {
+        v[name] = json!(get(e));
+    }
+    if per_slot {
+        let cols = |r| -> serde_json::Value {
+            EVE_COLUMNS
+                .iter()
+                .map(|c| (c.0.to_string(), json!((c.3)(r))))
+                .collect()
+        };
+        v["per_eve"] = e
+            .per_eve
+            .iter()
+            .map(|rows| rows.iter().map(cols).collect::<Vec<_>>())
+            .collect();
+        v["worst"] = e
+            .worst
+            .iter()
+            .map(|w| -> serde_json::Value {
+                WORST_COLUMNS
+                    .iter()
+                    .map(|c| (c.0.to_string(), json!((c.3)(w))))
+                    .collect()
+            })
+            .collect();
+    }
+    v
 }
 
 /// The run as JSON: settings, then per scheme every report metric.
@@ -264,12 +334,12 @@ pub fn json_report(d: &Done, per_slot: bool) -> serde_json::Value {
         .zip(d.reports)
         .map(|(j, r)| {
             let mut v = json!({ "name": j.scheme.name() });
-            for m in REPORT_METRICS {
+            for (name, unit, x) in report_columns(r) {
                 // Without an uncertainty disk there is no worst case to report.
-                if m.name == "asr_worst_case" && r.asr_worst_case.is_none() {
+                if name == "asr_worst_case" && r.asr_worst_case.is_none() {
                     continue;
                 }
-                v[m.name] = match (m.unit, (m.get)(r)) {
+                v[name] = match (unit, x) {
                     ("symbols", Some(x)) => json!(x as u64),
                     (_, x) => json!(x),
                 };
@@ -281,6 +351,9 @@ pub fn json_report(d: &Done, per_slot: bool) -> serde_json::Value {
             }
             if per_slot {
                 v["per_slot"] = json!(r.per_slot);
+            }
+            if let Some(e) = &r.eves {
+                v["eves"] = eves_json(e, per_slot);
             }
             v
         })

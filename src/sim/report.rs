@@ -2,6 +2,8 @@
 
 use super::config::SimConfig;
 use super::estimators::{LsqStat, z_score};
+use super::monitors::{MonitorSummary, MonitorValues, pool_scheme};
+use crate::model::Point;
 use serde::Serialize;
 
 /// Per-slot results: analytic value, empirical estimate, its standard error and
@@ -106,19 +108,9 @@ pub struct SlotResult {
     /// 0.5 [I_B - I_E]^+ and 0.5 [I_B - I_J]^+.
     pub rsec_mi: Option<f64>,
     pub rsec_mi_joint: Option<f64>,
-    /// The custom metrics' values, in the order they were given.
-    pub custom: Vec<CustomValue>,
-}
-
-/// One slot's value of a custom metric.
-#[derive(Debug, Clone, PartialEq, Serialize, Default)]
-pub struct CustomValue {
-    pub name: &'static str,
-    pub unit: &'static str,
-    pub analytic: Option<f64>,
-    pub empirical: f64,
-    pub stderr: f64,
-    pub z: Option<f64>,
+    /// The monitors' values (`sim::monitors`): the registered ones, then the
+    /// caller's, each beside its columns.
+    pub monitors: Vec<MonitorValues>,
 }
 
 /// The whole run. ASRs pool the slots: stderr = sqrt(sum of per-slot variances) / N.
@@ -159,6 +151,9 @@ pub struct SimReport {
     pub asr_mi_joint: Option<f64>,
     /// Largest |z| over gamma_B, gamma_E, E gamma_J and E log2(1+gamma_J) of all slots.
     pub max_abs_z: f64,
+    /// The monitors' per-scheme values (`sim::monitors`; JSON: one key per column).
+    #[serde(flatten)]
+    pub monitors: MonitorSummary,
     /// Symbols simulated in total.
     pub symbols: u64,
     pub seconds: f64,
@@ -170,6 +165,10 @@ pub struct SimReport {
     /// With a precision target: the rounds, symbols and stderr reached
     /// (`sim::precision`); the estimates above are the main sample's.
     pub precision: Option<Precision>,
+    /// With extra Eves (`geometry.extra_eves_xy_m`): every Eve's per-slot
+    /// results and the worst Eve's (`sim::eves`); None with one Eve.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eves: Option<EvesReport>,
 }
 
 fn pooled(
@@ -185,6 +184,20 @@ fn pooled(
         var += se * se;
     }
     Some((m / n, var.sqrt() / n))
+}
+
+/// Each monitor's per-scheme values from its per-slot values.
+fn pool_monitors(per_slot: &[SlotResult]) -> MonitorSummary {
+    let n = per_slot.first().map_or(0, |r| r.monitors.len());
+    MonitorSummary(
+        (0..n)
+            .map(|k| {
+                let slots: Vec<&MonitorValues> =
+                    per_slot.iter().filter_map(|r| r.monitors.get(k)).collect();
+                pool_scheme(&slots)
+            })
+            .collect(),
+    )
 }
 
 pub(crate) fn assemble(
@@ -255,6 +268,7 @@ pub(crate) fn assemble(
         asr_mi,
         asr_mi_joint,
         max_abs_z,
+        monitors: pool_monitors(&per_slot),
         symbols,
         seconds,
         ns_per_symbol: if symbols > 0 {
@@ -266,6 +280,7 @@ pub(crate) fn assemble(
         g2g_mean_gain: mean_g,
         config: cfg.clone(),
         precision: None,
+        eves: None,
         per_slot,
     }
 }
@@ -306,4 +321,60 @@ impl Precision {
             (false, false) => "target not reached (pilot underestimated the variance)".into(),
         }
     }
+}
+
+/// The worst Eve of one slot (the analytically worst: module docs).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WorstSlot {
+    /// The paper's Eve: index of the worst Eve (argmax_k of h_ae,k).
+    pub eve: usize,
+    /// The design's promise against the worst Eve, min_k rsec_ideal_k.
+    pub rsec_ideal: f64,
+    pub rsec_analytic: f64,
+    pub rsec_empirical: Option<f64>,
+    pub rsec_stderr: Option<f64>,
+    pub rsec_signed_analytic: f64,
+    pub rsec_signed_empirical: Option<f64>,
+    pub rsec_z: Option<f64>,
+    /// The joint Eve: index of the worst (argmax_k of E log2(1 + gamma_J,k))
+    /// and her secrecy rate (None without the joint Eve).
+    pub eve_joint: Option<usize>,
+    pub rsec_joint_analytic: Option<f64>,
+    pub rsec_joint_empirical: Option<f64>,
+    pub rsec_joint_stderr: Option<f64>,
+    pub rsec_joint_signed_analytic: Option<f64>,
+    pub rsec_joint_signed_empirical: Option<f64>,
+    pub rsec_joint_z: Option<f64>,
+}
+
+/// Several Eves' part of a report: every Eve's per-slot results and the worst.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EvesReport {
+    /// Every Eve's designed position (m), the scenario's Eve first: the list
+    /// index is the Eve's global index (her random stream's key).
+    pub positions: Vec<Point>,
+    /// [k][n]: slot n against Eve k (Eve 0: the report's `per_slot`); her
+    /// columns are the `gamma_e`, `rate_e`, `rsec`, joint and outage ones.
+    #[serde(skip)]
+    pub per_eve: Vec<Vec<SlotResult>>,
+    /// Per slot, the worst Eve.
+    pub worst: Vec<WorstSlot>,
+    /// Means over slots of the worst Eve's secrecy rates; stderr = sqrt(sum of
+    /// per-slot variances) / N, z of the signed means.
+    pub asr_worst_eve_ideal: f64,
+    pub asr_worst_eve_analytic: f64,
+    pub asr_worst_eve_empirical: Option<f64>,
+    pub asr_worst_eve_stderr: Option<f64>,
+    pub asr_worst_eve_signed_analytic: f64,
+    pub asr_worst_eve_signed_empirical: Option<f64>,
+    pub asr_worst_eve_z: Option<f64>,
+    pub asr_worst_joint_eve_analytic: Option<f64>,
+    pub asr_worst_joint_eve_empirical: Option<f64>,
+    pub asr_worst_joint_eve_stderr: Option<f64>,
+    pub asr_worst_joint_eve_signed_analytic: Option<f64>,
+    pub asr_worst_joint_eve_signed_empirical: Option<f64>,
+    pub asr_worst_joint_eve_z: Option<f64>,
+    /// Largest |z| over every Eve's gamma_E, E log2(1 + gamma_E), E gamma_J and
+    /// E log2(1 + gamma_J) of all slots (Eve 0's are also the report's).
+    pub max_abs_z: f64,
 }

@@ -4,8 +4,9 @@
 use super::analytic::{fading_rule, simulated_link};
 use super::chain::items::{Run, run_channels};
 use super::config::SimConfig;
-use super::metrics::CustomMetric;
-use super::reduce::{SlotContext, reduce_custom, reduce_slot};
+use super::eves::{ExtraWorlds, eves_report, worst_by_gain};
+use super::monitors::{DynMonitor, REGISTRY, SlotCtx, reduce_monitors};
+use super::reduce::{SlotContext, reduce_slot};
 use super::report::assemble;
 pub use super::report::{SimReport, SlotResult};
 use crate::error::{Error, Result};
@@ -84,7 +85,7 @@ pub fn simulate_fixed_trials(
     sched: &Schedule,
     cfg: &SimConfig,
     progress: Option<&(dyn Fn(u64) + Sync)>,
-    custom: &[CustomMetric],
+    extra: &[&dyn DynMonitor],
 ) -> Result<SimReport> {
     cfg.check()?;
     sched.validate()?;
@@ -95,6 +96,11 @@ pub fn simulate_fixed_trials(
         .map(|n| imp.simulated_system_at(design, sched.position(n)))
         .collect();
     check_link_snrs(&systems, sched, cfg.g2g_scale, imp.eve_at_worst_point)?;
+    let worlds = ExtraWorlds::new(design, sched, cfg);
+    for s in &worlds.systems {
+        check_link_snrs(s, sched, cfg.g2g_scale, imp.eve_at_worst_point)?;
+    }
+    let eve_links = worlds.eve_links(sched, cfg);
     let start = Instant::now();
     let n_slots = sched.len();
     let nb = cfg.batches as usize;
@@ -122,16 +128,33 @@ pub fn simulate_fixed_trials(
     let threads = own_pool
         .as_ref()
         .map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
+    // The registered monitors, then the caller's; their slot contexts.
+    let mut monitors: Vec<&dyn DynMonitor> = REGISTRY.to_vec();
+    monitors.extend_from_slice(extra);
+    let ctxs: Vec<SlotCtx> = (0..n_slots)
+        .map(|n| SlotCtx {
+            slot: n,
+            link: &links[n],
+            rule: rule.as_ref(),
+            an_residual: imp.an_residual,
+            target_rate: targets[n],
+            coherence_symbols: cfg.coherence_symbols,
+            modulation: cfg.modulation,
+        })
+        .collect();
     let run = Run {
         cfg,
         links: &links,
         targets: &targets,
-        custom,
+        monitors: &monitors,
+        ctxs: &ctxs,
         progress,
+        eve_links: &eve_links,
     };
     // Slots reduce independently (the outage quadrature is ~0.1 s per slot).
     let work = || {
-        let items = run_channels(&run, &systems, sched);
+        let (items, eve_outs): (Vec<_>, Vec<_>) =
+            run_channels(&run, &systems, sched).into_iter().unzip();
         (0..n_slots)
             .into_par_iter()
             .map(|n| {
@@ -144,17 +167,34 @@ pub fn simulate_fixed_trials(
                 };
                 let mut r = reduce_slot(n, &ctx, cfg, it);
                 r.rsec_ideal = ideal[n];
-                r.custom = reduce_custom(custom, &links[n], it);
-                r
+                let states: Vec<&[_]> = it.iter().map(|o| o.monitors.as_slice()).collect();
+                r.monitors = reduce_monitors(&monitors, &states, &ctxs[n]);
+                let eo = &eve_outs[n * nb..(n + 1) * nb];
+                let x = worlds.reduce_slot(n, cfg, rule.as_ref(), targets[n], it, eo);
+                (r, x)
             })
-            .collect::<Vec<SlotResult>>()
+            .collect::<Vec<(SlotResult, Vec<SlotResult>)>>()
     };
     let per_slot = match &own_pool {
         Some(p) => p.install(work),
         None => work(),
     };
     let seconds = start.elapsed().as_secs_f64();
+    let (per_slot, extra_rows): (Vec<SlotResult>, Vec<Vec<SlotResult>>) =
+        per_slot.into_iter().unzip();
     let mut report = assemble(per_slot, cfg, threads, mean_g, seconds);
+    if !cfg.extra_eves_xy_m.is_empty() {
+        // extra_rows is [n][k - 1]; the report holds [k - 1][n].
+        let by_eve = (0..cfg.extra_eves_xy_m.len())
+            .map(|j| extra_rows.iter().map(|r| r[j].clone()).collect())
+            .collect();
+        let mut positions = vec![design.eve];
+        positions.extend_from_slice(&cfg.extra_eves_xy_m);
+        let worst: Vec<usize> = (0..n_slots)
+            .map(|n| worst_by_gain(&links, &worlds, n))
+            .collect();
+        report.eves = Some(eves_report(&report.per_slot, by_eve, positions, &worst));
+    }
     let r = imp.eve_uncertainty_m;
     report.asr_worst_case = (r > 0.0).then(|| worst_case_asr(sched, design, r));
     Ok(report)

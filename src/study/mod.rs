@@ -9,9 +9,12 @@
 //! plan, `sweep/plan.rs`).
 
 pub mod coded;
+pub mod coded_check;
 pub mod designs;
 pub mod eta_curve;
 pub mod pool;
+pub mod security_gap;
+pub mod security_gap_design;
 pub mod simulate;
 pub mod validate;
 

@@ -4,14 +4,16 @@
 //! (the solve cache, docs/hdf5-layout.md "Solve cache").
 
 use super::Grid;
+use super::coded::{SweepCoded, point_coded};
 use super::field::{design_key, is_simulation_only, scenario_from_table};
 use crate::error::{Error, Result};
 use crate::model::System;
 use crate::scenario::Scenario;
 use crate::sim::analytic::asr_analytic;
 use crate::sim::fbl::{FblRun, simulated_fbl};
+use crate::sim::monitors::scheme_columns;
 use crate::sim::rng::sweep_stream;
-use crate::sim::{EveMode, SimConfig, simulate_schedule};
+use crate::sim::{EveMode, SimConfig, SimReport, simulate_schedule};
 use crate::solver::{BcdSettings, Solution, solve_scheme_for};
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -21,7 +23,7 @@ use std::sync::mpsc::{SyncSender, sync_channel};
 /// ("signed") slot means have an unbiased estimate, so the empirical values are
 /// those, beside their analytic counterparts (docs/statistics.md); the sweep
 /// always simulates Gaussian symbols against both Eves, so every one exists.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SweepMc {
     pub asr_signed_analytic: f64,
     pub asr_signed_empirical: f64,
@@ -37,6 +39,24 @@ pub struct SweepMc {
     pub symbols_per_slot: f64,
     /// 1 when a precision target was not reached, else 0.
     pub target_not_reached: f64,
+    /// The registered monitors' per-scheme values, in the order of
+    /// `sim::monitors::scheme_columns` (each a sweep array of its name).
+    pub monitors: Vec<f64>,
+}
+
+/// The registered monitors' per-scheme values of `r`; each must be present (a
+/// sweep array has no missing value and no NaN).
+fn monitor_values(r: &SimReport, scheme: &str) -> Result<Vec<f64>> {
+    scheme_columns()
+        .map(|c| {
+            r.monitors.get(c.name).ok_or_else(|| {
+                Error::internal(format!(
+                    "{scheme}: the monitor column {} has no per-scheme value for the sweep file",
+                    c.name
+                ))
+            })
+        })
+        .collect()
 }
 
 /// Short-packet summary of one (grid point, scheme) (docs/fbl.md): the design
@@ -103,6 +123,8 @@ pub enum Outcome {
         mc: Option<Vec<SweepMc>>,
         /// With fbl.blocklength: the short-packet summaries.
         fbl: Option<Vec<SweepFbl>>,
+        /// With coding.code: the coded-packet summaries (sweep/coded.rs).
+        coded: Option<Vec<SweepCoded>>,
     },
 }
 
@@ -164,6 +186,7 @@ fn simulate_one(
             .precision
             .as_ref()
             .map_or(0.0, |p| f64::from(u8::from(!p.reached))),
+        monitors: monitor_values(&r, sol.scheme.name())?,
     })
 }
 
@@ -224,6 +247,16 @@ fn finish(p: &Point, sols: Vec<Solution>, mc: Option<&SimConfig>) -> Result<Poin
         }
         Err(e) => return Err(e),
     };
+    let coded = match point_coded(p.k, &p.sc, &p.sys, &sols) {
+        Ok(c) => c,
+        Err(e @ Error::Input { .. }) => {
+            return Ok(PointResult {
+                index: p.k,
+                outcome: Outcome::Skipped(e.to_string()),
+            });
+        }
+        Err(e) => return Err(e),
+    };
     let analytic: Vec<f64> = sols
         .iter()
         .map(|s| asr_analytic(&s.scheme.system(&p.sys), &s.schedule, &imp))
@@ -262,6 +295,7 @@ fn finish(p: &Point, sols: Vec<Solution>, mc: Option<&SimConfig>) -> Result<Poin
             analytic,
             mc,
             fbl,
+            coded,
         },
     })
 }

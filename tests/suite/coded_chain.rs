@@ -19,6 +19,7 @@ use uavsec::sim::coded::packet::{PacketPlan, Workspace, run_packet};
 use uavsec::sim::coded::stats::wilson_interval;
 use uavsec::sim::coded::{BATCH_PACKETS, CodedConfig, StopReason, simulate_coded};
 use uavsec::sim::qam::{NrQam, llrs_brute_force};
+use uavsec::sim::rng::item_streams;
 use uavsec::solver::Scheme;
 
 /// TS 38.214 Table 5.1.3.1-2 as printed: (Q_m, R x 1024, spectral efficiency).
@@ -203,12 +204,13 @@ fn plan(secret: usize) -> PacketPlan {
         joint: true,
         secret,
         max_iterations: 20,
+        hard: false,
     }
 }
 
 #[test]
 fn noiseless_channel_decodes_every_packet() {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+    let mut st = item_streams(5, 0, 0, 0);
     for (qm, k) in [(2usize, 200usize), (4, 500), (6, 700), (8, 1500)] {
         let n = 256;
         let mut code = PacketCode::new(k, n * qm, "test").unwrap();
@@ -216,7 +218,7 @@ fn noiseless_channel_decodes_every_packet() {
         let ch = ConstChannel::with_bob_sinr(1000.0, 0.0);
         let mut ws = Workspace::default();
         for _ in 0..20 {
-            let o = run_packet(&ch, &plan(k / 2), &mut code, &q, &mut ws, &mut rng);
+            let o = run_packet(&ch, &plan(k / 2), &mut code, &q, &mut ws, &mut st);
             // Bob only: the Eves still see the AN without noise.
             assert!(
                 !o.bob.block_error && o.bob.secret_bit_errors == 0,
@@ -240,11 +242,11 @@ fn awgn_bler_matches_a_direct_route_at_three_snrs() {
         let mut code = PacketCode::new(k, n * qm, "test").unwrap();
         let ch = ConstChannel::with_bob_sinr(g, 1.0);
         let mut ws = Workspace::default();
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
+        let mut st = item_streams(11, 0, 0, 0);
         let chain: u64 = (0..m)
             .map(|_| {
                 u64::from(
-                    run_packet(&ch, &plan(k), &mut code, &q, &mut ws, &mut rng)
+                    run_packet(&ch, &plan(k), &mut code, &q, &mut ws, &mut st)
                         .bob
                         .block_error,
                 )

@@ -73,17 +73,25 @@ pub trait Channel: Sync {
     /// order, real part first, each component N(0, 1/2)) of the chain's block.
     #[inline(always)]
     fn transmit(&self, b: &Block, e: &Emitted, nu: &[f64; 8]) -> Received {
+        self.transmit_with_xa(b, e, nu).0
+    }
+    /// [`Channel::transmit`] (the same noises) and Alice's transmitted
+    /// phase-II sample `x_a`, which every extra Eve receives too
+    /// (`chain::eves`). A channel that overrides `transmit` overrides this as well.
+    #[inline(always)]
+    fn transmit_with_xa(&self, b: &Block, e: &Emitted, nu: &[f64; 8]) -> (Received, Complex64) {
         let nu_a = Complex64::new(nu[0], nu[1]);
         let nu_e1 = Complex64::new(nu[2], nu[3]);
         let nu_b = Complex64::new(nu[4], nu[5]);
         let nu_e2 = Complex64::new(nu[6], nu[7]);
         let ya = b.kz * e.z + nu_a;
         let xa = e.s * b.sa + ya * b.fwd;
-        Received {
+        let y = Received {
             yb: b.hb * xa + nu_b,
             nu_e1,
             ye2: b.he * xa + nu_e2,
-        }
+        };
+        (y, xa)
     }
 }
 

@@ -8,53 +8,32 @@
 //! [`receiver::Bob`] (docs/extending-sim.md). Random draws per block: the
 //! channel's (the Rician channel of [`fading`]: w1, w2, w3, g_be); per symbol:
 //! s, z, nu_a, nu_e1, nu_b, nu_e2 (twelve normals with Gaussian s), whatever
-//! receivers run.
+//! receivers run, drawn in chunks of symbols by the block generator
+//! (`sim::normal_block`, docs/statistics.md "Random numbers").
 
 pub mod channel;
+pub mod eves;
 pub mod fading;
 pub mod items;
 pub mod monitor;
+pub mod plan;
 pub mod receiver;
 pub mod receiver_ls;
 pub mod source;
 
-use super::metrics::SymbolMonitor;
-use super::modulation::Modulation;
+use super::monitors::ItemMonitor;
 use crate::sim::normal_block::LANES;
 use crate::sim::rng::ItemStreams;
 use channel::{Channel, Received};
+use eves::ExtraEves;
 use monitor::ItemOut;
 use num_complex::Complex64;
+pub use plan::ItemPlan;
 use rand::Rng;
 use receiver::{Bob, JointEveRx, PaperEve};
 use receiver_ls::BobLs;
 use source::{Emitted, Source};
 use std::f64::consts::FRAC_1_SQRT_2;
-
-/// Which receivers an item runs and how.
-#[derive(Debug, Clone, Copy)]
-pub struct ItemPlan {
-    pub symbols: u64,
-    pub coherence: u64,
-    pub modulation: Modulation,
-    pub baseline: bool,
-    pub joint: bool,
-    /// MI samples per item (first symbols of the item).
-    pub mi_symbols: u64,
-    /// Analytic SINRs of Bob and the baseline Eve (noise variance of the MI estimator).
-    pub gamma_b: f64,
-    pub gamma_e: f64,
-    /// 1 - sqrt(rho): the share of his AN term Bob subtracts (1 = perfect).
-    pub an_keep: f64,
-    /// rho: Bob's AN residual (the outage event's gamma_B).
-    pub an_residual: f64,
-    /// Secrecy-outage target (bit/s/Hz) of the per-block outage count (fading only).
-    pub target_rate: f64,
-    /// Bob estimates his AN coefficient per block by least squares ([`BobLs`]; on
-    /// slot-constant channels the cancelled sums are pooled over the item, under
-    /// fading each block gives its own values, [`monitor::LsFadingSums`]).
-    pub ls: bool,
-}
 
 /// The receivers of one item.
 #[derive(Clone, Copy)]
@@ -66,29 +45,49 @@ struct Receivers {
 }
 
 /// Run one work item of `plan.symbols` symbols over channel `ch`, with the
-/// custom metrics' `monitors` (empty: the paper's path, instantiated apart so
-/// that its inner loop stays as small as without custom metrics).
+/// running `monitors` (`sim::monitors`): their block hooks run per block; when
+/// none observes symbols the per-symbol loop is the paper's path, instantiated
+/// apart so that its inner loop stays as small as without monitors.
 pub fn run_item<C: Channel>(
     ch: &C,
     plan: &ItemPlan,
-    monitors: &mut [Box<dyn SymbolMonitor>],
+    monitors: &mut [Box<dyn ItemMonitor + '_>],
     st: &mut ItemStreams,
 ) -> ItemOut {
-    if monitors.is_empty() {
-        run_item_impl::<false, C>(ch, plan, monitors, st)
+    let none = &mut ExtraEves::none();
+    if !monitors.iter().any(|m| m.observes_symbols()) {
+        run_item_impl::<false, false, C>(ch, plan, monitors, none, st)
     } else {
-        run_item_impl::<true, C>(ch, plan, monitors, st)
+        run_item_impl::<true, false, C>(ch, plan, monitors, none, st)
     }
 }
 
-/// [`run_item`], with or without custom monitors: one function per
+/// [`run_item`] with the `extras` Eves receiving the same channel uses (their
+/// own links, noises and generators: [`eves`]); a separate instantiation, so
+/// the scenario's-Eve-only loop is unchanged.
+pub fn run_item_eves<C: Channel>(
+    ch: &C,
+    plan: &ItemPlan,
+    monitors: &mut [Box<dyn ItemMonitor + '_>],
+    extras: &mut ExtraEves,
+    st: &mut ItemStreams,
+) -> ItemOut {
+    if !monitors.iter().any(|m| m.observes_symbols()) {
+        run_item_impl::<false, true, C>(ch, plan, monitors, extras, st)
+    } else {
+        run_item_impl::<true, true, C>(ch, plan, monitors, extras, st)
+    }
+}
+
+/// [`run_item`], with or without monitors observing symbols: one function per
 /// instantiation, so that each stays small enough for LLVM to inline the normal
 /// draws into its loop (measured: 9 % of the time when both share one body).
 #[inline(never)]
-fn run_item_impl<const CUSTOM: bool, C: Channel>(
+fn run_item_impl<const OBSERVE: bool, const EXTRA: bool, C: Channel>(
     ch: &C,
     plan: &ItemPlan,
-    monitors: &mut [Box<dyn SymbolMonitor>],
+    monitors: &mut [Box<dyn ItemMonitor + '_>],
+    extras: &mut ExtraEves,
     st: &mut ItemStreams,
 ) -> ItemOut {
     let m = plan.modulation;
@@ -125,15 +124,21 @@ fn run_item_impl<const CUSTOM: bool, C: Channel>(
         if plan.joint {
             r.joint.begin_block(&b);
         }
+        if EXTRA {
+            extras.begin_block(&b, len, plan, fading);
+        }
+        for mon in monitors.iter_mut() {
+            mon.begin_block(&b, len);
+        }
         // Finite alphabets (BER, MI) and Gaussian symbols get separate loops.
         let mon = &mut *monitors;
         if nbits > 0 {
-            run_block::<true, CUSTOM, _>(
-                ch, &b, &src, &points, plan, done, len, &mut r, mon, st, &mut buf,
+            run_block::<true, OBSERVE, EXTRA, _>(
+                ch, &b, &src, &points, plan, done, len, &mut r, mon, extras, st, &mut buf,
             );
         } else {
-            run_block::<false, CUSTOM, _>(
-                ch, &b, &src, &points, plan, done, len, &mut r, mon, st, &mut buf,
+            run_block::<false, OBSERVE, EXTRA, _>(
+                ch, &b, &src, &points, plan, done, len, &mut r, mon, extras, st, &mut buf,
             );
         }
         if plan.ls && fading {
@@ -150,6 +155,12 @@ fn run_item_impl<const CUSTOM: bool, C: Channel>(
         }
         if plan.joint {
             r.joint.end_block(len, m);
+        }
+        if EXTRA {
+            extras.end_block(len, plan, fading);
+        }
+        for mon in monitors.iter_mut() {
+            mon.end_block(&b, len);
         }
         done += len;
     }
@@ -175,16 +186,12 @@ fn run_item_impl<const CUSTOM: bool, C: Channel>(
             r.eve.rx.det.mi_count,
             r.joint.det.mi_count,
         ],
-        custom: if CUSTOM {
-            monitors.iter().map(|m| m.batch_value()).collect()
-        } else {
-            Vec::new()
-        },
+        monitors: monitors.iter_mut().map(|m| m.finish()).collect(),
     }
 }
 
 /// Symbols whose normals are drawn in one block (the buffer fits in L1).
-const CHUNK: usize = 32;
+pub(crate) const CHUNK: usize = 32;
 
 /// Normals per symbol at most: s, z and the four channel noises (complex).
 const NORMALS_PER_SYMBOL: usize = 12;
@@ -192,11 +199,12 @@ const NORMALS_PER_SYMBOL: usize = 12;
 /// The `len` channel uses of one block, from symbol `done` of the item on, in
 /// chunks of [`CHUNK`] symbols whose normals are drawn at once into `buf` (per
 /// symbol: the source's, then the channel's 8; a finite alphabet's bits from
-/// one word of the scalar generator per symbol, after the chunk's normals).
+/// one word of the scalar generator per symbol, after the chunk's normals;
+/// each extra Eve draws her chunk's noises from her own streams, [`eves`]).
 /// The receivers are copied into locals for the loop (kept in registers).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn run_block<const FA: bool, const CUSTOM: bool, C: Channel>(
+fn run_block<const FA: bool, const OBSERVE: bool, const EXTRA: bool, C: Channel>(
     ch: &C,
     b: &channel::Block,
     src: &Source,
@@ -205,7 +213,8 @@ fn run_block<const FA: bool, const CUSTOM: bool, C: Channel>(
     done: u64,
     len: u64,
     rx: &mut Receivers,
-    monitors: &mut [Box<dyn SymbolMonitor>],
+    monitors: &mut [Box<dyn ItemMonitor + '_>],
+    extras: &mut ExtraEves,
     st: &mut ItemStreams,
     buf: &mut [f64; NORMALS_PER_SYMBOL * CHUNK],
 ) {
@@ -219,13 +228,23 @@ fn run_block<const FA: bool, const CUSTOM: bool, C: Channel>(
         let drawn = (n * per).next_multiple_of(LANES);
         st.normals
             .fill(&mut buf[..drawn], FRAC_1_SQRT_2, &mut st.rng);
+        if EXTRA {
+            extras.draw_chunk(n);
+        }
         for (j, nu) in buf[..n * per].chunks_exact(per).enumerate() {
             let k = k0 + j as u64;
             let word = if FA { st.rng.next_u64() } else { 0 };
             let e: Emitted = src.emit(word, nu);
             let noise: &[f64; 8] = nu[per - 8..].try_into().unwrap();
-            let y: Received = ch.transmit(b, &e, noise);
+            let (y, xa): (Received, _) = if EXTRA {
+                ch.transmit_with_xa(b, &e, noise)
+            } else {
+                (ch.transmit(b, &e, noise), Complex64::new(0.0, 0.0))
+            };
             let fa = FA.then_some((m, points, done + k < plan.mi_symbols));
+            if EXTRA {
+                extras.observe(j, &e, xa, plan, fa);
+            }
             if plan.ls {
                 bob_ls.observe(&e, &y);
             } else {
@@ -237,7 +256,7 @@ fn run_block<const FA: bool, const CUSTOM: bool, C: Channel>(
             if plan.joint {
                 joint.observe(&e, &y, fa);
             }
-            if CUSTOM {
+            if OBSERVE {
                 for mon in monitors.iter_mut() {
                     mon.observe(&e, b, &y);
                 }
@@ -256,6 +275,7 @@ mod tests {
     use crate::model::{Schedule, System};
     use crate::scenario::Scenario;
     use crate::sim::estimators::mean_se;
+    use crate::sim::modulation::Modulation;
     use crate::sim::rng::item_streams;
 
     /// The paper's channel declared as changing per block: the regression
