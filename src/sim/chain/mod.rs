@@ -28,7 +28,7 @@ use channel::{Channel, Received};
 use eves::ExtraEves;
 use monitor::ItemOut;
 use num_complex::Complex64;
-pub use plan::ItemPlan;
+pub use plan::{CHUNK, ItemPlan};
 use rand::Rng;
 use receiver::{Bob, JointEveRx, PaperEve};
 use receiver_ls::BobLs;
@@ -189,9 +189,6 @@ fn run_item_impl<const OBSERVE: bool, const EXTRA: bool, C: Channel>(
         monitors: monitors.iter_mut().map(|m| m.finish()).collect(),
     }
 }
-
-/// Symbols whose normals are drawn in one block (the buffer fits in L1).
-pub(crate) const CHUNK: usize = 32;
 
 /// Normals per symbol at most: s, z and the four channel noises (complex).
 const NORMALS_PER_SYMBOL: usize = 12;

@@ -2,6 +2,10 @@
 
 use crate::sim::modulation::Modulation;
 
+/// Symbols whose normals are drawn in one block by the chain (the buffers fit
+/// in L1; docs/statistics.md "Random numbers").
+pub const CHUNK: usize = 32;
+
 /// Which receivers an item runs and how.
 #[derive(Debug, Clone, Copy)]
 pub struct ItemPlan {

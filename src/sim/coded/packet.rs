@@ -7,9 +7,9 @@
 
 use super::code::PacketCode;
 use super::hard::{HardTally, LevelTable, nearest_level};
+use crate::sim::chain::CHUNK;
 use crate::sim::chain::channel::{Block, Channel, Received};
 use crate::sim::chain::fading::{bob_signal_noise, eve_signal_noise};
-use crate::sim::chain::CHUNK;
 use crate::sim::chain::source::Emitted;
 use crate::sim::joint_eve::lmmse_combiner;
 use crate::sim::normal_block::LANES;
