@@ -55,6 +55,7 @@ mod monitor_columns;
 mod monitor_zero_rate;
 mod nakagami_sim;
 mod naming;
+mod normal_block;
 mod output_exclusive;
 mod precision_target;
 mod robust;

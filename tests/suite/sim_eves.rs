@@ -235,9 +235,8 @@ fn validate_counts_every_eves_tests() {
 }
 
 /// The numbers of `simulate --json --per-slot`'s schemes (every number
-/// except `symbols_per_second` and the registered monitors' columns, which
-/// 36ae819 did not have, as f64 bits, sorted: independent of key names,
-/// which main renamed since 36ae819), hashed by FNV-1a 64 over their
+/// except `symbols_per_second` and the registered monitors' columns, as f64
+/// bits, sorted: independent of key names), hashed by FNV-1a 64 over their
 /// little-endian bytes.
 fn numbers_hash(args: &[&str]) -> (usize, u64) {
     fn is_monitor_column(key: &str) -> bool {
@@ -270,9 +269,11 @@ fn numbers_hash(args: &[&str]) -> (usize, u64) {
 
 #[test]
 fn without_extra_eves_simulate_prints_the_numbers_of_main() {
-    // Recorded with the release binary of 36ae819 (today's main before this
-    // change) for the same commands, by the same rule (the Python script in
-    // docs/statistics.md "Several Eves").
+    // Recorded with the release binary of the block-normal chain (branch
+    // normals3, issue 22 part 3: the streams changed once) for the same
+    // commands, by the same rule computed in Python from its JSON output; the
+    // pins of 36ae819 were 0x23a9_a6eb_1624_bf5a, 0xd8c0_2808_fb12_e799 and
+    // 0xabec_16ff_f381_03ea (same counts).
     let base = [
         "simulate",
         "--scheme",
@@ -288,9 +289,9 @@ fn without_extra_eves_simulate_prints_the_numbers_of_main() {
         "--per-slot",
     ];
     for (extra, want) in [
-        (&[][..], (4415, 0x23a9_a6eb_1624_bf5au64)),
-        (&["--rician-k-db", "3"][..], (4918, 0xd8c0_2808_fb12_e799)),
-        (&["--modulation", "qpsk"][..], (5413, 0xabec_16ff_f381_03ea)),
+        (&[][..], (4415, 0xf9cc_7660_7952_cf6cu64)),
+        (&["--rician-k-db", "3"][..], (4918, 0x42e4_6b07_6399_302d)),
+        (&["--modulation", "qpsk"][..], (5413, 0xa589_80ef_893b_a2a2)),
     ] {
         let mut a = base.to_vec();
         a.extend(extra);

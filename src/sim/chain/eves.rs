@@ -8,21 +8,27 @@
 //! adding an Eve changes neither Bob's draws nor any other Eve's.
 //!
 //! Draws of extra Eve k per block: her link-3 gain by the law (none under
-//! LoS), then her g_be; per channel use: nu_e1, nu_e2.
+//! LoS), then her g_be (her scalar generator); per channel use: nu_e1, nu_e2,
+//! drawn per chunk of the chain's symbols by her own block generator
+//! (`sim::normal_block`; its slow path on her scalar generator).
 
 use super::channel::{Block, LosChannel, Received};
 use super::fading::RngSource;
 use super::monitor::ItemOut;
 use super::monitor::{BlockMse, Regression};
-use super::plan::ItemPlan;
+use super::plan::{CHUNK, ItemPlan};
 use super::receiver::{JointEveRx, PaperEve};
 use super::source::{Emitted, cn};
 use crate::model::fading::FadingSpec;
 use crate::model::{Schedule, System};
 use crate::sim::modulation::Modulation;
-use crate::sim::rng::{item_rng, splitmix64};
+use crate::sim::normal_block::LANES;
+use crate::sim::rng::{ItemStreams, item_streams, splitmix64};
 use num_complex::Complex64;
-use rand_xoshiro::Xoshiro256PlusPlus;
+use std::f64::consts::FRAC_1_SQRT_2;
+
+/// Normals per symbol of an extra Eve: nu_e1, nu_e2 (complex).
+const EVE_NORMALS: usize = 4;
 
 /// The stream of extra Eve `k` (global index in the scenario, >= 1) of a run
 /// on stream `stream`: a SplitMix64 chain of both (docs/hdf5-layout.md,
@@ -101,10 +107,12 @@ impl EveOut {
     }
 }
 
-/// One extra Eve during a work item: her links, generator, block and receivers.
+/// One extra Eve during a work item: her links, streams, the current chunk's
+/// noises, block and receivers.
 struct ExtraEve {
     link: EveLink,
-    rng: Xoshiro256PlusPlus,
+    st: ItemStreams,
+    nu: [f64; EVE_NORMALS * CHUNK],
     block: Block,
     eve: PaperEve,
     joint: JointEveRx,
@@ -138,7 +146,8 @@ impl ExtraEves {
                 };
                 ExtraEve {
                     link,
-                    rng: item_rng(seed, eve_stream(stream, link.index), slot, batch),
+                    st: item_streams(seed, eve_stream(stream, link.index), slot, batch),
+                    nu: [0.0; EVE_NORMALS * CHUNK],
                     block,
                     // Her analytic SINR (eq. 10) sets the MI noise variance under LoS.
                     eve: PaperEve::new(&block, gamma_e_of_block(&block), per_block),
@@ -169,8 +178,8 @@ impl ExtraEves {
     pub(crate) fn begin_block(&mut self, b: &Block, len: u64, plan: &ItemPlan, fading: bool) {
         let law = self.fading.law();
         for e in &mut self.eves {
-            let he = law.fade(e.link.he, &mut RngSource(&mut e.rng));
-            let v1 = cn(&mut e.rng) * e.link.v1_amp;
+            let he = law.fade(e.link.he, &mut RngSource(&mut e.st.rng));
+            let v1 = cn(&mut e.st.rng) * e.link.v1_amp;
             e.block = Block { he, v1, ..*b };
             if plan.baseline {
                 e.eve.begin_block(&e.block, fading);
@@ -186,18 +195,32 @@ impl ExtraEves {
         }
     }
 
-    /// One channel use: every Eve receives `x_a` and z through her own links.
+    /// Draw every Eve's noises of the chain's next chunk of `n` <= [`CHUNK`]
+    /// symbols (nu_e1, nu_e2 per symbol, from her own block generator).
+    #[inline]
+    pub(crate) fn draw_chunk(&mut self, n: usize) {
+        let drawn = (n * EVE_NORMALS).next_multiple_of(LANES);
+        for e in &mut self.eves {
+            e.st.normals
+                .fill(&mut e.nu[..drawn], FRAC_1_SQRT_2, &mut e.st.rng);
+        }
+    }
+
+    /// Channel use `j` of the chunk: every Eve receives `x_a` and z through
+    /// her own links.
     #[inline(always)]
     pub(crate) fn observe(
         &mut self,
+        j: usize,
         s: &Emitted,
         xa: Complex64,
         plan: &ItemPlan,
         fa: Option<(Modulation, &[Complex64], bool)>,
     ) {
         for e in &mut self.eves {
-            let nu_e1 = cn(&mut e.rng);
-            let nu_e2 = cn(&mut e.rng);
+            let nu = &e.nu[j * EVE_NORMALS..(j + 1) * EVE_NORMALS];
+            let nu_e1 = Complex64::new(nu[0], nu[1]);
+            let nu_e2 = Complex64::new(nu[2], nu[3]);
             let y = Received {
                 yb: Complex64::new(0.0, 0.0),
                 nu_e1,

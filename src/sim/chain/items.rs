@@ -12,7 +12,7 @@ use crate::model::{Schedule, SlotLink, System};
 use crate::sim::config::SimConfig;
 use crate::sim::ls_estimate::ls_cancels;
 use crate::sim::monitors::{DynMonitor, SlotCtx, start_items};
-use crate::sim::rng::item_rng;
+use crate::sim::rng::item_streams;
 use rayon::prelude::*;
 
 /// Everything the work items of one run share.
@@ -60,17 +60,17 @@ impl Run<'_> {
                     p(0);
                 }
                 let global = cfg.first_batch + batch as u64;
-                let mut rng = item_rng(cfg.seed, cfg.stream, slot as u64, global);
+                let mut st = item_streams(cfg.seed, cfg.stream, slot as u64, global);
                 let mut mons = start_items(self.monitors, self.ctxs[slot]);
                 let ch = &channels[slot];
                 let links = self.eve_links.get(slot).map_or(&[][..], |l| &l[..]);
                 let out = if links.is_empty() {
-                    (run_item(ch, &plan, &mut mons, &mut rng), Vec::new())
+                    (run_item(ch, &plan, &mut mons, &mut st), Vec::new())
                 } else {
                     let key = (cfg.seed, cfg.stream, slot as u64, global);
                     let fading = cfg.impairments.fading;
                     let mut x = ExtraEves::new(links, fading, key, &ch.reference());
-                    let o = run_item_eves(ch, &plan, &mut mons, &mut x, &mut rng);
+                    let o = run_item_eves(ch, &plan, &mut mons, &mut x, &mut st);
                     (o, x.outs())
                 };
                 if let Some(p) = self.progress {

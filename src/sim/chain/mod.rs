@@ -8,7 +8,8 @@
 //! [`receiver::Bob`] (docs/extending-sim.md). Random draws per block: the
 //! channel's (the Rician channel of [`fading`]: w1, w2, w3, g_be); per symbol:
 //! s, z, nu_a, nu_e1, nu_b, nu_e2 (twelve normals with Gaussian s), whatever
-//! receivers run.
+//! receivers run, drawn in chunks of symbols by the block generator
+//! (`sim::normal_block`, docs/statistics.md "Random numbers").
 
 pub mod channel;
 pub mod eves;
@@ -21,15 +22,18 @@ pub mod receiver_ls;
 pub mod source;
 
 use super::monitors::ItemMonitor;
+use crate::sim::normal_block::LANES;
+use crate::sim::rng::ItemStreams;
 use channel::{Channel, Received};
 use eves::ExtraEves;
 use monitor::ItemOut;
 use num_complex::Complex64;
-pub use plan::ItemPlan;
+pub use plan::{CHUNK, ItemPlan};
 use rand::Rng;
 use receiver::{Bob, JointEveRx, PaperEve};
 use receiver_ls::BobLs;
 use source::{Emitted, Source};
+use std::f64::consts::FRAC_1_SQRT_2;
 
 /// The receivers of one item.
 #[derive(Clone, Copy)]
@@ -44,34 +48,34 @@ struct Receivers {
 /// running `monitors` (`sim::monitors`): their block hooks run per block; when
 /// none observes symbols the per-symbol loop is the paper's path, instantiated
 /// apart so that its inner loop stays as small as without monitors.
-pub fn run_item<C: Channel, R: Rng + ?Sized>(
+pub fn run_item<C: Channel>(
     ch: &C,
     plan: &ItemPlan,
     monitors: &mut [Box<dyn ItemMonitor + '_>],
-    rng: &mut R,
+    st: &mut ItemStreams,
 ) -> ItemOut {
     let none = &mut ExtraEves::none();
     if !monitors.iter().any(|m| m.observes_symbols()) {
-        run_item_impl::<false, false, C, R>(ch, plan, monitors, none, rng)
+        run_item_impl::<false, false, C>(ch, plan, monitors, none, st)
     } else {
-        run_item_impl::<true, false, C, R>(ch, plan, monitors, none, rng)
+        run_item_impl::<true, false, C>(ch, plan, monitors, none, st)
     }
 }
 
 /// [`run_item`] with the `extras` Eves receiving the same channel uses (their
 /// own links, noises and generators: [`eves`]); a separate instantiation, so
 /// the scenario's-Eve-only loop is unchanged.
-pub fn run_item_eves<C: Channel, R: Rng + ?Sized>(
+pub fn run_item_eves<C: Channel>(
     ch: &C,
     plan: &ItemPlan,
     monitors: &mut [Box<dyn ItemMonitor + '_>],
     extras: &mut ExtraEves,
-    rng: &mut R,
+    st: &mut ItemStreams,
 ) -> ItemOut {
     if !monitors.iter().any(|m| m.observes_symbols()) {
-        run_item_impl::<false, true, C, R>(ch, plan, monitors, extras, rng)
+        run_item_impl::<false, true, C>(ch, plan, monitors, extras, st)
     } else {
-        run_item_impl::<true, true, C, R>(ch, plan, monitors, extras, rng)
+        run_item_impl::<true, true, C>(ch, plan, monitors, extras, st)
     }
 }
 
@@ -79,12 +83,12 @@ pub fn run_item_eves<C: Channel, R: Rng + ?Sized>(
 /// instantiation, so that each stays small enough for LLVM to inline the normal
 /// draws into its loop (measured: 9 % of the time when both share one body).
 #[inline(never)]
-fn run_item_impl<const OBSERVE: bool, const EXTRA: bool, C: Channel, R: Rng + ?Sized>(
+fn run_item_impl<const OBSERVE: bool, const EXTRA: bool, C: Channel>(
     ch: &C,
     plan: &ItemPlan,
     monitors: &mut [Box<dyn ItemMonitor + '_>],
     extras: &mut ExtraEves,
-    rng: &mut R,
+    st: &mut ItemStreams,
 ) -> ItemOut {
     let m = plan.modulation;
     let src = Source { modulation: m };
@@ -101,10 +105,11 @@ fn run_item_impl<const OBSERVE: bool, const EXTRA: bool, C: Channel, R: Rng + ?S
         eve: PaperEve::new(&b0, plan.gamma_e, !C::SLOT_CONSTANT),
         joint: JointEveRx::default(),
     };
+    let mut buf = [0.0f64; NORMALS_PER_SYMBOL * CHUNK];
     let mut done = 0u64;
     while done < plan.symbols {
         let len = plan.coherence.min(plan.symbols - done);
-        let b = ch.block(rng);
+        let b = ch.block(&mut st.rng);
         if plan.ls {
             r.bob_ls.begin_block(&b);
         } else {
@@ -128,12 +133,12 @@ fn run_item_impl<const OBSERVE: bool, const EXTRA: bool, C: Channel, R: Rng + ?S
         // Finite alphabets (BER, MI) and Gaussian symbols get separate loops.
         let mon = &mut *monitors;
         if nbits > 0 {
-            run_block::<true, OBSERVE, EXTRA, _, _>(
-                ch, &b, &src, &points, plan, done, len, &mut r, mon, extras, rng,
+            run_block::<true, OBSERVE, EXTRA, _>(
+                ch, &b, &src, &points, plan, done, len, &mut r, mon, extras, st, &mut buf,
             );
         } else {
-            run_block::<false, OBSERVE, EXTRA, _, _>(
-                ch, &b, &src, &points, plan, done, len, &mut r, mon, extras, rng,
+            run_block::<false, OBSERVE, EXTRA, _>(
+                ch, &b, &src, &points, plan, done, len, &mut r, mon, extras, st, &mut buf,
             );
         }
         if plan.ls && fading {
@@ -185,17 +190,18 @@ fn run_item_impl<const OBSERVE: bool, const EXTRA: bool, C: Channel, R: Rng + ?S
     }
 }
 
-/// The `len` channel uses of one block, from symbol `done` of the item on. The
-/// receivers are copied into locals for the loop (kept in registers).
+/// Normals per symbol at most: s, z and the four channel noises (complex).
+const NORMALS_PER_SYMBOL: usize = 12;
+
+/// The `len` channel uses of one block, from symbol `done` of the item on, in
+/// chunks of [`CHUNK`] symbols whose normals are drawn at once into `buf` (per
+/// symbol: the source's, then the channel's 8; a finite alphabet's bits from
+/// one word of the scalar generator per symbol, after the chunk's normals;
+/// each extra Eve draws her chunk's noises from her own streams, [`eves`]).
+/// The receivers are copied into locals for the loop (kept in registers).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn run_block<
-    const FA: bool,
-    const OBSERVE: bool,
-    const EXTRA: bool,
-    C: Channel,
-    R: Rng + ?Sized,
->(
+fn run_block<const FA: bool, const OBSERVE: bool, const EXTRA: bool, C: Channel>(
     ch: &C,
     b: &channel::Block,
     src: &Source,
@@ -206,37 +212,54 @@ fn run_block<
     rx: &mut Receivers,
     monitors: &mut [Box<dyn ItemMonitor + '_>],
     extras: &mut ExtraEves,
-    rng: &mut R,
+    st: &mut ItemStreams,
+    buf: &mut [f64; NORMALS_PER_SYMBOL * CHUNK],
 ) {
     let m = plan.modulation;
     let (mut bob, mut bob_ls, mut eve, mut joint) = (rx.bob, rx.bob_ls, rx.eve, rx.joint);
-    for k in 0..len {
-        let e: Emitted = src.emit(rng);
-        let (y, xa): (Received, _) = if EXTRA {
-            ch.transmit_with_xa(b, &e, rng)
-        } else {
-            (ch.transmit(b, &e, rng), Complex64::new(0.0, 0.0))
-        };
-        let fa = FA.then_some((m, points, done + k < plan.mi_symbols));
+    let per = if FA { 10 } else { 12 };
+    debug_assert_eq!(per, src.normals() + 8);
+    let mut k0 = 0u64;
+    while k0 < len {
+        let n = (len - k0).min(CHUNK as u64) as usize;
+        let drawn = (n * per).next_multiple_of(LANES);
+        st.normals
+            .fill(&mut buf[..drawn], FRAC_1_SQRT_2, &mut st.rng);
         if EXTRA {
-            extras.observe(&e, xa, plan, fa);
+            extras.draw_chunk(n);
         }
-        if plan.ls {
-            bob_ls.observe(&e, &y);
-        } else {
-            bob.observe(&e, &y, fa);
-        }
-        if plan.baseline {
-            eve.observe(&e, &y, fa);
-        }
-        if plan.joint {
-            joint.observe(&e, &y, fa);
-        }
-        if OBSERVE {
-            for mon in monitors.iter_mut() {
-                mon.observe(&e, b, &y);
+        for (j, nu) in buf[..n * per].chunks_exact(per).enumerate() {
+            let k = k0 + j as u64;
+            let word = if FA { st.rng.next_u64() } else { 0 };
+            let e: Emitted = src.emit(word, nu);
+            let noise: &[f64; 8] = nu[per - 8..].try_into().unwrap();
+            let (y, xa): (Received, _) = if EXTRA {
+                ch.transmit_with_xa(b, &e, noise)
+            } else {
+                (ch.transmit(b, &e, noise), Complex64::new(0.0, 0.0))
+            };
+            let fa = FA.then_some((m, points, done + k < plan.mi_symbols));
+            if EXTRA {
+                extras.observe(j, &e, xa, plan, fa);
+            }
+            if plan.ls {
+                bob_ls.observe(&e, &y);
+            } else {
+                bob.observe(&e, &y, fa);
+            }
+            if plan.baseline {
+                eve.observe(&e, &y, fa);
+            }
+            if plan.joint {
+                joint.observe(&e, &y, fa);
+            }
+            if OBSERVE {
+                for mon in monitors.iter_mut() {
+                    mon.observe(&e, b, &y);
+                }
             }
         }
+        k0 += n as u64;
     }
     (rx.bob, rx.bob_ls, rx.eve, rx.joint) = (bob, bob_ls, eve, joint);
 }
@@ -250,7 +273,7 @@ mod tests {
     use crate::scenario::Scenario;
     use crate::sim::estimators::mean_se;
     use crate::sim::modulation::Modulation;
-    use crate::sim::rng::item_rng;
+    use crate::sim::rng::item_streams;
 
     /// The paper's channel declared as changing per block: the regression
     /// monitors then estimate per coherence block.
@@ -295,8 +318,8 @@ mod tests {
         };
         let (mut b, mut e) = (Vec::new(), Vec::new());
         for item in 0..400 {
-            let mut rng = item_rng(7, 0, n as u64, item);
-            let out = run_item(&ch, &plan, &mut [], &mut rng);
+            let mut st = item_streams(7, 0, n as u64, item);
+            let out = run_item(&ch, &plan, &mut [], &mut st);
             assert!(out.bob.pooled().is_none());
             b.push(out.bob.batch_sinr());
             e.push(out.eve.batch_sinr());

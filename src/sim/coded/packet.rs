@@ -7,14 +7,20 @@
 
 use super::code::PacketCode;
 use super::hard::{HardTally, LevelTable, nearest_level};
+use crate::sim::chain::CHUNK;
 use crate::sim::chain::channel::{Block, Channel, Received};
 use crate::sim::chain::fading::{bob_signal_noise, eve_signal_noise};
 use crate::sim::chain::source::Emitted;
-use crate::sim::chain::source::cn;
 use crate::sim::joint_eve::lmmse_combiner;
+use crate::sim::normal_block::LANES;
 use crate::sim::qam::NrQam;
+use crate::sim::rng::ItemStreams;
 use num_complex::Complex64;
 use rand::Rng;
+use std::f64::consts::FRAC_1_SQRT_2;
+
+/// Normals per channel use of a coded packet: z, then nu_a, nu_e1, nu_b, nu_e2.
+const PER_SYMBOL: usize = 10;
 
 /// How the receivers of a packet work.
 #[derive(Debug, Clone, Copy)]
@@ -130,18 +136,22 @@ pub(crate) fn draw_bits<R: Rng + ?Sized>(k: usize, out: &mut Vec<u8>, rng: &mut 
 }
 
 /// Send one packet over `ch` and decode it at every receiver of `plan`.
-pub fn run_packet<C: Channel, R: Rng + ?Sized>(
+/// Per channel use: z, then the channel's four noises, in chunks of
+/// [`CHUNK`] symbols from the block generator of `st` (its slow path, the bits
+/// and the block coefficients on its scalar generator).
+pub fn run_packet<C: Channel>(
     ch: &C,
     plan: &PacketPlan,
     code: &mut PacketCode,
     qam: &NrQam,
     ws: &mut Workspace,
-    rng: &mut R,
+    st: &mut ItemStreams,
 ) -> PacketOutcome {
     let qm = qam.bits_per_symbol();
     let (k, e) = (code.k(), code.e());
     let n = e / qm;
-    draw_bits(k, &mut ws.info, rng);
+    let mut buf = [0.0f64; PER_SYMBOL * CHUNK];
+    draw_bits(k, &mut ws.info, &mut st.rng);
     code.encode(&ws.info, &mut ws.coded);
     for l in ws.llr.iter_mut() {
         l.clear();
@@ -151,7 +161,7 @@ pub fn run_packet<C: Channel, R: Rng + ?Sized>(
     let mut t = 0usize;
     while t < n {
         let len = (plan.coherence as usize).min(n - t);
-        let b = ch.block(rng);
+        let b = ch.block(&mut st.rng);
         let (c_b, n_b) = bob_signal_noise(&b, plan.an_keep);
         let bob = OneTap::new(c_b, n_b);
         let (c_e, n_e) = eve_signal_noise(&b);
@@ -176,15 +186,22 @@ pub fn run_packet<C: Channel, R: Rng + ?Sized>(
         ws.ls_y.clear();
         ws.ls_z.clear();
         for u in t..t + len {
+            let j = (u - t) % CHUNK;
+            if j == 0 {
+                let drawn = ((t + len - u).min(CHUNK) * PER_SYMBOL).next_multiple_of(LANES);
+                st.normals
+                    .fill(&mut buf[..drawn], FRAC_1_SQRT_2, &mut st.rng);
+            }
+            let nu = &buf[j * PER_SYMBOL..(j + 1) * PER_SYMBOL];
             let sent = &ws.coded[u * qm..(u + 1) * qm];
             let s = qam.map(sent);
             let dims = dimension_indices(sent);
             let em = Emitted {
                 s,
                 bits: 0,
-                z: cn(rng),
+                z: Complex64::new(nu[0], nu[1]),
             };
-            let y: Received = ch.transmit(&b, &em, rng);
+            let y: Received = ch.transmit(&b, &em, nu[2..].try_into().unwrap());
             let bits = u * qm..(u + 1) * qm;
             if plan.ls {
                 ws.ls_y.push(y.yb);

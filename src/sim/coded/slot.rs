@@ -20,7 +20,7 @@ use crate::sim::chain::fading::FadedChannel;
 use crate::sim::config::SimConfig;
 use crate::sim::ls_estimate::ls_cancels;
 use crate::sim::qam::NrQam;
-use crate::sim::rng::{item_rng, splitmix64};
+use crate::sim::rng::{item_streams, splitmix64};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -324,9 +324,9 @@ fn run_slot<C: Channel>(
             break StopReason::Packets;
         }
         let m = BATCH_PACKETS.min(coded.max_packets - packets);
-        let mut rng = item_rng(cfg.seed, stream, slot as u64, batch);
+        let mut st = item_streams(cfg.seed, stream, slot as u64, batch);
         for _ in 0..m {
-            let o = run_packet(ch, &pp, &mut code, &qam, &mut ws, &mut rng);
+            let o = run_packet(ch, &pp, &mut code, &qam, &mut ws, &mut st);
             bob.add(&o.bob);
             eve.add(&o.eve);
             joint.add(&o.joint);
