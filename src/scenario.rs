@@ -194,6 +194,11 @@ pub struct Simulation {
     /// > 0); absent = a fixed `--trials`. docs/statistics.md "A precision target".
     #[serde(skip_serializing_if = "Option::is_none")]
     pub target_stderr: Option<f64>,
+    /// The Monte-Carlo monitors to run, by registered name (`sim::monitors::REGISTRY`,
+    /// e.g. `["zero_rate_blocks"]`), each at most once (checked with the
+    /// Monte-Carlo settings, `SimConfig::check`); default none. `--monitor` flags
+    /// replace the list.
+    pub monitors: Vec<String>,
 }
 
 impl Default for Simulation {
@@ -203,6 +208,7 @@ impl Default for Simulation {
             coherence_symbols: 100,
             target_rate: None,
             target_stderr: None,
+            monitors: Vec::new(),
         }
     }
 }

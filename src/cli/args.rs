@@ -1,6 +1,7 @@
 //! clap definitions of the subcommands and the shared scenario options.
 
 pub use super::impairment_args::ImpairmentArgs;
+use super::monitor_args::MonitorArgs;
 use super::overrides::Overrides;
 use crate::error::{Error, Result};
 use crate::io::load_scenario;
@@ -306,6 +307,8 @@ pub struct SweepArgs {
     /// The impairment flags of `simulate` and `validate` (what the Monte Carlo at every point simulates).
     #[command(flatten)]
     pub impairments: ImpairmentArgs,
+    #[command(flatten)]
+    pub monitors: MonitorArgs,
     /// Scheme: JTDORA, ANOPC, ANTD, ANERA, TDPC, RJTDORA, RTDPC, a comma list,
     /// or all (the paper's five).
     #[arg(long, default_value = "all", value_name = "NAME|all", value_parser = scheme_list)]
@@ -417,6 +420,8 @@ pub struct MonteCarloArgs {
     pub json: bool,
     #[command(flatten)]
     pub impairments: ImpairmentArgs,
+    #[command(flatten)]
+    pub monitors: MonitorArgs,
 }
 
 #[derive(Debug, Args)]

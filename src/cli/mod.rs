@@ -5,6 +5,7 @@ mod asr;
 mod compare;
 mod impairment_args;
 mod merge;
+mod monitor_args;
 mod montecarlo;
 mod overrides;
 mod security_gap;

@@ -32,6 +32,7 @@ pub fn run(a: &SimulateArgs) -> Result<i32> {
         .scenario
         .scenario_with_schedule(a.mc.schedule.as_deref())?;
     let sc = a.mc.impairments.apply(sc)?;
+    let sc = a.mc.monitors.apply(sc)?;
     let sys = sc.system()?;
     let mut cfg = sim_config(&sc, &a.mc)?;
     cfg.eve = match a.eve {
@@ -373,6 +374,7 @@ pub fn json_report(d: &Done, per_slot: bool) -> serde_json::Value {
         "batches": cfg.batches,
         "modulation": cfg.modulation.cli_name(),
         "eve": cfg.eve.cli_name(),
+        "monitors": cfg.monitors,
         "duration_s": d.sys.duration,
         "slots": d.sys.slots,
         "impairments": cfg.impairments,

@@ -102,6 +102,7 @@ fn plan(a: &SweepArgs) -> Result<SweepPlan> {
         .overrides()
         .apply(load_scenario(a.scenario.as_deref())?)?;
     let base = a.impairments.apply(base)?;
+    let base = a.monitors.apply(base)?;
     let grid = grid(a, &base)?;
     if grid
         .axes

@@ -17,6 +17,7 @@ pub fn run(a: &ValidateArgs) -> Result<i32> {
         .scenario
         .scenario_with_schedule(a.mc.schedule.as_deref())?;
     let sc = a.mc.impairments.apply(sc)?;
+    let sc = a.mc.monitors.apply(sc)?;
     let sys = sc.system()?;
     // Checked before any solve: the fading and LS rules on blocks per batch.
     let cfg = validation_config(&sim_config(&sc, &a.mc)?)?;
@@ -88,7 +89,7 @@ pub fn json_report(st: &ValidateStudy) -> serde_json::Value {
     json!({
         "pass": st.pass, "trials": cfg.target_stderr.is_none().then_some(cfg.trials),
         "target_stderr": cfg.target_stderr, "max_trials": cfg.target_stderr.map(|_| cfg.max_trials),
-        "batches": cfg.batches, "seed": cfg.seed,
+        "batches": cfg.batches, "seed": cfg.seed, "monitors": cfg.monitors,
         "decision_rule": {
             "family_false_alarm_probability": st.run_alpha,
             "per_scheme_false_alarm_probability": st.criteria.family_alpha,

@@ -191,6 +191,12 @@ pub(crate) fn write_provenance(f: &File, p: &Provenance, kind: &str) -> Result<(
                     put_u64_attr(&g, &name, p.scenario.simulation.seed)?
                 }
                 toml::Value::Integer(i) => put_u64_attr(&g, &name, *i as u64)?,
+                // A list of names (simulation.monitors): its TOML text.
+                toml::Value::Array(a)
+                    if a.iter().any(toml::Value::is_str) || name == "simulation.monitors" =>
+                {
+                    put_str_attr(&g, &name, &v.to_string())?
+                }
                 toml::Value::Array(a) => {
                     let xs: Vec<f64> = a.iter().filter_map(|x| x.as_float()).collect();
                     ensure_finite(&g, &name, &xs)?;

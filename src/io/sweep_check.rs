@@ -168,7 +168,7 @@ impl Checker<'_> {
             }
         }
         let mut flags: Vec<(&str, Vec<u8>)> = Vec::new();
-        for var in vars(trials > 0, fbl, coded) {
+        for var in vars(trials > 0, fbl, coded, &scenario.simulation.monitors) {
             let ds = self.dataset(var.name)?;
             let (shape, _) = var_dims(&grid, var.per, slots, history_length);
             if ds.shape() != shape {
@@ -209,7 +209,7 @@ impl Checker<'_> {
         let has_values: Vec<bool> = (0..done.len())
             .map(|k| done[k] == 1 && skipped[k] == 0)
             .collect();
-        for var in vars(trials > 0, fbl, coded) {
+        for var in vars(trials > 0, fbl, coded, &scenario.simulation.monitors) {
             self.check_values(var.name, var.kind, &has_values)?;
         }
         Ok(())

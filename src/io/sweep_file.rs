@@ -11,7 +11,7 @@ use super::hdf5_file::{
     put_u64_attr,
 };
 use crate::error::{Error, Result};
-use crate::sim::monitors::scheme_columns;
+use crate::sim::monitors::{Pool, REGISTRY};
 use crate::sweep::Grid;
 use hdf5::dataset::{AllocTime, FillTime};
 use hdf5::types::FixedAscii;
@@ -137,23 +137,45 @@ pub(crate) const CODED_VARS: [Var; 6] = [
     v("coded_packets", Kind::U64, Per::Scheme, "packets"),
     v("coded_silent_slots", Kind::U64, Per::Scheme, "1"),
 ];
-/// The registered monitors' per-scheme arrays (with `--trials`; after the
-/// Monte Carlo's, docs/hdf5-layout.md "Monitor columns").
-static MONITOR_VARS: LazyLock<Vec<Var>> = LazyLock::new(|| {
-    scheme_columns()
-        .map(|c| v(c.name, Kind::F64, Per::Scheme, c.unit))
+/// Every registered monitor's per-scheme arrays, by its name (a sweep with
+/// `--trials` has those of its selection after the Monte Carlo's,
+/// docs/hdf5-layout.md "Monitor columns").
+static MONITOR_VARS: LazyLock<Vec<(&'static str, Vec<Var>)>> = LazyLock::new(|| {
+    let arrays = |cols: &'static [crate::sim::monitors::Column]| {
+        cols.iter()
+            .filter(|c| c.scheme != Pool::None)
+            .map(|c| v(c.name, Kind::F64, Per::Scheme, c.unit))
+            .collect()
+    };
+    REGISTRY
+        .iter()
+        .map(|e| (e.name, arrays(e.monitor.columns())))
         .collect()
 });
+
+/// The per-scheme arrays of the monitors `names` selects, in its order (that of
+/// `sim::monitors::scheme_columns`).
+fn monitor_vars(names: &[String]) -> impl Iterator<Item = &'static Var> + '_ {
+    names
+        .iter()
+        .filter_map(|n| MONITOR_VARS.iter().find(|(m, _)| m == n))
+        .flat_map(|(_, vars)| vars.iter())
+}
 /// Arrays whose values are wall-clock times: not compared, not part of the result.
 pub(crate) const TIMING_VARS: [&str; 1] = ["solve_seconds"];
 
-/// The arrays of a sweep with or without the Monte Carlo, short packets and
-/// coded packets (io/sweep_coded.rs).
-pub(crate) fn vars(mc: bool, fbl: bool, coded: bool) -> impl Iterator<Item = &'static Var> {
+/// The arrays of a sweep with or without the Monte Carlo (and its selected
+/// `monitors`), short packets and coded packets (io/sweep_coded.rs).
+pub(crate) fn vars(
+    mc: bool,
+    fbl: bool,
+    coded: bool,
+    monitors: &[String],
+) -> impl Iterator<Item = &'static Var> + '_ {
     SOLVE_VARS
         .iter()
         .chain(MC_VARS.iter().filter(move |_| mc))
-        .chain(MONITOR_VARS.iter().filter(move |_| mc))
+        .chain(monitor_vars(monitors).filter(move |_| mc))
         .chain(FBL_VARS.iter().filter(move |_| fbl))
         .chain(CODED_VARS.iter().filter(move |_| coded))
 }
@@ -294,6 +316,9 @@ pub struct SweepHeader<'a> {
     pub fbl: bool,
     /// The coded-packet arrays are present (`sweep::coded::sweep_has_coded`).
     pub coded: bool,
+    /// The selected monitors (the scenario's `simulation.monitors`): their
+    /// per-scheme arrays are present with the Monte Carlo.
+    pub monitors: Vec<String>,
 }
 
 /// Create the `/sweep` group: axes as coordinate datasets, every array allocated.
@@ -336,7 +361,7 @@ pub(crate) fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
         make_scale(&g, s)?;
     }
     let mut uses = Vec::new();
-    for var in vars(h.trials > 0, h.fbl, h.coded) {
+    for var in vars(h.trials > 0, h.fbl, h.coded, &h.monitors) {
         let (shape, dims) = var_dims(h.grid, var.per, h.slots, h.history_length);
         let tail = shape.len() - h.grid.axes.len();
         let ds = match var.kind {

@@ -204,6 +204,7 @@ pub(crate) fn merge_shards(out: &Path, force: bool, paths: &[PathBuf]) -> Result
         shard: (0, 1),
         fbl: crate::sweep::sweep_has_fbl(&scenario, &grid),
         coded: crate::sweep::coded::sweep_has_coded(&scenario, &grid),
+        monitors: scenario.simulation.monitors.clone(),
     };
     let prov = Provenance::now(&scenario, trials, rayon::current_num_threads());
     let list: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
@@ -212,7 +213,7 @@ pub(crate) fn merge_shards(out: &Path, force: bool, paths: &[PathBuf]) -> Result
         put_str_attr(f, "merged_from_shards", &list.join("\n"))?;
         let g = create_sweep(f, &header)?;
         put_str_attr(&g, "merged_from_shards", &list.join("\n"))?;
-        for var in vars(trials > 0, header.fbl, header.coded) {
+        for var in vars(trials > 0, header.fbl, header.coded, &header.monitors) {
             let parts = groups
                 .iter()
                 .map(|g| g.dataset(var.name).map_err(h5err(var.name)))

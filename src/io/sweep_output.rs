@@ -32,6 +32,7 @@ pub fn sweep_header(p: &SweepPlan) -> SweepHeader<'_> {
         shard: p.shard,
         fbl: crate::sweep::sweep_has_fbl(&p.base, &p.grid),
         coded: crate::sweep::coded::sweep_has_coded(&p.base, &p.grid),
+        monitors: p.base.simulation.monitors.clone(),
     }
 }
 

@@ -89,6 +89,10 @@ pub struct SimConfig {
     /// scenario's Eve only), simulated beside her (`sim::eves`).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub extra_eves_xy_m: Vec<[f64; 2]>,
+    /// The registered monitors to run, by name, in output order
+    /// (`simulation.monitors`, `--monitor`; `sim::monitors::REGISTRY`); empty:
+    /// none. No stream depends on it.
+    pub monitors: Vec<String>,
 }
 
 /// Default symbols per slot (`--trials`).
@@ -125,6 +129,7 @@ impl SimConfig {
             max_trials: DEFAULT_MAX_TRIALS,
             first_batch: 0,
             extra_eves_xy_m: sc.geometry.extra_eves_xy_m.clone(),
+            monitors: sc.simulation.monitors.clone(),
         }
     }
 
@@ -183,6 +188,7 @@ impl SimConfig {
                 format!("{t} is out of range; allowed: 1..={MAX_THREADS}"),
             ));
         }
+        super::monitors::select("simulation.monitors", &self.monitors)?;
         self.check_impairments()
     }
 

@@ -5,7 +5,7 @@ use super::analytic::{fading_rule, simulated_link};
 use super::chain::items::{Run, run_channels};
 use super::config::SimConfig;
 use super::eves::{ExtraWorlds, eves_report, worst_by_gain};
-use super::monitors::{DynMonitor, REGISTRY, SlotCtx, reduce_monitors};
+use super::monitors::{DynMonitor, SlotCtx, reduce_monitors, select};
 use super::reduce::{SlotContext, reduce_slot};
 use super::report::assemble;
 pub use super::report::{SimReport, SlotResult};
@@ -128,8 +128,8 @@ pub fn simulate_fixed_trials(
     let threads = own_pool
         .as_ref()
         .map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
-    // The registered monitors, then the caller's; their slot contexts.
-    let mut monitors: Vec<&dyn DynMonitor> = REGISTRY.to_vec();
+    // The selected monitors (none by default), then the caller's; their slot contexts.
+    let mut monitors: Vec<&dyn DynMonitor> = select("simulation.monitors", &cfg.monitors)?;
     monitors.extend_from_slice(extra);
     let ctxs: Vec<SlotCtx> = (0..n_slots)
         .map(|n| SlotCtx {

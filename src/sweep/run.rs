@@ -39,15 +39,15 @@ pub struct SweepMc {
     pub symbols_per_slot: f64,
     /// 1 when a precision target was not reached, else 0.
     pub target_not_reached: f64,
-    /// The registered monitors' per-scheme values, in the order of
+    /// The selected monitors' per-scheme values, in the order of
     /// `sim::monitors::scheme_columns` (each a sweep array of its name).
     pub monitors: Vec<f64>,
 }
 
-/// The registered monitors' per-scheme values of `r`; each must be present (a
+/// The selected monitors' per-scheme values of `r`; each must be present (a
 /// sweep array has no missing value and no NaN).
 fn monitor_values(r: &SimReport, scheme: &str) -> Result<Vec<f64>> {
-    scheme_columns()
+    scheme_columns(&r.config.monitors)
         .map(|c| {
             r.monitors.get(c.name).ok_or_else(|| {
                 Error::internal(format!(

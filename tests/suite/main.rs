@@ -52,6 +52,7 @@ mod model_nakagami;
 mod model_outage;
 mod model_rician;
 mod monitor_columns;
+mod monitor_selection;
 mod monitor_zero_rate;
 mod nakagami_sim;
 mod naming;

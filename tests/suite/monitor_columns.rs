@@ -6,7 +6,9 @@
 use crate::cli_common;
 use cli_common::{assert_ok, uavsec};
 use std::path::Path;
-use uavsec::sim::monitors::{Pool, all_columns, monitor_columns_table, scheme_columns};
+use uavsec::sim::monitors::{
+    Pool, REGISTRY, all_columns, monitor_columns_table, registered_columns, scheme_columns,
+};
 
 const DOCS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/hdf5-layout.md");
 const BLOCK: &str = "monitor-columns";
@@ -49,13 +51,13 @@ fn column_names_are_unique_and_per_scheme_z_refers_to_its_own_columns() {
         .iter()
         .map(|m| m.name)
         .collect();
-    names.extend(all_columns(&[]).map(|c| c.name));
+    names.extend(registered_columns().map(|(_, c)| c.name));
     let n = names.len();
     names.sort_unstable();
     names.dedup();
     assert_eq!(names.len(), n, "a monitor column repeats a name");
-    for m in uavsec::sim::monitors::REGISTRY {
-        let cols = m.columns();
+    for e in REGISTRY {
+        let cols = e.monitor.columns();
         for c in cols {
             if let Pool::Z {
                 empirical,
@@ -107,7 +109,7 @@ fn the_extending_section_names_files_that_exist() {
 }
 
 #[test]
-fn a_registered_monitor_reaches_json_hdf5_and_sweep_files() {
+fn a_selected_monitor_reaches_json_hdf5_and_sweep_files() {
     let _serial = cli_common::hdf5_serial();
     let dir = tempfile::tempdir().unwrap();
     let common = [
@@ -117,6 +119,8 @@ fn a_registered_monitor_reaches_json_hdf5_and_sweep_files() {
         "2000",
         "--nakagami-m",
         "1",
+        "--monitor",
+        "zero_rate_blocks",
         "--quiet",
     ];
     let run = |cmd: &str, extra: &[&str]| {
@@ -145,7 +149,8 @@ fn a_registered_monitor_reaches_json_hdf5_and_sweep_files() {
         4
     );
     let slots = scheme["per_slot"].as_array().unwrap();
-    for c in all_columns(&[]) {
+    let selected = ["zero_rate_blocks".to_string()];
+    for c in all_columns(&selected, &[]) {
         let per_slot: Vec<f64> = slots.iter().map(|s| s[c.name].as_f64().unwrap()).collect();
         let ds = mc.dataset(c.name).unwrap().read_raw::<f64>().unwrap();
         assert_eq!(ds, per_slot, "{}: HDF5 dataset = JSON per slot", c.name);
@@ -165,7 +170,7 @@ fn a_registered_monitor_reaches_json_hdf5_and_sweep_files() {
             c.name
         );
     }
-    assert!(scheme_columns().count() >= 4);
+    assert!(scheme_columns(&selected).count() >= 4);
     let frac = scheme["zero_rate_blocks_empirical"].as_f64().unwrap();
     assert!(frac > 0.0 && frac < 1.0, "{frac}");
 }

@@ -12,6 +12,14 @@ use uavsec::sim::chain::fading::FadedChannel;
 use uavsec::sim::rng::item_rng;
 use uavsec::sim::{SimConfig, SimReport, SlotResult, simulate_schedule};
 
+/// `common::config` with the monitor selected (monitors are opt-in).
+fn config(trials: u64) -> SimConfig {
+    SimConfig {
+        monitors: vec!["zero_rate_blocks".into()],
+        ..common::config(trials)
+    }
+}
+
 fn col(s: &SlotResult, name: &str) -> f64 {
     let v = serde_json::to_value(s).unwrap();
     v[name]

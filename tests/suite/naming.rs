@@ -33,9 +33,12 @@ fn scenario_fields() -> BTreeSet<String> {
     out
 }
 
-/// The scenario fields the rule derives from `--flag`.
-fn fields_by_rule(flag: &str, fields: &BTreeSet<String>) -> Vec<String> {
+/// The scenario fields the rule derives from `--flag`; a repeatable flag names
+/// one element of a list field, so its name is the field's in the singular
+/// (`--monitor` for `simulation.monitors`).
+fn fields_by_rule(flag: &str, repeatable: bool, fields: &BTreeSet<String>) -> Vec<String> {
     let snake = flag.replace('-', "_");
+    let snake = if repeatable { snake + "s" } else { snake };
     fields
         .iter()
         .filter(|f| {
@@ -61,8 +64,8 @@ fn field_in_help(help: &str, fields: &BTreeSet<String>) -> Option<String> {
     })
 }
 
-/// (subcommand, flag, help) of every long flag of every subcommand.
-fn flags() -> Vec<(String, String, String)> {
+/// (subcommand, flag, help, repeatable) of every long flag of every subcommand.
+fn flags() -> Vec<(String, String, String, bool)> {
     let cmd = uavsec::cli::command();
     let mut out = Vec::new();
     for sub in cmd.get_subcommands() {
@@ -76,6 +79,7 @@ fn flags() -> Vec<(String, String, String)> {
                     sub.get_name().to_string(),
                     long.to_string(),
                     help.unwrap_or_default(),
+                    matches!(arg.get_action(), clap::ArgAction::Append),
                 ));
             }
         }
@@ -88,8 +92,8 @@ fn every_flag_that_sets_a_scenario_field_is_named_by_the_rule() {
     let fields = scenario_fields();
     let mut checked = 0;
     let mut bad = Vec::new();
-    for (sub, flag, help) in flags() {
-        let by_rule = fields_by_rule(&flag, &fields);
+    for (sub, flag, help, repeatable) in flags() {
+        let by_rule = fields_by_rule(&flag, repeatable, &fields);
         let said = field_in_help(&help, &fields);
         match (&said, by_rule.as_slice()) {
             (None, []) => {}
@@ -116,8 +120,8 @@ fn sweep_takes_the_impairment_flags_of_simulate_and_validate() {
     let all = flags();
     let of = |c: &str| -> BTreeSet<String> {
         all.iter()
-            .filter(|(s, _, h)| s == c && field_in_help(h, &scenario_fields()).is_some())
-            .map(|(_, f, _)| f.clone())
+            .filter(|(s, _, h, _)| s == c && field_in_help(h, &scenario_fields()).is_some())
+            .map(|(_, f, _, _)| f.clone())
             .collect()
     };
     let (sim, val, sweep) = (of("simulate"), of("validate"), of("sweep"));

@@ -241,9 +241,8 @@ fn validate_counts_every_eves_tests() {
 /// little-endian bytes.
 fn numbers_hash(args: &[&str]) -> (usize, u64) {
     fn is_monitor_column(key: &str) -> bool {
-        uavsec::sim::monitors::REGISTRY
-            .iter()
-            .flat_map(|m| m.columns())
+        uavsec::sim::monitors::registered_columns()
+            .map(|(_, c)| c)
             .any(|c| c.name == key)
     }
     fn leaves(v: &serde_json::Value, out: &mut Vec<u64>) {

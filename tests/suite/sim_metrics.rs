@@ -11,7 +11,7 @@ use uavsec::sim::estimators::z_score;
 use uavsec::sim::metrics::{
     SLOT_METRICS, report_columns, report_metrics_table, slot_metrics_table,
 };
-use uavsec::sim::monitors::{BatchValues, Column, Monitor, Pool, Role, SlotCtx, all_columns};
+use uavsec::sim::monitors::{BatchValues, Column, Monitor, Pool, Role, SlotCtx};
 use uavsec::sim::{Modulation, SimReport, simulate_schedule_with};
 
 /// Test-only metric: Eve's received power in phase II, E|y_e2|^2 = Pa h_ae + 1
@@ -128,7 +128,6 @@ fn custom_columns() -> BTreeSet<String> {
 #[test]
 fn json_keys_and_hdf5_datasets_are_the_metric_names() {
     let mut expect: BTreeSet<String> = SLOT_METRICS.iter().map(|m| m.name.to_string()).collect();
-    expect.extend(all_columns(&[]).map(|c| c.name.to_string()));
     expect.extend(custom_columns());
     let dir = tempfile::tempdir().unwrap();
     let mut in_hdf5 = BTreeSet::new();

@@ -7,11 +7,12 @@ use crate::solver::Solution;
 use crate::sweep::{SweepFbl, SweepMc};
 
 /// The per-scheme f64 array `name` of a point (None: not a per-scheme f64 array,
-/// or a Monte-Carlo one without the Monte Carlo).
+/// or a Monte-Carlo one without the Monte Carlo); `mc` is the Monte Carlo and
+/// the selected monitors.
 pub(super) fn scheme_values(
     sols: &[Solution],
     analytic: &[f64],
-    mc: Option<&[SweepMc]>,
+    (mc, monitors): (Option<&[SweepMc]>, &[String]),
     fbl: Option<&[SweepFbl]>,
     name: &str,
 ) -> Option<Vec<f64>> {
@@ -41,14 +42,14 @@ pub(super) fn scheme_values(
         "ast_stderr" => b(|x| x.ast_stderr),
         "ail" => b(|x| x.ail),
         "bler_bob" => b(|x| x.bler_bob),
-        _ => monitor_values(mc, name),
+        _ => monitor_values(mc, monitors, name),
     }
 }
 
 /// The per-scheme values of the monitor column `name` (the arrays of
-/// `sim::monitors::scheme_columns`, with the Monte Carlo).
-fn monitor_values(mc: Option<&[SweepMc]>, name: &str) -> Option<Vec<f64>> {
-    let k = scheme_columns().position(|c| c.name == name)?;
+/// `sim::monitors::scheme_columns` of the selection `monitors`, with the Monte Carlo).
+fn monitor_values(mc: Option<&[SweepMc]>, monitors: &[String], name: &str) -> Option<Vec<f64>> {
+    let k = scheme_columns(monitors).position(|c| c.name == name)?;
     mc?.iter().map(|x| x.monitors.get(k).copied()).collect()
 }
 

@@ -56,7 +56,7 @@ impl<'a> SweepWriter<'a> {
     pub fn new(file: File, path: &std::path::Path, h: &'a SweepHeader<'a>) -> Result<Self> {
         let g = file.group("sweep").map_err(h5err("sweep"))?;
         let mut arrays = Vec::new();
-        for var in vars(h.trials > 0, h.fbl, h.coded).filter(|v| v.name != "done") {
+        for var in vars(h.trials > 0, h.fbl, h.coded, &h.monitors).filter(|v| v.name != "done") {
             arrays.push((var, g.dataset(var.name).map_err(h5err(var.name))?));
         }
         let done = g.dataset("done").map_err(h5err("done"))?;
@@ -102,10 +102,10 @@ impl<'a> SweepWriter<'a> {
                     coded,
                 } => match (var.kind, var.per) {
                     (Kind::F64, Per::Scheme) => {
-                        let data =
-                            scheme_values(sols, analytic, sim.as_deref(), fbl.as_deref(), name)
-                                .or_else(|| coded_scheme_values(coded.as_deref(), name))
-                                .ok_or_else(|| Error::internal(format!("no values for {name}")))?;
+                        let mc = (sim.as_deref(), self.h.monitors.as_slice());
+                        let data = scheme_values(sols, analytic, mc, fbl.as_deref(), name)
+                            .or_else(|| coded_scheme_values(coded.as_deref(), name))
+                            .ok_or_else(|| Error::internal(format!("no values for {name}")))?;
                         put(ds, name, &idx, &[ns], data)?
                     }
                     (Kind::F64, Per::Slot) => {

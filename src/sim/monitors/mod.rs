@@ -13,12 +13,18 @@
 //! table of docs/hdf5-layout.md ([`monitor_columns_table`]).
 //!
 //! A new metric inside the crate is one file here (a private module, as
-//! `zero_rate.rs`) and one line of [`REGISTRY`]; outside the crate a type
-//! implementing [`Monitor`] passed to `sim::simulate_schedule_with`.
+//! `zero_rate.rs`) and one line of [`REGISTRY`], whose name is its key; outside
+//! the crate a type implementing [`Monitor`] passed to `sim::simulate_schedule_with`.
+//!
+//! Monitors are opt-in (as AFF3CT and Sionna let a user choose what to
+//! measure): a run carries the registered monitors its `SimConfig::monitors`
+//! names (`simulation.monitors`, `--monitor NAME`), in that order, and none by
+//! default, so an unselected metric costs nothing.
 
 use super::chain::channel::{Block, Received};
 use super::chain::source::Emitted;
 use super::modulation::Modulation;
+use crate::error::{Error, Result};
 use crate::model::SlotLink;
 use crate::model::fading::GainRule;
 
@@ -29,8 +35,63 @@ pub use erased::{DynMonitor, ItemMonitor, MonitorSummary, MonitorValues, State, 
 pub(crate) use erased::{reduce_monitors, start_items};
 pub use zero_rate::ZeroRateBlocks;
 
-/// The monitors every run carries, in output order (one line per metric).
-pub static REGISTRY: &[&dyn DynMonitor] = &[&ZeroRateBlocks];
+/// A registered monitor: the name that selects it (`simulation.monitors`,
+/// `--monitor`) and the monitor.
+pub struct Entry {
+    pub name: &'static str,
+    pub monitor: &'static dyn DynMonitor,
+}
+
+/// Every monitor a run may select, by name (one line per metric).
+pub static REGISTRY: &[Entry] = &[Entry {
+    name: zero_rate::NAME,
+    monitor: &ZeroRateBlocks,
+}];
+
+/// The registered names, comma-separated (the "allowed" of an error).
+fn allowed_names() -> String {
+    let names: Vec<&str> = REGISTRY.iter().map(|e| e.name).collect();
+    names.join(", ")
+}
+
+/// The registered monitor `name`.
+pub fn find(name: &str) -> Option<&'static Entry> {
+    REGISTRY.iter().find(|e| e.name == name)
+}
+
+/// The monitors `names` selects, in its order: each a registered name, none
+/// twice (else exit 2 naming `field` and listing the allowed names).
+pub fn select(field: &str, names: &[String]) -> Result<Vec<&'static dyn DynMonitor>> {
+    let mut out: Vec<&'static dyn DynMonitor> = Vec::with_capacity(names.len());
+    for (k, name) in names.iter().enumerate() {
+        let Some(e) = find(name) else {
+            return Err(Error::input(
+                field,
+                format!("unknown monitor {name:?}; allowed: {}", allowed_names()),
+            ));
+        };
+        if names[..k].contains(name) {
+            return Err(Error::input(
+                field,
+                format!(
+                    "monitor {name:?} is selected twice; allowed: each of {} at most once",
+                    allowed_names()
+                ),
+            ));
+        }
+        out.push(e.monitor);
+    }
+    Ok(out)
+}
+
+/// The columns of the registered monitors `names` selects (unknown names
+/// skipped: a selection is checked by [`select`] before any run).
+fn selected_columns(names: &[String]) -> impl Iterator<Item = &'static Column> + '_ {
+    names
+        .iter()
+        .filter_map(|n| find(n))
+        .flat_map(|e| e.monitor.columns().iter())
+}
 
 /// What a column holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -177,29 +238,37 @@ impl BatchValues {
     }
 }
 
-/// Every registered column, then those of `extra`, in output order.
+/// The columns of a run selecting `names`, then those of `extra`, in output order.
 pub fn all_columns<'a>(
+    names: &'a [String],
     extra: &'a [&'a dyn DynMonitor],
 ) -> impl Iterator<Item = &'static Column> + 'a {
-    let registered = REGISTRY.iter().flat_map(|m| m.columns().iter());
-    registered.chain(extra.iter().flat_map(|m| m.columns().iter()))
+    let selected = selected_columns(names);
+    selected.chain(extra.iter().flat_map(|m| m.columns().iter()))
 }
 
-/// The registered columns with a per-scheme value, in output order: the
-/// per-scheme arrays a sweep file adds (docs/hdf5-layout.md).
-pub fn scheme_columns() -> impl Iterator<Item = &'static Column> {
-    all_columns(&[]).filter(|c| c.scheme != Pool::None)
+/// The selected columns with a per-scheme value, in output order: the
+/// per-scheme arrays a sweep file selecting `names` adds (docs/hdf5-layout.md).
+pub fn scheme_columns(names: &[String]) -> impl Iterator<Item = &'static Column> + '_ {
+    selected_columns(names).filter(|c| c.scheme != Pool::None)
+}
+
+/// Every registered column with the name of its monitor, in registry order.
+pub fn registered_columns() -> impl Iterator<Item = (&'static str, &'static Column)> {
+    REGISTRY
+        .iter()
+        .flat_map(|e| e.monitor.columns().iter().map(move |c| (e.name, c)))
 }
 
 /// The Markdown table of the registered monitors' columns (as in
 /// docs/hdf5-layout.md between `monitor-columns:begin` and `:end`).
 pub fn monitor_columns_table() -> String {
     let mut o = String::from(
-        "| dataset / JSON key | units | role | per scheme (attribute, sweep array) | meaning |\n|---|---|---|---|---|\n",
+        "| monitor (`--monitor`) | dataset / JSON key | units | role | per scheme (attribute, sweep array) | meaning |\n|---|---|---|---|---|---|\n",
     );
-    for c in all_columns(&[]) {
+    for (m, c) in registered_columns() {
         o.push_str(&format!(
-            "| `{}` | {} | {} | {} | {} |\n",
+            "| `{m}` | `{}` | {} | {} | {} | {} |\n",
             c.name,
             c.unit,
             c.role.name(),

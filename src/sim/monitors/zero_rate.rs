@@ -28,7 +28,10 @@ pub const ZERO_RATE_BITS: f64 = OUTAGE_TIE_BITS;
 /// The outage target whose event is "rate < [`ZERO_RATE_BITS`]".
 const TARGET: f64 = ZERO_RATE_BITS + OUTAGE_TIE_BITS;
 
-/// The monitor (registered in `sim::monitors::REGISTRY`).
+/// Its name in `simulation.monitors` and `--monitor`.
+pub const NAME: &str = "zero_rate_blocks";
+
+/// The monitor (registered in `sim::monitors::REGISTRY` as [`NAME`]).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct ZeroRateBlocks;
 
