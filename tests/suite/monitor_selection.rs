@@ -35,7 +35,7 @@ fn strip(v: &serde_json::Value) -> serde_json::Value {
             .iter()
             .filter(|(k, _)| {
                 !k.starts_with("zero_rate_blocks")
-                    && !matches!(k.as_str(), "seconds" | "symbols_per_second" | "config")
+                    && !matches!(k.as_str(), "seconds" | "symbols_per_second" | "ns_per_symbol" | "config")
             })
             .map(|(k, v)| (k.clone(), strip(v)))
             .collect(),
@@ -89,7 +89,10 @@ fn bad_selections_exit_2_before_any_work_and_touch_no_file() {
     for (extra, needles) in cases {
         for cmd in ["simulate", "validate", "sweep"] {
             // 1e9 symbols per slot: refused at once, or the test would take hours.
-            let mut a = vec![cmd, "--trials", "1e9", "--quiet", "--output", out];
+            let mut a = vec![cmd, "--trials", "1e9", "--quiet"];
+            if cmd != "validate" {
+                a.extend(["--output", out]);
+            }
             a.extend(extra);
             let t = std::time::Instant::now();
             assert_bad(uavsec(&a), needles);
