@@ -100,7 +100,7 @@ pub fn metric_units() -> BTreeMap<&'static str, (&'static str, &'static str)> {
         m.insert(r.name, (r.unit, r.meaning));
     }
     // The registered monitors' columns (`uavsec::sim::monitors`), declared once.
-    for c in uavsec::sim::monitors::all_columns(&[]) {
+    for (_, c) in uavsec::sim::monitors::registered_columns() {
         m.insert(c.name, (c.unit, c.doc));
     }
     m
