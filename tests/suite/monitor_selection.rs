@@ -35,7 +35,10 @@ fn strip(v: &serde_json::Value) -> serde_json::Value {
             .iter()
             .filter(|(k, _)| {
                 !k.starts_with("zero_rate_blocks")
-                    && !matches!(k.as_str(), "seconds" | "symbols_per_second" | "ns_per_symbol" | "config")
+                    && !matches!(
+                        k.as_str(),
+                        "seconds" | "symbols_per_second" | "ns_per_symbol" | "config"
+                    )
             })
             .map(|(k, v)| (k.clone(), strip(v)))
             .collect(),
