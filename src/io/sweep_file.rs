@@ -208,7 +208,7 @@ pub(crate) fn create_sweep(f: &File, h: &SweepHeader) -> Result<Group> {
         make_scale(&g, s)?;
     }
     let mut uses = Vec::new();
-    for var in vars(h.parts) {
+    for var in vars(&h.parts) {
         let (shape, dims) = var_dims(h.grid, var.per, h.slots, h.history_length);
         let tail = shape.len() - h.grid.axes.len();
         let ds = match var.kind {

@@ -211,7 +211,7 @@ pub(crate) fn merge_shards(out: &Path, force: bool, paths: &[PathBuf]) -> Result
         put_str_attr(f, "merged_from_shards", &list.join("\n"))?;
         let g = create_sweep(f, &header)?;
         put_str_attr(&g, "merged_from_shards", &list.join("\n"))?;
-        for var in vars(header.parts) {
+        for var in vars(&header.parts) {
             let parts = groups
                 .iter()
                 .map(|g| g.dataset(var.name).map_err(h5err(var.name)))

@@ -3,7 +3,7 @@
 //! and the coded packets', and which of them a sweep holds ([`Parts`]).
 
 use crate::scenario::Scenario;
-use crate::sim::monitors::scheme_columns;
+use crate::sim::monitors::{Pool, REGISTRY};
 use crate::sweep::{Grid, eves_columns, sweep_has_eves};
 use std::sync::LazyLock;
 
@@ -117,11 +117,30 @@ pub(crate) const CODED_VARS: [Var; 6] = [
 ];
 /// The registered monitors' per-scheme arrays (with `--trials`; after the
 /// Monte Carlo's, docs/hdf5-layout.md "Monitor columns").
-static MONITOR_VARS: LazyLock<Vec<Var>> = LazyLock::new(|| {
-    scheme_columns()
-        .map(|c| v(c.name, Kind::F64, Per::Scheme, c.unit))
+/// Every registered monitor's per-scheme arrays, by its name (a sweep with the
+/// Monte Carlo has those of its selection after the Monte Carlo's,
+/// docs/hdf5-layout.md "Monitor columns").
+static MONITOR_VARS: LazyLock<Vec<(&'static str, Vec<Var>)>> = LazyLock::new(|| {
+    let arrays = |cols: &'static [crate::sim::monitors::Column]| {
+        cols.iter()
+            .filter(|c| c.scheme != Pool::None)
+            .map(|c| v(c.name, Kind::F64, Per::Scheme, c.unit))
+            .collect()
+    };
+    REGISTRY
+        .iter()
+        .map(|e| (e.name, arrays(e.monitor.columns())))
         .collect()
 });
+
+/// The per-scheme arrays of the monitors `names` selects, in its order (that of
+/// `sim::monitors::scheme_columns`).
+fn monitor_vars(names: &[String]) -> impl Iterator<Item = &'static Var> + '_ {
+    names
+        .iter()
+        .filter_map(|n| MONITOR_VARS.iter().find(|(m, _)| m == n))
+        .flat_map(|(_, vars)| vars.iter())
+}
 /// Arrays whose values are wall-clock times: not compared, not part of the result.
 pub(crate) const TIMING_VARS: [&str; 1] = ["solve_seconds"];
 
@@ -134,7 +153,7 @@ static EVES_VARS: LazyLock<Vec<Var>> = LazyLock::new(|| {
 });
 
 /// Which optional sets of arrays a sweep file holds.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Parts {
     /// The Monte Carlo's and the monitors' (`--trials` or `--target-stderr`).
     pub mc: bool,
@@ -144,6 +163,9 @@ pub struct Parts {
     pub coded: bool,
     /// The worst Eve's (the Monte Carlo with `geometry.extra_eves_xy_m`).
     pub eves: bool,
+    /// The selected monitors (the scenario's `simulation.monitors`): their
+    /// per-scheme arrays are present with the Monte Carlo.
+    pub monitors: Vec<String>,
 }
 
 impl Parts {
@@ -156,16 +178,17 @@ impl Parts {
             fbl: crate::sweep::sweep_has_fbl(base, grid),
             coded: crate::sweep::coded::sweep_has_coded(base, grid),
             eves: mc && sweep_has_eves(base),
+            monitors: base.simulation.monitors.clone(),
         }
     }
 }
 
 /// The arrays of a sweep with the parts `p` (io/sweep_coded.rs for the coded).
-pub(crate) fn vars(p: Parts) -> impl Iterator<Item = &'static Var> {
+pub(crate) fn vars(p: &Parts) -> impl Iterator<Item = &'static Var> + '_ {
     SOLVE_VARS
         .iter()
         .chain(MC_VARS.iter().filter(move |_| p.mc))
-        .chain(MONITOR_VARS.iter().filter(move |_| p.mc))
+        .chain(monitor_vars(&p.monitors).filter(move |_| p.mc))
         .chain(EVES_VARS.iter().filter(move |_| p.eves))
         .chain(FBL_VARS.iter().filter(move |_| p.fbl))
         .chain(CODED_VARS.iter().filter(move |_| p.coded))

@@ -56,7 +56,7 @@ impl<'a> SweepWriter<'a> {
     pub fn new(file: File, path: &std::path::Path, h: &'a SweepHeader<'a>) -> Result<Self> {
         let g = file.group("sweep").map_err(h5err("sweep"))?;
         let mut arrays = Vec::new();
-        for var in vars(h.parts).filter(|v| v.name != "done") {
+        for var in vars(&h.parts).filter(|v| v.name != "done") {
             arrays.push((var, g.dataset(var.name).map_err(h5err(var.name))?));
         }
         let done = g.dataset("done").map_err(h5err("done"))?;
@@ -102,10 +102,15 @@ impl<'a> SweepWriter<'a> {
                     coded,
                 } => match (var.kind, var.per) {
                     (Kind::F64, Per::Scheme) => {
-                        let data =
-                            scheme_values(sols, analytic, sim.as_deref(), fbl.as_deref(), name)
-                                .or_else(|| coded_scheme_values(coded.as_deref(), name))
-                                .ok_or_else(|| Error::internal(format!("no values for {name}")))?;
+                        let data = scheme_values(
+                            sols,
+                            analytic,
+                            (sim.as_deref(), self.h.parts.monitors.as_slice()),
+                            fbl.as_deref(),
+                            name,
+                        )
+                        .or_else(|| coded_scheme_values(coded.as_deref(), name))
+                        .ok_or_else(|| Error::internal(format!("no values for {name}")))?;
                         put(ds, name, &idx, &[ns], data)?
                     }
                     (Kind::F64, Per::Slot) => {
