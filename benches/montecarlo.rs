@@ -15,12 +15,12 @@ use std::hint::black_box;
 use uavsec::model::fading::FadingSpec;
 use uavsec::model::{Schedule, System, baseline_trajectory};
 use uavsec::scenario::{Impairments, Scenario};
-use uavsec::sim::chain::channel::{Channel, LosChannel};
-use uavsec::sim::chain::fading::FadedChannel;
-use uavsec::sim::chain::{ItemPlan, run_item};
-use uavsec::sim::modulation::Modulation;
-use uavsec::sim::rng::item_rng;
+use uavsec::sim::Modulation;
 use uavsec::sim::{EveMode, SimConfig, simulate_schedule};
+use uavsec::test_support::sim::chain::channel::{Channel, LosChannel};
+use uavsec::test_support::sim::chain::fading::FadedChannel;
+use uavsec::test_support::sim::chain::{ItemPlan, run_item};
+use uavsec::test_support::sim::rng::item_rng;
 
 const SLOTS: usize = 8;
 const TRIALS: u64 = 250_000;

@@ -5,7 +5,7 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use uavsec::model::{Schedule, baseline_trajectory};
 use uavsec::scenario::Scenario;
-use uavsec::solver::trajectory::optimize_trajectory;
+use uavsec::test_support::solver::trajectory::optimize_trajectory;
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("trajectory_step");

@@ -17,5 +17,7 @@ pub mod sim;
 pub mod solver;
 pub mod study;
 pub mod sweep;
+#[doc(hidden)]
+pub mod test_support;
 
 pub use error::{Error, Result};

@@ -13,7 +13,7 @@ use std::collections::BTreeMap;
 use uavsec::cli::{
     SimulateRun, fbl_settings, fbl_worlds, simulate_json, solve_json, validate_json,
 };
-use uavsec::io::finite::ensure_finite_value;
+use uavsec::io::ensure_finite_value;
 use uavsec::model::Schedule;
 use uavsec::scenario::Scenario;
 use uavsec::scenario::limits::MAX_TARGET_STDERR;
@@ -24,7 +24,7 @@ use uavsec::sim::{EveMode, Modulation, SimConfig};
 use uavsec::solver::{Scheme, Solution, parse_schemes};
 use uavsec::study::{
     Design, GivenSchedules, budget_notes, designs_from_schedules, solve_all, solve_designs,
-    validate::validation_config, validate_designs,
+    validate_designs, validation_config,
 };
 
 /// A schedule handed in from Python: scheme name and x, y (m), pa, pb (W), alpha.

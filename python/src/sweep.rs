@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use uavsec::sim::SimConfig;
-use uavsec::sim::metrics::{REPORT_METRICS, SLOT_METRICS};
+use uavsec::sim::{REPORT_METRICS, SLOT_METRICS};
 use uavsec::solver::Scheme;
 
 /// Run a sweep as `uavsec sweep [--axis FIELD=v1,v2,..]... --scheme S
@@ -29,8 +29,8 @@ pub fn sweep<'py>(
     threads: Option<i64>,
     progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<()> {
-    use uavsec::io::sweep_file::SweepWriter;
-    use uavsec::io::sweep_output::{create_sweep_output, sweep_header};
+    use uavsec::io::SweepWriter;
+    use uavsec::io::{create_sweep_output, sweep_header};
     use uavsec::sweep::{Axis, Grid, SweepPlan, parse_axis};
     let base = scenario.inner.clone();
     let schemes = schemes_of(py, schemes)?;

@@ -8,7 +8,7 @@ pub mod decoder;
 mod lanes;
 pub mod nr_ldpc;
 
-pub use base_graph::{BaseGraph, LiftedGraph, select_base_graph, select_lifting_size};
+pub use base_graph::{BaseGraph, Edge, LiftedGraph, select_base_graph, select_lifting_size};
 pub use decoder::{CHANNEL_LLR_MAX, DecodeOutcome, LLR_SCALE, MIN_SUM_SCALE};
 pub use nr_ldpc::{FILLER_LLR, MAX_CODE_RATE, MAX_E_BITS, NrLdpc};
 

@@ -19,5 +19,11 @@ pub mod sweep_merge;
 pub mod sweep_output;
 pub mod untrusted;
 
+pub use finite::ensure_finite_value;
 pub use provenance::Provenance;
+pub use results::read_schedules;
 pub use scenario_file::{PAPER_TOML, load_scenario, parse_scenario};
+pub use sweep_file::SweepHeader;
+pub use sweep_file::SweepWriter;
+pub use sweep_output::{SweepTarget, create_sweep_output, sweep_header};
+pub use untrusted::read_untrusted_in_child_process;

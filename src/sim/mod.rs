@@ -49,9 +49,16 @@ pub mod simulate;
 pub mod stats;
 pub mod validate;
 
+pub use chain::channel::{Block, Received};
+pub use chain::source::Emitted;
 pub use config::{EveMode, SimConfig};
+pub use estimators::LsqStat;
+pub use fbl::{FblWorld, FblWorldSlot};
 pub use joint_eve::{JointEve, joint_eve_asr};
+pub use metrics::{REPORT_METRICS, ReportMetric, SLOT_METRICS, SlotMetric};
 pub use modulation::Modulation;
+pub use report::{EvesReport, Precision, WorstSlot};
 pub use runner::{SimReport, SlotResult};
 pub use simulate::{simulate_schedule, simulate_schedule_with};
+pub use stats::FamilyRule;
 pub use validate::{ClosedForms, Criteria, Validation, validate_closed_forms, validate_report};

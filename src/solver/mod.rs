@@ -23,9 +23,11 @@ pub mod trajectory;
 mod trajectory_program;
 mod trajectory_surrogate;
 
+pub use bcd::BcdStats;
 pub use bcd::{Bcd, BcdSettings, StopReason};
 pub use objective::{schedule_design_ast, silent_slots};
 pub use observer::{BlockOutcome, BlockResult, IterationState, NoObserver, Observer};
+pub use schemes::PowerRule;
 pub use schemes::{
     Block, Goal, Scheme, SchemeDef, check_schemes_runnable, parse_schemes, scheme_names,
 };

@@ -25,4 +25,4 @@ pub use designs::{
 pub use eta_curve::{JointEveCurve, eta_grid, joint_eve_curve};
 pub use pool::with_pool;
 pub use simulate::{SlotAveragedBer, simulate_designs, slot_averaged_ber};
-pub use validate::{PerSlotTest, ValidateStudy, validate_designs};
+pub use validate::{PerSlotTest, ValidateStudy, validate_designs, validation_config};

@@ -12,14 +12,14 @@ use uavsec::model::fbl::FblTargets;
 use uavsec::model::mcs::{MCS_TABLE_256QAM, packet_bits, select_mcs};
 use uavsec::scenario::Scenario;
 use uavsec::sim::SimConfig;
-use uavsec::sim::chain::channel::{Block, Channel, Received};
-use uavsec::sim::chain::source::Emitted;
-use uavsec::sim::coded::code::PacketCode;
-use uavsec::sim::coded::packet::{PacketPlan, Workspace, run_packet};
-use uavsec::sim::coded::stats::wilson_interval;
 use uavsec::sim::coded::{BATCH_PACKETS, CodedConfig, StopReason, simulate_coded};
-use uavsec::sim::qam::{NrQam, llrs_brute_force};
+use uavsec::sim::{Block, Emitted, Received};
 use uavsec::solver::Scheme;
+use uavsec::test_support::sim::chain::channel::Channel;
+use uavsec::test_support::sim::coded::code::PacketCode;
+use uavsec::test_support::sim::coded::packet::{PacketPlan, Workspace, run_packet};
+use uavsec::test_support::sim::coded::stats::wilson_interval;
+use uavsec::test_support::sim::qam::{NrQam, llrs_brute_force};
 
 /// TS 38.214 Table 5.1.3.1-2 as printed: (Q_m, R x 1024, spectral efficiency).
 const TABLE: [(u8, f64, f64); 28] = [
@@ -183,7 +183,7 @@ impl Channel for ConstChannel {
         self.b
     }
     fn transmit<R: rand::Rng + ?Sized>(&self, b: &Block, e: &Emitted, rng: &mut R) -> Received {
-        let cn = |r: &mut R| uavsec::sim::chain::source::cn(r) * self.noise;
+        let cn = |r: &mut R| uavsec::test_support::sim::chain::source::cn(r) * self.noise;
         let (nu_a, nu_e1, nu_b, nu_e2) = (cn(rng), cn(rng), cn(rng), cn(rng));
         let xa = e.s * b.sa + (b.kz * e.z + nu_a) * b.fwd;
         Received {
@@ -260,7 +260,8 @@ fn awgn_bler_matches_a_direct_route_at_three_snrs() {
             code.encode(&info, &mut coded);
             for t in 0..n {
                 let s = q.map(&coded[t * qm..(t + 1) * qm]);
-                let r = s + uavsec::sim::chain::source::cn(&mut rng) * (1.0 / g).sqrt();
+                let r =
+                    s + uavsec::test_support::sim::chain::source::cn(&mut rng) * (1.0 / g).sqrt();
                 q.llrs(r, 1.0 / g, &mut llr[t * qm..(t + 1) * qm]);
             }
             direct += u64::from(code.decode(&llr, 20).bits != info);

@@ -6,8 +6,8 @@ use crate::cli_common::{json_of, paper_with, refused, uavsec};
 use rand::{RngExt, SeedableRng};
 use rand_distr::StandardNormal;
 use rand_xoshiro::Xoshiro256PlusPlus;
-use uavsec::sim::coded::hard::{HardTally, LevelTable, nearest_level};
-use uavsec::sim::qam::NrQam;
+use uavsec::test_support::sim::coded::hard::{HardTally, LevelTable, nearest_level};
+use uavsec::test_support::sim::qam::NrQam;
 
 /// Hard decisions of `symbols` uniform levels of one dimension sent with noise
 /// variance `true_s2` (complex), tallied against the table of `assumed_s2`.

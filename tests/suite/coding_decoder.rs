@@ -6,8 +6,8 @@ use ldpc_toolbox::decoder::factory::{DecoderFactory, DecoderImplementation};
 use rand::{Rng, RngExt, SeedableRng};
 use rand_distr::StandardNormal;
 use rand_xoshiro::Xoshiro256PlusPlus;
-use uavsec::coding::base_graph::lifting_sizes;
 use uavsec::coding::{BaseGraph, DecodeOutcome, NrLdpc};
+use uavsec::test_support::coding::base_graph::lifting_sizes;
 
 fn random_bits(rng: &mut impl Rng, n: usize) -> Vec<u8> {
     (0..n).map(|_| rng.random_range(0..2u8)).collect()

@@ -7,8 +7,8 @@ use ndarray::Array1;
 use num_traits::{One, Zero};
 use rand::{Rng, RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
-use uavsec::coding::base_graph::{kb_columns, lifting_sizes};
 use uavsec::coding::{BaseGraph, NrLdpc};
+use uavsec::test_support::coding::base_graph::{kb_columns, lifting_sizes};
 
 /// A code on `bg` whose Z_c is exactly `z` (K' = K_b (Z_prev) + 1 or so).
 fn code_with_z(bg: BaseGraph, z: usize) -> NrLdpc {

@@ -49,7 +49,7 @@ fn base_graph_rule_boundaries() {
 
 #[test]
 fn lifting_sizes_are_table_5_3_2_1() {
-    let zs = uavsec::coding::base_graph::lifting_sizes();
+    let zs = uavsec::test_support::coding::base_graph::lifting_sizes();
     assert_eq!(zs.len(), 51);
     let table: [&[usize]; 8] = [
         &[2, 4, 8, 16, 32, 64, 128, 256],

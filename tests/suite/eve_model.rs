@@ -79,7 +79,10 @@ fn registry_names_and_scheme_keys_are_stable() {
     assert!(eve_model("nominal", &one).is_some());
     assert!(eve_model("no-such-eve", &one).is_none());
     for s in Scheme::REGISTERED {
-        assert_eq!(s.stream_key(), uavsec::sim::rng::fnv1a64(s.name()));
+        assert_eq!(
+            s.stream_key(),
+            uavsec::test_support::sim::rng::fnv1a64(s.name())
+        );
         assert_eq!(s.name().parse::<Scheme>().unwrap(), s);
         assert!(s.eve_model(&one).name() == s.def().eve);
     }

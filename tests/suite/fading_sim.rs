@@ -16,11 +16,11 @@ use uavsec::model::fading::FadingSpec;
 use uavsec::model::fading::{ErgodicRates, GainRule, ergodic_rates};
 use uavsec::model::{Schedule, SlotLink};
 use uavsec::scenario::Impairments;
-use uavsec::sim::analytic::{
+use uavsec::sim::Modulation;
+use uavsec::sim::{ClosedForms, Criteria, EveMode, SimConfig, simulate_schedule, validate_report};
+use uavsec::test_support::sim::analytic::{
     asr_analytic, fading_rule, mean_sinrs, slot_analytic, slot_outage_analytic,
 };
-use uavsec::sim::modulation::Modulation;
-use uavsec::sim::{ClosedForms, Criteria, EveMode, SimConfig, simulate_schedule, validate_report};
 
 fn fading(k_db: f64) -> Impairments {
     Impairments {

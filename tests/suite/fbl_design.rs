@@ -9,8 +9,8 @@ use uavsec::model::eve::{Nominal, WorstCaseDisk};
 use uavsec::model::fbl::{FblTargets, dispersion, q_inv};
 use uavsec::model::fbl_schedule::{design_slots, summarise};
 use uavsec::scenario::{Impairments, Scenario};
-use uavsec::sim::fbl::{FblMethod, FblRun, simulated_fbl};
 use uavsec::solver::Scheme;
+use uavsec::test_support::sim::fbl::{FblMethod, FblRun, simulated_fbl};
 
 fn targets(n: f64, eps: f64, delta: f64) -> FblTargets {
     FblTargets {

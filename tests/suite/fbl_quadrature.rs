@@ -13,8 +13,8 @@ use uavsec::model::fbl::{FblTargets, block_error_at, fbl_rates, leakage_at};
 use uavsec::model::fbl_fading::{mean_block_error_fading, mean_leakage_fading, mean_leakage_joint};
 use uavsec::model::joint_eve_fading::JointEve;
 use uavsec::scenario::Scenario;
-use uavsec::sim::fbl::{SlotWorldRef, monte_carlo_slot};
 use uavsec::solver::Scheme;
+use uavsec::test_support::sim::fbl::{SlotWorldRef, monte_carlo_slot};
 
 /// E|g_be|^2 of Table 1's Eve (gamma0 / d_be^eta, d_be = 100 m, eta = 3).
 const MEAN_G: f64 = 1e8 / 1e6;

@@ -11,9 +11,9 @@ use std::f64::consts::LN_2;
 use uavsec::model::fbl::fbl_rates;
 use uavsec::model::{Point, SlotLink, System, Tolerance, check_constraints};
 use uavsec::scenario::Scenario;
-use uavsec::solver::fbl_surrogate::fbl_trajectory_surrogate;
 use uavsec::solver::schedule_design_ast;
-use uavsec::solver::trajectory::optimize_trajectory_fbl;
+use uavsec::test_support::solver::fbl_surrogate::fbl_trajectory_surrogate;
+use uavsec::test_support::solver::trajectory::optimize_trajectory_fbl;
 
 /// ln 2 R_s (signed, nats) at `w` from the model's closed forms.
 fn true_slot(sys: &System, n: f64, w: Point, p: (f64, f64, f64)) -> f64 {
@@ -98,7 +98,7 @@ fn trajectory_steps_never_lower_the_true_ast() {
             assert!(
                 !matches!(
                     step.status,
-                    uavsec::solver::trajectory::TrajectoryStatus::Failed(_)
+                    uavsec::test_support::solver::trajectory::TrajectoryStatus::Failed(_)
                 ),
                 "{:?}",
                 step.status

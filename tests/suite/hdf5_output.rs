@@ -5,11 +5,11 @@ use crate::cli_common;
 use cli_common::{assert_ok, dir_names, uavsec};
 use hdf5::types::VarLenUnicode;
 use uavsec::Error;
-use uavsec::io::hdf5_file::{put_f64_dataset, write_atomic};
 use uavsec::io::parse_scenario;
-use uavsec::io::results::read_schedules;
+use uavsec::io::read_schedules;
 use uavsec::scenario::Scenario;
 use uavsec::solver::{Scheme, solve_scheme};
+use uavsec::test_support::io::hdf5_file::{put_f64_dataset, write_atomic};
 
 fn str_attr(loc: &hdf5::Location, name: &str) -> String {
     let v: VarLenUnicode = loc.attr(name).unwrap().read_scalar().unwrap();

@@ -19,12 +19,12 @@ use common::*;
 use uavsec::model::{Schedule, SlotLink, System};
 use uavsec::scenario::Impairments;
 use uavsec::scenario::impairments::AnCancellation;
-use uavsec::sim::analytic::asr_analytic;
-use uavsec::sim::ls_estimate::sinr_bob_ls_mean_block;
 use uavsec::sim::{
     ClosedForms, Criteria, EveMode, Modulation, SimConfig, SimReport, simulate_schedule,
     validate_report,
 };
+use uavsec::test_support::sim::analytic::asr_analytic;
+use uavsec::test_support::sim::ls_estimate::sinr_bob_ls_mean_block;
 
 fn ls(l: u64) -> Impairments {
     Impairments {

@@ -15,11 +15,13 @@
 use uavsec::model::{Schedule, SlotLink, baseline_trajectory};
 use uavsec::scenario::Scenario;
 use uavsec::sim::Modulation;
-use uavsec::sim::chain::channel::LosChannel;
-use uavsec::sim::chain::{ItemPlan, run_item};
-use uavsec::sim::estimators::{RegressionAcc, mean_se};
-use uavsec::sim::ls_estimate::{item_blocks, jackknife_pseudo_values, sinr_bob_ls_mean_block};
-use uavsec::sim::rng::item_rng;
+use uavsec::test_support::sim::chain::channel::LosChannel;
+use uavsec::test_support::sim::chain::{ItemPlan, run_item};
+use uavsec::test_support::sim::estimators::{RegressionAcc, mean_se};
+use uavsec::test_support::sim::ls_estimate::{
+    item_blocks, jackknife_pseudo_values, sinr_bob_ls_mean_block,
+};
+use uavsec::test_support::sim::rng::item_rng;
 
 /// One slot's three estimates from `batches` items of `per` symbols.
 fn run_slot(ch: &LosChannel, plan: &ItemPlan, batches: u64, seed: u64) -> [f64; 3] {

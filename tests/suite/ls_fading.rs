@@ -225,11 +225,11 @@ fn asr_analytic_is_the_simulators_with_ls_under_fading() {
     let sched = truncate(&varied(&sys), 12);
     let c = cfg(6.0, 100, 5000, 3);
     let r = simulate_schedule(&sys, &sched, &c, None).unwrap();
-    let a = uavsec::sim::analytic::asr_analytic(&sys, &sched, &c.impairments);
+    let a = uavsec::test_support::sim::analytic::asr_analytic(&sys, &sched, &c.impairments);
     assert_eq!(a.to_bits(), r.asr_analytic.to_bits());
     let perfect = Impairments {
         an_cancellation: AnCancellation::Perfect,
         ..c.impairments
     };
-    assert!(a < uavsec::sim::analytic::asr_analytic(&sys, &sched, &perfect));
+    assert!(a < uavsec::test_support::sim::analytic::asr_analytic(&sys, &sched, &perfect));
 }

@@ -4,6 +4,7 @@
 mod cli_common;
 mod common;
 
+mod api_surface;
 mod baseline;
 mod cli_bad_input;
 mod cli_simulate;

@@ -20,7 +20,7 @@ use uavsec::model::fading::{
 use uavsec::model::joint_eve_fading::{ergodic_joint_eve_rate, ergodic_joint_eve_sinr};
 use uavsec::model::rician_ls::ergodic_bob_ls;
 use uavsec::model::rician_outage::secrecy_outage;
-use uavsec::sim::analytic::mean_sinrs;
+use uavsec::test_support::sim::analytic::mean_sinrs;
 
 const SHAPES: [f64; 6] = [0.5, 0.75, 1.0, 2.5, 3.0, 20.0];
 

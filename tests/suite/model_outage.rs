@@ -12,8 +12,8 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::SlotLink;
 use uavsec::model::fading::{GainRule, RuleLayout, sinr_bob_fading, sinr_eve_fading};
 use uavsec::model::rician_outage::{secrecy_outage, secrecy_outage_reference};
-use uavsec::sim::chain::channel::Block;
-use uavsec::sim::outage::{block_in_outage, block_sinrs, slot_outage_analytic};
+use uavsec::sim::Block;
+use uavsec::test_support::sim::outage::{block_in_outage, block_sinrs, slot_outage_analytic};
 
 /// One coherence block of the pinned model and its normalised gains (x1, x2, x3).
 fn draw_block(rng: &mut impl Rng, k: f64, l: &SlotLink) -> (Block, [f64; 3]) {

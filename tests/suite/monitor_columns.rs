@@ -45,10 +45,7 @@ fn the_docs_table_is_generated_from_the_monitor_columns() {
 
 #[test]
 fn column_names_are_unique_and_per_scheme_z_refers_to_its_own_columns() {
-    let mut names: Vec<&str> = uavsec::sim::metrics::SLOT_METRICS
-        .iter()
-        .map(|m| m.name)
-        .collect();
+    let mut names: Vec<&str> = uavsec::sim::SLOT_METRICS.iter().map(|m| m.name).collect();
     names.extend(all_columns(&[]).map(|c| c.name));
     let n = names.len();
     names.sort_unstable();

@@ -7,10 +7,10 @@ use common::*;
 use num_complex::Complex64;
 use uavsec::model::fading::FadingSpec;
 use uavsec::model::{Schedule, System};
-use uavsec::sim::chain::channel::Channel;
-use uavsec::sim::chain::fading::FadedChannel;
-use uavsec::sim::rng::item_rng;
 use uavsec::sim::{SimConfig, SimReport, SlotResult, simulate_schedule};
+use uavsec::test_support::sim::chain::channel::Channel;
+use uavsec::test_support::sim::chain::fading::FadedChannel;
+use uavsec::test_support::sim::rng::item_rng;
 
 fn col(s: &SlotResult, name: &str) -> f64 {
     let v = serde_json::to_value(s).unwrap();

@@ -18,8 +18,8 @@ use crate::common::*;
 use uavsec::model::fading::{ErgodicRates, FadingSpec, GainRule, ergodic_rates};
 use uavsec::model::{Schedule, SlotLink, System};
 use uavsec::scenario::Impairments;
-use uavsec::sim::analytic::{asr_analytic, fading_rule, slot_analytic};
 use uavsec::sim::{ClosedForms, Criteria, EveMode, SimConfig, simulate_schedule, validate_report};
+use uavsec::test_support::sim::analytic::{asr_analytic, fading_rule, slot_analytic};
 
 fn nakagami(m: f64) -> Impairments {
     Impairments {

@@ -152,14 +152,8 @@ fn the_old_flag_names_are_hidden_aliases_for_one_release() {
 
 #[test]
 fn the_outputs_use_one_name_per_quantity() {
-    let slot: BTreeSet<&str> = uavsec::sim::metrics::SLOT_METRICS
-        .iter()
-        .map(|m| m.name)
-        .collect();
-    let report: BTreeSet<&str> = uavsec::sim::metrics::REPORT_METRICS
-        .iter()
-        .map(|m| m.name)
-        .collect();
+    let slot: BTreeSet<&str> = uavsec::sim::SLOT_METRICS.iter().map(|m| m.name).collect();
+    let report: BTreeSet<&str> = uavsec::sim::REPORT_METRICS.iter().map(|m| m.name).collect();
     for old in slot.iter().chain(&report) {
         assert!(
             !old.ends_with("_theory"),

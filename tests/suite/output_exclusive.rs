@@ -7,8 +7,8 @@ use crate::cli_common;
 use cli_common::{assert_ok, dir_names, uavsec};
 use std::process::{Command, Stdio};
 use uavsec::Error;
-use uavsec::io::hdf5_file::{put_f64_attr, put_f64_dataset, write_atomic};
 use uavsec::io::parse_scenario;
+use uavsec::test_support::io::hdf5_file::{put_f64_attr, put_f64_dataset, write_atomic};
 
 #[test]
 fn of_two_concurrent_runs_exactly_one_writes_and_the_other_exits_2_with_its_results() {

@@ -7,8 +7,9 @@
 use crate::cli_common::{assert_bad, json, uavsec};
 use crate::common::{anera, paper_system, truncate};
 use uavsec::model::{Schedule, System};
-use uavsec::sim::precision::{main_trials, pilot_trials};
+use uavsec::sim::config::pilot_trials;
 use uavsec::sim::{EveMode, SimConfig, SimReport, simulate_schedule};
+use uavsec::test_support::sim::precision::main_trials;
 
 /// A cheap run: 1 slot of ANERA, the paper's Eve only.
 fn cheap() -> (System, Schedule) {
@@ -85,7 +86,7 @@ fn the_pilot_has_the_blocks_per_batch_validate_needs_under_fading() {
     cfg.impairments.fading = uavsec::model::fading::FadingSpec::rician(4.0).unwrap();
     // 10 coherence blocks of 100 symbols in each of 50 batches.
     assert_eq!(pilot_trials(&cfg), 50_000);
-    uavsec::sim::validate::check_fading_batches(&SimConfig {
+    uavsec::test_support::sim::validate::check_fading_batches(&SimConfig {
         trials: pilot_trials(&cfg),
         ..cfg
     })

@@ -10,8 +10,8 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::eve::WorstCaseDisk;
 use uavsec::model::eve_region::{link_with_eve_at, worst_case_asr, worst_case_eve_position};
 use uavsec::model::{Point, System, Tolerance, check_constraints};
-use uavsec::solver::trajectory::trajectory_surrogate_against;
 use uavsec::solver::{Scheme, StopReason, solve_scheme, solve_scheme_at};
+use uavsec::test_support::solver::trajectory::trajectory_surrogate_against;
 
 /// True worst-case per-slot objective (nats) and its scale, by placing Eve at
 /// the disk's nearest point to the UAV (not through `worst_case_eve_gain`).

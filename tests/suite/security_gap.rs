@@ -5,7 +5,7 @@
 //! before any work, no file written.
 
 use crate::cli_common::{assert_bad, json, uavsec};
-use uavsec::study::security_gap_design::{reliability_threshold, security_threshold};
+use uavsec::test_support::study::security_gap_design::{reliability_threshold, security_threshold};
 
 #[test]
 fn the_thresholds_are_read_where_the_curves_cross() {

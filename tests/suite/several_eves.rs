@@ -14,9 +14,9 @@ use uavsec::model::eve_region::{link_with_eve_at, worst_case_eve_position};
 use uavsec::model::fbl::fbl_rates;
 use uavsec::model::{Point, System, Tolerance, check_constraints};
 use uavsec::scenario::Scenario;
-use uavsec::solver::fbl_surrogate::fbl_trajectory_surrogate_against;
-use uavsec::solver::trajectory::trajectory_surrogate_against;
 use uavsec::solver::{Scheme, solve_scheme_at, solve_scheme_for};
+use uavsec::test_support::solver::fbl_surrogate::fbl_trajectory_surrogate_against;
+use uavsec::test_support::solver::trajectory::trajectory_surrogate_against;
 
 /// Table 1 with the extra Eves of the README: (-100, 0) and (0, 150).
 fn three_eves() -> Scenario {

@@ -4,10 +4,11 @@
 
 use uavsec::error::Error;
 use uavsec::model::{Schedule, SlotLink, System};
-use uavsec::sim::joint_eve::{JointEve, exp_e1};
+use uavsec::sim::JointEve;
 use uavsec::sim::{
     ClosedForms, Criteria, EveMode, Modulation, SimConfig, simulate_schedule, validate_report,
 };
+use uavsec::test_support::sim::joint_eve::exp_e1;
 
 use crate::common;
 use common::corners::{finite_report, for_each_corner, schedule, system};

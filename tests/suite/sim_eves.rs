@@ -16,7 +16,7 @@ use uavsec::model::eve_region::link_with_eve_at;
 use uavsec::model::fading::FadingSpec;
 use uavsec::model::{Schedule, System};
 use uavsec::scenario::{Impairments, Scenario};
-use uavsec::sim::joint_eve::JointEve;
+use uavsec::sim::JointEve;
 use uavsec::sim::{EveMode, SimConfig, SimReport, simulate_schedule};
 
 const EXTRA: [[f64; 2]; 2] = [[-100.0, 0.0], [0.0, 150.0]];
@@ -406,7 +406,7 @@ fn false_alarm_rate_with_three_eves() {
 
 /// The Markdown table of the several-Eves columns (docs/hdf5-layout.md).
 fn eves_table() -> String {
-    use uavsec::sim::eves::{EVE_COLUMNS, SUMMARY_COLUMNS, WORST_COLUMNS};
+    use uavsec::test_support::sim::eves::{EVE_COLUMNS, SUMMARY_COLUMNS, WORST_COLUMNS};
     let mut s = String::from("| name | shape | unit | meaning |\n|---|---|---|---|\n");
     for (name, unit, meaning, _) in SUMMARY_COLUMNS {
         s += &format!("| `{name}` | attr | {unit} | {meaning} |\n");

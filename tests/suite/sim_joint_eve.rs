@@ -8,8 +8,9 @@ use num_complex::Complex64;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::{Schedule, SlotLink};
-use uavsec::sim::joint_eve::{JointEve, exp_e1, lmmse_combiner};
+use uavsec::sim::JointEve;
 use uavsec::sim::{EveMode, simulate_schedule};
+use uavsec::test_support::sim::joint_eve::{exp_e1, lmmse_combiner};
 
 /// h^H R^{-1} h from the explicit mixing of (z, nu_a, nu_e1, nu_e2) into (y1, y2).
 /// `p1`, `p2`: the LoS phases of Alice-Eve and Alice-Bob.

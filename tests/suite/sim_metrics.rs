@@ -5,14 +5,14 @@ use crate::common;
 use common::*;
 use std::collections::BTreeSet;
 use uavsec::model::fading::FadingSpec;
-use uavsec::sim::chain::channel::{Block, Received};
-use uavsec::sim::chain::source::Emitted;
-use uavsec::sim::estimators::z_score;
-use uavsec::sim::metrics::{
-    SLOT_METRICS, report_columns, report_metrics_table, slot_metrics_table,
-};
 use uavsec::sim::monitors::{BatchValues, Column, Monitor, Pool, Role, SlotCtx, all_columns};
-use uavsec::sim::{Modulation, SimReport, simulate_schedule_with};
+use uavsec::sim::{
+    Block, Emitted, Modulation, Received, SLOT_METRICS, SimReport, simulate_schedule_with,
+};
+use uavsec::test_support::sim::estimators::z_score;
+use uavsec::test_support::sim::metrics::{
+    report_columns, report_metrics_table, slot_metrics_table,
+};
 
 /// Test-only metric: Eve's received power in phase II, E|y_e2|^2 = Pa h_ae + 1
 /// (E|x_a|^2 = alpha + (1 - alpha) = 1 and unit noise), a monitor defined in
@@ -157,7 +157,7 @@ fn json_keys_and_hdf5_datasets_are_the_metric_names() {
         assert_eq!(keys, expect, "JSON keys");
         let path = dir.path().join(format!("m{k}.h5"));
         let f = hdf5::File::create(&path).unwrap();
-        uavsec::io::montecarlo_file::write_report(&f, &r).unwrap();
+        uavsec::test_support::io::montecarlo_file::write_report(&f, &r).unwrap();
         let mc = f.group("montecarlo").unwrap();
         let names = mc.member_names().unwrap();
         for n in &names {

@@ -2,7 +2,7 @@
 
 use rand::prelude::*;
 use rand_xoshiro::Xoshiro256PlusPlus;
-use uavsec::solver::alpha::{optimal_alpha, rate_in_alpha};
+use uavsec::test_support::solver::alpha::{optimal_alpha, rate_in_alpha};
 
 /// Brute force: the best rate over a grid of 20001 points plus a golden refinement.
 fn grid_best(g1: f64, g2: f64, g3: f64) -> (f64, f64) {

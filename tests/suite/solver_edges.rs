@@ -6,8 +6,8 @@ use crate::common;
 use common::solve;
 use uavsec::model::{Tolerance, check_constraints};
 use uavsec::scenario::Scenario;
-use uavsec::solver::multiplier::allocate_average_power;
 use uavsec::solver::{Scheme, Solution, StopReason, solve_scheme, solve_scheme_at};
+use uavsec::test_support::solver::multiplier::allocate_average_power;
 
 /// The checks every returned solution must pass: finite, C1-C8, true ASR,
 /// non-decreasing history, and a stop reason that vouches for the point.

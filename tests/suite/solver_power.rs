@@ -11,10 +11,12 @@ use common::system_at;
 use rand::prelude::*;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::model::{Budget, Schedule, SlotLink, System, baseline_trajectory};
-use uavsec::solver::power_alice::{
+use uavsec::test_support::solver::power_alice::{
     alice_power_coefficients, alice_power_surrogate, eve_term_slope, optimize_alice_power,
 };
-use uavsec::solver::power_bob::{bob_marginal_rate, bob_power_coefficients, optimize_bob_power};
+use uavsec::test_support::solver::power_bob::{
+    bob_marginal_rate, bob_power_coefficients, optimize_bob_power,
+};
 
 /// `sys` with the average powers Pa_bar, Pb_bar (W) replaced.
 fn with_averages(sys: &System, pa_bar: f64, pb_bar: f64) -> System {

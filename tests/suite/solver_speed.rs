@@ -9,8 +9,8 @@ use clarabel::algebra::CscMatrix;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use uavsec::scenario::Scenario;
-use uavsec::solver::csc_assembly::csc_from_row_ordered_triplets;
 use uavsec::solver::{BcdSettings, Scheme, Solution, solve_scheme};
+use uavsec::test_support::solver::csc_assembly::csc_from_row_ordered_triplets;
 
 #[test]
 fn counting_sort_assembly_equals_clarabel_triplets_bit_for_bit() {

@@ -11,7 +11,7 @@ use uavsec::model::{
     distance, minimum_duration,
 };
 use uavsec::scenario::Scenario;
-use uavsec::solver::trajectory::{
+use uavsec::test_support::solver::trajectory::{
     TrajectoryStatus, TrajectoryStep, optimize_trajectory, trajectory_surrogate,
 };
 

@@ -8,10 +8,10 @@
 use std::sync::Mutex;
 use uavsec::model::System;
 use uavsec::scenario::Scenario;
-use uavsec::sim::analytic::asr_analytic;
 use uavsec::sim::{SimConfig, simulate_schedule};
 use uavsec::solver::{Scheme, Solution};
 use uavsec::sweep::{Axis, Grid, Outcome, PointResult, design_groups, run_points, scenario_table};
+use uavsec::test_support::sim::analytic::asr_analytic;
 
 fn axis(field: &str, values: &[f64]) -> Axis {
     Axis {
