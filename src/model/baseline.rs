@@ -37,7 +37,7 @@ fn along(a: Point, b: Point, s: f64) -> Point {
 }
 
 /// The turn point M of the baseline (see module docs).
-pub fn baseline_turn_point(sys: &System) -> Point {
+pub(crate) fn baseline_turn_point(sys: &System) -> Point {
     let bob = sys.bob;
     let total = (sys.slots as f64 + 1.0) * sys.max_step();
     let d1 = distance(sys.start, bob);

@@ -1,7 +1,7 @@
 //! Pure functions of the physical model: units, geometry, gains, closed-form
 //! SINRs and rates, schedules and their constraints, the baseline trajectory.
 
-pub mod baseline;
+pub(crate) mod baseline;
 pub mod eve;
 pub mod eve_region;
 pub mod fading;
@@ -15,9 +15,9 @@ pub mod mcs;
 pub mod quadrature;
 pub mod rician_ls;
 pub mod rician_outage;
-pub mod schedule;
-pub mod stable_hash;
-pub mod system;
+pub(crate) mod schedule;
+pub(crate) mod stable_hash;
+pub(crate) mod system;
 mod system_spec;
 pub mod units;
 
