@@ -8,19 +8,19 @@
 //! (docs/impairments.md "Cost"). An order of magnitude, not a promise.
 
 /// Seconds per slot and solved scheme (BCD, all iterations).
-pub const SOLVE_SECONDS_PER_SLOT: f64 = 3e-3;
+pub(crate) const SOLVE_SECONDS_PER_SLOT: f64 = 3e-3;
 /// Seconds per simulated symbol on one thread.
-pub const SIMULATE_SECONDS_PER_SYMBOL: f64 = 2.5e-8;
+pub(crate) const SIMULATE_SECONDS_PER_SYMBOL: f64 = 2.5e-8;
 /// Seconds per simulated slot and scheme besides the symbols (reduction, closed forms).
-pub const SIMULATE_SECONDS_PER_SLOT: f64 = 5e-4;
+pub(crate) const SIMULATE_SECONDS_PER_SLOT: f64 = 5e-4;
 /// Extra seconds per slot and scheme under Rician fading (the quadrature).
-pub const FADING_SECONDS_PER_SLOT: f64 = 3e-3;
+pub(crate) const FADING_SECONDS_PER_SLOT: f64 = 3e-3;
 /// Runs estimated above this many seconds get a note on stderr before they start.
-pub const LONG_RUN_SECONDS: f64 = 60.0;
+pub(crate) const LONG_RUN_SECONDS: f64 = 60.0;
 
 /// The estimate of one run: solving and simulating, in seconds.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RunEstimate {
+pub(crate) struct RunEstimate {
     pub solve_s: f64,
     pub simulate_s: f64,
 }
@@ -28,7 +28,7 @@ pub struct RunEstimate {
 impl RunEstimate {
     /// `slots` slots, `solved` schemes solved now (0 with `--schedule`),
     /// `schemes` simulated with `trials` symbols per slot on `threads` threads.
-    pub fn of(
+    pub(crate) fn of(
         slots: usize,
         solved: usize,
         schemes: usize,
@@ -49,7 +49,7 @@ impl RunEstimate {
     }
 
     /// The note to print before a run estimated above [`LONG_RUN_SECONDS`], else None.
-    pub fn long_run_note(&self) -> Option<String> {
+    pub(crate) fn long_run_note(&self) -> Option<String> {
         let total = self.solve_s + self.simulate_s;
         (total > LONG_RUN_SECONDS).then(|| {
             format!(

@@ -14,7 +14,7 @@ use super::config::SimConfig;
 use super::estimators::z_score;
 use super::reduce::{SlotContext, reduce_slot};
 use super::report::SlotResult;
-pub use super::report::{EvesReport, WorstSlot};
+pub(crate) use super::report::{EvesReport, WorstSlot};
 use crate::model::fading::GainRule;
 use crate::model::link::g2g_mean_gain;
 use crate::model::{Point, Schedule, SlotLink, System, distance};
@@ -243,7 +243,7 @@ pub(crate) fn eves_report(
 }
 
 /// One per-Eve or worst-Eve per-slot column: name, unit, meaning, accessor.
-pub type EveColumn<T> = (
+pub(crate) type EveColumn<T> = (
     &'static str,
     &'static str,
     &'static str,

@@ -7,7 +7,7 @@
 //! Carlo with its standard error.
 
 use super::analytic::{bob_sinr_analytic, simulated_link};
-pub use super::fbl_mc::{SlotWorldRef, fbl_rng, monte_carlo_slot};
+pub(crate) use super::fbl_mc::{SlotWorldRef, fbl_rng, monte_carlo_slot};
 use crate::error::{Error, Result};
 use crate::model::eve::EveModel;
 use crate::model::fading::{GainRule, RuleLayout};
@@ -21,11 +21,11 @@ use rayon::prelude::*;
 
 /// Packets per slot of the channel-draw Monte Carlo (fewer when a packet spans
 /// many blocks: at most [`MC_STATES_PER_SLOT`] fading states per slot).
-pub const MC_PACKETS: u64 = 2000;
+pub(crate) const MC_PACKETS: u64 = 2000;
 /// Fading states drawn per slot at most by the Monte Carlo.
-pub const MC_STATES_PER_SLOT: u64 = 1_000_000;
+pub(crate) const MC_STATES_PER_SLOT: u64 = 1_000_000;
 /// Fewest packets per slot: n / L may be at most MC_STATES_PER_SLOT / this.
-pub const MC_MIN_PACKETS: u64 = 100;
+pub(crate) const MC_MIN_PACKETS: u64 = 100;
 
 /// How the simulated world's short-packet values of a run are computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -103,6 +103,6 @@ pub struct SlotWorldRef<'a> {
 }
 
 /// The Monte Carlo's generator of slot `slot`: its own stream, derived from the scheme's.
-pub fn fbl_rng(seed: u64, stream: u64, slot: u64) -> Xoshiro256PlusPlus {
+pub(crate) fn fbl_rng(seed: u64, stream: u64, slot: u64) -> Xoshiro256PlusPlus {
     item_rng(seed, splitmix64(stream ^ fnv1a64("fbl")), slot, 0)
 }

@@ -9,7 +9,7 @@
 //! passed to `simulate_schedule_with`), whose declared columns join the same
 //! outputs after these ([`slot_columns`], [`report_columns`]).
 
-pub use super::monitors::Role;
+pub(crate) use super::monitors::Role;
 use super::report::{SimReport, SlotResult};
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};

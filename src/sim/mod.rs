@@ -23,31 +23,31 @@
 //! a precision target (`SimConfig::target_stderr`, docs/statistics.md).
 //! Results are bit-identical for any thread count.
 
-pub mod analytic;
-pub mod chain;
+pub(crate) mod analytic;
+pub(crate) mod chain;
 pub mod coded;
 pub mod config;
-pub mod cost;
-pub mod estimators;
-pub mod eves;
-pub mod fbl;
-pub mod fbl_mc;
-pub mod joint_eve;
-pub mod ls_estimate;
-pub mod metrics;
-pub mod modulation;
+pub(crate) mod cost;
+pub(crate) mod estimators;
+pub(crate) mod eves;
+pub(crate) mod fbl;
+pub(crate) mod fbl_mc;
+pub(crate) mod joint_eve;
+pub(crate) mod ls_estimate;
+pub(crate) mod metrics;
+pub(crate) mod modulation;
 pub mod monitors;
-pub mod normal;
-pub mod outage;
-pub mod precision;
-pub mod qam;
-pub mod reduce;
-pub mod report;
-pub mod rng;
-pub mod runner;
-pub mod simulate;
-pub mod stats;
-pub mod validate;
+pub(crate) mod normal;
+pub(crate) mod outage;
+pub(crate) mod precision;
+pub(crate) mod qam;
+pub(crate) mod reduce;
+pub(crate) mod report;
+pub(crate) mod rng;
+pub(crate) mod runner;
+pub(crate) mod simulate;
+pub(crate) mod stats;
+pub(crate) mod validate;
 
 pub use chain::channel::{Block, Received};
 pub use chain::source::Emitted;

@@ -8,10 +8,10 @@
 //! estimate, its standard error and its interval: given its size it is an
 //! ordinary fixed-trials run, whose size depends on the pilot alone.
 
-pub use super::config::{DEFAULT_MAX_TRIALS, PILOT_TRIALS, pilot_trials};
+pub(crate) use super::config::{DEFAULT_MAX_TRIALS, pilot_trials};
 use super::config::{SimConfig, trials_unit};
 use super::monitors::DynMonitor;
-pub use super::report::Precision;
+pub(crate) use super::report::Precision;
 use super::report::SimReport;
 use super::runner::simulate_fixed_trials;
 use crate::error::{Error, Result};
@@ -22,9 +22,9 @@ use std::time::Instant;
 /// pilot variance's degrees of freedom ([`effective_dof`]), with this z: the main
 /// sample's own standard error (an estimate, as the pilot's is) is then <= the
 /// target in about 95 % of runs (docs/statistics.md "A precision target").
-pub const PILOT_MARGIN_Z: f64 = 1.645;
+pub(crate) const PILOT_MARGIN_Z: f64 = 1.645;
 
-pub use crate::scenario::limits::MAX_TARGET_STDERR;
+pub(crate) use crate::scenario::limits::MAX_TARGET_STDERR;
 
 /// The main sample's symbols per slot from the pilot's `pilot_stderr` at `n0`
 /// symbols with `dof` degrees of freedom: n0 (s0 m / X)^2, m = 1 + z / sqrt(dof)
@@ -50,7 +50,7 @@ pub fn main_trials(
 
 /// The standard error the target applies to: the largest over the simulated
 /// Eves of the signed ASR's (the paper's Eve, the joint Eve).
-pub fn signed_asr_stderr(r: &SimReport) -> Option<f64> {
+pub(crate) fn signed_asr_stderr(r: &SimReport) -> Option<f64> {
     [r.asr_empirical_stderr, r.asr_joint_eve_stderr]
         .into_iter()
         .flatten()
@@ -61,7 +61,7 @@ pub fn signed_asr_stderr(r: &SimReport) -> Option<f64> {
 /// [`signed_asr_stderr`]: (sum_k s_k^2)^2 / sum_k s_k^4 / (B - 1) over the slots'
 /// batch-means variances s_k^2 of the Eve whose stderr it is (infinite when
 /// every s_k is 0: nothing is random).
-pub fn effective_dof(r: &SimReport) -> f64 {
+pub(crate) fn effective_dof(r: &SimReport) -> f64 {
     let joint = r.asr_joint_eve_stderr.is_some()
         && r.asr_joint_eve_stderr >= r.asr_empirical_stderr.or(Some(0.0));
     let b1 = f64::from(r.config.batches.max(2) - 1);
@@ -85,7 +85,7 @@ pub fn effective_dof(r: &SimReport) -> f64 {
 
 /// Run the two-stage rule to `target` (module docs): the pilot, then the main
 /// sample whose report is returned, with its [`Precision`] summary.
-pub fn simulate_to_target(
+pub(crate) fn simulate_to_target(
     sys: &System,
     sched: &Schedule,
     cfg: &SimConfig,

@@ -40,7 +40,7 @@ pub(crate) fn sweep_stream(point: u64, scheme: &str) -> u64 {
 /// The stream of `scheme` in a single run (`simulate`, `validate`): that of
 /// point 0 of a sweep, so a one-point sweep with `--trials` draws the same
 /// numbers, and adding or reordering schemes changes no scheme's draws.
-pub fn scheme_stream(scheme: &str) -> u64 {
+pub(crate) fn scheme_stream(scheme: &str) -> u64 {
     sweep_stream(0, scheme)
 }
 

@@ -19,7 +19,7 @@ use std::time::Instant;
 /// Largest SNR-like product (Pa h, Pb h, Pb E|g_be|^2) the simulator accepts: 300 dB.
 /// The pinned scenario ranges keep every one below 1e15; beyond 1e30 the sums of
 /// the estimators would lose their precision.
-pub const MAX_LINK_SNR: f64 = 1e30;
+pub(crate) const MAX_LINK_SNR: f64 = 1e30;
 
 /// Every gain and SNR of every slot is finite and in [0, MAX_LINK_SNR]; slot k
 /// is simulated in `systems[k]` (Eve may move from slot to slot: `moving`, and then
@@ -80,7 +80,7 @@ fn own_pool(cfg: &SimConfig) -> Result<Option<rayon::ThreadPool>> {
 /// The fixed-trials run behind [`crate::sim::simulate_schedule_with`]: `cfg.trials`
 /// symbols per slot (`cfg.target_stderr` must be None; `sim::precision` runs the
 /// precision rule's rounds through this).
-pub fn simulate_fixed_trials(
+pub(crate) fn simulate_fixed_trials(
     sys: &System,
     sched: &Schedule,
     cfg: &SimConfig,

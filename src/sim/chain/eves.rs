@@ -27,14 +27,14 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 /// The stream of extra Eve `k` (global index in the scenario, >= 1) of a run
 /// on stream `stream`: a SplitMix64 chain of both (docs/hdf5-layout.md,
 /// "Random streams"). Eve 0 is the scenario's Eve and draws from the run's stream.
-pub fn eve_stream(stream: u64, k: u64) -> u64 {
+pub(crate) fn eve_stream(stream: u64, k: u64) -> u64 {
     splitmix64(splitmix64(stream ^ 0xE7E5_5EED_0000_0000) ^ splitmix64(k))
 }
 
 /// Extra Eve k's links in one slot: the LoS coefficient of Alice -> Eve k
 /// (band II, times sqrt(Pa)) and the standard deviation of sqrt(Pb) g_be,k.
 #[derive(Debug, Clone, Copy)]
-pub struct EveLink {
+pub(crate) struct EveLink {
     /// Her global index in the scenario (>= 1).
     pub index: u64,
     pub he: Complex64,
@@ -44,7 +44,7 @@ pub struct EveLink {
 
 impl EveLink {
     /// Eve `index` of slot n, with `sys.eve` her position in that slot.
-    pub fn new(
+    pub(crate) fn new(
         sys: &System,
         sched: &Schedule,
         n: usize,
@@ -64,7 +64,7 @@ impl EveLink {
 /// What extra Eve k's receivers hand to the reduction (the Eve fields of
 /// [`ItemOut`]; [`EveOut::item`] swaps them into the item of the scenario's Eve).
 #[derive(Debug, Clone)]
-pub struct EveOut {
+pub(crate) struct EveOut {
     pub eve: Regression,
     pub eve_rate: BlockMse,
     pub joint: BlockMse,
@@ -81,7 +81,7 @@ pub struct EveOut {
 impl EveOut {
     /// `main` (Bob and the scenario's Eve) with this Eve's fields in place of
     /// Eve 0's: the item as seen against her (monitor states dropped).
-    pub fn item(&self, main: &ItemOut) -> ItemOut {
+    pub(crate) fn item(&self, main: &ItemOut) -> ItemOut {
         ItemOut {
             eve: self.eve,
             eve_rate: self.eve_rate,
@@ -112,7 +112,7 @@ struct ExtraEve {
 }
 
 /// The extra Eves of one work item (empty: the scenario's Eve only).
-pub struct ExtraEves {
+pub(crate) struct ExtraEves {
     eves: Vec<ExtraEve>,
     fading: FadingSpec,
 }
@@ -121,7 +121,7 @@ impl ExtraEves {
     /// The extra Eves of work item (slot, global batch) of `key` = (seed,
     /// stream, slot, batch) on `links` (one per Eve); `first` is the channel's
     /// reference block (her regression is centred at her coefficient in it).
-    pub fn new(
+    pub(crate) fn new(
         links: &[EveLink],
         fading: FadingSpec,
         key: (u64, u64, u64, u64),
@@ -151,16 +151,11 @@ impl ExtraEves {
     }
 
     /// No extra Eve.
-    pub fn none() -> Self {
+    pub(crate) fn none() -> Self {
         ExtraEves {
             eves: Vec::new(),
             fading: FadingSpec::Los,
         }
-    }
-
-    /// Whether there is no extra Eve.
-    pub fn is_empty(&self) -> bool {
-        self.eves.is_empty()
     }
 
     /// Start a block of `len` symbols whose shared coefficients are `b`: each
@@ -227,7 +222,7 @@ impl ExtraEves {
     }
 
     /// Every extra Eve's sums, in the order of `links`.
-    pub fn outs(&self) -> Vec<EveOut> {
+    pub(crate) fn outs(&self) -> Vec<EveOut> {
         self.eves
             .iter()
             .map(|e| EveOut {

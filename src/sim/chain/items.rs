@@ -16,7 +16,7 @@ use crate::sim::rng::item_rng;
 use rayon::prelude::*;
 
 /// Everything the work items of one run share.
-pub struct Run<'a> {
+pub(crate) struct Run<'a> {
     pub cfg: &'a SimConfig,
     pub links: &'a [SlotLink],
     /// Per slot: the secrecy-outage target (bit/s/Hz).

@@ -10,15 +10,15 @@
 //! s, z, nu_a, nu_e1, nu_b, nu_e2 (twelve normals with Gaussian s), whatever
 //! receivers run.
 
-pub mod channel;
-pub mod eves;
-pub mod fading;
-pub mod items;
-pub mod monitor;
-pub mod plan;
-pub mod receiver;
-pub mod receiver_ls;
-pub mod source;
+pub(crate) mod channel;
+pub(crate) mod eves;
+pub(crate) mod fading;
+pub(crate) mod items;
+pub(crate) mod monitor;
+pub(crate) mod plan;
+pub(crate) mod receiver;
+pub(crate) mod receiver_ls;
+pub(crate) mod source;
 
 use super::monitors::ItemMonitor;
 use channel::{Channel, Received};
@@ -61,7 +61,7 @@ pub fn run_item<C: Channel, R: Rng + ?Sized>(
 /// [`run_item`] with the `extras` Eves receiving the same channel uses (their
 /// own links, noises and generators: [`eves`]); a separate instantiation, so
 /// the scenario's-Eve-only loop is unchanged.
-pub fn run_item_eves<C: Channel, R: Rng + ?Sized>(
+pub(crate) fn run_item_eves<C: Channel, R: Rng + ?Sized>(
     ch: &C,
     plan: &ItemPlan,
     monitors: &mut [Box<dyn ItemMonitor + '_>],

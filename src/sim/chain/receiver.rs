@@ -36,7 +36,7 @@ fn zf_inverse(c: Complex64) -> Complex64 {
 /// S = a^2 sum|s|^2 + |b|^2 sum|n|^2 + 2 a Re(b sum n s^*): exactly the block's
 /// regression sums centred at c, so no work per symbol.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct LmmseRate {
+pub(crate) struct LmmseRate {
     pub mse: BlockMse,
     /// a = -N / D.
     a: f64,
@@ -70,7 +70,7 @@ impl LmmseRate {
 
 /// Hard-decision bit errors and finite-alphabet MI samples of one receiver.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct Detection {
+pub(crate) struct Detection {
     /// Bit errors of the current block (added to `bit_errors` when it ends).
     pub block_errors: u64,
     pub bit_errors: u64,
@@ -104,7 +104,7 @@ impl Detection {
 /// zero-forcing equaliser 1 / c. Bob (after removing his AN) and the paper's
 /// Eve (phase II) are this receiver on their own observation.
 #[derive(Debug, Clone, Copy)]
-pub struct OneTapRx {
+pub(crate) struct OneTapRx {
     pub sinr: Regression,
     /// Under fading only (per-block mode): the LMMSE rate monitor.
     pub rate: LmmseRate,
@@ -161,7 +161,7 @@ impl OneTapRx {
 /// residual fraction rho of the AN power is keep = 1 - sqrt(rho)), then a
 /// one-tap receiver on s.
 #[derive(Debug, Clone, Copy)]
-pub struct Bob {
+pub(crate) struct Bob {
     pub rx: OneTapRx,
     an: Complex64,
 }
@@ -176,7 +176,7 @@ impl Bob {
             link.sinr_bob()
         }
     }
-    pub fn new(first: &Block, gamma: f64, keep: f64, per_block: bool) -> Self {
+    pub(crate) fn new(first: &Block, gamma: f64, keep: f64, per_block: bool) -> Self {
         Bob {
             rx: OneTapRx::new(first.hb * first.sa, gamma, per_block),
             an: first.bob_an() * keep,
@@ -190,7 +190,7 @@ impl Bob {
         self.rx.begin_block(b.hb * b.sa, sn);
     }
     #[inline(always)]
-    pub fn observe(
+    pub(crate) fn observe(
         &mut self,
         e: &Emitted,
         r: &Received,
@@ -215,7 +215,7 @@ impl PaperEve {
     pub(crate) fn analytic_sinr(link: &SlotLink) -> f64 {
         link.sinr_eve()
     }
-    pub fn new(first: &Block, gamma: f64, per_block: bool) -> Self {
+    pub(crate) fn new(first: &Block, gamma: f64, per_block: bool) -> Self {
         PaperEve {
             rx: OneTapRx::new(first.he * first.sa, gamma, per_block),
         }
@@ -227,7 +227,7 @@ impl PaperEve {
         self.rx.begin_block(b.he * b.sa, sn);
     }
     #[inline(always)]
-    pub fn observe(
+    pub(crate) fn observe(
         &mut self,
         e: &Emitted,
         r: &Received,
@@ -259,7 +259,7 @@ pub(crate) struct JointEveRx {
 
 impl JointEveRx {
     /// Her analytic counterpart: the ergodic closed forms over the G2G fading.
-    pub fn analytic(link: &SlotLink, mean_g: f64) -> JointEve {
+    pub(crate) fn analytic(link: &SlotLink, mean_g: f64) -> JointEve {
         JointEve::new(link, mean_g)
     }
     #[inline(always)]
@@ -277,7 +277,7 @@ impl JointEveRx {
         self.mse.begin_block();
     }
     #[inline(always)]
-    pub fn observe(
+    pub(crate) fn observe(
         &mut self,
         e: &Emitted,
         r: &Received,

@@ -55,7 +55,7 @@ impl BobLs {
 
     /// Add one channel use: Bob's sample `r.yb`, the symbol `e.s` and his AN `e.z`.
     #[inline(always)]
-    pub fn observe(&mut self, e: &Emitted, r: &Received) {
+    pub(crate) fn observe(&mut self, e: &Emitted, r: &Received) {
         let u = r.yb - self.c * e.z - self.h * e.s;
         self.n += 1;
         self.suu += u.norm_sqr();

@@ -7,7 +7,7 @@ use crate::coding::{DecodeOutcome, NrLdpc};
 use crate::error::{Error, Result};
 
 /// Largest single-code-block K of TS 38.212 (base graph 1, K_cb = 8448).
-pub const MAX_K: usize = 8448;
+pub(crate) const MAX_K: usize = 8448;
 
 /// One code (K information bits -> E coded bits) with its decoder workspace.
 #[derive(Debug, Clone)]

@@ -4,11 +4,11 @@
 //! packet of n channel uses, exact LLRs at Bob, the paper's Eve and the joint
 //! Eve, and a deterministic AFF3CT-style stop rule per slot.
 
-pub mod code;
-pub mod hard;
-pub mod packet;
-pub mod slot;
-pub mod stats;
+pub(crate) mod code;
+pub(crate) mod hard;
+pub(crate) mod packet;
+pub(crate) mod slot;
+pub(crate) mod stats;
 
 pub use slot::{CodedReport, CodedSlot, StopReason, simulate_coded};
 

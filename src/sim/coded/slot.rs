@@ -100,7 +100,7 @@ pub struct CodedReport {
 
 /// The stream of the coded packets of a scheme's stream (distinct from its
 /// symbol-level Monte Carlo's).
-pub fn coded_stream(stream: u64) -> u64 {
+pub(crate) fn coded_stream(stream: u64) -> u64 {
     splitmix64(stream ^ 0xC0DE_DC0D_ED00_0020)
 }
 

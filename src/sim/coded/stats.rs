@@ -4,7 +4,7 @@
 //! Unlike the Wald interval it stays inside [0, 1] and is not empty at x = 0.
 
 /// The two-sided 95 % normal quantile.
-pub const Z95: f64 = 1.959_963_984_540_054;
+pub(crate) const Z95: f64 = 1.959_963_984_540_054;
 
 /// Wilson score interval (lower, upper) of x successes in m trials at z = 1.96
 /// ((0, 1) for m = 0).

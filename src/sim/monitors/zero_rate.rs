@@ -23,7 +23,7 @@ use crate::sim::estimators::z_score;
 use crate::sim::outage::block_sinrs;
 
 /// A block's secrecy rate below this (bit/s/Hz) is zero.
-pub const ZERO_RATE_BITS: f64 = OUTAGE_TIE_BITS;
+pub(super) const ZERO_RATE_BITS: f64 = OUTAGE_TIE_BITS;
 
 /// The outage target whose event is "rate < [`ZERO_RATE_BITS`]".
 const TARGET: f64 = ZERO_RATE_BITS + OUTAGE_TIE_BITS;
@@ -76,13 +76,13 @@ const COLUMNS: [Column; 4] = [
 ];
 
 /// True when block `b` has zero secrecy rate (module docs).
-pub fn block_has_zero_rate(b: &Block, rho: f64) -> bool {
+pub(super) fn block_has_zero_rate(b: &Block, rho: f64) -> bool {
     let (gamma_b, gamma_e) = block_sinrs(b, rho);
     rate_in_outage(gamma_b, gamma_e, TARGET)
 }
 
 /// P(a block of the slot has zero secrecy rate) (module docs).
-pub fn zero_rate_probability(ctx: &SlotCtx) -> f64 {
+pub(super) fn zero_rate_probability(ctx: &SlotCtx) -> f64 {
     let rho = ctx.an_residual;
     match ctx.rule {
         Some(rule) => secrecy_outage(rule, ctx.link, rho, TARGET),

@@ -18,7 +18,7 @@
 
 use super::analytic::{fading_rule, mean_sinrs};
 use super::config::SimConfig;
-pub use super::config::{MIN_FADING_BLOCKS_PER_BATCH, MIN_LS_BLOCKS_PER_BATCH};
+pub(crate) use super::config::{MIN_FADING_BLOCKS_PER_BATCH, MIN_LS_BLOCKS_PER_BATCH};
 use super::estimators::z_score;
 use super::ls_estimate::{ls_cancels, slot_mean_block};
 use super::report::SimReport;
