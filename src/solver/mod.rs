@@ -4,22 +4,22 @@
 //! [`alpha`] (P4), [`trajectory`] (P5/P6 as a conic program, its surrogate in
 //! `trajectory_surrogate`); the driver is [`bcd`], the schemes are in [`schemes`].
 
-pub mod alpha;
-pub mod bcd;
+pub(crate) mod alpha;
+pub(crate) mod bcd;
 mod clarabel_reuse;
-pub mod csc_assembly;
+pub(crate) mod csc_assembly;
 mod extrapolate;
 mod fbl_blocks;
-pub mod fbl_surrogate;
-pub mod multiplier;
-pub mod objective;
-pub mod observer;
-pub mod power_alice;
-pub mod power_bob;
-pub mod schemes;
+pub(crate) mod fbl_surrogate;
+pub(crate) mod multiplier;
+pub(crate) mod objective;
+pub(crate) mod observer;
+pub(crate) mod power_alice;
+pub(crate) mod power_bob;
+pub(crate) mod schemes;
 mod settings;
-pub mod solve;
-pub mod trajectory;
+pub(crate) mod solve;
+pub(crate) mod trajectory;
 mod trajectory_program;
 mod trajectory_surrogate;
 

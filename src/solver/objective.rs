@@ -38,7 +38,7 @@ impl Objective {
 
 /// The closed-form SINRs (gamma_B, gamma_E) of every slot of `s` against `eve`
 /// (paper eqs. (9), (10)).
-pub fn schedule_sinrs(eve: &dyn EveModel, s: &Schedule, sys: &System) -> Vec<(f64, f64)> {
+pub(crate) fn schedule_sinrs(eve: &dyn EveModel, s: &Schedule, sys: &System) -> Vec<(f64, f64)> {
     (0..s.len())
         .map(|n| {
             let l = eve.slot_link(s, sys, n);
@@ -54,7 +54,7 @@ pub fn schedule_design_ast(sys: &System, s: &Schedule, t: &FblTargets) -> f64 {
 }
 
 /// [`schedule_design_ast`] against the Eve model `eve`.
-pub fn schedule_design_ast_against(
+pub(crate) fn schedule_design_ast_against(
     eve: &dyn EveModel,
     sys: &System,
     s: &Schedule,
@@ -70,7 +70,7 @@ pub fn silent_slots(sys: &System, s: &Schedule, t: &FblTargets) -> usize {
 }
 
 /// [`silent_slots`] against the Eve model `eve`.
-pub fn silent_slots_against(
+pub(crate) fn silent_slots_against(
     eve: &dyn EveModel,
     sys: &System,
     s: &Schedule,

@@ -69,7 +69,7 @@ const NO_AN_BLOCKS: &[Block] = &[Block::AlicePower, Block::Trajectory];
 
 /// Every scheme; the position is `Scheme`'s discriminant. All start from the
 /// baseline trajectory with average powers and the fixed split.
-pub const REGISTRY: [SchemeDef; 8] = [
+pub(crate) const REGISTRY: [SchemeDef; 8] = [
     def("JTDORA", ALL_BLOCKS, PowerRule::Split, "nominal", true),
     def(
         "ANOPC",

@@ -139,7 +139,7 @@ pub fn optimize_trajectory(sys: &System, sched: &Schedule) -> TrajectoryStep {
 }
 
 /// [`optimize_trajectory`] with Eve's term from the model `eve`.
-pub fn optimize_trajectory_against(
+pub(crate) fn optimize_trajectory_against(
     sys: &System,
     eve: &dyn EveModel,
     sched: &Schedule,

@@ -105,7 +105,12 @@ impl SlotSurrogate {
     /// Build the surrogate of a slot with powers `pa`, `pb` (W), split `alpha`,
     /// expanded at the (unscaled) position `w0`, against `eve` (whose
     /// `distance_terms_scaled` gives each term's `v0 - 1` and `grad_v`).
-    pub fn new(sys: &System, eve: &dyn EveModel, link_params: (f64, f64, f64), w0: Point) -> Self {
+    pub(crate) fn new(
+        sys: &System,
+        eve: &dyn EveModel,
+        link_params: (f64, f64, f64),
+        w0: Point,
+    ) -> Self {
         let (pa, pb, alpha) = link_params;
         let g = sys.gamma0 / (sys.height * sys.height);
         let w0s = scaled(sys, w0);
