@@ -9,7 +9,7 @@ use hdf5::Group;
 
 /// Write `e` into `mc/eves`. A column is written when every Eve and slot has a
 /// finite value (no NaN is ever written), as for the scenario's Eve.
-pub fn write_eves(mc: &Group, e: &EvesReport) -> Result<()> {
+pub(crate) fn write_eves(mc: &Group, e: &EvesReport) -> Result<()> {
     let g = group(mc, "eves")?;
     let k = e.positions.len();
     let n = e.worst.len();

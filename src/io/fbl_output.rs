@@ -11,12 +11,12 @@ use hdf5::Group;
 use serde_json::{Value, json};
 
 /// The targets as JSON (`fbl` of every output).
-pub fn targets_json(t: &FblTargets) -> Value {
+pub(crate) fn targets_json(t: &FblTargets) -> Value {
     json!({ "blocklength": t.blocklength as u64, "epsilon": t.epsilon, "delta": t.delta })
 }
 
 /// A summary's keys (`ast`, `ail`, `bler_bob`, `silent_slots`) into `v`, with `prefix`.
-pub fn put_summary_json(v: &mut Value, prefix: &str, s: &FblSummary) {
+pub(crate) fn put_summary_json(v: &mut Value, prefix: &str, s: &FblSummary) {
     v[format!("{prefix}ast")] = json!(s.ast);
     v[format!("{prefix}ail")] = json!(s.ail);
     v[format!("{prefix}bler_bob")] = json!(s.bler_bob);
@@ -24,7 +24,7 @@ pub fn put_summary_json(v: &mut Value, prefix: &str, s: &FblSummary) {
 }
 
 /// The per-slot arrays of `slots` as JSON.
-pub fn slots_json(slots: &[FblSlot]) -> Value {
+pub(crate) fn slots_json(slots: &[FblSlot]) -> Value {
     let col = |f: &dyn Fn(&FblSlot) -> f64| slots.iter().map(f).collect::<Vec<f64>>();
     json!({
         "rate_codeword": col(&|s| s.rates.codeword),
@@ -39,7 +39,7 @@ pub fn slots_json(slots: &[FblSlot]) -> Value {
 
 /// The simulated world's keys of one scheme into `v` (`ast_ideal` etc.: the
 /// design world; `ast`, `ail`, `bler_bob`, `ail_joint_eve` with standard errors).
-pub fn put_world_json(v: &mut Value, w: &FblWorld, per_slot: bool) {
+pub(crate) fn put_world_json(v: &mut Value, w: &FblWorld, per_slot: bool) {
     put_summary_json(v, "", &w.summary);
     v["ast_ideal"] = json!(w.design.ast);
     v["ast_stderr"] = json!(w.ast_stderr);
@@ -106,7 +106,7 @@ fn put_slot_datasets(g: &Group, slots: &[FblSlot]) -> Result<()> {
 }
 
 /// `<root>/<name>/fbl` (the scheme's group already written): the design world.
-pub fn write_design_under(
+pub(crate) fn write_design_under(
     root: &Group,
     name: &str,
     t: &FblTargets,
@@ -120,7 +120,12 @@ pub fn write_design_under(
 }
 
 /// `<g>/fbl`: the design world of a schedule (rates from its designed SINRs).
-pub fn write_design(g: &Group, t: &FblTargets, slots: &[FblSlot], s: &FblSummary) -> Result<()> {
+pub(crate) fn write_design(
+    g: &Group,
+    t: &FblTargets,
+    slots: &[FblSlot],
+    s: &FblSummary,
+) -> Result<()> {
     let f = group(g, "fbl")?;
     put_summary_attrs(&f, t, s)?;
     put_str_attr(
@@ -132,7 +137,7 @@ pub fn write_design(g: &Group, t: &FblTargets, slots: &[FblSlot], s: &FblSummary
 }
 
 /// `<mc>/fbl`: the simulated world of a schedule (same rates; docs/fbl.md section 6).
-pub fn write_world(mc: &Group, w: &FblWorld) -> Result<()> {
+pub(crate) fn write_world(mc: &Group, w: &FblWorld) -> Result<()> {
     let f = group(mc, "fbl")?;
     put_summary_attrs(&f, &w.targets, &w.summary)?;
     put_f64_attr(&f, "ast_ideal", w.design.ast)?;

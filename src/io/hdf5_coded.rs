@@ -15,10 +15,10 @@ use crate::sim::fbl::FblWorld;
 use hdf5::Group;
 
 /// Name of the coded group under `/schemes/<NAME>`.
-pub const CODED_GROUP: &str = "coded";
+pub(crate) const CODED_GROUP: &str = "coded";
 
 /// A stop reason as written (`errors`, `packets`, `silent`).
-pub fn stop_name(s: StopReason) -> &'static str {
+pub(crate) fn stop_name(s: StopReason) -> &'static str {
     match s {
         StopReason::Errors => "errors",
         StopReason::Packets => "packets",
@@ -39,7 +39,7 @@ pub(crate) fn put_u64_dataset(g: &Group, name: &str, data: &[u64], units: &str) 
 }
 
 /// What one scheme's coded group holds besides its report.
-pub struct CodedOutput<'a> {
+pub(crate) struct CodedOutput<'a> {
     pub config: &'a CodedConfig,
     pub targets: &'a FblTargets,
     pub seed: u64,
@@ -190,7 +190,7 @@ fn put_sending(g: &Group, s: &[CodedSlot]) -> Result<()> {
 }
 
 /// `<scheme group>/coded`: settings, means, per-slot datasets (docs/hdf5-layout.md).
-pub fn write_coded(scheme: &Group, r: &CodedReport, o: &CodedOutput) -> Result<()> {
+pub(crate) fn write_coded(scheme: &Group, r: &CodedReport, o: &CodedOutput) -> Result<()> {
     let g = group(scheme, CODED_GROUP)?;
     put_settings(&g, o)?;
     put_means(&g, r, o)?;

@@ -149,7 +149,7 @@ pub(crate) fn put_str_dataset(g: &Group, name: &str, data: &[&str]) -> Result<()
 }
 
 /// Create a group.
-pub fn group(parent: &Group, name: &str) -> Result<Group> {
+pub(crate) fn group(parent: &Group, name: &str) -> Result<Group> {
     parent.create_group(name).map_err(h5err(name))
 }
 

@@ -1,23 +1,23 @@
 //! Input and output: scenario files, provenance, HDF5.
 
-pub mod dimscale;
-pub mod eves_file;
-pub mod fbl_output;
-pub mod finite;
-pub mod hdf5_coded;
-pub mod hdf5_file;
-pub mod montecarlo_file;
-pub mod output_path;
-pub mod provenance;
-pub mod results;
-pub mod scenario_file;
-pub mod security_gap_file;
-pub mod sweep_check;
-pub mod sweep_coded;
-pub mod sweep_file;
-pub mod sweep_merge;
-pub mod sweep_output;
-pub mod untrusted;
+pub(crate) mod dimscale;
+pub(crate) mod eves_file;
+pub(crate) mod fbl_output;
+pub(crate) mod finite;
+pub(crate) mod hdf5_coded;
+pub(crate) mod hdf5_file;
+pub(crate) mod montecarlo_file;
+pub(crate) mod output_path;
+pub(crate) mod provenance;
+pub(crate) mod results;
+pub(crate) mod scenario_file;
+pub(crate) mod security_gap_file;
+pub(crate) mod sweep_check;
+pub(crate) mod sweep_coded;
+pub(crate) mod sweep_file;
+pub(crate) mod sweep_merge;
+pub(crate) mod sweep_output;
+pub(crate) mod untrusted;
 
 pub use finite::ensure_finite_value;
 pub use provenance::Provenance;

@@ -14,13 +14,13 @@ use hdf5::{File, Group};
 use std::path::Path;
 
 /// Write one scheme's schedule and its analytic per-slot values (paper's Eve) into `g`.
-pub fn write_schedule(g: &Group, sys: &System, scheme: Scheme, s: &Schedule) -> Result<()> {
+pub(crate) fn write_schedule(g: &Group, sys: &System, scheme: Scheme, s: &Schedule) -> Result<()> {
     write_schedule_against(g, sys, scheme, s, &Nominal)
 }
 
 /// Write one scheme's schedule and its analytic per-slot values against the
 /// Eve model `eve` (named in the attribute `eve_model`) into `g`.
-pub fn write_schedule_against(
+pub(crate) fn write_schedule_against(
     g: &Group,
     sys: &System,
     scheme: Scheme,
@@ -58,7 +58,7 @@ pub fn write_schedule_against(
 }
 
 /// Write the solve's convergence record into `g` (attributes and `convergence/`).
-pub fn write_convergence(g: &Group, sol: &Solution) -> Result<()> {
+pub(crate) fn write_convergence(g: &Group, sol: &Solution) -> Result<()> {
     put_u64_attr(g, "iterations", sol.iterations as u64)?;
     put_str_attr(g, "stop_reason", &sol.stop.label())?;
     put_f64_attr(g, "seconds", sol.seconds)?;
@@ -93,7 +93,7 @@ pub fn write_convergence(g: &Group, sol: &Solution) -> Result<()> {
 /// Write one scheme's solution into `g`: schedule, analytic per-slot values
 /// against the scheme's Eve model for uncertainty radius `r` (m), the nominal
 /// ASR, the worst-case ASR when `r > 0` (docs/robust-eve.md), convergence.
-pub fn write_solution(g: &Group, sys: &System, sol: &Solution, r: f64) -> Result<()> {
+pub(crate) fn write_solution(g: &Group, sys: &System, sol: &Solution, r: f64) -> Result<()> {
     write_schedule_against(g, sys, sol.scheme, &sol.schedule, &*sol.eve)?;
     put_f64_attr(g, "asr_ideal", sol.asr_ideal)?;
     if r > 0.0 {
@@ -104,7 +104,7 @@ pub fn write_solution(g: &Group, sys: &System, sol: &Solution, r: f64) -> Result
 }
 
 /// Write every solution under `/schemes/<NAME>` (Eve's uncertainty radius `r`, m).
-pub fn write_solutions(f: &File, sys: &System, sols: &[Solution], r: f64) -> Result<Group> {
+pub(crate) fn write_solutions(f: &File, sys: &System, sols: &[Solution], r: f64) -> Result<Group> {
     let root = group(f, "schemes")?;
     for sol in sols {
         let g = group(&root, sol.scheme.name())?;
@@ -148,7 +148,7 @@ fn read_slot_dataset(
 
 /// The scenario stored in an earlier output (`/scenario` attribute `toml`),
 /// None when the file has none.
-pub fn read_stored_scenario(path: &Path) -> Result<Option<Scenario>> {
+pub(crate) fn read_stored_scenario(path: &Path) -> Result<Option<Scenario>> {
     let bad = |m: String| Error::input("--schedule", format!("{}: {m}", path.display()));
     let f = File::open(path).map_err(|e| bad(format!("cannot open as HDF5: {e}")))?;
     // Absent in files of other tools; present but unreadable is damage.

@@ -12,7 +12,7 @@ use std::path::Path;
 
 /// The format of an output path by its extension; an input error naming
 /// `--output` otherwise.
-pub fn gap_output_is_hdf5(path: &Path) -> Result<bool> {
+pub(crate) fn gap_output_is_hdf5(path: &Path) -> Result<bool> {
     match path.extension().and_then(|e| e.to_str()) {
         Some("json") => Ok(false),
         Some("h5") => Ok(true),
@@ -27,7 +27,12 @@ pub fn gap_output_is_hdf5(path: &Path) -> Result<bool> {
 }
 
 /// Write the report `json` (and, as HDF5, `rep`'s curve as datasets) to `path`.
-pub fn write_gap_output(path: &Path, force: bool, rep: &GapReport, json: &Value) -> Result<()> {
+pub(crate) fn write_gap_output(
+    path: &Path,
+    force: bool,
+    rep: &GapReport,
+    json: &Value,
+) -> Result<()> {
     let text = serde_json::to_string_pretty(json).map_err(|e| Error::internal(e.to_string()))?;
     if !gap_output_is_hdf5(path)? {
         super::hdf5_file::check_output_path(path, force)?;

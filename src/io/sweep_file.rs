@@ -31,7 +31,7 @@ pub(crate) type SkipText = FixedAscii<200>;
 
 /// The trailing dimensions of an array beyond the grid's axes.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Per {
+pub(crate) enum Per {
     Point,
     Scheme,
     Slot,

@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 
 /// What a file is expected to be.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum FileKind {
+pub(crate) enum FileKind {
     /// A sweep file or shard (`sweep --output`, `merge`).
     Sweep,
     /// A `solve`/`simulate` output read for its schedules (`--schedule`).
@@ -22,7 +22,7 @@ pub enum FileKind {
 
 impl FileKind {
     /// The name `check-file --kind` takes.
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             FileKind::Sweep => "sweep",
             FileKind::Schedule => "schedule",
@@ -39,7 +39,7 @@ pub fn read_untrusted_in_child_process() {
 }
 
 /// Environment variable overriding the time bound (seconds, > 0).
-pub const TIMEOUT_ENV: &str = "UAVSEC_READ_TIMEOUT_S";
+pub(crate) const TIMEOUT_ENV: &str = "UAVSEC_READ_TIMEOUT_S";
 
 /// The time bound of reading `bytes`: 30 s plus 1 s per 10 MB, or
 /// `UAVSEC_READ_TIMEOUT_S`.
@@ -55,7 +55,7 @@ fn bound(bytes: u64) -> Duration {
 }
 
 /// The checks of `kind` in this process (what the child runs).
-pub fn check_here(path: &Path, kind: FileKind) -> Result<()> {
+pub(crate) fn check_here(path: &Path, kind: FileKind) -> Result<()> {
     match kind {
         FileKind::Sweep => super::sweep_check::check_sweep_file(path).map(|_| ()),
         FileKind::Schedule => {
@@ -68,7 +68,7 @@ pub fn check_here(path: &Path, kind: FileKind) -> Result<()> {
 /// Check `path` as a `kind` file in a child process with a time bound (when
 /// enabled, else nothing: the caller's own reading checks the file). The
 /// child prints a refusal's field and message on two lines of stdout.
-pub fn check_bounded(path: &Path, kind: FileKind) -> Result<()> {
+pub(crate) fn check_bounded(path: &Path, kind: FileKind) -> Result<()> {
     if !IN_CHILD.load(Ordering::Relaxed) {
         return Ok(());
     }
