@@ -16,7 +16,7 @@ pub enum BaseGraph {
 }
 
 /// Largest code block of a base graph, K_cb (TS 38.212 5.2.2).
-pub const fn max_code_block(bg: BaseGraph) -> usize {
+pub(crate) const fn max_code_block(bg: BaseGraph) -> usize {
     match bg {
         BaseGraph::Bg1 => 8448,
         BaseGraph::Bg2 => 3840,

@@ -32,7 +32,7 @@ pub(crate) struct Geometry {
 
 impl Geometry {
     /// Z lanes padded to `zp`; each APP block Z + zp long (two copies + padding).
-    pub fn new(z: usize) -> Self {
+    pub(super) fn new(z: usize) -> Self {
         let zp = z.div_ceil(LANES) * LANES;
         Geometry {
             z,

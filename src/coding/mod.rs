@@ -3,10 +3,10 @@
 //! K' decided bits ([`NrLdpc::decode`], layered normalised min-sum). Pure:
 //! no I/O, no randomness; one [`DecodeOutcome`] workspace per decoding thread.
 
-pub mod base_graph;
-pub mod decoder;
+pub(crate) mod base_graph;
+pub(crate) mod decoder;
 mod lanes;
-pub mod nr_ldpc;
+pub(crate) mod nr_ldpc;
 
 pub use base_graph::{BaseGraph, Edge, LiftedGraph, select_base_graph, select_lifting_size};
 pub use decoder::{CHANNEL_LLR_MAX, DecodeOutcome, LLR_SCALE, MIN_SUM_SCALE};

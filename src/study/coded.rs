@@ -12,11 +12,11 @@ use crate::sim::coded::{CodedConfig, CodedReport, MAX_BACKOFF_DB, simulate_coded
 use crate::sim::rng::scheme_stream;
 
 /// Step of the backoff search (dB).
-pub const BACKOFF_STEP_DB: f64 = 0.25;
+pub(crate) const BACKOFF_STEP_DB: f64 = 0.25;
 
 /// Each design's coded packets, its streams keyed by its scheme's name (as the
 /// symbol-level Monte Carlo), Eve's model that of the design (radius `r` m).
-pub fn simulate_coded_designs(
+pub(crate) fn simulate_coded_designs(
     sys: &System,
     designs: &[Design],
     cfg: &SimConfig,
@@ -51,7 +51,7 @@ fn coded_design(
 /// with Bob's mean BLER over the sending slots <= eps, with its report; None
 /// when no grid point meets it. A backoff silencing every slot meets it
 /// vacuously and is reported as such (its `bler_bob` is None).
-pub fn backoff_meeting_epsilon(
+pub(crate) fn backoff_meeting_epsilon(
     sys: &System,
     d: &Design,
     cfg: &SimConfig,

@@ -14,14 +14,14 @@ use crate::sim::coded::{CodedConfig, CodedReport, MAX_PACKETS};
 use serde::Serialize;
 
 /// Family-wise false-alarm probability of the coded check.
-pub const CODED_CHECK_ALPHA: f64 = 1e-3;
+pub(crate) const CODED_CHECK_ALPHA: f64 = 1e-3;
 
 /// The receivers of a tally, in its order.
-pub const RECEIVERS: [&str; 3] = ["bob", "eve", "joint_eve"];
+pub(crate) const RECEIVERS: [&str; 3] = ["bob", "eve", "joint_eve"];
 
 /// One rejected (or the most extreme) test.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct CodedCheckTest {
+pub(crate) struct CodedCheckTest {
     pub scheme: String,
     pub slot: usize,
     pub receiver: &'static str,
@@ -34,7 +34,7 @@ pub struct CodedCheckTest {
 
 /// The coded check's verdict.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct CodedCheck {
+pub(crate) struct CodedCheck {
     pub pass: bool,
     pub alpha: f64,
     /// K: tests (scheme, slot, receiver with counted bits).
@@ -49,7 +49,7 @@ pub struct CodedCheck {
 }
 
 /// Run every design's coded packets with the tally on and decide.
-pub fn coded_check(
+pub(crate) fn coded_check(
     sys: &System,
     designs: &[Design],
     cfg: &SimConfig,
@@ -71,7 +71,7 @@ pub fn coded_check(
 
 /// The verdict over the tallies of `reports` at family-wise level `alpha`
 /// (docs/coded-sim.md (V3)).
-pub fn decide(names: &[&str], reports: &[CodedReport], alpha: f64) -> CodedCheck {
+pub(crate) fn decide(names: &[&str], reports: &[CodedReport], alpha: f64) -> CodedCheck {
     let mut all = Vec::new();
     for (name, rep) in names.iter().zip(reports) {
         for (k, s) in rep.per_slot.iter().enumerate() {

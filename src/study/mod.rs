@@ -8,15 +8,15 @@
 //! The sweep study is [`crate::sweep`] (grids, points, the solve cache, and its
 //! plan, `sweep/plan.rs`).
 
-pub mod coded;
-pub mod coded_check;
-pub mod designs;
-pub mod eta_curve;
-pub mod pool;
-pub mod security_gap;
-pub mod security_gap_design;
-pub mod simulate;
-pub mod validate;
+pub(crate) mod coded;
+pub(crate) mod coded_check;
+pub(crate) mod designs;
+pub(crate) mod eta_curve;
+pub(crate) mod pool;
+pub(crate) mod security_gap;
+pub(crate) mod security_gap_design;
+pub(crate) mod simulate;
+pub(crate) mod validate;
 
 pub use designs::{
     Design, GivenSchedules, budget_notes, designs_from_schedules, solve_all, solve_all_observed,

@@ -20,16 +20,16 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 /// Largest grid of SINRs accepted.
-pub const MAX_GRID_POINTS: usize = 1000;
+pub(crate) const MAX_GRID_POINTS: usize = 1000;
 /// Largest |SINR| (dB) of a grid point.
-pub const MAX_SINR_DB: f64 = 60.0;
+pub(crate) const MAX_SINR_DB: f64 = 60.0;
 /// Default half-width delta_s of the security criterion BER >= 0.5 - delta_s.
-pub const DEFAULT_DELTA_S: f64 = 0.05;
+pub(crate) const DEFAULT_DELTA_S: f64 = 0.05;
 
 /// The code under test: an MCS at n channel uses, its K information bits of
 /// which `random_bits` are coset bits and the first `secret_bits` the secret.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct GapCode {
+pub(crate) struct GapCode {
     pub mcs_index: u8,
     pub qm: u8,
     pub code_rate_x1024: f64,
@@ -44,7 +44,7 @@ impl GapCode {
     /// The code of MCS `mcs` (TS 38.214 Table 5.1.3.1-2) at `n` channel uses
     /// with `random` coset bits (docs/coded-sim.md section 1: K = floor(n Q_m
     /// R), S = K - random >= 1). Errors name `mcs_field` / `random_field`.
-    pub fn of_mcs(mcs: &Mcs, n: u64, random: u64, random_field: &str) -> Result<Self> {
+    pub(crate) fn of_mcs(mcs: &Mcs, n: u64, random: u64, random_field: &str) -> Result<Self> {
         let info = mcs.info_bits(n);
         if random >= info {
             return Err(Error::input(
@@ -69,7 +69,7 @@ impl GapCode {
 }
 
 /// The MCS row of index `i`, an input error naming `field` otherwise.
-pub fn mcs_row(i: i64, field: &str) -> Result<Mcs> {
+pub(crate) fn mcs_row(i: i64, field: &str) -> Result<Mcs> {
     usize::try_from(i)
         .ok()
         .and_then(|k| MCS_TABLE_256QAM.get(k))
@@ -84,7 +84,7 @@ pub fn mcs_row(i: i64, field: &str) -> Result<Mcs> {
 
 /// The settings of one security-gap measurement.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct GapSettings {
+pub(crate) struct GapSettings {
     pub code: GapCode,
     /// SINRs (dB), strictly increasing.
     pub sinr_db: Vec<f64>,
@@ -100,7 +100,7 @@ pub struct GapSettings {
 
 /// One SINR of the curve.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct GapPoint {
+pub(crate) struct GapPoint {
     pub sinr_db: f64,
     pub packets: u64,
     /// "errors" (max_block_errors reached) or "packets" (max_packets sent).
@@ -119,7 +119,7 @@ pub struct GapPoint {
 }
 
 /// The curve's grid must be finite, strictly increasing, within the bounds.
-pub fn check_grid(g: &[f64], field: &str) -> Result<()> {
+pub(crate) fn check_grid(g: &[f64], field: &str) -> Result<()> {
     if g.is_empty() || g.len() > MAX_GRID_POINTS {
         return Err(Error::input(
             field,
@@ -148,7 +148,7 @@ pub fn check_grid(g: &[f64], field: &str) -> Result<()> {
 
 /// The stream of grid point `index` of the security-gap study: keyed by the
 /// study's name and the code (MCS, n, coset bits), then (point, batch).
-pub fn gap_stream(code: &GapCode) -> u64 {
+pub(crate) fn gap_stream(code: &GapCode) -> u64 {
     fnv1a64(&format!(
         "security-gap/mcs{}/n{}/r{}",
         code.mcs_index, code.blocklength, code.random_bits
@@ -179,7 +179,7 @@ struct Tally {
 /// [`BATCH_PACKETS`] packets in index order, batch j from the generator of
 /// (seed, stream, index, j), until `max_block_errors` block errors or
 /// `max_packets` packets (the decision at batch ends only).
-pub fn measure_point(s: &GapSettings, index: usize) -> Result<GapPoint> {
+pub(crate) fn measure_point(s: &GapSettings, index: usize) -> Result<GapPoint> {
     let c = &s.code;
     let mut code = PacketCode::new(c.info_bits as usize, c.coded_bits as usize, "--mcs")?;
     let qam = NrQam::new(c.qm as usize)
@@ -259,7 +259,7 @@ fn point_of(sinr_db: f64, stop: &'static str, t: &Tally, secret: usize) -> GapPo
 
 /// Every grid point of `s` (in parallel on the current pool; each point is a
 /// function of (seed, code, index) alone, collected in index order).
-pub fn measure_curve(s: &GapSettings) -> Result<Vec<GapPoint>> {
+pub(crate) fn measure_curve(s: &GapSettings) -> Result<Vec<GapPoint>> {
     (0..s.sinr_db.len())
         .into_par_iter()
         .map(|i| measure_point(s, i))

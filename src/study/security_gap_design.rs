@@ -52,7 +52,7 @@ pub fn security_threshold(x: &[f64], ber: &[f64], target: f64) -> Option<f64> {
 
 /// A designed slot of the schedule, where it sits on the curve.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct DesignedSlot {
+pub(crate) struct DesignedSlot {
     pub slot: usize,
     pub sinr_bob_db: f64,
     pub sinr_eve_db: f64,
@@ -65,7 +65,7 @@ pub struct DesignedSlot {
 
 /// Every slot of design `d` at blocklength `t.blocklength`: its designed
 /// SINRs (the design's Eve model, radius `r`) and its packet at backoff 0.
-pub fn designed_slots(
+pub(crate) fn designed_slots(
     sys: &System,
     d: &Design,
     t: &FblTargets,
@@ -107,7 +107,7 @@ pub fn designed_slots(
 /// The typical sending slot: the median by Bob's designed SINR (equivalently
 /// by C_B) of the slots that send, the lower one of the two middle slots when
 /// their number is even; None when no slot sends.
-pub fn typical_slot(slots: &[(DesignedSlot, Option<GapCode>)]) -> Option<usize> {
+pub(crate) fn typical_slot(slots: &[(DesignedSlot, Option<GapCode>)]) -> Option<usize> {
     let mut sending: Vec<&DesignedSlot> = slots
         .iter()
         .filter(|(_, c)| c.is_some())
@@ -126,7 +126,7 @@ pub fn typical_slot(slots: &[(DesignedSlot, Option<GapCode>)]) -> Option<usize> 
 
 /// The code of design `d`'s typical slot (an input error naming `field` when
 /// no slot sends).
-pub fn typical_code(
+pub(crate) fn typical_code(
     slots: &[(DesignedSlot, Option<GapCode>)],
     field: &str,
 ) -> Result<(usize, GapCode)> {
@@ -145,7 +145,7 @@ pub fn typical_code(
 
 /// The result of a security-gap study.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct GapReport {
+pub(crate) struct GapReport {
     pub settings: GapSettings,
     /// The design slot whose code is measured (None: --mcs given).
     pub typical_slot: Option<usize>,
@@ -164,7 +164,7 @@ pub struct GapReport {
 
 /// Measure the curve of `s` and read its thresholds; `slots` are the design's
 /// (marked `same_code` where the slot's code is `s.code`).
-pub fn security_gap(
+pub(crate) fn security_gap(
     s: &GapSettings,
     typical: Option<usize>,
     mut slots: Vec<DesignedSlot>,

@@ -31,7 +31,7 @@ pub fn simulate_designs(
 }
 
 /// The mean over slots of one per-slot quantity; None when a slot lacks it.
-pub fn slot_mean(r: &SimReport, f: impl Fn(&SlotResult) -> Option<f64>) -> Option<f64> {
+pub(crate) fn slot_mean(r: &SimReport, f: impl Fn(&SlotResult) -> Option<f64>) -> Option<f64> {
     let v: Option<Vec<f64>> = r.per_slot.iter().map(f).collect();
     v.map(|v| v.iter().sum::<f64>() / v.len().max(1) as f64)
 }

@@ -28,14 +28,14 @@ pub struct SweepCoded {
 
 /// Whether a sweep from `base` reports coded packets (`coding.code` is not
 /// sweepable: the base decides).
-pub fn sweep_has_coded(base: &Scenario, _grid: &Grid) -> bool {
+pub(crate) fn sweep_has_coded(base: &Scenario, _grid: &Grid) -> bool {
     base.coding.enabled()
 }
 
 /// The coded summaries of `sols` at global point `k` of scenario `sc` (None
 /// without a code); an input error (K or E out of the code's range at this
 /// point) is the caller's skip.
-pub fn point_coded(
+pub(crate) fn point_coded(
     k: usize,
     sc: &Scenario,
     sys: &System,
@@ -84,7 +84,7 @@ pub fn point_coded(
 /// Before any work: with a code, every blocklength of the sweep (the base's
 /// and each `fbl.blocklength` axis value) keeps K within one code block at the
 /// highest MCS allowed (the error names `fbl.blocklength` or the axis).
-pub fn check_sweep_coded(base: &Scenario, axes: &[super::Axis]) -> Result<()> {
+pub(crate) fn check_sweep_coded(base: &Scenario, axes: &[super::Axis]) -> Result<()> {
     if !base.coding.enabled() {
         return Ok(());
     }

@@ -3,7 +3,7 @@
 //! points keyed by their global row-major index so that shards, threads and
 //! resumed runs give the same numbers.
 
-pub mod coded;
+pub(crate) mod coded;
 mod field;
 mod plan;
 mod range;

@@ -75,7 +75,7 @@ pub struct SweepFbl {
 
 /// Whether a sweep from `base` over `grid` reports short packets: the base
 /// sets `fbl.blocklength` or an axis does (docs/fbl.md).
-pub fn sweep_has_fbl(base: &Scenario, grid: &Grid) -> bool {
+pub(crate) fn sweep_has_fbl(base: &Scenario, grid: &Grid) -> bool {
     base.fbl.blocklength.is_some() || grid.axes.iter().any(|a| a.field == "fbl.blocklength")
 }
 
