@@ -1,6 +1,6 @@
 //! clap definitions of the subcommands and the shared scenario options.
 
-pub use super::impairment_args::ImpairmentArgs;
+pub(super) use super::impairment_args::ImpairmentArgs;
 use super::overrides::Overrides;
 use crate::error::{Error, Result};
 use crate::io::load_scenario;
@@ -16,13 +16,13 @@ use std::path::{Path, PathBuf};
     about = "Physical-layer security of AN-aided UAV links: JTDORA solver, link-level Monte Carlo, HDF5 export",
     after_help = "Exit status: 0 success, 1 internal error, 2 bad input or usage, 3 validation failed."
 )]
-pub struct Cli {
+pub(super) struct Cli {
     #[command(subcommand)]
     pub command: Command,
 }
 
 #[derive(Debug, Subcommand)]
-pub enum Command {
+pub(super) enum Command {
     /// ASR of the ANERA point (baseline trajectory, average powers, alpha_bar).
     Asr(AsrArgs),
     /// Solve JTDORA and/or the benchmark schemes (BCD / SCA).
@@ -45,7 +45,7 @@ pub enum Command {
 }
 
 #[derive(Debug, Args)]
-pub struct CheckFileArgs {
+pub(super) struct CheckFileArgs {
     /// `sweep` or `schedule`.
     #[arg(long)]
     pub kind: String,
@@ -54,7 +54,7 @@ pub struct CheckFileArgs {
 
 /// The scenario file and the overrides every command takes.
 #[derive(Debug, Args, Clone)]
-pub struct ScenarioArgs {
+pub(super) struct ScenarioArgs {
     /// Scenario file (TOML); the built-in Table-1 scenario when omitted.
     #[arg(value_name = "SCENARIO")]
     pub scenario: Option<PathBuf>,
@@ -79,7 +79,7 @@ pub struct ScenarioArgs {
 /// The overrides that `sweep` shares with every command (its duration, P_ave
 /// and lambda take ranges instead).
 #[derive(Debug, Args, Clone)]
-pub struct FixedOverrides {
+pub(super) struct FixedOverrides {
     /// Number of slots N; overrides mobility.slots.
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub slots: Option<u64>,
@@ -131,7 +131,7 @@ pub struct FixedOverrides {
 
 /// The `--code` values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum CodeArg {
+pub(super) enum CodeArg {
     None,
     #[value(name = "nr-ldpc")]
     NrLdpc,
@@ -139,7 +139,7 @@ pub enum CodeArg {
 
 /// clap value parser of `--blocklength`: a non-negative integer, also written
 /// as 1e3 (the range 1..=1e9 is the scenario's check, which names the field).
-pub fn blocklength(text: &str) -> std::result::Result<u64, String> {
+pub(super) fn blocklength(text: &str) -> std::result::Result<u64, String> {
     let t = text.trim().replace('_', "");
     let bad = || {
         format!(
@@ -159,7 +159,7 @@ pub fn blocklength(text: &str) -> std::result::Result<u64, String> {
 
 impl FixedOverrides {
     /// These overrides alone.
-    pub fn overrides(&self) -> Overrides {
+    pub(super) fn overrides(&self) -> Overrides {
         Overrides {
             slots: self.slots,
             eta: self.eta,
@@ -180,7 +180,7 @@ impl FixedOverrides {
 
 impl ScenarioArgs {
     /// The overrides given on the command line.
-    pub fn overrides(&self) -> Overrides {
+    pub(super) fn overrides(&self) -> Overrides {
         Overrides {
             duration_s: self.duration,
             p_ave_dbm: self.p_ave_dbm,
@@ -190,7 +190,7 @@ impl ScenarioArgs {
     }
 
     /// Load the scenario, apply the overrides and validate.
-    pub fn scenario(&self) -> Result<Scenario> {
+    pub(super) fn scenario(&self) -> Result<Scenario> {
         self.overrides()
             .apply(load_scenario(self.scenario.as_deref())?)
     }
@@ -199,7 +199,7 @@ impl ScenarioArgs {
     /// file's stored scenario is the default (a SCENARIO file replaces it), the
     /// overrides apply, and the result must agree with the file on everything
     /// that fixes a schedule (geometry, speed, T, N), or the error names the field.
-    pub fn scenario_with_schedule(&self, schedule: Option<&Path>) -> Result<Scenario> {
+    pub(super) fn scenario_with_schedule(&self, schedule: Option<&Path>) -> Result<Scenario> {
         let Some(path) = schedule else {
             return self.scenario();
         };
@@ -238,7 +238,7 @@ impl ScenarioArgs {
 }
 
 #[derive(Debug, Args)]
-pub struct AsrArgs {
+pub(super) struct AsrArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// Also print R_sec per slot.
@@ -250,7 +250,7 @@ pub struct AsrArgs {
 }
 
 #[derive(Debug, Args)]
-pub struct SolveArgs {
+pub(super) struct SolveArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     #[command(flatten)]
@@ -269,7 +269,7 @@ pub struct SolveArgs {
 
 /// HDF5 output.
 #[derive(Debug, Args, Clone)]
-pub struct OutputArgs {
+pub(super) struct OutputArgs {
     /// Write the results to this HDF5 file (atomically; see docs/hdf5-layout.md).
     #[arg(long, value_name = "FILE.h5")]
     pub output: Option<PathBuf>,
@@ -279,7 +279,7 @@ pub struct OutputArgs {
 }
 
 #[derive(Debug, Args)]
-pub struct SweepArgs {
+pub(super) struct SweepArgs {
     /// Scenario file (TOML); the built-in Table-1 scenario when omitted.
     #[arg(value_name = "SCENARIO")]
     pub scenario: Option<PathBuf>,
@@ -335,7 +335,7 @@ pub struct SweepArgs {
 }
 
 #[derive(Debug, Args)]
-pub struct MergeArgs {
+pub(super) struct MergeArgs {
     /// The merged file (created; refused if it exists unless --force).
     #[arg(value_name = "OUT.h5")]
     pub output: PathBuf,
@@ -348,7 +348,7 @@ pub struct MergeArgs {
 }
 
 #[derive(Debug, Args)]
-pub struct CompareArgs {
+pub(super) struct CompareArgs {
     #[arg(value_name = "A.h5")]
     pub a: PathBuf,
     #[arg(value_name = "B.h5")]
@@ -357,7 +357,7 @@ pub struct CompareArgs {
 
 /// Eavesdropper receivers to simulate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum EveArg {
+pub(super) enum EveArg {
     Baseline,
     Joint,
     Both,
@@ -365,7 +365,7 @@ pub enum EveArg {
 
 /// Information symbols.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ModulationArg {
+pub(super) enum ModulationArg {
     Gaussian,
     Qpsk,
     #[value(name = "16qam")]
@@ -381,7 +381,7 @@ pub enum ModulationArg {
 /// The precision target of `simulate`, `validate` and `sweep` (docs/statistics.md
 /// "A precision target").
 #[derive(Debug, Args, Clone)]
-pub struct PrecisionArgs {
+pub(super) struct PrecisionArgs {
     /// Run until the standard error of the signed ASR is <= X (bit/s/Hz, in
     /// (0, 100]): a pilot round sizes a fresh main sample. Exclusive with --trials.
     #[arg(long, value_name = "X", allow_hyphen_values = true)]
@@ -393,7 +393,7 @@ pub struct PrecisionArgs {
 
 /// Monte-Carlo options shared by `simulate` and `validate`.
 #[derive(Debug, Args, Clone)]
-pub struct MonteCarloArgs {
+pub(super) struct MonteCarloArgs {
     /// Symbols per slot: an integer >= 1 (1e5, 100000 and 1_000_000 are accepted;
     /// default 100000). Exclusive with --target-stderr.
     #[arg(long, value_name = "K", allow_hyphen_values = true)]
@@ -420,7 +420,7 @@ pub struct MonteCarloArgs {
 }
 
 #[derive(Debug, Args)]
-pub struct SimulateArgs {
+pub(super) struct SimulateArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     #[command(flatten)]
@@ -449,7 +449,7 @@ pub struct SimulateArgs {
 }
 
 #[derive(Debug, Args)]
-pub struct ValidateArgs {
+pub(super) struct ValidateArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     #[command(flatten)]
@@ -461,19 +461,19 @@ pub struct ValidateArgs {
 
 /// A parsed `--scheme` value: the schemes, each at most once.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SchemeList {
+pub(super) struct SchemeList {
     pub schemes: Vec<crate::solver::Scheme>,
 }
 
 /// clap value parser of `--scheme` (names, a comma list, or `all`).
-pub fn scheme_list(text: &str) -> std::result::Result<SchemeList, String> {
+pub(super) fn scheme_list(text: &str) -> std::result::Result<SchemeList, String> {
     super::distinct_schemes(text)
         .map(|schemes| SchemeList { schemes })
         .map_err(|e| e.to_string())
 }
 
 /// clap value parser of `--threads`: an integer in 1..=MAX_THREADS.
-pub fn thread_count(text: &str) -> std::result::Result<usize, String> {
+pub(super) fn thread_count(text: &str) -> std::result::Result<usize, String> {
     use crate::sim::config::MAX_THREADS;
     let bad = || format!("{text:?} is out of range; allowed: an integer in 1..={MAX_THREADS}");
     match text.trim().parse::<i128>() {
@@ -483,7 +483,7 @@ pub fn thread_count(text: &str) -> std::result::Result<usize, String> {
 }
 
 #[derive(Debug, Args)]
-pub struct SecurityGapArgs {
+pub(super) struct SecurityGapArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// The code under test: MCS index 0..=27 of TS 38.214 Table 5.1.3.1-2 at

@@ -12,7 +12,7 @@ use serde_json::json;
 use std::fmt::Write;
 
 /// Run `asr`.
-pub fn run(a: &AsrArgs) -> Result<i32> {
+pub(super) fn run(a: &AsrArgs) -> Result<i32> {
     let scenario = a.scenario.scenario()?;
     let sys = scenario.system()?;
     let traj = baseline_trajectory(&sys);

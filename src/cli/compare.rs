@@ -7,7 +7,7 @@ use crate::error::Result;
 use crate::io::sweep_merge::first_difference;
 
 /// Run `compare`: exit 0 when identical, 3 naming the first difference.
-pub fn run(a: &CompareArgs) -> Result<i32> {
+pub(super) fn run(a: &CompareArgs) -> Result<i32> {
     match first_difference(&a.a, &a.b)? {
         None => {
             emit("identical data arrays\n")?;

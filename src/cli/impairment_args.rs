@@ -9,7 +9,7 @@ use clap::{Args, ValueEnum};
 
 /// Bob's AN cancellation (`--an-cancellation`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum AnCancellationArg {
+pub(super) enum AnCancellationArg {
     Perfect,
     Estimated,
 }
@@ -17,7 +17,7 @@ pub enum AnCancellationArg {
 /// What the simulated world relaxes of the designed one (the solver
 /// designs on the ideal model; these change only what is simulated and evaluated).
 #[derive(Debug, Args, Clone, Default)]
-pub struct ImpairmentArgs {
+pub(super) struct ImpairmentArgs {
     /// Fraction of the forwarded AN power Bob's cancellation leaves (dB, <= 0); overrides bob.an_residual_db.
     #[arg(long = "an-residual-db", value_name = "DB", allow_hyphen_values = true)]
     pub an_residual_db: Option<f64>,
@@ -49,7 +49,7 @@ pub struct ImpairmentArgs {
 
 impl ImpairmentArgs {
     /// `sc` with these flags applied and validated (errors name the flag).
-    pub fn apply(&self, mut sc: Scenario) -> Result<Scenario> {
+    pub(super) fn apply(&self, mut sc: Scenario) -> Result<Scenario> {
         if let Some(r) = self.an_residual_db {
             sc.bob.an_residual_db = Some(r);
             sc.validate()

@@ -5,7 +5,7 @@ use crate::error::Result;
 use crate::io::sweep_merge::merge_shards;
 
 /// Run `merge`; the summary goes to stderr (stdout carries results only).
-pub fn run(a: &MergeArgs) -> Result<i32> {
+pub(super) fn run(a: &MergeArgs) -> Result<i32> {
     let points = merge_shards(&a.output, a.force, &a.shards)?;
     eprintln!(
         "merged {} shards ({points} points) into {}",

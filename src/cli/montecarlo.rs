@@ -16,12 +16,12 @@ use crate::study::{Design, GivenSchedules, budget_notes, designs_from_schedules,
 
 /// Parse `--trials`: an integer in 1..=1e12 written as `100000`, `1_000_000`,
 /// `1e5` or `1e+5`; zero, negatives, fractions and non-numbers are rejected.
-pub fn parse_trials(text: &str) -> Result<u64> {
+pub(super) fn parse_trials(text: &str) -> Result<u64> {
     parse_symbols("--trials", text)
 }
 
 /// Parse a symbol count of flag `field` (the forms of [`parse_trials`]).
-pub fn parse_symbols(field: &str, text: &str) -> Result<u64> {
+pub(super) fn parse_symbols(field: &str, text: &str) -> Result<u64> {
     let bad = |why: &str| {
         Error::input(
             field,
@@ -66,7 +66,11 @@ pub fn parse_symbols(field: &str, text: &str) -> Result<u64> {
 
 /// The designs of `schemes` (budget notes on stderr first): solved now, or
 /// read from `--schedule` and checked against the scenario.
-pub fn designs(sc: &Scenario, mc: &MonteCarloArgs, schemes: &[Scheme]) -> Result<Vec<Design>> {
+pub(super) fn designs(
+    sc: &Scenario,
+    mc: &MonteCarloArgs,
+    schemes: &[Scheme],
+) -> Result<Vec<Design>> {
     for note in budget_notes(&sc.system()?, schemes) {
         eprintln!("uavsec: note: {note}");
     }
@@ -112,7 +116,7 @@ pub fn designs(sc: &Scenario, mc: &MonteCarloArgs, schemes: &[Scheme]) -> Result
 
 /// The simulator configuration from the scenario and the flags, checked
 /// (`SimConfig::check`: the one home of its limits) before any work.
-pub fn sim_config(sc: &Scenario, mc: &MonteCarloArgs) -> Result<SimConfig> {
+pub(super) fn sim_config(sc: &Scenario, mc: &MonteCarloArgs) -> Result<SimConfig> {
     let (target_stderr, max_trials) = precision(sc, mc.trials.as_deref(), &mc.precision)?;
     let cfg = SimConfig {
         trials: match &mc.trials {
@@ -130,7 +134,7 @@ pub fn sim_config(sc: &Scenario, mc: &MonteCarloArgs) -> Result<SimConfig> {
 }
 
 /// Parse `--target-stderr`: a finite number in (0, MAX_TARGET_STDERR].
-pub fn parse_target_stderr(text: &str) -> Result<f64> {
+pub(super) fn parse_target_stderr(text: &str) -> Result<f64> {
     let bad = || {
         Error::input(
             "--target-stderr",
@@ -151,7 +155,7 @@ pub fn parse_target_stderr(text: &str) -> Result<f64> {
 /// `--target-stderr`, else the scenario's `simulation.target_stderr` unless
 /// `--trials` is given): `--trials` with `--target-stderr` and `--max-trials`
 /// without a target are refused (exit 2 naming both flags).
-pub fn precision(
+pub(super) fn precision(
     sc: &Scenario,
     trials: Option<&str>,
     p: &PrecisionArgs,

@@ -6,7 +6,7 @@ use crate::scenario::Scenario;
 
 /// Command-line overrides of the fields users sweep most.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct Overrides {
+pub(super) struct Overrides {
     pub duration_s: Option<f64>,
     pub slots: Option<u64>,
     pub p_ave_dbm: Option<f64>,

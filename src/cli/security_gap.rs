@@ -19,7 +19,7 @@ use serde_json::json;
 use std::fmt::Write;
 
 /// `START:STOP:STEP` (STOP included within half a step) or `v1,v2,...`.
-pub fn parse_grid(text: &str, field: &str) -> Result<Vec<f64>> {
+pub(super) fn parse_grid(text: &str, field: &str) -> Result<Vec<f64>> {
     let bad = |why: &str| {
         Error::input(
             field,
@@ -59,7 +59,7 @@ fn in_range(v: i64, lo: i64, hi: i64, field: &str) -> Result<u64> {
 }
 
 /// Run `security-gap`: every input checked before the solve and the packets.
-pub fn run(a: &SecurityGapArgs) -> Result<i32> {
+pub(super) fn run(a: &SecurityGapArgs) -> Result<i32> {
     let sc = a.scenario.scenario()?;
     let grid = parse_grid(&a.sinr_db, "--sinr-db")?;
     let c = &sc.coding;

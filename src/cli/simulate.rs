@@ -27,7 +27,7 @@ use crate::study::{Design, joint_eve_curve, simulate_designs};
 use serde_json::json;
 
 /// Run `simulate`.
-pub fn run(a: &SimulateArgs) -> Result<i32> {
+pub(super) fn run(a: &SimulateArgs) -> Result<i32> {
     let sc = a
         .scenario
         .scenario_with_schedule(a.mc.schedule.as_deref())?;
@@ -295,7 +295,7 @@ fn write_output(
 
 /// Several Eves' part of a scheme's JSON: positions and worst-Eve summaries,
 /// with `per_slot` every Eve's and the worst Eve's per-slot columns.
-pub fn eves_json(e: &EvesReport, per_slot: bool) -> serde_json::Value {
+pub(super) fn eves_json(e: &EvesReport, per_slot: bool) -> serde_json::Value {
     let mut v = json!({ "eve_xy_m": e.positions });
     for &(name, _, _, get) in SUMMARY_COLUMNS {
         v[name] = json!(get(e));

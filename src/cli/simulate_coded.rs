@@ -18,7 +18,7 @@ use std::fmt::Write;
 /// The symbol-level alphabet and, with a code, the coded settings (with the
 /// forced Q_m of `--modulation` or coding.modulation). Gaussian symbols with a
 /// code, or 64/256-QAM without one, are input errors naming both settings.
-pub fn modulations(
+pub(super) fn modulations(
     a: &SimulateArgs,
     sc: &Scenario,
 ) -> Result<(Modulation, Option<(CodedConfig, FblTargets)>)> {
@@ -80,7 +80,7 @@ pub fn modulations(
 
 /// Every design's coded report and, with `--code-backoff-search`, the
 /// smallest backoff meeting eps per design.
-pub fn run_coded(
+pub(super) fn run_coded(
     sc: &Scenario,
     sys: &crate::model::System,
     cfg: &SimConfig,
@@ -111,7 +111,7 @@ pub fn run_coded(
 }
 
 /// The coded part of a finished run.
-pub struct CodedRun {
+pub(super) struct CodedRun {
     pub config: CodedConfig,
     pub targets: FblTargets,
     pub reports: Vec<CodedReport>,
@@ -127,7 +127,7 @@ fn opt(x: Option<f64>) -> String {
 }
 
 /// The coded block of the `simulate` table (per scheme; per slot with --per-slot).
-pub fn coded_table(out: &mut String, jobs: &[Design], run: &CodedRun, per_slot: bool) {
+pub(super) fn coded_table(out: &mut String, jobs: &[Design], run: &CodedRun, per_slot: bool) {
     let c = &run.config;
     writeln!(
         out,
@@ -212,7 +212,7 @@ pub fn coded_table(out: &mut String, jobs: &[Design], run: &CodedRun, per_slot: 
 }
 
 /// The coded part of the JSON report: settings at the top, per scheme its report.
-pub fn put_coded_json(out: &mut serde_json::Value, run: &CodedRun, per_slot: bool) {
+pub(super) fn put_coded_json(out: &mut serde_json::Value, run: &CodedRun, per_slot: bool) {
     let c = &run.config;
     out["coding"] = json!({
         "code": "nr-ldpc",
@@ -241,7 +241,7 @@ pub fn put_coded_json(out: &mut serde_json::Value, run: &CodedRun, per_slot: boo
 
 /// Every design's coded group `/schemes/<NAME>/coded` (docs/hdf5-layout.md,
 /// "Coded packets"), the scheme groups already written.
-pub fn write_coded_run(
+pub(super) fn write_coded_run(
     root: &hdf5::Group,
     run: &CodedRun,
     designs: &[Design],

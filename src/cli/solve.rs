@@ -20,7 +20,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write;
 
 /// Run `solve`.
-pub fn run(a: &SolveArgs) -> Result<i32> {
+pub(super) fn run(a: &SolveArgs) -> Result<i32> {
     // Coded packets are sent by simulate, validate and sweep; a scenario
     // file's [coding] section is accepted (it describes the scenario).
     if a.scenario.fixed.code.is_some() || a.scenario.fixed.code_backoff_db.is_some() {

@@ -127,7 +127,7 @@ fn plan(a: &SweepArgs) -> Result<SweepPlan> {
 }
 
 /// Run `sweep` (on the process's pool, sized by --threads).
-pub fn run(a: &SweepArgs) -> Result<i32> {
+pub(super) fn run(a: &SweepArgs) -> Result<i32> {
     let p = plan(a)?;
     if a.dry_run {
         return dry_run(&p);

@@ -12,7 +12,7 @@ use serde_json::json;
 use std::fmt::Write;
 
 /// Run `validate`: exit 0 when every checked schedule passes, 3 otherwise.
-pub fn run(a: &ValidateArgs) -> Result<i32> {
+pub(super) fn run(a: &ValidateArgs) -> Result<i32> {
     let sc = a
         .scenario
         .scenario_with_schedule(a.mc.schedule.as_deref())?;

@@ -14,7 +14,7 @@ use std::fmt::Write;
 
 /// The coded settings of a validate run (None without a code); a code without
 /// a blocklength, or K beyond one code block, is an input error naming the field.
-pub fn coded_settings(
+pub(super) fn coded_settings(
     a: &ValidateArgs,
     sc: &Scenario,
 ) -> Result<Option<(CodedConfig, FblTargets)>> {
@@ -46,7 +46,7 @@ pub fn coded_settings(
 }
 
 /// The coded check of every design against both Eves.
-pub fn run_coded_check(
+pub(super) fn run_coded_check(
     sc: &Scenario,
     sys: &crate::model::System,
     cfg: &SimConfig,
@@ -61,7 +61,7 @@ pub fn run_coded_check(
 }
 
 /// The coded check's lines of the text report.
-pub fn coded_text(o: &mut String, c: &CodedCheck) {
+pub(super) fn coded_text(o: &mut String, c: &CodedCheck) {
     writeln!(
         o,
         "coded chain (5G NR LDPC): hard decisions before decoding against their exact distribution given each block, {} tests (scheme, slot, receiver; Bob only with perfect cancellation), {} packets; Bernstein bound per test, reject below alpha / K = {:.2e}; P(a correct chain fails) <= {:e}; worst |z| = {:.2}: {}",

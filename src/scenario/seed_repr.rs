@@ -6,7 +6,7 @@ use serde::{Deserializer, Serializer};
 use std::fmt;
 
 /// Write the seed: an i64 integer when it fits, else its decimal string.
-pub fn serialize<S: Serializer>(seed: &u64, s: S) -> Result<S::Ok, S::Error> {
+pub(super) fn serialize<S: Serializer>(seed: &u64, s: S) -> Result<S::Ok, S::Error> {
     match i64::try_from(*seed) {
         Ok(v) => s.serialize_i64(v),
         Err(_) => s.serialize_str(&seed.to_string()),
@@ -36,6 +36,6 @@ impl Visitor<'_> for SeedVisitor {
 }
 
 /// Read a seed from a non-negative integer or a decimal string.
-pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<u64, D::Error> {
+pub(super) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<u64, D::Error> {
     d.deserialize_any(SeedVisitor)
 }
