@@ -25,7 +25,7 @@ pub mod sim {
         pub mod channel {
             pub use crate::sim::chain::channel::{Channel, LosChannel};
         }
-        /// The faded channel, checked against its gain law.
+        /// The faded channel, so a test redraws a work item's blocks (and a bench times them).
         pub mod fading {
             pub use crate::sim::chain::fading::FadedChannel;
         }
@@ -49,18 +49,18 @@ pub mod sim {
         pub mod packet {
             pub use crate::sim::coded::packet::{PacketPlan, Workspace, run_packet};
         }
-        /// The Wilson interval, checked against its coverage.
+        /// The Wilson interval, checked at known counts.
         pub mod stats {
             pub use crate::sim::coded::stats::wilson_interval;
         }
     }
 
-    /// The estimators, checked for bias on draws with a known mean.
+    /// The batch estimators and the z-score, so a test reduces its own draws as the report does.
     pub mod estimators {
         pub use crate::sim::estimators::{RegressionAcc, mean_se, z_score};
     }
 
-    /// The per-Eve column names, checked against the report's columns.
+    /// The per-Eve column tables, held against the report and the docs.
     pub mod eves {
         pub use crate::sim::eves::{EVE_COLUMNS, SUMMARY_COLUMNS, WORST_COLUMNS};
     }
@@ -93,7 +93,7 @@ pub mod sim {
         pub use crate::sim::outage::{block_in_outage, block_sinrs, slot_outage_analytic};
     }
 
-    /// The precision target's main sample size, checked against its formula.
+    /// The precision target's main sample size, checked against its formula at planted pilots.
     pub mod precision {
         pub use crate::sim::precision::main_trials;
     }
@@ -108,7 +108,7 @@ pub mod sim {
         pub use crate::sim::rng::{fnv1a64, item_rng};
     }
 
-    /// The per-batch fading check, driven with planted batches.
+    /// The fading run's batch-size check, called on the pilot's configuration.
     pub mod validate {
         pub use crate::sim::validate::check_fading_batches;
     }
@@ -117,11 +117,11 @@ pub mod sim {
 /// The solver's blocks tested one at a time: each against brute force, and
 /// each surrogate as a global minorant at random points.
 pub mod solver {
-    /// The closed-form alpha, against a grid search.
+    /// The closed-form alpha, against a dense search.
     pub mod alpha {
         pub use crate::solver::alpha::{optimal_alpha, rate_in_alpha};
     }
-    /// The sparse assembly, against a dense build.
+    /// The sparse assembly, against Clarabel's triplet assembly bit for bit.
     pub mod csc_assembly {
         pub use crate::solver::csc_assembly::csc_from_row_ordered_triplets;
     }
@@ -135,13 +135,13 @@ pub mod solver {
     pub mod multiplier {
         pub use crate::solver::multiplier::allocate_average_power;
     }
-    /// Alice's power block: coefficients, surrogate (a minorant) and step.
+    /// Alice's power block: coefficients, surrogate (a global lower bound) and step, against Clarabel.
     pub mod power_alice {
         pub use crate::solver::power_alice::{
             alice_power_coefficients, alice_power_surrogate, eve_term_slope, optimize_alice_power,
         };
     }
-    /// Bob's AN power block: coefficients, marginal rate and step.
+    /// Bob's AN power block: coefficients, marginal rate and step, checked by the KKT conditions.
     pub mod power_bob {
         pub use crate::solver::power_bob::{
             bob_marginal_rate, bob_power_coefficients, optimize_bob_power,
@@ -156,13 +156,13 @@ pub mod solver {
     }
 }
 
-/// HDF5 writers, to plant files (corrupt, partial) for the readers' tests.
+/// HDF5 writers, tested directly: the atomic exclusive write, its refusal of non-finite values.
 pub mod io {
     /// The low-level HDF5 writes.
     pub mod hdf5_file {
         pub use crate::io::hdf5_file::{put_f64_attr, put_f64_dataset, write_atomic};
     }
-    /// The Monte-Carlo file writer, called without the CLI.
+    /// The Monte-Carlo file writer, called without the CLI to find a monitor's columns in the file.
     pub mod montecarlo_file {
         pub use crate::io::montecarlo_file::write_report;
     }
@@ -176,7 +176,7 @@ pub mod coding {
     }
 }
 
-/// The security-gap design's thresholds, against bisection.
+/// The security-gap design's thresholds, read on planted curves.
 pub mod study {
     /// The reliability and security thresholds.
     pub mod security_gap_design {
