@@ -9,7 +9,7 @@ use rand::{RngExt, SeedableRng};
 use rand_distr::StandardNormal;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::hint::black_box;
-use uavsec::sim::rng::item_streams;
+use uavsec::test_support::sim::rng::item_streams;
 
 const SYMBOLS: u64 = 2_000_000;
 

@@ -9,7 +9,7 @@ use clap::Args;
 
 /// The monitors to run.
 #[derive(Debug, Args, Clone, Default)]
-pub struct MonitorArgs {
+pub(crate) struct MonitorArgs {
     /// A Monte-Carlo monitor to run, e.g. zero_rate_blocks (repeatable, each name once; default: none); the flags given replace the scenario's list: overrides simulation.monitors.
     #[arg(long = "monitor", value_name = "NAME")]
     pub monitor: Vec<String>,
@@ -18,7 +18,7 @@ pub struct MonitorArgs {
 impl MonitorArgs {
     /// `sc` with the selection of these flags (or its own), checked: an unknown
     /// or repeated name is exit 2 naming `--monitor` or `simulation.monitors`.
-    pub fn apply(&self, mut sc: Scenario) -> Result<Scenario> {
+    pub(crate) fn apply(&self, mut sc: Scenario) -> Result<Scenario> {
         if self.monitor.is_empty() {
             select("simulation.monitors", &sc.simulation.monitors)?;
         } else {

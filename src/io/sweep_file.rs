@@ -21,7 +21,7 @@ mod values;
 mod vars;
 mod writer;
 pub(crate) use vars::{Kind, TIMING_VARS, Var, vars};
-pub use vars::{Parts, Per};
+pub(crate) use vars::{Parts, Per};
 pub use writer::SweepWriter;
 
 /// Version of this layout (root attribute `sweep_layout_version` and `/sweep` attribute).

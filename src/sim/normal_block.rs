@@ -103,7 +103,7 @@ impl BlockNormals {
 }
 
 /// Groups of [`LANES`] draws per call at most.
-pub const MAX_GROUPS: usize = 64;
+pub(crate) const MAX_GROUPS: usize = 64;
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512vl,avx512dq")]

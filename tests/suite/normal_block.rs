@@ -13,9 +13,11 @@
 
 use rand::{Rng, RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
-use uavsec::sim::normal_block::{BlockNormals, LANE_KEY, LANES};
-use uavsec::sim::normal_zig::{LAYERS, ZIG_R, bisect_r, build, tables, wedge_squeeze};
-use uavsec::sim::rng::{item_seed, item_streams, splitmix64};
+use uavsec::test_support::sim::normal_block::{BlockNormals, LANE_KEY, LANES};
+use uavsec::test_support::sim::normal_zig::{
+    LAYERS, ZIG_R, bisect_r, build, tables, wedge_squeeze,
+};
+use uavsec::test_support::sim::rng::{item_seed, item_streams, splitmix64};
 
 const TWO53: f64 = 9_007_199_254_740_992.0;
 

@@ -9,7 +9,7 @@ use std::sync::LazyLock;
 
 /// The trailing dimensions of an array beyond the grid's axes.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Per {
+pub(crate) enum Per {
     Point,
     Scheme,
     Slot,

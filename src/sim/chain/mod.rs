@@ -11,15 +11,15 @@
 //! receivers run, drawn in chunks of symbols by the block generator
 //! (`sim::normal_block`, docs/statistics.md "Random numbers").
 
-pub mod channel;
-pub mod eves;
-pub mod fading;
-pub mod items;
-pub mod monitor;
-pub mod plan;
-pub mod receiver;
-pub mod receiver_ls;
-pub mod source;
+pub(crate) mod channel;
+pub(crate) mod eves;
+pub(crate) mod fading;
+pub(crate) mod items;
+pub(crate) mod monitor;
+pub(crate) mod plan;
+pub(crate) mod receiver;
+pub(crate) mod receiver_ls;
+pub(crate) mod source;
 
 use super::monitors::ItemMonitor;
 use crate::sim::normal_block::LANES;
@@ -28,7 +28,8 @@ use channel::{Channel, Received};
 use eves::ExtraEves;
 use monitor::ItemOut;
 use num_complex::Complex64;
-pub use plan::{CHUNK, ItemPlan};
+pub(crate) use plan::CHUNK;
+pub use plan::ItemPlan;
 use rand::Rng;
 use receiver::{Bob, JointEveRx, PaperEve};
 use receiver_ls::BobLs;
@@ -65,7 +66,7 @@ pub fn run_item<C: Channel>(
 /// [`run_item`] with the `extras` Eves receiving the same channel uses (their
 /// own links, noises and generators: [`eves`]); a separate instantiation, so
 /// the scenario's-Eve-only loop is unchanged.
-pub fn run_item_eves<C: Channel>(
+pub(crate) fn run_item_eves<C: Channel>(
     ch: &C,
     plan: &ItemPlan,
     monitors: &mut [Box<dyn ItemMonitor + '_>],

@@ -19,7 +19,7 @@ pub(super) struct FieldPath<'a> {
 
 impl<'a> FieldPath<'a> {
     /// The parts of `field`, or None if it is not of the forms above.
-    pub fn parse(field: &'a str) -> Option<Self> {
+    pub(crate) fn parse(field: &'a str) -> Option<Self> {
         let parts: Vec<&str> = field.split('.').collect();
         let (section, key, component) = match parts.as_slice() {
             [s, k] => (*s, *k, None),
@@ -53,7 +53,7 @@ impl<'a> FieldPath<'a> {
     }
 
     /// The numeric value this path names in `t` (None if absent or not a number).
-    pub fn locate<'t>(&self, t: &'t mut toml::Table) -> Option<&'t mut toml::Value> {
+    pub(crate) fn locate<'t>(&self, t: &'t mut toml::Table) -> Option<&'t mut toml::Value> {
         let mut v = t.get_mut(self.section)?.as_table_mut()?.get_mut(self.key)?;
         if let Some(i) = self.index {
             v = match v {
