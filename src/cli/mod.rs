@@ -8,6 +8,7 @@ mod merge;
 mod monitor_args;
 mod montecarlo;
 mod overrides;
+mod scenario_args;
 mod security_gap;
 mod simulate;
 mod simulate_coded;
