@@ -19,6 +19,7 @@ pub(crate) mod power_bob;
 pub(crate) mod schemes;
 mod settings;
 pub(crate) mod solve;
+pub(crate) mod stop;
 pub(crate) mod trajectory;
 mod trajectory_program;
 mod trajectory_surrogate;
