@@ -11,25 +11,11 @@
 //! source text: `use uavsec::...` trees expanded, and every other
 //! `uavsec::a::b` path, outside comments and string literals.
 
+use crate::common::rust_source::{rust_files, split_top_level};
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    if dir.is_file() {
-        out.push(dir.to_path_buf());
-        return;
-    }
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.is_dir() {
-            rust_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "rs") {
-            out.push(path);
-        }
-    }
 }
 
 /// The text without comments and string literals (char literals kept: they hold no path).
@@ -60,23 +46,6 @@ fn strip_comments_and_strings(text: &str) -> String {
         }
     }
     out
-}
-
-fn split_top_level(s: &str) -> Vec<&str> {
-    let (mut depth, mut start, mut parts) = (0, 0, Vec::new());
-    for (k, c) in s.char_indices() {
-        match c {
-            '{' => depth += 1,
-            '}' => depth -= 1,
-            ',' if depth == 0 => {
-                parts.push(&s[start..k]);
-                start = k + 1;
-            }
-            _ => {}
-        }
-    }
-    parts.push(&s[start..]);
-    parts
 }
 
 /// Expands a use tree under `prefix` (`a::{b, c::{d as e}}`) into full paths.

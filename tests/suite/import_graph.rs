@@ -11,6 +11,7 @@
 //! imports of the parent's file are not edges (its parent's of it are). Files of
 //! `#[cfg(test)] mod x;` are not read.
 
+use crate::common::rust_source::{rust_files, split_top_level};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
@@ -28,17 +29,6 @@ struct Module {
 
 fn src_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("src")
-}
-
-fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.is_dir() {
-            rust_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "rs") {
-            out.push(path);
-        }
-    }
 }
 
 /// src/a/b.rs and src/a/b/mod.rs -> [a, b]; src/lib.rs -> [].
@@ -174,23 +164,6 @@ fn split_path(p: &str) -> ModPath {
         .filter(|s| !s.is_empty())
         .map(String::from)
         .collect()
-}
-
-fn split_top_level(s: &str) -> Vec<&str> {
-    let (mut depth, mut start, mut parts) = (0, 0, Vec::new());
-    for (k, c) in s.char_indices() {
-        match c {
-            '{' => depth += 1,
-            '}' => depth -= 1,
-            ',' if depth == 0 => {
-                parts.push(&s[start..k]);
-                start = k + 1;
-            }
-            _ => {}
-        }
-    }
-    parts.push(&s[start..]);
-    parts
 }
 
 /// Makes a path absolute from the module `here` (crate::, super::, self::, or a child module).

@@ -2,6 +2,7 @@
 
 pub mod corners;
 pub mod draws;
+pub mod rust_source;
 
 use uavsec::model::{Schedule, System, baseline_trajectory};
 use uavsec::scenario::Scenario;
