@@ -11,41 +11,11 @@
 //! source text: `use uavsec::...` trees expanded, and every other
 //! `uavsec::a::b` path, outside comments and string literals.
 
-use crate::common::rust_source::{rust_files, split_top_level};
+use crate::common::rust_source::{rust_files, split_top_level, strip_literals};
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The text without comments and string literals (char literals kept: they hold no path).
-fn strip_comments_and_strings(text: &str) -> String {
-    let b = text.as_bytes();
-    let mut out = String::with_capacity(b.len());
-    let mut i = 0;
-    while i < b.len() {
-        if b[i..].starts_with(b"//") {
-            while i < b.len() && b[i] != b'\n' {
-                i += 1;
-            }
-        } else if b[i..].starts_with(b"/*") {
-            i = text[i + 2..].find("*/").map_or(b.len(), |e| i + 4 + e);
-        } else if b[i] == b'"' {
-            i += 1;
-            while i < b.len() && b[i] != b'"' {
-                i += if b[i] == b'\\' { 2 } else { 1 };
-            }
-            i += 1;
-            out.push_str("\"\"");
-        } else if b[i..].starts_with(b"'\"'") {
-            i += 3;
-        } else {
-            let c = text[i..].chars().next().unwrap();
-            out.push(c);
-            i += c.len_utf8();
-        }
-    }
-    out
 }
 
 /// Expands a use tree under `prefix` (`a::{b, c::{d as e}}`) into full paths.
@@ -73,7 +43,7 @@ fn expand_use_tree(tree: &str, prefix: &str, out: &mut Vec<String>) {
 
 /// Every `uavsec::` path `text` names, whitespace removed.
 fn uavsec_paths(text: &str) -> Vec<String> {
-    let code = strip_comments_and_strings(text);
+    let code = strip_literals(text);
     let mut out = Vec::new();
     let mut rest_text = String::new();
     let mut rest = code.as_str();

@@ -11,7 +11,7 @@
 //! imports of the parent's file are not edges (its parent's of it are). Files of
 //! `#[cfg(test)] mod x;` are not read.
 
-use crate::common::rust_source::{rust_files, split_top_level};
+use crate::common::rust_source::{rust_files, split_top_level, strip_literals};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
@@ -41,42 +41,6 @@ fn module_path(rel: &Path) -> ModPath {
         parts.pop();
     }
     parts
-}
-
-/// The text without comments and string/char literals.
-fn strip_literals(text: &str) -> String {
-    let b = text.as_bytes();
-    let mut out = String::with_capacity(b.len());
-    let mut i = 0;
-    while i < b.len() {
-        if b[i..].starts_with(b"//") {
-            while i < b.len() && b[i] != b'\n' {
-                i += 1;
-            }
-        } else if b[i..].starts_with(b"/*") {
-            let end = text[i + 2..].find("*/").map_or(b.len(), |e| i + 4 + e);
-            i = end;
-        } else if b[i] == b'"' {
-            i += 1;
-            while i < b.len() && b[i] != b'"' {
-                i += if b[i] == b'\\' { 2 } else { 1 };
-            }
-            i += 1;
-            out.push_str("\"\"");
-        } else if b[i] == b'\'' && i + 2 < b.len() && (b[i + 2] == b'\'' || b[i + 1] == b'\\') {
-            // a char literal ('x' or '\n'); lifetimes ('a) are left alone
-            i += 1;
-            while i < b.len() && b[i] != b'\'' {
-                i += if b[i] == b'\\' { 2 } else { 1 };
-            }
-            i += 1;
-        } else {
-            let c = text[i..].chars().next().unwrap();
-            out.push(c);
-            i += c.len_utf8();
-        }
-    }
-    out
 }
 
 /// Drops each item that follows `#[cfg(test)]` (up to its matching `}` or `;`);
